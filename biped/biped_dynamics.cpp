@@ -1,0 +1,113 @@
+#include "biped/biped_dynamics.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <sstream>
+
+namespace biped {
+
+BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
+    : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
+  friction_actual_ = actualFriction();
+}
+
+void BipedDynamics::setStance(Stance stance) {
+  if (stance != chain_.stance) chain_ = buildChainModel(robot_, stance);
+}
+
+FrictionCoefficients BipedDynamics::actualFriction() const {
+  FrictionCoefficients f;
+  const auto& n = robot_.friction_nominal;
+  const auto& a = robot_.friction_actual;
+  for (int j = 0; j < kDof; ++j) {
+    f.viscous_Nms[j] = n.viscous_Nms[j] + levels_.alpha * (a.viscous_Nms[j] - n.viscous_Nms[j]);
+    f.coulomb_Nm[j] = n.coulomb_Nm[j] + levels_.alpha * (a.coulomb_Nm[j] - n.coulomb_Nm[j]);
+  }
+  return f;
+}
+
+Vector9 BipedDynamics::friction(const FrictionCoefficients& fc, const Vector9& qdot) const {
+  Vector9 f;
+  for (int j = 0; j < kDof; ++j) {
+    const int pj = chain_.physical_joint[j];
+    f[j] = fc.viscous_Nms[pj] * qdot[j] + fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+  }
+  return f;
+}
+
+void BipedDynamics::nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
+  computeChainDynamics(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q, qdot, out);
+  out.F = friction(robot_.friction_nominal, qdot);
+}
+
+ActualMasses BipedDynamics::actualMasses(double t) const {
+  ActualMasses m;
+  for (int p = 0; p < kLinks; ++p) {
+    const int link = chain_.physical_link[p];
+    const LinkData& l = robot_.links[link];
+    const double actual = l.mass_actual_kg(t);
+    double v = l.mass_nominal_kg + levels_.alpha * (actual - l.mass_nominal_kg);
+    if (!std::isfinite(v) || v < 0.0) {
+      if (robot_.mass_policy == MassPolicy::Error || !std::isfinite(v)) {
+        std::ostringstream os;
+        os.precision(6);
+        os << "actual mass of link " << l.name << " (LINK " << link + 1 << ") is " << v << " kg at t = " << t
+           << " s (alpha = " << levels_.alpha << ", mass_actual = \"" << l.mass_actual_kg.text()
+           << "\"): a negative mass is unphysical; set actual_model.mass_policy = \"clamp\" to clamp masses to "
+              "actual_model.mass_floor";
+        throw UnphysicalModelError(os.str());
+      }
+    }
+    if (robot_.mass_policy == MassPolicy::Clamp && v < robot_.mass_floor_kg) {
+      v = robot_.mass_floor_kg;
+      m.clamped_mask |= static_cast<std::uint16_t>(1u << p);
+    }
+    m.kg[p] = v;
+  }
+  return m;
+}
+
+void BipedDynamics::actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
+  computeChainDynamics(chain_, actualMasses(t).kg, robot_.gravity_mps2, q, qdot, out);
+  out.F = friction(friction_actual_, qdot);
+}
+
+Vector9 BipedDynamics::disturbance(double t) const {
+  Vector9 d;
+  for (int j = 0; j < kDof; ++j) d[j] = levels_.beta * robot_.disturbance_Nm[j](t);
+  return d;
+}
+
+void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau,
+                                UncertaintyTerms& out) const {
+  DynamicsTerms nom, act;
+  nominal(q, qdot, nom);
+  actual(t, q, qdot, act);
+  // Written as differences so that alpha = beta = 0 gives Pi = 0 exactly, not up to round-off.
+  const Vector9 residual = tau - nom.C - nom.G - nom.F;
+  const Vector9 e = disturbance(t) + (act.C - nom.C) + (act.G - nom.G) + (act.F - nom.F);
+  const Eigen::LLT<Matrix9> llt(act.M);
+  if (llt.info() != Eigen::Success) {
+    const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(act.M, Eigen::EigenvaluesOnly).eigenvalues()[0];
+    std::ostringstream os;
+    os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue "
+       << lowest << " kg m^2, alpha = " << levels_.alpha << ")";
+    throw UnphysicalModelError(os.str());
+  }
+  out.qdd_actual = llt.solve(residual - e);
+  out.Pi.noalias() = (act.M - nom.M) * out.qdd_actual;
+  out.Pi += e;
+  out.Gamma = -nom.M.llt().solve(out.Pi);
+}
+
+double BipedDynamics::kineticEnergy(const Vector9& q, const Vector9& qdot) const {
+  return chainKineticEnergy(chain_, chain_.mass_nominal_kg, q, qdot);
+}
+
+double BipedDynamics::potentialEnergy(const Vector9& q) const {
+  return chainPotentialEnergy(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q);
+}
+
+}  // namespace biped

@@ -1,0 +1,83 @@
+// The one dynamics interface the rest of the project uses: the nominal model M, C, G, F that a
+// controller is allowed to know, the actual plant Mbar, Cbar, Gbar, Fbar and disturbance tau_d
+// at time t, the lumped uncertainty Pi and Gamma = -M^{-1} Pi of eq. (1) and (11) of the paper,
+// forward kinematics and energies. Constant model data (robot, chain) and no Simbody: a
+// controller sees the robot only through this class.
+//
+// The uncertainty level alpha scales every deviation of the actual model from the nominal one
+// (link masses, friction); beta scales the disturbance. alpha = beta = 0 is the nominal plant,
+// alpha = beta = 1 the paper's.
+#pragma once
+
+#include "biped/chain_geometry.hpp"
+#include "biped/planar_dynamics.hpp"
+#include "biped/robot_description.hpp"
+
+#include <cstdint>
+#include <stdexcept>
+
+namespace biped {
+
+struct UncertaintyLevels {
+  double alpha = 1.0;  // model deviation scale (0: nominal, 1: Table 1 actual)
+  double beta = 1.0;   // disturbance scale
+};
+
+// An actual model that must not be integrated: negative mass (without a policy), or an actual
+// inertia matrix that is not positive definite. what() names the link or matrix, time and value.
+class UnphysicalModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ActualMasses {
+  Vector9 kg = Vector9::Zero();   // chain order
+  std::uint16_t clamped_mask = 0;  // bit p set: chain link p was clamped to the floor
+};
+
+// Pi = Mbar qdd_a + Cbar + Gbar + Fbar + tau_d - (M qdd_a + C + G + F) evaluated at the actual
+// acceleration qdd_a, i.e. exactly the term that turns the nominal equation into the actual one.
+struct UncertaintyTerms {
+  Vector9 Pi = Vector9::Zero();
+  Vector9 Gamma = Vector9::Zero();   // -M^{-1} Pi
+  Vector9 qdd_actual = Vector9::Zero();
+};
+
+class BipedDynamics {
+ public:
+  BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels);
+
+  void setStance(Stance stance);
+  Stance stance() const { return chain_.stance; }
+  const ChainModel& chain() const { return chain_; }
+  const RobotDescription& robot() const { return robot_; }
+  const UncertaintyLevels& levels() const { return levels_; }
+
+  // Nominal model (what a controller may use).
+  void nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
+
+  Vector9 nominalFriction(const Vector9& qdot) const { return friction(robot_.friction_nominal, qdot); }
+
+  // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy.
+  ActualMasses actualMasses(double t) const;
+  void actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
+  Vector9 disturbance(double t) const;  // beta * tau_d(t), chain joints
+  // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
+  // when Mbar is not positive definite.
+  void uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau, UncertaintyTerms& out) const;
+
+  Posture posture(const Vector9& q) const { return forwardKinematics(chain_, q); }
+  double kineticEnergy(const Vector9& q, const Vector9& qdot) const;
+  double potentialEnergy(const Vector9& q) const;  // zero at y = 0
+
+ private:
+  Vector9 friction(const FrictionCoefficients& fc, const Vector9& qdot) const;
+  FrictionCoefficients actualFriction() const;
+
+  RobotDescription robot_;
+  ChainModel chain_;
+  UncertaintyLevels levels_;
+  FrictionCoefficients friction_actual_;  // at level alpha
+};
+
+}  // namespace biped

@@ -1,0 +1,39 @@
+// Closed-form Lagrangian dynamics of the planar chain, for any link masses.
+//
+// The biped's links are rigid bodies whose centres of mass are constant combinations of the
+// unit vectors u(phi_k) (chain_geometry.hpp). In absolute angles the kinetic energy is
+//   T = 1/2 sum_jk K_jk cos(phi_j - phi_k) phidot_j phidot_k + 1/2 sum_j I_j phidot_j^2,
+// with K = Ccom^T diag(m) Ccom, so
+//   M_phi = K o cos(phi_j - phi_k) + diag(I),
+//   C_phi_j = sum_k K_jk sin(phi_j - phi_k) phidot_k^2,
+//   G_phi_j = g cos(phi_j) sum_i m_i Ccom_ij,
+// and, phi being affine in q, M = A^T M_phi A, C = A^T C_phi, G = A^T G_phi.
+//
+// Why a closed form beside Simbody: the actual plant needs M, C, G for masses that change with
+// time, and Simbody's mass properties are fixed at topology time. Evaluating them here costs
+// about a microsecond (docs/performance.md) against tens for Simbody's calcM and station
+// Jacobians. Both are checked against the same independent SymPy derivation
+// (tests/symbolic/derive_dynamics.py), and against each other.
+#pragma once
+
+#include "biped/chain_geometry.hpp"
+#include "biped/types.hpp"
+
+namespace biped {
+
+// M(q) qdd + C(q, qdot) + G(q) + F(qdot) = tau
+struct DynamicsTerms {
+  Matrix9 M = Matrix9::Zero();
+  Vector9 C = Vector9::Zero();
+  Vector9 G = Vector9::Zero();
+  Vector9 F = Vector9::Zero();
+};
+
+// Fills M, C and G (not F) of the chain with the given masses (chain order, kg).
+void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
+                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
+
+double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot);
+double chainPotentialEnergy(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2, const Vector9& q);
+
+}  // namespace biped

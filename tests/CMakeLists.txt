@@ -1,0 +1,22 @@
+# Unit and integration tests (Catch2 v2 under ctest), one folder per room of the project.
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_library(test_main OBJECT catch_main.cpp)
+target_link_libraries(test_main PUBLIC Catch2::Catch2)
+
+function(biped_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:test_main>)
+  target_link_libraries(${name} PRIVATE Catch2::Catch2 biped_model nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:")
+endfunction()
+
+biped_test(test_biped
+  biped/test_robot_description.cpp
+  biped/test_chain_geometry.cpp
+  biped/test_symbolic_dynamics.cpp
+  biped/test_energy.cpp
+  biped/test_actual_plant.cpp
+)
