@@ -43,7 +43,8 @@ SimTK::Body::Rigid linkBody(const ChainModel& chain, int p) {
 
 }  // namespace
 
-SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels)
+SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels,
+                           PlantForce plant_force)
     : matter_(system_), forces_(system_), dynamics_(std::make_unique<BipedDynamics>(robot, stance, levels)) {
   const ChainModel& chain = dynamics_->chain();
   gravity_ = std::make_unique<SimTK::Force::Gravity>(forces_, matter_, -SimTK::YAxis, robot.gravity_mps2);
@@ -59,9 +60,11 @@ SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, Uncerta
                                   linkBody(chain, p), Transform(childFrameRotation(p)));
     bodies_[p] = pin.getMobilizedBodyIndex();
   }
-  auto* plant = new ActualPlantForce(forces_, *dynamics_);
-  plant_ = plant;
-  SimTK::Force::Custom(forces_, plant);  // the subsystem takes ownership
+  if (plant_force == PlantForce::Actual) {
+    auto* plant = new ActualPlantForce(forces_, *dynamics_);
+    plant_ = plant;
+    SimTK::Force::Custom(forces_, plant);  // the subsystem takes ownership
+  }
   default_state_ = system_.realizeTopology();
   system_.realizeModel(default_state_);
 }
@@ -94,9 +97,12 @@ Vector9 SimbodyBiped::qdot(const SimTK::State& s) {
   return v;
 }
 
-void SimbodyBiped::setTorque(SimTK::State& s, const Vector9& tau) const { plant_->setTorque(s, tau); }
+void SimbodyBiped::setTorque(SimTK::State& s, const Vector9& tau) const {
+  if (!plant_) throw std::logic_error("SimbodyBiped::setTorque: this model was built without the plant force");
+  plant_->setTorque(s, tau);
+}
 
-Vector9 SimbodyBiped::torque(const SimTK::State& s) const { return plant_->torque(s); }
+Vector9 SimbodyBiped::torque(const SimTK::State& s) const { return plant_ ? plant_->torque(s) : Vector9::Zero(); }
 
 Matrix9 SimbodyBiped::massMatrix(const SimTK::State& s) const {
   SimTK::Matrix m;

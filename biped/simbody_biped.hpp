@@ -26,8 +26,11 @@ class ActualPlantForce;
 
 class SimbodyBiped {
  public:
-  // The plant follows `levels` (alpha = beta = 0: the nominal robot with torque input).
-  SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels);
+  // Actual: the plant force follows `levels` (alpha = beta = 0: the nominal robot with torque
+  // input). None: the nominal robot under gravity alone, for reference measurements.
+  enum class PlantForce { Actual, None };
+  SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels,
+               PlantForce plant_force = PlantForce::Actual);
   SimbodyBiped(const SimbodyBiped&) = delete;
   SimbodyBiped& operator=(const SimbodyBiped&) = delete;
 
@@ -44,7 +47,7 @@ class SimbodyBiped {
   static Vector9 q(const SimTK::State& s);
   static Vector9 qdot(const SimTK::State& s);
 
-  void setTorque(SimTK::State& s, const Vector9& tau) const;
+  void setTorque(SimTK::State& s, const Vector9& tau) const;  // requires PlantForce::Actual
   Vector9 torque(const SimTK::State& s) const;
 
   // Simbody's own nominal terms (no custom force involved), to cross-check the closed form.

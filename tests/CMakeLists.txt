@@ -20,3 +20,9 @@ biped_test(test_biped
   biped/test_energy.cpp
   biped/test_actual_plant.cpp
 )
+
+# Benchmarks: built with the project, run by scripts/bench.sh, never by ctest (no timed tests).
+find_package(benchmark REQUIRED)
+add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
+target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
+

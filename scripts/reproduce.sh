@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The main job: installs dependencies, builds, and runs the paper's reproduction into ./out
+# (for now the model report: the robot at the paper's initial posture, as JSON and a drawing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+out=${1:-out}
+mkdir -p "$out/model"
+q0=1.92,1.92,1.57,0,0,0,0,1.57,1.92
+build/bin/biped model --q "$q0" --svg "$out/model/upright_posture.svg" > "$out/model/upright.json"
+echo "reproduce: model report in $out/model (upright.json, upright_posture.svg)"
