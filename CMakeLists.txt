@@ -25,6 +25,8 @@ find_package(nlohmann_json REQUIRED)
 add_compile_options(-Wall -Wextra)
 
 add_subdirectory(biped)
+add_subdirectory(gaits)
+add_subdirectory(controllers)
 add_subdirectory(experiments)
 
 include(CTest)

@@ -9,6 +9,7 @@ add_library(biped_model
   biped_dynamics.cpp
   simbody_biped.cpp
   actual_plant_force.cpp
+  impact_map.cpp
 )
 target_include_directories(biped_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_model PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

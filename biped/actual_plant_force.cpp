@@ -35,7 +35,12 @@ void ActualPlantForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK
     tau[i] = tau_v[i];
   }
   UncertaintyTerms u;
-  dynamics_.uncertainty(state.getTime(), q, qdot, tau, u);
+  try {
+    dynamics_.uncertainty(state.getTime(), q, qdot, tau, u);
+  } catch (const UnphysicalModelError& e) {
+    last_error_ = e.what();
+    throw;
+  }
   const Vector9 friction = dynamics_.nominalFriction(qdot);
   for (int i = 0; i < kDof; ++i) mobility_forces[i] += tau[i] - friction[i] - u.Pi[i];
 }

@@ -13,6 +13,8 @@
 
 #include <Simbody.h>
 
+#include <string>
+
 namespace biped {
 
 class ActualPlantForce : public SimTK::Force::Custom::Implementation {
@@ -25,6 +27,10 @@ class ActualPlantForce : public SimTK::Force::Custom::Implementation {
   Vector9 torque(const SimTK::State& state) const;
 
   void realizeTopology(SimTK::State& state) const override;
+
+  // Simbody's integrators catch exceptions thrown while they evaluate forces and report only that
+  // a step failed; the plant keeps the last UnphysicalModelError message so the caller can say why.
+  const std::string& lastError() const { return last_error_; }
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
                  SimTK::Vector_<SimTK::Vec3>& particle_forces, SimTK::Vector& mobility_forces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
@@ -33,6 +39,7 @@ class ActualPlantForce : public SimTK::Force::Custom::Implementation {
   const SimTK::GeneralForceSubsystem& forces_;
   const BipedDynamics& dynamics_;
   mutable SimTK::DiscreteVariableIndex torque_index_;  // assigned once, at topology time
+  mutable std::string last_error_;
 };
 
 }  // namespace biped

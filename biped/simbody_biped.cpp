@@ -104,6 +104,8 @@ void SimbodyBiped::setTorque(SimTK::State& s, const Vector9& tau) const {
 
 Vector9 SimbodyBiped::torque(const SimTK::State& s) const { return plant_ ? plant_->torque(s) : Vector9::Zero(); }
 
+std::string SimbodyBiped::lastPlantError() const { return plant_ ? plant_->lastError() : std::string(); }
+
 Matrix9 SimbodyBiped::massMatrix(const SimTK::State& s) const {
   SimTK::Matrix m;
   matter_.calcM(s, m);

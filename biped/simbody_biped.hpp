@@ -49,6 +49,8 @@ class SimbodyBiped {
 
   void setTorque(SimTK::State& s, const Vector9& tau) const;  // requires PlantForce::Actual
   Vector9 torque(const SimTK::State& s) const;
+  // The last unphysical-model error the plant force met (empty: none), see ActualPlantForce.
+  std::string lastPlantError() const;
 
   // Simbody's own nominal terms (no custom force involved), to cross-check the closed form.
   Matrix9 massMatrix(const SimTK::State& s) const;       // realize(Position) first

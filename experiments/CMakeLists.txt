@@ -2,10 +2,18 @@
 add_library(biped_experiments
   cli_common.cpp
   cli_model.cpp
+  cli_gait.cpp
+  cli_simulate.cpp
   svg_canvas.cpp
+  closed_loop.cpp
+  scenario.cpp
+  scenario_runner.cpp
 )
 target_include_directories(biped_experiments PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(biped_experiments PUBLIC biped_model CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(biped_experiments PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(biped_experiments
+  PUBLIC biped_model biped_gaits biped_controllers CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus)
 
 add_executable(biped main.cpp)
 target_link_libraries(biped PRIVATE biped_experiments)

@@ -1,5 +1,7 @@
 // The `biped` command line: one executable, one subcommand per task.
+#include "experiments/cli_gait.hpp"
 #include "experiments/cli_model.hpp"
+#include "experiments/cli_simulate.hpp"
 
 #include "biped/biped_dynamics.hpp"
 #include "biped/parameters.hpp"
@@ -13,6 +15,9 @@ int main(int argc, char** argv) {
   CLI::App app{"biped: simulation and control workbench for the nine-link planar biped"};
   app.require_subcommand(1);
   biped::addModelCommand(app);
+  biped::addGaitCommand(app);
+  biped::addSimulateCommand(app);
+  biped::addListCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

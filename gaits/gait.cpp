@@ -1,3 +1,5 @@
+// The schedule helpers every gait shares: step start times and the step containing a time.
+
 #include "gaits/gait.hpp"
 
 namespace biped::gaits {

@@ -1,7 +1,10 @@
+// Hermite and bump segments of the Cartesian plan, evaluated with their time derivatives.
+
 #include "gaits/polynomial_segment.hpp"
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <stdexcept>
 
 namespace biped::gaits {
@@ -46,21 +49,16 @@ PolynomialSegment PolynomialSegment::hermite(const std::vector<double>& start, c
 }
 
 PolynomialSegment PolynomialSegment::bump(double amplitude, int power) {
-  if (2 * power > kMaxDegree) throw std::invalid_argument("PolynomialSegment::bump: power too high");
-  // (tau - tau^2)^power = sum_j C(power, j) (-1)^j tau^(power + j), scaled by 4^power.
+  if (power < 1) throw std::invalid_argument("PolynomialSegment::bump: power must be >= 1");
   PolynomialSegment p;
-  double scale = amplitude;
-  for (int i = 0; i < power; ++i) scale *= 4.0;
-  double binomial = 1.0;
-  for (int j = 0; j <= power; ++j) {
-    p.coeff_[power + j] = scale * binomial * (j % 2 == 0 ? 1.0 : -1.0);
-    binomial = binomial * (power - j) / (j + 1);
-  }
+  p.bump_amplitude_ = amplitude;
+  p.bump_power_ = power;
   return p;
 }
 
 PolynomialSegment PolynomialSegment::operator+(const PolynomialSegment& other) const {
-  PolynomialSegment p;
+  if (bump_power_ != 0 && other.bump_power_ != 0) throw std::invalid_argument("PolynomialSegment: two bumps in one sum");
+  PolynomialSegment p = bump_power_ != 0 ? *this : other;
   for (int i = 0; i <= kMaxDegree; ++i) p.coeff_[i] = coeff_[i] + other.coeff_[i];
   return p;
 }
@@ -78,7 +76,18 @@ Jet PolynomialSegment::evaluate(double tau, double duration_s) const {
   const double value = v * tau;
   const double dvalue = d1 * tau + v;
   const double ddvalue = d2 * tau + 2.0 * d1;
-  return {value, dvalue / duration_s, ddvalue / (duration_s * duration_s)};
+  double bump = 0.0, dbump = 0.0, ddbump = 0.0;
+  if (bump_power_ != 0) {
+    // b = A u^m with u = 4 tau (1 - tau), u' = 4 (1 - 2 tau), u'' = -8.
+    const int m = bump_power_;
+    const double u = 4.0 * tau * (1.0 - tau), du = 4.0 * (1.0 - 2.0 * tau), ddu = -8.0;
+    const double u_m2 = m >= 2 ? std::pow(u, m - 2) : 0.0;
+    const double u_m1 = std::pow(u, m - 1);
+    bump = bump_amplitude_ * u_m1 * u;
+    dbump = bump_amplitude_ * m * u_m1 * du;
+    ddbump = bump_amplitude_ * m * ((m - 1) * u_m2 * du * du + u_m1 * ddu);
+  }
+  return {value + bump, (dvalue + dbump) / duration_s, (ddvalue + ddbump) / (duration_s * duration_s)};
 }
 
 }  // namespace biped::gaits

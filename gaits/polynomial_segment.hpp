@@ -29,9 +29,12 @@ class PolynomialSegment {
   static PolynomialSegment hermite(const std::vector<double>& start, const std::vector<double>& end);
 
   // amplitude * (4 tau (1 - tau))^power: a bump that is `amplitude` at mid step, zero at both ends
-  // with its first power-1 derivatives.
+  // with its first power-1 derivatives. Kept in this product form, not expanded: the expanded
+  // coefficients reach thousands and their cancellation near tau = 1 would put 1e-11 of noise
+  // on the velocities.
   static PolynomialSegment bump(double amplitude, int power);
 
+  // Sum of two segments; at most one of them may hold a bump.
   PolynomialSegment operator+(const PolynomialSegment& other) const;
 
   // Displacement and its derivatives with respect to time for a step of `duration_s` seconds.
@@ -40,6 +43,8 @@ class PolynomialSegment {
 
  private:
   std::array<double, kMaxDegree + 1> coeff_{};  // of tau^i; coeff_[0] is always 0
+  double bump_amplitude_ = 0.0;
+  int bump_power_ = 0;
 };
 
 }  // namespace biped::gaits

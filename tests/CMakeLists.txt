@@ -19,6 +19,7 @@ biped_test(test_biped
   biped/test_symbolic_dynamics.cpp
   biped/test_energy.cpp
   biped/test_actual_plant.cpp
+  biped/test_impact_map.cpp
 )
 
 # Benchmarks: built with the project, run by scripts/bench.sh, never by ctest (no timed tests).
@@ -26,3 +27,6 @@ find_package(benchmark REQUIRED)
 add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
 target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
 
+add_subdirectory(gaits)
+add_subdirectory(controllers)
+add_subdirectory(experiments)

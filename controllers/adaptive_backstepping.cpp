@@ -1,0 +1,92 @@
+#include "controllers/adaptive_backstepping.hpp"
+
+#include "controllers/controller_checks.hpp"
+
+#include <stdexcept>
+
+namespace biped {
+
+namespace {
+
+std::array<Srwnn, kActuated> makeNetworks(SrwnnDerivative mode) {
+  std::array<Srwnn, kActuated> networks;
+  networks.fill(Srwnn(mode));
+  return networks;
+}
+
+}  // namespace
+
+AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBacksteppingSettings& settings)
+    : settings_(settings), networks_(makeNetworks(settings.derivative)) {
+  for (int i = 0; i < kActuated; ++i) {
+    adaptation_[i] = settings_.adaptation;
+    adaptation_[i].lambda = settings_.lambda[i];
+  }
+  for (int l = 1; l <= kActuated; ++l) diagnostic_names_.push_back("Gamma_hat" + std::to_string(l));
+  if (settings_.observer)
+    for (int l = 1; l <= kActuated; ++l) diagnostic_names_.push_back("W_norm" + std::to_string(l));
+  diagnostic_names_.push_back("U0");
+  initializeNetworks();
+}
+
+void AdaptiveBacksteppingController::initializeNetworks() {
+  // One generator for all eight networks, drawn in joint order: the seed fixes every weight.
+  SeededUniform uniform(settings_.seed);
+  for (int i = 0; i < kActuated; ++i) {
+    networks_[i].setWeights(drawInitialWeights(settings_.initialization, settings_.adaptation.d_floor, uniform));
+    networks_[i].clearMemory();
+    pending_rate_[i].setZero();
+  }
+  gamma_hat_.setZero();
+}
+
+void AdaptiveBacksteppingController::reset(const NominalModel& model, bool first_run) {
+  model_ = model;
+  if (first_run || settings_.reinitialize_on_exchange) initializeNetworks();
+  toe_command_ = 0.0;
+}
+
+Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
+  checkSample(model_, in, settings_.observer ? "controller 'iabc'" : "controller 'backstepping'");
+  DynamicsTerms terms;
+  model_->terms(in.q, in.qdot, terms);
+
+  const JointReference& r = in.reference;
+  const ActuatedVector Z1 = actuatedPart(in.q) - actuatedPart(r.q);
+  const ActuatedVector Z1_dot = actuatedPart(in.qdot) - actuatedPart(r.qdot);
+  const ActuatedVector Z2 = Z1_dot + settings_.K1.cwiseProduct(Z1);
+
+  if (settings_.observer) {
+    for (int i = 0; i < kActuated; ++i) {
+      const int l = i + 1;
+      Srwnn& net = networks_[i];
+      net.setWeights(advanceWeights(net.weights(), pending_rate_[i], in.dt, adaptation_[i]));
+      gamma_hat_[i] = net.step(Srwnn::Input(in.q[l], in.qdot[l]));
+      pending_rate_[i] = adaptationRate(net.weights(), net.gradient(), Z2[i], adaptation_[i]);
+    }
+  }
+
+  const ActuatedVector u = -gamma_hat_ - settings_.K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) -
+                           settings_.K2.cwiseProduct(Z2) - Z1;
+  const UnderactuatedTorque out = torqueWithPassiveToe(terms, u);
+  toe_command_ = out.U[0];
+  return out.tau;
+}
+
+void AdaptiveBacksteppingController::diagnostics(std::vector<double>& values) const {
+  values.resize(diagnostic_names_.size());
+  std::size_t n = 0;
+  for (int i = 0; i < kActuated; ++i) values[n++] = gamma_hat_[i];
+  if (settings_.observer)
+    for (int i = 0; i < kActuated; ++i) values[n++] = networks_[i].weights().norm();
+  values[n] = toe_command_;
+}
+
+const Srwnn& AdaptiveBacksteppingController::network(int joint) const {
+  if (!settings_.observer) throw std::logic_error("controller 'backstepping' has no SRWNN (Gamma_hat = 0)");
+  if (joint < 1 || joint > kActuated)
+    throw std::out_of_range("SRWNN of joint " + std::to_string(joint) + " requested; valid: 1..8");
+  return networks_[joint - 1];
+}
+
+}  // namespace biped

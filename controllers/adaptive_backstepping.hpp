@@ -1,0 +1,73 @@
+// The paper's intelligent adaptive backstepping controller (IABC, Section 3) and its ablation.
+//
+// For each actuated joint l = 1..8 (chain coordinates of the current stance):
+//   Z1_l = q_l - q_d,l                               (eq. 6)
+//   s_l  = -K1_l Z1_l + q_d,l'                       (eq. 8)
+//   Z2_l = q_l' - s_l = Z1_l' + K1_l Z1_l
+//   u_l  = -Gamma_hat_l - K1_l Z1_l' + q_d,l'' - K2_l Z2_l - Z1_l      (eqs. 22, 38)
+// then U_0 from eq. (37) and tau = M U + C + G + F (eq. 36) with the nominal terms.
+// Gamma_hat_l is the output of SRWNN l (srwnn.hpp) with inputs X1_l = q_l, X2_l = q_l'; its nine
+// weights follow eq. (23) or a Remark-1 variant (srwnn_adaptation.hpp), integrated with forward
+// Euler at the controller rate.
+//
+// With the observer off, Gamma_hat = 0 and the law is plain backstepping (eq. 14 without the
+// unknown Gamma): the `backstepping` ablation, which shows what the network adds.
+//
+// One computeTorque call is one sample: the weights advance over the interval dt that just
+// ended, each network's recurrence runs once, and the new rate is kept for the next sample.
+#pragma once
+
+#include "controllers/controller.hpp"
+#include "controllers/srwnn.hpp"
+#include "controllers/srwnn_adaptation.hpp"
+#include "controllers/underactuation.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+namespace biped {
+
+struct AdaptiveBacksteppingSettings {
+  ActuatedVector K1 = ActuatedVector::Zero();  // 1/s
+  ActuatedVector K2 = ActuatedVector::Zero();  // 1/s
+  bool observer = true;                        // false: Gamma_hat = 0 (the ablation)
+  // Used only with the observer:
+  ActuatedVector lambda = ActuatedVector::Zero();  // lambda_l of eq. (23)
+  AdaptationSettings adaptation;                   // its lambda is replaced by lambda_l per joint
+  SrwnnDerivative derivative = SrwnnDerivative::Truncated;
+  SrwnnInitialization initialization;
+  std::uint64_t seed = 1;
+  bool reinitialize_on_exchange = false;  // at a stance exchange: back to the seeded weights
+};
+
+class AdaptiveBacksteppingController : public Controller {
+ public:
+  explicit AdaptiveBacksteppingController(const AdaptiveBacksteppingSettings& settings);
+
+  // first_run (or reinitialize_on_exchange): weights drawn again from the seed, memory cleared.
+  // Otherwise the networks keep weights, memory and the pending adaptation step: network l
+  // stays with chain joint l, whose role (stance ball, ..., swing ball) is the same in every step.
+  void reset(const NominalModel& model, bool first_run) override;
+  Vector9 computeTorque(const ControlInput& in) override;
+  // Gamma_hat1..8 (rad/s^2), then with the observer W_norm1..8 (||W_hat_l||, L2), then U0.
+  const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
+  void diagnostics(std::vector<double>& values) const override;
+
+  // Network of joint l = 1..8 (for tests and inspection; requires the observer).
+  const Srwnn& network(int joint) const;
+
+ private:
+  void initializeNetworks();
+
+  AdaptiveBacksteppingSettings settings_;
+  std::optional<NominalModel> model_;
+  std::array<Srwnn, kActuated> networks_;
+  std::array<AdaptationSettings, kActuated> adaptation_;  // per joint (lambda_l)
+  std::array<Srwnn::Weights, kActuated> pending_rate_;    // W' at the last sample
+  ActuatedVector gamma_hat_ = ActuatedVector::Zero();
+  double toe_command_ = 0.0;
+  std::vector<std::string> diagnostic_names_;
+};
+
+}  // namespace biped

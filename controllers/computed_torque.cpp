@@ -1,0 +1,30 @@
+#include "controllers/computed_torque.hpp"
+
+#include "controllers/controller_checks.hpp"
+
+namespace biped {
+
+ComputedTorqueController::ComputedTorqueController(const ComputedTorqueGains& gains)
+    : gains_(gains), diagnostic_names_{"U0"} {}
+
+void ComputedTorqueController::reset(const NominalModel& model, bool /*first_run: CTC has no state*/) {
+  model_ = model;
+  toe_command_ = 0.0;
+}
+
+Vector9 ComputedTorqueController::computeTorque(const ControlInput& in) {
+  checkSample(model_, in, "controller 'ctc'");
+  DynamicsTerms terms;
+  model_->terms(in.q, in.qdot, terms);
+  const JointReference& r = in.reference;
+  const ActuatedVector u = actuatedPart(r.qddot) +
+                           gains_.Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
+                           gains_.Kp.cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q));
+  const UnderactuatedTorque out = torqueWithPassiveToe(terms, u);
+  toe_command_ = out.U[0];
+  return out.tau;
+}
+
+void ComputedTorqueController::diagnostics(std::vector<double>& values) const { values.assign(1, toe_command_); }
+
+}  // namespace biped

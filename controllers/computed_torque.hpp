@@ -1,0 +1,34 @@
+// Computed-torque control (CTC), the paper's baseline in Section 4:
+//   u_l = q_d,l'' + Kd_l (q_d,l' - q_l') + Kp_l (q_d,l - q_l),  l = 1..8,
+// with joint 0's command from eq. (37) and tau = M U + C + G + F (eq. 36), nominal terms only.
+#pragma once
+
+#include "controllers/controller.hpp"
+#include "controllers/underactuation.hpp"
+
+#include <optional>
+
+namespace biped {
+
+struct ComputedTorqueGains {
+  ActuatedVector Kp = ActuatedVector::Zero();  // 1/s^2
+  ActuatedVector Kd = ActuatedVector::Zero();  // 1/s
+};
+
+class ComputedTorqueController : public Controller {
+ public:
+  explicit ComputedTorqueController(const ComputedTorqueGains& gains);
+
+  void reset(const NominalModel& model, bool first_run) override;
+  Vector9 computeTorque(const ControlInput& in) override;
+  const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
+  void diagnostics(std::vector<double>& values) const override;
+
+ private:
+  ComputedTorqueGains gains_;
+  std::optional<NominalModel> model_;
+  double toe_command_ = 0.0;  // U[0] of the last sample, rad/s^2
+  std::vector<std::string> diagnostic_names_;
+};
+
+}  // namespace biped

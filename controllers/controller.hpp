@@ -1,0 +1,63 @@
+// The interface every control law implements (built-in or plugin).
+//
+// A controller is created by name from typed parameters (controller_registry.hpp), reset with the
+// nominal model before a run, and then asked for the nine joint torques once per control sample.
+// It sees the robot only through the NominalModel below (never Simbody, never the actual plant):
+// by the paper's Assumption 1 the nominal M, C, G, F are all it may know, plus the measured state
+// (Assumption 2) and the reference.
+#pragma once
+
+#include "biped/biped_dynamics.hpp"
+#include "biped/types.hpp"
+
+#include <string>
+#include <vector>
+
+namespace biped {
+
+// What a controller may know about the robot: the nominal dynamics terms at a state. Implemented
+// by BipedDynamics; small on purpose.
+class NominalModel {
+ public:
+  explicit NominalModel(const BipedDynamics& dynamics) : dynamics_(&dynamics) {}
+  void terms(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const { dynamics_->nominal(q, qdot, out); }
+  Stance stance() const { return dynamics_->stance(); }
+
+ private:
+  const BipedDynamics* dynamics_;
+};
+
+// The reference at one instant: joints 0..8, entry 0 the planned stance-toe angle (not tracked).
+struct JointReference {
+  Vector9 q = Vector9::Zero();
+  Vector9 qdot = Vector9::Zero();
+  Vector9 qddot = Vector9::Zero();
+};
+
+struct ControlInput {
+  double t = 0.0;          // s
+  double dt = 0.0;         // s, control period (the time since the previous sample)
+  Vector9 q = Vector9::Zero();
+  Vector9 qdot = Vector9::Zero();
+  JointReference reference;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+
+  // Called before a run and at every stance exchange (the nominal model then reads the chain
+  // from the other toe). `first_run`: true for the start of a simulation, false at an exchange,
+  // where a controller keeps what it has learned.
+  virtual void reset(const NominalModel& model, bool first_run) = 0;
+
+  // Joint torques in N m with tau[0] = 0 (the stance toe is unactuated, eqs. 36-37).
+  virtual Vector9 computeTorque(const ControlInput& in) = 0;
+
+  // Named scalar diagnostics for logging, stable across a run (e.g. "Gamma_hat1"). Values are
+  // those of the last computeTorque.
+  virtual const std::vector<std::string>& diagnosticNames() const = 0;
+  virtual void diagnostics(std::vector<double>& values) const = 0;
+};
+
+}  // namespace biped

@@ -1,0 +1,22 @@
+// Preconditions every built-in law checks at each sample, with messages that say what is wrong.
+#pragma once
+
+#include "controllers/controller.hpp"
+
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace biped {
+
+// Throws std::logic_error before the first reset and std::invalid_argument for a negative or
+// non-finite dt. `law` names the controller in the message.
+inline void checkSample(const std::optional<NominalModel>& model, const ControlInput& in, const char* law) {
+  if (!model) throw std::logic_error(std::string(law) + ": computeTorque called before reset");
+  if (!(in.dt >= 0.0) || !std::isfinite(in.dt))
+    throw std::invalid_argument(std::string(law) + ": control period dt = " + std::to_string(in.dt) +
+                                " s at t = " + std::to_string(in.t) + " s; it must be finite and >= 0");
+}
+
+}  // namespace biped

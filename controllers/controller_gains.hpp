@@ -1,0 +1,32 @@
+// The default gains of the built-in controllers, read from a data file
+// (controllers/gains/paper.toml: the paper's Section 4 values) so that they are data, not code.
+// The loader is strict: a missing or unknown key, a list that is not eight numbers, or a value
+// of the wrong type is an error naming the file and the key.
+#pragma once
+
+#include "controllers/srwnn_adaptation.hpp"
+#include "controllers/underactuation.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace biped {
+
+class GainsFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ControllerGainDefaults {
+  ActuatedVector Kp, Kd;                // [ctc]
+  ActuatedVector K1, K2, lambda;        // [iabc]
+  double sigma = 0.0;                   // [iabc]
+  SrwnnInitialization initialization;   // [srwnn_init]
+};
+
+ControllerGainDefaults loadControllerGains(const std::string& path);
+
+// controllers/gains/paper.toml of the source tree (resolved at build time).
+std::string defaultControllerGainsPath();
+
+}  // namespace biped

@@ -1,0 +1,152 @@
+#include "controllers/controller_registry.hpp"
+
+#include "controllers/adaptive_backstepping.hpp"
+#include "controllers/computed_torque.hpp"
+
+#include <charconv>
+
+namespace biped {
+
+namespace {
+
+// Shortest text that reads back as the same double ("0.01", not "0.01000000000000000021").
+std::string numberText(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+std::string listText(const ActuatedVector& v) {
+  std::string text;
+  for (int i = 0; i < v.size(); ++i) text += (i ? "," : "") + numberText(v[i]);
+  return text;
+}
+
+ActuatedVector actuatedList(const ParameterSet& p, const std::string& name) {
+  const std::vector<double>& values = p.realList(name);  // length checked by the spec
+  return Eigen::Map<const ActuatedVector>(values.data());
+}
+
+// The parameter specs have inclusive bounds; these must be strictly positive.
+double positiveReal(const ParameterSet& p, const std::string& name, const std::string& owner) {
+  const double v = p.real(name);
+  if (!(v > 0.0))
+    throw ParameterError(owner + ": parameter '" + name + "' = '" + p.asText().at(name) + "' must be > 0");
+  return v;
+}
+
+std::vector<ParameterSpec> backsteppingParameters(const ControllerGainDefaults& g) {
+  return {
+      realListParameter("K1", listText(g.K1), "1/s",
+                        "K1 of eqs. (8), (22): Z2 = Z1' + K1 Z1, joints q1..q8 (paper: positive definite)", kActuated,
+                        0.0),
+      realListParameter("K2", listText(g.K2), "1/s", "K2 of eq. (22), joints q1..q8 (paper: positive definite)",
+                        kActuated, 0.0),
+  };
+}
+
+std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g) {
+  const AdaptationSettings a;
+  return {
+      realListParameter("lambda", listText(g.lambda), "",
+                        "adaptation gains lambda_l of eq. (23), one per SRWNN (0 freezes that network)", kActuated, 0.0),
+      realParameter("sigma", g.sigma, "",
+                    "leakage gain: sigma of eq. (23) (sigma-modification), or of |Z2| sigma (e-modification); unused "
+                    "with projection",
+                    0.0),
+      textParameter("robust_modification", "sigma", {"sigma", "e-modification", "projection"},
+                    "robust term of the adaptation law (Remark 1): sigma: -sigma lambda W; e-modification: "
+                    "-sigma lambda |Z2| W; projection: no leakage, W kept in ||W|| <= weight_bound"),
+      realParameter("weight_bound", a.weight_bound, "",
+                    "radius k_w (> 0) of the weight ball K_W (Assumption 3) used by robust_modification = projection",
+                    0.0),
+      realParameter("d_floor", a.d_floor, "",
+                    "lower bound (> 0) of every dilation d_jk, applied at initialization and after each adaptation step",
+                    0.0),
+      textParameter("derivative", "truncated", {"truncated", "recursive"},
+                    "dGamma_hat/dW: truncated holds the memory phi_jk(N-1) fixed (paper-notes.md table); recursive "
+                    "carries the exact sensitivities through the recurrence"),
+      integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all eight networks in order)",
+                       0, 9007199254740992L),
+      realListParameter("init_weight_range", numberText(g.initialization.weight_min) + "," +
+                                                 numberText(g.initialization.weight_max),
+                        "", "initial a_k, m_jk, w_j uniform in [min, max]", 2),
+      realParameter("init_d_max", g.initialization.d_max, "", "initial d_jk uniform in (0, init_d_max], init_d_max > 0",
+                    0.0),
+      realParameter("init_theta", g.initialization.theta, "", "initial self-feedback weights theta_jk"),
+      textParameter("on_exchange", "keep", {"keep", "reinitialize"},
+                    "at a stance exchange: keep what the networks learned (network l stays with chain joint l), or "
+                    "go back to the seeded initial weights"),
+  };
+}
+
+AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool observer) {
+  AdaptiveBacksteppingSettings s;
+  s.K1 = actuatedList(p, "K1");
+  s.K2 = actuatedList(p, "K2");
+  s.observer = observer;
+  if (!observer) return s;
+  s.lambda = actuatedList(p, "lambda");
+  s.adaptation.sigma = p.real("sigma");
+  s.adaptation.modification = robustModificationFromString(p.text("robust_modification"));
+  const std::string owner = "controller 'iabc'";
+  s.adaptation.weight_bound = positiveReal(p, "weight_bound", owner);
+  s.adaptation.d_floor = positiveReal(p, "d_floor", owner);
+  s.derivative = srwnnDerivativeFromString(p.text("derivative"));
+  s.seed = static_cast<std::uint64_t>(p.integer("seed"));
+  const std::vector<double>& range = p.realList("init_weight_range");
+  if (!(range[0] <= range[1]))
+    throw ParameterError(owner + ": parameter 'init_weight_range' = '" + p.asText().at("init_weight_range") +
+                         "' must be min,max with min <= max");
+  s.initialization.weight_min = range[0];
+  s.initialization.weight_max = range[1];
+  s.initialization.d_max = positiveReal(p, "init_d_max", owner);
+  s.initialization.theta = p.real("init_theta");
+  s.reinitialize_on_exchange = p.text("on_exchange") == "reinitialize";
+  return s;
+}
+
+}  // namespace
+
+void registerBuiltinControllers(ControllerRegistry& registry, const std::string& gains_path) {
+  const ControllerGainDefaults g = loadControllerGains(gains_path);
+
+  std::vector<ControllerRegistry::Entry> entries;
+  entries.push_back({"ctc",
+                     "computed-torque control, u = q_d'' + Kd (q_d' - q') + Kp (q_d - q), joint 0 by eq. (37)",
+                     {realListParameter("Kp", listText(g.Kp), "1/s^2", "proportional gains, joints q1..q8", kActuated,
+                                        0.0),
+                      realListParameter("Kd", listText(g.Kd), "1/s", "derivative gains, joints q1..q8", kActuated, 0.0)},
+                     [](const ParameterSet& p) -> std::unique_ptr<Controller> {
+                       return std::make_unique<ComputedTorqueController>(
+                           ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd")});
+                     }});
+
+  std::vector<ParameterSpec> iabc = backsteppingParameters(g);
+  for (ParameterSpec& s : observerParameters(g)) iabc.push_back(std::move(s));
+  entries.push_back({"iabc",
+                     "intelligent adaptive backstepping (eqs. 22, 23, 36-38) with one SRWNN uncertainty observer per "
+                     "actuated joint",
+                     iabc, [](const ParameterSet& p) -> std::unique_ptr<Controller> {
+                       return std::make_unique<AdaptiveBacksteppingController>(backsteppingSettings(p, true));
+                     }});
+
+  entries.push_back({"backstepping",
+                     "ablation: the iabc law with Gamma_hat = 0 (no SRWNN), eqs. (14), (36)-(38)",
+                     backsteppingParameters(g), [](const ParameterSet& p) -> std::unique_ptr<Controller> {
+                       return std::make_unique<AdaptiveBacksteppingController>(backsteppingSettings(p, false));
+                     }});
+
+  // A default outside its parameter's range (a negative gain in the file) is the file's fault:
+  // say so now, not at the first run.
+  for (const auto& e : entries) {
+    try {
+      resolveParameters(e.parameters, {}, "controller '" + e.name + "'");
+    } catch (const ParameterError& error) {
+      throw GainsFileError(gains_path + ": invalid default: " + error.what());
+    }
+  }
+  for (auto& e : entries) registry.add(std::move(e));
+}
+
+}  // namespace biped

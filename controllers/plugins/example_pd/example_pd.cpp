@@ -1,0 +1,63 @@
+// Example controller plugin: joint-space PD control with nominal gravity compensation,
+//   tau_l = G_l(q) + Kp_l (q_d,l - q_l) + Kd_l (q_d,l' - q_l'),  l = 1..8,   tau_0 = 0.
+// It is a template for writing plugins (docs/controllers.md), not a law from the paper: it
+// needs no model of the inertia, so it shows how far a model-light law gets on the same gait.
+// Built standalone (CMakeLists.txt beside this file) or by the project's build; loaded with
+// `biped simulate --plugin example_pd.so --controller pd_gravity ...`.
+#include "controllers/plugin_api.hpp"
+
+#include <optional>
+#include <stdexcept>
+
+namespace {
+
+using biped::ActuatedVector;
+using biped::kActuated;
+
+class PdGravityController : public biped::Controller {
+ public:
+  PdGravityController(const ActuatedVector& kp, const ActuatedVector& kd) : kp_(kp), kd_(kd) {}
+
+  void reset(const biped::NominalModel& model, bool /*first_run: no state*/) override { model_ = model; }
+
+  biped::Vector9 computeTorque(const biped::ControlInput& in) override {
+    if (!model_) throw std::logic_error("controller 'pd_gravity': computeTorque called before reset");
+    biped::DynamicsTerms terms;
+    model_->terms(in.q, in.qdot, terms);
+    const biped::JointReference& r = in.reference;
+    biped::Vector9 tau = biped::Vector9::Zero();  // tau[0] = 0: the stance toe is unactuated
+    tau.tail<kActuated>() = terms.G.tail<kActuated>() +
+                            kp_.cwiseProduct(r.q.tail<kActuated>() - in.q.tail<kActuated>()) +
+                            kd_.cwiseProduct(r.qdot.tail<kActuated>() - in.qdot.tail<kActuated>());
+    return tau;
+  }
+
+  const std::vector<std::string>& diagnosticNames() const override { return no_diagnostics_; }
+  void diagnostics(std::vector<double>& values) const override { values.clear(); }
+
+ private:
+  ActuatedVector kp_, kd_;
+  std::optional<biped::NominalModel> model_;
+  std::vector<std::string> no_diagnostics_;
+};
+
+ActuatedVector actuatedList(const biped::ParameterSet& p, const std::string& name) {
+  const std::vector<double>& v = p.realList(name);  // eight entries: the spec says so
+  return Eigen::Map<const ActuatedVector>(v.data());
+}
+
+}  // namespace
+
+BIPED_CONTROLLER_PLUGIN_ABI
+
+BIPED_CONTROLLER_PLUGIN_EXPORT void biped_register_controllers(biped::ControllerRegistry& registry) {
+  registry.add({"pd_gravity",
+                "example plugin: PD with nominal gravity compensation, tau_l = G_l + Kp e_l + Kd e_l'",
+                {biped::realListParameter("Kp", "3000,3000,3000,3000,3000,3000,3000,3000", "N m/rad",
+                                          "proportional gains, joints q1..q8", kActuated, 0.0),
+                 biped::realListParameter("Kd", "100,100,100,100,100,100,100,100", "N m s/rad",
+                                          "derivative gains, joints q1..q8", kActuated, 0.0)},
+                [](const biped::ParameterSet& p) -> std::unique_ptr<biped::Controller> {
+                  return std::make_unique<PdGravityController>(actuatedList(p, "Kp"), actuatedList(p, "Kd"));
+                }});
+}

@@ -1,0 +1,28 @@
+// Builds a scenario's robot, gait and controller through the registries and runs it: the one
+// path from a configuration to a result, used by `biped simulate`, the reproduction and sweeps.
+#pragma once
+
+#include "controllers/controller_registry.hpp"
+#include "experiments/closed_loop.hpp"
+#include "experiments/scenario.hpp"
+#include "gaits/builtin_gaits.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace biped {
+
+struct ScenarioRun {
+  SimulationResult result;
+  nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
+};
+
+// Bad names or parameters throw (ParameterError, std::invalid_argument) before anything runs.
+ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                        const gaits::GaitRegistry& gaits);
+
+// summary.json content: configuration, metrics, touchdowns, status.
+nlohmann::ordered_json summaryJson(const ScenarioRun& run);
+// DIR/timeseries.csv and DIR/summary.json (DIR is created).
+void writeRunOutputs(const ScenarioRun& run, const std::string& directory);
+
+}  // namespace biped

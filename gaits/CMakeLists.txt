@@ -1,0 +1,9 @@
+# Gait library: walking patterns as joint references (Cartesian plan + closed-form IK).
+add_library(biped_gaits
+  gait.cpp
+  polynomial_segment.cpp
+  planned_gait.cpp
+  builtin_gaits.cpp
+)
+target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(biped_gaits PUBLIC biped_model)

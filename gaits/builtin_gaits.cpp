@@ -1,0 +1,117 @@
+// The `steady` and `gather` patterns: their parameters, footstep layouts and registration.
+
+#include "gaits/builtin_gaits.hpp"
+
+#include "biped/parameters.hpp"
+
+#include <memory>
+
+namespace biped::gaits {
+
+namespace {
+
+// The paper's initial vector (Section 4): the upright stance of conventions.md.
+constexpr const char* kPaperInitialPosture = "1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92";
+
+}  // namespace
+
+std::vector<ParameterSpec> commonGaitParameters() {
+  return {
+      integerParameter("steps", 6, "number of single-support steps (each ends at a touchdown)", 2, 200),
+      realParameter("step_length", 0.3, "m",
+                    "distance between successive pivots (toe-tip footprints); a passing swing foot travels twice this",
+                    0.0, 1.5),
+      realParameter("step_time", 0.8, "s", "duration of every step", 0.2, 10.0),
+      realParameter("hip_height", 1.0, "m",
+                    "hip height above the ground at every touchdown while walking; the first step lowers the hip to it "
+                    "from the initial posture, the walk ends at rest at this height",
+                    0.3, 2.0),
+      realParameter("hip_bob", 0.005, "m", "extra hip height at mid step (every step but the first)", 0.0, 0.1),
+      realParameter("swing_clearance", 0.03, "m", "height of the swing toe tip above the ground at mid swing", 0.001, 0.3),
+      realParameter("torso_pitch", 0.0, "rad",
+                    "forward lean of the torso from vertical while walking (reached at the end of the first step)", -0.5, 0.5),
+      realParameter("stance_toe_angle", 1.92, "rad",
+                    "planned q0: direction of the stance toe link (pivot -> ball); 1.92 is the initial posture's, so "
+                    "the foot stays as it stands",
+                    1.0, 2.6),
+      realParameter("stance_ball_angle", 1.92, "rad",
+                    "interior angle at the stance ball (q1) while walking; with stance_toe_angle it fixes the stance "
+                    "foot, which the swing foot mirrors and lands in (1.92: the foot bar stays horizontal)",
+                    1.1, 2.7),
+      realParameter("min_knee_flexion", 0.1, "rad",
+                    "knees bend at least this much at every touchdown and mid stance; sets the reach limits of "
+                    "hip_height and step_length (a straight knee at touchdown has no finite joint velocity)",
+                    0.02, 1.0),
+      realListParameter("initial_posture", kPaperInitialPosture, "rad",
+                        "q0..q8 at t = 0, at rest (default: the paper's upright vector); both toe tips on the ground",
+                        9, -3.15, 3.15),
+      textParameter("first_stance", "right", {"right", "left"}, "leg in stance during step 0"),
+  };
+}
+
+GaitSettings gaitSettingsFrom(const ParameterSet& p) {
+  GaitSettings s;
+  s.steps = static_cast<int>(p.integer("steps"));
+  s.step_length_m = p.real("step_length");
+  s.step_time_s = p.real("step_time");
+  s.hip_height_m = p.real("hip_height");
+  s.hip_bob_m = p.real("hip_bob");
+  s.swing_clearance_m = p.real("swing_clearance");
+  s.torso_pitch_rad = p.real("torso_pitch");
+  s.stance_toe_angle_rad = p.real("stance_toe_angle");
+  s.stance_ball_angle_rad = p.real("stance_ball_angle");
+  s.min_knee_flexion_rad = p.real("min_knee_flexion");
+  const std::vector<double>& q0 = p.realList("initial_posture");
+  for (int j = 0; j < kDof; ++j) s.initial_posture[j] = q0[j];
+  s.first_stance = stanceFromString(p.text("first_stance"));
+  return s;
+}
+
+std::vector<double> steadyPivots(int steps, double step_length_m) {
+  std::vector<double> x(steps + 1);
+  for (int k = 0; k < steps; ++k) x[k] = k * step_length_m;
+  x[steps] = x[steps - 1];  // the last half step brings the swing foot beside the stance foot
+  return x;
+}
+
+std::vector<double> gatherPivots(int steps, double step_length_m) {
+  std::vector<double> x(steps + 1);
+  for (int k = 0; k <= steps; ++k) x[k] = ((k + 1) / 2) * step_length_m;
+  return x;
+}
+
+std::unique_ptr<PlannedGait> makeSteadyGait(const RobotDescription& robot, const GaitSettings& settings) {
+  return std::make_unique<PlannedGait>(robot, settings, &steadyPivots);
+}
+
+std::unique_ptr<PlannedGait> makeGatherGait(const RobotDescription& robot, const GaitSettings& settings) {
+  if (settings.steps % 2 != 0)
+    throw ParameterError("steps = " + std::to_string(settings.steps) +
+                         " is odd; gather needs an even number of steps (each step out is followed by one that "
+                         "brings the legs together)");
+  return std::make_unique<PlannedGait>(robot, settings, &gatherPivots);
+}
+
+void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot) {
+  // The factories keep their own copy of the robot: a registry may outlive the caller's.
+  const auto shared_robot = std::make_shared<const RobotDescription>(robot);
+  registry.add({"steady",
+                "Fig. 3(b): a first half step, then the swing leg passes the stance leg every step; a last half step "
+                "brings the legs together",
+                commonGaitParameters(),
+                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  return makeSteadyGait(*shared_robot, gaitSettingsFrom(p));
+                }});
+  registry.add({"gather",
+                "Fig. 3(a): one leg steps forward, the other joins it (legs together after every second step)",
+                commonGaitParameters(),
+                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  return makeGatherGait(*shared_robot, gaitSettingsFrom(p));
+                }});
+}
+
+void registerBuiltinGaits(GaitRegistry& registry) {
+  registerBuiltinGaits(registry, loadRobotDescription(defaultRobotPath()));
+}
+
+}  // namespace biped::gaits

@@ -1,0 +1,38 @@
+// The built-in walking patterns of the paper's Fig. 3, registered by name with their typed,
+// documented parameters (biped/registry.hpp), and the footstep layouts that distinguish them:
+//   steady (Fig. 3(b)): a first half step, then the swing leg passes the stance leg every step,
+//                       a last half step brings the legs together;
+//   gather (Fig. 3(a)): one leg steps forward, the other joins it, and so on.
+#pragma once
+
+#include "biped/registry.hpp"
+#include "biped/robot_description.hpp"
+#include "gaits/gait.hpp"
+#include "gaits/planned_gait.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace biped::gaits {
+
+using GaitRegistry = Registry<Gait>;
+
+// Adds `steady` and `gather`, planned for `robot` (link lengths from its description).
+void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot);
+// The same for the shipped robot (biped/robots/nine_link.toml).
+void registerBuiltinGaits(GaitRegistry& registry);
+
+// The parameters both patterns share, with defaults and ranges (docs/gaits.md).
+std::vector<ParameterSpec> commonGaitParameters();
+// Reads them into settings; throws ParameterError for malformed values.
+GaitSettings gaitSettingsFrom(const ParameterSet& parameters);
+
+// World x of each step's pivot (steps + 1 values; the last is where the final swing toe lands).
+// steady: 0, L, 2L, ..., (n-1)L, (n-1)L.   gather (n even): 0, L, L, 2L, 2L, ..., n/2 L.
+std::vector<double> steadyPivots(int steps, double step_length_m);
+std::vector<double> gatherPivots(int steps, double step_length_m);
+
+std::unique_ptr<PlannedGait> makeSteadyGait(const RobotDescription& robot, const GaitSettings& settings);
+std::unique_ptr<PlannedGait> makeGatherGait(const RobotDescription& robot, const GaitSettings& settings);
+
+}  // namespace biped::gaits

@@ -1,0 +1,34 @@
+# Tests of the control laws, the SRWNN, the registry and the plugins (issue 4).
+biped_test(test_controllers
+  test_srwnn.cpp
+  test_adaptation.cpp
+  test_control_laws.cpp
+  test_controller_registry.cpp
+  test_plugins.cpp
+  allocation_counter.cpp
+)
+target_link_libraries(test_controllers PRIVATE biped_controllers)
+
+# Defective plugins, one per way a load can fail; each is a module like a real plugin.
+set(broken_plugins missing_abi missing_register wrong_abi throws duplicate registers_twice registers_nothing)
+foreach(broken ${broken_plugins})
+  add_library(plugin_${broken} MODULE plugins/${broken}.cpp)
+  set_target_properties(plugin_${broken} PROPERTIES PREFIX "")
+  target_include_directories(plugin_${broken} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(plugin_${broken} PRIVATE Eigen3::Eigen)
+  string(TOUPPER ${broken} upper)
+  target_compile_definitions(test_controllers PRIVATE PLUGIN_${upper}_PATH="$<TARGET_FILE:plugin_${broken}>")
+  add_dependencies(test_controllers plugin_${broken})
+endforeach()
+target_compile_definitions(test_controllers PRIVATE
+  EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>"
+  NOT_A_LIBRARY_PATH="${CMAKE_CURRENT_SOURCE_DIR}/plugins/not_a_library.so")
+add_dependencies(test_controllers example_pd)
+
+# The example plugin builds on its own, against the headers only, as a user would build it.
+add_test(NAME controllers:example_plugin_builds_standalone
+  COMMAND ${CMAKE_COMMAND}
+    -DPLUGIN_SOURCE_DIR=${PROJECT_SOURCE_DIR}/controllers/plugins/example_pd
+    -DBIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_pd_standalone
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/build_standalone_plugin.cmake)

@@ -1,0 +1,7 @@
+# Tests of the gait library (issue 3).
+biped_test(test_gaits
+  test_gait_reference.cpp
+  test_gait_kinematics.cpp
+  test_gait_parameters.cpp
+)
+target_link_libraries(test_gaits PRIVATE biped_gaits)
