@@ -1,5 +1,7 @@
 #include "biped/robot_description.hpp"
 
+#include "biped/toml_keys.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -43,14 +45,7 @@ class Reader {
 
   // Rejects keys that the format does not know, so a typo never silently falls back to a default.
   void onlyKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& allowed) const {
-    for (const auto& [k, v] : t) {
-      const std::string key(k.str());
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(prefix + key, "unknown key; valid keys here: " + list);
-      }
-    }
+    if (const auto unknown = findUnknownKey(t, allowed)) fail(prefix + unknown->key, unknown->message);
   }
 
   const toml::table& table(const toml::table& t, const std::string& prefix, const std::string& key) const {

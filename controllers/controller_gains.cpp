@@ -1,5 +1,7 @@
 #include "controllers/controller_gains.hpp"
 
+#include "biped/toml_keys.hpp"
+
 #include <toml++/toml.h>
 
 #include <set>
@@ -23,14 +25,7 @@ class GainsReader {
   }
 
   void onlyKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& allowed) const {
-    for (const auto& [k, v] : t) {
-      const std::string key(k.str());
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(prefix + key, "unknown key; valid keys here: " + list);
-      }
-    }
+    if (const auto unknown = findUnknownKey(t, allowed)) fail(prefix + unknown->key, unknown->message);
   }
 
   const toml::table& table(const std::string& name) const {

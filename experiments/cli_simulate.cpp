@@ -57,7 +57,7 @@ void addSimulateCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", o->sets,
                   "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
-                  "(controller.k1=..., gait.steps=6); repeatable");
+                  "(controller.K1=..., gait.steps=6); repeatable");
   cmd->add_option("--plugin", o->plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
   cmd->add_option("--seed", o->seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "output directory for timeseries.csv and summary.json")->required();

@@ -108,7 +108,6 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
 
   MetricsAccumulator metrics;
   ControlInput in;
-  in.dt = h;
   UncertaintyTerms uncertainty;
   long k = 0;
   double t = 0.0;
@@ -117,6 +116,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       t = k * h;
       const SimTK::State& s = plant->integrator.getState();
       in.t = t;
+      in.dt = result.samples == 0 ? 0.0 : h;  // time since the controller's previous sample
       in.q = SimbodyBiped::q(s);
       in.qdot = SimbodyBiped::qdot(s);
       const BipedDynamics& dyn = plant->model.dynamics();
