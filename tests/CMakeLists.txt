@@ -9,7 +9,7 @@ function(biped_test name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 biped_model nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   catch_discover_tests(${name} TEST_PREFIX "${name}:")
 endfunction()
 

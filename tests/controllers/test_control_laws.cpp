@@ -1,7 +1,7 @@
 // The laws as control laws: eq. (37) leaves the stance toe without torque at every sample for
 // every registered controller, CTC, IABC and the ablation make the nominal plant accelerate
 // exactly as their command says, a sample allocates nothing, and reset means what it says.
-#include "allocation_counter.hpp"
+#include "support/allocation_counter.hpp"
 #include "controller_test_support.hpp"
 #include "controllers/adaptive_backstepping.hpp"
 #include "controllers/controller_registry.hpp"

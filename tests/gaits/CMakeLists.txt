@@ -3,5 +3,6 @@ biped_test(test_gaits
   test_gait_reference.cpp
   test_gait_kinematics.cpp
   test_gait_parameters.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
 )
 target_link_libraries(test_gaits PRIVATE biped_gaits)

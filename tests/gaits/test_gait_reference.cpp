@@ -1,29 +1,15 @@
 // The joint reference itself: where it starts and ends, exact derivatives, continuity across
 // the stance exchanges, behaviour after a late touchdown, and no allocation per sample.
 #include "gait_test_support.hpp"
+#include "support/allocation_counter.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 using namespace biped;
 using namespace biped::gaits;
-
-// Counts every allocation in this test program, so the real-time test below can see one.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -122,13 +108,13 @@ TEST_CASE("sampling the reference does not allocate") {
   const auto gait = gait_test::make("steady");
   const double duration = gait->duration();
   double sink = 0.0;
-  const long before = g_allocations.load();
+  const long before = biped::test::heapAllocations();
   for (int i = 0; i < 2000; ++i) {
     const double t = duration * i / 1999.0;
     sink += gait->at(t).qddot_d.sum();
     sink += gait->cartesian(gait->stepAt(t), 0.1).hip.x();
   }
-  const long after = g_allocations.load();
+  const long after = biped::test::heapAllocations();
   CHECK(std::isfinite(sink));
   CHECK(after == before);
 }
