@@ -192,9 +192,12 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       const Vector9 tau = controller.computeTorque(in);
       controller.diagnostics(diagnostics);
       dyn.uncertainty(t, in.q, in.qdot, tau, uncertainty);
-      const ActualMasses masses = dyn.actualMasses(t);
-      for (int p = 0; p < kLinks; ++p)
-        if (masses.clamped_mask & (1u << p)) result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
+      // Only the clamp policy can clamp; the other policies would have thrown in uncertainty().
+      if (robot.mass_policy == MassPolicy::Clamp) {
+        const ActualMasses masses = dyn.actualMasses(t);
+        for (int p = 0; p < kLinks; ++p)
+          if (masses.clamped_mask & (1u << p)) result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
+      }
 
       Vector9 gamma_hat = Vector9::Zero();
       for (int j = 1; j < kDof; ++j)

@@ -17,7 +17,7 @@
 #include "controllers/controller.hpp"
 #include "gaits/gait.hpp"
 
-#include <functional>
+#include <cstdint>
 #include <string>
 #include <vector>
 
