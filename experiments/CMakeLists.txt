@@ -4,6 +4,8 @@ add_library(biped_experiments
   cli_model.cpp
   cli_gait.cpp
   cli_simulate.cpp
+  cli_reproduce.cpp
+  reproduction_report.cpp
   svg_canvas.cpp
   closed_loop.cpp
   scenario.cpp

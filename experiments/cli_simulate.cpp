@@ -12,28 +12,13 @@ namespace biped {
 namespace {
 
 struct SimulateOptions {
-  std::string controller, gait, config, out;
-  std::vector<std::string> sets, plugins;
-  long seed = -1;
+  ScenarioOptions scenario;
+  std::string out;
 };
 
-ControllerRegistry controllersWithPlugins(const std::vector<std::string>& plugins) {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  for (const auto& p : plugins) loadControllerPlugin(p, registry);
-  return registry;
-}
-
 void runSimulate(const SimulateOptions& o) {
-  Scenario scenario = o.config.empty() ? loadScenario(paperScenarioPath()) : loadScenario(o.config);
-  if (!o.controller.empty()) applyScenarioSetting(scenario, "controller", o.controller);
-  if (!o.gait.empty()) applyScenarioSetting(scenario, "gait", o.gait);
-  for (const auto& s : o.sets) {
-    const auto [key, value] = parseAssignment(s);
-    applyScenarioSetting(scenario, key, value);
-  }
-  if (o.seed >= 0) applyScenarioSetting(scenario, "seed", std::to_string(o.seed));
-  const ControllerRegistry controllers = controllersWithPlugins(o.plugins);
+  const Scenario scenario = scenarioFromOptions(o.scenario);
+  const ControllerRegistry controllers = controllersWithPlugins(o.scenario.plugins);
   gaits::GaitRegistry gait_registry("gait");
   gaits::registerBuiltinGaits(gait_registry, loadScenarioRobot(scenario));
   const ScenarioRun run = runScenario(scenario, controllers, gait_registry);
@@ -48,18 +33,43 @@ void runSimulate(const SimulateOptions& o) {
 
 }  // namespace
 
+ControllerRegistry controllersWithPlugins(const std::vector<std::string>& plugins) {
+  ControllerRegistry registry("controller");
+  registerBuiltinControllers(registry);
+  for (const auto& p : plugins) loadControllerPlugin(p, registry);
+  return registry;
+}
+
+void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
+  cmd.add_option("--config", o.config, "scenario file (TOML); default experiments/scenarios/paper.toml")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--set", o.sets,
+                 "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
+                 "(controller.K1=..., gait.steps=6); repeatable");
+  cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
+  cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
+}
+
+std::string scenarioFilePath(const ScenarioOptions& o) { return o.config.empty() ? paperScenarioPath() : o.config; }
+
+Scenario scenarioFromOptions(const ScenarioOptions& o) {
+  Scenario scenario = loadScenario(scenarioFilePath(o));
+  if (!o.controller.empty()) applyScenarioSetting(scenario, "controller", o.controller);
+  if (!o.gait.empty()) applyScenarioSetting(scenario, "gait", o.gait);
+  for (const auto& s : o.sets) {
+    const auto [key, value] = parseAssignment(s);
+    applyScenarioSetting(scenario, key, value);
+  }
+  if (o.seed >= 0) applyScenarioSetting(scenario, "seed", std::to_string(o.seed));
+  return scenario;
+}
+
 void addSimulateCommand(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Run one closed-loop scenario: actual plant, gait and controller");
-  cmd->add_option("--controller", o->controller, "controller name (biped list); default: the scenario's");
-  cmd->add_option("--gait", o->gait, "gait name (biped list); default: the scenario's");
-  cmd->add_option("--config", o->config, "scenario file (TOML); default experiments/scenarios/paper.toml")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--set", o->sets,
-                  "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
-                  "(controller.K1=..., gait.steps=6); repeatable");
-  cmd->add_option("--plugin", o->plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
-  cmd->add_option("--seed", o->seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--controller", o->scenario.controller, "controller name (biped list); default: the scenario's");
+  cmd->add_option("--gait", o->scenario.gait, "gait name (biped list); default: the scenario's");
+  addScenarioOptions(*cmd, o->scenario);
   cmd->add_option("--out", o->out, "output directory for timeseries.csv and summary.json")->required();
   cmd->callback([o] { runSimulate(*o); });
 }

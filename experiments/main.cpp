@@ -1,6 +1,7 @@
 // The `biped` command line: one executable, one subcommand per task.
 #include "experiments/cli_gait.hpp"
 #include "experiments/cli_model.hpp"
+#include "experiments/cli_reproduce.hpp"
 #include "experiments/cli_simulate.hpp"
 
 #include "biped/biped_dynamics.hpp"
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   biped::addGaitCommand(app);
   biped::addSimulateCommand(app);
   biped::addListCommand(app);
+  biped::addReproduceCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,172 @@
+#!/usr/bin/python3
+"""Figures of `biped reproduce` (the paper's Figs. 5-9 and the stance toe), drawn from the runs'
+timeseries.csv files (columns: experiments/scenario_runner.cpp, writeRunOutputs).
+
+Writes PNG files into --out and a manifest figures.json (file and caption of each, in order),
+which the report reads, so the figure list lives in one place.
+
+usage: plot_reproduction.py --out DIR --run NAME=CSV [--run NAME=CSV ...] [--network NAME ...] [--dpi N]
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+JOINTS = range(1, 9)  # actuated joints q1..q8
+
+
+def load(path):
+    """Numeric columns of a timeseries.csv by name (the text column `stance` is skipped)."""
+    with open(path, newline="") as f:
+        header = next(csv.reader(f))
+    numeric = [i for i, name in enumerate(header) if name != "stance"]
+    data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, ndmin=2)
+    return {header[i]: data[:, k] for k, i in enumerate(numeric)}
+
+
+def same_reference(runs, column):
+    first = next(iter(runs.values()))[column]
+    return all(r[column].shape == first.shape and np.allclose(r[column], first, rtol=0, atol=1e-12) for r in runs.values())
+
+
+def plot_reference(ax, runs, column, colours):
+    """The planned angle: once in black when every run has the same plan, else per run, dashed."""
+    if same_reference(runs, column):
+        first = next(iter(runs.values()))
+        ax.plot(first["time"], first[column], "k--", lw=1.0, label="desired")
+    else:
+        for name, r in runs.items():
+            ax.plot(r["time"], r[column], "--", lw=0.8, color=colours[name], label=f"desired ({name})")
+
+
+def joint_figure(runs, joints, colours, title):
+    fig, axes = plt.subplots(len(joints), 2, figsize=(11, 2.3 * len(joints)), sharex=True, squeeze=False)
+    for row, j in enumerate(joints):
+        ax_q, ax_e = axes[row]
+        plot_reference(ax_q, runs, f"q_d{j}", colours)
+        for name, r in runs.items():
+            ax_q.plot(r["time"], r[f"q{j}"], lw=1.0, color=colours[name], label=name)
+            ax_e.plot(r["time"], r[f"error{j}"], lw=1.0, color=colours[name], label=name)
+        ax_q.set_ylabel(f"q{j} (rad)")
+        ax_e.set_ylabel(f"q{j} - q_d{j} (rad)")
+        ax_e.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+        for ax in (ax_q, ax_e):
+            ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8, loc="best")
+    axes[0][1].legend(fontsize=8, loc="best")
+    axes[0][0].set_title("joint angle: actual and desired")
+    axes[0][1].set_title("tracking error")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    return fig
+
+
+def network_figure(run, name, joints, colour):
+    fig, axes = plt.subplots(len(joints), 2, figsize=(11, 2.3 * len(joints)), sharex=True, squeeze=False)
+    for row, j in enumerate(joints):
+        ax_g, ax_w = axes[row]
+        ax_g.plot(run["time"], run[f"Gamma{j}"], "k", lw=1.0, label=f"true Gamma{j}")
+        ax_g.plot(run["time"], run[f"Gamma_hat{j}"], color=colour, lw=1.0, label=f"SRWNN{j} output Gamma_hat{j}")
+        ax_g.set_ylabel(f"Gamma{j} (rad/s^2)")
+        ax_g.legend(fontsize=7, loc="best")
+        ax_w.plot(run["time"], run[f"W_norm{j}"], color=colour, lw=1.0)
+        ax_w.set_ylabel(f"||W_hat{j}|| (-)")
+        for ax in (ax_g, ax_w):
+            ax.grid(alpha=0.3)
+    axes[0][0].set_title("uncertainty: true and estimated")
+    axes[0][1].set_title("L2 norm of the weight vector")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle(f"{name}: SRWNN outputs and weight norms, q{joints[0]}..q{joints[-1]}")
+    fig.tight_layout()
+    return fig
+
+
+def torque_figure(runs, colours):
+    fig, axes = plt.subplots(4, 2, figsize=(11, 9.2), sharex=True)
+    for k, j in enumerate(JOINTS):
+        ax = axes[k // 2][k % 2]
+        for name, r in runs.items():
+            ax.plot(r["time"], r[f"tau{j}"], lw=1.0, color=colours[name], label=name)
+        ax.set_ylabel(f"tau{j} (N m)")
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8, loc="best")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle("control torques tau1..tau8 (tau0 = 0: the stance toe is unactuated)")
+    fig.tight_layout()
+    return fig
+
+
+def stance_toe_figure(runs, colours):
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    plot_reference(ax, runs, "q_d0", colours)
+    for name, r in runs.items():
+        ax.plot(r["time"], r["q0"], lw=1.0, color=colours[name], label=f"actual ({name})")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("q0 (rad)")
+    ax.set_title("stance-toe angle q0 (unactuated): planned and actual")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", required=True, help="directory for the PNG files and figures.json")
+    parser.add_argument("--run", action="append", required=True, metavar="NAME=CSV", help="a run's timeseries.csv")
+    parser.add_argument("--network", action="append", default=[], metavar="NAME", help="a run whose controller has SRWNNs")
+    parser.add_argument("--dpi", type=int, default=110)
+    a = parser.parse_args()
+
+    runs = {}
+    for spec in a.run:
+        name, sep, path = spec.partition("=")
+        if not sep or not name or not path:
+            parser.error(f"--run '{spec}': expected NAME=CSV")
+        runs[name] = load(path)
+    for name in a.network:
+        if name not in runs:
+            parser.error(f"--network '{name}': no --run of that name")
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = {name: cycle[k % len(cycle)] for k, name in enumerate(runs)}
+    names = ", ".join(runs)
+
+    os.makedirs(a.out, exist_ok=True)
+    manifest = []
+
+    def save(fig, file, caption):
+        fig.savefig(os.path.join(a.out, file), dpi=a.dpi)
+        plt.close(fig)
+        manifest.append({"file": file, "caption": caption})
+
+    save(joint_figure(runs, [1, 2, 3, 4], colours, f"joint angles and errors q1..q4 ({names})"), "fig5_joints_q1-q4.png",
+         f"Fig. 5 equivalent: joint angles q1..q4, actual ({names}) against desired, and their tracking errors")
+    save(joint_figure(runs, [5, 6, 7, 8], colours, f"joint angles and errors q5..q8 ({names})"), "fig6_joints_q5-q8.png",
+         f"Fig. 6 equivalent: joint angles q5..q8, actual ({names}) against desired, and their tracking errors")
+    for name in a.network:
+        save(network_figure(runs[name], name, [1, 2, 3, 4], colours[name]), f"fig7_srwnn_q1-q4_{name}.png",
+             f"Fig. 7 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 1..4")
+        save(network_figure(runs[name], name, [5, 6, 7, 8], colours[name]), f"fig8_srwnn_q5-q8_{name}.png",
+             f"Fig. 8 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 5..8")
+    save(torque_figure(runs, colours), "fig9_torques.png", f"Fig. 9 equivalent: control torques tau1..tau8 ({names})")
+    save(stance_toe_figure(runs, colours), "stance_toe.png",
+         "The unactuated stance-toe angle q0, planned against actual (the paper shows none)")
+
+    with open(os.path.join(a.out, "figures.json"), "w") as f:
+        json.dump(manifest, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

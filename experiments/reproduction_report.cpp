@@ -1,0 +1,370 @@
+// report.md of `biped reproduce` and the walk picture. Every number and every statement of the
+// report is computed from the runs' summaries and resolved configurations: nothing in here
+// knows what the result of the paper's scenario is.
+#include "experiments/reproduction_report.hpp"
+
+#include "biped/chain_geometry.hpp"
+#include "experiments/svg_canvas.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace biped {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// Four significant digits: the precision of every number in the tables (tests compare with it).
+std::string sci(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3e", v);
+  return b;
+}
+
+std::string num(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// A number or a comma-separated list of numbers with at most ten significant digits (the
+// registries echo 17, "0.29999999999999999"); other text as it is.
+std::string tidy(const std::string& s) {
+  std::string out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0') return s;
+    char b[48];
+    std::snprintf(b, sizeof b, "%.10g", v);
+    out += (out.empty() ? "" : ",") + std::string(b);
+  }
+  return out.empty() ? s : out;
+}
+
+std::string text(const Json& v) { return v.is_string() ? tidy(v.get<std::string>()) : v.dump(); }
+
+// Paths inside the source tree are shown relative to it, so a report reads the same everywhere.
+std::string shownPath(const std::string& path) {
+  const std::string root = std::string(BIPED_SOURCE_DIR) + "/";
+  return path.rfind(root, 0) == 0 ? path.substr(root.size()) : path;
+}
+
+double at(const Json& summary, const char* key, int joint) { return summary.at(key).at(joint - 1).get<double>(); }
+
+struct Extremum {
+  double value = -std::numeric_limits<double>::infinity();
+  int joint = 0;
+};
+
+Extremum worst(const Json& summary, const char* key) {
+  Extremum e;
+  for (int j = 1; j < kDof; ++j)
+    if (at(summary, key, j) > e.value) e = {at(summary, key, j), j};
+  return e;
+}
+
+Extremum peakTorque(const Json& summary) {
+  Extremum e;
+  for (int j = 1; j < kDof; ++j) {
+    const double v = summary.at("peak_abs_torque").at(j).get<double>();
+    if (v > e.value) e = {v, j};
+  }
+  return e;
+}
+
+double gammaRatio(const Json& summary, int joint) {
+  const double g = at(summary, "rms_gamma", joint);
+  return g > 0 ? at(summary, "rms_gamma_minus_gamma_hat", joint) / g : std::numeric_limits<double>::quiet_NaN();
+}
+
+const Json& configuration(const ReproducedRun& r) { return r.summary.at("configuration"); }
+
+// A scenario-level key, once if every run has the same value, else per run.
+std::string scenarioValue(const std::vector<ReproducedRun>& runs, const std::string& key, const std::string& unit = "") {
+  std::set<std::string> values;
+  for (const auto& r : runs) values.insert(text(configuration(r).at(key)));
+  const std::string suffix = unit.empty() ? "" : " " + unit;
+  if (values.size() == 1) return "`" + *values.begin() + "`" + suffix;
+  std::string out;
+  for (const auto& r : runs) out += (out.empty() ? "" : "; ") + r.controller + ": `" + text(configuration(r).at(key)) + "`" + suffix;
+  return out;
+}
+
+std::string list(const std::array<double, kDof>& v) {
+  std::string out;
+  for (double x : v) out += (out.empty() ? "" : ", ") + num(x);
+  return "[" + out + "]";
+}
+
+void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
+  md << "## Results\n\n"
+     << "Per joint (errors are actual minus desired over the whole run; RMS(Gamma - Gamma_hat)/RMS(Gamma) is 1 when the "
+        "observer removes none of the uncertainty, 0 when it is exact; `-` for a controller without observer):\n\n"
+     << "| controller | joint | RMS error (rad) | max abs error (rad) | peak abs torque (N m) | RMS Gamma (rad/s^2) | "
+        "RMS(Gamma - Gamma_hat)/RMS(Gamma) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs)
+    for (int j = 1; j < kDof; ++j)
+      md << "| " << r.controller << " | q" << j << " | " << sci(at(r.summary, "rms_error", j)) << " | "
+         << sci(at(r.summary, "max_abs_error", j)) << " | " << sci(r.summary.at("peak_abs_torque").at(j).get<double>())
+         << " | " << sci(at(r.summary, "rms_gamma", j)) << " | " << (r.has_network ? sci(gammaRatio(r.summary, j)) : "-")
+         << " |\n";
+  md << "\nPer run (q0 is the unactuated stance-toe angle; the planned one is the gait's):\n\n"
+     << "| controller | status | steps completed | touchdowns | fell | end time (s) | q0 planned at end (rad) | q0 actual at "
+        "end (rad) | RMS q0 - q0_d (rad) | max abs q0 - q0_d (rad) | worst RMS error (rad) | peak abs torque (N m) | "
+        "clamped links | wall time (s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    const Json& s = r.summary;
+    const Extremum w = worst(s, "rms_error");
+    const Extremum p = peakTorque(s);
+    std::string clamped;
+    for (const auto& l : s.at("clamped_links")) clamped += (clamped.empty() ? "" : ", ") + l.get<std::string>();
+    md << "| " << r.controller << " | " << s.at("status").get<std::string>() << " | " << s.at("steps_completed").get<int>()
+       << " | " << s.at("touchdowns").size() << " | "
+       << (s.at("fell").get<bool>() ? "yes, t = " + num(s.at("fall_time").get<double>()) + " s" : std::string("no")) << " | "
+       << num(s.at("end_time").get<double>()) << " | " << num(r.q0_planned_end) << " | " << num(r.q0_end) << " | "
+       << sci(s.at("stance_toe_angle").at("rms_actual_minus_planned").get<double>()) << " | "
+       << sci(s.at("stance_toe_angle").at("max_abs_actual_minus_planned").get<double>()) << " | " << sci(w.value) << " (q"
+       << w.joint << ") | " << sci(p.value) << " (q" << p.joint << ") | " << (clamped.empty() ? "none" : clamped) << " | "
+       << num(s.at("wall_time").get<double>()) << " |\n";
+  }
+  md << "\n";
+  for (const auto& r : runs) {
+    const Json& s = r.summary;
+    md << "- " << r.controller << ": status `" << s.at("status").get<std::string>() << "`";
+    if (!s.at("error").get<std::string>().empty()) md << ": " << s.at("error").get<std::string>();
+    md << ".";
+    for (const auto& td : s.at("touchdowns"))
+      md << " Touchdown of step " << td.at("step").get<int>() << " at t = " << num(td.at("t").get<double>())
+         << " s (planned " << num(td.at("planned_t").get<double>()) << " s), x = " << num(td.at("x").get<double>())
+         << " m (planned " << num(td.at("planned_x").get<double>()) << " m).";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+// Ratios and differences between every pair of runs, the observer's effect and the stance toe,
+// phrased from the numbers.
+void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
+  md << "## Findings (computed from the runs above)\n\n";
+  for (const auto& r : runs) {
+    const Json& s = r.summary;
+    md << "- " << r.controller << ": the run ended with status `" << s.at("status").get<std::string>() << "` at t = "
+       << num(s.at("end_time").get<double>()) << " s after " << s.at("steps_completed").get<int>() << " completed step(s) and "
+       << s.at("touchdowns").size() << " touchdown(s)" << (s.at("fell").get<bool>() ? ", and the robot fell" : ", without a fall")
+       << ". The stance-toe angle q0 went from " << num(r.q0_start) << " to " << num(r.q0_end) << " rad while the plan went from "
+       << num(r.q0_planned_start) << " to " << num(r.q0_planned_end) << " rad";
+    const double drift = r.q0_end - r.q0_planned_end;
+    if (std::abs(drift) > 1e-3)
+      md << ": the robot rotated " << num(std::abs(drift)) << " rad "
+         << (drift > 0 ? "counter-clockwise about the toe tip (backwards, against the walking direction +x)"
+                       : "clockwise about the toe tip (forwards, in the walking direction +x)")
+         << " more than planned";
+    md << ".\n";
+  }
+  for (std::size_t a = 0; a < runs.size(); ++a)
+    for (std::size_t b = a + 1; b < runs.size(); ++b) {
+      const Json &sa = runs[a].summary, &sb = runs[b].summary;
+      const Extremum wa = worst(sa, "rms_error"), wb = worst(sb, "rms_error");
+      const double ratio = wa.value / wb.value;
+      md << "- " << runs[a].controller << "'s worst-joint RMS error (" << sci(wa.value) << " rad, q" << wa.joint << ") ";
+      if (ratio >= 1.1)
+        md << "is " << num(ratio) << " times " << runs[b].controller << "'s";
+      else if (ratio <= 1 / 1.1)
+        md << "is " << num(1 / ratio) << " times smaller than " << runs[b].controller << "'s";
+      else
+        md << "differs from " << runs[b].controller << "'s by " << num(100 * (ratio - 1)) << "%";
+      double largest = 0.0;
+      int largest_joint = 1;
+      for (int j = 1; j < kDof; ++j) {
+        const double rel = std::abs(at(sa, "rms_error", j) / at(sb, "rms_error", j) - 1);
+        if (rel > largest) largest = rel, largest_joint = j;
+      }
+      md << " (" << sci(wb.value) << " rad, q" << wb.joint << "); joint by joint, their RMS errors differ by at most "
+         << num(100 * largest) << "% (q" << largest_joint << ").\n";
+    }
+  for (const auto& r : runs) {
+    if (!r.has_network) continue;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int j = 1; j < kDof; ++j) lo = std::min(lo, gammaRatio(r.summary, j)), hi = std::max(hi, gammaRatio(r.summary, j));
+    const Json& p = configuration(r).at("controller").at("parameters");
+    md << "- " << r.controller << "'s SRWNN observers: RMS(Gamma - Gamma_hat)/RMS(Gamma) lies between " << num(lo) << " and "
+       << num(hi) << " over q1..q8 (adaptation gains lambda = " << (p.contains("lambda") ? text(p.at("lambda")) : "?") << "): ";
+    if (lo >= 1)
+      md << "on no joint does the estimate remove any of the uncertainty.\n";
+    else
+      md << "at best the estimate removes " << num(100 * (1 - lo)) << "% of the RMS uncertainty of a joint.\n";
+  }
+  for (const auto& r : runs) {
+    const Extremum p = peakTorque(r.summary);
+    md << "- " << r.controller << ": peak absolute torque " << num(p.value) << " N m (q" << p.joint << ").\n";
+  }
+  md << "\n";
+}
+
+void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, const ReportContext& c) {
+  md << "## Choices where the paper is silent (from the resolved configurations)\n\n"
+     << "- Uncertainty level alpha = " << scenarioValue(runs, "alpha") << ", disturbance scale beta = "
+     << scenarioValue(runs, "beta") << " (1: Table 1 and Section 4's tau_d as printed).\n"
+     << "- Negative Table 1 masses: mass policy " << scenarioValue(runs, "mass_policy") << ", floor "
+     << scenarioValue(runs, "mass_floor", "kg") << "; links clamped during the run: ";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::string clamped;
+    for (const auto& l : runs[i].summary.at("clamped_links")) clamped += (clamped.empty() ? "" : ", ") + l.get<std::string>();
+    md << (i ? "; " : "") << runs[i].controller << ": " << (clamped.empty() ? "none" : clamped);
+  }
+  md << ".\n"
+     << "- Mode " << scenarioValue(runs, "mode") << "; duration " << scenarioValue(runs, "duration", "s")
+     << " (negative: the gait's duration plus the touchdown grace); touchdown grace "
+     << scenarioValue(runs, "touchdown_grace", "s") << "; fall tolerance " << scenarioValue(runs, "fall_tolerance", "m")
+     << "; joint speed limit " << scenarioValue(runs, "max_joint_speed", "rad/s") << ".\n"
+     << "- Controller sample period " << scenarioValue(runs, "sample_period", "s")
+     << " (zero-order hold); integrator " << scenarioValue(runs, "integrator") << ", relative accuracy "
+     << scenarioValue(runs, "integrator_accuracy") << ".\n"
+     << "- Joint friction (robot file `" << shownPath(c.robot.source) << "`): viscous nominal " << list(c.robot.friction_nominal.viscous_Nms)
+     << " N m s/rad, actual " << list(c.robot.friction_actual.viscous_Nms) << "; Coulomb nominal "
+     << list(c.robot.friction_nominal.coulomb_Nm) << " N m, actual " << list(c.robot.friction_actual.coulomb_Nm)
+     << ", smoothed over " << num(c.robot.coulomb_velocity_radps) << " rad/s.\n"
+     << "- Disturbance tau_d on joints 0..8 (N m, times beta):";
+  for (const auto& e : c.robot.disturbance_Nm) md << " `" << (e.isConstant() ? num(e(0.0)) : e.text()) << "`";
+  md << ".\n- Seed (SRWNN initial weights) " << scenarioValue(runs, "seed") << ".\n";
+  std::set<std::string> gaits;
+  for (const auto& r : runs) gaits.insert(configuration(r).at("gait").dump());
+  for (const auto& g : gaits) {
+    const Json gait = Json::parse(g);
+    md << "- Gait `" << gait.at("name").get<std::string>() << "`:";
+    for (const auto& [k, v] : gait.at("parameters").items()) md << " " << k << " = `" << text(v) << "`;";
+    md << "\n";
+  }
+  // Keys this report does not name (added by newer scenario versions) still get echoed.
+  static const std::set<std::string> named = {"robot",     "alpha",    "beta",           "mass_policy",     "mass_floor",
+                                              "mode",      "duration", "touchdown_grace", "fall_tolerance", "max_joint_speed",
+                                              "sample_period", "integrator", "integrator_accuracy", "seed", "controller",
+                                              "gait"};
+  for (const auto& [k, v] : configuration(runs.front()).items())
+    if (!named.count(k)) md << "- " << k << " " << scenarioValue(runs, k) << ".\n";
+  for (const auto& r : runs) {
+    if (!r.has_network) continue;
+    const Json& p = configuration(r).at("controller").at("parameters");
+    auto value = [&](const char* k) { return p.contains(k) ? "`" + text(p.at(k)) + "`" : std::string("(not a parameter)"); };
+    md << "- SRWNN observers of " << r.controller << ": gradient " << value("derivative") << ", robust modification "
+       << value("robust_modification") << " (sigma " << value("sigma") << ", weight bound " << value("weight_bound")
+       << "), dilation floor " << value("d_floor") << ", initial weights uniform in " << value("init_weight_range")
+       << " with d in (0, " << value("init_d_max") << "] and theta " << value("init_theta") << ", seed " << value("seed")
+       << ", at a stance exchange " << value("on_exchange") << " (docs/controllers.md).\n";
+  }
+  md << "\nController parameters as resolved (defaults from controllers/gains/paper.toml and the code, then overrides):\n\n";
+  for (const auto& r : runs) {
+    md << "- " << r.controller << ":";
+    for (const auto& [k, v] : configuration(r).at("controller").at("parameters").items()) md << " " << k << " = `" << text(v) << "`;";
+    md << "\n";
+  }
+  md << "\n";
+}
+
+}  // namespace
+
+ReproducedRun reproducedRun(const std::string& controller, const nlohmann::ordered_json& summary,
+                            const SimulationResult& result) {
+  ReproducedRun r;
+  r.controller = controller;
+  r.summary = summary;
+  r.has_network = std::find(result.diagnostic_names.begin(), result.diagnostic_names.end(), "W_norm1") !=
+                  result.diagnostic_names.end();
+  if (!result.records.empty()) {
+    r.q0_planned_start = result.records.front().q_d[0];
+    r.q0_start = result.records.front().q[0];
+    r.q0_planned_end = result.records.back().q_d[0];
+    r.q0_end = result.records.back().q[0];
+  }
+  return r;
+}
+
+std::string reproductionReport(const std::vector<ReproducedRun>& runs, const ReportContext& c) {
+  if (runs.empty()) throw std::invalid_argument("reproduction report: no runs");
+  std::ostringstream md;
+  md << "# Reproduction of Section 4\n\n"
+     << "Yoo, Park and Choi, *Robust Control of Planar Biped Robots in Single Support Phase Using Intelligent Adaptive "
+        "Backstepping Technique*, Section 4: the nine-link biped of Table 1 with its actual (time-varying) masses and the "
+        "disturbance tau_d, controlled by";
+  for (std::size_t i = 0; i < runs.size(); ++i) md << (i ? ", " : " ") << "`" << runs[i].controller << "`";
+  md << " on scenario `" << shownPath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
+        "workbench.\n\n";
+  resultsTables(md, runs);
+  findings(md, runs);
+  md << "## Figures\n\n";
+  for (const auto& f : c.figures)
+    md << "**" << f.at("caption").get<std::string>() << ".**\n\n![" << f.at("caption").get<std::string>() << "]("
+       << f.at("file").get<std::string>() << ")\n\n";
+  for (std::size_t i = 0; i < c.walk_pictures.size() && i < runs.size(); ++i)
+    md << "**The walk under " << runs[i].controller
+       << ": stick figures of the actual posture (darker is later; stance leg dark blue, swing leg orange), hip and "
+          "swing-toe paths planned (grey) and actual (black, red), the planned posture at the end (faint).**\n\n![walk "
+       << runs[i].controller << "](" << c.walk_pictures[i] << ")\n\n";
+  choices(md, runs, c);
+  md << "## How to reproduce\n\n```sh\n" << c.command << "\n```\n\n";
+  md << "Overrides on the command line: " << (c.overrides.empty() ? "none" : "");
+  for (std::size_t i = 0; i < c.overrides.size(); ++i) md << (i ? ", " : "") << "`" << c.overrides[i] << "`";
+  md << ". Scenario file `" << shownPath(c.scenario_file) << "`:\n\n```toml\n" << c.scenario_text
+     << (c.scenario_text.empty() || c.scenario_text.back() == '\n' ? "" : "\n") << "```\n\n"
+     << "Each run's samples and summary are in `<controller>/timeseries.csv` and `<controller>/summary.json` next to this "
+        "report:";
+  for (const auto& r : runs) md << " `" << r.controller << "/`";
+  md << ".\n\n## Resolved configurations\n\n";
+  for (const auto& r : runs) md << "`" << r.controller << "`:\n\n```json\n" << configuration(r).dump(1) << "\n```\n\n";
+  return md.str();
+}
+
+void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot, const std::string& title,
+                  const std::string& path, int figures) {
+  if (result.records.empty()) throw std::invalid_argument("walk picture " + path + ": the run has no samples");
+  const ChainModel right = buildChainModel(robot, Stance::Right);
+  const ChainModel left = buildChainModel(robot, Stance::Left);
+  auto posture = [&](const SampleRecord& s, const Vector9& q) { return forwardKinematics(s.stance == Stance::Right ? right : left, q); };
+  // The window holds every point of every sample, planned and actual.
+  double x_min = 0, x_max = 0, y_max = 0;
+  for (const SampleRecord& s : result.records)
+    for (const Vector9* q : {&s.q, &s.q_d}) {
+      const Posture p = posture(s, *q);
+      for (const Point2& pt : p.points) {
+        const Point2 w = pt + s.pivot_world;
+        x_min = std::min(x_min, w.x()), x_max = std::max(x_max, w.x()), y_max = std::max(y_max, w.y());
+      }
+      const Point2 head = p.head + s.pivot_world;
+      x_min = std::min(x_min, head.x()), x_max = std::max(x_max, head.x()), y_max = std::max(y_max, head.y());
+    }
+  SvgCanvas canvas(x_min - 0.25, std::max(x_max + 0.25, x_min + 1.5), -0.08, y_max + 0.15, 300.0);
+  canvas.ground(0.0);
+  // Paths from about 300 segments: finer adds bytes, not detail.
+  const std::size_t stride = std::max<std::size_t>(1, result.records.size() / 300);
+  for (std::size_t i = stride; i < result.records.size(); i += stride) {
+    const SampleRecord &a = result.records[i - stride], &b = result.records[i];
+    if (a.stance != b.stance) continue;  // the swing toe becomes the stance toe at an exchange
+    const Posture pa = posture(a, a.q_d), pb = posture(b, b.q_d), qa = posture(a, a.q), qb = posture(b, b.q);
+    canvas.line(pa.points[4] + a.pivot_world, pb.points[4] + b.pivot_world, "#aaaaaa", 1.5);
+    canvas.line(pa.points[kSwingToeTip] + a.pivot_world, pb.points[kSwingToeTip] + b.pivot_world, "#aaaaaa", 1.5);
+    canvas.line(qa.points[4] + a.pivot_world, qb.points[4] + b.pivot_world, "#000000", 1.0);
+    canvas.line(qa.points[kSwingToeTip] + a.pivot_world, qb.points[kSwingToeTip] + b.pivot_world, "#c00000", 1.0);
+  }
+  const SampleRecord& last = result.records.back();
+  canvas.stickFigure(posture(last, last.q_d), last.pivot_world, 0.2, false, false);
+  const std::size_t n = result.records.size();
+  for (int k = 0; k < figures; ++k) {
+    const std::size_t i = figures == 1 ? n - 1 : (n - 1) * static_cast<std::size_t>(k) / static_cast<std::size_t>(figures - 1);
+    const SampleRecord& s = result.records[i];
+    canvas.stickFigure(posture(s, s.q), s.pivot_world, 0.3 + 0.7 * (figures == 1 ? 1.0 : double(k) / (figures - 1)), false,
+                       false);
+  }
+  canvas.text({x_min - 0.2, y_max + 0.08}, title, 12);
+  canvas.save(path);
+}
+
+}  // namespace biped
