@@ -1,2 +1,2 @@
-biped_test(test_experiments test_closed_loop.cpp)
+biped_test(test_experiments test_closed_loop.cpp test_reproduce.cpp)
 target_link_libraries(test_experiments PRIVATE biped_experiments)

@@ -1,0 +1,185 @@
+// `biped reproduce` on a short run: the report's tables equal the runs' summary.json, every
+// figure it references exists as a non-empty PNG (or SVG), the resolved configuration is echoed,
+// and bad options fail with clear errors before anything runs.
+#include "experiments/cli_reproduce.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+using namespace biped;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs `biped reproduce ARGS` in process; returns the error message, empty on success.
+std::string reproduce(std::vector<std::string> args) {
+  CLI::App app;
+  addReproduceCommand(app);
+  args.insert(args.begin(), {"biped", "reproduce"});
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("biped_test_reproduce_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::vector<std::string> cells(const std::string& row) {
+  std::vector<std::string> out;
+  std::stringstream in(row);
+  std::string cell;
+  std::getline(in, cell, '|');  // before the first bar
+  while (std::getline(in, cell, '|')) {
+    const auto b = cell.find_first_not_of(' '), e = cell.find_last_not_of(' ');
+    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+  }
+  if (!out.empty() && out.back().empty()) out.pop_back();
+  return out;
+}
+
+// The table rows that start with `controller | first`.
+std::vector<std::vector<std::string>> rows(const std::string& report, const std::string& controller, const std::string& first) {
+  std::vector<std::vector<std::string>> out;
+  std::stringstream in(report);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| ", 0) != 0) continue;
+    const auto c = cells(line);
+    if (c.size() >= 2 && c[0] == controller && c[1] == first) out.push_back(c);
+  }
+  return out;
+}
+
+double number(const std::string& cell) { return std::stod(cell); }
+
+}  // namespace
+
+TEST_CASE("reproduce: a short run gives a report whose tables are the runs' summaries") {
+  const fs::path out = scratch("short");
+  REQUIRE(reproduce({"--out", out.string(), "--set", "duration=0.05", "--dpi", "40"}) == "");
+  const std::string report = readFile(out / "report.md");
+  REQUIRE_FALSE(report.empty());
+
+  for (const std::string controller : {"iabc", "ctc", "backstepping"}) {
+    INFO(controller);
+    REQUIRE(fs::file_size(out / controller / "timeseries.csv") > 0);
+    const nlohmann::json summary = nlohmann::json::parse(readFile(out / controller / "summary.json"));
+    CHECK(summary["end_time"].get<double>() == Approx(0.05).margin(3e-4));
+    for (int j = 1; j <= 8; ++j) {
+      INFO("q" << j);
+      const auto r = rows(report, controller, "q" + std::to_string(j));
+      REQUIRE(r.size() == 1);
+      REQUIRE(r[0].size() == 7);
+      // Four significant digits in the table.
+      auto same = [](const std::string& cell, double expected) { CHECK(number(cell) == Approx(expected).epsilon(6e-4)); };
+      same(r[0][2], summary["rms_error"][j - 1].get<double>());
+      same(r[0][3], summary["max_abs_error"][j - 1].get<double>());
+      same(r[0][4], summary["peak_abs_torque"][j].get<double>());
+      same(r[0][5], summary["rms_gamma"][j - 1].get<double>());
+      if (controller == "iabc")
+        same(r[0][6], summary["rms_gamma_minus_gamma_hat"][j - 1].get<double>() / summary["rms_gamma"][j - 1].get<double>());
+      else
+        CHECK(r[0][6] == "-");
+    }
+    const auto run = rows(report, controller, summary["status"].get<std::string>());
+    REQUIRE(run.size() == 1);
+    CHECK(number(run[0][2]) == summary["steps_completed"].get<int>());
+    CHECK(number(run[0][3]) == summary["touchdowns"].size());
+    CHECK(number(run[0][8]) == Approx(summary["stance_toe_angle"]["rms_actual_minus_planned"].get<double>()).epsilon(6e-4));
+
+    // The configuration echo is the resolved configuration of summary.json.
+    const std::string marker = "`" + controller + "`:\n\n```json\n";
+    const auto at = report.find(marker);
+    REQUIRE(at != std::string::npos);
+    const auto begin = at + marker.size();
+    const auto end = report.find("\n```", begin);
+    CHECK(nlohmann::json::parse(report.substr(begin, end - begin)) == summary["configuration"]);
+  }
+  CHECK(report.find("duration `0.05` s") != std::string::npos);
+  CHECK(report.find("mass policy `clamp`, floor `0.01` kg") != std::string::npos);
+  CHECK(report.find("build/bin/biped reproduce --out " + out.string() + " --set duration=0.05 --controllers iabc,ctc,backstepping") !=
+        std::string::npos);
+
+  // Every referenced figure exists and is a non-empty PNG or SVG; the paper's five are there.
+  const std::regex image(R"(\]\((figures/[^)]+)\))");
+  int pngs = 0, svgs = 0;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), image); it != std::sregex_iterator(); ++it) {
+    const fs::path file = out / (*it)[1].str();
+    INFO(file);
+    REQUIRE(fs::exists(file));
+    const std::string bytes = readFile(file);
+    REQUIRE(bytes.size() > 1000);
+    if (file.extension() == ".png") {
+      CHECK(bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n");
+      ++pngs;
+    } else {
+      CHECK(bytes.find("<svg") != std::string::npos);
+      ++svgs;
+    }
+  }
+  for (const char* f : {"fig5_joints_q1-q4.png", "fig6_joints_q5-q8.png", "fig7_srwnn_q1-q4_iabc.png",
+                        "fig8_srwnn_q5-q8_iabc.png", "fig9_torques.png", "stance_toe.png"})
+    CHECK(report.find(std::string("](figures/") + f + ")") != std::string::npos);
+  CHECK(pngs == 6);  // Figs. 7-8 only for the controller with SRWNNs
+  CHECK(svgs == 3);  // one walk per controller
+  fs::remove_all(out);
+}
+
+TEST_CASE("reproduce: --controllers and --set controller.K select runs and parameters") {
+  const fs::path out = scratch("subset");
+  REQUIRE(reproduce({"--out", out.string(), "--controllers", "ctc,iabc", "--set", "duration=0.02", "--set",
+                     "controller.lambda=0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5", "--dpi", "40"}) == "");
+  const nlohmann::json iabc = nlohmann::json::parse(readFile(out / "iabc" / "summary.json"));
+  const nlohmann::json ctc = nlohmann::json::parse(readFile(out / "ctc" / "summary.json"));
+  CHECK(iabc["configuration"]["controller"]["parameters"]["lambda"] == "0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5");
+  CHECK_FALSE(ctc["configuration"]["controller"]["parameters"].contains("lambda"));
+  CHECK_FALSE(fs::exists(out / "backstepping"));
+  const std::string report = readFile(out / "report.md");
+  CHECK(rows(report, "ctc", "q1").size() == 1);
+  CHECK(rows(report, "backstepping", "q1").empty());
+  fs::remove_all(out);
+}
+
+TEST_CASE("reproduce: bad options fail clearly before any run") {
+  const fs::path out = scratch("bad");
+  auto fails = [&](std::vector<std::string> args, const std::string& expected) {
+    args.insert(args.begin(), {"--out", out.string()});
+    const std::string error = reproduce(args);
+    INFO(error);
+    CHECK(error.find(expected) != std::string::npos);
+    CHECK_FALSE(fs::exists(out / "report.md"));
+  };
+  fails({"--controllers", "iabc,nope"}, "unknown controller 'nope'; valid: ctc, iabc, backstepping");
+  fails({"--controllers", "iabc,iabc"}, "names 'iabc' twice");
+  fails({"--set", "controller.nope=1"}, "no selected controller has parameter 'nope'");
+  fails({"--set", "controller=ctc"}, "choose the controllers with --controllers");
+  fails({"--set", "alpah=1"}, "unknown scenario key 'alpah'");
+  fails({"--python", "/nonexistent/python3"}, "install the Debian package python3");
+  fails({"--python", "/bin/false"}, "install the Debian packages python3-matplotlib and python3-numpy");
+  fails({"--frobnicate"}, "frobnicate");
+  CHECK(reproduce({}).find("--out is required") != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "iabc"));
+  fs::remove_all(out);
+}
