@@ -205,7 +205,8 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
   }
   for (const auto& r : runs) {
     const Extremum p = peakTorque(r.summary);
-    md << "- " << r.controller << ": peak absolute torque " << num(p.value) << " N m (q" << p.joint << ").\n";
+    md << "- " << r.controller << ": peak absolute torque " << num(p.value) << " N m (q" << p.joint << ") at t = "
+       << num(r.peak_torque_time) << " s.\n";
   }
   md << "\n";
 }
@@ -284,6 +285,11 @@ ReproducedRun reproducedRun(const std::string& controller, const nlohmann::order
     r.q0_start = result.records.front().q[0];
     r.q0_planned_end = result.records.back().q_d[0];
     r.q0_end = result.records.back().q[0];
+    double peak = -1.0;
+    for (const SampleRecord& s : result.records) {
+      const double m = s.tau.tail<kDof - 1>().cwiseAbs().maxCoeff();
+      if (m > peak) peak = m, r.peak_torque_time = s.t;
+    }
   }
   return r;
 }

@@ -19,6 +19,7 @@ struct ReproducedRun {
   bool has_network = false;        // the controller has SRWNN observers (W_norm diagnostics)
   // Stance-toe angle q0 at the first and last sample, planned (q_d0) and actual, rad.
   double q0_planned_start = 0.0, q0_planned_end = 0.0, q0_start = 0.0, q0_end = 0.0;
+  double peak_torque_time = 0.0;  // s, when the largest |tau_l| of the run occurred
 };
 
 // Extracts the report's view of one run.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The main job: installs dependencies, builds, and runs the paper's reproduction into ./out
-# (for now the model report: the robot at the paper's initial posture, as JSON and a drawing).
+# The main job: installs dependencies, builds, and reproduces Section 4 of the paper into ./out
+# (or the directory given): out/reproduce/report.md with its figures, tables and runs
+# (docs/experiments.md), and the model report (the robot at the paper's initial posture).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -10,3 +11,5 @@ mkdir -p "$out/model"
 q0=1.92,1.92,1.57,0,0,0,0,1.57,1.92
 build/bin/biped model --q "$q0" --svg "$out/model/upright_posture.svg" > "$out/model/upright.json"
 echo "reproduce: model report in $out/model (upright.json, upright_posture.svg)"
+build/bin/biped reproduce --out "$out/reproduce"
+echo "reproduce: Section 4 report in $out/reproduce/report.md"

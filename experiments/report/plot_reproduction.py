@@ -80,6 +80,7 @@ def network_figure(run, name, joints, colour):
         ax_g.legend(fontsize=7, loc="best")
         ax_w.plot(run["time"], run[f"W_norm{j}"], color=colour, lw=1.0)
         ax_w.set_ylabel(f"||W_hat{j}|| (-)")
+        ax_w.ticklabel_format(axis="y", useOffset=False)  # the norms barely move: show their values
         for ax in (ax_g, ax_w):
             ax.grid(alpha=0.3)
     axes[0][0].set_title("uncertainty: true and estimated")
