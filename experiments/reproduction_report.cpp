@@ -182,14 +182,14 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
         md << "is " << num(1 / ratio) << " times smaller than " << runs[b].controller << "'s";
       else
         md << "differs from " << runs[b].controller << "'s by " << num(100 * (ratio - 1)) << "%";
-      double largest = 0.0;
-      int largest_joint = 1;
+      Extremum lo{std::numeric_limits<double>::infinity(), 1}, hi;
       for (int j = 1; j < kDof; ++j) {
-        const double rel = std::abs(at(sa, "rms_error", j) / at(sb, "rms_error", j) - 1);
-        if (rel > largest) largest = rel, largest_joint = j;
+        const double q = at(sa, "rms_error", j) / at(sb, "rms_error", j);
+        if (q < lo.value) lo = {q, j};
+        if (q > hi.value) hi = {q, j};
       }
-      md << " (" << sci(wb.value) << " rad, q" << wb.joint << "); joint by joint, their RMS errors differ by at most "
-         << num(100 * largest) << "% (q" << largest_joint << ").\n";
+      md << " (" << sci(wb.value) << " rad, q" << wb.joint << "); joint by joint, the ratio of their RMS errors ranges from "
+         << num(lo.value) << " (q" << lo.joint << ") to " << num(hi.value) << " (q" << hi.joint << ").\n";
     }
   for (const auto& r : runs) {
     if (!r.has_network) continue;
