@@ -114,7 +114,7 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
     for (int j = 1; j < kDof; ++j)
       md << "| " << r.controller << " | q" << j << " | " << sci(at(r.summary, "rms_error", j)) << " | "
          << sci(at(r.summary, "max_abs_error", j)) << " | " << sci(r.summary.at("peak_abs_torque").at(j).get<double>())
-         << " | " << sci(at(r.summary, "rms_gamma", j)) << " | " << (r.has_network ? sci(gammaRatio(r.summary, j)) : "-")
+         << " | " << sci(at(r.summary, "rms_gamma", j)) << " | " << (!r.has_network ? "-" : std::isfinite(gammaRatio(r.summary, j)) ? sci(gammaRatio(r.summary, j)) : "n/a (Gamma = 0)")
          << " |\n";
   md << "\nPer run (q0 is the unactuated stance-toe angle; the planned one is the gait's):\n\n"
      << "| controller | status | steps completed | touchdowns | fell | end time (s) | q0 planned at end (rad) | q0 actual at "
@@ -194,10 +194,21 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
   for (const auto& r : runs) {
     if (!r.has_network) continue;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int j = 1; j < kDof; ++j) lo = std::min(lo, gammaRatio(r.summary, j)), hi = std::max(hi, gammaRatio(r.summary, j));
+    int defined = 0;
+    for (int j = 1; j < kDof; ++j) {
+      const double q = gammaRatio(r.summary, j);
+      if (!std::isfinite(q)) continue;  // no uncertainty on that joint: nothing to estimate
+      lo = std::min(lo, q), hi = std::max(hi, q), ++defined;
+    }
     const Json& p = configuration(r).at("controller").at("parameters");
-    md << "- " << r.controller << "'s SRWNN observers: RMS(Gamma - Gamma_hat)/RMS(Gamma) lies between " << num(lo) << " and "
-       << num(hi) << " over q1..q8 (adaptation gains lambda = " << (p.contains("lambda") ? text(p.at("lambda")) : "?") << "): ";
+    md << "- " << r.controller << "'s SRWNN observers";
+    if (defined == 0) {
+      md << ": the true uncertainty Gamma is zero on every joint, so there is nothing to estimate.\n";
+      continue;
+    }
+    md << ": RMS(Gamma - Gamma_hat)/RMS(Gamma) lies between " << num(lo) << " and " << num(hi) << " over the "
+       << defined << " joints with Gamma != 0 (adaptation gains lambda = "
+       << (p.contains("lambda") ? text(p.at("lambda")) : "?") << "): ";
     if (lo >= 1)
       md << "on no joint does the estimate remove any of the uncertainty.\n";
     else
