@@ -2,6 +2,7 @@
 #include "experiments/cli_gait.hpp"
 #include "experiments/cli_model.hpp"
 #include "experiments/cli_simulate.hpp"
+#include "experiments/cli_sweep.hpp"
 
 #include "biped/biped_dynamics.hpp"
 #include "biped/parameters.hpp"
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   biped::addGaitCommand(app);
   biped::addSimulateCommand(app);
   biped::addListCommand(app);
+  biped::addSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,19 +7,37 @@
 
 namespace biped {
 
-ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
-                        const gaits::GaitRegistry& gaits) {
-  const RobotDescription robot = loadScenarioRobot(scenario);
+namespace {
+
+struct ResolvedParameters {
+  ParameterSet controller, gait;
+};
+
+ResolvedParameters resolveRunParameters(const Scenario& scenario, const ControllerRegistry& controllers,
+                                     const gaits::GaitRegistry& gaits) {
   // The scenario's seed feeds a controller's own `seed` unless that is set explicitly.
   std::map<std::string, std::string> controller_overrides = scenario.controller_parameters;
   for (const auto& spec : controllers.find(scenario.controller).parameters)
     if (spec.name == "seed" && !controller_overrides.count("seed")) controller_overrides["seed"] = std::to_string(scenario.seed);
-  const ParameterSet controller_parameters = controllers.resolve(scenario.controller, controller_overrides);
-  const ParameterSet gait_parameters = gaits.resolve(scenario.gait, scenario.gait_parameters);
-  const std::unique_ptr<gaits::Gait> gait = gaits.find(scenario.gait).make(gait_parameters);
-  const std::unique_ptr<Controller> controller = controllers.find(scenario.controller).make(controller_parameters);
+  return {controllers.resolve(scenario.controller, controller_overrides), gaits.resolve(scenario.gait, scenario.gait_parameters)};
+}
+
+}  // namespace
+
+nlohmann::ordered_json resolveScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                       const gaits::GaitRegistry& gaits) {
+  const ResolvedParameters p = resolveRunParameters(scenario, controllers, gaits);
+  return scenarioToJson(scenario, p.controller.asText(), p.gait.asText());
+}
+
+ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                        const gaits::GaitRegistry& gaits) {
+  const RobotDescription robot = loadScenarioRobot(scenario);
+  const ResolvedParameters p = resolveRunParameters(scenario, controllers, gaits);
+  const std::unique_ptr<gaits::Gait> gait = gaits.find(scenario.gait).make(p.gait);
+  const std::unique_ptr<Controller> controller = controllers.find(scenario.controller).make(p.controller);
   ScenarioRun run;
-  run.configuration = scenarioToJson(scenario, controller_parameters.asText(), gait_parameters.asText());
+  run.configuration = scenarioToJson(scenario, p.controller.asText(), p.gait.asText());
   run.result = simulateClosedLoop(robot, scenario.levels, *gait, *controller, scenario.simulation);
   return run;
 }

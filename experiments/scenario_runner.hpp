@@ -20,6 +20,11 @@ struct ScenarioRun {
 ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
                         const gaits::GaitRegistry& gaits);
 
+// The scenario's configuration with every parameter resolved, without running it; throws like
+// runScenario for bad names or parameters (sweeps check all their runs with it first).
+nlohmann::ordered_json resolveScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                       const gaits::GaitRegistry& gaits);
+
 // summary.json content: configuration, metrics, touchdowns, status.
 nlohmann::ordered_json summaryJson(const ScenarioRun& run);
 // DIR/timeseries.csv and DIR/summary.json (DIR is created).
