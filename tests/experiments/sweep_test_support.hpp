@@ -1,0 +1,59 @@
+// Shared by the sweep tests: a scratch directory per test, sweep files written from text, the
+// built-in controllers, and rows compared by id without their wall time.
+#pragma once
+
+#include "experiments/sweep.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+namespace biped::test {
+
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(std::filesystem::temp_directory_path() / ("biped_test_" + name + "_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return (path_ / name).string();
+  }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline const ControllerRegistry& builtinControllers() {
+  static const ControllerRegistry registry = [] {
+    ControllerRegistry r("controller");
+    registerBuiltinControllers(r);
+    return r;
+  }();
+  return registry;
+}
+
+// A short, cheap sweep: single support for `duration` seconds, controllers x alpha.
+inline std::string shortSweepText(const std::string& duration = "0.02") {
+  return "[base]\nset = { mode = \"single-support\", duration = " + duration +
+         " }\n"
+         "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\", \"backstepping\"]\n"
+         "[[axis]]\nkey = \"alpha\"\nvalues = [0.0, 1.0, 2.0]\n";
+}
+
+inline std::map<std::string, nlohmann::ordered_json> rowsById(const std::string& results_path) {
+  std::map<std::string, nlohmann::ordered_json> out;
+  for (const auto& row : readResults(results_path).rows) out.emplace(row["id"].get<std::string>(), comparableRow(row));
+  return out;
+}
+
+}  // namespace biped::test

@@ -1,0 +1,268 @@
+// Sweep files: grid and seeded random expansion, cases, stable ids, shard partition, validation
+// errors before any run, run errors as rows, determinism across workers and shards, merge.
+#include "sweep_test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+
+using namespace biped;
+using biped::test::ScratchDir;
+
+namespace {
+
+Sweep load(const ScratchDir& dir, const std::string& text, const std::string& name = "sweep.toml") {
+  return loadSweep(dir.write(name, text), test::builtinControllers());
+}
+
+std::string errorOf(const ScratchDir& dir, const std::string& text) {
+  try {
+    load(dir, text, "bad.toml");
+  } catch (const SweepError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::vector<double> rangeAxis(const ScratchDir& dir, const std::string& range) {
+  const Sweep s = load(dir, "[[axis]]\nkey = \"alpha\"\nrange = " + range + "\n");
+  std::vector<double> out;
+  for (const auto& r : s.runs) out.push_back(r.parameters["alpha"].get<double>());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("sweep: a grid expands to the Cartesian product, last axis fastest, each run its scenario") {
+  const ScratchDir dir("sweep_grid");
+  const Sweep s = load(dir,
+                       "[base]\nset = { mode = \"single-support\", beta = 0.5 }\n"
+                       "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
+                       "[[axis]]\nkey = \"alpha\"\nvalues = [0.0, 0.5, 2.0]\n"
+                       "[[axis]]\nkey = \"seed\"\nvalues = [1, 2]\n");
+  REQUIRE(s.runs.size() == 12);
+  REQUIRE(s.axes.size() == 3);
+  const std::vector<double> alphas = {0.0, 0.5, 2.0};
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < s.runs.size(); ++i) {
+    const SweepRun& r = s.runs[i];
+    CHECK(r.index == i);
+    ids.insert(r.id);
+    CHECK(r.scenario.controller == (i < 6 ? "iabc" : "ctc"));
+    CHECK(r.scenario.levels.alpha == alphas[(i / 2) % 3]);
+    CHECK(r.scenario.seed == 1 + i % 2);
+    CHECK(r.scenario.levels.beta == 0.5);  // the inline override of the base
+    CHECK(r.scenario.simulation.mode == SimulationSettings::Mode::SingleSupport);
+    CHECK_FALSE(r.scenario.simulation.keep_samples);
+    CHECK(r.parameters["alpha"] == alphas[(i / 2) % 3]);
+    CHECK(r.configuration["controller"]["name"] == r.scenario.controller);
+  }
+  CHECK(ids.size() == 12);
+  // The ids are stable: the same file gives the same ids; a changed base changes every hash.
+  const Sweep again = load(dir, std::string(s.text), "copy.toml");
+  CHECK(again.runs[7].id == s.runs[7].id);
+  CHECK(again.fingerprint == s.fingerprint);
+  std::string changed = s.text;
+  changed.replace(changed.find("beta = 0.5"), 10, "beta = 0.7");
+  const Sweep other = load(dir, changed, "changed.toml");
+  CHECK(other.runs[7].id.substr(0, 6) == s.runs[7].id.substr(0, 6));
+  CHECK(other.runs[7].id != s.runs[7].id);
+  CHECK(other.fingerprint != s.fingerprint);
+}
+
+TEST_CASE("sweep: list-valued parameters and cases set several keys together") {
+  const ScratchDir dir("sweep_cases");
+  const Sweep s = load(dir,
+                       "[[axis]]\nname = \"gain_scale\"\ncases = [\n"
+                       "  { value = 0.5, set = { controller = \"ctc\", \"controller.Kp\" = [1,2,3,4,5,6,7,8] } },\n"
+                       "  { value = 1.0, set = { controller = \"iabc\", \"controller.K1\" = [9,9,9,9,9,9,9,9] } },\n"
+                       "]\n"
+                       "[[axis]]\nkey = \"beta\"\nvalues = [0.0, 1.0]\n");
+  REQUIRE(s.runs.size() == 4);
+  CHECK(s.runs[0].parameters["gain_scale"] == 0.5);
+  CHECK(s.runs[0].parameters["controller"] == "ctc");
+  CHECK(s.runs[0].scenario.controller == "ctc");
+  CHECK(s.runs[1].scenario.levels.beta == 1.0);
+  CHECK(s.runs[0].configuration["controller"]["parameters"]["Kp"] == "1,2,3,4,5,6,7,8");
+  CHECK(s.runs[2].configuration["controller"]["parameters"]["K1"] == "9,9,9,9,9,9,9,9");
+}
+
+TEST_CASE("sweep: controller names apply before parameters, whatever the axis order") {
+  const ScratchDir dir("sweep_order");
+  // Choosing another controller resets its parameters: applied in file order, K2 would be lost.
+  const Sweep s = load(dir,
+                       "[[axis]]\nkey = \"controller.K2\"\nvalues = [[1,2,3,4,5,6,7,8]]\n"
+                       "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"backstepping\"]\n");
+  REQUIRE(s.runs.size() == 2);
+  for (const auto& r : s.runs) CHECK(r.configuration["controller"]["parameters"]["K2"] == "1,2,3,4,5,6,7,8");
+  CHECK(s.runs[1].scenario.controller == "backstepping");
+}
+
+TEST_CASE("sweep: random ranges are uniform, seeded and reproducible") {
+  const ScratchDir dir("sweep_random");
+  const std::vector<double> a = rangeAxis(dir, "{ min = 0.5, max = 2.0, count = 400, seed = 7 }");
+  REQUIRE(a.size() == 400);
+  CHECK(a == rangeAxis(dir, "{ min = 0.5, max = 2.0, count = 400, seed = 7 }"));
+  CHECK(a != rangeAxis(dir, "{ min = 0.5, max = 2.0, count = 400, seed = 8 }"));
+  double mean = 0;
+  for (double v : a) {
+    CHECK(v >= 0.5);
+    CHECK(v <= 2.0);
+    mean += v / a.size();
+  }
+  CHECK(mean == Approx(1.25).margin(0.06));  // 4 standard errors of a uniform mean
+  CHECK(std::set<double>(a.begin(), a.end()).size() == a.size());
+
+  const std::vector<double> l = rangeAxis(dir, "{ min = 0.01, max = 100.0, count = 400, seed = 3, scale = \"log\" }");
+  double mean_log = 0;
+  for (double v : l) {
+    CHECK(v >= 0.01);
+    CHECK(v <= 100.0);
+    mean_log += std::log10(v) / l.size();
+  }
+  CHECK(mean_log == Approx(0.0).margin(0.25));  // uniform in log10 on [-2, 2]
+
+  const Sweep ints = load(dir, "[[axis]]\nkey = \"seed\"\nrange = { min = 1, max = 1000, count = 20, seed = 1, integer = true }\n");
+  for (const auto& r : ints.runs) CHECK(r.parameters["seed"].is_number_integer());
+}
+
+TEST_CASE("sweep: shards partition the runs, each run in exactly one shard") {
+  for (std::size_t runs : {1u, 7u, 12u}) {
+    for (std::size_t n = 1; n <= 5; ++n) {
+      std::vector<int> hits(runs, 0);
+      for (std::size_t i = 1; i <= n; ++i)
+        for (std::size_t r = 0; r < runs; ++r) hits[r] += inShard(r, parseShard(std::to_string(i) + "/" + std::to_string(n)));
+      for (int h : hits) CHECK(h == 1);
+    }
+  }
+  CHECK(parseShard("3/4").index == 3);
+  CHECK(parseShard("3/4").count == 4);
+  for (const char* bad : {"0/4", "5/4", "1/0", "4", "a/b", "1/-2", "/3", ""}) {
+    INFO(bad);
+    CHECK_THROWS_WITH(parseShard(bad), Catch::Contains("1-based"));
+  }
+}
+
+TEST_CASE("sweep: bad files are refused before any run, naming the file, the key and what is valid") {
+  const ScratchDir dir("sweep_bad");
+  struct Case {
+    const char* text;
+    std::vector<const char*> expected;
+  };
+  const std::vector<Case> cases = {
+      {"[bse]\n", {"bad.toml", "'bse'", "valid keys here: axis, base, description"}},
+      {"[[axis]]\nkey = \"alpah\"\nvalues = [1.0]\n", {"bad.toml", "axis[0]", "'alpah'", "valid:", "alpha"}},
+      {"[[axis]]\nkey = \"alpha\"\nvalues = [\"high\"]\n", {"bad.toml", "axis[0]", "alpha", "not a number"}},
+      {"[[axis]]\nkey = \"alpha\"\nvalues = []\n", {"bad.toml", "axis[0]", "empty axis"}},
+      {"[[axis]]\nkey = \"alpha\"\nvalues = 1.0\n", {"bad.toml", "'values' must be an array"}},
+      {"[[axis]]\nkey = \"alpha\"\nrange = { min = 2.0, max = 1.0, count = 3, seed = 1 }\n", {"bad.toml", "min", "max"}},
+      {"[[axis]]\nkey = \"alpha\"\nrange = { min = 0.0, max = 1.0, count = 0, seed = 1 }\n", {"count", "valid: 1.."}},
+      {"[[axis]]\nkey = \"alpha\"\nrange = { min = 0.0, max = 1.0, count = 3 }\n", {"missing key 'seed'"}},
+      {"[[axis]]\nkey = \"alpha\"\nrange = { min = 0.0, max = 1.0, count = 3, seed = 1, scale = \"log\" }\n", {"min > 0"}},
+      {"[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"pid\"]\n", {"bad.toml", "run 1", "unknown controller 'pid'", "valid:", "ctc"}},
+      {"[[axis]]\nkey = \"controller.K9\"\nvalues = [1.0]\n", {"bad.toml", "run 0", "controller.K9", "K9", "K1"}},
+      {"[[axis]]\nkey = \"controller.K1\"\nvalues = [[1, 2]]\n", {"bad.toml", "run 0", "K1"}},
+      {"[[axis]]\nkey = \"gait.steps\"\nvalues = [-3]\n", {"bad.toml", "run 0", "steps"}},
+      {"[[axis]]\nkey = \"alpha\"\nvalues = [1.0]\n[[axis]]\nkey = \"alpha\"\nvalues = [2.0]\n", {"axis[1]", "earlier axis"}},
+      {"[[axis]]\nname = \"g\"\ncases = [ { value = 1, set = { alpha = 1.0 }, extra = 2 } ]\n", {"cases[0]", "'extra'"}},
+      {"[base]\nscenario = \"no_such_file.toml\"\n", {"bad.toml", "base.scenario", "no_such_file"}},
+      {"[base]\nset = { durashun = 1.0 }\n", {"bad.toml", "base.set", "durashun", "valid:"}},
+      {"[[axis]]\nkey = \"alpha\"\nvalues = [1.0\n", {"bad.toml", "not valid TOML"}},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    const std::string message = errorOf(dir, c.text);
+    for (const char* e : c.expected) CHECK_THAT(message, Catch::Contains(e));
+  }
+}
+
+TEST_CASE("sweep: a run that throws is a row with status error and the message") {
+  const ScratchDir dir("sweep_throw");
+  Sweep s = load(dir, test::shortSweepText());
+  SweepRun broken = s.runs.front();
+  broken.scenario.robot_path = dir / "vanished_robot.toml";  // e.g. removed after validation
+  const nlohmann::ordered_json row = runSweepRun(broken, test::builtinControllers());
+  CHECK(row["status"] == "error");
+  CHECK_THAT(row["error"].get<std::string>(), Catch::Contains("vanished_robot.toml"));
+  CHECK(row["metrics"].is_null());
+  CHECK(row["id"] == broken.id);
+}
+
+TEST_CASE("sweep: metrics are bit-identical with 1 or 2 workers and in shards") {
+  const ScratchDir dir("sweep_determinism");
+  const Sweep s = load(dir, test::shortSweepText());
+  const ControllerRegistry& c = test::builtinControllers();
+  SweepOptions one{dir / "one", 1, std::nullopt, false};
+  SweepOptions two{dir / "two", 2, std::nullopt, false};
+  CHECK(runSweep(s, c, one).finished == 9);
+  CHECK(runSweep(s, c, two).finished == 9);
+  for (std::size_t i = 1; i <= 2; ++i)
+    runSweep(s, c, SweepOptions{dir / ("shard" + std::to_string(i)), 2, Shard{i, 2}, false});
+  const auto a = test::rowsById(dir / "one/results.jsonl");
+  REQUIRE(a.size() == 9);
+  CHECK(a == test::rowsById(dir / "two/results.jsonl"));
+  const MergeReport m = mergeSweepResults({dir / "shard1", dir / "shard2"}, dir / "merged.jsonl");
+  CHECK(m.missing.empty());
+  CHECK(a == test::rowsById(dir / "merged.jsonl"));
+  // Not vacuous: the rows carry distinct, non-zero metrics.
+  std::set<double> worst;
+  for (const auto& [id, row] : a) worst.insert(row["metrics"]["worst_rms_error"].get<double>());
+  CHECK(worst.size() == 9);
+}
+
+TEST_CASE("sweep: rerunning skips finished runs, and another sweep in the same directory is refused") {
+  const ScratchDir dir("sweep_resume");
+  const Sweep s = load(dir, test::shortSweepText());
+  const ControllerRegistry& c = test::builtinControllers();
+  const SweepOptions o{dir / "out", 2, std::nullopt, false};
+  CHECK(runSweep(s, c, o).finished == 9);
+  const SweepOutcome again = runSweep(s, c, o);
+  CHECK(again.finished == 0);
+  CHECK(again.skipped == 9);
+  const Sweep other = load(dir, test::shortSweepText("0.03"), "other.toml");
+  CHECK_THROWS_WITH(runSweep(other, c, o), Catch::Contains("another sweep") && Catch::Contains("another --out"));
+  CHECK_THROWS_WITH(runSweep(s, c, SweepOptions{dir / "out", 1, Shard{1, 2}, false}), Catch::Contains("shard"));
+}
+
+TEST_CASE("sweep merge: reports identical and conflicting duplicates and missing runs") {
+  const ScratchDir dir("sweep_merge");
+  const Sweep s = load(dir, test::shortSweepText());
+  const ControllerRegistry& c = test::builtinControllers();
+  for (std::size_t i = 1; i <= 3; ++i)
+    runSweep(s, c, SweepOptions{dir / ("s" + std::to_string(i)), 1, Shard{i, 3}, false});
+  MergeReport full = mergeSweepResults({dir / "s1", dir / "s2", dir / "s3"}, dir / "all.jsonl");
+  CHECK(full.expected == 9);
+  CHECK(full.merged == 9);
+  CHECK(full.missing.empty());
+  CHECK(full.identical_duplicates.empty());
+  CHECK(full.conflicting_duplicates.empty());
+
+  const MergeReport gap = mergeSweepResults({dir / "s1", dir / "s3"}, dir / "gap.jsonl");
+  CHECK(gap.merged == 6);
+  std::vector<std::string> shard2;
+  for (const auto& r : s.runs)
+    if (inShard(r.index, Shard{2, 3})) shard2.push_back(r.id);
+  CHECK(gap.missing == shard2);
+
+  // s1 again under another name: identical duplicates. A copy with one metric changed: conflicts.
+  std::filesystem::copy(dir / "s1", dir / "s1copy", std::filesystem::copy_options::recursive);
+  std::filesystem::copy(dir / "s1", dir / "s1edit", std::filesystem::copy_options::recursive);
+  {
+    ResultsFile rows = readResults(dir / "s1edit/results.jsonl");
+    rows.rows[1]["metrics"]["worst_rms_error"] = 0.123;
+    std::ofstream out(dir / "s1edit/results.jsonl", std::ios::trunc);
+    for (const auto& r : rows.rows) out << r.dump() << "\n";
+  }
+  const MergeReport dup = mergeSweepResults({dir / "s1", dir / "s2", dir / "s3", dir / "s1copy"}, dir / "dup.jsonl");
+  CHECK(dup.identical_duplicates.size() == 3);
+  CHECK(dup.conflicting_duplicates.empty());
+  const MergeReport conflict = mergeSweepResults({dir / "s1", dir / "s1edit"}, dir / "conflict.jsonl");
+  CHECK(conflict.conflicting_duplicates.size() == 1);
+  CHECK(conflict.identical_duplicates.size() == 2);
+
+  // Shards of different sweeps do not merge.
+  const Sweep other = load(dir, test::shortSweepText("0.03"), "other.toml");
+  runSweep(other, c, SweepOptions{dir / "other", 1, Shard{1, 9}, false});
+  CHECK_THROWS_WITH(mergeSweepResults({dir / "s1", dir / "other"}, dir / "x.jsonl"), Catch::Contains("another sweep"));
+}

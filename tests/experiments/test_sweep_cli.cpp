@@ -1,0 +1,167 @@
+// `biped sweep` as a user runs it, as a child process: killed with SIGKILL in the middle and
+// rerun (no finished run lost, no duplicate, a torn last line dropped), stopped by SIGINT (exit
+// 130 with a resume hint), and a bad sweep file refused with exit 2 before any run.
+#include "sweep_test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+using namespace biped;
+using biped::test::ScratchDir;
+
+namespace {
+
+// Long enough per run (0.1 s simulated, about 0.1 s of wall time) that a kill lands mid-sweep.
+std::string sweepText() {
+  return "[base]\nset = { mode = \"single-support\", duration = 0.1 }\n"
+         "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
+         "[[axis]]\nkey = \"alpha\"\nvalues = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75]\n";
+}
+constexpr std::size_t kRuns = 16;
+
+pid_t spawnBiped(const std::vector<std::string>& arguments, const std::string& stderr_path) {
+  std::vector<std::string> args = {BIPED_EXECUTABLE};
+  args.insert(args.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
+  return pid;
+}
+
+int waitStatus(pid_t pid) {
+  int status = 0;
+  REQUIRE(waitpid(pid, &status, 0) == pid);
+  return status;
+}
+
+std::size_t completeLines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  const std::string text = os.str();
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// Waits until the results file has `rows` complete rows (or the child ended by itself).
+void waitForRows(pid_t pid, const std::string& path, std::size_t rows) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (completeLines(path) < rows && std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) FAIL("the sweep ended before it could be interrupted");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// Every line whole, parsable, each run once, the same content as a clean run.
+void checkComplete(const std::string& results, const std::string& clean_results) {
+  const std::string text = slurp(results);
+  REQUIRE(!text.empty());
+  CHECK(text.back() == '\n');
+  const ResultsFile file = readResults(results);
+  CHECK(file.torn_bytes == 0);
+  std::set<std::string> ids;
+  for (const auto& row : file.rows) CHECK(ids.insert(row["id"].get<std::string>()).second);
+  CHECK(ids.size() == kRuns);
+  CHECK(test::rowsById(results) == test::rowsById(clean_results));
+}
+
+}  // namespace
+
+TEST_CASE("sweep CLI: SIGKILL in the middle loses no finished run, and the rerun completes without duplicates") {
+  const ScratchDir dir("sweep_kill");
+  const std::string file = dir.write("sweep.toml", sweepText());
+  const std::string out = dir / "out", results = dir / "out/results.jsonl";
+  REQUIRE(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", dir / "clean", "--jobs", "2"}, dir / "clean.err"))) == 0);
+
+  const pid_t pid = spawnBiped({"sweep", file, "--out", out, "--jobs", "2"}, dir / "killed.err");
+  waitForRows(pid, results, 4);
+  kill(pid, SIGKILL);
+  const int status = waitStatus(pid);
+  REQUIRE(WIFSIGNALED(status));
+  const std::size_t before = readResults(results).rows.size();
+  CHECK(before >= 4);
+  CHECK(before < kRuns);
+  CHECK(readResults(results).torn_bytes == 0);
+
+  // What a write cut short would leave: a last line without its newline.
+  std::ofstream(results, std::ios::app) << "{\"id\":\"00003-";
+  REQUIRE(readResults(results).torn_bytes > 0);
+
+  const int rerun = waitStatus(spawnBiped({"sweep", file, "--out", out, "--jobs", "2"}, dir / "rerun.err"));
+  CHECK(WEXITSTATUS(rerun) == 0);
+  const std::string log = slurp(dir / "rerun.err");
+  CHECK_THAT(log, Catch::Contains("dropping a partial last row"));
+  CHECK_THAT(log, Catch::Contains(std::to_string(before) + " already done"));
+  checkComplete(results, dir / "clean/results.jsonl");
+}
+
+TEST_CASE("sweep CLI: SIGINT stops dispatching, exits 130 with a resume hint, and the rerun resumes") {
+  const ScratchDir dir("sweep_sigint");
+  const std::string file = dir.write("sweep.toml", sweepText());
+  const std::string out = dir / "out", results = dir / "out/results.jsonl";
+  const pid_t pid = spawnBiped({"sweep", file, "--out", out, "--jobs", "1"}, dir / "int.err");
+  waitForRows(pid, results, 2);
+  kill(pid, SIGINT);
+  const int status = waitStatus(pid);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  CHECK_THAT(slurp(dir / "int.err"), Catch::Contains("interrupted by SIGINT") && Catch::Contains("again to resume"));
+  CHECK(readResults(results).rows.size() < kRuns);
+  CHECK(readResults(results).torn_bytes == 0);
+
+  REQUIRE(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", out, "--jobs", "2"}, dir / "rerun.err"))) == 0);
+  REQUIRE(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", dir / "clean", "--jobs", "2"}, dir / "clean.err"))) == 0);
+  checkComplete(results, dir / "clean/results.jsonl");
+}
+
+TEST_CASE("sweep CLI: a bad sweep file exits 2 with the error before any run or output") {
+  const ScratchDir dir("sweep_cli_bad");
+  const std::string file = dir.write("bad.toml", sweepText() + "[[axis]]\nkey = \"controller.Kq\"\nvalues = [1.0]\n");
+  const int status = waitStatus(spawnBiped({"sweep", file, "--out", dir / "out"}, dir / "bad.err"));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK_THAT(slurp(dir / "bad.err"), Catch::Contains("bad.toml") && Catch::Contains("controller.Kq"));
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));
+  const int shard = waitStatus(spawnBiped({"sweep", dir.write("ok.toml", sweepText()), "--out", dir / "o2", "--shard", "0/3"},
+                                          dir / "shard.err"));
+  CHECK(WEXITSTATUS(shard) == 2);
+  CHECK_THAT(slurp(dir / "shard.err"), Catch::Contains("--shard '0/3'"));
+}
+
+TEST_CASE("sweep CLI: merge exits non-zero for missing runs unless --allow-missing") {
+  const ScratchDir dir("sweep_cli_merge");
+  const std::string file = dir.write("sweep.toml", sweepText());
+  REQUIRE(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", dir / "s1", "--shard", "1/8"}, dir / "s1.err"))) == 0);
+  const int incomplete = waitStatus(spawnBiped({"sweep", "merge", dir / "s1", "--out", dir / "m.jsonl"}, dir / "m.err"));
+  CHECK(WEXITSTATUS(incomplete) == 1);
+  CHECK_THAT(slurp(dir / "m.err"), Catch::Contains("2 of 16 runs") && Catch::Contains("14 runs missing"));
+  const int allowed =
+      waitStatus(spawnBiped({"sweep", "merge", dir / "s1", "--out", dir / "m.jsonl", "--allow-missing"}, dir / "m2.err"));
+  CHECK(WEXITSTATUS(allowed) == 0);
+  CHECK(readResults(dir / "m.jsonl").rows.size() == 2);
+}
