@@ -22,7 +22,7 @@ namespace {
 struct SweepCommandOptions {
   std::string file, out, shard;
   unsigned jobs = 1;
-  bool quiet = false;
+  bool quiet = false, check = false;
 };
 
 struct MergeOptions {
@@ -44,7 +44,7 @@ ControllerRegistry builtinControllers() {
 
 void runSweepCommand(const SweepCommandOptions& o) {
   if (o.file.empty()) throw SweepError("sweep: give a sweep file (biped sweep FILE --out DIR), or a subcommand: merge, plot");
-  if (o.out.empty()) throw SweepError("sweep: --out DIR is required");
+  if (o.out.empty() && !o.check) throw SweepError("sweep: --out DIR is required");
   SweepOptions options;
   options.out_dir = o.out;
   options.jobs = o.jobs;
@@ -52,6 +52,11 @@ void runSweepCommand(const SweepCommandOptions& o) {
   options.progress = !o.quiet && ::isatty(STDERR_FILENO);
   const ControllerRegistry controllers = builtinControllers();
   const Sweep sweep = loadSweep(o.file, controllers);
+  if (o.check) {
+    std::cout << o.file << ": valid, " << sweep.runs.size() << " runs, fingerprint " << sweep.fingerprint << "\n";
+    for (const auto& r : sweep.runs) std::cout << r.id << " " << r.parameters.dump() << "\n";
+    return;
+  }
   const SweepOutcome r = runSweep(sweep, controllers, options);
   std::cerr << "sweep: " << r.selected << " runs" << (options.shard ? " in shard " + o.shard : std::string())
             << " of " << sweep.runs.size() << ": " << r.finished << " finished now, " << r.skipped << " already done, "
@@ -115,6 +120,7 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_option("--jobs,-j", o->jobs, "worker threads (default 1)")->check(CLI::Range(1u, 1024u));
   cmd->add_option("--shard", o->shard,
                   "run only shard I of N (1-based, 1 <= I <= N): the runs whose index % N == I - 1");
+  cmd->add_flag("--check", o->check, "validate the file and list its runs (id, parameters); run nothing");
   cmd->add_flag("--quiet", o->quiet, "no progress line (it is shown only when stderr is a terminal anyway)");
   cmd->callback([o, cmd] {
     if (cmd->get_subcommands().empty()) runSweepCommand(*o);

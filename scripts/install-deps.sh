@@ -8,6 +8,7 @@ packages=(
   libsimbody-dev libeigen3-dev catch2 libcli11-dev
   libtomlplusplus-dev nlohmann-json3-dev libmuparser-dev libbenchmark-dev
   python3-sympy python3-numpy python3-matplotlib
+  parallel slurm-wlm munge
 )
 
 missing=()

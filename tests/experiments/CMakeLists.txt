@@ -6,3 +6,15 @@ biped_test(test_sweep test_sweep.cpp test_sweep_cli.cpp)
 target_link_libraries(test_sweep PRIVATE biped_experiments)
 target_compile_definitions(test_sweep PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_sweep biped)
+
+# The cluster scripts of experiments/slurm/: a real single-node Slurm cluster started and stopped
+# by the script (needs root; exit 77 = skipped otherwise), and the GNU parallel equivalent.
+add_test(NAME slurm:local_cluster
+  COMMAND ${PROJECT_SOURCE_DIR}/experiments/slurm/local_cluster_test.sh $<TARGET_FILE:biped>
+          ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml 3)
+set_tests_properties(slurm:local_cluster PROPERTIES LABELS "slurm;cluster" SKIP_RETURN_CODE 77 TIMEOUT 600)
+add_test(NAME slurm:gnu_parallel
+  COMMAND ${CMAKE_COMMAND} -E env BIPED=$<TARGET_FILE:biped>
+          ${PROJECT_SOURCE_DIR}/experiments/slurm/parallel.sh ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel_sweep 3 2)
+set_tests_properties(slurm:gnu_parallel PROPERTIES LABELS "slurm;cluster" TIMEOUT 300)
