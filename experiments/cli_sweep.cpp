@@ -33,7 +33,7 @@ struct MergeOptions {
 
 struct PlotOptions {
   std::string input, x, series, metric = "worst_rms_error", out;
-  bool linear_y = false;
+  bool linear_y = false, log_x = false;
 };
 
 ControllerRegistry builtinControllers() {
@@ -98,6 +98,7 @@ void runPlotCommand(const PlotOptions& o) {
   if (!o.series.empty()) args.insert(args.end(), {"--series", o.series});
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
   if (o.linear_y) args.push_back("--linear-y");
+  if (o.log_x) args.push_back("--log-x");
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -144,6 +145,7 @@ void addSweepCommand(CLI::App& app) {
                    "metric of the rows: worst_rms_error (default), steps_completed, end_time, or rms_error[J] etc.");
   plot->add_option("--out", p->out, "PNG file (default: DIR/<metric>_vs_<x>.png)");
   plot->add_flag("--linear-y", p->linear_y, "linear y axis (default log)");
+  plot->add_flag("--log-x", p->log_x, "logarithmic x axis (e.g. for gain scales)");
   plot->callback([p] { runPlotCommand(*p); });
 }
 

@@ -399,6 +399,10 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry
     row["status"] = "error";
     row["error"] = e.what();
     row["metrics"] = nullptr;
+  } catch (...) {
+    row["status"] = "error";
+    row["error"] = "unknown exception (not a std::exception)";
+    row["metrics"] = nullptr;
   }
   row["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return row;
@@ -609,7 +613,8 @@ SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers,
       const json row = runSweepRun(*pending[i], controllers);
       const std::lock_guard<std::mutex> lock(mutex);
       try {
-        appendRow(fd, row.dump() + "\n", results_path.string());
+        // An error message with invalid UTF-8 must not cost the row.
+        appendRow(fd, row.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", results_path.string());
       } catch (const std::exception& e) {
         if (first_error.empty()) first_error = e.what();
         g_stop_signal = -1;
@@ -645,6 +650,8 @@ MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::s
     if (fingerprint.empty()) {
       fingerprint = meta.value("fingerprint", "");
       for (const auto& r : meta["runs"]) expected[r["id"].get<std::string>()] = r["index"].get<std::size_t>();
+      for (const auto& [id, index] : expected)
+        if (index >= expected.size()) throw SweepError(sweep_json.string() + ": run index " + std::to_string(index) + " out of range");
     } else if (meta.value("fingerprint", "") != fingerprint) {
       throw SweepError(d + ": results of another sweep (fingerprint " + meta.value("fingerprint", "?") + ", not " +
                        fingerprint + " as " + dirs.front() + "); merge only shards of one sweep");

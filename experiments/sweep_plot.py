@@ -3,7 +3,7 @@
 line per value of the other parameters. Called by `biped sweep plot`; usable on its own:
 
     /usr/bin/python3 experiments/sweep_plot.py OUT_DIR_OR_RESULTS.jsonl [--x alpha] [--series controller]
-        [--metric worst_rms_error | rms_error[q3] | peak_abs_torque[q5] | steps_completed ...] [--out FILE.png]
+        [--metric worst_rms_error | rms_error[q3] | peak_abs_torque[q5] | steps_completed ...] [--out FILE.png] [--linear-y] [--log-x]
 
 Runs with status "error" have no metrics: they are counted in the legend; runs that fell are
 drawn hollow.
@@ -83,6 +83,7 @@ def main():
     p.add_argument("--metric", default="worst_rms_error")
     p.add_argument("--out")
     p.add_argument("--linear-y", action="store_true")
+    p.add_argument("--log-x", action="store_true")
     a = p.parse_args()
 
     rows, axes, results = load(a.input)
@@ -118,6 +119,8 @@ def main():
             ax.plot(px, py, "o", color=line.get_color(), mfc="none" if s == "fell" else line.get_color(), ms=4)
     if log_y:
         ax.set_yscale("log")
+    if a.log_x:
+        ax.set_xscale("log")
     base = re.sub(r"\[.*", "", a.metric)
     unit = UNITS.get(base)
     ax.set_xlabel(x)
