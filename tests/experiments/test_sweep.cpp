@@ -34,7 +34,7 @@ std::vector<double> rangeAxis(const ScratchDir& dir, const std::string& range) {
 
 }  // namespace
 
-TEST_CASE("sweep: a grid expands to the Cartesian product, last axis fastest, each run its scenario") {
+TEST_CASE("sweep: a grid expands to the Cartesian product with the last axis fastest") {
   const ScratchDir dir("sweep_grid");
   const Sweep s = load(dir,
                        "[base]\nset = { mode = \"single-support\", beta = 0.5 }\n"
@@ -88,7 +88,7 @@ TEST_CASE("sweep: list-valued parameters and cases set several keys together") {
   CHECK(s.runs[2].configuration["controller"]["parameters"]["K1"] == "9,9,9,9,9,9,9,9");
 }
 
-TEST_CASE("sweep: controller names apply before parameters, whatever the axis order") {
+TEST_CASE("sweep: controller names apply before parameters in any axis order") {
   const ScratchDir dir("sweep_order");
   // Choosing another controller resets its parameters: applied in file order, K2 would be lost.
   const Sweep s = load(dir,
@@ -99,7 +99,7 @@ TEST_CASE("sweep: controller names apply before parameters, whatever the axis or
   CHECK(s.runs[1].scenario.controller == "backstepping");
 }
 
-TEST_CASE("sweep: random ranges are uniform, seeded and reproducible") {
+TEST_CASE("sweep: random ranges are uniform and seeded and reproducible") {
   const ScratchDir dir("sweep_random");
   const std::vector<double> a = rangeAxis(dir, "{ min = 0.5, max = 2.0, count = 400, seed = 7 }");
   REQUIRE(a.size() == 400);
@@ -127,7 +127,7 @@ TEST_CASE("sweep: random ranges are uniform, seeded and reproducible") {
   for (const auto& r : ints.runs) CHECK(r.parameters["seed"].is_number_integer());
 }
 
-TEST_CASE("sweep: shards partition the runs, each run in exactly one shard") {
+TEST_CASE("sweep: shards partition the runs with each run in exactly one shard") {
   for (std::size_t runs : {1u, 7u, 12u}) {
     for (std::size_t n = 1; n <= 5; ++n) {
       std::vector<int> hits(runs, 0);
@@ -144,7 +144,7 @@ TEST_CASE("sweep: shards partition the runs, each run in exactly one shard") {
   }
 }
 
-TEST_CASE("sweep: bad files are refused before any run, naming the file, the key and what is valid") {
+TEST_CASE("sweep: bad files are refused before any run naming the file and the key and what is valid") {
   const ScratchDir dir("sweep_bad");
   struct Case {
     const char* text;
@@ -211,7 +211,7 @@ TEST_CASE("sweep: metrics are bit-identical with 1 or 2 workers and in shards") 
   CHECK(worst.size() == 9);
 }
 
-TEST_CASE("sweep: rerunning skips finished runs, and another sweep in the same directory is refused") {
+TEST_CASE("sweep: rerunning skips finished runs and another sweep in the same directory is refused") {
   const ScratchDir dir("sweep_resume");
   const Sweep s = load(dir, test::shortSweepText());
   const ControllerRegistry& c = test::builtinControllers();

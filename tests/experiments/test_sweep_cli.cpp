@@ -93,7 +93,7 @@ void checkComplete(const std::string& results, const std::string& clean_results)
 
 }  // namespace
 
-TEST_CASE("sweep CLI: SIGKILL in the middle loses no finished run, and the rerun completes without duplicates") {
+TEST_CASE("sweep CLI: SIGKILL in the middle loses no finished run and the rerun completes without duplicates") {
   const ScratchDir dir("sweep_kill");
   const std::string file = dir.write("sweep.toml", sweepText());
   const std::string out = dir / "out", results = dir / "out/results.jsonl";
@@ -121,7 +121,7 @@ TEST_CASE("sweep CLI: SIGKILL in the middle loses no finished run, and the rerun
   checkComplete(results, dir / "clean/results.jsonl");
 }
 
-TEST_CASE("sweep CLI: SIGINT stops dispatching, exits 130 with a resume hint, and the rerun resumes") {
+TEST_CASE("sweep CLI: SIGINT stops dispatching and exits 130 with a resume hint and the rerun resumes") {
   const ScratchDir dir("sweep_sigint");
   const std::string file = dir.write("sweep.toml", sweepText());
   const std::string out = dir / "out", results = dir / "out/results.jsonl";
