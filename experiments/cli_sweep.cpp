@@ -11,7 +11,6 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
-#include <thread>
 
 extern char** environ;
 
