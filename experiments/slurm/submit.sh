@@ -24,6 +24,8 @@ mkdir -p "$out/logs"
 array=$(sbatch --parsable --array="1-$n" --output="$out/logs/shard-%a.out" "$@" \
   "$here/sweep_array.sbatch" "$biped" "$sweep" "$out" "$n")
 array=${array%%;*}
-merge=$(sbatch --parsable --dependency="afterok:$array" --output="$out/logs/merge.out" "$@" \
+# A failed shard cancels the merge instead of leaving it pending forever; resubmit that shard
+# (it resumes) and rerun merge.sbatch.
+merge=$(sbatch --parsable --dependency="afterok:$array" --kill-on-invalid-dep=yes --output="$out/logs/merge.out" "$@" \
   "$here/merge.sbatch" "$biped" "$out" "$n")
 echo "$array ${merge%%;*}"

@@ -13,8 +13,9 @@ add_test(NAME slurm:local_cluster
   COMMAND ${PROJECT_SOURCE_DIR}/experiments/slurm/local_cluster_test.sh $<TARGET_FILE:biped>
           ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml 3)
 set_tests_properties(slurm:local_cluster PROPERTIES LABELS "slurm;cluster" SKIP_RETURN_CODE 77 TIMEOUT 600)
+# A fresh output directory each time: a stale one from an edited test_sweep.toml would be refused.
 add_test(NAME slurm:gnu_parallel
-  COMMAND ${CMAKE_COMMAND} -E env BIPED=$<TARGET_FILE:biped>
-          ${PROJECT_SOURCE_DIR}/experiments/slurm/parallel.sh ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml
-          ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel_sweep 3 2)
+  COMMAND /bin/sh -c "rm -rf \"$1\" && BIPED=\"$2\" \"$3\" \"$4\" \"$1\" 3 2" gnu_parallel
+          ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel_sweep $<TARGET_FILE:biped>
+          ${PROJECT_SOURCE_DIR}/experiments/slurm/parallel.sh ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml)
 set_tests_properties(slurm:gnu_parallel PROPERTIES LABELS "slurm;cluster" TIMEOUT 300)
