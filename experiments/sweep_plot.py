@@ -18,6 +18,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": "N m",
          "end_time": "s", "fall_time": "s", "rms_gamma": "rad/s^2", "rms_gamma_minus_gamma_hat": "rad/s^2"}
@@ -121,6 +122,10 @@ def main():
         ax.set_yscale("log")
     if a.log_x:
         ax.set_xscale("log")
+        # Few decades: label the swept values themselves rather than powers of ten.
+        ax.set_xticks(sorted({float(r["parameters"][x]) for r in rows}))
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     base = re.sub(r"\[.*", "", a.metric)
     unit = UNITS.get(base)
     ax.set_xlabel(x)
