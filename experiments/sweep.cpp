@@ -317,6 +317,15 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     sweep.axes.push_back(a.axis);
   }
 
+  // The gaits are planned for the robot; runs sharing a robot file and mass settings share one.
+  std::map<std::string, gaits::GaitRegistry> gait_registries;
+  auto gaitsFor = [&](const Scenario& s) -> const gaits::GaitRegistry& {
+    const std::string key = s.robot_path + "|" + (s.mass_policy ? toString(*s.mass_policy) : "") + "|" +
+                            (s.mass_floor_kg ? numberText(*s.mass_floor_kg) : "");
+    auto it = gait_registries.find(key);
+    if (it == gait_registries.end()) it = gait_registries.emplace(key, gaitRegistryFor(s)).first;
+    return it->second;
+  };
   // The Cartesian product, the last axis varying fastest (nested loops in file order).
   std::string all_ids;
   std::vector<std::size_t> at(axes.size(), 0);
@@ -340,7 +349,7 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     for (const auto& [k, v] : run.settings) described += (described.empty() ? "" : ", ") + k + "=" + v;
     try {
       for (const auto& [k, v] : run.settings) applyScenarioSetting(run.scenario, k, v);
-      run.configuration = resolveScenario(run.scenario, controllers, gaitRegistryFor(run.scenario));
+      run.configuration = resolveScenario(run.scenario, controllers, gaitsFor(run.scenario));
     } catch (const std::exception& e) {
       throw SweepError(path + ": run " + std::to_string(index) + " (" + described + "): " + e.what());
     }
