@@ -3,6 +3,7 @@
 #include "experiments/cli_model.hpp"
 #include "experiments/cli_reproduce.hpp"
 #include "experiments/cli_simulate.hpp"
+#include "experiments/cli_sweep.hpp"
 
 #include "biped/biped_dynamics.hpp"
 #include "biped/parameters.hpp"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   biped::addSimulateCommand(app);
   biped::addListCommand(app);
   biped::addReproduceCommand(app);
+  biped::addSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,2 +1,21 @@
 biped_test(test_experiments test_closed_loop.cpp test_reproduce.cpp)
 target_link_libraries(test_experiments PRIVATE biped_experiments)
+
+# Sweeps (issue 5): the engine as a library, and the `biped sweep` executable as a child process.
+biped_test(test_sweep test_sweep.cpp test_sweep_cli.cpp)
+target_link_libraries(test_sweep PRIVATE biped_experiments)
+target_compile_definitions(test_sweep PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+add_dependencies(test_sweep biped)
+
+# The cluster scripts of experiments/slurm/: a real single-node Slurm cluster started and stopped
+# by the script (needs root; exit 77 = skipped otherwise), and the GNU parallel equivalent.
+add_test(NAME slurm:local_cluster
+  COMMAND ${PROJECT_SOURCE_DIR}/experiments/slurm/local_cluster_test.sh $<TARGET_FILE:biped>
+          ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml 3)
+set_tests_properties(slurm:local_cluster PROPERTIES LABELS "slurm;cluster" SKIP_RETURN_CODE 77 TIMEOUT 600)
+# A fresh output directory each time: a stale one from an edited test_sweep.toml would be refused.
+add_test(NAME slurm:gnu_parallel
+  COMMAND /bin/sh -c "rm -rf \"$1\" && BIPED=\"$2\" \"$3\" \"$4\" \"$1\" 3 2" gnu_parallel
+          ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel_sweep $<TARGET_FILE:biped>
+          ${PROJECT_SOURCE_DIR}/experiments/slurm/parallel.sh ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml)
+set_tests_properties(slurm:gnu_parallel PROPERTIES LABELS "slurm;cluster" TIMEOUT 300)
