@@ -26,6 +26,7 @@ AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBac
   if (settings_.observer)
     for (int l = 1; l <= kActuated; ++l) diagnostic_names_.push_back("W_norm" + std::to_string(l));
   diagnostic_names_.push_back("U0");
+  diagnostic_names_.push_back("toe_moment_required");
   initializeNetworks();
 }
 
@@ -44,6 +45,7 @@ void AdaptiveBacksteppingController::reset(const NominalModel& model, bool first
   model_ = model;
   if (first_run || settings_.reinitialize_on_exchange) initializeNetworks();
   toe_command_ = 0.0;
+  toe_moment_required_ = 0.0;
 }
 
 Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
@@ -68,8 +70,9 @@ Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
 
   const ActuatedVector u = -gamma_hat_ - settings_.K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) -
                            settings_.K2.cwiseProduct(Z2) - Z1;
-  const UnderactuatedTorque out = torqueWithPassiveToe(terms, u);
+  const UnderactuatedTorque out = torqueWithStanceToe(terms, model_->stanceToe(), settings_.toe, in, u);
   toe_command_ = out.U[0];
+  toe_moment_required_ = out.toe_moment_required;
   return out.tau;
 }
 
@@ -79,7 +82,8 @@ void AdaptiveBacksteppingController::diagnostics(std::vector<double>& values) co
   for (int i = 0; i < kActuated; ++i) values[n++] = gamma_hat_[i];
   if (settings_.observer)
     for (int i = 0; i < kActuated; ++i) values[n++] = networks_[i].weights().norm();
-  values[n] = toe_command_;
+  values[n++] = toe_command_;
+  values[n] = toe_moment_required_;
 }
 
 const Srwnn& AdaptiveBacksteppingController::network(int joint) const {

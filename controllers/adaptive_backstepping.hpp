@@ -5,7 +5,8 @@
 //   s_l  = -K1_l Z1_l + q_d,l'                       (eq. 8)
 //   Z2_l = q_l' - s_l = Z1_l' + K1_l Z1_l
 //   u_l  = -Gamma_hat_l - K1_l Z1_l' + q_d,l'' - K2_l Z2_l - Z1_l      (eqs. 22, 38)
-// then U_0 from eq. (37) and tau = M U + C + G + F (eq. 36) with the nominal terms.
+// then U_0 from eq. (37) (or the actuated-toe law, stance_toe.hpp) and tau = M U + C + G + F
+// (eq. 36) with the nominal terms.
 // Gamma_hat_l is the output of SRWNN l (srwnn.hpp) with inputs X1_l = q_l, X2_l = q_l'; its nine
 // weights follow eq. (23) or a Remark-1 variant (srwnn_adaptation.hpp), integrated with forward
 // Euler at the controller rate.
@@ -31,6 +32,7 @@ namespace biped {
 struct AdaptiveBacksteppingSettings {
   ActuatedVector K1 = ActuatedVector::Zero();  // 1/s
   ActuatedVector K2 = ActuatedVector::Zero();  // 1/s
+  StanceToeGains toe;                          // joint 0, with an actuated stance toe only
   bool observer = true;                        // false: Gamma_hat = 0 (the ablation)
   // Used only with the observer:
   ActuatedVector lambda = ActuatedVector::Zero();  // lambda_l of eq. (23)
@@ -50,7 +52,7 @@ class AdaptiveBacksteppingController : public Controller {
   // stays with chain joint l, whose role (stance ball, ..., swing ball) is the same in every step.
   void reset(const NominalModel& model, bool first_run) override;
   Vector9 computeTorque(const ControlInput& in) override;
-  // Gamma_hat1..8 (rad/s^2), then with the observer W_norm1..8 (||W_hat_l||, L2), then U0.
+  // Gamma_hat1..8 (rad/s^2), then with the observer W_norm1..8 (||W_hat_l||, L2), then U0 and toe_moment_required (N m).
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
   void diagnostics(std::vector<double>& values) const override;
 
@@ -66,7 +68,8 @@ class AdaptiveBacksteppingController : public Controller {
   std::array<AdaptationSettings, kActuated> adaptation_;  // per joint (lambda_l)
   std::array<Srwnn::Weights, kActuated> pending_rate_;    // W' at the last sample
   ActuatedVector gamma_hat_ = ActuatedVector::Zero();
-  double toe_command_ = 0.0;
+  double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
+  double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)
   std::vector<std::string> diagnostic_names_;
 };
 

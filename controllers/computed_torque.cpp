@@ -5,11 +5,12 @@
 namespace biped {
 
 ComputedTorqueController::ComputedTorqueController(const ComputedTorqueGains& gains)
-    : gains_(gains), diagnostic_names_{"U0"} {}
+    : gains_(gains), diagnostic_names_{"U0", "toe_moment_required"} {}
 
 void ComputedTorqueController::reset(const NominalModel& model, bool /*first_run: CTC has no state*/) {
   model_ = model;
   toe_command_ = 0.0;
+  toe_moment_required_ = 0.0;
 }
 
 Vector9 ComputedTorqueController::computeTorque(const ControlInput& in) {
@@ -20,11 +21,14 @@ Vector9 ComputedTorqueController::computeTorque(const ControlInput& in) {
   const ActuatedVector u = actuatedPart(r.qddot) +
                            gains_.Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
                            gains_.Kp.cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q));
-  const UnderactuatedTorque out = torqueWithPassiveToe(terms, u);
+  const UnderactuatedTorque out = torqueWithStanceToe(terms, model_->stanceToe(), gains_.toe, in, u);
   toe_command_ = out.U[0];
+  toe_moment_required_ = out.toe_moment_required;
   return out.tau;
 }
 
-void ComputedTorqueController::diagnostics(std::vector<double>& values) const { values.assign(1, toe_command_); }
+void ComputedTorqueController::diagnostics(std::vector<double>& values) const {
+  values.assign({toe_command_, toe_moment_required_});
+}
 
 }  // namespace biped

@@ -1,6 +1,8 @@
 // Computed-torque control (CTC), the paper's baseline in Section 4:
 //   u_l = q_d,l'' + Kd_l (q_d,l' - q_l') + Kp_l (q_d,l - q_l),  l = 1..8,
-// with joint 0's command from eq. (37) and tau = M U + C + G + F (eq. 36), nominal terms only.
+// with joint 0's command from eq. (37) (or the actuated-toe law, stance_toe.hpp) and
+// tau = M U + C + G + F (eq. 36), nominal terms only. Diagnostics: U0 (rad/s^2) and
+// toe_moment_required (N m, underactuation.hpp).
 #pragma once
 
 #include "controllers/controller.hpp"
@@ -13,6 +15,7 @@ namespace biped {
 struct ComputedTorqueGains {
   ActuatedVector Kp = ActuatedVector::Zero();  // 1/s^2
   ActuatedVector Kd = ActuatedVector::Zero();  // 1/s
+  StanceToeGains toe;                          // joint 0, with an actuated stance toe only
 };
 
 class ComputedTorqueController : public Controller {
@@ -27,7 +30,8 @@ class ComputedTorqueController : public Controller {
  private:
   ComputedTorqueGains gains_;
   std::optional<NominalModel> model_;
-  double toe_command_ = 0.0;  // U[0] of the last sample, rad/s^2
+  double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
+  double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)
   std::vector<std::string> diagnostic_names_;
 };
 

@@ -9,25 +9,31 @@
 
 #include "biped/biped_dynamics.hpp"
 #include "biped/types.hpp"
+#include "controllers/stance_toe.hpp"
 
 #include <string>
 #include <vector>
 
 namespace biped {
 
-// What a controller may know about the robot: the nominal dynamics terms at a state. Implemented
-// by BipedDynamics; small on purpose.
+// What a controller may know about the robot: the nominal dynamics terms at a state, and whether
+// the stance toe contact can take a moment (stance_toe.hpp; passive, the paper's, by default).
+// Implemented by BipedDynamics; small on purpose.
 class NominalModel {
  public:
-  explicit NominalModel(const BipedDynamics& dynamics) : dynamics_(&dynamics) {}
+  explicit NominalModel(const BipedDynamics& dynamics, StanceToe stance_toe = StanceToe::Passive)
+      : dynamics_(&dynamics), stance_toe_(stance_toe) {}
   void terms(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const { dynamics_->nominal(q, qdot, out); }
   Stance stance() const { return dynamics_->stance(); }
+  StanceToe stanceToe() const { return stance_toe_; }
 
  private:
   const BipedDynamics* dynamics_;
+  StanceToe stance_toe_;
 };
 
-// The reference at one instant: joints 0..8, entry 0 the planned stance-toe angle (not tracked).
+// The reference at one instant: joints 0..8, entry 0 the planned stance-toe angle (tracked only
+// with an actuated stance toe).
 struct JointReference {
   Vector9 q = Vector9::Zero();
   Vector9 qdot = Vector9::Zero();
@@ -51,7 +57,7 @@ class Controller {
   // where a controller keeps what it has learned.
   virtual void reset(const NominalModel& model, bool first_run) = 0;
 
-  // Joint torques in N m with tau[0] = 0 (the stance toe is unactuated, eqs. 36-37).
+  // Joint torques in N m; tau[0] = 0 unless model.stanceToe().contact is Actuated (eqs. 36-37).
   virtual Vector9 computeTorque(const ControlInput& in) = 0;
 
   // Named scalar diagnostics for logging, stable across a run (e.g. "Gamma_hat1"). Values are

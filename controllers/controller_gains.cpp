@@ -6,13 +6,14 @@
 
 #include <set>
 
-#ifndef BIPED_CONTROLLER_GAINS_PATH
-#error "BIPED_CONTROLLER_GAINS_PATH must be defined by the build"
+#if !defined(BIPED_CONTROLLER_GAINS_PATH) || !defined(BIPED_STANCE_TOE_GAINS_PATH)
+#error "BIPED_CONTROLLER_GAINS_PATH and BIPED_STANCE_TOE_GAINS_PATH must be defined by the build"
 #endif
 
 namespace biped {
 
 std::string defaultControllerGainsPath() { return BIPED_CONTROLLER_GAINS_PATH; }
+std::string defaultStanceToeGainsPath() { return BIPED_STANCE_TOE_GAINS_PATH; }
 
 namespace {
 
@@ -63,13 +64,16 @@ class GainsReader {
 
 }  // namespace
 
-ControllerGainDefaults loadControllerGains(const std::string& path) {
-  toml::table root;
+toml::table parseGainsFile(const std::string& path) {
   try {
-    root = toml::parse_file(path);
+    return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     throw GainsFileError(path + ": " + std::string(e.description()));
   }
+}
+
+ControllerGainDefaults loadControllerGains(const std::string& path, const std::string& stance_toe_path) {
+  const toml::table root = parseGainsFile(path);
   const GainsReader r(root, path);
   r.onlyKeys(root, "", {"ctc", "iabc", "srwnn_init"});
   ControllerGainDefaults g;
@@ -95,6 +99,18 @@ ControllerGainDefaults loadControllerGains(const std::string& path) {
   g.initialization.d_max = r.number(init, "srwnn_init.", "d_max");
   if (!(g.initialization.d_max > 0.0)) r.fail("srwnn_init.d_max", "must be > 0");
   g.initialization.theta = r.number(init, "srwnn_init.", "theta");
+
+  const toml::table toe_root = parseGainsFile(stance_toe_path);
+  const GainsReader toe(toe_root, stance_toe_path);
+  toe.onlyKeys(toe_root, "", {"ctc", "iabc"});
+  for (const auto& [name, gains] : {std::pair<std::string, StanceToeGains*>{"ctc", &g.toe_ctc}, {"iabc", &g.toe_iabc}}) {
+    const toml::table& t = toe.table(name);
+    toe.onlyKeys(t, name + ".", {"kp", "kd"});
+    gains->kp = toe.number(t, name + ".", "kp");
+    gains->kd = toe.number(t, name + ".", "kd");
+    if (!(gains->kp >= 0.0)) toe.fail(name + ".kp", "must be >= 0");
+    if (!(gains->kd >= 0.0)) toe.fail(name + ".kd", "must be >= 0");
+  }
   return g;
 }
 

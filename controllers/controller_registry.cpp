@@ -35,6 +35,17 @@ double positiveReal(const ParameterSet& p, const std::string& name, const std::s
   return v;
 }
 
+// The shared joint-0 law's gains (underactuation.hpp), used only with an actuated stance toe.
+std::vector<ParameterSpec> stanceToeParameters(const StanceToeGains& defaults) {
+  return {
+      realParameter("toe_kp", defaults.kp, "1/s^2",
+                    "actuated stance toe only: kp of u_0 = q0d'' + kd (q0d' - q0') + kp (q0d - q0)", 0.0),
+      realParameter("toe_kd", defaults.kd, "1/s", "actuated stance toe only: kd of the joint-0 law", 0.0),
+  };
+}
+
+StanceToeGains stanceToeGains(const ParameterSet& p) { return {p.real("toe_kp"), p.real("toe_kd")}; }
+
 std::vector<ParameterSpec> backsteppingParameters(const ControllerGainDefaults& g) {
   return {
       realListParameter("K1", listText(g.K1), "1/s",
@@ -84,6 +95,7 @@ AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool ob
   AdaptiveBacksteppingSettings s;
   s.K1 = actuatedList(p, "K1");
   s.K2 = actuatedList(p, "K2");
+  s.toe = stanceToeGains(p);
   s.observer = observer;
   if (!observer) return s;
   s.lambda = actuatedList(p, "lambda");
@@ -108,22 +120,28 @@ AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool ob
 
 }  // namespace
 
-void registerBuiltinControllers(ControllerRegistry& registry, const std::string& gains_path) {
-  const ControllerGainDefaults g = loadControllerGains(gains_path);
+void registerBuiltinControllers(ControllerRegistry& registry, const std::string& gains_path,
+                                const std::string& stance_toe_gains_path) {
+  const ControllerGainDefaults g = loadControllerGains(gains_path, stance_toe_gains_path);
 
   std::vector<ControllerRegistry::Entry> entries;
+  std::vector<ParameterSpec> ctc = {
+      realListParameter("Kp", listText(g.Kp), "1/s^2", "proportional gains, joints q1..q8", kActuated, 0.0),
+      realListParameter("Kd", listText(g.Kd), "1/s", "derivative gains, joints q1..q8", kActuated, 0.0)};
+  for (ParameterSpec& s : stanceToeParameters(g.toe_ctc)) ctc.push_back(std::move(s));
   entries.push_back({"ctc",
                      "computed-torque control, u = q_d'' + Kd (q_d' - q') + Kp (q_d - q), joint 0 by eq. (37)",
-                     {realListParameter("Kp", listText(g.Kp), "1/s^2", "proportional gains, joints q1..q8", kActuated,
-                                        0.0),
-                      realListParameter("Kd", listText(g.Kd), "1/s", "derivative gains, joints q1..q8", kActuated, 0.0)},
+                     ctc,
                      [](const ParameterSet& p) -> std::unique_ptr<Controller> {
                        return std::make_unique<ComputedTorqueController>(
-                           ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd")});
+                           ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd"), stanceToeGains(p)});
                      }});
 
   std::vector<ParameterSpec> iabc = backsteppingParameters(g);
   for (ParameterSpec& s : observerParameters(g)) iabc.push_back(std::move(s));
+  for (ParameterSpec& s : stanceToeParameters(g.toe_iabc)) iabc.push_back(std::move(s));
+  std::vector<ParameterSpec> backstepping = backsteppingParameters(g);
+  for (ParameterSpec& s : stanceToeParameters(g.toe_iabc)) backstepping.push_back(std::move(s));
   entries.push_back({"iabc",
                      "intelligent adaptive backstepping (eqs. 22, 23, 36-38) with one SRWNN uncertainty observer per "
                      "actuated joint",
@@ -133,7 +151,7 @@ void registerBuiltinControllers(ControllerRegistry& registry, const std::string&
 
   entries.push_back({"backstepping",
                      "ablation: the iabc law with Gamma_hat = 0 (no SRWNN), eqs. (14), (36)-(38)",
-                     backsteppingParameters(g), [](const ParameterSet& p) -> std::unique_ptr<Controller> {
+                     backstepping, [](const ParameterSet& p) -> std::unique_ptr<Controller> {
                        return std::make_unique<AdaptiveBacksteppingController>(backsteppingSettings(p, false));
                      }});
 
@@ -143,7 +161,7 @@ void registerBuiltinControllers(ControllerRegistry& registry, const std::string&
     try {
       resolveParameters(e.parameters, {}, "controller '" + e.name + "'");
     } catch (const ParameterError& error) {
-      throw GainsFileError(gains_path + ": invalid default: " + error.what());
+      throw GainsFileError(gains_path + " / " + stance_toe_gains_path + ": invalid default: " + error.what());
     }
   }
   for (auto& e : entries) registry.add(std::move(e));

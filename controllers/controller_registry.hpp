@@ -16,9 +16,11 @@ namespace biped {
 
 using ControllerRegistry = Registry<Controller>;
 
-// Adds ctc, iabc and backstepping with the defaults of `gains_path`. Throws GainsFileError for a
-// defective file, including defaults outside a parameter's valid range (e.g. a negative gain).
+// Adds ctc, iabc and backstepping with the defaults of `gains_path` and, for the actuated-toe
+// gains toe_kp, toe_kd, of `stance_toe_gains_path`. Throws GainsFileError for a defective file,
+// including defaults outside a parameter's valid range (e.g. a negative gain).
 void registerBuiltinControllers(ControllerRegistry& registry,
-                                const std::string& gains_path = defaultControllerGainsPath());
+                                const std::string& gains_path = defaultControllerGainsPath(),
+                                const std::string& stance_toe_gains_path = defaultStanceToeGainsPath());
 
 }  // namespace biped

@@ -15,16 +15,20 @@
 // registry.hpp, parameters.hpp or this file change in a way that breaks built plugins.
 //
 // A plugin is not linked against the project's libraries: the functions it uses from them
-// (ParameterSet accessors, the parameter helpers, BipedDynamics::nominal through NominalModel)
+// (ParameterSet accessors, the parameter helpers, BipedDynamics::nominal through NominalModel,
+// the stance-toe helpers of controllers/underactuation.hpp)
 // resolve against the program, which exports its symbols for that (biped_controllers carries
 // -rdynamic to every executable linking it).
 #pragma once
 
 #include "controllers/controller_registry.hpp"
+#include "controllers/underactuation.hpp"
 
 namespace biped {
 
-inline constexpr int kControllerPluginAbiVersion = 1;
+// 2: NominalModel carries the stance-toe law (stanceToe()); a law must honour it (tau_0 = 0
+//    only with a passive toe); controllers/underactuation.hpp is part of the API.
+inline constexpr int kControllerPluginAbiVersion = 2;
 inline constexpr const char* kControllerPluginAbiSymbol = "biped_controller_plugin_abi_version";
 inline constexpr const char* kControllerPluginRegisterSymbol = "biped_register_controllers";
 

@@ -96,7 +96,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
     const gaits::GaitSample start = gait.sample(0, 0.0);
     plant->integrator.initialize(plant->model.makeState(start.q_d, start.qdot_d, 0.0));
   }
-  controller.reset(NominalModel(plant->model.dynamics()), true);
+  controller.reset(NominalModel(plant->model.dynamics(), settings.stance_toe), true);
   result.diagnostic_names = controller.diagnosticNames();
   std::vector<double> diagnostics(result.diagnostic_names.size(), 0.0);
   // Where the observer's estimates are among the diagnostics, for RMS(Gamma - Gamma_hat).
@@ -158,7 +158,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           step_start = t;
           plant = &plantFor(gait.stance(step));
           plant->integrator.initialize(plant->model.makeState(q_new, qdot_new, t));
-          controller.reset(NominalModel(plant->model.dynamics()), false);
+          controller.reset(NominalModel(plant->model.dynamics(), settings.stance_toe), false);
           --k;  // redo this sample on the new stance
           continue;
         }

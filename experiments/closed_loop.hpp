@@ -33,6 +33,7 @@ struct SimulationSettings {
   double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
+  StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel (stance_toe.hpp)
 };
 
 std::string toString(SimulationSettings::Mode m);

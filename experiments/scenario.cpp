@@ -48,7 +48,7 @@ std::string tomlValueAsText(const toml::node& n, const std::string& where) {
 const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
       "robot", "alpha", "beta", "mass_policy", "mass_floor", "mode", "sample_period", "integrator_accuracy",
-      "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "seed"};
+      "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe", "seed"};
   return keys;
 }
 
@@ -98,6 +98,12 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     sim.touchdown_grace_s = number(key, value, 0, 10);
   } else if (key == "fall_tolerance") {
     sim.fall_tolerance_m = number(key, value, 0, 1);
+  } else if (key == "stance_toe") {
+    try {
+      sim.stance_toe = stanceToeFromString(value);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError("scenario key 'stance_toe': " + std::string(e.what()));
+    }
   } else if (key == "seed") {
     s.seed = static_cast<unsigned long>(number(key, value, 0, 4294967295.0));
   } else {
@@ -182,6 +188,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["max_joint_speed"] = s.simulation.max_joint_speed_radps;
   j["touchdown_grace"] = s.simulation.touchdown_grace_s;
   j["fall_tolerance"] = s.simulation.fall_tolerance_m;
+  j["stance_toe"] = toString(s.simulation.stance_toe);
   j["seed"] = s.seed;
   j["controller"] = {{"name", s.controller}, {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
   j["gait"] = {{"name", s.gait}, {"parameters", gait_resolved.empty() ? s.gait_parameters : gait_resolved}};

@@ -2,6 +2,8 @@
 
 #include "experiments/cli_common.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -47,6 +49,21 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
   j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
   j["stance_toe_angle"] = {{"rms_actual_minus_planned", r.metrics.rms_error[0]},
                            {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
+  // The toe moment the ground must supply for q0 to follow its plan (underactuation.hpp): with a
+  // passive toe what the paper's scenario lacks, with an actuated one tau_0. From the kept samples.
+  j["toe_moment_required"] = nullptr;
+  const auto moment = std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required");
+  if (moment != r.diagnostic_names.end() && !r.records.empty()) {
+    const std::size_t m = static_cast<std::size_t>(moment - r.diagnostic_names.begin());
+    double sum_sq = 0.0, peak = 0.0;
+    for (const SampleRecord& s : r.records) {
+      sum_sq += s.diagnostics[m] * s.diagnostics[m];
+      peak = std::max(peak, std::abs(s.diagnostics[m]));
+    }
+    j["toe_moment_required"] = {{"initial", r.records.front().diagnostics[m]},
+                                {"rms", std::sqrt(sum_sq / r.records.size())},
+                                {"peak_abs", peak}};
+  }
   j["touchdowns"] = nlohmann::ordered_json::array();
   for (const auto& td : r.touchdowns)
     j["touchdowns"].push_back({{"step", td.step},

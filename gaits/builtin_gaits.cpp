@@ -28,6 +28,11 @@ std::vector<ParameterSpec> commonGaitParameters() {
                     0.3, 2.0),
       realParameter("hip_bob", 0.005, "m", "extra hip height at mid step (every step but the first)", 0.0, 0.1),
       realParameter("swing_clearance", 0.03, "m", "height of the swing toe tip above the ground at mid swing", 0.001, 0.3),
+      realParameter("landing_speed", 0.0, "m/s",
+                    "downward speed of the swing toe tip as it reaches the ground at the planned touchdown time (0: "
+                    "lands at rest, the plan of the paper's figure; > 0 makes touchdown happen despite small "
+                    "tracking errors)",
+                    0.0, 0.5),
       realParameter("torso_pitch", 0.0, "rad",
                     "forward lean of the torso from vertical while walking (reached at the end of the first step)", -0.5, 0.5),
       realParameter("stance_toe_angle", 1.92, "rad",
@@ -57,6 +62,7 @@ GaitSettings gaitSettingsFrom(const ParameterSet& p) {
   s.hip_height_m = p.real("hip_height");
   s.hip_bob_m = p.real("hip_bob");
   s.swing_clearance_m = p.real("swing_clearance");
+  s.landing_speed_mps = p.real("landing_speed");
   s.torso_pitch_rad = p.real("torso_pitch");
   s.stance_toe_angle_rad = p.real("stance_toe_angle");
   s.stance_ball_angle_rad = p.real("stance_ball_angle");

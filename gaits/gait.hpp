@@ -52,9 +52,10 @@ class Gait {
   // last swing toe tip lands.
   virtual Point2 pivot(int step) const = 0;
 
-  // The reference during step k, s seconds after its start. s is clamped to [0, T_k]; beyond the
-  // end (a late touchdown) the reference holds the touchdown posture with zero velocity and
-  // acceleration, so the controller keeps the swing foot where it was meant to land.
+  // The reference during step k, s seconds after its start, 0 <= s. Beyond the end T_k (a late
+  // touchdown) the reference holds the touchdown posture with zero velocity and acceleration, so
+  // the controller keeps the swing foot where it was meant to land; with a landing speed
+  // (planned_gait.hpp) the swing toe tip alone keeps descending at that speed until it lands.
   virtual GaitSample sample(int step, double s) const = 0;
   virtual CartesianSample cartesian(int step, double s) const = 0;
 

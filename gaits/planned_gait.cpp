@@ -136,7 +136,9 @@ PlannedGait::PlannedGait(const ChainModel& right, const ChainModel& left, const 
 
     const double toe_y0 = k == 0 ? swing_toe_init.y() : 0.0;
     p.toe_x = {swing_start_x[k], restToRest(pivot_x[k + 1] - swing_start_x[k])};
-    p.toe_y = {toe_y0, restToRest(-toe_y0) + PolynomialSegment::bump(settings.swing_clearance_m, bump_power)};
+    // Lands at y = 0 moving down at landing_speed (d/dtau = T d/dt), acceleration zero.
+    p.toe_y = {toe_y0, PolynomialSegment::hermite(rest, {-toe_y0, -settings.landing_speed_mps * step_time, 0.0}) +
+                           PolynomialSegment::bump(settings.swing_clearance_m, bump_power)};
 
     // Leg vectors at the step's start.
     const ChainModel& c = chain(stance);
@@ -259,23 +261,31 @@ void PlannedGait::checkPlan() const {
   }
 }
 
-PlannedGait::Evaluation PlannedGait::evaluate(const StepPlan& p, double tau) const {
+PlannedGait::Evaluation PlannedGait::evaluate(const StepPlan& p, double tau, double after_end_s) const {
   const double T = p.duration_s;
+  // Past the planned end the posture is held (every displacement frozen at its final value) and
+  // only the swing toe tip keeps descending at landing_speed.
+  const bool hold = after_end_s > 0.0;
+  auto displacement = [&](const Coordinate& c) {
+    const Jet d = c.displacement.evaluate(tau, T);
+    return hold ? Jet::constant(d.value) : d;
+  };
   const ChainModel& c = chain(p.stance);
   const double l1 = c.length_m[0], l2 = c.length_m[1], l3 = c.length_m[2], l4 = c.length_m[3];
   const double l6 = c.length_m[5], l7 = c.length_m[6], l8 = c.length_m[7], l9 = c.length_m[8];
 
   // Displacements since the step's start, then absolute values.
-  const Jet2 d_hip{p.hip_x.displacement.evaluate(tau, T), p.hip_y.displacement.evaluate(tau, T)};
-  const Jet d_toe = p.stance_toe.displacement.evaluate(tau, T);
-  const Jet d_foot = p.stance_foot.displacement.evaluate(tau, T);
-  const Jet d_swing_foot = p.swing_foot.displacement.evaluate(tau, T);
-  const Jet d_swing_toe = p.swing_toe.displacement.evaluate(tau, T);
-  const Jet2 d_tip{p.toe_x.displacement.evaluate(tau, T), p.toe_y.displacement.evaluate(tau, T)};
+  const Jet2 d_hip{displacement(p.hip_x), displacement(p.hip_y)};
+  const Jet d_toe = displacement(p.stance_toe);
+  const Jet d_foot = displacement(p.stance_foot);
+  const Jet d_swing_foot = displacement(p.swing_foot);
+  const Jet d_swing_toe = displacement(p.swing_toe);
+  const double v_land = settings_.landing_speed_mps;
+  const Jet2 d_tip{displacement(p.toe_x), displacement(p.toe_y) + Jet{-v_land * after_end_s, hold ? -v_land : 0.0, 0.0}};
 
   const Jet phi1 = d_toe + p.stance_toe.start;
   const Jet phi2 = d_foot + p.stance_foot.start;
-  const Jet phi5 = p.torso.displacement.evaluate(tau, T) + p.torso.start;
+  const Jet phi5 = displacement(p.torso) + p.torso.start;
   const Jet phi8 = d_swing_foot + p.swing_foot.start;
   const Jet phi9 = d_swing_toe + p.swing_toe.start;
 
@@ -334,14 +344,13 @@ Point2 PlannedGait::pivot(int step) const {
 
 GaitSample PlannedGait::sample(int step, double s) const {
   const StepPlan& p = steps_.at(step);
-  const bool after_end = s > p.duration_s;
   const double tau = std::clamp(s / p.duration_s, 0.0, 1.0);
-  const Evaluation e = evaluate(p, tau);
+  const Evaluation e = evaluate(p, tau, std::max(0.0, s - p.duration_s));
   GaitSample out;
   for (int j = 0; j < kDof; ++j) {
     out.q_d[j] = e.q[j].value;
-    out.qdot_d[j] = after_end ? 0.0 : e.q[j].rate;
-    out.qddot_d[j] = after_end ? 0.0 : e.q[j].accel;
+    out.qdot_d[j] = e.q[j].rate;
+    out.qddot_d[j] = e.q[j].accel;
   }
   out.stance = p.stance;
   out.step = step;
@@ -352,7 +361,7 @@ GaitSample PlannedGait::sample(int step, double s) const {
 CartesianSample PlannedGait::cartesian(int step, double s) const {
   const StepPlan& p = steps_.at(step);
   const double tau = std::clamp(s / p.duration_s, 0.0, 1.0);
-  const Evaluation e = evaluate(p, tau);
+  const Evaluation e = evaluate(p, tau, std::max(0.0, s - p.duration_s));
   auto value = [](const Jet2& j) { return Point2(j.x.value, j.y.value); };
   auto rate = [](const Jet2& j) { return Point2(j.x.rate, j.y.rate); };
   CartesianSample out;

@@ -5,8 +5,10 @@
 //
 // A pattern only chooses the footsteps: the world x of each step's pivot. Everything else
 // follows from the settings (docs/gaits.md):
-//   - the swing toe tip of step k starts where the previous stance toe tip was and lands,
-//     at rest, exactly on the next pivot; between, it rises by the clearance;
+//   - the swing toe tip of step k starts where the previous stance toe tip was and lands exactly
+//     on the next pivot at the planned time, at rest or (landing_speed > 0) moving straight down
+//     at that speed, so that a small tracking error cannot leave it hovering just above the
+//     ground; between, it rises by the clearance;
 //   - the hip is midway between the two toe tips at every step boundary (shifted by the initial
 //     posture's hip offset), at the walking hip height, moving with Catmull-Rom knot velocities;
 //   - the stance foot keeps its planned posture (a pivot on its toe tip), the swing foot keeps
@@ -43,6 +45,7 @@ struct GaitSettings {
   double hip_height_m = 1.0;
   double hip_bob_m = 0.005;
   double swing_clearance_m = 0.03;
+  double landing_speed_mps = 0.0;  // downward speed of the swing toe tip as it reaches the ground
   double torso_pitch_rad = 0.0;
   double stance_toe_angle_rad = 1.92;
   double stance_ball_angle_rad = 1.92;
@@ -99,7 +102,8 @@ class PlannedGait : public Gait {
   struct Unchecked {};
   PlannedGait(const ChainModel& right, const ChainModel& left, const GaitSettings& settings, PivotLayout layout, Unchecked);
 
-  Evaluation evaluate(const StepPlan& step, double tau) const;
+  // `after_end_s` > 0: that long past the step's planned end (tau = 1), the held landing posture.
+  Evaluation evaluate(const StepPlan& step, double tau, double after_end_s = 0.0) const;
   void checkReachable() const;
   void checkPlan() const;
   // Dense scan for a leg longer than it can be; returns "" or where it happens.

@@ -125,15 +125,17 @@ TEST_CASE("Diagnostics are named per law") {
   ControllerRegistry registry("controller");
   registerBuiltinControllers(registry);
   const std::vector<std::string> ctc = registry.create("ctc", {})->diagnosticNames();
-  CHECK(ctc == std::vector<std::string>{"U0"});
+  CHECK(ctc == std::vector<std::string>{"U0", "toe_moment_required"});
   const std::vector<std::string> iabc = registry.create("iabc", {})->diagnosticNames();
-  REQUIRE(iabc.size() == 17);
+  REQUIRE(iabc.size() == 18);
   CHECK(iabc.front() == "Gamma_hat1");
   CHECK(iabc[7] == "Gamma_hat8");
   CHECK(iabc[8] == "W_norm1");
   CHECK(iabc[15] == "W_norm8");
-  CHECK(iabc.back() == "U0");
+  CHECK(iabc[16] == "U0");
+  CHECK(iabc.back() == "toe_moment_required");
   const std::vector<std::string> ablation = registry.create("backstepping", {})->diagnosticNames();
-  CHECK(ablation.size() == 9);
+  CHECK(ablation.size() == 10);
   CHECK(ablation.front() == "Gamma_hat1");
+  CHECK(ablation.back() == "toe_moment_required");
 }

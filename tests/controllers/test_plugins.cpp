@@ -42,7 +42,7 @@ TEST_CASE("The example plugin loads, registers pd_gravity and runs it") {
   const std::vector<std::string> added = loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
   REQUIRE(added == std::vector<std::string>{"pd_gravity"});
   REQUIRE(registry.contains("pd_gravity"));
-  CHECK(registry.find("pd_gravity").parameters.size() == 2);
+  CHECK(registry.find("pd_gravity").parameters.size() == 4);  // Kp, Kd, toe_kp, toe_kd
 
   auto controller = registry.create("pd_gravity", {{"Kp", "100,200,300,400,500,600,700,800"}});
   const BipedDynamics dynamics = test::nominalDynamics(Stance::Left);

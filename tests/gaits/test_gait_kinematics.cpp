@@ -67,6 +67,40 @@ TEST_CASE("the swing toe tip clears the ground, reaches the clearance at mid swi
   }
 }
 
+TEST_CASE("with a landing speed the swing toe tip crosses the ground moving down at the planned time") {
+  const double v = 0.07;  // m/s
+  for (const std::string& name : gait_test::patterns()) {
+    const auto gait = gait_test::make(name, {{"landing_speed", "0.07"}});
+    for (int k = 0; k < gait->stepCount(); ++k) {
+      INFO(name << ", step " << k);
+      const ChainModel chain = gait_test::chainFor(gait->stance(k));
+      const double T = gait->stepDuration(k);
+      // Above the ground between liftoff and the planned touchdown (the landing cannot dip early).
+      double lowest = 1e9;
+      for (double s : gait_test::stepGrid(*gait, k, 400))
+        if (s > 0.0 && s < T) lowest = std::min(lowest, forwardKinematics(chain, gait->sample(k, s).q_d).points[kSwingToeTip].y());
+      CHECK(lowest > 0.0);
+      // At the planned time: on the next pivot, moving straight down at v.
+      const GaitSample touchdown = gait->sample(k, T);
+      const Point2 tip = forwardKinematics(chain, touchdown.q_d).points[kSwingToeTip] + gait->pivot(k);
+      CHECK((tip - gait->pivot(k + 1)).norm() < 1e-12);
+      const Point2 velocity = pointJacobian(chain.point_coeff.row(kSwingToeTip), touchdown.q_d) * touchdown.qdot_d;
+      CHECK(velocity.y() == Approx(-v).epsilon(1e-9));
+      CHECK(std::abs(velocity.x()) < 1e-12);
+      // A late touchdown: the posture is held, only the toe tip keeps going down at v.
+      const double late = 0.02;
+      const GaitSample after = gait->sample(k, T + late);
+      const Posture held = forwardKinematics(chain, after.q_d);
+      CHECK(held.points[kSwingToeTip].y() == Approx(-v * late).epsilon(1e-9));
+      CHECK((held.points[4] - forwardKinematics(chain, touchdown.q_d).points[4]).norm() < 1e-12);  // hip
+      const Point2 late_velocity = pointJacobian(chain.point_coeff.row(kSwingToeTip), after.q_d) * after.qdot_d;
+      CHECK(late_velocity.y() == Approx(-v).epsilon(1e-9));
+      CHECK(std::abs(late_velocity.x()) < 1e-12);
+      CHECK(std::abs(after.qdot_d[1]) + std::abs(after.qdot_d[2]) + std::abs(after.qdot_d[3]) == 0.0);  // stance leg still
+    }
+  }
+}
+
 TEST_CASE("knees never hyperextend and every joint stays inside the documented planning limits") {
   const JointLimits& limits = planningJointLimits();
   for (const std::string& name : gait_test::patterns()) {

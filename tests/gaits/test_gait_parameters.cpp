@@ -125,6 +125,10 @@ TEST_CASE("each unreachable request gets an error naming the parameter and the l
     CHECK(no_time.find("valid") != std::string::npos);
     CHECK(errorOf(name, {{"steps", "1"}}).find("steps") != std::string::npos);
     CHECK(errorOf(name, {{"gait_speed", "1"}}).find("gait_speed") != std::string::npos);
+    const std::string upward = errorOf(name, {{"landing_speed", "-0.05"}});
+    CHECK(upward.find("landing_speed") != std::string::npos);
+    CHECK(upward.find("valid") != std::string::npos);
+    CHECK(errorOf(name, {{"landing_speed", "fast"}}).find("landing_speed") != std::string::npos);
 
     // An initial posture whose swing toe tip is off the ground.
     const std::string lifted = errorOf(name, {{"initial_posture", "1.92, 1.92, 1.57, 0, 0, 0.3, 0, 1.57, 1.92"}});
