@@ -1,6 +1,7 @@
 // The laws as control laws: eq. (37) leaves the stance toe without torque at every sample for
 // every registered controller, CTC, IABC and the ablation make the nominal plant accelerate
-// exactly as their command says, a sample allocates nothing, and reset means what it says.
+// exactly as their command says, a sample allocates nothing, and reset means what it says; with an
+// actuated stance toe every law drives q0 by the shared joint-0 law.
 #include "support/allocation_counter.hpp"
 #include "controller_test_support.hpp"
 #include "controllers/adaptive_backstepping.hpp"
@@ -185,22 +186,24 @@ TEST_CASE("A control sample allocates nothing") {
   const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
   std::mt19937 rng(7);
   for (const auto& entry : registry.entries()) {
-    auto controller = registry.create(entry.name, {});
-    controller->reset(NominalModel(dynamics), true);
-    std::vector<double> diagnostics;
-    ControlInput in = test::randomInput(rng, 0, 0);
-    controller->computeTorque(in);
-    controller->diagnostics(diagnostics);  // sizes the vector once
-    const long before = test::heapAllocations();
-    for (int n = 1; n <= 100; ++n) {
-      in.t = n * 1e-4;
-      in.dt = 1e-4;
+    for (const StanceToe toe : {StanceToe::Passive, StanceToe::Actuated}) {
+      auto controller = registry.create(entry.name, {});
+      controller->reset(NominalModel(dynamics, toe), true);
+      std::vector<double> diagnostics;
+      ControlInput in = test::randomInput(rng, 0, 0);
       controller->computeTorque(in);
-      controller->diagnostics(diagnostics);
+      controller->diagnostics(diagnostics);  // sizes the vector once
+      const long before = test::heapAllocations();
+      for (int n = 1; n <= 100; ++n) {
+        in.t = n * 1e-4;
+        in.dt = 1e-4;
+        controller->computeTorque(in);
+        controller->diagnostics(diagnostics);
+      }
+      const long allocations = test::heapAllocations() - before;
+      INFO(entry.name << ", stance toe " << toString(toe));
+      CHECK(allocations == 0);
     }
-    const long allocations = test::heapAllocations() - before;
-    INFO(entry.name);
-    CHECK(allocations == 0);
   }
 }
 
@@ -252,4 +255,66 @@ TEST_CASE("A sample before reset or with a bad period is refused with a reason")
     CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, -1e-4)),
                       Catch::Contains("'" + name + "'") && Catch::Contains("finite and >= 0"));
   }
+}
+
+TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 by the shared joint-0 law") {
+  const ControllerRegistry registry = registryWithEverything();
+  const StanceToeGains toe{2.0e4, 300.0};
+  std::mt19937 rng(10);
+  for (const auto& entry : registry.entries()) {
+    for (const Stance stance : {Stance::Right, Stance::Left}) {
+      const BipedDynamics dynamics = test::nominalDynamics(stance);
+      auto controller = registry.create(entry.name, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
+      auto passive = registry.create(entry.name, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
+      controller->reset(NominalModel(dynamics, StanceToe::Actuated), true);
+      passive->reset(NominalModel(dynamics), true);
+      std::vector<double> diagnostics;
+      for (int n = 0; n < 30; ++n) {
+        const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0);
+        INFO(entry.name << ", sample " << n);
+        const Vector9 tau = controller->computeTorque(in);
+        const Vector9 qdd = nominalAcceleration(dynamics, in, tau);
+        const JointReference& r = in.reference;
+        const double u0 = r.qddot[0] + toe.kd * (r.qdot[0] - in.qdot[0]) + toe.kp * (r.q[0] - in.q[0]);
+        REQUIRE(tau[0] != 0.0);
+        REQUIRE(qdd[0] == Approx(u0).epsilon(1e-8).margin(1e-8 * std::abs(u0)));
+        const Vector9 tau_passive = passive->computeTorque(in);
+        REQUIRE(tau_passive[0] == 0.0);
+        if (entry.name == "pd_gravity") {
+          // A torque-level law keeps its own torques on joints 1..8; only tau_0 is added.
+          REQUIRE((actuatedPart(tau) - actuatedPart(tau_passive)).cwiseAbs().maxCoeff() == 0.0);
+          continue;
+        }
+        // An acceleration-level law keeps its command on joints 1..8 (eq. 36 with all rows).
+        const Vector9 qdd_passive = nominalAcceleration(dynamics, in, tau_passive);
+        REQUIRE((actuatedPart(qdd) - actuatedPart(qdd_passive)).cwiseAbs().maxCoeff() <=
+                1e-8 * actuatedPart(qdd).cwiseAbs().maxCoeff());
+        // toe_moment_required: tau_0 when actuated; what the passive toe would have needed, the
+        // same number, since both see the same state and command.
+        controller->diagnostics(diagnostics);
+        const double actuated_moment = diagnostics.at(index(controller->diagnosticNames(), "toe_moment_required"));
+        REQUIRE(actuated_moment == tau[0]);
+        passive->diagnostics(diagnostics);
+        const double passive_moment = diagnostics.at(index(passive->diagnosticNames(), "toe_moment_required"));
+        REQUIRE(passive_moment == Approx(tau[0]).epsilon(1e-9));
+      }
+    }
+  }
+}
+
+TEST_CASE("stanceToeTorque and torqueWithStanceToe: passive gives exactly no toe torque") {
+  std::mt19937 rng(11);
+  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
+  for (int n = 0; n < 20; ++n) {
+    const ControlInput in = test::randomInput(rng, 0, 0);
+    DynamicsTerms t;
+    dynamics.nominal(in.q, in.qdot, t);
+    const ActuatedVector u = actuatedPart(test::uniformVector(rng, 50.0));
+    const UnderactuatedTorque out = torqueWithStanceToe(t, StanceToe::Passive, {1e4, 500}, in, u);
+    CHECK(out.tau[0] == 0.0);
+    CHECK(out.tau == torqueWithPassiveToe(t, u).tau);
+    CHECK(stanceToeTorque(t, StanceToe::Passive, {1e4, 500}, in, u) == 0.0);
+  }
+  CHECK(stanceToeFromString("actuated") == StanceToe::Actuated);
+  CHECK_THROWS_WITH(stanceToeFromString("pinned"), Catch::Contains("'pinned'") && Catch::Contains("passive, actuated"));
 }

@@ -22,9 +22,10 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-// A copy of the shipped gains file with one substitution, in a fresh temporary directory.
-std::string editedGainsFile(const std::string& pattern, const std::string& replacement) {
-  const std::string text = readFile(defaultControllerGainsPath());
+// A copy of a shipped gains file with one substitution, in a fresh temporary directory.
+std::string editedGainsFile(const std::string& pattern, const std::string& replacement,
+                            const std::string& source = defaultControllerGainsPath()) {
+  const std::string text = readFile(source);
   const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
   REQUIRE(edited != text);
   const auto dir = std::filesystem::temp_directory_path() / ("biped_gains_" + std::to_string(::getpid()));
@@ -70,6 +71,39 @@ TEST_CASE("Defaults are the paper's gains (Section 4)") {
   CHECK(defaultOf(registry, "iabc", "init_theta") == "0");
   CHECK(defaultOf(registry, "iabc", "derivative") == "truncated");
   CHECK(defaultOf(registry, "iabc", "robust_modification") == "sigma");
+}
+
+TEST_CASE("The actuated-toe gains toe_kp, toe_kd come from stance_toe.toml, per law") {
+  ControllerRegistry registry("controller");
+  registerBuiltinControllers(registry);
+  CHECK(defaultOf(registry, "ctc", "toe_kp") == "10000");
+  CHECK(defaultOf(registry, "ctc", "toe_kd") == "500");
+  for (const std::string name : {"iabc", "backstepping"}) {
+    CHECK(defaultOf(registry, name, "toe_kp") == "140001");
+    CHECK(defaultOf(registry, name, "toe_kd") == "900");
+  }
+  const std::string path = editedGainsFile("kp = 10000 ", "kp = 123 ", defaultStanceToeGainsPath());
+  ControllerRegistry edited("controller");
+  registerBuiltinControllers(edited, defaultControllerGainsPath(), path);
+  CHECK(defaultOf(edited, "ctc", "toe_kp") == "123");
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  CHECK_THROWS_WITH(registry.create("ctc", {{"toe_kp", "-1"}}), Catch::Contains("'toe_kp'"));
+}
+
+TEST_CASE("A defective stance-toe gains file is refused, naming the file and the key") {
+  const auto refused = [](const std::string& pattern, const std::string& replacement, const std::string& why) {
+    const std::string path = editedGainsFile(pattern, replacement, defaultStanceToeGainsPath());
+    ControllerRegistry registry("controller");
+    INFO(why);
+    CHECK_THROWS_WITH(registerBuiltinControllers(registry, defaultControllerGainsPath(), path),
+                      Catch::Contains(path) && Catch::Contains(why));
+    CHECK(registry.entries().empty());
+    std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  };
+  refused("kd = 900 ", "kd = -900 ", "iabc.kd': must be >= 0");
+  refused("kd = 500 ", "kdd = 500 ", "ctc.kdd': unknown key");
+  refused("kp = 140001 ", "kp = \"stiff\" ", "iabc.kp': must be a number");
+  refused("\\[iabc\\]", "[iabcc]", "iabcc': unknown key");
 }
 
 TEST_CASE("Defaults come from the gains file, not from the code") {
