@@ -53,6 +53,7 @@ const std::vector<std::string>& scenarioKeys() {
 }
 
 std::string paperScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/paper.toml"; }
+std::string walkingScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/walking.toml"; }
 
 void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value) {
   auto& sim = s.simulation;

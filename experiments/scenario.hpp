@@ -50,7 +50,8 @@ RobotDescription loadScenarioRobot(const Scenario& s);
 nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::string, std::string>& controller_resolved,
                                       const std::map<std::string, std::string>& gait_resolved);
 
-// The shipped Section 4 scenario.
+// The shipped Section 4 scenario, and the same with the actuated-toe extension that walks.
 std::string paperScenarioPath();
+std::string walkingScenarioPath();
 
 }  // namespace biped

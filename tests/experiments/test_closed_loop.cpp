@@ -1,9 +1,11 @@
 // The closed loop: sampled-data convergence on the nominal plant, tau_0 = 0 at every sample,
 // bounded signals on the paper's scenario, partial results and clear errors, touchdown
-// detection and the stance exchange.
+// detection and the stance exchange; the actuated-toe extension (walking.toml) walks every step.
 #include "experiments/scenario_runner.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 using namespace biped;
 
@@ -23,8 +25,9 @@ const Registries& registries() {
   return r;
 }
 
-ScenarioRun run(const std::vector<std::pair<std::string, std::string>>& settings) {
-  Scenario s = loadScenario(paperScenarioPath());
+ScenarioRun run(const std::vector<std::pair<std::string, std::string>>& settings,
+                const std::string& file = paperScenarioPath()) {
+  Scenario s = loadScenario(file);
   for (const auto& [k, v] : settings) applyScenarioSetting(s, k, v);
   return runScenario(s, registries().controllers, registries().gaits);
 }
@@ -105,19 +108,120 @@ TEST_CASE("walking on the paper's setup: the free stance-toe joint tips the robo
   CHECK(r.records.back().q[0] - r.records.back().q_d[0] > 0.2);  // rotated backwards by > 0.2 rad
 }
 
+TEST_CASE("walking.toml with the paper's passive toe: tau_0 = 0 at every sample, and the moment the toe lacks") {
+  // The same walk as below with only stance_toe switched back: the paper's result, and the ground
+  // moment joint 0 would have needed. At t = 0 the plan is at rest (five vanishing derivatives),
+  // so that moment is the nominal gravity torque about the pivot, G_0 = -m g x_com.
+  const BipedDynamics nominal(loadRobotDescription(defaultRobotPath()), Stance::Right, {0.0, 0.0});
+  Vector9 q_init;
+  q_init << 1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92;
+  DynamicsTerms terms;
+  nominal.nominal(q_init, Vector9::Zero(), terms);
+  for (const char* controller : {"ctc", "iabc", "backstepping"}) {
+    INFO(controller);
+    const ScenarioRun r = run({{"controller", controller}, {"stance_toe", "passive"}, {"sample_period", "0.00025"}},
+                              walkingScenarioPath());
+    CHECK(r.result.status == "no-touchdown");
+    REQUIRE(r.result.records.size() > 3000);
+    for (const auto& s : r.result.records) REQUIRE(s.tau[0] == 0.0);
+    const nlohmann::ordered_json summary = summaryJson(r);
+    CHECK(summary["configuration"]["stance_toe"] == "passive");
+    const double initial = summary["toe_moment_required"]["initial"].get<double>();
+    // IABC's untrained networks add their Gamma_hat to the command at t = 0, and with it M_0l U_l.
+    if (std::string(controller) == "iabc") continue;
+    CHECK(initial == Approx(terms.G[0]).epsilon(1e-6));
+    CHECK(std::abs(initial) == Approx(75.76 * 9.81 * 0.087).epsilon(0.02));  // total mass, x_com of docs/controllers.md
+  }
+}
+
+TEST_CASE("actuated stance toe: q0 follows its reference, where the passive toe tips back by 0.4 rad") {
+  for (const char* controller : {"ctc", "iabc"}) {
+    INFO(controller);
+    // 0.7 s: CTC's swing toe reaches the ground about 27 ms before the planned 0.8 s, and single
+    // support has no touchdown.
+    const auto r = run({{"controller", controller}, {"mode", "single-support"}, {"duration", "0.7"}},
+                       walkingScenarioPath())
+                       .result;
+    REQUIRE(r.status == "ok");
+    CHECK(r.metrics.max_error[0] < 0.01);  // rad; passive: > 0.2
+    const std::size_t moment =
+        std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required") - r.diagnostic_names.begin();
+    REQUIRE(moment < r.diagnostic_names.size());
+    int nonzero = 0;
+    for (const auto& s : r.records) {
+      REQUIRE(s.tau[0] == s.diagnostics[moment]);
+      nonzero += s.tau[0] != 0.0;
+    }
+    CHECK(nonzero == static_cast<int>(r.records.size()));
+  }
+}
+
+// walking.toml (alpha = beta = 1, clamp) with fewer steps to keep the tests short (steady: half,
+// passing and half step; gather: out, together, out, together); the six-step walks are in
+// docs/controllers.md. Touchdowns within 0.05 s (6 % of the 0.8 s step) of the plan, landing
+// within 1 cm of the planned footprint.
+static void checkWalk(const char* gait, int steps) {
+  for (const char* controller : {"ctc", "iabc"}) {
+    INFO(controller << " on " << gait);
+    const std::string n = std::to_string(steps);
+    const ScenarioRun sr = run({{"controller", controller}, {"gait", gait}, {"gait.landing_speed", "0.05"},
+                                {"gait.steps", n}},
+                               walkingScenarioPath());
+    const SimulationResult& r = sr.result;
+    INFO(r.error);
+    REQUIRE(r.status == "ok");
+    CHECK_FALSE(r.fell);
+    CHECK(r.steps_completed == steps);
+    REQUIRE(r.touchdowns.size() == static_cast<std::size_t>(steps));
+    for (const auto& td : r.touchdowns) {
+      INFO("step " << td.step << ": t " << td.t << " s, planned " << td.planned_t << " s");
+      CHECK(std::abs(td.t - td.planned_t) < 0.05);
+      CHECK(std::abs(td.x_world - td.planned_x) < 0.01);
+      CHECK(td.impulse_Ns.allFinite());
+    }
+    // After the first touchdown the reference is the next step's, from the touchdown instant,
+    // and the post-impact state is bounded.
+    const double t1 = r.touchdowns[0].t;
+    const auto after = std::find_if(r.records.begin(), r.records.end(), [&](const SampleRecord& s) { return s.step == 1; });
+    REQUIRE(after != r.records.end());
+    CHECK(after->t == Approx(t1).margin(1e-12));
+    gaits::GaitRegistry gaits("gait");
+    gaits::registerBuiltinGaits(gaits);
+    const auto plan = gaits.create(gait, {{"landing_speed", "0.05"}, {"steps", n}});
+    CHECK((after->q_d - plan->sample(1, after->t - t1).q_d).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK(after->qdot.cwiseAbs().maxCoeff() < 10.0);
+    CHECK(r.metrics.rms_error.tail<8>().maxCoeff() < 0.05);
+  }
+}
+
+TEST_CASE("actuated stance toe: CTC and IABC walk every planned step of steady on the uncertain model") {
+  checkWalk("steady", 3);
+}
+
+TEST_CASE("actuated stance toe: CTC and IABC walk every planned step of gather on the uncertain model") {
+  checkWalk("gather", 4);
+}
+
 TEST_CASE("bad scenario settings are rejected before anything runs") {
   Scenario s = loadScenario(paperScenarioPath());
   CHECK_THROWS_WITH(applyScenarioSetting(s, "alhpa", "1"), Catch::Contains("unknown scenario key 'alhpa'") &&
                                                                Catch::Contains("alpha"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "sample_period", "-1"), Catch::Contains("out of range"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "mode", "run"), Catch::Contains("single-support"));
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "stance_toe", "flat"),
+                    Catch::Contains("'stance_toe'") && Catch::Contains("'flat'") && Catch::Contains("passive, actuated"));
   applyScenarioSetting(s, "controller", "pid");
   CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
                     Catch::Contains("unknown controller 'pid'") && Catch::Contains("iabc"));
   applyScenarioSetting(s, "controller", "ctc");
   applyScenarioSetting(s, "controller.Kp", "1,2,3");
   CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("Kp"));
+  applyScenarioSetting(s, "controller.Kp", "10000,10000,10000,10000,10000,10000,10000,10000");
+  applyScenarioSetting(s, "controller.toe_kd", "-5");
+  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("toe_kd"));
   applyScenarioSetting(s, "controller", "iabc");
+  applyScenarioSetting(s, "gait.landing_speed", "-0.05");
+  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("landing_speed"));
   applyScenarioSetting(s, "gait", "hop");
   CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
                     Catch::Contains("unknown gait 'hop'") && Catch::Contains("steady"));
