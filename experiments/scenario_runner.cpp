@@ -95,12 +95,14 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
     return -1;
   };
   std::array<int, kDof> gamma_hat{}, w_norm{};
+  const int toe_moment = find("toe_moment_required");
   csv << "time,stance,step,pivot_x";
   for (int j = 0; j < kDof; ++j) {
     gamma_hat[j] = find("Gamma_hat" + std::to_string(j));
     w_norm[j] = find("W_norm" + std::to_string(j));
     for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
   }
+  if (toe_moment >= 0) csv << ",toe_moment_required";
   csv << "\n";
   csv.precision(10);
   for (const SampleRecord& s : r.records) {
@@ -110,6 +112,7 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
           << s.gamma[j] << "," << (gamma_hat[j] >= 0 ? s.diagnostics[gamma_hat[j]] : 0.0) << ","
           << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);
     }
+    if (toe_moment >= 0) csv << "," << s.diagnostics[toe_moment];
     csv << "\n";
   }
   const std::string json_path = (fs::path(directory) / "summary.json").string();
