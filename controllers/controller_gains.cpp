@@ -62,8 +62,6 @@ class GainsReader {
   std::string source_;
 };
 
-}  // namespace
-
 toml::table parseGainsFile(const std::string& path) {
   try {
     return toml::parse_file(path);
@@ -71,6 +69,8 @@ toml::table parseGainsFile(const std::string& path) {
     throw GainsFileError(path + ": " + std::string(e.description()));
   }
 }
+
+}  // namespace
 
 ControllerGainDefaults loadControllerGains(const std::string& path, const std::string& stance_toe_path) {
   const toml::table root = parseGainsFile(path);
