@@ -2,6 +2,8 @@
 
 #include "experiments/cli_common.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -65,6 +67,21 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
   j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
   j["stance_toe_angle"] = {{"rms_actual_minus_planned", r.metrics.rms_error[0]},
                            {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
+  // The toe moment the ground must supply for q0 to follow its plan (underactuation.hpp): with a
+  // passive toe what the paper's scenario lacks, with an actuated one tau_0. From the kept samples.
+  j["toe_moment_required"] = nullptr;
+  const auto moment = std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required");
+  if (moment != r.diagnostic_names.end() && !r.records.empty()) {
+    const std::size_t m = static_cast<std::size_t>(moment - r.diagnostic_names.begin());
+    double sum_sq = 0.0, peak = 0.0;
+    for (const SampleRecord& s : r.records) {
+      sum_sq += s.diagnostics[m] * s.diagnostics[m];
+      peak = std::max(peak, std::abs(s.diagnostics[m]));
+    }
+    j["toe_moment_required"] = {{"initial", r.records.front().diagnostics[m]},
+                                {"rms", std::sqrt(sum_sq / r.records.size())},
+                                {"peak_abs", peak}};
+  }
   j["touchdowns"] = nlohmann::ordered_json::array();
   for (const auto& td : r.touchdowns)
     j["touchdowns"].push_back({{"step", td.step},
@@ -96,12 +113,14 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
     return -1;
   };
   std::array<int, kDof> gamma_hat{}, w_norm{};
+  const int toe_moment = find("toe_moment_required");
   csv << "time,stance,step,pivot_x";
   for (int j = 0; j < kDof; ++j) {
     gamma_hat[j] = find("Gamma_hat" + std::to_string(j));
     w_norm[j] = find("W_norm" + std::to_string(j));
     for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
   }
+  if (toe_moment >= 0) csv << ",toe_moment_required";
   csv << "\n";
   csv.precision(10);
   for (const SampleRecord& s : r.records) {
@@ -111,6 +130,7 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
           << s.gamma[j] << "," << (gamma_hat[j] >= 0 ? s.diagnostics[gamma_hat[j]] : 0.0) << ","
           << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);
     }
+    if (toe_moment >= 0) csv << "," << s.diagnostics[toe_moment];
     csv << "\n";
   }
   const std::string json_path = (fs::path(directory) / "summary.json").string();
