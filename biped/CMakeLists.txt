@@ -10,6 +10,9 @@ add_library(biped_model
   simbody_biped.cpp
   actual_plant_force.cpp
   impact_map.cpp
+  plant_backend.cpp
+  simbody_plant.cpp
+  closed_form_plant.cpp
 )
 target_include_directories(biped_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_model PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -80,6 +80,31 @@ Vector9 BipedDynamics::disturbance(double t) const {
   return d;
 }
 
+ActualInstant BipedDynamics::actualInstant(double t) const {
+  ActualInstant a;
+  a.t = t;
+  a.masses = actualMasses(t);
+  a.disturbance_Nm = disturbance(t);
+  return a;
+}
+
+void BipedDynamics::throwIndefinite(double t, const Matrix9& m_bar) const {
+  const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(m_bar, Eigen::EigenvaluesOnly).eigenvalues()[0];
+  std::ostringstream os;
+  os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue " << lowest
+     << " kg m^2, alpha = " << levels_.alpha << ")";
+  throw UnphysicalModelError(os.str());
+}
+
+void BipedDynamics::actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot,
+                                       const Vector9& tau, Vector9& qdd) const {
+  DynamicsTerms act;
+  computeChainDynamics(chain_, at.masses.kg, robot_.gravity_mps2, q, qdot, act);
+  const Eigen::LLT<Matrix9> llt(act.M);
+  if (llt.info() != Eigen::Success) throwIndefinite(at.t, act.M);
+  qdd = llt.solve(tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm);
+}
+
 void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau,
                                 UncertaintyTerms& out) const {
   DynamicsTerms nom, act;
@@ -89,13 +114,7 @@ void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot,
   const Vector9 residual = tau - nom.C - nom.G - nom.F;
   const Vector9 e = disturbance(t) + (act.C - nom.C) + (act.G - nom.G) + (act.F - nom.F);
   const Eigen::LLT<Matrix9> llt(act.M);
-  if (llt.info() != Eigen::Success) {
-    const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(act.M, Eigen::EigenvaluesOnly).eigenvalues()[0];
-    std::ostringstream os;
-    os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue "
-       << lowest << " kg m^2, alpha = " << levels_.alpha << ")";
-    throw UnphysicalModelError(os.str());
-  }
+  if (llt.info() != Eigen::Success) throwIndefinite(t, act.M);
   out.qdd_actual = llt.solve(residual - e);
   out.Pi.noalias() = (act.M - nom.M) * out.qdd_actual;
   out.Pi += e;

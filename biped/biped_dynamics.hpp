@@ -35,6 +35,14 @@ struct ActualMasses {
   std::uint16_t clamped_mask = 0;  // bit p set: chain link p was clamped to the floor
 };
 
+// What of the actual plant depends on time alone, at one instant: an integrator evaluates it
+// once per distinct stage time and reuses it (RK4's two midpoint stages share one).
+struct ActualInstant {
+  double t = 0.0;
+  ActualMasses masses;
+  Vector9 disturbance_Nm = Vector9::Zero();  // beta * tau_d(t), chain joints
+};
+
 // Pi = Mbar qdd_a + Cbar + Gbar + Fbar + tau_d - (M qdd_a + C + G + F) evaluated at the actual
 // acceleration qdd_a, i.e. exactly the term that turns the nominal equation into the actual one.
 struct UncertaintyTerms {
@@ -62,6 +70,12 @@ class BipedDynamics {
   ActualMasses actualMasses(double t) const;
   void actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
   Vector9 disturbance(double t) const;  // beta * tau_d(t), chain joints
+  // Throws UnphysicalModelError per the mass policy, like actualMasses.
+  ActualInstant actualInstant(double t) const;
+  // The plant alone: qdd of Mbar qdd = tau - Cbar - Gbar - Fbar - tau_d (no nominal terms, for
+  // integrators). Throws UnphysicalModelError when Mbar is not positive definite.
+  void actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot, const Vector9& tau,
+                          Vector9& qdd) const;
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
   void uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau, UncertaintyTerms& out) const;
@@ -73,6 +87,8 @@ class BipedDynamics {
  private:
   Vector9 friction(const FrictionCoefficients& fc, const Vector9& qdot) const;
   FrictionCoefficients actualFriction() const;
+  // Throws UnphysicalModelError naming t and Mbar's smallest eigenvalue.
+  [[noreturn]] void throwIndefinite(double t, const Matrix9& m_bar) const;
 
   RobotDescription robot_;
   ChainModel chain_;

@@ -1,7 +1,6 @@
 #include "experiments/closed_loop.hpp"
 
 #include "biped/impact_map.hpp"
-#include "biped/simbody_biped.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -33,16 +32,6 @@ std::string at(double t) {
   os << " at t = " << t << " s";
   return os.str();
 }
-
-// One stance's plant: its Simbody tree and an integrator on it.
-struct StancePlant {
-  StancePlant(const RobotDescription& robot, Stance stance, UncertaintyLevels levels, double accuracy)
-      : model(robot, stance, levels), integrator(model.system()) {
-    integrator.setAccuracy(accuracy);
-  }
-  SimbodyBiped model;
-  SimTK::RungeKuttaMersonIntegrator integrator;
-};
 
 // Running sums for the summary metrics, so sweeps need not keep the samples.
 struct MetricsAccumulator {
@@ -83,20 +72,19 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
                           : walk                  ? gait.duration() + settings.touchdown_grace_s
                                                   : gait.stepDuration(0);
 
-  // Both stances' trees are built up front; a stance exchange switches between them.
-  StancePlant right(robot, Stance::Right, levels, settings.integrator_accuracy);
-  StancePlant left(robot, Stance::Left, levels, settings.integrator_accuracy);
-  auto plantFor = [&](Stance s) -> StancePlant& { return s == Stance::Right ? right : left; };
+  PlantOptions plant_options;
+  plant_options.simbody_accuracy = settings.integrator_accuracy;
+  plant_options.closed_form_substeps = settings.plant_substeps;
+  const std::unique_ptr<PlantBackend> plant = makePlant(settings.plant, robot, levels, plant_options);
 
   int step = 0;
   double step_start = 0.0;
   Point2 pivot_world = gait.pivot(0);
-  StancePlant* plant = &plantFor(gait.stance(0));
   {
     const gaits::GaitSample start = gait.sample(0, 0.0);
-    plant->integrator.initialize(plant->model.makeState(start.q_d, start.qdot_d, 0.0));
+    plant->setState(gait.stance(0), start.q_d, start.qdot_d, 0.0);
   }
-  controller.reset(NominalModel(plant->model.dynamics()), true);
+  controller.reset(NominalModel(plant->dynamics()), true);
   result.diagnostic_names = controller.diagnosticNames();
   std::vector<double> diagnostics(result.diagnostic_names.size(), 0.0);
   // Where the observer's estimates are among the diagnostics, for RMS(Gamma - Gamma_hat).
@@ -114,12 +102,11 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   try {
     for (;; ++k) {
       t = k * h;
-      const SimTK::State& s = plant->integrator.getState();
       in.t = t;
       in.dt = result.samples == 0 ? 0.0 : h;  // time since the controller's previous sample
-      in.q = SimbodyBiped::q(s);
-      in.qdot = SimbodyBiped::qdot(s);
-      const BipedDynamics& dyn = plant->model.dynamics();
+      in.q = plant->q();
+      in.qdot = plant->qdot();
+      const BipedDynamics& dyn = plant->dynamics();
 
       if (!in.q.allFinite() || !in.qdot.allFinite()) throw RunStopped("state is not finite" + at(t));
       int fastest = 0;
@@ -156,9 +143,8 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           pivot_world = Point2(td.x_world, 0.0);
           ++step;
           step_start = t;
-          plant = &plantFor(gait.stance(step));
-          plant->integrator.initialize(plant->model.makeState(q_new, qdot_new, t));
-          controller.reset(NominalModel(plant->model.dynamics()), false);
+          plant->setState(gait.stance(step), q_new, qdot_new, t);
+          controller.reset(NominalModel(plant->dynamics()), false);
           --k;  // redo this sample on the new stance
           continue;
         }
@@ -224,27 +210,14 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
 
       if (t + 0.5 * h >= end_time) break;
       // Zero-order hold: tau is held over [t, t + h].
-      plant->model.setTorque(plant->integrator.updAdvancedState(), tau);
-      plant->integrator.reinitialize(SimTK::Stage::Dynamics, false);
-      const double t_next = (k + 1) * h;
-      // advanceLimit = t_next: the integrator must not step past the sample and interpolate back,
-      // or the next torque would be applied to a state beyond t_next.
-      while (plant->integrator.getTime() < t_next) {
-        SimTK::Integrator::SuccessfulStepStatus status;
-        try {
-          status = plant->integrator.stepTo(t_next, t_next);
-        } catch (const std::exception& e) {
-          const std::string why = plant->model.lastPlantError();
-          if (!why.empty()) throw UnphysicalModelError(why);
-          throw;
-        }
-        if (status == SimTK::Integrator::EndOfSimulation || status == SimTK::Integrator::InvalidSuccessfulStepStatus)
-          throw RunStopped("the integrator stopped" + at(plant->integrator.getTime()));
-      }
+      plant->advance(tau, (k + 1) * h);
     }
   } catch (const UnphysicalModelError& e) {
     result.status = "error";
     result.error = std::string("unphysical actual model: ") + e.what();
+  } catch (const PlantStopped& e) {
+    result.status = "error";
+    result.error = e.what();
   } catch (const RunStopped& e) {
     result.status = "error";
     result.error = e.what();

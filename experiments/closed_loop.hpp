@@ -1,4 +1,5 @@
-// The closed loop: the actual plant (Simbody with ActualPlantForce), a gait, and a controller
+// The closed loop: the actual plant (biped/plant_backend.hpp: Simbody with ActualPlantForce, or
+// the closed form with fixed-step RK4), a gait, and a controller
 // sampled with a zero-order hold, over several steps with touchdown, impact and stance exchange.
 //
 // Per control sample at t_k: read the measured state, check it (finite, speeds bounded, no
@@ -13,6 +14,7 @@
 #pragma once
 
 #include "biped/biped_dynamics.hpp"
+#include "biped/plant_backend.hpp"
 #include "biped/robot_description.hpp"
 #include "controllers/controller.hpp"
 #include "gaits/gait.hpp"
@@ -27,7 +29,9 @@ struct SimulationSettings {
   enum class Mode { Walk, SingleSupport };
   Mode mode = Mode::Walk;
   double sample_period_s = 2.5e-4;     // controller period (zero-order hold)
-  double integrator_accuracy = 1e-7;   // Simbody RK-Merson, relative, within each sample
+  PlantKind plant = PlantKind::Simbody;
+  double integrator_accuracy = 1e-7;   // plant simbody: RK-Merson, relative, within each sample
+  int plant_substeps = 1;              // plant closed-form: RK4 steps per sample
   double duration_s = -1.0;            // < 0: the gait's duration plus touchdown grace
   double max_joint_speed_radps = 50.0; // beyond: the run stops with an error
   double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan

@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -47,7 +48,7 @@ std::string tomlValueAsText(const toml::node& n, const std::string& where) {
 
 const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
-      "robot", "alpha", "beta", "mass_policy", "mass_floor", "mode", "sample_period", "integrator_accuracy",
+      "robot", "alpha", "beta", "mass_policy", "mass_floor", "mode", "sample_period", "plant", "integrator_accuracy", "plant_substeps",
       "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "seed"};
   return keys;
 }
@@ -88,6 +89,16 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     }
   } else if (key == "sample_period") {
     sim.sample_period_s = number(key, value, 1e-6, 0.05);
+  } else if (key == "plant") {
+    try {
+      sim.plant = plantKindFromString(value);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError("scenario key 'plant': " + std::string(e.what()));
+    }
+  } else if (key == "plant_substeps") {
+    const double n = number(key, value, 1, 1e4);
+    if (n != std::floor(n)) throw ScenarioError("scenario key 'plant_substeps' = " + value + " is not an integer");
+    sim.plant_substeps = static_cast<int>(n);
   } else if (key == "integrator_accuracy") {
     sim.integrator_accuracy = number(key, value, 1e-14, 1e-2);
   } else if (key == "duration") {
@@ -176,8 +187,13 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["mass_floor"] = robot.mass_floor_kg;
   j["mode"] = toString(s.simulation.mode);
   j["sample_period"] = s.simulation.sample_period_s;
-  j["integrator"] = "Simbody RungeKuttaMerson, error-controlled within each sample";
+  j["plant"] = toString(s.simulation.plant);
+  // Both backends' settings are echoed; "integrator" says which one applied.
+  j["integrator"] = s.simulation.plant == PlantKind::Simbody
+                        ? "Simbody RungeKuttaMerson, error-controlled within each sample (integrator_accuracy)"
+                        : "classic RK4 of the closed-form actual dynamics, plant_substeps fixed steps per sample";
   j["integrator_accuracy"] = s.simulation.integrator_accuracy;
+  j["plant_substeps"] = s.simulation.plant_substeps;
   j["duration"] = s.simulation.duration_s;
   j["max_joint_speed"] = s.simulation.max_joint_speed_radps;
   j["touchdown_grace"] = s.simulation.touchdown_grace_s;
