@@ -11,10 +11,13 @@ namespace biped {
 BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
     : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
   friction_actual_ = actualFriction();
+  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
 }
 
 void BipedDynamics::setStance(Stance stance) {
-  if (stance != chain_.stance) chain_ = buildChainModel(robot_, stance);
+  if (stance == chain_.stance) return;
+  chain_ = buildChainModel(robot_, stance);
+  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
 }
 
 FrictionCoefficients BipedDynamics::actualFriction() const {
@@ -32,13 +35,16 @@ Vector9 BipedDynamics::friction(const FrictionCoefficients& fc, const Vector9& q
   Vector9 f;
   for (int j = 0; j < kDof; ++j) {
     const int pj = chain_.physical_joint[j];
-    f[j] = fc.viscous_Nms[pj] * qdot[j] + fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+    // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant
+    // evaluation's transcendental functions.
+    const double coulomb = fc.coulomb_Nm[pj] == 0.0 ? 0.0 : fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+    f[j] = fc.viscous_Nms[pj] * qdot[j] + coulomb;
   }
   return f;
 }
 
 void BipedDynamics::nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
-  computeChainDynamics(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q, qdot, out);
+  computeChainDynamics(chain_, nominal_distribution_, robot_.gravity_mps2, q, qdot, out);
   out.F = friction(robot_.friction_nominal, qdot);
 }
 
@@ -84,6 +90,7 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
   ActualInstant a;
   a.t = t;
   a.masses = actualMasses(t);
+  a.distribution = massDistribution(chain_, a.masses.kg);
   a.disturbance_Nm = disturbance(t);
   return a;
 }
@@ -99,7 +106,7 @@ void BipedDynamics::throwIndefinite(double t, const Matrix9& m_bar) const {
 void BipedDynamics::actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot,
                                        const Vector9& tau, Vector9& qdd) const {
   DynamicsTerms act;
-  computeChainDynamics(chain_, at.masses.kg, robot_.gravity_mps2, q, qdot, act);
+  computeChainDynamics(chain_, at.distribution, robot_.gravity_mps2, q, qdot, act);
   const Eigen::LLT<Matrix9> llt(act.M);
   if (llt.info() != Eigen::Success) throwIndefinite(at.t, act.M);
   qdd = llt.solve(tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm);
@@ -116,7 +123,8 @@ void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot,
   const Eigen::LLT<Matrix9> llt(act.M);
   if (llt.info() != Eigen::Success) throwIndefinite(t, act.M);
   out.qdd_actual = llt.solve(residual - e);
-  out.Pi.noalias() = (act.M - nom.M) * out.qdd_actual;
+  const Matrix9 m_difference = act.M - nom.M;
+  out.Pi = m_difference.lazyProduct(out.qdd_actual);
   out.Pi += e;
   out.Gamma = -nom.M.llt().solve(out.Pi);
 }

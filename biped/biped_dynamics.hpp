@@ -40,6 +40,7 @@ struct ActualMasses {
 struct ActualInstant {
   double t = 0.0;
   ActualMasses masses;
+  MassDistribution distribution;             // of masses.kg
   Vector9 disturbance_Nm = Vector9::Zero();  // beta * tau_d(t), chain joints
 };
 
@@ -94,6 +95,7 @@ class BipedDynamics {
   ChainModel chain_;
   UncertaintyLevels levels_;
   FrictionCoefficients friction_actual_;  // at level alpha
+  MassDistribution nominal_distribution_;  // of chain_'s nominal masses
 };
 
 }  // namespace biped

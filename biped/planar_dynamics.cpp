@@ -1,45 +1,71 @@
 #include "biped/planar_dynamics.hpp"
 
+#include <cmath>
+
 namespace biped {
+
+// The products below are 9x9: Eigen's blocked GEMM/GEMV kernels (its default above
+// 20 = rows + cols + depth) cost more than the arithmetic, so every product is a lazyProduct
+// (coefficient-wise, inlined, docs/performance.md) into an evaluated temporary.
 
 namespace {
 
-// M in absolute angles; also returns cos/sin of phi for reuse.
-void massMatrixAbsolute(const ChainModel& chain, const Vector9& masses_kg, const Vector9& phi, Matrix9& K,
-                        Matrix9& m_phi, Vector9& cs, Vector9& sn) {
-  cs = phi.array().cos();
-  sn = phi.array().sin();
-  K.noalias() = chain.com_coeff.transpose() * masses_kg.asDiagonal() * chain.com_coeff;
-  // cos(phi_j - phi_k) = c_j c_k + s_j s_k
-  m_phi = K.cwiseProduct(cs * cs.transpose() + sn * sn.transpose());
+// cos and sin of the absolute angles phi = A q + b.
+void absoluteAngleTrig(const Vector9& q, Vector9& cs, Vector9& sn) {
+  const Vector9 phi = angleMap().lazyProduct(q) + angleOffset();
+  for (int k = 0; k < kDof; ++k) {
+    cs[k] = std::cos(phi[k]);
+    sn[k] = std::sin(phi[k]);
+  }
+}
+
+// M in absolute angles: K o cos(phi_j - phi_k) + diag(I), with cos(phi_j - phi_k) = c_j c_k + s_j s_k.
+void massMatrixAbsolute(const ChainModel& chain, const Matrix9& K, const Vector9& cs, const Vector9& sn, Matrix9& m_phi) {
+  m_phi = K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
   m_phi.diagonal() += chain.inertia_kgm2;
 }
 
 }  // namespace
 
-void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
+MassDistribution massDistribution(const ChainModel& chain, const Vector9& masses_kg) {
+  MassDistribution md;
+  const Matrix9 weighted = masses_kg.asDiagonal() * chain.com_coeff;
+  md.K = chain.com_coeff.transpose().lazyProduct(weighted);
+  md.h = chain.com_coeff.transpose().lazyProduct(masses_kg);
+  return md;
+}
+
+void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
                           const Vector9& q, const Vector9& qdot, DynamicsTerms& out) {
   const Matrix9& a = angleMap();
-  const Vector9 phi = a * q + angleOffset();
-  const Vector9 w = a * qdot;
-  Matrix9 K, m_phi;
   Vector9 cs, sn;
-  massMatrixAbsolute(chain, masses_kg, phi, K, m_phi, cs, sn);
-  out.M.noalias() = a.transpose() * m_phi * a;
-  // sin(phi_j - phi_k) = s_j c_k - c_j s_k
+  absoluteAngleTrig(q, cs, sn);
+  const Vector9 w = a.lazyProduct(qdot);
+  Matrix9 m_phi;
+  massMatrixAbsolute(chain, masses.K, cs, sn, m_phi);
+  const Matrix9 m_phi_a = m_phi.lazyProduct(a);
+  out.M = a.transpose().lazyProduct(m_phi_a);
+  // C_phi_j = sum_k K_jk sin(phi_j - phi_k) w_k^2, sin(phi_j - phi_k) = s_j c_k - c_j s_k.
   const Vector9 w2 = w.cwiseProduct(w);
-  const Vector9 c_phi = sn.cwiseProduct(K * cs.cwiseProduct(w2)) - cs.cwiseProduct(K * sn.cwiseProduct(w2));
-  out.C.noalias() = a.transpose() * c_phi;
-  const Vector9 h = chain.com_coeff.transpose() * masses_kg;
-  out.G.noalias() = a.transpose() * (gravity_mps2 * h.cwiseProduct(cs));
+  const Vector9 kc = masses.K.lazyProduct(cs.cwiseProduct(w2));
+  const Vector9 ks = masses.K.lazyProduct(sn.cwiseProduct(w2));
+  const Vector9 c_phi = sn.cwiseProduct(kc) - cs.cwiseProduct(ks);
+  out.C = a.transpose().lazyProduct(c_phi);
+  const Vector9 g_phi = gravity_mps2 * masses.h.cwiseProduct(cs);
+  out.G = a.transpose().lazyProduct(g_phi);
+}
+
+void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
+                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out) {
+  computeChainDynamics(chain, massDistribution(chain, masses_kg), gravity_mps2, q, qdot, out);
 }
 
 double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot) {
-  const Vector9 phi = absoluteAngles(q);
-  const Vector9 w = angleMap() * qdot;
-  Matrix9 K, m_phi;
   Vector9 cs, sn;
-  massMatrixAbsolute(chain, masses_kg, phi, K, m_phi, cs, sn);
+  absoluteAngleTrig(q, cs, sn);
+  const Vector9 w = angleMap() * qdot;
+  Matrix9 m_phi;
+  massMatrixAbsolute(chain, massDistribution(chain, masses_kg).K, cs, sn, m_phi);
   return 0.5 * w.dot(m_phi * w);
 }
 

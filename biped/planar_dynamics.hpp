@@ -29,7 +29,19 @@ struct DynamicsTerms {
   Vector9 F = Vector9::Zero();
 };
 
-// Fills M, C and G (not F) of the chain with the given masses (chain order, kg).
+// What of the closed form depends on the masses alone: K = Ccom^T diag(m) Ccom and the gravity
+// weights h = Ccom^T m. Constant for the nominal model, and shared by every evaluation at one
+// instant of the actual one, so it is computed once and passed in.
+struct MassDistribution {
+  Matrix9 K = Matrix9::Zero();
+  Vector9 h = Vector9::Zero();
+};
+MassDistribution massDistribution(const ChainModel& chain, const Vector9& masses_kg);
+
+// Fills M, C and G (not F) of the chain with the given mass distribution.
+void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
+                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
+// The same with the masses (chain order, kg).
 void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
                           const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
 

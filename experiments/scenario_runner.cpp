@@ -7,20 +7,28 @@
 
 namespace biped {
 
-ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
-                        const gaits::GaitRegistry& gaits) {
-  const RobotDescription robot = loadScenarioRobot(scenario);
+PreparedScenario prepareScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                 const gaits::GaitRegistry& gaits) {
+  PreparedScenario p;
+  p.robot = loadScenarioRobot(scenario);
   // The scenario's seed feeds a controller's own `seed` unless that is set explicitly.
   std::map<std::string, std::string> controller_overrides = scenario.controller_parameters;
   for (const auto& spec : controllers.find(scenario.controller).parameters)
     if (spec.name == "seed" && !controller_overrides.count("seed")) controller_overrides["seed"] = std::to_string(scenario.seed);
   const ParameterSet controller_parameters = controllers.resolve(scenario.controller, controller_overrides);
   const ParameterSet gait_parameters = gaits.resolve(scenario.gait, scenario.gait_parameters);
-  const std::unique_ptr<gaits::Gait> gait = gaits.find(scenario.gait).make(gait_parameters);
-  const std::unique_ptr<Controller> controller = controllers.find(scenario.controller).make(controller_parameters);
+  p.gait = gaits.find(scenario.gait).make(gait_parameters);
+  p.controller = controllers.find(scenario.controller).make(controller_parameters);
+  p.configuration = scenarioToJson(scenario, controller_parameters.asText(), gait_parameters.asText());
+  return p;
+}
+
+ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                        const gaits::GaitRegistry& gaits) {
+  const PreparedScenario p = prepareScenario(scenario, controllers, gaits);
   ScenarioRun run;
-  run.configuration = scenarioToJson(scenario, controller_parameters.asText(), gait_parameters.asText());
-  run.result = simulateClosedLoop(robot, scenario.levels, *gait, *controller, scenario.simulation);
+  run.configuration = p.configuration;
+  run.result = simulateClosedLoop(p.robot, scenario.levels, *p.gait, *p.controller, scenario.simulation);
   return run;
 }
 

@@ -16,7 +16,18 @@ struct ScenarioRun {
   nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
 };
 
+// What a run is made of, built through the registries; runScenario runs it once, a benchmark
+// many times (simulateClosedLoop resets the controller).
+struct PreparedScenario {
+  RobotDescription robot;
+  std::unique_ptr<gaits::Gait> gait;
+  std::unique_ptr<Controller> controller;
+  nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
+};
+
 // Bad names or parameters throw (ParameterError, std::invalid_argument) before anything runs.
+PreparedScenario prepareScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                 const gaits::GaitRegistry& gaits);
 ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
                         const gaits::GaitRegistry& gaits);
 

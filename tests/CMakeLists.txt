@@ -26,6 +26,8 @@ biped_test(test_biped
 find_package(benchmark REQUIRED)
 add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
 target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
+add_executable(bench_closed_loop benchmarks/bench_closed_loop.cpp)
+target_link_libraries(bench_closed_loop PRIVATE biped_experiments benchmark::benchmark)
 
 add_subdirectory(gaits)
 add_subdirectory(controllers)
