@@ -20,6 +20,8 @@ biped_test(test_biped
   biped/test_energy.cpp
   biped/test_actual_plant.cpp
   biped/test_impact_map.cpp
+  biped/test_closed_form_plant.cpp
+  support/allocation_counter.cpp
 )
 
 # Benchmarks: built with the project, run by scripts/bench.sh, never by ctest (no timed tests).

@@ -122,3 +122,37 @@ TEST_CASE("bad scenario settings are rejected before anything runs") {
   CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
                     Catch::Contains("unknown gait 'hop'") && Catch::Contains("steady"));
 }
+
+TEST_CASE("the closed-form plant gives the Simbody plant's metrics on the paper's scenario, IABC") {
+  const auto simbody = run({{"mode", "single-support"}});
+  const auto closed_form = run({{"mode", "single-support"}, {"plant", "closed-form"}});
+  REQUIRE(simbody.result.status == "ok");
+  REQUIRE(closed_form.result.status == "ok");
+  CHECK(closed_form.configuration["plant"] == "closed-form");
+  CHECK(simbody.configuration["plant"] == "simbody");
+  CHECK(closed_form.result.samples == simbody.result.samples);
+  CHECK(closed_form.result.clamped_links_mask == simbody.result.clamped_links_mask);
+  const JointMetrics& a = simbody.result.metrics;
+  const JointMetrics& b = closed_form.result.metrics;
+  auto relative = [](const Vector9& x, const Vector9& y) { return (x - y).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff(); };
+  INFO("relative differences: rms error " << relative(b.rms_error, a.rms_error) << ", max error "
+                                          << relative(b.max_error, a.max_error) << ", peak torque "
+                                          << relative(b.peak_torque, a.peak_torque) << ", rms gamma error "
+                                          << relative(b.rms_gamma_error, a.rms_gamma_error));
+  CHECK(relative(b.rms_error, a.rms_error) < 1e-6);
+  CHECK(relative(b.max_error, a.max_error) < 1e-6);
+  CHECK(relative(b.peak_torque, a.peak_torque) < 1e-6);
+  CHECK(relative(b.rms_gamma_error, a.rms_gamma_error) < 1e-6);
+}
+
+TEST_CASE("plant settings are checked and echoed") {
+  Scenario s = loadScenario(paperScenarioPath());
+  CHECK(s.simulation.plant == PlantKind::Simbody);  // the default: the robot is a Simbody tree
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "plant", "ode45"),
+                    Catch::Contains("'plant'") && Catch::Contains("simbody") && Catch::Contains("closed-form"));
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "plant_substeps", "0"), Catch::Contains("out of range"));
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "plant_substeps", "1.5"), Catch::Contains("not an integer"));
+  applyScenarioSetting(s, "plant_substeps", "3");
+  CHECK(s.simulation.plant_substeps == 3);
+  CHECK(scenarioToJson(s, {}, {})["plant_substeps"] == 3);
+}

@@ -1,0 +1,143 @@
+// The closed-form RK4 plant against the Simbody plant (same plant equation, both stances, actual
+// masses and disturbance), its fourth-order convergence in the substeps, the same unphysical-model
+// errors, and no heap allocation per advance.
+#include "biped/closed_form_plant.hpp"
+#include "biped/simbody_plant.hpp"
+#include "fixtures.hpp"
+#include "support/allocation_counter.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+using namespace biped;
+
+namespace {
+
+RobotDescription clampedRobot() {
+  RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  robot.mass_policy = MassPolicy::Clamp;  // as the paper's scenario
+  return robot;
+}
+
+struct Sample {
+  Vector9 q, qdot;
+};
+
+// A computed-torque hold of the start posture on the nominal model (100 rad/s, critically
+// damped: CTC's gains) plus a 3 Hz ripple of the target, tau_0 = 0, each plant driven by its own state every 0.25 ms
+// as the closed loop drives it. The actual plant differs from the nominal one, so it moves.
+std::vector<Sample> drive(PlantBackend& plant, Stance stance, double t0, double duration) {
+  const double h = 2.5e-4;
+  const Vector9 q_hold = test::paperInitialQ();
+  plant.setState(stance, q_hold, Vector9::Constant(0.2), t0);
+  std::vector<Sample> out;
+  const int n = static_cast<int>(std::lround(duration / h));
+  for (int k = 0; k < n; ++k) {
+    const double t = t0 + k * h;
+    Vector9 target = q_hold;
+    for (int j = 1; j < kDof; ++j) target[j] += 0.1 * std::sin(2 * M_PI * 3.0 * t + j);
+    DynamicsTerms n;
+    plant.dynamics().nominal(plant.q(), plant.qdot(), n);
+    Vector9 qdd = -1e4 * (plant.q() - target) - 200.0 * plant.qdot();
+    // The free joint's acceleration that tau_0 = 0 implies (row 0 of the nominal model), so the
+    // actuated torques do not fight it.
+    const Vector9 bias = n.C + n.G + n.F;
+    qdd[0] = -(n.M.row(0).tail<8>().dot(qdd.tail<8>()) + bias[0]) / n.M(0, 0);
+    Vector9 tau = n.M * qdd + bias;
+    tau[0] = 0.0;
+    plant.advance(tau, t0 + (k + 1) * h);
+    out.push_back({plant.q(), plant.qdot()});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the closed-form RK4 plant follows the Simbody plant on a driven run, both stances") {
+  const RobotDescription robot = clampedRobot();
+  for (Stance stance : {Stance::Right, Stance::Left}) {
+    INFO(toString(stance));
+    SimbodyPlant reference(robot, {1.0, 1.0}, 1e-10);
+    ClosedFormRk4Plant closed_form(robot, {1.0, 1.0}, 1);
+    // From t = 0.3 s, where Table 1's m1 and m3 are both near their nominal values (the clamp
+    // at the start is crossed by the closed-loop comparison, tests/experiments).
+    const auto a = drive(reference, stance, 0.3, 0.2);
+    const auto b = drive(closed_form, stance, 0.3, 0.2);
+    double q_error = 0, qdot_error = 0, motion = 0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      q_error = std::max(q_error, (a[k].q - b[k].q).cwiseAbs().maxCoeff());
+      qdot_error = std::max(qdot_error, (a[k].qdot - b[k].qdot).cwiseAbs().maxCoeff());
+      motion = std::max(motion, (a[k].q - test::paperInitialQ()).cwiseAbs().maxCoeff());
+    }
+    INFO("max |q error| " << q_error << " rad, max |qdot error| " << qdot_error << " rad/s, motion " << motion);
+    CHECK(motion > 0.05);  // the run really moves
+    CHECK(q_error < 1e-8);
+    CHECK(qdot_error < 1e-6);
+  }
+}
+
+TEST_CASE("the closed-form plant converges at fourth order in its substeps") {
+  const RobotDescription robot = clampedRobot();
+  Vector9 tau = Vector9::Constant(8.0);
+  tau[0] = 0.0;
+  // One interval of 2 ms (away from the clamp), long enough that the error is far above round-off.
+  auto endState = [&](int substeps) {
+    ClosedFormRk4Plant plant(robot, {1.0, 1.0}, substeps);
+    plant.setState(Stance::Left, test::paperInitialQ(), Vector9::Constant(-0.5), 0.1);
+    plant.advance(tau, 0.102);
+    Vector9 x = plant.q();
+    return std::make_pair(x, plant.qdot());
+  };
+  const auto exact = endState(256);
+  std::vector<double> errors;
+  for (int n : {2, 4, 8, 16}) {
+    const auto s = endState(n);
+    errors.push_back(std::max((s.first - exact.first).cwiseAbs().maxCoeff(), 1e-3 * (s.second - exact.second).cwiseAbs().maxCoeff()));
+  }
+  for (std::size_t i = 0; i + 1 < errors.size(); ++i) {
+    const double ratio = errors[i] / errors[i + 1];
+    INFO("error at " << (2 << i) << " substeps " << errors[i] << ", ratio to twice as many " << ratio);
+    CHECK(ratio > 12.0);  // 2^4 = 16
+    CHECK(ratio < 20.0);
+  }
+}
+
+TEST_CASE("both plants stop with the same unphysical-model error") {
+  RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  robot.mass_policy = MassPolicy::Error;  // m1 = 1.6 cos t < 0 from pi/2 s on
+  SimbodyPlant simbody(robot, {1.0, 1.0}, 1e-7);
+  ClosedFormRk4Plant closed_form(robot, {1.0, 1.0}, 1);
+  std::string messages[2];
+  int i = 0;
+  for (PlantBackend* plant : {static_cast<PlantBackend*>(&simbody), static_cast<PlantBackend*>(&closed_form)}) {
+    plant->setState(Stance::Right, test::paperInitialQ(), Vector9::Zero(), 1.0);
+    try {
+      plant->advance(Vector9::Zero(), 2.0);
+    } catch (const UnphysicalModelError& e) {
+      messages[i] = e.what();
+    }
+    ++i;
+  }
+  CHECK_THAT(messages[0], Catch::Contains("right_toe") && Catch::Contains("negative"));
+  CHECK_THAT(messages[1], Catch::Contains("right_toe") && Catch::Contains("negative"));
+  CHECK_THROWS_WITH(ClosedFormRk4Plant(robot, {1.0, 1.0}, 0), Catch::Contains("substeps") && Catch::Contains(">= 1"));
+  CHECK_THROWS_WITH(plantKindFromString("ode45"), Catch::Contains("simbody") && Catch::Contains("closed-form"));
+}
+
+TEST_CASE("the closed-form plant allocates nothing per advance or stance exchange") {
+  ClosedFormRk4Plant plant(clampedRobot(), {1.0, 1.0}, 2);
+  Vector9 tau = Vector9::Constant(3.0);
+  // Warm-up on both stances: muParser compiles an expression at its first evaluation.
+  plant.setState(Stance::Left, test::paperInitialQ(), Vector9::Zero(), 0.0);
+  plant.advance(tau, 2.5e-4);
+  plant.setState(Stance::Right, test::paperInitialQ(), Vector9::Zero(), 0.0);
+  plant.advance(tau, 2.5e-4);
+  const long before = test::heapAllocations();
+  for (int k = 1; k < 200; ++k) plant.advance(tau, (k + 1) * 2.5e-4);
+  plant.setState(Stance::Left, plant.q(), plant.qdot(), plant.time());
+  for (int k = 200; k < 210; ++k) plant.advance(tau, (k + 1) * 2.5e-4);
+  CHECK(test::heapAllocations() - before == 0);
+  CHECK(plant.q().allFinite());
+}
