@@ -95,6 +95,8 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       if (result.diagnostic_names[i] == "Gamma_hat" + std::to_string(j)) gamma_hat_index[j] = static_cast<int>(i);
 
   MetricsAccumulator metrics;
+  // One allocation up front rather than a growing vector copied and paged in during the run.
+  if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
   ControlInput in;
   UncertaintyTerms uncertainty;
   long k = 0;
