@@ -11,10 +11,13 @@ namespace biped {
 BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
     : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
   friction_actual_ = actualFriction();
+  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
 }
 
 void BipedDynamics::setStance(Stance stance) {
-  if (stance != chain_.stance) chain_ = buildChainModel(robot_, stance);
+  if (stance == chain_.stance) return;
+  chain_ = buildChainModel(robot_, stance);
+  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
 }
 
 FrictionCoefficients BipedDynamics::actualFriction() const {
@@ -32,13 +35,16 @@ Vector9 BipedDynamics::friction(const FrictionCoefficients& fc, const Vector9& q
   Vector9 f;
   for (int j = 0; j < kDof; ++j) {
     const int pj = chain_.physical_joint[j];
-    f[j] = fc.viscous_Nms[pj] * qdot[j] + fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+    // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant
+    // evaluation's transcendental functions.
+    const double coulomb = fc.coulomb_Nm[pj] == 0.0 ? 0.0 : fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+    f[j] = fc.viscous_Nms[pj] * qdot[j] + coulomb;
   }
   return f;
 }
 
 void BipedDynamics::nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
-  computeChainDynamics(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q, qdot, out);
+  computeChainDynamics(chain_, nominal_distribution_, robot_.gravity_mps2, q, qdot, out);
   out.F = friction(robot_.friction_nominal, qdot);
 }
 
@@ -80,6 +86,32 @@ Vector9 BipedDynamics::disturbance(double t) const {
   return d;
 }
 
+ActualInstant BipedDynamics::actualInstant(double t) const {
+  ActualInstant a;
+  a.t = t;
+  a.masses = actualMasses(t);
+  a.distribution = massDistribution(chain_, a.masses.kg);
+  a.disturbance_Nm = disturbance(t);
+  return a;
+}
+
+void BipedDynamics::throwIndefinite(double t, const Matrix9& m_bar) const {
+  const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(m_bar, Eigen::EigenvaluesOnly).eigenvalues()[0];
+  std::ostringstream os;
+  os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue " << lowest
+     << " kg m^2, alpha = " << levels_.alpha << ")";
+  throw UnphysicalModelError(os.str());
+}
+
+void BipedDynamics::actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot,
+                                       const Vector9& tau, Vector9& qdd) const {
+  DynamicsTerms act;
+  computeChainDynamics(chain_, at.distribution, robot_.gravity_mps2, q, qdot, act);
+  const Eigen::LLT<Matrix9> llt(act.M);
+  if (llt.info() != Eigen::Success) throwIndefinite(at.t, act.M);
+  qdd = llt.solve(tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm);
+}
+
 void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau,
                                 UncertaintyTerms& out) const {
   DynamicsTerms nom, act;
@@ -89,15 +121,10 @@ void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot,
   const Vector9 residual = tau - nom.C - nom.G - nom.F;
   const Vector9 e = disturbance(t) + (act.C - nom.C) + (act.G - nom.G) + (act.F - nom.F);
   const Eigen::LLT<Matrix9> llt(act.M);
-  if (llt.info() != Eigen::Success) {
-    const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(act.M, Eigen::EigenvaluesOnly).eigenvalues()[0];
-    std::ostringstream os;
-    os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue "
-       << lowest << " kg m^2, alpha = " << levels_.alpha << ")";
-    throw UnphysicalModelError(os.str());
-  }
+  if (llt.info() != Eigen::Success) throwIndefinite(t, act.M);
   out.qdd_actual = llt.solve(residual - e);
-  out.Pi.noalias() = (act.M - nom.M) * out.qdd_actual;
+  const Matrix9 m_difference = act.M - nom.M;
+  out.Pi = m_difference.lazyProduct(out.qdd_actual);
   out.Pi += e;
   out.Gamma = -nom.M.llt().solve(out.Pi);
 }

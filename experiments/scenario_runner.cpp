@@ -16,7 +16,7 @@ struct ResolvedParameters {
 };
 
 ResolvedParameters resolveRunParameters(const Scenario& scenario, const ControllerRegistry& controllers,
-                                     const gaits::GaitRegistry& gaits) {
+                                        const gaits::GaitRegistry& gaits) {
   // The scenario's seed feeds a controller's own `seed` unless that is set explicitly.
   std::map<std::string, std::string> controller_overrides = scenario.controller_parameters;
   for (const auto& spec : controllers.find(scenario.controller).parameters)
@@ -32,15 +32,23 @@ nlohmann::ordered_json resolveScenario(const Scenario& scenario, const Controlle
   return scenarioToJson(scenario, p.controller.asText(), p.gait.asText());
 }
 
+PreparedScenario prepareScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                 const gaits::GaitRegistry& gaits) {
+  const ResolvedParameters resolved = resolveRunParameters(scenario, controllers, gaits);
+  PreparedScenario p;
+  p.robot = loadScenarioRobot(scenario);
+  p.gait = gaits.find(scenario.gait).make(resolved.gait);
+  p.controller = controllers.find(scenario.controller).make(resolved.controller);
+  p.configuration = scenarioToJson(scenario, resolved.controller.asText(), resolved.gait.asText());
+  return p;
+}
+
 ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
                         const gaits::GaitRegistry& gaits) {
-  const RobotDescription robot = loadScenarioRobot(scenario);
-  const ResolvedParameters p = resolveRunParameters(scenario, controllers, gaits);
-  const std::unique_ptr<gaits::Gait> gait = gaits.find(scenario.gait).make(p.gait);
-  const std::unique_ptr<Controller> controller = controllers.find(scenario.controller).make(p.controller);
+  const PreparedScenario p = prepareScenario(scenario, controllers, gaits);
   ScenarioRun run;
-  run.configuration = scenarioToJson(scenario, p.controller.asText(), p.gait.asText());
-  run.result = simulateClosedLoop(robot, scenario.levels, *gait, *controller, scenario.simulation);
+  run.configuration = p.configuration;
+  run.result = simulateClosedLoop(p.robot, scenario.levels, *p.gait, *p.controller, scenario.simulation);
   return run;
 }
 

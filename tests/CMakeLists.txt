@@ -20,12 +20,16 @@ biped_test(test_biped
   biped/test_energy.cpp
   biped/test_actual_plant.cpp
   biped/test_impact_map.cpp
+  biped/test_closed_form_plant.cpp
+  support/allocation_counter.cpp
 )
 
 # Benchmarks: built with the project, run by scripts/bench.sh, never by ctest (no timed tests).
 find_package(benchmark REQUIRED)
 add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
 target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
+add_executable(bench_closed_loop benchmarks/bench_closed_loop.cpp)
+target_link_libraries(bench_closed_loop PRIVATE biped_experiments benchmark::benchmark)
 
 add_subdirectory(gaits)
 add_subdirectory(controllers)
