@@ -4,6 +4,7 @@
 #include "experiments/reproduction_report.hpp"
 
 #include "biped/chain_geometry.hpp"
+#include "experiments/scenario.hpp"
 #include "experiments/svg_canvas.hpp"
 
 #include <algorithm>
@@ -50,11 +51,6 @@ std::string tidy(const std::string& s) {
 
 std::string text(const Json& v) { return v.is_string() ? tidy(v.get<std::string>()) : v.dump(); }
 
-// Paths inside the source tree are shown relative to it, so a report reads the same everywhere.
-std::string shownPath(const std::string& path) {
-  const std::string root = std::string(BIPED_SOURCE_DIR) + "/";
-  return path.rfind(root, 0) == 0 ? path.substr(root.size()) : path;
-}
 
 double at(const Json& summary, const char* key, int joint) { return summary.at(key).at(joint - 1).get<double>(); }
 
@@ -241,7 +237,7 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
      << "- Controller sample period " << scenarioValue(runs, "sample_period", "s")
      << " (zero-order hold); integrator " << scenarioValue(runs, "integrator") << ", relative accuracy "
      << scenarioValue(runs, "integrator_accuracy") << ".\n"
-     << "- Joint friction (robot file `" << shownPath(c.robot.source) << "`): viscous nominal " << list(c.robot.friction_nominal.viscous_Nms)
+     << "- Joint friction (robot file `" << sourceRelativePath(c.robot.source) << "`): viscous nominal " << list(c.robot.friction_nominal.viscous_Nms)
      << " N m s/rad, actual " << list(c.robot.friction_actual.viscous_Nms) << "; Coulomb nominal "
      << list(c.robot.friction_nominal.coulomb_Nm) << " N m, actual " << list(c.robot.friction_actual.coulomb_Nm)
      << ", smoothed over " << num(c.robot.coulomb_velocity_radps) << " rad/s.\n"
@@ -313,7 +309,7 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
         "Backstepping Technique*, Section 4: the nine-link biped of Table 1 with its actual (time-varying) masses and the "
         "disturbance tau_d, controlled by";
   for (std::size_t i = 0; i < runs.size(); ++i) md << (i ? ", " : " ") << "`" << runs[i].controller << "`";
-  md << " on scenario `" << shownPath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
+  md << " on scenario `" << sourceRelativePath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
         "workbench.\n\n";
   resultsTables(md, runs);
   findings(md, runs);
@@ -330,7 +326,7 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   md << "## How to reproduce\n\n```sh\n" << c.command << "\n```\n\n";
   md << "Overrides on the command line: " << (c.overrides.empty() ? "none" : "");
   for (std::size_t i = 0; i < c.overrides.size(); ++i) md << (i ? ", " : "") << "`" << c.overrides[i] << "`";
-  md << ". Scenario file `" << shownPath(c.scenario_file) << "`:\n\n```toml\n" << c.scenario_text
+  md << ". Scenario file `" << sourceRelativePath(c.scenario_file) << "`:\n\n```toml\n" << c.scenario_text
      << (c.scenario_text.empty() || c.scenario_text.back() == '\n' ? "" : "\n") << "```\n\n"
      << "Each run's samples and summary are in `<controller>/timeseries.csv` and `<controller>/summary.json` next to this "
         "report:";

@@ -56,6 +56,11 @@ const std::vector<std::string>& scenarioKeys() {
 std::string paperScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/paper.toml"; }
 std::string walkingScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/walking.toml"; }
 
+std::string sourceRelativePath(const std::string& path) {
+  const std::string root = std::string(BIPED_SOURCE_DIR) + "/";
+  return path.rfind(root, 0) == 0 ? path.substr(root.size()) : path;
+}
+
 void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value) {
   auto& sim = s.simulation;
   if (key.rfind("controller.", 0) == 0) {
@@ -69,7 +74,9 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     if (value != s.gait) s.gait_parameters.clear();
     s.gait = value;
   } else if (key == "robot") {
-    s.robot_path = value;
+    // Relative to the source tree when the file is there (what configurations echo), else as given.
+    const std::filesystem::path from_root = std::filesystem::path(BIPED_SOURCE_DIR) / value;
+    s.robot_path = std::filesystem::path(value).is_relative() && std::filesystem::exists(from_root) ? from_root.string() : value;
   } else if (key == "alpha") {
     s.levels.alpha = number(key, value, 0.0, 1e3);
   } else if (key == "beta") {
@@ -187,7 +194,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
                                       const std::map<std::string, std::string>& gait_resolved) {
   nlohmann::ordered_json j;
   const RobotDescription robot = loadScenarioRobot(s);
-  j["robot"] = s.robot_path;
+  j["robot"] = sourceRelativePath(s.robot_path);
   j["alpha"] = s.levels.alpha;
   j["beta"] = s.levels.beta;
   j["mass_policy"] = toString(robot.mass_policy);

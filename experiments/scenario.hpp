@@ -53,5 +53,9 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
 // The shipped Section 4 scenario, and the same with the actuated-toe extension that walks.
 std::string paperScenarioPath();
 std::string walkingScenarioPath();
+// A path inside the source tree relative to its root (else unchanged): what configurations echo,
+// so that results, run ids and reports read the same in every checkout. Relative robot paths
+// resolve from the root first, so an echoed configuration loads again as it ran.
+std::string sourceRelativePath(const std::string& path);
 
 }  // namespace biped

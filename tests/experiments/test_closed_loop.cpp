@@ -260,3 +260,12 @@ TEST_CASE("plant settings are checked and echoed") {
   CHECK(s.simulation.plant_substeps == 3);
   CHECK(scenarioToJson(s, {}, {})["plant_substeps"] == 3);
 }
+
+TEST_CASE("configurations echo the robot file relative to the source tree, and load again as echoed") {
+  Scenario s = loadScenario(paperScenarioPath());
+  const nlohmann::ordered_json echoed = resolveScenario(s, registries().controllers, registries().gaits);
+  REQUIRE(echoed.at("robot") == "biped/robots/nine_link.toml");
+  applyScenarioSetting(s, "robot", echoed.at("robot").get<std::string>());
+  CHECK(resolveScenario(s, registries().controllers, registries().gaits) == echoed);
+  CHECK(sourceRelativePath("/elsewhere/robot.toml") == "/elsewhere/robot.toml");
+}
