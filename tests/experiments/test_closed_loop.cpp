@@ -55,6 +55,19 @@ TEST_CASE("nominal plant, single support: tracking error is first order in the s
   }
 }
 
+TEST_CASE("nominal plant, single support: CTC reaches the 1e-5 rad level at a 1/32 ms period, not at the default") {
+  // The issue's target is 1e-5 rad at the default 0.25 ms; CTC's zero-order-hold error there is
+  // 5.5e-5 (first order, previous test), so the target needs an eight times shorter period.
+  const auto fine = run({{"controller", "ctc"}, {"alpha", "0"}, {"beta", "0"}, {"mode", "single-support"},
+                         {"plant", "closed-form"}, {"sample_period", "0.00003125"}});
+  const auto at_default = run({{"controller", "ctc"}, {"alpha", "0"}, {"beta", "0"}, {"mode", "single-support"},
+                               {"plant", "closed-form"}});
+  REQUIRE(fine.result.status == "ok");
+  INFO("ctc RMS at 1/32 ms " << worstRms(fine.result) << ", at the default " << worstRms(at_default.result));
+  CHECK(worstRms(fine.result) < 1e-5);
+  CHECK(worstRms(at_default.result) > 1e-5);
+}
+
 TEST_CASE("nominal plant, single support: IABC's error is floored by its observer, not the sample period") {
   const auto coarse = run({{"controller", "iabc"}, {"alpha", "0"}, {"beta", "0"}, {"mode", "single-support"},
                            {"sample_period", "0.0005"}});
