@@ -116,11 +116,13 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
          << sci(at(r.summary, "max_abs_error", j)) << " | " << sci(r.summary.at("peak_abs_torque").at(j).get<double>())
          << " | " << sci(at(r.summary, "rms_gamma", j)) << " | " << (!r.has_network ? "-" : std::isfinite(gammaRatio(r.summary, j)) ? sci(gammaRatio(r.summary, j)) : "n/a (Gamma = 0)")
          << " |\n";
-  md << "\nPer run (q0 is the unactuated stance-toe angle; the planned one is the gait's):\n\n"
+  md << "\nPer run (q0 is the stance-toe angle, stance toe " << scenarioValue(runs, "stance_toe")
+     << " (passive: tau0 = 0, as in the paper; actuated: the extension's toe moment tau0); the planned q0 is the gait's; "
+        "peak abs torque over tau1..tau8):\n\n"
      << "| controller | status | steps completed | touchdowns | fell | end time (s) | q0 planned at end (rad) | q0 actual at "
         "end (rad) | RMS q0 - q0_d (rad) | max abs q0 - q0_d (rad) | worst RMS error (rad) | peak abs torque (N m) | "
-        "clamped links | wall time (s) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "peak abs toe moment tau0 (N m) | clamped links | wall time (s) |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     const Json& s = r.summary;
     const Extremum w = worst(s, "rms_error");
@@ -133,7 +135,8 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
        << num(s.at("end_time").get<double>()) << " | " << num(r.q0_planned_end) << " | " << num(r.q0_end) << " | "
        << sci(s.at("stance_toe_angle").at("rms_actual_minus_planned").get<double>()) << " | "
        << sci(s.at("stance_toe_angle").at("max_abs_actual_minus_planned").get<double>()) << " | " << sci(w.value) << " (q"
-       << w.joint << ") | " << sci(p.value) << " (q" << p.joint << ") | " << (clamped.empty() ? "none" : clamped) << " | "
+       << w.joint << ") | " << sci(p.value) << " (q" << p.joint << ") | " << sci(s.at("peak_abs_torque").at(0).get<double>())
+       << " | " << (clamped.empty() ? "none" : clamped) << " | "
        << num(s.at("wall_time").get<double>()) << " |\n";
   }
   md << "\n";
@@ -141,13 +144,23 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
     const Json& s = r.summary;
     md << "- " << r.controller << ": status `" << s.at("status").get<std::string>() << "`";
     if (!s.at("error").get<std::string>().empty()) md << ": " << s.at("error").get<std::string>();
-    md << ".";
-    for (const auto& td : s.at("touchdowns"))
-      md << " Touchdown of step " << td.at("step").get<int>() << " at t = " << num(td.at("t").get<double>())
-         << " s (planned " << num(td.at("planned_t").get<double>()) << " s), x = " << num(td.at("x").get<double>())
-         << " m (planned " << num(td.at("planned_x").get<double>()) << " m).";
-    md << "\n";
+    md << ".\n";
   }
+  md << "\n";
+  if (std::none_of(runs.begin(), runs.end(), [](const ReproducedRun& r) { return !r.summary.at("touchdowns").empty(); })) {
+    md << "No run has a touchdown.\n\n";
+    return;
+  }
+  md << "Touchdowns (the swing toe tip reaching the ground; x of the toe tip in the world, planned by the gait):\n\n"
+     << "| controller | step | t (s) | planned t (s) | t - planned (s) | x (m) | planned x (m) | x - planned (m) |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs)
+    for (const auto& td : r.summary.at("touchdowns")) {
+      const double t = td.at("t").get<double>(), pt = td.at("planned_t").get<double>();
+      const double x = td.at("x").get<double>(), px = td.at("planned_x").get<double>();
+      md << "| " << r.controller << " | " << td.at("step").get<int>() << " | " << num(t) << " | " << num(pt) << " | "
+         << sci(t - pt) << " | " << num(x) << " | " << num(px) << " | " << sci(x - px) << " |\n";
+    }
   md << "\n";
 }
 
@@ -323,8 +336,9 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
        << f.at("file").get<std::string>() << ")\n\n";
   for (std::size_t i = 0; i < c.walk_pictures.size() && i < runs.size(); ++i)
     md << "**The walk under " << runs[i].controller
-       << ": stick figures of the actual posture (darker is later; stance leg dark blue, swing leg orange), hip and "
-          "swing-toe paths planned (grey) and actual (black, red), the planned posture at the end (faint).**\n\n![walk "
+       << ": stick figures of the actual posture in world coordinates at the interval given in the picture and at the end "
+          "(darker is later; right leg dark blue, left leg orange, the stance leg thick), hip and swing-toe paths planned "
+          "(grey) and actual (black, red), the planned posture at the end (faint).**\n\n![walk "
        << runs[i].controller << "](" << c.walk_pictures[i] << ")\n\n";
   choices(md, runs, c);
   md << "## How to reproduce\n\n```sh\n" << c.command << "\n```\n\n";
@@ -340,8 +354,15 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   return md.str();
 }
 
+double walkFigureInterval(double span_s, int max_figures) {
+  if (max_figures < 2) throw std::invalid_argument("walk picture: max_figures must be at least 2");
+  for (double interval : {0.01, 0.02, 0.025, 0.05, 0.1, 0.2, 0.25, 0.4, 0.5, 1.0, 2.0, 2.5, 5.0})
+    if (span_s / interval < max_figures) return interval;
+  return std::ceil(span_s / (max_figures - 1));
+}
+
 void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot, const std::string& title,
-                  const std::string& path, int figures) {
+                  const std::string& path, int max_figures) {
   if (result.records.empty()) throw std::invalid_argument("walk picture " + path + ": the run has no samples");
   const ChainModel right = buildChainModel(robot, Stance::Right);
   const ChainModel left = buildChainModel(robot, Stance::Left);
@@ -360,27 +381,37 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
     }
   SvgCanvas canvas(x_min - 0.25, std::max(x_max + 0.25, x_min + 1.5), -0.08, y_max + 0.15, 300.0);
   canvas.ground(0.0);
-  // Paths from about 300 segments: finer adds bytes, not detail.
+  // Paths from about 300 segments a step's worth of picture: finer adds bytes, not detail.
   const std::size_t stride = std::max<std::size_t>(1, result.records.size() / 300);
   for (std::size_t i = stride; i < result.records.size(); i += stride) {
     const SampleRecord &a = result.records[i - stride], &b = result.records[i];
-    if (a.stance != b.stance) continue;  // the swing toe becomes the stance toe at an exchange
     const Posture pa = posture(a, a.q_d), pb = posture(b, b.q_d), qa = posture(a, a.q), qb = posture(b, b.q);
     canvas.line(pa.points[4] + a.pivot_world, pb.points[4] + b.pivot_world, "#aaaaaa", 1.5);
-    canvas.line(pa.points[kSwingToeTip] + a.pivot_world, pb.points[kSwingToeTip] + b.pivot_world, "#aaaaaa", 1.5);
     canvas.line(qa.points[4] + a.pivot_world, qb.points[4] + b.pivot_world, "#000000", 1.0);
+    if (a.stance != b.stance) continue;  // the swing toe becomes the stance toe at an exchange
+    canvas.line(pa.points[kSwingToeTip] + a.pivot_world, pb.points[kSwingToeTip] + b.pivot_world, "#aaaaaa", 1.5);
     canvas.line(qa.points[kSwingToeTip] + a.pivot_world, qb.points[kSwingToeTip] + b.pivot_world, "#c00000", 1.0);
   }
+  // Each physical leg keeps its colour across stance exchanges: right dark blue, left orange.
+  const auto swapped = [](const SampleRecord& s) { return s.stance == Stance::Left; };
   const SampleRecord& last = result.records.back();
-  canvas.stickFigure(posture(last, last.q_d), last.pivot_world, 0.2, false, false);
-  const std::size_t n = result.records.size();
-  for (int k = 0; k < figures; ++k) {
-    const std::size_t i = figures == 1 ? n - 1 : (n - 1) * static_cast<std::size_t>(k) / static_cast<std::size_t>(figures - 1);
+  canvas.stickFigure(posture(last, last.q_d), last.pivot_world, 0.2, false, false, swapped(last));
+  const double t0 = result.records.front().t, span = last.t - t0;
+  const double interval = walkFigureInterval(span, max_figures);
+  const int figures = static_cast<int>(std::floor(span / interval + 1e-9)) + 1;  // t0, t0 + interval, ...
+  std::size_t i = 0;
+  for (int k = 0; k <= figures; ++k) {
+    // The last figure is the last sample, unless a regular one falls within a fifth of an interval of it.
+    const double t = k < figures ? t0 + k * interval : last.t;
+    if (k == figures && last.t - (t0 + (figures - 1) * interval) < 0.2 * interval) break;
+    while (i + 1 < result.records.size() && result.records[i].t < t - 1e-12) ++i;
     const SampleRecord& s = result.records[i];
-    canvas.stickFigure(posture(s, s.q), s.pivot_world, 0.3 + 0.7 * (figures == 1 ? 1.0 : double(k) / (figures - 1)), false,
-                       false);
+    canvas.stickFigure(posture(s, s.q), s.pivot_world, 0.3 + 0.7 * (span > 0 ? (s.t - t0) / span : 1.0), false, false,
+                       swapped(s));
   }
-  canvas.text({x_min - 0.2, y_max + 0.08}, title, 12);
+  char every[64];
+  std::snprintf(every, sizeof every, "; a figure every %g ms", 1e3 * interval);
+  canvas.text({x_min - 0.2, y_max + 0.08}, title + every, 12);
   canvas.save(path);
 }
 

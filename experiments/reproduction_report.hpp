@@ -38,9 +38,16 @@ struct ReportContext {
 
 std::string reproductionReport(const std::vector<ReproducedRun>& runs, const ReportContext& context);
 
-// Stick figures of the actual posture at `figures` instants over the run, the planned and actual
-// hip and swing-toe paths, and the planned posture at the end (faint), as SVG.
+// The time between two stick figures of a walk picture over `span_s` seconds: the smallest round
+// interval (10 ms .. 5 s) that gives at most `max_figures` figures before the one at the last
+// sample, so that the figures of a multi-step walk stay apart.
+double walkFigureInterval(double span_s, int max_figures);
+
+// Stick figures of the actual posture in world coordinates (each at its sample's stance pivot)
+// every walkFigureInterval from the first sample, and at the last; the right leg dark blue, the
+// left leg orange, the stance leg thick; the planned and actual hip and swing-toe paths, and the
+// planned posture at the end (faint), as SVG. The title gets the interval appended.
 void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot, const std::string& title,
-                  const std::string& path, int figures = 9);
+                  const std::string& path, int max_figures = 10);
 
 }  // namespace biped

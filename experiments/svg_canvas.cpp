@@ -43,13 +43,16 @@ void SvgCanvas::ground(double y) {
   for (double x = x_min_; x < x_max; x += 0.05) line({x, y}, {x - 0.03, y - 0.03}, "#b5a58c", 1.0);
 }
 
-void SvgCanvas::stickFigure(const Posture& p, Point2 offset, double opacity, bool show_com, bool label_joints) {
+void SvgCanvas::stickFigure(const Posture& p, Point2 offset, double opacity, bool show_com, bool label_joints,
+                            bool swap_leg_colours) {
   const auto at = [&](int j) { return Point2(p.points[j] + offset); };
-  for (int j = 0; j < 4; ++j) line(at(j), at(j + 1), kStance, 4, opacity);
+  const char* stance = swap_leg_colours ? kSwing : kStance;
+  const char* swing = swap_leg_colours ? kStance : kSwing;
+  for (int j = 0; j < 4; ++j) line(at(j), at(j + 1), stance, 4, opacity);
   line(at(4), p.head + offset, kTorso, 6, opacity);
   // Thinner than the stance leg so that coinciding legs (the upright posture) both show.
-  for (int j = 5; j < kPoints - 1; ++j) line(at(j), at(j + 1), kSwing, 2, opacity);
-  for (int j = 0; j < kPoints; ++j) circle(at(j), 3, "white", j < 5 ? kStance : kSwing);
+  for (int j = 5; j < kPoints - 1; ++j) line(at(j), at(j + 1), swing, 2, opacity);
+  for (int j = 0; j < kPoints; ++j) circle(at(j), 3, "white", j < 5 ? stance : swing);
   if (show_com) {
     for (const Point2& c : p.com) {
       const Point2 w = c + offset;

@@ -21,8 +21,11 @@ class SvgCanvas {
   void ground(double y = 0.0);
   // Links as lines (stance leg dark, swing leg light, torso in between), joints as circles,
   // centres of mass as small crosses when `show_com`. `offset` shifts the whole figure (world
-  // position of the stance pivot).
-  void stickFigure(const Posture& p, Point2 offset, double opacity, bool show_com, bool label_joints);
+  // position of the stance pivot). `swap_leg_colours` gives the stance leg the swing leg's colour
+  // and vice versa (still thick and thin), so that a picture over several steps can colour each
+  // physical leg the same across stance exchanges.
+  void stickFigure(const Posture& p, Point2 offset, double opacity, bool show_com, bool label_joints,
+                   bool swap_leg_colours = false);
 
   std::string str() const;
   void save(const std::string& path) const;  // throws std::runtime_error naming the path

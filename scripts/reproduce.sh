@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job: installs dependencies, builds, and reproduces Section 4 of the paper into ./out
 # (or the directory given): out/reproduce/report.md with its figures, tables and runs
-# (docs/experiments.md), and the model report (the robot at the paper's initial posture).
+# (docs/experiments.md), the same report for the walking extension (out/reproduce-walking:
+# actuated stance toe, all six steps land; docs/experiments.md, "Walking (extension)"), and the
+# model report (the robot at the paper's initial posture).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -13,3 +15,5 @@ build/bin/biped model --q "$q0" --svg "$out/model/upright_posture.svg" > "$out/m
 echo "reproduce: model report in $out/model (upright.json, upright_posture.svg)"
 build/bin/biped reproduce --out "$out/reproduce"
 echo "reproduce: Section 4 report in $out/reproduce/report.md"
+build/bin/biped reproduce --config experiments/scenarios/walking.toml --out "$out/reproduce-walking"
+echo "reproduce: walking extension report in $out/reproduce-walking/report.md"

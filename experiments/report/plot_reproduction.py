@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 JOINTS = range(1, 9)  # actuated joints q1..q8
+EXCHANGES_NOTE = "; dotted: touchdowns (stance exchanges, where the stance-relative angles jump)"
 
 
 def load(path):
@@ -29,6 +30,25 @@ def load(path):
     numeric = [i for i, name in enumerate(header) if name != "stance"]
     data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, ndmin=2)
     return {header[i]: data[:, k] for k, i in enumerate(numeric)}
+
+
+def actuated_toe(run):
+    """A run whose stance toe took a moment (stance_toe = "actuated"); with the paper's passive toe tau0 = 0."""
+    return bool(np.any(run["tau0"] != 0))
+
+
+def exchange_times(run):
+    """Times of the stance exchanges (touchdowns): where the step column changes."""
+    return run["time"][1:][np.diff(run["step"]) != 0]
+
+
+def mark_exchanges(axes, runs, colours):
+    """A dotted vertical line per touchdown of each run, so that the jumps of the stance-relative
+    angles at an exchange read as such."""
+    for name, r in runs.items():
+        for t in exchange_times(r):
+            for ax in axes:
+                ax.axvline(t, color=colours[name], lw=0.6, ls=":", alpha=0.7)
 
 
 def same_reference(runs, column):
@@ -59,13 +79,14 @@ def joint_figure(runs, joints, colours, title):
         ax_e.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
         for ax in (ax_q, ax_e):
             ax.grid(alpha=0.3)
+    mark_exchanges(axes.flat, runs, colours)
     axes[0][0].legend(fontsize=8, loc="best")
     axes[0][1].legend(fontsize=8, loc="best")
     axes[0][0].set_title("joint angle: actual and desired")
     axes[0][1].set_title("tracking error")
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
-    fig.suptitle(title)
+    fig.suptitle(title + EXCHANGES_NOTE if any(len(exchange_times(r)) for r in runs.values()) else title)
     fig.tight_layout()
     return fig
 
@@ -83,6 +104,7 @@ def network_figure(run, name, joints, colour):
         ax_w.ticklabel_format(axis="y", useOffset=False)  # the norms barely move: show their values
         for ax in (ax_g, ax_w):
             ax.grid(alpha=0.3)
+    mark_exchanges(axes.flat, {name: run}, {name: colour})
     axes[0][0].set_title("uncertainty: true and estimated")
     axes[0][1].set_title("L2 norm of the weight vector")
     for ax in axes[-1]:
@@ -93,17 +115,31 @@ def network_figure(run, name, joints, colour):
 
 
 def torque_figure(runs, colours):
-    fig, axes = plt.subplots(4, 2, figsize=(11, 9.2), sharex=True)
-    for k, j in enumerate(JOINTS):
+    """tau1..tau8, and the stance-toe moment tau0 first when a run's toe is actuated."""
+    actuated = [name for name, r in runs.items() if actuated_toe(r)]
+    joints = ([0] if actuated else []) + list(JOINTS)
+    rows = (len(joints) + 1) // 2
+    fig, axes = plt.subplots(rows, 2, figsize=(11, 2.3 * rows), sharex=True, squeeze=False)
+    for k, j in enumerate(joints):
         ax = axes[k // 2][k % 2]
         for name, r in runs.items():
             ax.plot(r["time"], r[f"tau{j}"], lw=1.0, color=colours[name], label=name)
-        ax.set_ylabel(f"tau{j} (N m)")
+        ax.set_ylabel(f"tau{j} (N m)" if j else "tau0 toe moment (N m)")
         ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8, loc="best")
-    for ax in axes[-1]:
+    for ax in axes.flat[len(joints):]:
+        ax.set_visible(False)
+    for ax in axes.flat[len(joints) - 2:len(joints)]:
+        ax.xaxis.set_tick_params(labelbottom=True)
         ax.set_xlabel("time (s)")
-    fig.suptitle("control torques tau1..tau8 (tau0 = 0: the stance toe is unactuated)")
+    mark_exchanges(axes.flat[:len(joints)], runs, colours)
+    axes[0][0].legend(fontsize=8, loc="best")
+    if not actuated:
+        title = "control torques tau1..tau8 (tau0 = 0: the stance toe is passive)"
+    elif len(actuated) == len(runs):
+        title = "stance-toe moment tau0 (actuated toe) and control torques tau1..tau8"
+    else:
+        title = f"control torques tau1..tau8, and tau0 (stance toe actuated in {', '.join(actuated)})"
+    fig.suptitle(title)
     fig.tight_layout()
     return fig
 
@@ -113,13 +149,21 @@ def stance_toe_figure(runs, colours):
     plot_reference(ax, runs, "q_d0", colours)
     for name, r in runs.items():
         ax.plot(r["time"], r["q0"], lw=1.0, color=colours[name], label=f"actual ({name})")
+    mark_exchanges([ax], runs, colours)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("q0 (rad)")
-    ax.set_title("stance-toe angle q0 (unactuated): planned and actual")
+    ax.set_title(f"stance-toe angle q0 ({toe_kind(runs)}): planned and actual")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig
+
+
+def toe_kind(runs):
+    actuated = [name for name, r in runs.items() if actuated_toe(r)]
+    if not actuated:
+        return "passive"
+    return "actuated" if len(actuated) == len(runs) else f"actuated in {', '.join(actuated)}"
 
 
 def main():
@@ -160,9 +204,11 @@ def main():
              f"Fig. 7 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 1..4")
         save(network_figure(runs[name], name, [5, 6, 7, 8], colours[name]), f"fig8_srwnn_q5-q8_{name}.png",
              f"Fig. 8 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 5..8")
-    save(torque_figure(runs, colours), "fig9_torques.png", f"Fig. 9 equivalent: control torques tau1..tau8 ({names})")
+    save(torque_figure(runs, colours), "fig9_torques.png",
+         f"Fig. 9 equivalent: control torques tau1..tau8 ({names})"
+         + ("" if toe_kind(runs) == "passive" else f", and the stance-toe moment tau0 ({toe_kind(runs)} toe)"))
     save(stance_toe_figure(runs, colours), "stance_toe.png",
-         "The unactuated stance-toe angle q0, planned against actual (the paper shows none)")
+         f"The stance-toe angle q0 ({toe_kind(runs)} toe), planned against actual (the paper shows none)")
 
     with open(os.path.join(a.out, "figures.json"), "w") as f:
         json.dump(manifest, f, indent=1)
