@@ -2,6 +2,7 @@
 // figure it references exists as a non-empty PNG (or SVG), the resolved configuration is echoed,
 // and bad options fail with clear errors before anything runs.
 #include "experiments/cli_reproduce.hpp"
+#include "experiments/reproduction_report.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -145,6 +146,51 @@ TEST_CASE("reproduce: a short run gives a report whose tables are the runs' summ
   CHECK(pngs == 6);  // Figs. 7-8 only for the controller with SRWNNs
   CHECK(svgs == 3);  // one walk per controller
   fs::remove_all(out);
+}
+
+TEST_CASE("reproduce: a walk with touchdowns lists each in the touchdown table, the toe moment and tau0's figure") {
+  // walking.toml (actuated stance toe) on the closed-form plant, two steps: two touchdowns, one exchange.
+  const fs::path out = scratch("walk");
+  REQUIRE(reproduce({"--out", out.string(), "--config", std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/walking.toml",
+                     "--controllers", "ctc", "--set", "plant=closed-form", "--set", "gait.steps=2", "--dpi", "40"}) == "");
+  const std::string report = readFile(out / "report.md");
+  const nlohmann::json summary = nlohmann::json::parse(readFile(out / "ctc" / "summary.json"));
+  const auto& touchdowns = summary["touchdowns"];
+  REQUIRE(touchdowns.size() == 2);
+  for (const auto& td : touchdowns) {
+    const auto r = rows(report, "ctc", std::to_string(td["step"].get<int>()));
+    REQUIRE(r.size() == 1);
+    REQUIRE(r[0].size() == 8);
+    auto same = [](const std::string& cell, double expected) { CHECK(number(cell) == Approx(expected).epsilon(6e-4)); };
+    same(r[0][2], td["t"].get<double>());
+    same(r[0][3], td["planned_t"].get<double>());
+    same(r[0][4], td["t"].get<double>() - td["planned_t"].get<double>());
+    same(r[0][5], td["x"].get<double>());
+    same(r[0][6], td["planned_x"].get<double>());
+    same(r[0][7], td["x"].get<double>() - td["planned_x"].get<double>());
+  }
+  const auto run = rows(report, "ctc", summary["status"].get<std::string>());
+  REQUIRE(run.size() == 1);
+  CHECK(summary["peak_abs_torque"][0].get<double>() > 0);  // the toe is actuated
+  CHECK(number(run[0][12]) == Approx(summary["peak_abs_torque"][0].get<double>()).epsilon(6e-4));
+  CHECK(report.find("stance toe `actuated`") != std::string::npos);
+  const nlohmann::json figures = nlohmann::json::parse(readFile(out / "figures" / "figures.json"));
+  bool toe_caption = false;
+  for (const auto& f : figures)
+    if (f["file"] == "fig9_torques.png") toe_caption = f["caption"].get<std::string>().find("tau0") != std::string::npos;
+  CHECK(toe_caption);
+  const std::string svg = readFile(out / "figures" / "walk_ctc.svg");
+  CHECK(svg.find("a figure every " + std::to_string(std::lround(1e3 * walkFigureInterval(summary["end_time"].get<double>(), 10))) +
+                 " ms") != std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST_CASE("reproduce: the walk picture's interval is the smallest round one with at most the figures asked for") {
+  CHECK(walkFigureInterval(0.9, 10) == Approx(0.1));  // 9 intervals: 10 figures
+  CHECK(walkFigureInterval(1.0, 10) == Approx(0.2));  // 0.1 would give 11
+  CHECK(walkFigureInterval(4.72, 10) == Approx(0.5));
+  CHECK(walkFigureInterval(0.05, 10) == Approx(0.01));
+  CHECK_THROWS_AS(walkFigureInterval(1.0, 1), std::invalid_argument);
 }
 
 TEST_CASE("reproduce: --controllers and --set controller.K select runs and parameters") {
