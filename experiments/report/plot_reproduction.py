@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 JOINTS = range(1, 9)  # actuated joints q1..q8
-EXCHANGES_NOTE = "; dotted: touchdowns (stance exchanges, where the stance-relative angles jump)"
+EXCHANGES_NOTE = "\ndotted: touchdowns (stance exchanges, where the stance-relative angles jump)"
 
 
 def load(path):
@@ -45,6 +45,7 @@ def exchange_times(run):
 def mark_exchanges(axes, runs, colours):
     """A dotted vertical line per touchdown of each run, so that the jumps of the stance-relative
     angles at an exchange read as such."""
+    axes = list(axes)  # axes.flat is an iterator: used once per line
     for name, r in runs.items():
         for t in exchange_times(r):
             for ax in axes:
