@@ -26,6 +26,12 @@ double number(const std::string& key, const std::string& value, double min, doub
   return v;
 }
 
+double integer(const std::string& key, const std::string& value, double min, double max) {
+  const double v = number(key, value, min, max);
+  if (v != std::floor(v)) throw ScenarioError("scenario key '" + key + "' = " + value + " is not an integer");
+  return v;
+}
+
 std::string tomlValueAsText(const toml::node& n, const std::string& where) {
   if (auto s = n.value<std::string>(); s && n.is_string()) return *s;
   if (n.is_integer()) return std::to_string(n.as_integer()->get());
@@ -104,9 +110,7 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
       throw ScenarioError("scenario key 'plant': " + std::string(e.what()));
     }
   } else if (key == "plant_substeps") {
-    const double n = number(key, value, 1, 1e4);
-    if (n != std::floor(n)) throw ScenarioError("scenario key 'plant_substeps' = " + value + " is not an integer");
-    sim.plant_substeps = static_cast<int>(n);
+    sim.plant_substeps = static_cast<int>(integer(key, value, 1, 1e4));
   } else if (key == "integrator_accuracy") {
     sim.integrator_accuracy = number(key, value, 1e-14, 1e-2);
   } else if (key == "duration") {
@@ -124,7 +128,7 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
       throw ScenarioError("scenario key 'stance_toe': " + std::string(e.what()));
     }
   } else if (key == "seed") {
-    s.seed = static_cast<unsigned long>(number(key, value, 0, 4294967295.0));
+    s.seed = static_cast<unsigned long>(integer(key, value, 0, 4294967295.0));
   } else {
     std::string valid;
     for (const auto& k : scenarioKeys()) valid += k + ", ";

@@ -221,6 +221,7 @@ TEST_CASE("bad scenario settings are rejected before anything runs") {
                                                                Catch::Contains("alpha"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "sample_period", "-1"), Catch::Contains("out of range"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "mode", "run"), Catch::Contains("single-support"));
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "seed", "1.5"), Catch::Contains("'seed'") && Catch::Contains("not an integer"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "stance_toe", "flat"),
                     Catch::Contains("'stance_toe'") && Catch::Contains("'flat'") && Catch::Contains("passive, actuated"));
   applyScenarioSetting(s, "controller", "pid");
