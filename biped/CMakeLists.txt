@@ -1,6 +1,7 @@
 # The robot: description (data), chain geometry, closed-form and Simbody dynamics, actual plant.
 add_library(biped_model
   types.cpp
+  text_file.cpp
   parameters.cpp
   time_expression.cpp
   robot_description.cpp

@@ -1,4 +1,5 @@
 #include "biped/robot_description.hpp"
+#include "biped/text_file.hpp"
 
 #include "biped/toml_keys.hpp"
 
@@ -198,11 +199,9 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
 }
 
 RobotDescription loadRobotDescription(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw RobotFileError(path + ": cannot open robot file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseRobotDescription(text.str(), path);
+  const std::optional<std::string> text = readTextFile(path);
+  if (!text) throw RobotFileError(path + ": cannot open robot file");
+  return parseRobotDescription(*text, path);
 }
 
 }  // namespace biped

@@ -2,6 +2,7 @@
 // DIR/<controller>/, draws the figures with experiments/report/plot_reproduction.py and the walk
 // with SvgCanvas, and writes DIR/report.md (experiments/reproduction_report.hpp).
 #include "experiments/cli_reproduce.hpp"
+#include "biped/text_file.hpp"
 
 #include "biped/parameters.hpp"
 #include "experiments/reproduction_report.hpp"
@@ -65,11 +66,9 @@ std::vector<std::string> splitList(const std::string& text) {
 }
 
 std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  std::optional<std::string> text = readTextFile(path);
+  if (!text) throw std::runtime_error(path + ": cannot read");
+  return std::move(*text);
 }
 
 // The scenario of one controller: the file, the controller, then the --set overrides that apply

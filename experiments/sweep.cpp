@@ -5,6 +5,7 @@
 // the only process-wide state they touch is read-only (the controller registry, muParser's
 // locale); the determinism test checks 1 and 2 workers give bit-identical metrics.
 #include "experiments/sweep.hpp"
+#include "biped/text_file.hpp"
 
 #include "biped/toml_keys.hpp"
 #include "gaits/builtin_gaits.hpp"
@@ -238,13 +239,10 @@ std::string resolvePath(const std::string& path, const std::string& relative_to_
 Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) {
   Sweep sweep;
   sweep.path = path;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SweepError(path + ": cannot read the sweep file");
-    std::ostringstream os;
-    os << in.rdbuf();
-    sweep.text = os.str();
-  }
+  if (std::optional<std::string> text = readTextFile(path))
+    sweep.text = std::move(*text);
+  else
+    throw SweepError(path + ": cannot read the sweep file");
   toml::table root;
   try {
     root = toml::parse(sweep.text, path);
@@ -419,11 +417,9 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry
 
 ResultsFile readResults(const std::string& path) {
   ResultsFile out;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return out;
-  std::ostringstream os;
-  os << in.rdbuf();
-  const std::string text = os.str();
+  const std::optional<std::string> file = readTextFile(path);
+  if (!file) return out;
+  const std::string& text = *file;
   std::size_t begin = 0, line = 1;
   while (begin < text.size()) {
     const std::size_t end = text.find('\n', begin);

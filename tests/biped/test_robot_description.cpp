@@ -1,5 +1,6 @@
 // The robot file: Table 1 verbatim, and a clear error for each kind of bad file.
 #include "biped/robot_description.hpp"
+#include "biped/text_file.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,12 +12,7 @@ using namespace biped;
 
 namespace {
 
-std::string shippedText() {
-  std::ifstream in(defaultRobotPath());
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+std::string shippedText() { return readTextFile(defaultRobotPath()).value(); }
 
 // The shipped file with one line replaced (first match of `pattern`).
 std::string edited(const std::string& pattern, const std::string& replacement) {

@@ -1,6 +1,7 @@
 // Controllers by name: the built-ins exist, unknown names and bad parameters are refused with
 // the valid choices, and the defaults are the gains file's (the paper's Section 4 values).
 #include "controllers/controller_registry.hpp"
+#include "biped/text_file.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -15,12 +16,7 @@ using namespace biped;
 
 namespace {
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string readFile(const std::string& path) { return readTextFile(path).value_or(""); }
 
 // A copy of a shipped gains file with one substitution, in a fresh temporary directory.
 std::string editedGainsFile(const std::string& pattern, const std::string& replacement,

@@ -1,6 +1,7 @@
 // Controller plugins: the example builds (by this build), loads, registers and runs; every way a
 // load can fail is refused with a message naming the file and the reason, and adds nothing.
 #include "controller_test_support.hpp"
+#include "biped/text_file.hpp"
 #include "controllers/plugin_api.hpp"
 #include "controllers/plugin_loader.hpp"
 
@@ -19,12 +20,7 @@ ControllerRegistry builtins() {
   return registry;
 }
 
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string readFile(const std::string& path) { return readTextFile(path).value_or(""); }
 
 void refused(const std::string& path, const std::string& why) {
   ControllerRegistry registry = builtins();

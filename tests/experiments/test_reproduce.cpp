@@ -2,6 +2,7 @@
 // figure it references exists as a non-empty PNG (or SVG), the resolved configuration is echoed,
 // and bad options fail with clear errors before anything runs.
 #include "experiments/cli_reproduce.hpp"
+#include "biped/text_file.hpp"
 #include "experiments/reproduction_report.hpp"
 
 #include <catch2/catch.hpp>
@@ -20,12 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string readFile(const fs::path& p) { return readTextFile(p.string()).value_or(""); }
 
 // Runs `biped reproduce ARGS` in process; returns the error message, empty on success.
 std::string reproduce(std::vector<std::string> args) {

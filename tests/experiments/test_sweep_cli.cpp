@@ -2,6 +2,7 @@
 // rerun (no finished run lost, no duplicate, a torn last line dropped), stopped by SIGINT (exit
 // 130 with a resume hint), and a bad sweep file refused with exit 2 before any run.
 #include "sweep_test_support.hpp"
+#include "biped/text_file.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -54,10 +55,7 @@ int waitStatus(pid_t pid) {
 }
 
 std::size_t completeLines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  const std::string text = os.str();
+  const std::string text = readTextFile(path).value_or("");
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
@@ -71,12 +69,7 @@ void waitForRows(pid_t pid, const std::string& path, std::size_t rows) {
   }
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
+std::string slurp(const std::string& path) { return readTextFile(path).value_or(""); }
 
 // Every line whole, parsable, each run once, the same content as a clean run.
 void checkComplete(const std::string& results, const std::string& clean_results) {
