@@ -129,6 +129,17 @@ void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot,
   out.Gamma = -nom.M.llt().solve(out.Pi);
 }
 
+void BipedDynamics::uncertaintyFromAcceleration(const Vector9& q, const Vector9& qdot, const Vector9& tau,
+                                                const Vector9& qdd_actual, UncertaintyTerms& out) const {
+  DynamicsTerms nom;
+  nominal(q, qdot, nom);
+  // As a difference of accelerations: with the nominal plant (alpha = beta = 0) both come from
+  // the same factorization of the same right-hand side, so Gamma = 0 exactly.
+  out.qdd_actual = qdd_actual;
+  out.Gamma = qdd_actual - nom.M.llt().solve(tau - nom.C - nom.G - nom.F);
+  out.Pi = -nom.M.lazyProduct(out.Gamma);
+}
+
 double BipedDynamics::kineticEnergy(const Vector9& q, const Vector9& qdot) const {
   return chainKineticEnergy(chain_, chain_.mass_nominal_kg, q, qdot);
 }

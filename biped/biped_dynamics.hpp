@@ -80,6 +80,11 @@ class BipedDynamics {
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
   void uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau, UncertaintyTerms& out) const;
+  // The same terms given the actual acceleration qdd_actual at (q, qdot) with torque tau (from
+  // the plant, which computes it anyway): by the nominal equation with Pi,
+  // Gamma = qdd_actual - M^{-1} (tau - C - G - F) and Pi = -M Gamma; nominal terms only.
+  void uncertaintyFromAcceleration(const Vector9& q, const Vector9& qdot, const Vector9& tau,
+                                   const Vector9& qdd_actual, UncertaintyTerms& out) const;
 
   Posture posture(const Vector9& q) const { return forwardKinematics(chain_, q); }
   double kineticEnergy(const Vector9& q, const Vector9& qdot) const;

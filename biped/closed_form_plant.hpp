@@ -20,14 +20,23 @@ class ClosedFormRk4Plant final : public PlantBackend {
   const Vector9& qdot() const override { return qdot_; }
   const BipedDynamics& dynamics() const override { return *current_; }
   void advance(const Vector9& tau, double t_next) override;
+  // Kept as the first RK4 stage of the next advance with the same tau.
+  void startAcceleration(const Vector9& tau, Vector9& qdd) override;
   int substeps() const { return substeps_; }
 
  private:
+  // The time-dependent terms at t_: an advance's end instant is the next one's start.
+  const ActualInstant& startInstant();
+
   BipedDynamics right_, left_;
   const BipedDynamics* current_;
   int substeps_;
   double t_ = 0.0;
   Vector9 q_ = Vector9::Zero(), qdot_ = Vector9::Zero();
+  ActualInstant start_instant_;
+  bool start_instant_valid_ = false;  // start_instant_ is current_'s at t_ (not after setState)
+  Vector9 start_tau_ = Vector9::Zero(), start_qdd_ = Vector9::Zero();
+  bool start_qdd_valid_ = false;  // start_qdd_ is the acceleration at the current state with start_tau_
 };
 
 }  // namespace biped

@@ -13,6 +13,11 @@ PlantKind plantKindFromString(const std::string& text) {
   throw std::invalid_argument("plant '" + text + "' is not valid; valid: simbody, closed-form");
 }
 
+void PlantBackend::startAcceleration(const Vector9& tau, Vector9& qdd) {
+  const BipedDynamics& dyn = dynamics();
+  dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd);
+}
+
 std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const RobotDescription& robot, UncertaintyLevels levels,
                                         const PlantOptions& options) {
   if (kind == PlantKind::Simbody) return std::make_unique<SimbodyPlant>(robot, levels, options.simbody_accuracy);

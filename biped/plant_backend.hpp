@@ -36,6 +36,11 @@ class PlantBackend {
   // Integrates from time() to t_next > time() with tau held. Throws UnphysicalModelError (the
   // actual model cannot be integrated there) or PlantStopped.
   virtual void advance(const Vector9& tau, double t_next) = 0;
+  // The actual acceleration at time(), q(), qdot() with tau applied: the start of the interval
+  // the next advance(tau, ...) integrates. Throws UnphysicalModelError like advance. The default
+  // evaluates the closed form of the plant equation; a backend that needs this acceleration
+  // anyway (RK4's first stage) overrides it to compute it once.
+  virtual void startAcceleration(const Vector9& tau, Vector9& qdd);
 };
 
 enum class PlantKind { Simbody, ClosedForm };

@@ -99,6 +99,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
   ControlInput in;
   UncertaintyTerms uncertainty;
+  Vector9 qdd_actual;
   long k = 0;
   double t = 0.0;
   try {
@@ -179,8 +180,11 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       in.reference.qddot = ref.qddot_d;
       const Vector9 tau = controller.computeTorque(in);
       controller.diagnostics(diagnostics);
-      dyn.uncertainty(t, in.q, in.qdot, tau, uncertainty);
-      // Only the clamp policy can clamp; the other policies would have thrown in uncertainty().
+      // The actual acceleration at the sample with tau held: the first stage of the advance
+      // below, computed once.
+      plant->startAcceleration(tau, qdd_actual);
+      dyn.uncertaintyFromAcceleration(in.q, in.qdot, tau, qdd_actual, uncertainty);
+      // Only the clamp policy can clamp; the other policies would have thrown in startAcceleration().
       if (robot.mass_policy == MassPolicy::Clamp) {
         const ActualMasses masses = dyn.actualMasses(t);
         for (int p = 0; p < kLinks; ++p)

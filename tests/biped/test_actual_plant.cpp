@@ -155,3 +155,32 @@ TEST_CASE("an actual inertia matrix that is not positive definite stops with an 
   CHECK(indefinite > 0);
   CHECK(definite > 0);
 }
+
+TEST_CASE("Gamma from the plant's actual acceleration is uncertainty()'s Gamma") {
+  const RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  std::mt19937 rng(11);
+  const Vector9 q = test::paperInitialQ(), qdot = Vector9::Constant(0.5);
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    const BipedDynamics dyn(robot, stance, {1.0, 1.0});
+    const double t = 0.4;
+    const Vector9 tau = randomTorque(rng);
+    Vector9 qdd;
+    dyn.actualAcceleration(dyn.actualInstant(t), q, qdot, tau, qdd);
+    UncertaintyTerms direct, from_qdd;
+    dyn.uncertainty(t, q, qdot, tau, direct);
+    dyn.uncertaintyFromAcceleration(q, qdot, tau, qdd, from_qdd);
+    CHECK(relativeError(qdd, direct.qdd_actual) < 1e-12);
+    CHECK(relativeError(from_qdd.Gamma, direct.Gamma) < 1e-10);
+    CHECK(relativeError(from_qdd.Pi, direct.Pi) < 1e-10);
+    CHECK(direct.Gamma.norm() > 1.0);
+  }
+  // The nominal plant: exactly zero, as uncertainty() gives.
+  const BipedDynamics nominal(robot, Stance::Right, {0.0, 0.0});
+  const Vector9 tau = randomTorque(rng);
+  Vector9 qdd;
+  nominal.actualAcceleration(nominal.actualInstant(0.3), q, qdot, tau, qdd);
+  UncertaintyTerms u;
+  nominal.uncertaintyFromAcceleration(q, qdot, tau, qdd, u);
+  CHECK(u.Gamma == Vector9::Zero());
+  CHECK(u.Pi == Vector9::Zero());
+}

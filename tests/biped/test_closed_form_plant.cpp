@@ -135,9 +135,41 @@ TEST_CASE("the closed-form plant allocates nothing per advance or stance exchang
   plant.setState(Stance::Right, test::paperInitialQ(), Vector9::Zero(), 0.0);
   plant.advance(tau, 2.5e-4);
   const long before = test::heapAllocations();
-  for (int k = 1; k < 200; ++k) plant.advance(tau, (k + 1) * 2.5e-4);
+  Vector9 qdd;
+  for (int k = 1; k < 200; ++k) {
+    plant.startAcceleration(tau, qdd);
+    plant.advance(tau, (k + 1) * 2.5e-4);
+  }
   plant.setState(Stance::Left, plant.q(), plant.qdot(), plant.time());
   for (int k = 200; k < 210; ++k) plant.advance(tau, (k + 1) * 2.5e-4);
   CHECK(test::heapAllocations() - before == 0);
   CHECK(plant.q().allFinite());
+}
+
+TEST_CASE("the closed-form plant's start acceleration is the plant equation's and changes no advance") {
+  const RobotDescription robot = clampedRobot();
+  ClosedFormRk4Plant asked(robot, {1.0, 1.0}, 1), plain(robot, {1.0, 1.0}, 1);
+  SimbodyPlant simbody(robot, {1.0, 1.0}, 1e-7);
+  const Vector9 tau = Vector9::Constant(4.0), other = Vector9::Constant(-2.0);
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    asked.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
+    plain.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
+    simbody.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
+    for (int k = 0; k < 20; ++k) {
+      const double t_next = 0.1 + (k + 1) * 2.5e-4;
+      Vector9 qdd, expected, qdd_simbody;
+      // Odd samples ask with another torque than the advance holds: the advance must not reuse it.
+      asked.startAcceleration(k % 2 ? other : tau, qdd);
+      const BipedDynamics& dyn = asked.dynamics();
+      dyn.actualAcceleration(dyn.actualInstant(asked.time()), asked.q(), asked.qdot(), k % 2 ? other : tau, expected);
+      CHECK(qdd == expected);
+      simbody.setState(stance, asked.q(), asked.qdot(), asked.time());
+      simbody.startAcceleration(k % 2 ? other : tau, qdd_simbody);
+      CHECK(test::relativeError(qdd_simbody, expected) < 1e-12);
+      asked.advance(tau, t_next);
+      plain.advance(tau, t_next);
+      CHECK(asked.q() == plain.q());
+      CHECK(asked.qdot() == plain.qdot());
+    }
+  }
 }
