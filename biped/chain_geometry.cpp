@@ -42,7 +42,39 @@ const Vector9& angleOffset() {
   return b;
 }
 
-Vector9 absoluteAngles(const Vector9& q) { return angleMap() * q + angleOffset(); }
+Vector9 absoluteAngles(const Vector9& q) { return angleMapTimes(q) + angleOffset(); }
+
+Vector9 angleMapTimes(const Vector9& x) {
+  Vector9 y;
+  double sum = 0.0;
+  for (int i = 0; i < kDof; ++i) {
+    sum += kAngleSign[i] * x[i];
+    y[i] = sum;
+  }
+  return y;
+}
+
+Vector9 angleMapTransposeTimes(const Vector9& v) {
+  Vector9 y;
+  double sum = 0.0;
+  for (int j = kDof - 1; j >= 0; --j) {
+    sum += v[j];
+    y[j] = kAngleSign[j] * sum;
+  }
+  return y;
+}
+
+void angleMapCongruence(const Matrix9& x, Matrix9& out) {
+  // (L^T X L)(j, k) = sum_{i >= j, l >= k} X(i, l): suffix sums along the rows, then down the
+  // columns; then the signs s_j s_k.
+  Matrix9 rows;
+  rows.col(kDof - 1) = x.col(kDof - 1);
+  for (int k = kDof - 2; k >= 0; --k) rows.col(k) = x.col(k) + rows.col(k + 1);
+  out.row(kDof - 1) = rows.row(kDof - 1);
+  for (int j = kDof - 2; j >= 0; --j) out.row(j) = rows.row(j) + out.row(j + 1);
+  for (int k = 0; k < kDof; ++k)
+    for (int j = 0; j < kDof; ++j) out(j, k) *= kAngleSign[j] * kAngleSign[k];
+}
 
 ChainModel buildChainModel(const RobotDescription& robot, Stance stance) {
   ChainModel c;

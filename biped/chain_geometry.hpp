@@ -40,10 +40,16 @@ struct ChainModel {
 
 ChainModel buildChainModel(const RobotDescription& robot, Stance stance);
 
-// phi = A q + b (conventions.md). A is constant and lower triangular.
+// phi = A q + b (conventions.md). A is constant and lower triangular: A(i, j) = s_j (+-1) for
+// j <= i, so A = L diag(s) with L the lower-triangular matrix of ones.
 const Matrix9& angleMap();
 const Vector9& angleOffset();
 Vector9 absoluteAngles(const Vector9& q);
+// Products with A by its structure (prefix and suffix sums, no multiplications), for the
+// closed-form dynamics' per-evaluation work: A x, A^T v and A^T X A.
+Vector9 angleMapTimes(const Vector9& x);
+Vector9 angleMapTransposeTimes(const Vector9& v);
+void angleMapCongruence(const Matrix9& x, Matrix9& out);
 
 struct Posture {
   std::array<Point2, kPoints> points;  // joints 0..8, swing toe tip

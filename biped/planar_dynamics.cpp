@@ -6,13 +6,14 @@ namespace biped {
 
 // The products below are 9x9: Eigen's blocked GEMM/GEMV kernels (its default above
 // 20 = rows + cols + depth) cost more than the arithmetic, so every product is a lazyProduct
-// (coefficient-wise, inlined, docs/performance.md) into an evaluated temporary.
+// (coefficient-wise, inlined, docs/performance.md) into an evaluated temporary, and those with
+// the angle map A use its structure (chain_geometry.hpp).
 
 namespace {
 
 // cos and sin of the absolute angles phi = A q + b.
 void absoluteAngleTrig(const Vector9& q, Vector9& cs, Vector9& sn) {
-  const Vector9 phi = angleMap().lazyProduct(q) + angleOffset();
+  const Vector9 phi = absoluteAngles(q);
   for (int k = 0; k < kDof; ++k) {
     cs[k] = std::cos(phi[k]);
     sn[k] = std::sin(phi[k]);
@@ -37,22 +38,20 @@ MassDistribution massDistribution(const ChainModel& chain, const Vector9& masses
 
 void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
                           const Vector9& q, const Vector9& qdot, DynamicsTerms& out) {
-  const Matrix9& a = angleMap();
   Vector9 cs, sn;
   absoluteAngleTrig(q, cs, sn);
-  const Vector9 w = a.lazyProduct(qdot);
+  const Vector9 w = angleMapTimes(qdot);
   Matrix9 m_phi;
   massMatrixAbsolute(chain, masses.K, cs, sn, m_phi);
-  const Matrix9 m_phi_a = m_phi.lazyProduct(a);
-  out.M = a.transpose().lazyProduct(m_phi_a);
+  angleMapCongruence(m_phi, out.M);
   // C_phi_j = sum_k K_jk sin(phi_j - phi_k) w_k^2, sin(phi_j - phi_k) = s_j c_k - c_j s_k.
   const Vector9 w2 = w.cwiseProduct(w);
   const Vector9 kc = masses.K.lazyProduct(cs.cwiseProduct(w2));
   const Vector9 ks = masses.K.lazyProduct(sn.cwiseProduct(w2));
   const Vector9 c_phi = sn.cwiseProduct(kc) - cs.cwiseProduct(ks);
-  out.C = a.transpose().lazyProduct(c_phi);
+  out.C = angleMapTransposeTimes(c_phi);
   const Vector9 g_phi = gravity_mps2 * masses.h.cwiseProduct(cs);
-  out.G = a.transpose().lazyProduct(g_phi);
+  out.G = angleMapTransposeTimes(g_phi);
 }
 
 void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,

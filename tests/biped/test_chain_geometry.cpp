@@ -90,3 +90,21 @@ TEST_CASE("stance exchange: twice is the identity and the point set is preserved
     CHECK((v_hip_new + v_tip_old - v_hip_old).norm() < 1e-10);  // relative to the moving pivot
   }
 }
+
+TEST_CASE("the structured products with the angle map equal the dense ones") {
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  Vector9 x, v;
+  Matrix9 m;
+  for (int i = 0; i < kDof; ++i) {
+    x[i] = u(rng);
+    v[i] = u(rng);
+    for (int j = 0; j < kDof; ++j) m(i, j) = u(rng);
+  }
+  const Matrix9& a = angleMap();
+  CHECK(biped::test::relativeError(angleMapTimes(x), Vector9(a * x)) < 1e-14);
+  CHECK(biped::test::relativeError(angleMapTransposeTimes(v), Vector9(a.transpose() * v)) < 1e-14);
+  Matrix9 congruence;
+  angleMapCongruence(m, congruence);
+  CHECK(biped::test::relativeError(congruence, Matrix9(a.transpose() * m * a)) < 1e-14);
+}
