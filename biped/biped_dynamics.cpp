@@ -11,13 +11,30 @@ namespace biped {
 BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
     : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
   friction_actual_ = actualFriction();
-  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
+  cacheMassDistributions();
 }
 
 void BipedDynamics::setStance(Stance stance) {
   if (stance == chain_.stance) return;
   chain_ = buildChainModel(robot_, stance);
+  cacheMassDistributions();
+}
+
+void BipedDynamics::cacheMassDistributions() {
   nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
+  for (int p = 0; p < kLinks; ++p) {
+    const LinkData& l = robot_.links[chain_.physical_link[p]];
+    double v = l.mass_nominal_kg;
+    if (l.mass_actual_kg.isConstant()) {
+      v = l.mass_nominal_kg + levels_.alpha * (l.mass_actual_kg(0.0) - l.mass_nominal_kg);
+      if (robot_.mass_policy == MassPolicy::Clamp && v < robot_.mass_floor_kg) v = robot_.mass_floor_kg;
+      if (!std::isfinite(v) || v < 0.0) v = l.mass_nominal_kg;  // actualMasses throws for it
+    }
+    base_masses_kg_[p] = v;
+    const Vector9 c = chain_.com_coeff.row(p).transpose();
+    link_outer_[p] = c.lazyProduct(c.transpose());
+  }
+  base_distribution_ = massDistribution(chain_, base_masses_kg_);
 }
 
 FrictionCoefficients BipedDynamics::actualFriction() const {
@@ -90,7 +107,15 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
   ActualInstant a;
   a.t = t;
   a.masses = actualMasses(t);
-  a.distribution = massDistribution(chain_, a.masses.kg);
+  // K and h are linear in the masses: the base plus a term per link off the base, i.e. the
+  // time-varying ones (81 multiplications each instead of K's 729).
+  a.distribution = base_distribution_;
+  for (int p = 0; p < kLinks; ++p) {
+    const double delta = a.masses.kg[p] - base_masses_kg_[p];
+    if (delta == 0.0) continue;
+    a.distribution.K += delta * link_outer_[p];
+    a.distribution.h += delta * chain_.com_coeff.row(p).transpose();
+  }
   a.disturbance_Nm = disturbance(t);
   return a;
 }

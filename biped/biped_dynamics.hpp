@@ -13,6 +13,7 @@
 #include "biped/planar_dynamics.hpp"
 #include "biped/robot_description.hpp"
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 
@@ -100,7 +101,16 @@ class BipedDynamics {
   ChainModel chain_;
   UncertaintyLevels levels_;
   FrictionCoefficients friction_actual_;  // at level alpha
+  // What depends on chain_: the nominal distribution, and the base of the actual one, which
+  // actualInstant updates by one rank-one term per link whose mass differs from the base's.
+  void cacheMassDistributions();
+
   MassDistribution nominal_distribution_;  // of chain_'s nominal masses
+  // Base: the actual masses of the links with a constant mass expression (when physical), the
+  // nominal ones of the others, so that only the time-varying links need a term.
+  Vector9 base_masses_kg_ = Vector9::Zero();
+  MassDistribution base_distribution_;
+  std::array<Matrix9, kLinks> link_outer_{};  // com_coeff.row(p)^T com_coeff.row(p)
 };
 
 }  // namespace biped

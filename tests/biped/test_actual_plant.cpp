@@ -184,3 +184,21 @@ TEST_CASE("Gamma from the plant's actual acceleration is uncertainty()'s Gamma")
   CHECK(u.Gamma == Vector9::Zero());
   CHECK(u.Pi == Vector9::Zero());
 }
+
+TEST_CASE("an instant's mass distribution is that of its actual masses") {
+  RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  robot.mass_policy = MassPolicy::Clamp;
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    for (const double alpha : {0.0, 0.5, 1.0}) {
+      const BipedDynamics dyn(robot, stance, {alpha, 1.0});
+      // t = 2: link 1's mass is clamped; t = 3.3: link 3's too.
+      for (const double t : {0.0, 0.37, 2.0, 3.3}) {
+        INFO("alpha " << alpha << " t " << t);
+        const ActualInstant at = dyn.actualInstant(t);
+        const MassDistribution expected = massDistribution(dyn.chain(), dyn.actualMasses(t).kg);
+        CHECK(relativeError(at.distribution.K, expected.K) < 1e-14);
+        CHECK(relativeError(at.distribution.h, expected.h) < 1e-14);
+      }
+    }
+  }
+}
