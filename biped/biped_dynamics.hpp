@@ -13,6 +13,7 @@
 #include "biped/planar_dynamics.hpp"
 #include "biped/robot_description.hpp"
 
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 
@@ -80,6 +81,11 @@ class BipedDynamics {
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
   void uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau, UncertaintyTerms& out) const;
+  // The same terms given the actual acceleration qdd_actual at (q, qdot) with torque tau (from
+  // the plant, which computes it anyway): by the nominal equation with Pi,
+  // Gamma = qdd_actual - M^{-1} (tau - C - G - F) and Pi = -M Gamma; nominal terms only.
+  void uncertaintyFromAcceleration(const Vector9& q, const Vector9& qdot, const Vector9& tau,
+                                   const Vector9& qdd_actual, UncertaintyTerms& out) const;
 
   Posture posture(const Vector9& q) const { return forwardKinematics(chain_, q); }
   double kineticEnergy(const Vector9& q, const Vector9& qdot) const;
@@ -95,7 +101,16 @@ class BipedDynamics {
   ChainModel chain_;
   UncertaintyLevels levels_;
   FrictionCoefficients friction_actual_;  // at level alpha
+  // What depends on chain_: the nominal distribution, and the base of the actual one, which
+  // actualInstant updates by one rank-one term per link whose mass differs from the base's.
+  void cacheMassDistributions();
+
   MassDistribution nominal_distribution_;  // of chain_'s nominal masses
+  // Base: the actual masses of the links with a constant mass expression (when physical), the
+  // nominal ones of the others, so that only the time-varying links need a term.
+  Vector9 base_masses_kg_ = Vector9::Zero();
+  MassDistribution base_distribution_;
+  std::array<Matrix9, kLinks> link_outer_{};  // com_coeff.row(p)^T com_coeff.row(p)
 };
 
 }  // namespace biped

@@ -155,3 +155,50 @@ TEST_CASE("an actual inertia matrix that is not positive definite stops with an 
   CHECK(indefinite > 0);
   CHECK(definite > 0);
 }
+
+TEST_CASE("Gamma from the plant's actual acceleration is uncertainty()'s Gamma") {
+  const RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  std::mt19937 rng(11);
+  const Vector9 q = test::paperInitialQ(), qdot = Vector9::Constant(0.5);
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    const BipedDynamics dyn(robot, stance, {1.0, 1.0});
+    const double t = 0.4;
+    const Vector9 tau = randomTorque(rng);
+    Vector9 qdd;
+    dyn.actualAcceleration(dyn.actualInstant(t), q, qdot, tau, qdd);
+    UncertaintyTerms direct, from_qdd;
+    dyn.uncertainty(t, q, qdot, tau, direct);
+    dyn.uncertaintyFromAcceleration(q, qdot, tau, qdd, from_qdd);
+    CHECK(relativeError(qdd, direct.qdd_actual) < 1e-12);
+    CHECK(relativeError(from_qdd.Gamma, direct.Gamma) < 1e-10);
+    CHECK(relativeError(from_qdd.Pi, direct.Pi) < 1e-10);
+    CHECK(direct.Gamma.norm() > 1.0);
+  }
+  // The nominal plant: exactly zero, as uncertainty() gives.
+  const BipedDynamics nominal(robot, Stance::Right, {0.0, 0.0});
+  const Vector9 tau = randomTorque(rng);
+  Vector9 qdd;
+  nominal.actualAcceleration(nominal.actualInstant(0.3), q, qdot, tau, qdd);
+  UncertaintyTerms u;
+  nominal.uncertaintyFromAcceleration(q, qdot, tau, qdd, u);
+  CHECK(u.Gamma == Vector9::Zero());
+  CHECK(u.Pi == Vector9::Zero());
+}
+
+TEST_CASE("an instant's mass distribution is that of its actual masses") {
+  RobotDescription robot = loadRobotDescription(defaultRobotPath());
+  robot.mass_policy = MassPolicy::Clamp;
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    for (const double alpha : {0.0, 0.5, 1.0}) {
+      const BipedDynamics dyn(robot, stance, {alpha, 1.0});
+      // t = 2: link 1's mass is clamped; t = 3.3: link 3's too.
+      for (const double t : {0.0, 0.37, 2.0, 3.3}) {
+        INFO("alpha " << alpha << " t " << t);
+        const ActualInstant at = dyn.actualInstant(t);
+        const MassDistribution expected = massDistribution(dyn.chain(), dyn.actualMasses(t).kg);
+        CHECK(relativeError(at.distribution.K, expected.K) < 1e-14);
+        CHECK(relativeError(at.distribution.h, expected.h) < 1e-14);
+      }
+    }
+  }
+}
