@@ -93,8 +93,32 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
 }
 
 void BipedDynamics::actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
-  computeChainDynamics(chain_, actualMasses(t).kg, robot_.gravity_mps2, q, qdot, out);
+  const ActualMasses masses = actualMasses(t);
+  computeChainDynamics(chain_, masses.kg, robot_.gravity_mps2, q, qdot, out);
+  if (robot_.mass_rate_term) out.C += chainMassRateTerm(chain_, actualMassRates(t, masses), q, qdot);
   out.F = friction(friction_actual_, qdot);
+}
+
+Vector9 BipedDynamics::actualMassRates(double t, const ActualMasses& masses) const {
+  Vector9 rates = Vector9::Zero();
+  for (int p = 0; p < kLinks; ++p) {
+    const LinkData& l = robot_.links[chain_.physical_link[p]];
+    if (l.mass_actual_kg.isConstant() || (masses.clamped_mask >> p) & 1u) continue;
+    rates[p] = levels_.alpha * l.mass_actual_kg.derivative(t);
+    if (!std::isfinite(rates[p])) {
+      std::ostringstream os;
+      os << "actual mass rate of link " << l.name << " (LINK " << chain_.physical_link[p] + 1 << ") is " << rates[p]
+         << " kg/s at t = " << t << " s (mass_actual = \"" << l.mass_actual_kg.text()
+         << "\"): the mass-rate term needs an expression differentiable there";
+      throw UnphysicalModelError(os.str());
+    }
+  }
+  return rates;
+}
+
+Vector9 BipedDynamics::massRateTerm(double t, const Vector9& q, const Vector9& qdot) const {
+  if (!robot_.mass_rate_term) return Vector9::Zero();
+  return chainMassRateTerm(chain_, actualMassRates(t, actualMasses(t)), q, qdot);
 }
 
 Vector9 BipedDynamics::disturbance(double t) const {
@@ -117,6 +141,7 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
     a.distribution.h += delta * chain_.com_coeff.row(p).transpose();
   }
   a.disturbance_Nm = disturbance(t);
+  if (robot_.mass_rate_term) a.mass_rate_kgps = actualMassRates(t, a.masses);
   return a;
 }
 
@@ -132,6 +157,7 @@ void BipedDynamics::actualAcceleration(const ActualInstant& at, const Vector9& q
                                        const Vector9& tau, Vector9& qdd) const {
   DynamicsTerms act;
   computeChainDynamics(chain_, at.distribution, robot_.gravity_mps2, q, qdot, act);
+  if (robot_.mass_rate_term) act.C += chainMassRateTerm(chain_, at.mass_rate_kgps, q, qdot);
   const Eigen::LLT<Matrix9> llt(act.M);
   if (llt.info() != Eigen::Success) throwIndefinite(at.t, act.M);
   qdd = llt.solve(tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm);

@@ -43,6 +43,7 @@ struct ActualInstant {
   ActualMasses masses;
   MassDistribution distribution;             // of masses.kg
   Vector9 disturbance_Nm = Vector9::Zero();  // beta * tau_d(t), chain joints
+  Vector9 mass_rate_kgps = Vector9::Zero();  // d masses.kg / dt; zero unless robot().mass_rate_term
 };
 
 // Pi = Mbar qdd_a + Cbar + Gbar + Fbar + tau_d - (M qdd_a + C + G + F) evaluated at the actual
@@ -70,7 +71,14 @@ class BipedDynamics {
 
   // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy.
   ActualMasses actualMasses(double t) const;
+  // Cbar includes massRateTerm when robot().mass_rate_term.
   void actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
+  // d/dt of the actual masses at t (chain order, kg/s): alpha times the mass expressions'
+  // derivatives (TimeExpression::derivative), zero for a clamped link (held at the floor).
+  Vector9 actualMassRates(double t, const ActualMasses& masses) const;
+  // (partial Mbar / partial t) qdot at t, the plant's mass-rate term, when robot().mass_rate_term;
+  // else zero. Throws UnphysicalModelError per the mass policy, like actualMasses.
+  Vector9 massRateTerm(double t, const Vector9& q, const Vector9& qdot) const;
   Vector9 disturbance(double t) const;  // beta * tau_d(t), chain joints
   // Throws UnphysicalModelError per the mass policy, like actualMasses.
   ActualInstant actualInstant(double t) const;

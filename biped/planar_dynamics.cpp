@@ -59,6 +59,24 @@ void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, dou
   computeChainDynamics(chain, massDistribution(chain, masses_kg), gravity_mps2, q, qdot, out);
 }
 
+Vector9 chainMassRateTerm(const ChainModel& chain, const Vector9& mass_rates_kgps, const Vector9& q, const Vector9& qdot) {
+  if ((mass_rates_kgps.array() == 0.0).all()) return Vector9::Zero();
+  Vector9 cs, sn;
+  absoluteAngleTrig(q, cs, sn);
+  const Vector9 w = angleMapTimes(qdot);
+  const Vector9 cw = cs.cwiseProduct(w), sw = sn.cwiseProduct(w);
+  // K(mdot) = sum_p mdot_p c_p c_p^T (c_p: row p of Ccom), and
+  // (K o cos(phi_j - phi_k)) w = cs o K (cs o w) + sn o K (sn o w), one link at a time.
+  Vector9 v_phi = Vector9::Zero();
+  for (int p = 0; p < kLinks; ++p) {
+    const double rate = mass_rates_kgps[p];
+    if (rate == 0.0) continue;
+    const Vector9 c = chain.com_coeff.row(p).transpose();
+    v_phi += (rate * c.dot(cw)) * c.cwiseProduct(cs) + (rate * c.dot(sw)) * c.cwiseProduct(sn);
+  }
+  return angleMapTransposeTimes(v_phi);
+}
+
 double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot) {
   Vector9 cs, sn;
   absoluteAngleTrig(q, cs, sn);

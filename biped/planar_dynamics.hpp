@@ -45,6 +45,12 @@ void computeChainDynamics(const ChainModel& chain, const MassDistribution& masse
 void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
                           const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
 
+// (dM/dt) qdot when only the link masses change, at the rates mass_rates_kgps (chain order,
+// kg/s): M is linear in the masses with the inertias fixed, so dM/dt is M's mass part with the
+// rates in place of the masses, A^T (K(mdot) o cos(phi_j - phi_k)) A. Links with a zero rate
+// cost nothing; all zero gives exactly zero.
+Vector9 chainMassRateTerm(const ChainModel& chain, const Vector9& mass_rates_kgps, const Vector9& q, const Vector9& qdot);
+
 double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot);
 double chainPotentialEnergy(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2, const Vector9& q);
 

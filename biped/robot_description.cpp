@@ -183,7 +183,7 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
   if (const toml::node* an = root.get("actual_model")) {
     if (!an->is_table()) r.fail("actual_model", "must be a table");
     const toml::table& at = *an->as_table();
-    r.onlyKeys(at, "actual_model.", {"mass_policy", "mass_floor"});
+    r.onlyKeys(at, "actual_model.", {"mass_policy", "mass_floor", "mass_rate_term"});
     if (const toml::node* pn = at.get("mass_policy")) {
       const auto p = pn->value<std::string>();
       if (!p) r.fail("actual_model.mass_policy", "must be a string: \"error\", \"clamp\" or \"allow\"");
@@ -194,6 +194,10 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
       }
     }
     if (at.get("mass_floor")) d.mass_floor_kg = r.positive(at, "actual_model.", "mass_floor");
+    if (const toml::node* rn = at.get("mass_rate_term")) {
+      if (!rn->is_boolean()) r.fail("actual_model.mass_rate_term", "must be a boolean: true or false");
+      d.mass_rate_term = rn->as_boolean()->get();
+    }
   }
   return d;
 }

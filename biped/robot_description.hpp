@@ -60,6 +60,9 @@ struct RobotDescription {
   std::array<TimeExpression, kDof> disturbance_Nm;  // chain joints 0..8
   MassPolicy mass_policy = MassPolicy::Error;
   double mass_floor_kg = 0.01;
+  // Add (partial Mbar / partial t) qdot, the mass-rate term of d/dt (dL/dqdot), to the actual
+  // plant (docs/model.md). Off: the paper's algebraic form, barred terms at the masses of time t.
+  bool mass_rate_term = false;
 };
 
 // Thrown for any defect of a robot file; what() names the file and the key.

@@ -69,4 +69,9 @@ double TimeExpression::operator()(double t_s) const {
   return parser_->parser.Eval();
 }
 
+double TimeExpression::derivative(double t_s) const {
+  if (!parser_) return 0.0;
+  return parser_->parser.Diff(&parser_->t, t_s, kDerivativeStep_s);
+}
+
 }  // namespace biped

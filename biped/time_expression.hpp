@@ -26,6 +26,12 @@ class TimeExpression {
   ~TimeExpression();
 
   double operator()(double t_s) const;
+  // d/dt at t_s: exactly 0 for a constant, else muParser's five-point central difference with
+  // step kDerivativeStep_s (values at t_s +- 1 and 2 steps). Its error is about
+  // (h/T)^4 / 30 |f| for an expression varying on the time scale T, plus a round-off of
+  // 1.5 eps |f| / h: about 3e-13 |f| per second of T = 1 s (Table 1's 1.6*cos(t)).
+  double derivative(double t_s) const;
+  static constexpr double kDerivativeStep_s = 1e-3;
   bool isConstant() const { return parser_ == nullptr; }
   const std::string& text() const { return text_; }
 

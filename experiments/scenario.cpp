@@ -54,7 +54,7 @@ std::string tomlValueAsText(const toml::node& n, const std::string& where) {
 
 const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
-      "robot", "alpha", "beta", "mass_policy", "mass_floor", "mode", "sample_period", "plant", "integrator_accuracy",
+      "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
       "plant_substeps", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe", "seed"};
   return keys;
 }
@@ -95,6 +95,10 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     }
   } else if (key == "mass_floor") {
     s.mass_floor_kg = number(key, value, 1e-9, 1e3);
+  } else if (key == "mass_rate_term") {
+    if (value != "true" && value != "false")
+      throw ScenarioError("scenario key 'mass_rate_term' = '" + value + "' is not valid; valid: true, false");
+    s.mass_rate_term = value == "true";
   } else if (key == "mode") {
     try {
       sim.mode = simulationModeFromString(value);
@@ -191,6 +195,7 @@ RobotDescription loadScenarioRobot(const Scenario& s) {
   RobotDescription r = loadRobotDescription(s.robot_path);
   if (s.mass_policy) r.mass_policy = *s.mass_policy;
   if (s.mass_floor_kg) r.mass_floor_kg = *s.mass_floor_kg;
+  if (s.mass_rate_term) r.mass_rate_term = *s.mass_rate_term;
   return r;
 }
 
@@ -203,6 +208,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["beta"] = s.levels.beta;
   j["mass_policy"] = toString(robot.mass_policy);
   j["mass_floor"] = robot.mass_floor_kg;
+  j["mass_rate_term"] = robot.mass_rate_term;
   j["mode"] = toString(s.simulation.mode);
   j["sample_period"] = s.simulation.sample_period_s;
   j["plant"] = toString(s.simulation.plant);

@@ -21,6 +21,7 @@ struct Scenario {
   UncertaintyLevels levels;
   std::optional<MassPolicy> mass_policy;  // unset: the robot file's
   std::optional<double> mass_floor_kg;
+  std::optional<bool> mass_rate_term;  // unset: the robot file's
   SimulationSettings simulation;
   unsigned long seed = 1;
   std::string controller = "iabc";
@@ -43,7 +44,7 @@ Scenario loadScenario(const std::string& path);
 // (a parameter of the chosen controller or gait, checked when the run is built).
 void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value);
 
-// The robot with the scenario's mass policy applied.
+// The robot with the scenario's mass policy, floor and mass-rate term applied.
 RobotDescription loadScenarioRobot(const Scenario& s);
 
 // Everything, for summary.json (parameters as resolved by the registries when given).
