@@ -1,5 +1,5 @@
 // The closed-form RK4 plant against the Simbody plant (same plant equation, both stances, actual
-// masses and disturbance), its fourth-order convergence in the substeps, the same unphysical-model
+// masses and disturbance, with and without the mass-rate term), its fourth-order convergence in the substeps, the same unphysical-model
 // errors, and no heap allocation per advance.
 #include "biped/closed_form_plant.hpp"
 #include "biped/simbody_plant.hpp"
@@ -53,29 +53,53 @@ std::vector<Sample> drive(PlantBackend& plant, Stance stance, double t0, double 
   return out;
 }
 
-}  // namespace
+struct RunDifference {
+  double q = 0, qdot = 0;  // rad, rad/s: largest over the run
+};
 
-TEST_CASE("the closed-form RK4 plant follows the Simbody plant on a driven run, both stances") {
-  const RobotDescription robot = clampedRobot();
+RunDifference difference(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+  RunDifference d;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    d.q = std::max(d.q, (a[k].q - b[k].q).cwiseAbs().maxCoeff());
+    d.qdot = std::max(d.qdot, (a[k].qdot - b[k].qdot).cwiseAbs().maxCoeff());
+  }
+  return d;
+}
+
+// The two backends on the same driven run. From t = 0.3 s, where Table 1's m1 and m3 are both
+// near their nominal values (the clamp at the start is crossed by the closed-loop comparison,
+// tests/experiments).
+void checkPlantsAgree(const RobotDescription& robot) {
   for (Stance stance : {Stance::Right, Stance::Left}) {
     INFO(toString(stance));
     SimbodyPlant reference(robot, {1.0, 1.0}, 1e-10);
     ClosedFormRk4Plant closed_form(robot, {1.0, 1.0}, 1);
-    // From t = 0.3 s, where Table 1's m1 and m3 are both near their nominal values (the clamp
-    // at the start is crossed by the closed-loop comparison, tests/experiments).
     const auto a = drive(reference, stance, 0.3, 0.2);
     const auto b = drive(closed_form, stance, 0.3, 0.2);
-    double q_error = 0, qdot_error = 0, motion = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      q_error = std::max(q_error, (a[k].q - b[k].q).cwiseAbs().maxCoeff());
-      qdot_error = std::max(qdot_error, (a[k].qdot - b[k].qdot).cwiseAbs().maxCoeff());
-      motion = std::max(motion, (a[k].q - test::paperInitialQ()).cwiseAbs().maxCoeff());
-    }
-    INFO("max |q error| " << q_error << " rad, max |qdot error| " << qdot_error << " rad/s, motion " << motion);
+    const RunDifference e = difference(a, b);
+    double motion = 0;
+    for (const auto& s : a) motion = std::max(motion, (s.q - test::paperInitialQ()).cwiseAbs().maxCoeff());
+    INFO("max |q error| " << e.q << " rad, max |qdot error| " << e.qdot << " rad/s, motion " << motion);
     CHECK(motion > 0.05);  // the run really moves
-    CHECK(q_error < 1e-8);
-    CHECK(qdot_error < 1e-6);
+    CHECK(e.q < 1e-8);
+    CHECK(e.qdot < 1e-6);
   }
+}
+
+}  // namespace
+
+TEST_CASE("the closed-form RK4 plant follows the Simbody plant on a driven run, both stances") {
+  checkPlantsAgree(clampedRobot());
+}
+
+TEST_CASE("with the mass-rate term both plants still agree, and the term changes the run") {
+  RobotDescription robot = clampedRobot();
+  robot.mass_rate_term = true;
+  checkPlantsAgree(robot);
+  ClosedFormRk4Plant with(robot, {1.0, 1.0}, 1), without(clampedRobot(), {1.0, 1.0}, 1);
+  const RunDifference effect = difference(drive(with, Stance::Right, 0.3, 0.2), drive(without, Stance::Right, 0.3, 0.2));
+  INFO("effect of the term: " << effect.q << " rad, " << effect.qdot << " rad/s");
+  CHECK(effect.q > 1e-6);  // far above the backends' agreement, so both really apply it
 }
 
 TEST_CASE("the closed-form plant converges at fourth order in its substeps") {
@@ -127,7 +151,10 @@ TEST_CASE("both plants stop with the same unphysical-model error") {
 }
 
 TEST_CASE("the closed-form plant allocates nothing per advance or stance exchange") {
-  ClosedFormRk4Plant plant(clampedRobot(), {1.0, 1.0}, 2);
+  RobotDescription robot = clampedRobot();
+  robot.mass_rate_term = GENERATE(false, true);
+  INFO("mass_rate_term " << robot.mass_rate_term);
+  ClosedFormRk4Plant plant(robot, {1.0, 1.0}, 2);
   Vector9 tau = Vector9::Constant(3.0);
   // Warm-up on both stances: muParser compiles an expression at its first evaluation.
   plant.setState(Stance::Left, test::paperInitialQ(), Vector9::Zero(), 0.0);

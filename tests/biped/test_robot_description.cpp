@@ -95,6 +95,9 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("disturbance.torques") && Catch::Contains("9"));
     CHECK_THROWS_WITH(parse(edited("mass_policy = \"error\"", "mass_policy = \"ignore\"")),
                       Catch::Contains("actual_model.mass_policy") && Catch::Contains("clamp"));
+    CHECK_THROWS_WITH(parse(edited("mass_policy = \"error\"", "mass_policy = \"error\"\nmass_rate_term = \"yes\"")),
+                      Catch::Contains("actual_model.mass_rate_term") && Catch::Contains("true or false"));
+    CHECK(parse(edited("mass_policy = \"error\"", "mass_policy = \"error\"\nmass_rate_term = true")).mass_rate_term);
   }
   SECTION("a missing file") {
     CHECK_THROWS_WITH(loadRobotDescription("/nonexistent/robot.toml"), Catch::Contains("/nonexistent/robot.toml"));

@@ -224,6 +224,14 @@ TEST_CASE("bad scenario settings are rejected before anything runs") {
   CHECK_THROWS_WITH(applyScenarioSetting(s, "seed", "1.5"), Catch::Contains("'seed'") && Catch::Contains("not an integer"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "stance_toe", "flat"),
                     Catch::Contains("'stance_toe'") && Catch::Contains("'flat'") && Catch::Contains("passive, actuated"));
+  CHECK_THROWS_WITH(applyScenarioSetting(s, "mass_rate_term", "1"),
+                    Catch::Contains("'mass_rate_term'") && Catch::Contains("'1'") && Catch::Contains("true, false"));
+  CHECK_FALSE(loadScenarioRobot(s).mass_rate_term);  // the robot file's default: the paper's form
+  CHECK(scenarioToJson(s, {}, {}).at("mass_rate_term") == false);
+  Scenario with_rate = s;
+  applyScenarioSetting(with_rate, "mass_rate_term", "true");
+  CHECK(loadScenarioRobot(with_rate).mass_rate_term);
+  CHECK(scenarioToJson(with_rate, {}, {}).at("mass_rate_term") == true);
   applyScenarioSetting(s, "controller", "pid");
   CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
                     Catch::Contains("unknown controller 'pid'") && Catch::Contains("iabc"));
