@@ -46,6 +46,7 @@ TEST_CASE("the shipped robot is Table 1 verbatim") {
   for (int j = 0; j < kDof; ++j) CHECK(r.disturbance_Nm[j](t) == Approx(dist[j]).epsilon(1e-15));
   CHECK(r.gravity_mps2 == 9.81);
   CHECK(r.mass_policy == MassPolicy::Error);
+  CHECK_FALSE(r.mass_rate_term);  // the paper's algebraic form
   for (int j = 0; j < kDof; ++j) {
     CHECK(r.friction_nominal.viscous_Nms[j] == 0.0);
     CHECK(r.friction_actual.coulomb_Nm[j] == 0.0);
@@ -95,9 +96,9 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("disturbance.torques") && Catch::Contains("9"));
     CHECK_THROWS_WITH(parse(edited("mass_policy = \"error\"", "mass_policy = \"ignore\"")),
                       Catch::Contains("actual_model.mass_policy") && Catch::Contains("clamp"));
-    CHECK_THROWS_WITH(parse(edited("mass_policy = \"error\"", "mass_policy = \"error\"\nmass_rate_term = \"yes\"")),
+    CHECK_THROWS_WITH(parse(edited("mass_rate_term = false", "mass_rate_term = \"yes\"")),
                       Catch::Contains("actual_model.mass_rate_term") && Catch::Contains("true or false"));
-    CHECK(parse(edited("mass_policy = \"error\"", "mass_policy = \"error\"\nmass_rate_term = true")).mass_rate_term);
+    CHECK(parse(edited("mass_rate_term = false", "mass_rate_term = true")).mass_rate_term);
   }
   SECTION("a missing file") {
     CHECK_THROWS_WITH(loadRobotDescription("/nonexistent/robot.toml"), Catch::Contains("/nonexistent/robot.toml"));
