@@ -26,6 +26,16 @@ double number(const std::string& key, const std::string& value, double min, doub
   return v;
 }
 
+// A named choice (mode, plant, ...): the parser's message, which lists the valid names, with the key.
+template <class Parse>
+auto choice(const std::string& key, const std::string& value, Parse parse) {
+  try {
+    return parse(value);
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError("scenario key '" + key + "': " + std::string(e.what()));
+  }
+}
+
 double integer(const std::string& key, const std::string& value, double min, double max) {
   const double v = number(key, value, min, max);
   if (v != std::floor(v)) throw ScenarioError("scenario key '" + key + "' = " + value + " is not an integer");
@@ -88,11 +98,7 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
   } else if (key == "beta") {
     s.levels.beta = number(key, value, 0.0, 1e3);
   } else if (key == "mass_policy") {
-    try {
-      s.mass_policy = massPolicyFromString(value);
-    } catch (const std::invalid_argument& e) {
-      throw ScenarioError("scenario key 'mass_policy': " + std::string(e.what()));
-    }
+    s.mass_policy = choice(key, value, massPolicyFromString);
   } else if (key == "mass_floor") {
     s.mass_floor_kg = number(key, value, 1e-9, 1e3);
   } else if (key == "mass_rate_term") {
@@ -100,19 +106,11 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
       throw ScenarioError("scenario key 'mass_rate_term' = '" + value + "' is not valid; valid: true, false");
     s.mass_rate_term = value == "true";
   } else if (key == "mode") {
-    try {
-      sim.mode = simulationModeFromString(value);
-    } catch (const std::invalid_argument& e) {
-      throw ScenarioError("scenario key 'mode': " + std::string(e.what()));
-    }
+    sim.mode = choice(key, value, simulationModeFromString);
   } else if (key == "sample_period") {
     sim.sample_period_s = number(key, value, 1e-6, 0.05);
   } else if (key == "plant") {
-    try {
-      sim.plant = plantKindFromString(value);
-    } catch (const std::invalid_argument& e) {
-      throw ScenarioError("scenario key 'plant': " + std::string(e.what()));
-    }
+    sim.plant = choice(key, value, plantKindFromString);
   } else if (key == "plant_substeps") {
     sim.plant_substeps = static_cast<int>(integer(key, value, 1, 1e4));
   } else if (key == "integrator_accuracy") {
@@ -126,11 +124,7 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
   } else if (key == "fall_tolerance") {
     sim.fall_tolerance_m = number(key, value, 0, 1);
   } else if (key == "stance_toe") {
-    try {
-      sim.stance_toe = stanceToeFromString(value);
-    } catch (const std::invalid_argument& e) {
-      throw ScenarioError("scenario key 'stance_toe': " + std::string(e.what()));
-    }
+    sim.stance_toe = choice(key, value, stanceToeFromString);
   } else if (key == "seed") {
     s.seed = static_cast<unsigned long>(integer(key, value, 0, 4294967295.0));
   } else {
