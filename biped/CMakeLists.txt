@@ -1,19 +1,22 @@
-# The robot: description (data), chain geometry, closed-form and Simbody dynamics, actual plant.
+# The robot, one room per sub-folder: support/ (parameters, TOML keys, time expressions, files),
+# model/ (the robot description and its chain geometry), dynamics/ (closed-form dynamics, the
+# nominal and actual terms, the impact map), plants/ (the Simbody tree with the actual plant as a
+# custom force, and the closed-form RK4 plant).
 add_library(biped_model
-  types.cpp
-  text_file.cpp
-  parameters.cpp
-  time_expression.cpp
-  robot_description.cpp
-  chain_geometry.cpp
-  planar_dynamics.cpp
-  biped_dynamics.cpp
-  simbody_biped.cpp
-  actual_plant_force.cpp
-  impact_map.cpp
-  plant_backend.cpp
-  simbody_plant.cpp
-  closed_form_plant.cpp
+  support/text_file.cpp
+  support/parameters.cpp
+  support/time_expression.cpp
+  model/types.cpp
+  model/robot_description.cpp
+  model/chain_geometry.cpp
+  dynamics/planar_dynamics.cpp
+  dynamics/biped_dynamics.cpp
+  dynamics/impact_map.cpp
+  plants/simbody_biped.cpp
+  plants/actual_plant_force.cpp
+  plants/plant_backend.cpp
+  plants/simbody_plant.cpp
+  plants/closed_form_plant.cpp
 )
 target_include_directories(biped_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_model PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,8 +7,8 @@
 // (Assumption 2) and the reference.
 #pragma once
 
-#include "biped/biped_dynamics.hpp"
-#include "biped/types.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/model/types.hpp"
 #include "controllers/stance_toe.hpp"
 
 #include <string>

@@ -1,6 +1,6 @@
 #include "controllers/controller_gains.hpp"
 
-#include "biped/toml_keys.hpp"
+#include "biped/support/toml_keys.hpp"
 
 #include <toml++/toml.h>
 

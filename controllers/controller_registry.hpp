@@ -6,7 +6,7 @@
 //   auto controller = registry.create("iabc", {{"seed", "7"}, {"derivative", "recursive"}});
 #pragma once
 
-#include "biped/registry.hpp"
+#include "biped/support/registry.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/controller_gains.hpp"
 

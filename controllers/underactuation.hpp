@@ -9,8 +9,8 @@
 // tracking law of q0 and all nine rows of tau are applied.
 #pragma once
 
-#include "biped/planar_dynamics.hpp"
-#include "biped/types.hpp"
+#include "biped/dynamics/planar_dynamics.hpp"
+#include "biped/model/types.hpp"
 #include "controllers/controller.hpp"
 
 namespace biped {

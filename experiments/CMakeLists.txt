@@ -1,26 +1,37 @@
-# Scenarios, simulation, reports and the `biped` command line.
+# The simulation engine (engine/: scenario, closed loop, runner) is a library of its own that
+# knows nothing of sweeps, reports or the command line; batch/ (sweeps), report/ (reports,
+# figures) and cli/ (the `biped` command line) build on it.
 find_package(Threads REQUIRED)
+add_library(biped_engine
+  engine/closed_loop.cpp
+  engine/json_values.cpp
+  engine/scenario.cpp
+  engine/scenario_runner.cpp
+)
+target_include_directories(biped_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(biped_engine PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(biped_engine
+  PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(biped_experiments
-  cli_common.cpp
-  cli_model.cpp
-  cli_gait.cpp
-  cli_simulate.cpp
-  cli_reproduce.cpp
-  reproduction_report.cpp
-  cli_sweep.cpp
-  svg_canvas.cpp
-  closed_loop.cpp
-  scenario.cpp
-  scenario_runner.cpp
-  sweep.cpp
+  batch/sweep.cpp
+  report/reproduction_report.cpp
+  report/svg_canvas.cpp
+  cli/cli_common.cpp
+  cli/cli_model.cpp
+  cli/cli_gait.cpp
+  cli/cli_simulate.cpp
+  cli/cli_reproduce.cpp
+  cli/cli_sweep.cpp
 )
 target_include_directories(biped_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_experiments PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BIPED_VERSION="${PROJECT_VERSION}")
 target_link_libraries(biped_experiments
-  PUBLIC biped_model biped_gaits biped_controllers CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC biped_engine CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 
-add_executable(biped main.cpp)
+add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_experiments)
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

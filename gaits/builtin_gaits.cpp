@@ -2,7 +2,7 @@
 
 #include "gaits/builtin_gaits.hpp"
 
-#include "biped/parameters.hpp"
+#include "biped/support/parameters.hpp"
 
 #include <memory>
 

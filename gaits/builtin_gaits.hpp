@@ -1,12 +1,12 @@
 // The built-in walking patterns of the paper's Fig. 3, registered by name with their typed,
-// documented parameters (biped/registry.hpp), and the footstep layouts that distinguish them:
+// documented parameters (biped/support/registry.hpp), and the footstep layouts that distinguish them:
 //   steady (Fig. 3(b)): a first half step, then the swing leg passes the stance leg every step,
 //                       a last half step brings the legs together;
 //   gather (Fig. 3(a)): one leg steps forward, the other joins it, and so on.
 #pragma once
 
-#include "biped/registry.hpp"
-#include "biped/robot_description.hpp"
+#include "biped/support/registry.hpp"
+#include "biped/model/robot_description.hpp"
 #include "gaits/gait.hpp"
 #include "gaits/planned_gait.hpp"
 

@@ -12,7 +12,7 @@
 // Sampling is allocation-free: the closed loop calls it at the controller rate (5-10 kHz).
 #pragma once
 
-#include "biped/types.hpp"
+#include "biped/model/types.hpp"
 
 #include <string>
 

@@ -3,7 +3,7 @@
 
 #include "gaits/planned_gait.hpp"
 
-#include "biped/parameters.hpp"
+#include "biped/support/parameters.hpp"
 
 #include <algorithm>
 #include <cmath>

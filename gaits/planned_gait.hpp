@@ -18,8 +18,8 @@
 //     deficit that then grows like t^6) starts with zero velocity and acceleration.
 #pragma once
 
-#include "biped/chain_geometry.hpp"
-#include "biped/robot_description.hpp"
+#include "biped/model/chain_geometry.hpp"
+#include "biped/model/robot_description.hpp"
 #include "gaits/gait.hpp"
 #include "gaits/polynomial_segment.hpp"
 

@@ -2,7 +2,7 @@
 // tests/symbolic/derive_dynamics.py from conventions.md, never from the C++ code).
 #pragma once
 
-#include "biped/types.hpp"
+#include "biped/model/types.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Figures of `biped reproduce` (the paper's Figs. 5-9 and the stance toe), drawn from the runs'
-timeseries.csv files (columns: experiments/scenario_runner.cpp, writeRunOutputs).
+timeseries.csv files (columns: experiments/engine/scenario_runner.cpp, writeRunOutputs).
 
 Writes PNG files into --out and a manifest figures.json (file and caption of each, in order),
 which the report reads, so the figure list lives in one place.

@@ -1,7 +1,7 @@
 // The closed loop on the paper's scenario (experiments/scenarios/paper.toml, single support: one
 // 0.8 s step) with each plant backend and controller, as a real-time factor: simulated seconds
 // per second of CPU time on one core (issue 4's target: 30 for IABC). Run: scripts/bench.sh
-#include "experiments/scenario_runner.hpp"
+#include "experiments/engine/scenario_runner.hpp"
 
 #include <benchmark/benchmark.h>
 

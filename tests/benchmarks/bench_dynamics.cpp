@@ -1,8 +1,8 @@
 // Cost of the dynamics on the hot path: the nominal M, C, G a controller evaluates every sample,
 // and one right-hand side of the actual plant (Simbody forward dynamics with ActualPlantForce)
 // against Simbody's plain forward dynamics of the same tree. Run: scripts/bench.sh
-#include "biped/biped_dynamics.hpp"
-#include "biped/simbody_biped.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/plants/simbody_biped.hpp"
 
 #include <benchmark/benchmark.h>
 

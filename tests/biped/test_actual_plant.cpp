@@ -1,8 +1,8 @@
 // The actual plant realized by ActualPlantForce: Simbody's accelerations satisfy
 // Mbar qdd + Cbar + Gbar + Fbar + tau_d = tau with Mbar, Cbar, Gbar from the independent
 // symbolic fixtures; alpha = beta = 0 is the nominal robot; unphysical models stop.
-#include "biped/biped_dynamics.hpp"
-#include "biped/simbody_biped.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/plants/simbody_biped.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,8 +1,8 @@
 // Conventions: the paper's initial vector is the upright posture of conventions.md; the
 // relabelling at a stance exchange; Simbody's mobilizer angles are the paper's q.
-#include "biped/biped_dynamics.hpp"
-#include "biped/chain_geometry.hpp"
-#include "biped/simbody_biped.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/model/chain_geometry.hpp"
+#include "biped/plants/simbody_biped.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,8 +1,8 @@
 // The closed-form RK4 plant against the Simbody plant (same plant equation, both stances, actual
 // masses and disturbance, with and without the mass-rate term), its fourth-order convergence in the substeps, the same unphysical-model
 // errors, and no heap allocation per advance.
-#include "biped/closed_form_plant.hpp"
-#include "biped/simbody_plant.hpp"
+#include "biped/plants/closed_form_plant.hpp"
+#include "biped/plants/simbody_plant.hpp"
 #include "fixtures.hpp"
 #include "support/allocation_counter.hpp"
 

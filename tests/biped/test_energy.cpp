@@ -1,6 +1,6 @@
 // Physics of the Simbody model: the passive frictionless nominal robot conserves energy, and a
 // driven run with friction satisfies the power balance d/dt (T + V) = qdot . (tau - F).
-#include "biped/simbody_biped.hpp"
+#include "biped/plants/simbody_biped.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,7 +1,7 @@
 // The touchdown impact map: no-slip (the new contact stops), angular momentum about the new
 // contact conserved, linear momentum changed by exactly the impulse, no jump for a toe that
 // lands at rest.
-#include "biped/impact_map.hpp"
+#include "biped/dynamics/impact_map.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -2,7 +2,7 @@
 // constant masses, equal to a central difference in t of Mbar(q, t) qdot, nothing from a clamped
 // link, in both plant paths (actual() for Simbody, actualAcceleration for the closed form) and in
 // Pi, never in the nominal model.
-#include "biped/biped_dynamics.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,6 +1,6 @@
 // The robot file: Table 1 verbatim, and a clear error for each kind of bad file.
-#include "biped/robot_description.hpp"
-#include "biped/text_file.hpp"
+#include "biped/model/robot_description.hpp"
+#include "biped/support/text_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,9 +1,9 @@
 // The dynamics against the independent SymPy derivation (tests/symbolic/derive_dynamics.py):
 // the closed form used by the plant and controllers, and Simbody's own M, C, G, for both
 // stances, nominal and actual masses.
-#include "biped/biped_dynamics.hpp"
-#include "biped/planar_dynamics.hpp"
-#include "biped/simbody_biped.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/dynamics/planar_dynamics.hpp"
+#include "biped/plants/simbody_biped.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>

@@ -2,7 +2,7 @@
 // and references near the paper's upright posture.
 #pragma once
 
-#include "biped/biped_dynamics.hpp"
+#include "biped/dynamics/biped_dynamics.hpp"
 #include "controllers/controller.hpp"
 
 #include <random>

@@ -1,7 +1,7 @@
 // Controllers by name: the built-ins exist, unknown names and bad parameters are refused with
 // the valid choices, and the defaults are the gains file's (the paper's Section 4 values).
 #include "controllers/controller_registry.hpp"
-#include "biped/text_file.hpp"
+#include "biped/support/text_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // Controller plugins: the example builds (by this build), loads, registers and runs; every way a
 // load can fail is refused with a message naming the file and the reason, and adds nothing.
 #include "controller_test_support.hpp"
-#include "biped/text_file.hpp"
+#include "biped/support/text_file.hpp"
 #include "controllers/plugin_api.hpp"
 #include "controllers/plugin_loader.hpp"
 

@@ -2,7 +2,7 @@
 // built-in controllers, and rows compared by id without their wall time.
 #pragma once
 
-#include "experiments/sweep.hpp"
+#include "experiments/batch/sweep.hpp"
 
 #include <unistd.h>
 

@@ -1,7 +1,7 @@
 // The closed loop: sampled-data convergence on the nominal plant, tau_0 = 0 at every sample,
 // bounded signals on the paper's scenario, partial results and clear errors, touchdown
 // detection and the stance exchange; the actuated-toe extension (walking.toml) walks every step.
-#include "experiments/scenario_runner.hpp"
+#include "experiments/engine/scenario_runner.hpp"
 
 #include <catch2/catch.hpp>
 

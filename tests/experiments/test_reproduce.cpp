@@ -1,9 +1,9 @@
 // `biped reproduce` on a short run: the report's tables equal the runs' summary.json, every
 // figure it references exists as a non-empty PNG (or SVG), the resolved configuration is echoed,
 // and bad options fail with clear errors before anything runs.
-#include "experiments/cli_reproduce.hpp"
-#include "biped/text_file.hpp"
-#include "experiments/reproduction_report.hpp"
+#include "experiments/cli/cli_reproduce.hpp"
+#include "biped/support/text_file.hpp"
+#include "experiments/report/reproduction_report.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>

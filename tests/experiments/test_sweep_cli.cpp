@@ -2,7 +2,7 @@
 // rerun (no finished run lost, no duplicate, a torn last line dropped), stopped by SIGINT (exit
 // 130 with a resume hint), and a bad sweep file refused with exit 2 before any run.
 #include "sweep_test_support.hpp"
-#include "biped/text_file.hpp"
+#include "biped/support/text_file.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -2,8 +2,8 @@
 // sampling grid that covers every step including its first and last instants.
 #pragma once
 
-#include "biped/chain_geometry.hpp"
-#include "biped/robot_description.hpp"
+#include "biped/model/chain_geometry.hpp"
+#include "biped/model/robot_description.hpp"
 #include "gaits/builtin_gaits.hpp"
 
 #include <map>

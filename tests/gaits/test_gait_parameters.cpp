@@ -3,7 +3,7 @@
 // request the legs cannot fulfil.
 #include "gait_test_support.hpp"
 
-#include "biped/parameters.hpp"
+#include "biped/support/parameters.hpp"
 
 #include <catch2/catch.hpp>
 

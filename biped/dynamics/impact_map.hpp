@@ -1,0 +1,34 @@
+// The touchdown impact: rigid, inelastic, no-slip contact of the swing toe tip with the ground.
+//
+// At touchdown the swing toe tip stops dead and the old stance toe leaves the ground (the usual
+// single-support hypothesis: no impulse at the old pivot). Treating the robot as free in the
+// plane for the instant of impact, with extended coordinates (base velocity of the old pivot,
+// qdot), the impulse Lambda acts at the new contact only:
+//   Me (x+ - x-) = E^T Lambda,   E x+ = 0,   x- = (0, qdot-)
+// where Me is the extended mass matrix and E the Jacobian of the new contact point. The result
+// conserves angular momentum about the new contact and is the identity when the toe lands at
+// rest. The velocities returned are in the old labelling; exchangeStance() then relabels them
+// (relative to the new pivot, which is at rest after the impact).
+#pragma once
+
+#include "biped/model/chain_geometry.hpp"
+#include "biped/model/types.hpp"
+
+namespace biped {
+
+struct ImpactResult {
+  Vector9 qdot_plus = Vector9::Zero();       // joint velocities after impact, old labels
+  Point2 base_velocity = Point2::Zero();     // velocity of the old pivot after impact, m/s
+  Point2 impulse_Ns = Point2::Zero();        // ground impulse on the new contact, N s
+};
+
+// `masses_kg` in chain order (the plant's actual masses at the instant of impact).
+ImpactResult touchdownImpact(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q,
+                             const Vector9& qdot_minus);
+
+// Angular momentum of the robot about the world point `about` (kg m^2/s), with the old pivot
+// moving at `base_velocity`: for checking the impact map.
+double angularMomentumAbout(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot,
+                            const Point2& base_velocity, const Point2& about);
+
+}  // namespace biped

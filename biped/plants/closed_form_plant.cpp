@@ -1,0 +1,73 @@
+#include "biped/plants/closed_form_plant.hpp"
+
+#include <string>
+
+namespace biped {
+
+ClosedFormRk4Plant::ClosedFormRk4Plant(const RobotDescription& robot, UncertaintyLevels levels, int substeps)
+    : right_(robot, Stance::Right, levels), left_(robot, Stance::Left, levels), current_(&right_), substeps_(substeps) {
+  if (substeps < 1)
+    throw std::invalid_argument("closed-form plant: substeps = " + std::to_string(substeps) + " is not valid; valid: >= 1");
+}
+
+void ClosedFormRk4Plant::setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) {
+  current_ = stance == Stance::Right ? &right_ : &left_;
+  q_ = q;
+  qdot_ = qdot;
+  t_ = t;
+  start_instant_valid_ = false;
+  start_qdd_valid_ = false;
+}
+
+const ActualInstant& ClosedFormRk4Plant::startInstant() {
+  // The time check also covers an advance that threw halfway.
+  if (!start_instant_valid_ || start_instant_.t != t_) {
+    start_instant_ = current_->actualInstant(t_);
+    start_instant_valid_ = true;
+  }
+  return start_instant_;
+}
+
+void ClosedFormRk4Plant::startAcceleration(const Vector9& tau, Vector9& qdd) {
+  current_->actualAcceleration(startInstant(), q_, qdot_, tau, start_qdd_);
+  start_tau_ = tau;
+  start_qdd_valid_ = true;
+  qdd = start_qdd_;
+}
+
+void ClosedFormRk4Plant::advance(const Vector9& tau, double t_next) {
+  const BipedDynamics& dyn = *current_;
+  const double t_start = t_;
+  const double dt = (t_next - t_start) / substeps_;
+  // The time-dependent terms (mass expressions, disturbance) once per distinct stage time: the
+  // two midpoint stages share one, and a substep's end is the next one's start.
+  ActualInstant begin = startInstant();
+  const bool first_stage_known = start_qdd_valid_ && tau == start_tau_;
+  start_qdd_valid_ = false;
+  Vector9 a1, a2, a3, a4, q_stage, v2, v3, v4;
+  for (int i = 0; i < substeps_; ++i) {
+    const double t0 = t_start + i * dt;
+    const ActualInstant mid = dyn.actualInstant(t0 + 0.5 * dt);
+    const ActualInstant end = dyn.actualInstant(i + 1 == substeps_ ? t_next : t0 + dt);
+    if (i == 0 && first_stage_known)
+      a1 = start_qdd_;
+    else
+      dyn.actualAcceleration(begin, q_, qdot_, tau, a1);
+    q_stage = q_ + 0.5 * dt * qdot_;
+    v2 = qdot_ + 0.5 * dt * a1;
+    dyn.actualAcceleration(mid, q_stage, v2, tau, a2);
+    q_stage = q_ + 0.5 * dt * v2;
+    v3 = qdot_ + 0.5 * dt * a2;
+    dyn.actualAcceleration(mid, q_stage, v3, tau, a3);
+    q_stage = q_ + dt * v3;
+    v4 = qdot_ + dt * a3;
+    dyn.actualAcceleration(end, q_stage, v4, tau, a4);
+    q_ += (dt / 6.0) * (qdot_ + 2.0 * (v2 + v3) + v4);
+    qdot_ += (dt / 6.0) * (a1 + 2.0 * (a2 + a3) + a4);
+    begin = end;
+  }
+  t_ = t_next;
+  start_instant_ = begin;
+}
+
+}  // namespace biped

@@ -1,0 +1,42 @@
+// The closed-form backend of the actual plant: classic fourth-order Runge-Kutta, a fixed number
+// of equal substeps per advance, of Mbar(q, t) qdd = tau - Cbar - Gbar - Fbar - tau_d(t) with the
+// barred terms from BipedDynamics (the same closed form, mass policy and errors as the Simbody
+// plant's ActualPlantForce). No Simbody and no heap allocation per advance; about ten times
+// cheaper than the Simbody backend (docs/performance.md, with its accuracy against Simbody).
+#pragma once
+
+#include "biped/plants/plant_backend.hpp"
+
+namespace biped {
+
+class ClosedFormRk4Plant final : public PlantBackend {
+ public:
+  // substeps >= 1: RK4 steps per advance (throws std::invalid_argument otherwise).
+  ClosedFormRk4Plant(const RobotDescription& robot, UncertaintyLevels levels, int substeps);
+
+  void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) override;
+  double time() const override { return t_; }
+  const Vector9& q() const override { return q_; }
+  const Vector9& qdot() const override { return qdot_; }
+  const BipedDynamics& dynamics() const override { return *current_; }
+  void advance(const Vector9& tau, double t_next) override;
+  // Kept as the first RK4 stage of the next advance with the same tau.
+  void startAcceleration(const Vector9& tau, Vector9& qdd) override;
+  int substeps() const { return substeps_; }
+
+ private:
+  // The time-dependent terms at t_: an advance's end instant is the next one's start.
+  const ActualInstant& startInstant();
+
+  BipedDynamics right_, left_;
+  const BipedDynamics* current_;
+  int substeps_;
+  double t_ = 0.0;
+  Vector9 q_ = Vector9::Zero(), qdot_ = Vector9::Zero();
+  ActualInstant start_instant_;
+  bool start_instant_valid_ = false;  // start_instant_ is current_'s at t_ (not after setState)
+  Vector9 start_tau_ = Vector9::Zero(), start_qdd_ = Vector9::Zero();
+  bool start_qdd_valid_ = false;  // start_qdd_ is the acceleration at the current state with start_tau_
+};
+
+}  // namespace biped

@@ -1,0 +1,58 @@
+// The actual plant as the closed loop sees it: a state (q, qdot, t) on one stance's tree that is
+// advanced over a control sample with the joint torque held (zero-order hold), and restarted on
+// the other stance after an impact. Two backends integrate the same plant equation
+//   Mbar(q, t) qdd + Cbar + Gbar + Fbar + tau_d(t) = tau        (docs/model.md)
+// Simbody (simbody_plant.hpp: the MobilizedBody tree with ActualPlantForce, error-controlled
+// RK-Merson) and the closed form (closed_form_plant.hpp: BipedDynamics with fixed-step RK4).
+// Touchdown, impact and the exchange stay with the caller, shared by both.
+#pragma once
+
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/model/robot_description.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace biped {
+
+// The integrator gave up for a reason other than the model (what() says what and when).
+class PlantStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class PlantBackend {
+ public:
+  virtual ~PlantBackend() = default;
+
+  // Starts the plant, or restarts it after an impact, on `stance`'s tree.
+  virtual void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) = 0;
+  virtual double time() const = 0;
+  virtual const Vector9& q() const = 0;
+  virtual const Vector9& qdot() const = 0;
+  // The current stance's model; the reference stays valid for the backend's lifetime.
+  virtual const BipedDynamics& dynamics() const = 0;
+  // Integrates from time() to t_next > time() with tau held. Throws UnphysicalModelError (the
+  // actual model cannot be integrated there) or PlantStopped.
+  virtual void advance(const Vector9& tau, double t_next) = 0;
+  // The actual acceleration at time(), q(), qdot() with tau applied: the start of the interval
+  // the next advance(tau, ...) integrates. Throws UnphysicalModelError like advance. The default
+  // evaluates the closed form of the plant equation; a backend that needs this acceleration
+  // anyway (RK4's first stage) overrides it to compute it once.
+  virtual void startAcceleration(const Vector9& tau, Vector9& qdd);
+};
+
+enum class PlantKind { Simbody, ClosedForm };
+std::string toString(PlantKind k);                       // "simbody" | "closed-form"
+PlantKind plantKindFromString(const std::string& text);  // throws std::invalid_argument naming the valid values
+
+struct PlantOptions {
+  double simbody_accuracy = 1e-7;  // Simbody RK-Merson, relative, within each sample
+  int closed_form_substeps = 1;    // RK4 steps per advance
+};
+
+std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const RobotDescription& robot, UncertaintyLevels levels,
+                                        const PlantOptions& options);
+
+}  // namespace biped

@@ -1,0 +1,35 @@
+// The Simbody backend of the actual plant: one SimbodyBiped tree per stance (ActualPlantForce
+// realizes the time-varying masses, friction and disturbance), each with an RK-Merson integrator
+// at a relative accuracy, never allowed to step past the end of a sample.
+#pragma once
+
+#include "biped/plants/plant_backend.hpp"
+#include "biped/plants/simbody_biped.hpp"
+
+namespace biped {
+
+class SimbodyPlant final : public PlantBackend {
+ public:
+  SimbodyPlant(const RobotDescription& robot, UncertaintyLevels levels, double accuracy);
+
+  void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) override;
+  double time() const override { return current_->integrator.getTime(); }
+  const Vector9& q() const override { return q_; }
+  const Vector9& qdot() const override { return qdot_; }
+  const BipedDynamics& dynamics() const override { return current_->model.dynamics(); }
+  void advance(const Vector9& tau, double t_next) override;
+
+ private:
+  struct Tree {
+    Tree(const RobotDescription& robot, Stance stance, UncertaintyLevels levels, double accuracy);
+    SimbodyBiped model;
+    SimTK::RungeKuttaMersonIntegrator integrator;
+  };
+  void readState();
+
+  Tree right_, left_;
+  Tree* current_;
+  Vector9 q_ = Vector9::Zero(), qdot_ = Vector9::Zero();
+};
+
+}  // namespace biped

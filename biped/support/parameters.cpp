@@ -1,0 +1,213 @@
+#include "biped/support/parameters.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace biped {
+
+namespace {
+
+std::string formatNumber(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+std::string rangeText(const ParameterSpec& s) {
+  const bool lo = s.min > -1e299, hi = s.max < 1e299;
+  if (!lo && !hi) return "any number";
+  if (lo && hi) return "[" + formatNumber(s.min) + ", " + formatNumber(s.max) + "]";
+  return lo ? ">= " + formatNumber(s.min) : "<= " + formatNumber(s.max);
+}
+
+bool parseReal(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(text.c_str(), &end);
+  return errno == 0 && end && *end == '\0' && std::isfinite(out);
+}
+
+}  // namespace
+
+ParameterSpec realParameter(std::string name, double default_value, std::string unit, std::string doc, double min,
+                            double max) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.kind = ParameterSpec::Kind::Real;
+  s.default_value = formatNumber(default_value);
+  s.unit = std::move(unit);
+  s.doc = std::move(doc);
+  s.min = min;
+  s.max = max;
+  return s;
+}
+
+ParameterSpec integerParameter(std::string name, long default_value, std::string doc, long min, long max) {
+  ParameterSpec s = realParameter(std::move(name), static_cast<double>(default_value), "", std::move(doc),
+                                  static_cast<double>(min), static_cast<double>(max));
+  s.kind = ParameterSpec::Kind::Integer;
+  s.default_value = std::to_string(default_value);
+  return s;
+}
+
+ParameterSpec booleanParameter(std::string name, bool default_value, std::string doc) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.kind = ParameterSpec::Kind::Boolean;
+  s.default_value = default_value ? "true" : "false";
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec textParameter(std::string name, std::string default_value, std::vector<std::string> choices,
+                            std::string doc) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.kind = ParameterSpec::Kind::Text;
+  s.default_value = std::move(default_value);
+  s.choices = std::move(choices);
+  s.doc = std::move(doc);
+  return s;
+}
+
+ParameterSpec realListParameter(std::string name, std::string default_value, std::string unit, std::string doc,
+                                int list_size, double min, double max) {
+  ParameterSpec s = realParameter(std::move(name), 0.0, std::move(unit), std::move(doc), min, max);
+  s.kind = ParameterSpec::Kind::RealList;
+  s.default_value = std::move(default_value);
+  s.list_size = list_size;
+  return s;
+}
+
+const ParameterSpec& ParameterSet::spec(const std::string& name) const {
+  for (const auto& s : specs_)
+    if (s.name == name) return s;
+  throw ParameterError("no parameter '" + name + "' was declared");
+}
+
+double ParameterSet::real(const std::string& name) const {
+  spec(name);
+  return reals_.at(name);
+}
+
+long ParameterSet::integer(const std::string& name) const { return static_cast<long>(real(name)); }
+
+bool ParameterSet::boolean(const std::string& name) const { return real(name) != 0.0; }
+
+const std::string& ParameterSet::text(const std::string& name) const {
+  spec(name);
+  return text_.at(name);
+}
+
+const std::vector<double>& ParameterSet::realList(const std::string& name) const {
+  spec(name);
+  return lists_.at(name);
+}
+
+ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const std::map<std::string, std::string>& overrides,
+                               const std::string& owner) {
+  for (const auto& [key, value] : overrides) {
+    bool known = false;
+    for (const auto& s : specs) known = known || s.name == key;
+    if (!known) {
+      std::string valid;
+      for (const auto& s : specs) valid += (valid.empty() ? "" : ", ") + s.name;
+      throw ParameterError(owner + ": unknown parameter '" + key + "'; valid: " + (valid.empty() ? "(none)" : valid));
+    }
+  }
+  ParameterSet set;
+  set.specs_ = specs;
+  for (const auto& s : specs) {
+    const auto it = overrides.find(s.name);
+    const std::string text = it == overrides.end() ? s.default_value : it->second;
+    const std::string where = owner + ": parameter '" + s.name + "' = '" + text + "'";
+    switch (s.kind) {
+      case ParameterSpec::Kind::Real:
+      case ParameterSpec::Kind::Integer: {
+        double v = 0;
+        if (!parseReal(text, v)) throw ParameterError(where + " is not a number");
+        if (s.kind == ParameterSpec::Kind::Integer && v != std::floor(v))
+          throw ParameterError(where + " must be a whole number");
+        if (v < s.min || v > s.max) throw ParameterError(where + " is out of range; valid: " + rangeText(s));
+        set.reals_[s.name] = v;
+        set.text_[s.name] = s.kind == ParameterSpec::Kind::Integer ? std::to_string(static_cast<long>(v)) : formatNumber(v);
+        break;
+      }
+      case ParameterSpec::Kind::Boolean: {
+        if (text != "true" && text != "false") throw ParameterError(where + " must be true or false");
+        set.reals_[s.name] = text == "true" ? 1.0 : 0.0;
+        set.text_[s.name] = text;
+        break;
+      }
+      case ParameterSpec::Kind::Text: {
+        bool ok = s.choices.empty();
+        for (const auto& c : s.choices) ok = ok || c == text;
+        if (!ok) {
+          std::string valid;
+          for (const auto& c : s.choices) valid += (valid.empty() ? "" : ", ") + c;
+          throw ParameterError(where + " is not valid; valid: " + valid);
+        }
+        set.text_[s.name] = text;
+        break;
+      }
+      case ParameterSpec::Kind::RealList: {
+        // Comma-separated numbers, optionally in brackets: "700,300" or "[700, 300]".
+        std::string body = text;
+        if (!body.empty() && body.front() == '[') body.erase(0, 1);
+        if (!body.empty() && body.back() == ']') body.pop_back();
+        std::vector<double> values;
+        std::stringstream ss(body);
+        std::string item;
+        while (std::getline(ss, item, ',')) {
+          const auto a = item.find_first_not_of(' '), b = item.find_last_not_of(' ');
+          const std::string trimmed = a == std::string::npos ? "" : item.substr(a, b - a + 1);
+          double v = 0;
+          if (!parseReal(trimmed, v)) throw ParameterError(where + ": '" + trimmed + "' is not a number");
+          if (v < s.min || v > s.max) throw ParameterError(where + ": " + trimmed + " is out of range; valid: " + rangeText(s));
+          values.push_back(v);
+        }
+        if (values.empty() || (s.list_size >= 0 && static_cast<int>(values.size()) != s.list_size))
+          throw ParameterError(where + " must be a list of " +
+                               (s.list_size >= 0 ? std::to_string(s.list_size) : std::string("one or more")) +
+                               " comma-separated numbers");
+        std::string canon;
+        for (double v : values) canon += (canon.empty() ? "" : ",") + formatNumber(v);
+        set.lists_[s.name] = values;
+        set.text_[s.name] = canon;
+        break;
+      }
+    }
+  }
+  return set;
+}
+
+std::string describeParameters(const std::vector<ParameterSpec>& specs, const std::string& indent) {
+  std::ostringstream os;
+  for (const auto& s : specs) {
+    os << indent << s.name << " = " << s.default_value;
+    if (!s.unit.empty()) os << " [" << s.unit << "]";
+    if (s.kind == ParameterSpec::Kind::Real || s.kind == ParameterSpec::Kind::Integer ||
+        s.kind == ParameterSpec::Kind::RealList)
+      os << "  (valid: " << rangeText(s) << ")";
+    if (!s.choices.empty()) {
+      os << "  (valid:";
+      for (const auto& c : s.choices) os << " " << c;
+      os << ")";
+    }
+    os << "\n" << indent << "    " << s.doc << "\n";
+  }
+  return os.str();
+}
+
+std::pair<std::string, std::string> parseAssignment(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ParameterError("'" + text + "' is not an assignment; write key=value");
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+}  // namespace biped

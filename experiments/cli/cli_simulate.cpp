@@ -1,0 +1,97 @@
+#include "experiments/cli/cli_simulate.hpp"
+
+#include "biped/support/parameters.hpp"
+#include "controllers/plugin_loader.hpp"
+#include "experiments/engine/scenario_runner.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace biped {
+
+namespace {
+
+struct SimulateOptions {
+  ScenarioOptions scenario;
+  std::string out;
+};
+
+void runSimulate(const SimulateOptions& o) {
+  const Scenario scenario = scenarioFromOptions(o.scenario);
+  const ControllerRegistry controllers = controllersWithPlugins(o.scenario.plugins);
+  gaits::GaitRegistry gait_registry("gait");
+  gaits::registerBuiltinGaits(gait_registry, loadScenarioRobot(scenario));
+  const ScenarioRun run = runScenario(scenario, controllers, gait_registry);
+  writeRunOutputs(run, o.out);
+  const SimulationResult& r = run.result;
+  std::cerr << "simulate: " << scenario.controller << " on " << scenario.gait << ": status " << r.status
+            << (r.error.empty() ? "" : " (" + r.error + ")") << ", " << r.steps_completed << " steps, t_end "
+            << r.end_time << " s, real-time factor " << (r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0)
+            << "; wrote " << o.out << "/timeseries.csv and summary.json\n";
+  if (r.status == "error") throw std::runtime_error("run stopped: " + r.error + " (partial results written)");
+}
+
+}  // namespace
+
+ControllerRegistry controllersWithPlugins(const std::vector<std::string>& plugins) {
+  ControllerRegistry registry("controller");
+  registerBuiltinControllers(registry);
+  for (const auto& p : plugins) loadControllerPlugin(p, registry);
+  return registry;
+}
+
+void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
+  cmd.add_option("--config", o.config, "scenario file (TOML); default experiments/scenarios/paper.toml")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--set", o.sets,
+                 "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
+                 "(controller.K1=..., gait.steps=6); repeatable");
+  cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
+  cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
+}
+
+std::string scenarioFilePath(const ScenarioOptions& o) { return o.config.empty() ? paperScenarioPath() : o.config; }
+
+Scenario scenarioFromOptions(const ScenarioOptions& o) {
+  Scenario scenario = loadScenario(scenarioFilePath(o));
+  if (!o.controller.empty()) applyScenarioSetting(scenario, "controller", o.controller);
+  if (!o.gait.empty()) applyScenarioSetting(scenario, "gait", o.gait);
+  for (const auto& s : o.sets) {
+    const auto [key, value] = parseAssignment(s);
+    applyScenarioSetting(scenario, key, value);
+  }
+  if (o.seed >= 0) applyScenarioSetting(scenario, "seed", std::to_string(o.seed));
+  return scenario;
+}
+
+void addSimulateCommand(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run one closed-loop scenario: actual plant, gait and controller");
+  cmd->add_option("--controller", o->scenario.controller, "controller name (biped list); default: the scenario's");
+  cmd->add_option("--gait", o->scenario.gait, "gait name (biped list); default: the scenario's");
+  addScenarioOptions(*cmd, o->scenario);
+  cmd->add_option("--out", o->out, "output directory for timeseries.csv and summary.json")->required();
+  cmd->callback([o] { runSimulate(*o); });
+}
+
+void addListCommand(CLI::App& app) {
+  auto plugins = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand("list", "List every controller and gait with its parameters and defaults");
+  cmd->add_option("--plugin", *plugins, "also list the controllers of this plugin; repeatable")->check(CLI::ExistingFile);
+  cmd->callback([plugins] {
+    const ControllerRegistry controllers = controllersWithPlugins(*plugins);
+    gaits::GaitRegistry gait_registry("gait");
+    gaits::registerBuiltinGaits(gait_registry);
+    std::cout << "Controllers (--controller NAME, parameters as --set controller.KEY=VALUE):\n";
+    for (const auto& e : controllers.entries())
+      std::cout << "\n  " << e.name << ": " << e.summary << "\n" << describeParameters(e.parameters, "    ");
+    std::cout << "\nGaits (--gait NAME, parameters as --set gait.KEY=VALUE):\n";
+    for (const auto& e : gait_registry.entries())
+      std::cout << "\n  " << e.name << ": " << e.summary << "\n" << describeParameters(e.parameters, "    ");
+    std::cout << "\nScenario keys (--set KEY=VALUE):";
+    for (const auto& k : scenarioKeys()) std::cout << " " << k;
+    std::cout << "\n";
+  });
+}
+
+}  // namespace biped

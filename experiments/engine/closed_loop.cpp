@@ -1,0 +1,240 @@
+#include "experiments/engine/closed_loop.hpp"
+
+#include "biped/dynamics/impact_map.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+namespace biped {
+
+std::string toString(SimulationSettings::Mode m) {
+  return m == SimulationSettings::Mode::Walk ? "walk" : "single-support";
+}
+
+SimulationSettings::Mode simulationModeFromString(const std::string& text) {
+  if (text == "walk") return SimulationSettings::Mode::Walk;
+  if (text == "single-support") return SimulationSettings::Mode::SingleSupport;
+  throw std::invalid_argument("mode '" + text + "' is not valid; valid: walk, single-support");
+}
+
+namespace {
+
+// Thrown inside the loop to end a run with status "error"; what() says what and when.
+struct RunStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string at(double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << " at t = " << t << " s";
+  return os.str();
+}
+
+// Running sums for the summary metrics, so sweeps need not keep the samples.
+struct MetricsAccumulator {
+  Vector9 sum_sq_error = Vector9::Zero(), max_error = Vector9::Zero(), peak_torque = Vector9::Zero();
+  Vector9 sum_sq_gamma = Vector9::Zero(), sum_sq_gamma_error = Vector9::Zero();
+  long n = 0;
+
+  void add(const Vector9& error, const Vector9& tau, const Vector9& gamma, const Vector9& gamma_hat) {
+    sum_sq_error += error.cwiseAbs2();
+    max_error = max_error.cwiseMax(error.cwiseAbs());
+    peak_torque = peak_torque.cwiseMax(tau.cwiseAbs());
+    sum_sq_gamma += gamma.cwiseAbs2();
+    sum_sq_gamma_error += (gamma - gamma_hat).cwiseAbs2();
+    ++n;
+  }
+
+  JointMetrics result() const {
+    JointMetrics m;
+    if (n == 0) return m;
+    m.rms_error = (sum_sq_error / n).cwiseSqrt();
+    m.max_error = max_error;
+    m.peak_torque = peak_torque;
+    m.rms_gamma = (sum_sq_gamma / n).cwiseSqrt();
+    m.rms_gamma_error = (sum_sq_gamma_error / n).cwiseSqrt();
+    return m;
+  }
+};
+
+}  // namespace
+
+SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLevels levels, const gaits::Gait& gait,
+                                    Controller& controller, const SimulationSettings& settings) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  SimulationResult result;
+  const bool walk = settings.mode == SimulationSettings::Mode::Walk;
+  const double h = settings.sample_period_s;
+  const double end_time = settings.duration_s > 0 ? settings.duration_s
+                          : walk                  ? gait.duration() + settings.touchdown_grace_s
+                                                  : gait.stepDuration(0);
+
+  PlantOptions plant_options;
+  plant_options.simbody_accuracy = settings.integrator_accuracy;
+  plant_options.closed_form_substeps = settings.plant_substeps;
+  const std::unique_ptr<PlantBackend> plant = makePlant(settings.plant, robot, levels, plant_options);
+
+  int step = 0;
+  double step_start = 0.0;
+  Point2 pivot_world = gait.pivot(0);
+  {
+    const gaits::GaitSample start = gait.sample(0, 0.0);
+    plant->setState(gait.stance(0), start.q_d, start.qdot_d, 0.0);
+  }
+  controller.reset(NominalModel(plant->dynamics(), settings.stance_toe), true);
+  result.diagnostic_names = controller.diagnosticNames();
+  std::vector<double> diagnostics(result.diagnostic_names.size(), 0.0);
+  // Where the observer's estimates are among the diagnostics, for RMS(Gamma - Gamma_hat).
+  std::array<int, kDof> gamma_hat_index;
+  gamma_hat_index.fill(-1);
+  for (std::size_t i = 0; i < result.diagnostic_names.size(); ++i)
+    for (int j = 1; j < kDof; ++j)
+      if (result.diagnostic_names[i] == "Gamma_hat" + std::to_string(j)) gamma_hat_index[j] = static_cast<int>(i);
+
+  MetricsAccumulator metrics;
+  // One allocation up front rather than a growing vector copied and paged in during the run.
+  if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
+  ControlInput in;
+  UncertaintyTerms uncertainty;
+  Vector9 qdd_actual;
+  long k = 0;
+  double t = 0.0;
+  try {
+    for (;; ++k) {
+      t = k * h;
+      in.t = t;
+      in.dt = result.samples == 0 ? 0.0 : h;  // time since the controller's previous sample
+      in.q = plant->q();
+      in.qdot = plant->qdot();
+      const BipedDynamics& dyn = plant->dynamics();
+
+      if (!in.q.allFinite() || !in.qdot.allFinite()) throw RunStopped("state is not finite" + at(t));
+      int fastest = 0;
+      if (in.qdot.cwiseAbs().maxCoeff(&fastest) > settings.max_joint_speed_radps) {
+        std::ostringstream os;
+        os << "joint " << fastest << " speed " << in.qdot[fastest] << " rad/s exceeds max_joint_speed "
+           << settings.max_joint_speed_radps << " rad/s" << at(t);
+        throw RunStopped(os.str());
+      }
+
+      const Posture posture = dyn.posture(in.q);
+      const ChainModel& chain = dyn.chain();
+      const Point2 tip = posture.points[kSwingToeTip];
+      const double phase = (t - step_start) / gait.stepDuration(step);
+      if (walk && phase > 0.5 && tip.y() <= 0.0) {
+        const Point2 tip_velocity = pointJacobian(chain.point_coeff.row(kSwingToeTip), in.q) * in.qdot;
+        if (tip_velocity.y() < 0.0) {
+          TouchdownRecord td;
+          td.step = step;
+          td.t = t;
+          td.planned_t = step_start + gait.stepDuration(step);
+          td.x_world = pivot_world.x() + tip.x();
+          td.planned_x = gait.pivot(step + 1).x();
+          const ActualMasses masses = dyn.actualMasses(t);
+          const ImpactResult impact = touchdownImpact(chain, masses.kg, in.q, in.qdot);
+          td.impulse_Ns = impact.impulse_Ns;
+          result.touchdowns.push_back(td);
+          ++result.steps_completed;
+          if (step + 1 == gait.stepCount()) break;  // the walk is over
+          Vector9 q_new, qdot_new;
+          exchangeStance(in.q, impact.qdot_plus, q_new, qdot_new);
+          // The new pivot is on the ground: the toe tip's height at detection (under one
+          // sample's travel) is dropped.
+          pivot_world = Point2(td.x_world, 0.0);
+          ++step;
+          step_start = t;
+          plant->setState(gait.stance(step), q_new, qdot_new, t);
+          controller.reset(NominalModel(plant->dynamics(), settings.stance_toe), false);
+          --k;  // redo this sample on the new stance
+          continue;
+        }
+      }
+      if (walk && t - step_start > gait.stepDuration(step) + settings.touchdown_grace_s) {
+        result.status = "no-touchdown";
+        std::ostringstream os;
+        os << "step " << step << " did not touch down within touchdown_grace " << settings.touchdown_grace_s
+           << " s of its planned end (swing toe tip " << tip.y() << " m above ground)" << at(t);
+        result.error = os.str();
+        break;
+      }
+      for (int j = 1; j < kPoints; ++j) {
+        if (posture.points[j].y() < -settings.fall_tolerance_m) {
+          result.fell = true;
+          result.fall_time = t;
+          result.fall_point = j == kSwingToeTip ? "swing toe tip" : "joint " + std::to_string(j);
+          break;
+        }
+      }
+      if (result.fell) {
+        result.status = "fell";
+        result.error = result.fall_point + " below the ground" + at(t);
+        break;
+      }
+
+      const gaits::GaitSample ref = gait.sample(step, t - step_start);
+      in.reference.q = ref.q_d;
+      in.reference.qdot = ref.qdot_d;
+      in.reference.qddot = ref.qddot_d;
+      const Vector9 tau = controller.computeTorque(in);
+      controller.diagnostics(diagnostics);
+      // The actual acceleration at the sample with tau held: the first stage of the advance
+      // below, computed once.
+      plant->startAcceleration(tau, qdd_actual);
+      dyn.uncertaintyFromAcceleration(in.q, in.qdot, tau, qdd_actual, uncertainty);
+      // Only the clamp policy can clamp; the other policies would have thrown in startAcceleration().
+      if (robot.mass_policy == MassPolicy::Clamp) {
+        const ActualMasses masses = dyn.actualMasses(t);
+        for (int p = 0; p < kLinks; ++p)
+          if (masses.clamped_mask & (1u << p)) result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
+      }
+
+      Vector9 gamma_hat = Vector9::Zero();
+      for (int j = 1; j < kDof; ++j)
+        if (gamma_hat_index[j] >= 0) gamma_hat[j] = diagnostics[gamma_hat_index[j]];
+      Vector9 gamma = uncertainty.Gamma;
+      gamma[0] = 0.0;  // joint 0 has no observer
+      metrics.add(in.q - ref.q_d, tau, gamma, gamma_hat);
+      ++result.samples;
+      if (settings.keep_samples) {
+        SampleRecord r;
+        r.t = t;
+        r.step = step;
+        r.stance = gait.stance(step);
+        r.q = in.q;
+        r.q_d = ref.q_d;
+        r.qdot = in.qdot;
+        r.qdot_d = ref.qdot_d;
+        r.tau = tau;
+        r.gamma = uncertainty.Gamma;
+        r.diagnostics = diagnostics;
+        r.pivot_world = pivot_world;
+        result.records.push_back(std::move(r));
+      }
+
+      if (t + 0.5 * h >= end_time) break;
+      // Zero-order hold: tau is held over [t, t + h].
+      plant->advance(tau, (k + 1) * h);
+    }
+  } catch (const UnphysicalModelError& e) {
+    result.status = "error";
+    result.error = std::string("unphysical actual model: ") + e.what();
+  } catch (const PlantStopped& e) {
+    result.status = "error";
+    result.error = e.what();
+  } catch (const RunStopped& e) {
+    result.status = "error";
+    result.error = e.what();
+  } catch (const std::exception& e) {
+    result.status = "error";
+    result.error = std::string(e.what()) + at(t);
+  }
+  result.end_time = t;
+  result.metrics = metrics.result();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace biped

@@ -1,0 +1,95 @@
+// The closed loop: the actual plant (biped/plants/plant_backend.hpp: Simbody with ActualPlantForce, or
+// the closed form with fixed-step RK4), a gait, and a controller
+// sampled with a zero-order hold, over several steps with touchdown, impact and stance exchange.
+//
+// Per control sample at t_k: read the measured state, check it (finite, speeds bounded, no
+// fall), detect touchdown, ask the gait for the reference of the current step at t_k - (its
+// actual start), ask the controller for tau, log, hold tau and integrate to t_k + h. A step ends
+// at touchdown: the swing toe tip reaching the ground moving down past mid-swing. Then the impact
+// map (biped/dynamics/impact_map.hpp) gives the post-impact velocities, the coordinates are relabelled
+// (biped::exchangeStance), the plant continues on the tree of the other stance, the controller is
+// told (it keeps what it learned) and the reference continues with the next step from the
+// touchdown instant. A touchdown earlier or later than planned is recorded; beyond the planned end
+// the gait holds the landing posture for at most `touchdown_grace_s`.
+#pragma once
+
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/plants/plant_backend.hpp"
+#include "biped/model/robot_description.hpp"
+#include "controllers/controller.hpp"
+#include "gaits/gait.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace biped {
+
+struct SimulationSettings {
+  enum class Mode { Walk, SingleSupport };
+  Mode mode = Mode::Walk;
+  double sample_period_s = 2.5e-4;     // controller period (zero-order hold)
+  PlantKind plant = PlantKind::Simbody;
+  double integrator_accuracy = 1e-7;   // plant simbody: RK-Merson, relative, within each sample
+  int plant_substeps = 1;              // plant closed-form: RK4 steps per sample
+  double duration_s = -1.0;            // < 0: the gait's duration plus touchdown grace
+  double max_joint_speed_radps = 50.0; // beyond: the run stops with an error
+  double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan
+  double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
+  bool keep_samples = true;            // false: metrics only (sweeps)
+  StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel (stance_toe.hpp)
+};
+
+std::string toString(SimulationSettings::Mode m);
+SimulationSettings::Mode simulationModeFromString(const std::string& text);  // throws std::invalid_argument
+
+struct SampleRecord {
+  double t = 0.0;
+  int step = 0;
+  Stance stance = Stance::Right;
+  Vector9 q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
+  std::vector<double> diagnostics;           // the controller's, named by diagnostic_names
+  Point2 pivot_world = Point2::Zero();
+};
+
+struct TouchdownRecord {
+  int step = 0;            // the step that ended
+  double t = 0.0;          // s, actual
+  double planned_t = 0.0;  // s, when the plan (started at the step's actual start) lands
+  double x_world = 0.0;    // m, where the toe tip landed
+  double planned_x = 0.0;  // m
+  Point2 impulse_Ns = Point2::Zero();
+};
+
+struct JointMetrics {
+  Vector9 rms_error = Vector9::Zero();   // rad (entry 0: stance-toe angle, actual - planned)
+  Vector9 max_error = Vector9::Zero();   // rad
+  Vector9 peak_torque = Vector9::Zero(); // N m
+  Vector9 rms_gamma_error = Vector9::Zero();  // RMS(Gamma - Gamma_hat) (IABC; else RMS Gamma)
+  Vector9 rms_gamma = Vector9::Zero();
+};
+
+struct SimulationResult {
+  std::string status = "ok";  // ok | fell | no-touchdown | error
+  std::string error;          // what and when, for status error
+  bool fell = false;
+  double fall_time = -1.0;
+  std::string fall_point;
+  double end_time = 0.0;
+  int samples = 0;
+  int steps_completed = 0;
+  std::vector<TouchdownRecord> touchdowns;
+  std::uint16_t clamped_links_mask = 0;  // physical links that were ever clamped
+  JointMetrics metrics;
+  double wall_time_s = 0.0;
+  std::vector<std::string> diagnostic_names;
+  std::vector<SampleRecord> records;  // when keep_samples
+};
+
+// Runs one scenario. The controller is reset at the start. Never throws for what happens in the
+// simulation (unphysical model, divergence): those end the run with status "error" and what was
+// recorded up to then.
+SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLevels levels, const gaits::Gait& gait,
+                                    Controller& controller, const SimulationSettings& settings);
+
+}  // namespace biped

@@ -1,0 +1,150 @@
+#include "experiments/engine/scenario_runner.hpp"
+
+#include "experiments/engine/json_values.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace biped {
+
+namespace {
+
+struct ResolvedParameters {
+  ParameterSet controller, gait;
+};
+
+ResolvedParameters resolveRunParameters(const Scenario& scenario, const ControllerRegistry& controllers,
+                                        const gaits::GaitRegistry& gaits) {
+  // The scenario's seed feeds a controller's own `seed` unless that is set explicitly.
+  std::map<std::string, std::string> controller_overrides = scenario.controller_parameters;
+  for (const auto& spec : controllers.find(scenario.controller).parameters)
+    if (spec.name == "seed" && !controller_overrides.count("seed")) controller_overrides["seed"] = std::to_string(scenario.seed);
+  return {controllers.resolve(scenario.controller, controller_overrides), gaits.resolve(scenario.gait, scenario.gait_parameters)};
+}
+
+}  // namespace
+
+nlohmann::ordered_json resolveScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                       const gaits::GaitRegistry& gaits) {
+  const ResolvedParameters p = resolveRunParameters(scenario, controllers, gaits);
+  return scenarioToJson(scenario, p.controller.asText(), p.gait.asText());
+}
+
+PreparedScenario prepareScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                                 const gaits::GaitRegistry& gaits) {
+  const ResolvedParameters resolved = resolveRunParameters(scenario, controllers, gaits);
+  PreparedScenario p;
+  p.robot = loadScenarioRobot(scenario);
+  p.gait = gaits.find(scenario.gait).make(resolved.gait);
+  p.controller = controllers.find(scenario.controller).make(resolved.controller);
+  p.configuration = scenarioToJson(scenario, resolved.controller.asText(), resolved.gait.asText());
+  return p;
+}
+
+ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
+                        const gaits::GaitRegistry& gaits) {
+  const PreparedScenario p = prepareScenario(scenario, controllers, gaits);
+  ScenarioRun run;
+  run.configuration = p.configuration;
+  run.result = simulateClosedLoop(p.robot, scenario.levels, *p.gait, *p.controller, scenario.simulation);
+  return run;
+}
+
+nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
+  const SimulationResult& r = run.result;
+  nlohmann::ordered_json j;
+  j["configuration"] = run.configuration;
+  j["status"] = r.status;
+  j["error"] = r.error;
+  j["fell"] = r.fell;
+  j["fall_time"] = r.fell ? nlohmann::ordered_json(r.fall_time) : nlohmann::ordered_json(nullptr);
+  j["end_time"] = r.end_time;
+  j["samples"] = r.samples;
+  j["steps_completed"] = r.steps_completed;
+  auto actuated = [](const Vector9& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (int i = 1; i < kDof; ++i) a.push_back(v[i]);
+    return a;
+  };
+  j["rms_error"] = actuated(r.metrics.rms_error);
+  j["max_abs_error"] = actuated(r.metrics.max_error);
+  j["peak_abs_torque"] = toJson(r.metrics.peak_torque);
+  j["rms_gamma"] = actuated(r.metrics.rms_gamma);
+  j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
+  j["stance_toe_angle"] = {{"rms_actual_minus_planned", r.metrics.rms_error[0]},
+                           {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
+  // The toe moment the ground must supply for q0 to follow its plan (underactuation.hpp): with a
+  // passive toe what the paper's scenario lacks, with an actuated one tau_0. From the kept samples.
+  j["toe_moment_required"] = nullptr;
+  const auto moment = std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required");
+  if (moment != r.diagnostic_names.end() && !r.records.empty()) {
+    const std::size_t m = static_cast<std::size_t>(moment - r.diagnostic_names.begin());
+    double sum_sq = 0.0, peak = 0.0;
+    for (const SampleRecord& s : r.records) {
+      sum_sq += s.diagnostics[m] * s.diagnostics[m];
+      peak = std::max(peak, std::abs(s.diagnostics[m]));
+    }
+    j["toe_moment_required"] = {{"initial", r.records.front().diagnostics[m]},
+                                {"rms", std::sqrt(sum_sq / r.records.size())},
+                                {"peak_abs", peak}};
+  }
+  j["touchdowns"] = nlohmann::ordered_json::array();
+  for (const auto& td : r.touchdowns)
+    j["touchdowns"].push_back({{"step", td.step},
+                               {"t", td.t},
+                               {"planned_t", td.planned_t},
+                               {"early_by", td.planned_t - td.t},
+                               {"x", td.x_world},
+                               {"planned_x", td.planned_x},
+                               {"impulse", toJson(td.impulse_Ns)}});
+  j["clamped_links"] = nlohmann::ordered_json::array();
+  for (int i = 0; i < kLinks; ++i)
+    if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(kLinkNames[i]);
+  j["wall_time"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0;
+  return j;
+}
+
+void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
+  namespace fs = std::filesystem;
+  fs::create_directories(directory);
+  const std::string csv_path = (fs::path(directory) / "timeseries.csv").string();
+  std::ofstream csv(csv_path);
+  if (!csv) throw std::runtime_error(csv_path + ": cannot write");
+  const SimulationResult& r = run.result;
+  // Column index of each joint's observer diagnostics, if the controller has them.
+  auto find = [&](const std::string& name) {
+    for (std::size_t i = 0; i < r.diagnostic_names.size(); ++i)
+      if (r.diagnostic_names[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  std::array<int, kDof> gamma_hat{}, w_norm{};
+  const int toe_moment = find("toe_moment_required");
+  csv << "time,stance,step,pivot_x";
+  for (int j = 0; j < kDof; ++j) {
+    gamma_hat[j] = find("Gamma_hat" + std::to_string(j));
+    w_norm[j] = find("W_norm" + std::to_string(j));
+    for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
+  }
+  if (toe_moment >= 0) csv << ",toe_moment_required";
+  csv << "\n";
+  csv.precision(10);
+  for (const SampleRecord& s : r.records) {
+    csv << s.t << "," << toString(s.stance) << "," << s.step << "," << s.pivot_world.x();
+    for (int j = 0; j < kDof; ++j) {
+      csv << "," << s.q[j] << "," << s.q_d[j] << "," << s.q[j] - s.q_d[j] << "," << s.qdot[j] << "," << s.tau[j] << ","
+          << s.gamma[j] << "," << (gamma_hat[j] >= 0 ? s.diagnostics[gamma_hat[j]] : 0.0) << ","
+          << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);
+    }
+    if (toe_moment >= 0) csv << "," << s.diagnostics[toe_moment];
+    csv << "\n";
+  }
+  const std::string json_path = (fs::path(directory) / "summary.json").string();
+  std::ofstream js(json_path);
+  if (!js) throw std::runtime_error(json_path + ": cannot write");
+  js << summaryJson(run).dump(1) << "\n";
+}
+
+}  // namespace biped
