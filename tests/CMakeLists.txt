@@ -35,3 +35,13 @@ target_link_libraries(bench_closed_loop PRIVATE biped_experiments benchmark::ben
 add_subdirectory(gaits)
 add_subdirectory(controllers)
 add_subdirectory(experiments)
+
+# Results baseline (refactor guard): the results of `biped reproduce` (paper and walking scenarios)
+# and of the shipped sweeps on the nine-link robot, compared to a relative 1e-12 with the values
+# recorded from commit 0c69ff8 in tests/fixtures/baseline/ (tests/baseline/record_baseline.py;
+# what is compared and what is left out: tests/baseline/baseline_common.py). paper_1000.toml is
+# compared on its shard 1/4 (251 of 1002 runs) to keep this under a minute on 2 cores (~25 s).
+add_test(NAME baseline:nine_link_results_unchanged
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/baseline/compare_baseline.py --biped $<TARGET_FILE:biped>
+          --source-dir ${PROJECT_SOURCE_DIR} --fixtures ${PROJECT_SOURCE_DIR}/tests/fixtures/baseline)
+set_tests_properties(baseline:nine_link_results_unchanged PROPERTIES LABELS "baseline" TIMEOUT 600)
