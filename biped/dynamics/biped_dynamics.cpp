@@ -1,5 +1,7 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 
+#include "biped/model/fixed_size.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -8,21 +10,47 @@
 
 namespace biped {
 
+namespace {
+
+// x = M^{-1} b by Cholesky at the compile-time size of M (fixed_size.hpp); false if M is not
+// positive definite.
+bool solvePositiveDefinite(const MatrixN& m, const VectorN& b, VectorN& x) {
+  return dispatchSize(static_cast<int>(m.rows()), [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    const Eigen::LLT<MatT<N>> llt(fixedView<N>(m));
+    if (llt.info() != Eigen::Success) return false;
+    x = llt.solve(fixedView<N>(b));
+    return true;
+  });
+}
+
+// m v at the compile-time size of m.
+VectorN times(const MatrixN& m, const VectorN& v) {
+  return dispatchSize(static_cast<int>(m.rows()), [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    return VectorN(VecT<N>(fixedView<N>(m).lazyProduct(fixedView<N>(v))));
+  });
+}
+
+}  // namespace
+
 BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
     : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
-  friction_actual_ = actualFriction();
+  cacheFriction();
   cacheMassDistributions();
 }
 
 void BipedDynamics::setStance(Stance stance) {
   if (stance == chain_.stance) return;
   chain_ = buildChainModel(robot_, stance);
+  cacheFriction();
   cacheMassDistributions();
 }
 
 void BipedDynamics::cacheMassDistributions() {
   nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
-  for (int p = 0; p < kLinks; ++p) {
+  base_masses_kg_ = VectorN::Zero(chain_.n);
+  for (int p = 0; p < chain_.n; ++p) {
     const LinkData& l = robot_.links[chain_.physical_link[p]];
     double v = l.mass_nominal_kg;
     if (l.mass_actual_kg.isConstant()) {
@@ -31,43 +59,56 @@ void BipedDynamics::cacheMassDistributions() {
       if (!std::isfinite(v) || v < 0.0) v = l.mass_nominal_kg;  // actualMasses throws for it
     }
     base_masses_kg_[p] = v;
-    const Vector9 c = chain_.com_coeff.row(p).transpose();
+    const VectorN c = chain_.com_along.row(p).transpose();
     link_outer_[p] = c.lazyProduct(c.transpose());
+    if (chain_.has_across) {
+      // K and S are linear in the masses too: the full rank-two update of a link off the axis.
+      VectorN one = VectorN::Zero(chain_.n);
+      one[p] = 1.0;
+      const MassDistribution unit = massDistribution(chain_, one);
+      link_outer_[p] = unit.K;
+    }
   }
   base_distribution_ = massDistribution(chain_, base_masses_kg_);
 }
 
-FrictionCoefficients BipedDynamics::actualFriction() const {
-  FrictionCoefficients f;
-  const auto& n = robot_.friction_nominal;
-  const auto& a = robot_.friction_actual;
-  for (int j = 0; j < kDof; ++j) {
-    f.viscous_Nms[j] = n.viscous_Nms[j] + levels_.alpha * (a.viscous_Nms[j] - n.viscous_Nms[j]);
-    f.coulomb_Nm[j] = n.coulomb_Nm[j] + levels_.alpha * (a.coulomb_Nm[j] - n.coulomb_Nm[j]);
+void BipedDynamics::cacheFriction() {
+  const int n = chain_.n;
+  for (JointFriction* f : {&friction_nominal_, &friction_actual_}) {
+    f->viscous_Nms = VectorN::Zero(n);
+    f->coulomb_Nm = VectorN::Zero(n);
   }
-  return f;
+  for (int j = 0; j < n; ++j) {
+    const JointData& joint = robot_.joints[chain_.physical_joint[j]];
+    friction_nominal_.viscous_Nms[j] = joint.viscous_nominal_Nms;
+    friction_nominal_.coulomb_Nm[j] = joint.coulomb_nominal_Nm;
+    friction_actual_.viscous_Nms[j] =
+        joint.viscous_nominal_Nms + levels_.alpha * (joint.viscous_actual_Nms - joint.viscous_nominal_Nms);
+    friction_actual_.coulomb_Nm[j] =
+        joint.coulomb_nominal_Nm + levels_.alpha * (joint.coulomb_actual_Nm - joint.coulomb_nominal_Nm);
+  }
 }
 
-Vector9 BipedDynamics::friction(const FrictionCoefficients& fc, const Vector9& qdot) const {
-  Vector9 f;
-  for (int j = 0; j < kDof; ++j) {
-    const int pj = chain_.physical_joint[j];
+VectorN BipedDynamics::friction(const JointFriction& fc, const VectorN& qdot) const {
+  VectorN f(chain_.n);
+  for (int j = 0; j < chain_.n; ++j) {
     // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant
     // evaluation's transcendental functions.
-    const double coulomb = fc.coulomb_Nm[pj] == 0.0 ? 0.0 : fc.coulomb_Nm[pj] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
-    f[j] = fc.viscous_Nms[pj] * qdot[j] + coulomb;
+    const double coulomb = fc.coulomb_Nm[j] == 0.0 ? 0.0 : fc.coulomb_Nm[j] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
+    f[j] = fc.viscous_Nms[j] * qdot[j] + coulomb;
   }
   return f;
 }
 
-void BipedDynamics::nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
+void BipedDynamics::nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
   computeChainDynamics(chain_, nominal_distribution_, robot_.gravity_mps2, q, qdot, out);
-  out.F = friction(robot_.friction_nominal, qdot);
+  out.F = friction(friction_nominal_, qdot);
 }
 
 ActualMasses BipedDynamics::actualMasses(double t) const {
   ActualMasses m;
-  for (int p = 0; p < kLinks; ++p) {
+  m.kg = VectorN::Zero(chain_.n);
+  for (int p = 0; p < chain_.n; ++p) {
     const int link = chain_.physical_link[p];
     const LinkData& l = robot_.links[link];
     const double actual = l.mass_actual_kg(t);
@@ -76,7 +117,7 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
       if (robot_.mass_policy == MassPolicy::Error || !std::isfinite(v)) {
         std::ostringstream os;
         os.precision(6);
-        os << "actual mass of link " << l.name << " (LINK " << link + 1 << ") is " << v << " kg at t = " << t
+        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot_.name << ") is " << v << " kg at t = " << t
            << " s (alpha = " << levels_.alpha << ", mass_actual = \"" << l.mass_actual_kg.text()
            << "\"): a negative mass is unphysical; set actual_model.mass_policy = \"clamp\" to clamp masses to "
               "actual_model.mass_floor";
@@ -92,22 +133,22 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
   return m;
 }
 
-void BipedDynamics::actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const {
+void BipedDynamics::actual(double t, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
   const ActualMasses masses = actualMasses(t);
   computeChainDynamics(chain_, masses.kg, robot_.gravity_mps2, q, qdot, out);
   if (robot_.mass_rate_term) out.C += chainMassRateTerm(chain_, actualMassRates(t, masses), q, qdot);
   out.F = friction(friction_actual_, qdot);
 }
 
-Vector9 BipedDynamics::actualMassRates(double t, const ActualMasses& masses) const {
-  Vector9 rates = Vector9::Zero();
-  for (int p = 0; p < kLinks; ++p) {
+VectorN BipedDynamics::actualMassRates(double t, const ActualMasses& masses) const {
+  VectorN rates = VectorN::Zero(chain_.n);
+  for (int p = 0; p < chain_.n; ++p) {
     const LinkData& l = robot_.links[chain_.physical_link[p]];
     if (l.mass_actual_kg.isConstant() || (masses.clamped_mask >> p) & 1u) continue;
     rates[p] = levels_.alpha * l.mass_actual_kg.derivative(t);
     if (!std::isfinite(rates[p])) {
       std::ostringstream os;
-      os << "actual mass rate of link " << l.name << " (LINK " << chain_.physical_link[p] + 1 << ") is " << rates[p]
+      os << "actual mass rate of link " << l.name << " (link " << chain_.physical_link[p] + 1 << " of " << robot_.name << ") is " << rates[p]
          << " kg/s at t = " << t << " s (mass_actual = \"" << l.mass_actual_kg.text()
          << "\"): the mass-rate term needs an expression differentiable there";
       throw UnphysicalModelError(os.str());
@@ -116,14 +157,14 @@ Vector9 BipedDynamics::actualMassRates(double t, const ActualMasses& masses) con
   return rates;
 }
 
-Vector9 BipedDynamics::massRateTerm(double t, const Vector9& q, const Vector9& qdot) const {
-  if (!robot_.mass_rate_term) return Vector9::Zero();
+VectorN BipedDynamics::massRateTerm(double t, const VectorN& q, const VectorN& qdot) const {
+  if (!robot_.mass_rate_term) return VectorN::Zero(chain_.n);
   return chainMassRateTerm(chain_, actualMassRates(t, actualMasses(t)), q, qdot);
 }
 
-Vector9 BipedDynamics::disturbance(double t) const {
-  Vector9 d;
-  for (int j = 0; j < kDof; ++j) d[j] = levels_.beta * robot_.disturbance_Nm[j](t);
+VectorN BipedDynamics::disturbance(double t) const {
+  VectorN d(chain_.n);
+  for (int j = 0; j < chain_.n; ++j) d[j] = levels_.beta * robot_.joints[j].disturbance_Nm(t);
   return d;
 }
 
@@ -134,68 +175,74 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
   // K and h are linear in the masses: the base plus a term per link off the base, i.e. the
   // time-varying ones (81 multiplications each instead of K's 729).
   a.distribution = base_distribution_;
-  for (int p = 0; p < kLinks; ++p) {
+  for (int p = 0; p < chain_.n; ++p) {
     const double delta = a.masses.kg[p] - base_masses_kg_[p];
     if (delta == 0.0) continue;
     a.distribution.K += delta * link_outer_[p];
-    a.distribution.h += delta * chain_.com_coeff.row(p).transpose();
+    a.distribution.h += delta * chain_.com_along.row(p).transpose();
+    if (chain_.has_across) {
+      const VectorN along = chain_.com_along.row(p).transpose(), across = chain_.com_across.row(p).transpose();
+      a.distribution.S += delta * (along.lazyProduct(across.transpose()) - across.lazyProduct(along.transpose()));
+      a.distribution.h_across += delta * across;
+    }
   }
   a.disturbance_Nm = disturbance(t);
-  if (robot_.mass_rate_term) a.mass_rate_kgps = actualMassRates(t, a.masses);
+  a.mass_rate_kgps = robot_.mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain_.n);
   return a;
 }
 
-void BipedDynamics::throwIndefinite(double t, const Matrix9& m_bar) const {
-  const double lowest = Eigen::SelfAdjointEigenSolver<Matrix9>(m_bar, Eigen::EigenvaluesOnly).eigenvalues()[0];
+void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
+  const double lowest = Eigen::SelfAdjointEigenSolver<MatrixN>(m_bar, Eigen::EigenvaluesOnly).eigenvalues()[0];
   std::ostringstream os;
   os << "actual inertia matrix Mbar is not positive definite at t = " << t << " s (smallest eigenvalue " << lowest
      << " kg m^2, alpha = " << levels_.alpha << ")";
   throw UnphysicalModelError(os.str());
 }
 
-void BipedDynamics::actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot,
-                                       const Vector9& tau, Vector9& qdd) const {
-  DynamicsTerms act;
+void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot,
+                                       const VectorN& tau, VectorN& qdd) const {
+  DynamicsTerms act(chain_.n);
   computeChainDynamics(chain_, at.distribution, robot_.gravity_mps2, q, qdot, act);
   if (robot_.mass_rate_term) act.C += chainMassRateTerm(chain_, at.mass_rate_kgps, q, qdot);
-  const Eigen::LLT<Matrix9> llt(act.M);
-  if (llt.info() != Eigen::Success) throwIndefinite(at.t, act.M);
-  qdd = llt.solve(tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm);
+  const VectorN rhs = tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm;
+  if (!solvePositiveDefinite(act.M, rhs, qdd)) throwIndefinite(at.t, act.M);
 }
 
-void BipedDynamics::uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau,
+void BipedDynamics::uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                 UncertaintyTerms& out) const {
-  DynamicsTerms nom, act;
+  DynamicsTerms nom(chain_.n), act(chain_.n);
   nominal(q, qdot, nom);
   actual(t, q, qdot, act);
   // Written as differences so that alpha = beta = 0 gives Pi = 0 exactly, not up to round-off.
-  const Vector9 residual = tau - nom.C - nom.G - nom.F;
-  const Vector9 e = disturbance(t) + (act.C - nom.C) + (act.G - nom.G) + (act.F - nom.F);
-  const Eigen::LLT<Matrix9> llt(act.M);
-  if (llt.info() != Eigen::Success) throwIndefinite(t, act.M);
-  out.qdd_actual = llt.solve(residual - e);
-  const Matrix9 m_difference = act.M - nom.M;
-  out.Pi = m_difference.lazyProduct(out.qdd_actual);
+  const VectorN residual = tau - nom.C - nom.G - nom.F;
+  const VectorN e = disturbance(t) + (act.C - nom.C) + (act.G - nom.G) + (act.F - nom.F);
+  if (!solvePositiveDefinite(act.M, VectorN(residual - e), out.qdd_actual)) throwIndefinite(t, act.M);
+  const MatrixN m_difference = act.M - nom.M;
+  out.Pi = times(m_difference, out.qdd_actual);
   out.Pi += e;
-  out.Gamma = -nom.M.llt().solve(out.Pi);
+  VectorN m_inverse_pi;
+  solvePositiveDefinite(nom.M, out.Pi, m_inverse_pi);  // the nominal M is positive definite
+  out.Gamma = -m_inverse_pi;
 }
 
-void BipedDynamics::uncertaintyFromAcceleration(const Vector9& q, const Vector9& qdot, const Vector9& tau,
-                                                const Vector9& qdd_actual, UncertaintyTerms& out) const {
-  DynamicsTerms nom;
+void BipedDynamics::uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
+                                                const VectorN& qdd_actual, UncertaintyTerms& out) const {
+  DynamicsTerms nom(chain_.n);
   nominal(q, qdot, nom);
   // As a difference of accelerations: with the nominal plant (alpha = beta = 0) both come from
   // the same factorization of the same right-hand side, so Gamma = 0 exactly.
   out.qdd_actual = qdd_actual;
-  out.Gamma = qdd_actual - nom.M.llt().solve(tau - nom.C - nom.G - nom.F);
-  out.Pi = -nom.M.lazyProduct(out.Gamma);
+  VectorN qdd_nominal;
+  solvePositiveDefinite(nom.M, VectorN(tau - nom.C - nom.G - nom.F), qdd_nominal);
+  out.Gamma = qdd_actual - qdd_nominal;
+  out.Pi = -times(nom.M, out.Gamma);
 }
 
-double BipedDynamics::kineticEnergy(const Vector9& q, const Vector9& qdot) const {
+double BipedDynamics::kineticEnergy(const VectorN& q, const VectorN& qdot) const {
   return chainKineticEnergy(chain_, chain_.mass_nominal_kg, q, qdot);
 }
 
-double BipedDynamics::potentialEnergy(const Vector9& q) const {
+double BipedDynamics::potentialEnergy(const VectorN& q) const {
   return chainPotentialEnergy(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q);
 }
 

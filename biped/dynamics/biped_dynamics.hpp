@@ -32,7 +32,7 @@ class UnphysicalModelError : public std::runtime_error {
 };
 
 struct ActualMasses {
-  Vector9 kg = Vector9::Zero();   // chain order
+  VectorN kg;                      // tree order
   std::uint16_t clamped_mask = 0;  // bit p set: chain link p was clamped to the floor
 };
 
@@ -42,16 +42,22 @@ struct ActualInstant {
   double t = 0.0;
   ActualMasses masses;
   MassDistribution distribution;             // of masses.kg
-  Vector9 disturbance_Nm = Vector9::Zero();  // beta * tau_d(t), chain joints
-  Vector9 mass_rate_kgps = Vector9::Zero();  // d masses.kg / dt; zero unless robot().mass_rate_term
+  VectorN disturbance_Nm;  // beta * tau_d(t), tree joints
+  VectorN mass_rate_kgps;  // d masses.kg / dt; zero unless robot().mass_rate_term
 };
 
 // Pi = Mbar qdd_a + Cbar + Gbar + Fbar + tau_d - (M qdd_a + C + G + F) evaluated at the actual
 // acceleration qdd_a, i.e. exactly the term that turns the nominal equation into the actual one.
 struct UncertaintyTerms {
-  Vector9 Pi = Vector9::Zero();
-  Vector9 Gamma = Vector9::Zero();   // -M^{-1} Pi
-  Vector9 qdd_actual = Vector9::Zero();
+  VectorN Pi;
+  VectorN Gamma;  // -M^{-1} Pi
+  VectorN qdd_actual;
+};
+
+// Joint friction in tree order: F_j = viscous_j qdot_j + coulomb_j tanh(qdot_j / coulomb_velocity).
+struct JointFriction {
+  VectorN viscous_Nms;
+  VectorN coulomb_Nm;
 };
 
 class BipedDynamics {
@@ -60,55 +66,58 @@ class BipedDynamics {
 
   void setStance(Stance stance);
   Stance stance() const { return chain_.stance; }
+  int dof() const { return chain_.n; }
   const ChainModel& chain() const { return chain_; }
   const RobotDescription& robot() const { return robot_; }
   const UncertaintyLevels& levels() const { return levels_; }
 
   // Nominal model (what a controller may use).
-  void nominal(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
+  void nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
 
-  Vector9 nominalFriction(const Vector9& qdot) const { return friction(robot_.friction_nominal, qdot); }
+  VectorN nominalFriction(const VectorN& qdot) const { return friction(friction_nominal_, qdot); }
 
   // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy.
   ActualMasses actualMasses(double t) const;
   // Cbar includes massRateTerm when robot().mass_rate_term.
-  void actual(double t, const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const;
-  // d/dt of the actual masses at t (chain order, kg/s): alpha times the mass expressions'
+  void actual(double t, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
+  // d/dt of the actual masses at t (tree order, kg/s): alpha times the mass expressions'
   // derivatives (TimeExpression::derivative), zero for a clamped link (held at the floor).
-  Vector9 actualMassRates(double t, const ActualMasses& masses) const;
+  VectorN actualMassRates(double t, const ActualMasses& masses) const;
   // (partial Mbar / partial t) qdot at t, the plant's mass-rate term, when robot().mass_rate_term;
   // else zero. Throws UnphysicalModelError per the mass policy, like actualMasses.
-  Vector9 massRateTerm(double t, const Vector9& q, const Vector9& qdot) const;
-  Vector9 disturbance(double t) const;  // beta * tau_d(t), chain joints
+  VectorN massRateTerm(double t, const VectorN& q, const VectorN& qdot) const;
+  VectorN disturbance(double t) const;  // beta * tau_d(t), chain joints
   // Throws UnphysicalModelError per the mass policy, like actualMasses.
   ActualInstant actualInstant(double t) const;
   // The plant alone: qdd of Mbar qdd = tau - Cbar - Gbar - Fbar - tau_d (no nominal terms, for
   // integrators). Throws UnphysicalModelError when Mbar is not positive definite.
-  void actualAcceleration(const ActualInstant& at, const Vector9& q, const Vector9& qdot, const Vector9& tau,
-                          Vector9& qdd) const;
+  void actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot, const VectorN& tau,
+                          VectorN& qdd) const;
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
-  void uncertainty(double t, const Vector9& q, const Vector9& qdot, const Vector9& tau, UncertaintyTerms& out) const;
+  void uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau, UncertaintyTerms& out) const;
   // The same terms given the actual acceleration qdd_actual at (q, qdot) with torque tau (from
   // the plant, which computes it anyway): by the nominal equation with Pi,
   // Gamma = qdd_actual - M^{-1} (tau - C - G - F) and Pi = -M Gamma; nominal terms only.
-  void uncertaintyFromAcceleration(const Vector9& q, const Vector9& qdot, const Vector9& tau,
-                                   const Vector9& qdd_actual, UncertaintyTerms& out) const;
+  void uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
+                                   const VectorN& qdd_actual, UncertaintyTerms& out) const;
 
-  Posture posture(const Vector9& q) const { return forwardKinematics(chain_, q); }
-  double kineticEnergy(const Vector9& q, const Vector9& qdot) const;
-  double potentialEnergy(const Vector9& q) const;  // zero at y = 0
+  Posture posture(const VectorN& q) const { return forwardKinematics(chain_, q); }
+  double kineticEnergy(const VectorN& q, const VectorN& qdot) const;
+  double potentialEnergy(const VectorN& q) const;  // zero at y = 0
 
  private:
-  Vector9 friction(const FrictionCoefficients& fc, const Vector9& qdot) const;
-  FrictionCoefficients actualFriction() const;
+  VectorN friction(const JointFriction& fc, const VectorN& qdot) const;
+  // The physical joints' friction in this stance's tree order; actual at level alpha.
+  void cacheFriction();
   // Throws UnphysicalModelError naming t and Mbar's smallest eigenvalue.
-  [[noreturn]] void throwIndefinite(double t, const Matrix9& m_bar) const;
+  [[noreturn]] void throwIndefinite(double t, const MatrixN& m_bar) const;
 
   RobotDescription robot_;
   ChainModel chain_;
   UncertaintyLevels levels_;
-  FrictionCoefficients friction_actual_;  // at level alpha
+  JointFriction friction_nominal_;
+  JointFriction friction_actual_;
   // What depends on chain_: the nominal distribution, and the base of the actual one, which
   // actualInstant updates by one rank-one term per link whose mass differs from the base's.
   void cacheMassDistributions();
@@ -116,9 +125,9 @@ class BipedDynamics {
   MassDistribution nominal_distribution_;  // of chain_'s nominal masses
   // Base: the actual masses of the links with a constant mass expression (when physical), the
   // nominal ones of the others, so that only the time-varying links need a term.
-  Vector9 base_masses_kg_ = Vector9::Zero();
+  VectorN base_masses_kg_;
   MassDistribution base_distribution_;
-  std::array<Matrix9, kLinks> link_outer_{};  // com_coeff.row(p)^T com_coeff.row(p)
+  std::array<MatrixN, kMaxDof> link_outer_{};  // com_along.row(p)^T com_along.row(p)
 };
 
 }  // namespace biped

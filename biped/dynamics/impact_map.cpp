@@ -1,57 +1,79 @@
 #include "biped/dynamics/impact_map.hpp"
 
+#include "biped/model/fixed_size.hpp"
+
 #include <Eigen/LU>
 
 namespace biped {
 
 namespace {
-constexpr int kExtended = kDof + 2;  // base x, y velocity + joints
-using Jacobian = Eigen::Matrix<double, 2, kDof>;
-}  // namespace
 
-ImpactResult touchdownImpact(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q,
-                             const Vector9& qdot_minus) {
+// The impact at compile-time size N (biped/model/fixed_size.hpp): base x, y velocity + joints
+// (E = N + 2), and the two impulse components (E + 2).
+template <int N>
+ImpactResult impactKernel(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q,
+                          const VectorN& qdot_minus) {
+  constexpr int E = N == Eigen::Dynamic ? Eigen::Dynamic : N + 2;
+  constexpr int K = N == Eigen::Dynamic ? Eigen::Dynamic : N + 4;
+  constexpr int kMaxE = kMaxOf<N> + 2;
+  using Extended = Eigen::Matrix<double, E, E, Eigen::ColMajor, kMaxE, kMaxE>;
+  using Kkt = Eigen::Matrix<double, K, K, Eigen::ColMajor, kMaxE + 2, kMaxE + 2>;
+  using KktVector = Eigen::Matrix<double, K, 1, Eigen::ColMajor, kMaxE + 2, 1>;
+  using ExtendedVector = Eigen::Matrix<double, E, 1, Eigen::ColMajor, kMaxE, 1>;
+  using Jacobian = Eigen::Matrix<double, 2, N, Eigen::ColMajor, 2, kMaxOf<N>>;
+  const int n = chain.n;
+  const int extended = n + 2;
   // Extended mass matrix from the centres of mass: T = 1/2 sum m |vb + J_i qdot|^2 + 1/2 I w^2.
-  Eigen::Matrix<double, kExtended, kExtended> me = Eigen::Matrix<double, kExtended, kExtended>::Zero();
-  const Matrix9& a = angleMap();
-  for (int i = 0; i < kLinks; ++i) {
-    const Jacobian j = pointJacobian(chain.com_coeff.row(i), q);
+  Extended me = Extended::Zero(extended, extended);
+  const MatT<N> a = angleMap(chain);
+  for (int i = 0; i < n; ++i) {
+    const Jacobian j = pointJacobian(chain, chain.com(i), q);
     const double m = masses_kg[i];
-    me.topLeftCorner<2, 2>() += m * Eigen::Matrix2d::Identity();
-    me.block<2, kDof>(0, 2) += m * j;
-    me.bottomRightCorner<kDof, kDof>() += m * j.transpose() * j + chain.inertia_kgm2[i] * a.row(i).transpose() * a.row(i);
+    me.template topLeftCorner<2, 2>() += m * Eigen::Matrix2d::Identity();
+    me.template block<2, N>(0, 2, 2, n) += m * j;
+    me.template bottomRightCorner<N, N>(n, n) +=
+        m * j.transpose() * j + chain.inertia_kgm2[i] * a.row(i).transpose() * a.row(i);
   }
-  me.block<kDof, 2>(2, 0) = me.block<2, kDof>(0, 2).transpose();
+  me.template block<N, 2>(2, 0, n, 2) = me.template block<2, N>(0, 2, 2, n).transpose();
 
-  Eigen::Matrix<double, 2, kExtended> e;
-  e.leftCols<2>().setIdentity();
-  e.rightCols<kDof>() = pointJacobian(chain.point_coeff.row(kSwingToeTip), q);
+  Eigen::Matrix<double, 2, E, Eigen::ColMajor, 2, kMaxE> e(2, extended);
+  e.template leftCols<2>().setIdentity();
+  e.template rightCols<N>(n) = pointJacobian(chain, chain.swing_contact, q);
 
   // [Me -E^T; E 0] [x+; Lambda] = [Me x-; 0]
-  Eigen::Matrix<double, kExtended + 2, kExtended + 2> kkt = Eigen::Matrix<double, kExtended + 2, kExtended + 2>::Zero();
-  kkt.topLeftCorner<kExtended, kExtended>() = me;
-  kkt.block<kExtended, 2>(0, kExtended) = -e.transpose();
-  kkt.block<2, kExtended>(kExtended, 0) = e;
-  Eigen::Matrix<double, kExtended, 1> x_minus;
-  x_minus << 0.0, 0.0, qdot_minus;
-  Eigen::Matrix<double, kExtended + 2, 1> rhs = Eigen::Matrix<double, kExtended + 2, 1>::Zero();
-  rhs.head<kExtended>() = me * x_minus;
-  const Eigen::Matrix<double, kExtended + 2, 1> sol = kkt.partialPivLu().solve(rhs);
+  Kkt kkt = Kkt::Zero(extended + 2, extended + 2);
+  kkt.template topLeftCorner<E, E>(extended, extended) = me;
+  kkt.template block<E, 2>(0, extended, extended, 2) = -e.transpose();
+  kkt.template block<2, E>(extended, 0, 2, extended) = e;
+  ExtendedVector x_minus(extended);
+  x_minus << 0.0, 0.0, fixedView<N>(qdot_minus);
+  KktVector rhs = KktVector::Zero(extended + 2);
+  rhs.template head<E>(extended) = me * x_minus;
+  const KktVector sol = kkt.partialPivLu().solve(rhs);
 
   ImpactResult r;
-  r.base_velocity = sol.head<2>();
-  r.qdot_plus = sol.segment<kDof>(2);
-  r.impulse_Ns = sol.tail<2>();
+  r.base_velocity = sol.template head<2>();
+  r.qdot_plus = sol.template segment<N>(2, n);
+  r.impulse_Ns = sol.template tail<2>();
   return r;
 }
 
-double angularMomentumAbout(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot,
+}  // namespace
+
+ImpactResult touchdownImpact(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q,
+                             const VectorN& qdot_minus) {
+  return dispatchSize(chain.n, [&](auto size) {
+    return impactKernel<decltype(size)::value>(chain, masses_kg, q, qdot_minus);
+  });
+}
+
+double angularMomentumAbout(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q, const VectorN& qdot,
                             const Point2& base_velocity, const Point2& about) {
   const Posture p = forwardKinematics(chain, q);
-  const Vector9 w = angleMap() * qdot;
+  const VectorN w = angleMapTimes(chain, qdot);
   double h = 0.0;
-  for (int i = 0; i < kLinks; ++i) {
-    const Point2 v = base_velocity + pointJacobian(chain.com_coeff.row(i), q) * qdot;
+  for (int i = 0; i < chain.n; ++i) {
+    const Point2 v = base_velocity + pointJacobian(chain, chain.com(i), q) * qdot;
     const Point2 r = p.com[i] - about;
     h += masses_kg[i] * (r.x() * v.y() - r.y() * v.x()) + chain.inertia_kgm2[i] * w[i];
   }

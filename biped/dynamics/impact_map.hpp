@@ -17,18 +17,18 @@
 namespace biped {
 
 struct ImpactResult {
-  Vector9 qdot_plus = Vector9::Zero();       // joint velocities after impact, old labels
+  VectorN qdot_plus;                         // joint velocities after impact, old labels
   Point2 base_velocity = Point2::Zero();     // velocity of the old pivot after impact, m/s
   Point2 impulse_Ns = Point2::Zero();        // ground impulse on the new contact, N s
 };
 
-// `masses_kg` in chain order (the plant's actual masses at the instant of impact).
-ImpactResult touchdownImpact(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q,
-                             const Vector9& qdot_minus);
+// `masses_kg` in tree order (the plant's actual masses at the instant of impact).
+ImpactResult touchdownImpact(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q,
+                             const VectorN& qdot_minus);
 
 // Angular momentum of the robot about the world point `about` (kg m^2/s), with the old pivot
 // moving at `base_velocity`: for checking the impact map.
-double angularMomentumAbout(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot,
+double angularMomentumAbout(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q, const VectorN& qdot,
                             const Point2& base_velocity, const Point2& about);
 
 }  // namespace biped

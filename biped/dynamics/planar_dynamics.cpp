@@ -1,94 +1,161 @@
 #include "biped/dynamics/planar_dynamics.hpp"
 
+#include "biped/model/angle_map_kernels.hpp"
+#include "biped/model/fixed_size.hpp"
+
 #include <cmath>
 
 namespace biped {
 
-// The products below are 9x9: Eigen's blocked GEMM/GEMV kernels (its default above
-// 20 = rows + cols + depth) cost more than the arithmetic, so every product is a lazyProduct
-// (coefficient-wise, inlined, docs/performance.md) into an evaluated temporary, and those with
-// the angle map A use its structure (chain_geometry.hpp).
+// The products below are small (n <= kMaxDof): Eigen's blocked GEMM/GEMV kernels cost more than
+// the arithmetic, so every product is a lazyProduct (coefficient-wise, inlined,
+// docs/performance.md) into an evaluated temporary, and those with the angle map A use its tree
+// structure (chain_geometry.hpp). The terms of points off their link's axis (S, h~) are computed
+// only for a chain that has such points.
 
 namespace {
 
 // cos and sin of the absolute angles phi = A q + b.
-void absoluteAngleTrig(const Vector9& q, Vector9& cs, Vector9& sn) {
-  const Vector9 phi = absoluteAngles(q);
-  for (int k = 0; k < kDof; ++k) {
+void absoluteAngleTrig(const ChainModel& chain, const VectorN& q, VectorN& cs, VectorN& sn) {
+  const VectorN phi = absoluteAngles(chain, q);
+  cs.resize(chain.n);
+  sn.resize(chain.n);
+  for (int k = 0; k < chain.n; ++k) {
     cs[k] = std::cos(phi[k]);
     sn[k] = std::sin(phi[k]);
   }
 }
 
-// M in absolute angles: K o cos(phi_j - phi_k) + diag(I), with cos(phi_j - phi_k) = c_j c_k + s_j s_k.
-void massMatrixAbsolute(const ChainModel& chain, const Matrix9& K, const Vector9& cs, const Vector9& sn, Matrix9& m_phi) {
-  m_phi = K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
-  m_phi.diagonal() += chain.inertia_kgm2;
+// M in absolute angles without the link inertias: K o cos(phi_j - phi_k) + S o sin(phi_j - phi_k),
+// with cos(phi_j - phi_k) = c_j c_k + s_j s_k and sin(phi_j - phi_k) = s_j c_k - c_j s_k.
+void massMatrixAbsolute(const ChainModel& chain, const MassDistribution& md, const VectorN& cs, const VectorN& sn,
+                        MatrixN& m_phi) {
+  m_phi = md.K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
+  if (chain.has_across) m_phi += md.S.cwiseProduct(sn.lazyProduct(cs.transpose()) - cs.lazyProduct(sn.transpose()));
 }
 
 }  // namespace
 
-MassDistribution massDistribution(const ChainModel& chain, const Vector9& masses_kg) {
-  MassDistribution md;
-  const Matrix9 weighted = masses_kg.asDiagonal() * chain.com_coeff;
-  md.K = chain.com_coeff.transpose().lazyProduct(weighted);
-  md.h = chain.com_coeff.transpose().lazyProduct(masses_kg);
-  return md;
+// The evaluation at compile-time size N (fixed_size.hpp).
+template <int N>
+struct ChainKernel {
+  using Vec = VecT<N>;
+  using Mat = MatT<N>;
+
+  static MassDistribution distribution(const ChainModel& chain, const VectorN& masses_kg) {
+    const auto along = fixedView<N>(chain.com_along);
+    const auto masses = fixedView<N>(masses_kg);
+    MassDistribution md;
+    const Mat weighted = masses.asDiagonal() * along;
+    md.K = along.transpose().lazyProduct(weighted);
+    md.h = Vec(along.transpose().lazyProduct(masses));
+    if (chain.has_across) {
+      const auto across = fixedView<N>(chain.com_across);
+      const Mat weighted_across = masses.asDiagonal() * across;
+      md.K += Mat(across.transpose().lazyProduct(weighted_across));
+      md.S = Mat(along.transpose().lazyProduct(weighted_across) - across.transpose().lazyProduct(weighted));
+      md.h_across = Vec(across.transpose().lazyProduct(masses));
+    } else {
+      md.S = MatrixN::Zero(chain.n, chain.n);
+      md.h_across = VectorN::Zero(chain.n);
+    }
+    return md;
+  }
+
+  static void dynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2, const VectorN& q,
+                       const VectorN& qdot, DynamicsTerms& out) {
+    Vec cs, sn;
+    trig(chain, q, cs, sn);
+    const Vec w = angle_map::times<N>(chain, qdot);
+    const auto K = fixedView<N>(masses.K);
+    Mat m_phi = K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
+    const auto S = fixedView<N>(masses.S);
+    if (chain.has_across) m_phi += S.cwiseProduct(sn.lazyProduct(cs.transpose()) - cs.lazyProduct(sn.transpose()));
+    m_phi.diagonal() += fixedView<N>(chain.inertia_kgm2);
+    angle_map::congruence<N>(chain, m_phi, out.M);
+    // C_phi_j = sum_k (K_jk sin(phi_j - phi_k) - S_jk cos(phi_j - phi_k)) w_k^2.
+    const Vec w2 = w.cwiseProduct(w);
+    const Vec cw2 = cs.cwiseProduct(w2), sw2 = sn.cwiseProduct(w2);
+    const Vec kc = K.lazyProduct(cw2);
+    const Vec ks = K.lazyProduct(sw2);
+    Vec c_phi = sn.cwiseProduct(kc) - cs.cwiseProduct(ks);
+    Vec g_phi = gravity_mps2 * fixedView<N>(masses.h).cwiseProduct(cs);
+    if (chain.has_across) {
+      const Vec sc = S.lazyProduct(cw2);
+      const Vec ss = S.lazyProduct(sw2);
+      c_phi -= cs.cwiseProduct(sc) + sn.cwiseProduct(ss);
+      g_phi -= gravity_mps2 * fixedView<N>(masses.h_across).cwiseProduct(sn);
+    }
+    out.C = angle_map::transposeTimes<N>(chain, c_phi);
+    out.G = angle_map::transposeTimes<N>(chain, g_phi);
+  }
+
+  static void trig(const ChainModel& chain, const VectorN& q, Vec& cs, Vec& sn) {
+    const Vec phi = angle_map::times<N>(chain, q) + fixedView<N>(chain.angle_offset_rad);
+    cs.resize(chain.n);
+    sn.resize(chain.n);
+    for (int k = 0; k < chain.n; ++k) {
+      cs[k] = std::cos(phi[k]);
+      sn[k] = std::sin(phi[k]);
+    }
+  }
+};
+
+MassDistribution massDistribution(const ChainModel& chain, const VectorN& masses_kg) {
+  return dispatchSize(chain.n, [&](auto size) { return ChainKernel<decltype(size)::value>::distribution(chain, masses_kg); });
 }
 
 void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
-                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out) {
-  Vector9 cs, sn;
-  absoluteAngleTrig(q, cs, sn);
-  const Vector9 w = angleMapTimes(qdot);
-  Matrix9 m_phi;
-  massMatrixAbsolute(chain, masses.K, cs, sn, m_phi);
-  angleMapCongruence(m_phi, out.M);
-  // C_phi_j = sum_k K_jk sin(phi_j - phi_k) w_k^2, sin(phi_j - phi_k) = s_j c_k - c_j s_k.
-  const Vector9 w2 = w.cwiseProduct(w);
-  const Vector9 kc = masses.K.lazyProduct(cs.cwiseProduct(w2));
-  const Vector9 ks = masses.K.lazyProduct(sn.cwiseProduct(w2));
-  const Vector9 c_phi = sn.cwiseProduct(kc) - cs.cwiseProduct(ks);
-  out.C = angleMapTransposeTimes(c_phi);
-  const Vector9 g_phi = gravity_mps2 * masses.h.cwiseProduct(cs);
-  out.G = angleMapTransposeTimes(g_phi);
+                          const VectorN& q, const VectorN& qdot, DynamicsTerms& out) {
+  dispatchSize(chain.n, [&](auto size) {
+    ChainKernel<decltype(size)::value>::dynamics(chain, masses, gravity_mps2, q, qdot, out);
+  });
 }
 
-void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
-                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out) {
+void computeChainDynamics(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2,
+                          const VectorN& q, const VectorN& qdot, DynamicsTerms& out) {
   computeChainDynamics(chain, massDistribution(chain, masses_kg), gravity_mps2, q, qdot, out);
 }
 
-Vector9 chainMassRateTerm(const ChainModel& chain, const Vector9& mass_rates_kgps, const Vector9& q, const Vector9& qdot) {
-  if ((mass_rates_kgps.array() == 0.0).all()) return Vector9::Zero();
-  Vector9 cs, sn;
-  absoluteAngleTrig(q, cs, sn);
-  const Vector9 w = angleMapTimes(qdot);
-  const Vector9 cw = cs.cwiseProduct(w), sw = sn.cwiseProduct(w);
-  // K(mdot) = sum_p mdot_p c_p c_p^T (c_p: row p of Ccom), and
+VectorN chainMassRateTerm(const ChainModel& chain, const VectorN& mass_rates_kgps, const VectorN& q, const VectorN& qdot) {
+  if ((mass_rates_kgps.array() == 0.0).all()) return VectorN::Zero(chain.n);
+  VectorN cs, sn;
+  absoluteAngleTrig(chain, q, cs, sn);
+  const VectorN w = angleMapTimes(chain, qdot);
+  if (chain.has_across) {
+    MatrixN m_phi;
+    massMatrixAbsolute(chain, massDistribution(chain, mass_rates_kgps), cs, sn, m_phi);
+    return angleMapTransposeTimes(chain, m_phi * w);
+  }
+  const VectorN cw = cs.cwiseProduct(w), sw = sn.cwiseProduct(w);
+  // K(mdot) = sum_p mdot_p c_p c_p^T (c_p: row p of the centre-of-mass coefficients), and
   // (K o cos(phi_j - phi_k)) w = cs o K (cs o w) + sn o K (sn o w), one link at a time.
-  Vector9 v_phi = Vector9::Zero();
-  for (int p = 0; p < kLinks; ++p) {
+  VectorN v_phi = VectorN::Zero(chain.n);
+  for (int p = 0; p < chain.n; ++p) {
     const double rate = mass_rates_kgps[p];
     if (rate == 0.0) continue;
-    const Vector9 c = chain.com_coeff.row(p).transpose();
+    const VectorN c = chain.com_along.row(p).transpose();
     v_phi += (rate * c.dot(cw)) * c.cwiseProduct(cs) + (rate * c.dot(sw)) * c.cwiseProduct(sn);
   }
-  return angleMapTransposeTimes(v_phi);
+  return angleMapTransposeTimes(chain, v_phi);
 }
 
-double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot) {
-  Vector9 cs, sn;
-  absoluteAngleTrig(q, cs, sn);
-  const Vector9 w = angleMap() * qdot;
-  Matrix9 m_phi;
-  massMatrixAbsolute(chain, massDistribution(chain, masses_kg).K, cs, sn, m_phi);
-  return 0.5 * w.dot(m_phi * w);
+double chainKineticEnergy(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q, const VectorN& qdot) {
+  VectorN cs, sn;
+  absoluteAngleTrig(chain, q, cs, sn);
+  const VectorN w = angleMapTimes(chain, qdot);
+  MatrixN m_phi;
+  massMatrixAbsolute(chain, massDistribution(chain, masses_kg), cs, sn, m_phi);
+  m_phi.diagonal() += chain.inertia_kgm2;
+  return 0.5 * w.dot(m_phi * w);  // energies are for checks and reports: no fixed-size kernel
 }
 
-double chainPotentialEnergy(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2, const Vector9& q) {
-  const Vector9 sn = absoluteAngles(q).array().sin();
-  return gravity_mps2 * masses_kg.dot(chain.com_coeff * sn);
+double chainPotentialEnergy(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2, const VectorN& q) {
+  const VectorN phi = absoluteAngles(chain, q);
+  const VectorN sn = phi.array().sin();
+  double y = masses_kg.dot(chain.com_along * sn);
+  if (chain.has_across) y += masses_kg.dot(chain.com_across * VectorN(phi.array().cos()));
+  return gravity_mps2 * y;
 }
 
 }  // namespace biped

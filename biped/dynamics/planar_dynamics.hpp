@@ -1,12 +1,14 @@
-// Closed-form Lagrangian dynamics of the planar chain, for any link masses.
+// Closed-form Lagrangian dynamics of a planar tree of rigid links, for any link masses.
 //
-// The biped's links are rigid bodies whose centres of mass are constant combinations of the
-// unit vectors u(phi_k) (chain_geometry.hpp). In absolute angles the kinetic energy is
-//   T = 1/2 sum_jk K_jk cos(phi_j - phi_k) phidot_j phidot_k + 1/2 sum_j I_j phidot_j^2,
-// with K = Ccom^T diag(m) Ccom, so
-//   M_phi = K o cos(phi_j - phi_k) + diag(I),
-//   C_phi_j = sum_k K_jk sin(phi_j - phi_k) phidot_k^2,
-//   G_phi_j = g cos(phi_j) sum_i m_i Ccom_ij,
+// Every centre of mass is a constant combination of the unit vectors u(phi_k) = (cos, sin) and
+// v(phi_k) = (-sin, cos) of its link and the link's ancestors (biped/model/chain_geometry.hpp):
+// com_i = sum_k R(phi_k) r_ik with r_ik = (along_ik, across_ik). In absolute angles the kinetic
+// energy is T = 1/2 phidot^T M_phi phidot with
+//   M_phi(j, k) = K_jk cos(phi_j - phi_k) + S_jk sin(phi_j - phi_k) + diag(I),
+//   K = sum_i m_i r_ij . r_ik,   S = sum_i m_i r_ij x r_ik   (S = 0 when every point lies on
+//   its link's axis, as for the nine-link robot and RABBIT), so that
+//   C_phi_j = sum_k (K_jk sin(phi_j - phi_k) - S_jk cos(phi_j - phi_k)) phidot_k^2,
+//   G_phi_j = g (h_j cos(phi_j) - h~_j sin(phi_j)),  h = sum_i m_i along_i, h~ = sum_i m_i across_i,
 // and, phi being affine in q, M = A^T M_phi A, C = A^T C_phi, G = A^T G_phi.
 //
 // Why a closed form beside Simbody: the actual plant needs M, C, G for masses that change with
@@ -23,35 +25,37 @@ namespace biped {
 
 // M(q) qdd + C(q, qdot) + G(q) + F(qdot) = tau
 struct DynamicsTerms {
-  Matrix9 M = Matrix9::Zero();
-  Vector9 C = Vector9::Zero();
-  Vector9 G = Vector9::Zero();
-  Vector9 F = Vector9::Zero();
+  MatrixN M;
+  VectorN C;
+  VectorN G;
+  VectorN F;
+  explicit DynamicsTerms(int n = 0) : M(MatrixN::Zero(n, n)), C(VectorN::Zero(n)), G(VectorN::Zero(n)), F(VectorN::Zero(n)) {}
 };
 
-// What of the closed form depends on the masses alone: K = Ccom^T diag(m) Ccom and the gravity
-// weights h = Ccom^T m. Constant for the nominal model, and shared by every evaluation at one
-// instant of the actual one, so it is computed once and passed in.
+// What of the closed form depends on the masses alone: K, S and the gravity weights h, h~.
+// Constant for the nominal model, and shared by every evaluation at one instant of the actual
+// one, so it is computed once and passed in.
 struct MassDistribution {
-  Matrix9 K = Matrix9::Zero();
-  Vector9 h = Vector9::Zero();
+  MatrixN K;
+  MatrixN S;        // zero unless chain.has_across
+  VectorN h;
+  VectorN h_across;  // zero unless chain.has_across
 };
-MassDistribution massDistribution(const ChainModel& chain, const Vector9& masses_kg);
+MassDistribution massDistribution(const ChainModel& chain, const VectorN& masses_kg);
 
 // Fills M, C and G (not F) of the chain with the given mass distribution.
 void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
-                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
-// The same with the masses (chain order, kg).
-void computeChainDynamics(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2,
-                          const Vector9& q, const Vector9& qdot, DynamicsTerms& out);
+                          const VectorN& q, const VectorN& qdot, DynamicsTerms& out);
+// The same with the masses (tree order, kg).
+void computeChainDynamics(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2,
+                          const VectorN& q, const VectorN& qdot, DynamicsTerms& out);
 
-// (dM/dt) qdot when only the link masses change, at the rates mass_rates_kgps (chain order,
+// (dM/dt) qdot when only the link masses change, at the rates mass_rates_kgps (tree order,
 // kg/s): M is linear in the masses with the inertias fixed, so dM/dt is M's mass part with the
-// rates in place of the masses, A^T (K(mdot) o cos(phi_j - phi_k)) A. Links with a zero rate
-// cost nothing; all zero gives exactly zero.
-Vector9 chainMassRateTerm(const ChainModel& chain, const Vector9& mass_rates_kgps, const Vector9& q, const Vector9& qdot);
+// rates in place of the masses. Links with a zero rate cost nothing; all zero gives exactly zero.
+VectorN chainMassRateTerm(const ChainModel& chain, const VectorN& mass_rates_kgps, const VectorN& q, const VectorN& qdot);
 
-double chainKineticEnergy(const ChainModel& chain, const Vector9& masses_kg, const Vector9& q, const Vector9& qdot);
-double chainPotentialEnergy(const ChainModel& chain, const Vector9& masses_kg, double gravity_mps2, const Vector9& q);
+double chainKineticEnergy(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q, const VectorN& qdot);
+double chainPotentialEnergy(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2, const VectorN& q);
 
 }  // namespace biped

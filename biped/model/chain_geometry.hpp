@@ -1,13 +1,18 @@
-// The kinematic chain of the nine-link biped as read from the stance toe tip, for either leg in
-// stance: which physical link sits at each chain position, where its centre of mass is, the
-// paper's relative angles q0..q8 as absolute link directions, forward kinematics, and the
+// The single-support tree of a robot as read from the stance contact point, for either leg in
+// stance: which physical link sits at each position of the tree, where the centres of mass and
+// joints are, the coordinates q as absolute link directions, forward kinematics, and the
 // relabelling of coordinates when the stance leg changes.
 //
-// Conventions (docs/model.md, from shared/reference/conventions.md): x forward, y up, angles
-// counter-clockwise from +x; phi_i is the direction of chain link i from its proximal to its
-// distal point. Every link direction is affine in q, phi = A q + b, with a constant A; every
-// point of interest is a constant combination of the unit vectors u(phi_k) = (cos, sin). That
-// structure is what makes the closed-form dynamics of planar_dynamics.hpp cheap.
+// Conventions (docs/model.md, docs/robot-file.md): x forward, y up, angles counter-clockwise
+// from +x; phi_i is the direction of tree link i (its frame's x axis). Every link direction is
+// affine in q, phi = A q + b with a constant A (A(i, j) = sign_j when link j is link i or one of
+// its ancestors); every point of interest is a constant combination of the unit vectors
+// u(phi_k) = (cos, sin) and v(phi_k) = (-sin, cos) of the link and its ancestors. That structure
+// is what makes the closed-form dynamics of biped/dynamics/planar_dynamics.hpp cheap.
+//
+// The other stance's tree is the reference tree with every link replaced by its mirror image:
+// the same geometry and nominal data at each position, the physical links (and so the actual
+// masses and friction) of the other leg.
 #pragma once
 
 #include "biped/model/robot_description.hpp"
@@ -17,57 +22,88 @@
 
 namespace biped {
 
-// Number of points reported by forward kinematics: joints 0..8 (4 and 5 are both the hip)
-// and the swing toe tip.
-inline constexpr int kPoints = 10;
-inline constexpr int kSwingToeTip = 9;  // index of the swing toe tip among the points
+// A point fixed to the robot: point = sum_k along_k u(phi_k) + across_k v(phi_k).
+struct PointCoefficients {
+  RowN along;
+  RowN across;
+};
 
-using PointCoefficients = Eigen::Matrix<double, kPoints, kDof>;
+using Jacobian2N = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDof>;
 
 struct ChainModel {
   Stance stance = Stance::Right;
-  std::array<int, kLinks> physical_link{};  // chain position -> physical link (0-based, Table 1 order)
-  std::array<int, kDof> physical_joint{};   // chain joint -> physical joint (kJointNames)
-  Vector9 length_m = Vector9::Zero();
-  Vector9 com_offset_m = Vector9::Zero();  // centre of mass from the proximal joint, along the link
-  Vector9 inertia_kgm2 = Vector9::Zero();
-  Vector9 mass_nominal_kg = Vector9::Zero();
-  // com_i = sum_k com_coeff(i, k) u(phi_k); point_j = sum_k point_coeff(j, k) u(phi_k).
-  Matrix9 com_coeff = Matrix9::Zero();
-  PointCoefficients point_coeff = PointCoefficients::Zero();
-  Eigen::Matrix<double, 1, kDof> head_coeff = Eigen::Matrix<double, 1, kDof>::Zero();  // torso's far end
+  int n = 0;                                 // links = joints = coordinates
+  std::array<int, kMaxDof> parent{};         // tree parent of link i, -1: the ground (i = 0 only)
+  std::array<int, kMaxDof> physical_link{};  // tree position -> link of the description
+  std::array<int, kMaxDof> physical_joint{};  // tree joint -> joint of the description (friction)
+  VectorN angle_sign;        // sign_i of the angle convention
+  MatrixN sign_outer;        // sign_j sign_k, for A^T X A
+  bool is_chain = false;     // parent(i) = i - 1 for every link: the products with A take the short path
+  VectorN joint_offset_rad;  // offset_i: phi_i = phi_parent + sign_i q_i + offset_i
+  VectorN angle_offset_rad;  // b: phi = A q + b
+  VectorN length_m;
+  VectorN inertia_kgm2;
+  VectorN mass_nominal_kg;
+  // Row i: link i's centre of mass, its proximal joint, its distal point (x = length).
+  MatrixN com_along, com_across;
+  MatrixN joint_along, joint_across;
+  MatrixN end_along, end_across;
+  bool has_across = false;   // a point off its link's x axis (the across parts are not all zero)
+  PointCoefficients swing_contact;  // the other leg's contact point
+  int swing_contact_link = 0;
+  // Which part of the robot each tree link is, for pictures: 's' the stance leg, 'w' the swing
+  // leg (links with a mirror image), 't' the unpaired links (the torso).
+  std::array<char, kMaxDof> part{};
+  // At a stance exchange, the other stance's coordinates: q' = P q + c (P integer, q'_0 wrapped
+  // to (-pi, pi]), qdot' = P qdot. c_0 = exchange_offset_rad[0] + exchange_turn_rad: the new
+  // pivot link's direction offset b and a half turn when that link is read the other way round.
+  MatrixN exchange_map;
+  VectorN exchange_offset_rad;
+  double exchange_turn_rad = 0.0;
+
+  PointCoefficients com(int i) const { return {com_along.row(i), com_across.row(i)}; }
+  PointCoefficients joint(int i) const { return {joint_along.row(i), joint_across.row(i)}; }
+  PointCoefficients end(int i) const { return {end_along.row(i), end_across.row(i)}; }
 };
 
+// Throws RobotFileError when the legs are not mirror images (checkMirrorImage).
 ChainModel buildChainModel(const RobotDescription& robot, Stance stance);
 
-// phi = A q + b (conventions.md). A is constant and lower triangular: A(i, j) = s_j (+-1) for
-// j <= i, so A = L diag(s) with L the lower-triangular matrix of ones.
-const Matrix9& angleMap();
-const Vector9& angleOffset();
-Vector9 absoluteAngles(const Vector9& q);
-// Products with A by its structure (prefix and suffix sums, no multiplications), for the
-// closed-form dynamics' per-evaluation work: A x, A^T v and A^T X A.
-Vector9 angleMapTimes(const Vector9& x);
-Vector9 angleMapTransposeTimes(const Vector9& v);
-void angleMapCongruence(const Matrix9& x, Matrix9& out);
+// Verifies that exchanging the stance moves no physical point: at random postures, every centre
+// of mass, joint and end point of the other stance's tree, read through exchangeStance, is where
+// the old tree has the same physical point. Throws RobotFileError naming the link otherwise.
+void checkMirrorImage(const RobotDescription& robot);
+
+// phi = A q + b. A as a dense matrix (for tests and impact maps), and products with A by its
+// tree structure (sums along the tree, no multiplications) for the per-evaluation work.
+MatrixN angleMap(const ChainModel& chain);
+VectorN absoluteAngles(const ChainModel& chain, const VectorN& q);
+VectorN angleMapTimes(const ChainModel& chain, const VectorN& x);
+VectorN angleMapTransposeTimes(const ChainModel& chain, const VectorN& v);
+void angleMapCongruence(const ChainModel& chain, const MatrixN& x, MatrixN& out);  // A^T X A
 
 struct Posture {
-  std::array<Point2, kPoints> points;  // joints 0..8, swing toe tip
-  std::array<Point2, kLinks> com;      // chain links 1..9
-  Point2 head;                         // distal end of the torso
+  int n = 0;
+  std::array<Point2, kMaxDof> joint;  // proximal point of link i (joint i)
+  std::array<Point2, kMaxDof> end;    // distal point of link i
+  std::array<Point2, kMaxDof> com;    // centre of mass of link i
+  Point2 swing_contact = Point2::Zero();
+  std::array<char, kMaxDof> part{};   // ChainModel::part
 };
-Posture forwardKinematics(const ChainModel& chain, const Vector9& q);
+Posture forwardKinematics(const ChainModel& chain, const VectorN& q);
+Point2 pointPosition(const ChainModel& chain, const PointCoefficients& point, const VectorN& q);
 
-// Jacobian d p / d q (2 x 9) of the point sum_k coeff_k u(phi_k), and the velocity-product term
-// (d/dt J) qdot, for impact maps and inverse kinematics.
-Eigen::Matrix<double, 2, kDof> pointJacobian(const Eigen::Matrix<double, 1, kDof>& coeff, const Vector9& q);
-Point2 pointBiasAcceleration(const Eigen::Matrix<double, 1, kDof>& coeff, const Vector9& q, const Vector9& qdot);
+// Jacobian d p / d q (2 x n) of a point, and the velocity-product term (d/dt J) qdot, for impact
+// maps and inverse kinematics.
+Jacobian2N pointJacobian(const ChainModel& chain, const PointCoefficients& point, const VectorN& q);
+Point2 pointBiasAcceleration(const ChainModel& chain, const PointCoefficients& point, const VectorN& q,
+                             const VectorN& qdot);
 
-// Relabelling at a stance exchange: the old swing toe tip becomes the pivot and the chain is read
-// from the other end (conventions.md): q' = (phi_9 + pi, q8, q7, -q6, -q5, -q4, -q3, q2, q1),
-// q'_0 wrapped to (-pi, pi]. Velocities map with the same (linear) relation. The function is its
-// own inverse up to the 2 pi wrap of q0.
-void exchangeStance(const Vector9& q, const Vector9& qdot, Vector9& q_new, Vector9& qdot_new);
+// Relabelling at a stance exchange: the old swing contact becomes the pivot and the tree is read
+// from the other leg. Velocities map with the same (linear) relation; q'_0 is wrapped to
+// (-pi, pi]. Exchanging twice is the identity up to the 2 pi wrap of q0.
+void exchangeStance(const ChainModel& chain, const VectorN& q, const VectorN& qdot, VectorN& q_new,
+                    VectorN& qdot_new);
 
 // Wraps an angle to (-pi, pi].
 double wrapAngle(double a);

@@ -1,4 +1,6 @@
 #include "biped/model/robot_description.hpp"
+
+#include "biped/model/chain_geometry.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
@@ -6,6 +8,8 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -33,8 +37,28 @@ MassPolicy massPolicyFromString(const std::string& text) {
 }
 
 std::string defaultRobotPath() { return std::string(BIPED_SOURCE_DIR) + "/biped/robots/nine_link.toml"; }
+std::string rabbitRobotPath() { return std::string(BIPED_SOURCE_DIR) + "/biped/robots/rabbit.toml"; }
+
+int RobotDescription::linkIndex(const std::string& link_name) const {
+  for (std::size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == link_name) return static_cast<int>(i);
+  return -1;
+}
+
+int RobotDescription::jointIndex(const std::string& joint_name) const {
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == joint_name) return static_cast<int>(i);
+  return -1;
+}
 
 namespace {
+
+std::string numberText(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
 
 class Reader {
  public:
@@ -79,29 +103,52 @@ class Reader {
   }
 
   double constant(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    return expression(t, prefix, key, false)(0.0);
+    return constant(t.get(key), prefix + key);
   }
 
   double positive(const toml::table& t, const std::string& prefix, const std::string& key) const {
     const double v = constant(t, prefix, key);
-    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + std::to_string(v));
+    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + numberText(v));
     return v;
   }
 
-  std::array<double, kDof> nineNumbers(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    std::array<double, kDof> out{};
-    if (!n) return out;  // friction defaults to zero
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != kDof) fail(prefix + key, "must be an array of 9 numbers (one per joint)");
-    for (std::size_t i = 0; i < kDof; ++i) {
-      const auto v = (*a)[i].value<double>();
-      if (!v) fail(prefix + key + "[" + std::to_string(i) + "]", "must be a number");
-      if (*v < 0.0) fail(prefix + key + "[" + std::to_string(i) + "]", "must not be negative");
-      out[i] = *v;
-    }
-    return out;
+  double constant(const toml::node* n, const std::string& key) const {
+    const double v = expression(n, key, false)(0.0);
+    if (!std::isfinite(v)) fail(key, "must be a finite number");
+    return v;
   }
+
+  double nonNegative(const toml::table& t, const std::string& prefix, const std::string& key) const {
+    if (!t.get(key)) return 0.0;
+    const double v = constant(t, prefix, key);
+    if (v < 0.0) fail(prefix + key, "must not be negative, got " + numberText(v));
+    return v;
+  }
+
+  Point2 point(const toml::table& t, const std::string& prefix, const std::string& key) const {
+    const toml::node* n = t.get(key);
+    if (!n) return Point2::Zero();
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2) fail(prefix + key, "must be a point [x, y] in metres (numbers or constant expressions)");
+    return Point2(constant(a->get(0), prefix + key + "[0]"), constant(a->get(1), prefix + key + "[1]"));
+  }
+
+  std::string text(const toml::table& t, const std::string& prefix, const std::string& key) const {
+    const toml::node* n = t.get(key);
+    if (!n) fail(prefix + key, "missing");
+    const auto v = n->value<std::string>();
+    if (!v || v->empty()) fail(prefix + key, "must be a non-empty string");
+    return *v;
+  }
+
+  bool boolean(const toml::table& t, const std::string& prefix, const std::string& key, bool fallback) const {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    if (!n->is_boolean()) fail(prefix + key, "must be a boolean: true or false");
+    return n->as_boolean()->get();
+  }
+
+  const std::string& source() const { return source_; }
 
  private:
   std::string source_;
@@ -123,61 +170,160 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
   RobotDescription d;
   d.source = source;
 
-  r.onlyKeys(root, "", {"name", "gravity", "links", "friction", "disturbance", "actual_model"});
+  r.onlyKeys(root, "", {"name", "gravity", "standing_posture", "links", "joints", "contacts", "mirror", "friction",
+                        "actual_model"});
   d.name = root["name"].value_or(std::string("unnamed"));
   d.gravity_mps2 = root.get("gravity") ? r.positive(root, "", "gravity") : 9.81;
 
+  // Links, by name; stored below in the order of the joints that carry them.
   const toml::table& links = r.table(root, "", "links");
-  std::set<std::string> names(kLinkNames.begin(), kLinkNames.end());
-  r.onlyKeys(links, "links.", names);
-  for (int i = 0; i < kLinks; ++i) {
-    const std::string name = kLinkNames[i];
+  if (links.empty()) r.fail("links", "must name at least one link");
+  std::map<std::string, LinkData> by_name;
+  for (const auto& [key, node] : links) {
+    const std::string name(key.str());
     const std::string prefix = "links." + name + ".";
-    if (!links.get(name)) r.fail("links." + name, "missing link; the nine links are right_toe, right_foot, "
-                                                  "right_leg, right_thigh, torso, left_thigh, left_leg, left_foot, left_toe");
-    const toml::table& lt = r.table(links, "links.", name);
-    r.onlyKeys(lt, prefix, {"mass_nominal", "mass_actual", "length", "com_distance", "inertia"});
-    LinkData& l = d.links[i];
+    if (!node.is_table()) r.fail("links." + name, "must be a table");
+    const toml::table& lt = *node.as_table();
+    r.onlyKeys(lt, prefix, {"mass_nominal", "mass_actual", "length", "com", "inertia"});
+    LinkData l;
     l.name = name;
     l.mass_nominal_kg = r.positive(lt, prefix, "mass_nominal");
     l.mass_actual_kg = r.expression(lt, prefix, "mass_actual", true);
     l.length_m = r.positive(lt, prefix, "length");
-    l.com_distance_m = r.constant(lt, prefix, "com_distance");
-    if (l.com_distance_m < 0.0 || l.com_distance_m > l.length_m)
-      r.fail(prefix + "com_distance", "must lie on the link, in [0, length]");
+    if (!lt.get("com")) r.fail(prefix + "com", "missing: the centre of mass [x, y] in the link frame, m");
+    l.com_m = r.point(lt, prefix, "com");
     l.inertia_kgm2 = r.positive(lt, prefix, "inertia");
+    by_name.emplace(name, std::move(l));
+  }
+  if (by_name.size() > static_cast<std::size_t>(kMaxDof))
+    r.fail("links", "has " + std::to_string(by_name.size()) + " links; at most " + std::to_string(kMaxDof) +
+                        " are supported (kMaxDof, biped/model/types.hpp)");
+
+  // Joints in coordinate order, each carrying its child link.
+  const toml::node* jn = root.get("joints");
+  const toml::array* joints = jn ? jn->as_array() : nullptr;
+  if (!joints || joints->empty() || !joints->is_array_of_tables())
+    r.fail("joints", "missing: an array of tables [[joints]], one per link, from the stance contact outwards");
+  if (joints->size() != by_name.size())
+    r.fail("joints", "has " + std::to_string(joints->size()) + " joints for " + std::to_string(by_name.size()) +
+                         " links; every link has exactly one joint (its proximal one)");
+  std::map<std::string, int> link_position;
+  for (std::size_t i = 0; i < joints->size(); ++i) {
+    const std::string where = "joints[" + std::to_string(i) + "]";
+    const std::string prefix = where + ".";
+    const toml::table& jt = *joints->get(i)->as_table();
+    r.onlyKeys(jt, prefix, {"name", "parent", "child", "at", "sign", "offset", "actuated", "limits", "torque_limit",
+                            "viscous_nominal", "coulomb_nominal", "viscous_actual", "coulomb_actual", "disturbance"});
+    JointData j;
+    j.name = r.text(jt, prefix, "name");
+    if (d.jointIndex(j.name) >= 0) r.fail(prefix + "name", "'" + j.name + "' names two joints; joint names are unique");
+    const std::string child = r.text(jt, prefix, "child");
+    const auto link = by_name.find(child);
+    if (link == by_name.end()) r.fail(prefix + "child", "'" + child + "' is not a link of [links]");
+    if (link_position.count(child)) r.fail(prefix + "child", "link '" + child + "' is already the child of another joint");
+    const std::string parent = r.text(jt, prefix, "parent");
+    if (i == 0) {
+      if (parent != "ground")
+        r.fail(prefix + "parent", "the first joint is the stance contact: its parent must be \"ground\"");
+      if (jt.get("at") && r.point(jt, prefix, "at").norm() != 0.0)
+        r.fail(prefix + "at", "the contact joint is at the ground origin: [0, 0] or omitted");
+    } else {
+      const auto p = link_position.find(parent);
+      if (p == link_position.end())
+        r.fail(prefix + "parent", "'" + parent + "' must be the child of an earlier joint (joints are listed from the "
+                                  "stance contact outwards, parents first)");
+      j.parent = p->second;
+      j.attach_m = r.point(jt, prefix, "at");
+    }
+    if (jt.get("sign")) {
+      const double sign = r.constant(jt, prefix, "sign");
+      if (sign != 1.0 && sign != -1.0) r.fail(prefix + "sign", "must be 1 or -1");
+      j.sign = sign;
+    }
+    if (jt.get("offset")) j.offset_rad = r.constant(jt, prefix, "offset");
+    j.actuated = r.boolean(jt, prefix, "actuated", i != 0);
+    if (i == 0 && j.actuated)
+      r.fail(prefix + "actuated", "the stance contact is a passive pin (false); an actuated stance toe is the scenario "
+                                  "key stance_toe = \"actuated\"");
+    if (i != 0 && !j.actuated)
+      r.fail(prefix + "actuated", "only the stance contact (the first joint) may be passive; the control laws "
+                                  "need every other joint actuated");
+    if (const toml::node* ln = jt.get("limits")) {
+      const toml::array* a = ln->as_array();
+      if (!a || a->size() != 2) r.fail(prefix + "limits", "must be [lower, upper] in rad");
+      j.lower_rad = r.constant(a->get(0), prefix + "limits[0]");
+      j.upper_rad = r.constant(a->get(1), prefix + "limits[1]");
+      if (!(j.lower_rad < j.upper_rad)) r.fail(prefix + "limits", "lower must be below upper");
+    }
+    if (jt.get("torque_limit")) j.torque_limit_Nm = r.positive(jt, prefix, "torque_limit");
+    j.viscous_nominal_Nms = r.nonNegative(jt, prefix, "viscous_nominal");
+    j.coulomb_nominal_Nm = r.nonNegative(jt, prefix, "coulomb_nominal");
+    j.viscous_actual_Nms = r.nonNegative(jt, prefix, "viscous_actual");
+    j.coulomb_actual_Nm = r.nonNegative(jt, prefix, "coulomb_actual");
+    if (jt.get("disturbance")) j.disturbance_Nm = r.expression(jt, prefix, "disturbance", true);
+    link_position[child] = static_cast<int>(i);
+    d.links.push_back(link->second);
+    d.joints.push_back(std::move(j));
+  }
+  const auto linkAt = [&](const std::string& key, const std::string& name) {
+    const int index = d.linkIndex(name);
+    if (index < 0) r.fail(key, "'" + name + "' is not a link of [links]");
+    return index;
+  };
+
+  // Contact points, one per leg; the reference stance is the leg whose contact carries joint 0.
+  const toml::table& contacts = r.table(root, "", "contacts");
+  r.onlyKeys(contacts, "contacts.", {"right", "left"});
+  bool reference_found = false;
+  for (const Stance leg : {Stance::Right, Stance::Left}) {
+    const std::string key = toString(leg);
+    const std::string prefix = "contacts." + key + ".";
+    if (!contacts.get(key)) r.fail("contacts." + key, "missing: the " + key + " leg's contact point {link, at}");
+    const toml::table& ct = r.table(contacts, "contacts.", key);
+    ContactData& c = d.contacts[leg == Stance::Right ? 0 : 1];
+    r.onlyKeys(ct, prefix, {"link", "at", "point"});
+    if (ct.get("point")) c.point = r.text(ct, prefix, "point");
+    c.link = linkAt(prefix + "link", r.text(ct, prefix, "link"));
+    c.at_m = r.point(ct, prefix, "at");
+    if (c.link == 0 && c.at_m.norm() == 0.0) {
+      d.reference_stance = leg;
+      reference_found = true;
+    }
+  }
+  if (!reference_found)
+    r.fail("contacts", "one leg's contact must be the root of the tree: the origin [0, 0] of the first joint's child "
+                       "link '" + d.links[0].name + "'");
+
+  // Left/right pairs; unpaired links are their own mirror images.
+  d.mirror.resize(d.links.size());
+  for (std::size_t i = 0; i < d.mirror.size(); ++i) d.mirror[i] = static_cast<int>(i);
+  if (const toml::node* mn = root.get("mirror")) {
+    if (!mn->is_table()) r.fail("mirror", "must be a table");
+    const toml::table& mt = *mn->as_table();
+    r.onlyKeys(mt, "mirror.", {"links"});
+    const toml::array* pairs = mt.get("links") ? mt.get("links")->as_array() : nullptr;
+    if (!pairs) r.fail("mirror.links", "must be an array of [right, left] link-name pairs");
+    std::set<int> seen;
+    for (std::size_t k = 0; k < pairs->size(); ++k) {
+      const std::string key = "mirror.links[" + std::to_string(k) + "]";
+      const toml::array* pair = pairs->get(k)->as_array();
+      if (!pair || pair->size() != 2 || !pair->get(0)->is_string() || !pair->get(1)->is_string())
+        r.fail(key, "must be a pair of link names [\"right_...\", \"left_...\"]");
+      const int a = linkAt(key, pair->get(0)->as_string()->get());
+      const int b = linkAt(key, pair->get(1)->as_string()->get());
+      if (a == b || seen.count(a) || seen.count(b)) r.fail(key, "each link may appear in one pair only");
+      seen.insert(a);
+      seen.insert(b);
+      d.mirror[a] = b;
+      d.mirror[b] = a;
+    }
   }
 
   if (const toml::node* fn = root.get("friction")) {
     if (!fn->is_table()) r.fail("friction", "must be a table");
     const toml::table& ft = *fn->as_table();
-    r.onlyKeys(ft, "friction.", {"joints", "coulomb_velocity", "viscous_nominal", "coulomb_nominal",
-                                 "viscous_actual", "coulomb_actual"});
-    if (const toml::node* jn = ft.get("joints")) {
-      const toml::array* a = jn->as_array();
-      bool ok = a && a->size() == kDof;
-      for (std::size_t i = 0; ok && i < kDof; ++i) ok = (*a)[i].value<std::string>() == std::string(kJointNames[i]);
-      if (!ok)
-        r.fail("friction.joints", "must list the joints in this order: contact, right_ball, right_ankle, "
-                                  "right_knee, right_hip, left_hip, left_knee, left_ankle, left_ball");
-    }
+    r.onlyKeys(ft, "friction.", {"coulomb_velocity"});
     if (ft.get("coulomb_velocity")) d.coulomb_velocity_radps = r.positive(ft, "friction.", "coulomb_velocity");
-    d.friction_nominal.viscous_Nms = r.nineNumbers(ft, "friction.", "viscous_nominal");
-    d.friction_nominal.coulomb_Nm = r.nineNumbers(ft, "friction.", "coulomb_nominal");
-    d.friction_actual.viscous_Nms = r.nineNumbers(ft, "friction.", "viscous_actual");
-    d.friction_actual.coulomb_Nm = r.nineNumbers(ft, "friction.", "coulomb_actual");
-  }
-
-  if (const toml::node* dn = root.get("disturbance")) {
-    if (!dn->is_table()) r.fail("disturbance", "must be a table");
-    const toml::table& dt = *dn->as_table();
-    r.onlyKeys(dt, "disturbance.", {"torques"});
-    const toml::array* a = dt.get("torques") ? dt.get("torques")->as_array() : nullptr;
-    if (!a || a->size() != kDof)
-      r.fail("disturbance.torques", "must be an array of 9 numbers or expressions of t (joints 0..8, N m)");
-    for (std::size_t i = 0; i < kDof; ++i) {
-      d.disturbance_Nm[i] = r.expression(a->get(i), "disturbance.torques[" + std::to_string(i) + "]", true);
-    }
   }
 
   if (const toml::node* an = root.get("actual_model")) {
@@ -194,11 +340,16 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
       }
     }
     if (at.get("mass_floor")) d.mass_floor_kg = r.positive(at, "actual_model.", "mass_floor");
-    if (const toml::node* rn = at.get("mass_rate_term")) {
-      if (!rn->is_boolean()) r.fail("actual_model.mass_rate_term", "must be a boolean: true or false");
-      d.mass_rate_term = rn->as_boolean()->get();
-    }
+    d.mass_rate_term = r.boolean(at, "actual_model.", "mass_rate_term", false);
   }
+  if (const toml::node* sn = root.get("standing_posture")) {
+    const toml::array* a = sn->as_array();
+    if (!a || static_cast<int>(a->size()) != d.dof())
+      r.fail("standing_posture", "must be a list of " + std::to_string(d.dof()) + " angles (rad), one per joint");
+    for (std::size_t i = 0; i < a->size(); ++i)
+      d.standing_posture_rad.push_back(r.constant(a->get(i), "standing_posture[" + std::to_string(i) + "]"));
+  }
+  checkMirrorImage(d);
   return d;
 }
 

@@ -1,45 +1,66 @@
-// The robot as data: Table 1 of the paper (nominal and actual link data), gravity, joint
-// friction, the external disturbance and the policy for unphysical actual masses.
+// The robot as data: its structure (links, joints, contact points, the left/right mirror) and
+// its numbers (nominal and actual link data, friction, the external disturbance, the policy for
+// unphysical actual masses), read from a TOML file (biped/robots/*.toml, docs/robot-file.md).
 //
-// Everything numeric about the robot lives in a TOML file (biped/robots/nine_link.toml) so a
-// user changes the robot without recompiling. The loader is strict: an unknown key, a missing
-// link, a value of the wrong type, a length or inertia that is not positive, or an expression
-// that does not parse is an error naming the file, the key and what is valid.
+// The file describes the single-support tree of the reference stance: a pin at that leg's
+// contact point (joint 0) carries the root link, and every further joint hangs a child link on a
+// parent link. Coordinate i is the angle of joint i, with the file's angle convention
+//   phi_child = phi_parent + sign_i q_i + offset_i      (phi: absolute link direction).
+// The other stance is the mirror image: the same tree with each link replaced by its mirror
+// (biped/model/chain_geometry.hpp). Only the numbers of the physical links (actual masses,
+// friction) may differ between the legs.
+//
+// The loader is strict: an unknown key, a missing link, a value of the wrong type, a length or
+// inertia that is not positive, a tree that is not a tree, legs that are not mirror images, or an
+// expression that does not parse is an error naming the file, the key and what is valid.
 #pragma once
 
-#include "biped/support/time_expression.hpp"
 #include "biped/model/types.hpp"
+#include "biped/support/time_expression.hpp"
 
 #include <array>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace biped {
 
-// Physical links in Table 1 order. Index 0..8 here is "LINK 1".."LINK 9" of the paper.
-inline constexpr std::array<const char*, kLinks> kLinkNames = {
-    "right_toe", "right_foot", "right_leg", "right_thigh", "torso",
-    "left_thigh", "left_leg",  "left_foot", "left_toe"};
-
-// Physical joints. "contact" is the stance toe tip on the ground (joint 0, unactuated); with the
-// right leg in stance, physical joint j is chain joint j.
-inline constexpr std::array<const char*, kDof> kJointNames = {
-    "contact", "right_ball", "right_ankle", "right_knee", "right_hip",
-    "left_hip", "left_knee", "left_ankle", "left_ball"};
-
+// One rigid link. Its frame: origin at its proximal joint in the reference stance's tree, x axis
+// towards its distal point.
 struct LinkData {
   std::string name;
   double mass_nominal_kg = 0.0;
   TimeExpression mass_actual_kg;  // may depend on t
-  double length_m = 0.0;
-  double com_distance_m = 0.0;  // from the anatomical end nearer the stance toe (docs/model.md)
-  double inertia_kgm2 = 0.0;    // about the centre of mass, z axis
+  double length_m = 0.0;          // proximal joint to distal point, along x
+  Point2 com_m = Point2::Zero();  // centre of mass in the link frame
+  double inertia_kgm2 = 0.0;      // about the centre of mass, z axis
 };
 
-// F_j(qdot) = viscous_j qdot_j + coulomb_j tanh(qdot_j / coulomb_velocity), physical joints.
-struct FrictionCoefficients {
-  std::array<double, kDof> viscous_Nms = {};
-  std::array<double, kDof> coulomb_Nm = {};
+// One joint = one coordinate. joints[i] carries links[i]: the description stores links in the
+// order of their proximal joints, so link i is the child of joint i (joint 0's parent is the
+// ground, at the reference stance's contact point).
+struct JointData {
+  std::string name;                // the coordinate's name (gains are keyed by it)
+  int parent = -1;                 // link index, -1: the ground
+  Point2 attach_m = Point2::Zero();  // on the parent, in its frame (joint 0: the ground origin)
+  double sign = 1.0;               // +1 or -1
+  double offset_rad = 0.0;
+  bool actuated = true;
+  double lower_rad = -std::numeric_limits<double>::infinity();  // limits of q_i
+  double upper_rad = std::numeric_limits<double>::infinity();
+  double torque_limit_Nm = std::numeric_limits<double>::infinity();
+  // F_i(qdot) = viscous qdot_i + coulomb tanh(qdot_i / coulomb_velocity), of the physical joint.
+  double viscous_nominal_Nms = 0.0, coulomb_nominal_Nm = 0.0;
+  double viscous_actual_Nms = 0.0, coulomb_actual_Nm = 0.0;
+  TimeExpression disturbance_Nm;   // tau_d on this coordinate, in either stance
+};
+
+// A point of a leg that can rest on the ground: the pivot when that leg is in stance.
+struct ContactData {
+  int link = -1;
+  Point2 at_m = Point2::Zero();  // in the link frame
+  std::string point = "contact point";  // what it is, for messages ("toe tip": "swing toe tip")
 };
 
 // What an actual mass below zero does. Error: stop, naming link, time and value. Clamp: use
@@ -53,16 +74,23 @@ struct RobotDescription {
   std::string source;  // file the description came from, for messages and records
   std::string name;
   double gravity_mps2 = 9.81;
-  std::array<LinkData, kLinks> links;  // physical order, kLinkNames
-  FrictionCoefficients friction_nominal;
-  FrictionCoefficients friction_actual;
+  std::vector<LinkData> links;    // link i is the child of joint i
+  std::vector<JointData> joints;  // coordinate order
+  std::vector<int> mirror;        // link -> its mirror image (itself: the torso)
+  std::array<ContactData, 2> contacts;  // indexed by Stance: the right leg's, the left leg's
+  Stance reference_stance = Stance::Right;  // the stance whose contact carries joint 0
   double coulomb_velocity_radps = 0.01;
-  std::array<TimeExpression, kDof> disturbance_Nm;  // chain joints 0..8
+  std::vector<double> standing_posture_rad;  // optional: q at rest standing (the `hold` gait's default)
   MassPolicy mass_policy = MassPolicy::Error;
   double mass_floor_kg = 0.01;
   // Add (partial Mbar / partial t) qdot, the mass-rate term of d/dt (dL/dqdot), to the actual
   // plant (docs/model.md). Off: the paper's algebraic form, barred terms at the masses of time t.
   bool mass_rate_term = false;
+
+  int dof() const { return static_cast<int>(joints.size()); }
+  const ContactData& contact(Stance s) const { return contacts[s == Stance::Right ? 0 : 1]; }
+  int linkIndex(const std::string& link_name) const;  // -1 if there is none
+  int jointIndex(const std::string& joint_name) const;
 };
 
 // Thrown for any defect of a robot file; what() names the file and the key.
@@ -75,7 +103,9 @@ RobotDescription loadRobotDescription(const std::string& path);
 // `source` names the text in messages (a path, or "<string>" in tests).
 RobotDescription parseRobotDescription(const std::string& toml_text, const std::string& source);
 
-// The file shipped with the project: Table 1 of the paper (path resolved at build time).
+// The files shipped with the project (paths resolved at build time): Table 1 of the paper, and
+// RABBIT.
 std::string defaultRobotPath();
+std::string rabbitRobotPath();
 
 }  // namespace biped

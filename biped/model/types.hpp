@@ -1,23 +1,25 @@
-// Fixed-size types shared by the whole project: the biped has nine generalized coordinates
-// (q0 the unactuated stance-toe angle, q1..q8 the actuated joints), so every vector and matrix
-// of its dynamics has a compile-time size and per-step work never allocates.
+// Sizes and types shared by the whole project. A robot's number of generalized coordinates n
+// (one per link of its single-support tree) comes from its robot file at run time, up to
+// kMaxDof. Vectors and matrices have that bounded capacity inside their own storage (Eigen's
+// MaxRows/MaxCols), so they never touch the heap and per-step work stays allocation-free for
+// every robot.
 #pragma once
 
 #include <Eigen/Core>
 
-#include <array>
 #include <string>
 
 namespace biped {
 
-inline constexpr int kDof = 9;    // generalized coordinates q0..q8
-inline constexpr int kLinks = 9;  // rigid links
+// Most links (= coordinates, = joints) a robot may have; a robot file with more is refused.
+inline constexpr int kMaxDof = 16;
 
-using Vector9 = Eigen::Matrix<double, kDof, 1>;
-using Matrix9 = Eigen::Matrix<double, kDof, kDof>;
+using VectorN = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDof, 1>;
+using RowN = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDof>;
+using MatrixN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxDof, kMaxDof>;
 using Point2 = Eigen::Vector2d;
 
-// Which leg carries the robot. The chain is always read from the stance toe tip.
+// Which leg carries the robot. The chain is always read from the stance leg's contact point.
 enum class Stance { Right, Left };
 
 Stance otherStance(Stance s);

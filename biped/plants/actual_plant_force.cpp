@@ -2,24 +2,25 @@
 
 namespace biped {
 
-using TorqueValue = SimTK::Value<SimTK::Vec<kDof>>;
+// Capacity kMaxDof, the first n entries used: a fixed-size value, so setting it never allocates.
+using TorqueValue = SimTK::Value<SimTK::Vec<kMaxDof>>;
 
 ActualPlantForce::ActualPlantForce(const SimTK::GeneralForceSubsystem& forces, const BipedDynamics& dynamics)
     : forces_(forces), dynamics_(dynamics) {}
 
 void ActualPlantForce::realizeTopology(SimTK::State& state) const {
-  torque_index_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new TorqueValue(SimTK::Vec<kDof>(0)));
+  torque_index_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics, new TorqueValue(SimTK::Vec<kMaxDof>(0)));
 }
 
-void ActualPlantForce::setTorque(SimTK::State& state, const Vector9& tau) const {
+void ActualPlantForce::setTorque(SimTK::State& state, const VectorN& tau) const {
   auto& v = TorqueValue::updDowncast(forces_.updDiscreteVariable(state, torque_index_)).upd();
-  for (int i = 0; i < kDof; ++i) v[i] = tau[i];
+  for (int i = 0; i < tau.size(); ++i) v[i] = tau[i];
 }
 
-Vector9 ActualPlantForce::torque(const SimTK::State& state) const {
+VectorN ActualPlantForce::torque(const SimTK::State& state) const {
   const auto& v = TorqueValue::downcast(forces_.getDiscreteVariable(state, torque_index_)).get();
-  Vector9 out;
-  for (int i = 0; i < kDof; ++i) out[i] = v[i];
+  VectorN out(dynamics_.dof());
+  for (int i = 0; i < out.size(); ++i) out[i] = v[i];
   return out;
 }
 
@@ -28,8 +29,9 @@ void ActualPlantForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK
   const auto& tau_v = TorqueValue::downcast(forces_.getDiscreteVariable(state, torque_index_)).get();
   const SimTK::Vector& sq = state.getQ();
   const SimTK::Vector& su = state.getU();
-  Vector9 q, qdot, tau;
-  for (int i = 0; i < kDof; ++i) {
+  const int n = dynamics_.dof();
+  VectorN q(n), qdot(n), tau(n);
+  for (int i = 0; i < n; ++i) {
     q[i] = sq[i];
     qdot[i] = su[i];
     tau[i] = tau_v[i];
@@ -41,8 +43,8 @@ void ActualPlantForce::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK
     last_error_ = e.what();
     throw;
   }
-  const Vector9 friction = dynamics_.nominalFriction(qdot);
-  for (int i = 0; i < kDof; ++i) mobility_forces[i] += tau[i] - friction[i] - u.Pi[i];
+  const VectorN friction = dynamics_.nominalFriction(qdot);
+  for (int i = 0; i < n; ++i) mobility_forces[i] += tau[i] - friction[i] - u.Pi[i];
 }
 
 }  // namespace biped

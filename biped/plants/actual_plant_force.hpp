@@ -23,8 +23,8 @@ class ActualPlantForce : public SimTK::Force::Custom::Implementation {
 
   // The joint torque tau is a discrete state variable of this force: held over an interval
   // (zero-order hold), and setting it invalidates the Dynamics stage.
-  void setTorque(SimTK::State& state, const Vector9& tau) const;
-  Vector9 torque(const SimTK::State& state) const;
+  void setTorque(SimTK::State& state, const VectorN& tau) const;
+  VectorN torque(const SimTK::State& state) const;
 
   void realizeTopology(SimTK::State& state) const override;
 

@@ -10,7 +10,7 @@ ClosedFormRk4Plant::ClosedFormRk4Plant(const RobotDescription& robot, Uncertaint
     throw std::invalid_argument("closed-form plant: substeps = " + std::to_string(substeps) + " is not valid; valid: >= 1");
 }
 
-void ClosedFormRk4Plant::setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) {
+void ClosedFormRk4Plant::setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) {
   current_ = stance == Stance::Right ? &right_ : &left_;
   q_ = q;
   qdot_ = qdot;
@@ -28,14 +28,14 @@ const ActualInstant& ClosedFormRk4Plant::startInstant() {
   return start_instant_;
 }
 
-void ClosedFormRk4Plant::startAcceleration(const Vector9& tau, Vector9& qdd) {
+void ClosedFormRk4Plant::startAcceleration(const VectorN& tau, VectorN& qdd) {
   current_->actualAcceleration(startInstant(), q_, qdot_, tau, start_qdd_);
   start_tau_ = tau;
   start_qdd_valid_ = true;
   qdd = start_qdd_;
 }
 
-void ClosedFormRk4Plant::advance(const Vector9& tau, double t_next) {
+void ClosedFormRk4Plant::advance(const VectorN& tau, double t_next) {
   const BipedDynamics& dyn = *current_;
   const double t_start = t_;
   const double dt = (t_next - t_start) / substeps_;
@@ -44,7 +44,7 @@ void ClosedFormRk4Plant::advance(const Vector9& tau, double t_next) {
   ActualInstant begin = startInstant();
   const bool first_stage_known = start_qdd_valid_ && tau == start_tau_;
   start_qdd_valid_ = false;
-  Vector9 a1, a2, a3, a4, q_stage, v2, v3, v4;
+  VectorN a1, a2, a3, a4, q_stage, v2, v3, v4;
   for (int i = 0; i < substeps_; ++i) {
     const double t0 = t_start + i * dt;
     const ActualInstant mid = dyn.actualInstant(t0 + 0.5 * dt);

@@ -14,14 +14,14 @@ class ClosedFormRk4Plant final : public PlantBackend {
   // substeps >= 1: RK4 steps per advance (throws std::invalid_argument otherwise).
   ClosedFormRk4Plant(const RobotDescription& robot, UncertaintyLevels levels, int substeps);
 
-  void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) override;
+  void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) override;
   double time() const override { return t_; }
-  const Vector9& q() const override { return q_; }
-  const Vector9& qdot() const override { return qdot_; }
+  const VectorN& q() const override { return q_; }
+  const VectorN& qdot() const override { return qdot_; }
   const BipedDynamics& dynamics() const override { return *current_; }
-  void advance(const Vector9& tau, double t_next) override;
+  void advance(const VectorN& tau, double t_next) override;
   // Kept as the first RK4 stage of the next advance with the same tau.
-  void startAcceleration(const Vector9& tau, Vector9& qdd) override;
+  void startAcceleration(const VectorN& tau, VectorN& qdd) override;
   int substeps() const { return substeps_; }
 
  private:
@@ -32,10 +32,10 @@ class ClosedFormRk4Plant final : public PlantBackend {
   const BipedDynamics* current_;
   int substeps_;
   double t_ = 0.0;
-  Vector9 q_ = Vector9::Zero(), qdot_ = Vector9::Zero();
+  VectorN q_, qdot_;
   ActualInstant start_instant_;
   bool start_instant_valid_ = false;  // start_instant_ is current_'s at t_ (not after setState)
-  Vector9 start_tau_ = Vector9::Zero(), start_qdd_ = Vector9::Zero();
+  VectorN start_tau_, start_qdd_;
   bool start_qdd_valid_ = false;  // start_qdd_ is the acceleration at the current state with start_tau_
 };
 

@@ -13,7 +13,7 @@ PlantKind plantKindFromString(const std::string& text) {
   throw std::invalid_argument("plant '" + text + "' is not valid; valid: simbody, closed-form");
 }
 
-void PlantBackend::startAcceleration(const Vector9& tau, Vector9& qdd) {
+void PlantBackend::startAcceleration(const VectorN& tau, VectorN& qdd) {
   const BipedDynamics& dyn = dynamics();
   dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd);
 }

@@ -27,20 +27,20 @@ class PlantBackend {
   virtual ~PlantBackend() = default;
 
   // Starts the plant, or restarts it after an impact, on `stance`'s tree.
-  virtual void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) = 0;
+  virtual void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) = 0;
   virtual double time() const = 0;
-  virtual const Vector9& q() const = 0;
-  virtual const Vector9& qdot() const = 0;
+  virtual const VectorN& q() const = 0;
+  virtual const VectorN& qdot() const = 0;
   // The current stance's model; the reference stays valid for the backend's lifetime.
   virtual const BipedDynamics& dynamics() const = 0;
   // Integrates from time() to t_next > time() with tau held. Throws UnphysicalModelError (the
   // actual model cannot be integrated there) or PlantStopped.
-  virtual void advance(const Vector9& tau, double t_next) = 0;
+  virtual void advance(const VectorN& tau, double t_next) = 0;
   // The actual acceleration at time(), q(), qdot() with tau applied: the start of the interval
   // the next advance(tau, ...) integrates. Throws UnphysicalModelError like advance. The default
   // evaluates the closed form of the plant equation; a backend that needs this acceleration
   // anyway (RK4's first stage) overrides it to compute it once.
-  virtual void startAcceleration(const Vector9& tau, Vector9& qdd);
+  virtual void startAcceleration(const VectorN& tau, VectorN& qdd);
 };
 
 enum class PlantKind { Simbody, ClosedForm };

@@ -12,33 +12,28 @@ using SimTK::Vec3;
 
 const double kPi = SimTK::Pi;
 
-// The F-frame rotation of each Pin (parent side) and the M-frame rotation (child side), see the
-// header: R_PB = R_PF Rz(q) R_BM^T.
+// The F-frame rotation of a Pin (parent side) and its M-frame rotation (child side), from the
+// joint's angle convention phi_child = phi_parent + sign q + offset, with R_PB = R_PF Rz(q) R_BM^T:
+// F = Rz(offset) [Rx(pi) if sign < 0], M = [Rx(pi) if sign < 0]. For the nine-link robot:
 //   joint 1 (stance ball):  Rz(pi) Rx(pi), Rx(pi)  -> phi2 = phi1 + pi - q1
 //   joint 2 (stance ankle): Rx(pi),        Rx(pi)  -> phi3 = phi2 - q2
 //   joint 5 (swing hip), joint 8 (swing ball): Rz(-pi) -> phi = phi_parent + q - pi
-Rotation parentFrameRotation(int joint) {
-  const Rotation flip(kPi, SimTK::XAxis);
-  switch (joint) {
-    case 1: return Rotation(kPi, SimTK::ZAxis) * flip;
-    case 2: return flip;
-    case 5:
-    case 8: return Rotation(-kPi, SimTK::ZAxis);
-    default: return Rotation();
-  }
+Rotation parentFrameRotation(const ChainModel& chain, int joint) {
+  const Rotation turn(chain.joint_offset_rad[joint], SimTK::ZAxis);
+  return chain.angle_sign[joint] < 0 ? turn * Rotation(kPi, SimTK::XAxis) : turn;
 }
 
-Rotation childFrameRotation(int joint) {
-  return joint == 1 || joint == 2 ? Rotation(kPi, SimTK::XAxis) : Rotation();
+Rotation childFrameRotation(const ChainModel& chain, int joint) {
+  return chain.angle_sign[joint] < 0 ? Rotation(kPi, SimTK::XAxis) : Rotation();
 }
 
 SimTK::Body::Rigid linkBody(const ChainModel& chain, int p) {
   const double m = chain.mass_nominal_kg[p];
-  const double r = chain.com_offset_m[p];
+  const Vec3 com(chain.com_along(p, p), chain.com_across(p, p), 0);  // in the link frame
   const double izz = chain.inertia_kgm2[p];
   // Planar motion uses only Izz; the small Ixx keeps Simbody's triangle inequality satisfied.
   const SimTK::Inertia central(Vec3(1e-9, izz, izz));
-  return SimTK::Body::Rigid(SimTK::MassProperties(m, Vec3(r, 0, 0), central.shiftFromMassCenter(Vec3(-r, 0, 0), m)));
+  return SimTK::Body::Rigid(SimTK::MassProperties(m, com, central.shiftFromMassCenter(-com, m)));
 }
 
 }  // namespace
@@ -48,16 +43,20 @@ SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, Uncerta
     : matter_(system_), forces_(system_), dynamics_(std::make_unique<BipedDynamics>(robot, stance, levels)) {
   const ChainModel& chain = dynamics_->chain();
   gravity_ = std::make_unique<SimTK::Force::Gravity>(forces_, matter_, -SimTK::YAxis, robot.gravity_mps2);
-  // Ground pin at the stance toe tip: q0 is the absolute direction of the stance toe link.
-  SimTK::MobilizedBody::Pin first(matter_.updGround(), Transform(), linkBody(chain, 0), Transform());
+  // Ground pin at the stance contact, with joint 0's angle convention like every other joint's
+  // (phi_0 = sign_0 q0 + offset_0; the shipped robots have sign 1, offset 0: q0 is the absolute
+  // direction of the stance toe link).
+  SimTK::MobilizedBody::Pin first(matter_.updGround(), Transform(parentFrameRotation(chain, 0)), linkBody(chain, 0),
+                                  Transform(childFrameRotation(chain, 0)));
   bodies_[0] = first.getMobilizedBodyIndex();
-  for (int p = 1; p < kLinks; ++p) {
-    // The swing thigh hangs on the hip, the torso's proximal end; every other link on the
-    // distal end of the link before it.
-    const int parent = p == 5 ? 4 : p - 1;
-    const Vec3 at = p == 5 ? Vec3(0) : Vec3(chain.length_m[p - 1], 0, 0);
-    SimTK::MobilizedBody::Pin pin(matter_.updMobilizedBody(bodies_[parent]), Transform(parentFrameRotation(p), at),
-                                  linkBody(chain, p), Transform(childFrameRotation(p)));
+  const RobotDescription& description = dynamics_->robot();
+  for (int p = 1; p < chain.n; ++p) {
+    // Each link hangs on its parent at the joint's attachment point (the parent's frame).
+    const int parent = chain.parent[p];
+    const Point2 attach = description.joints[p].attach_m;
+    SimTK::MobilizedBody::Pin pin(matter_.updMobilizedBody(bodies_[parent]),
+                                  Transform(parentFrameRotation(chain, p), Vec3(attach.x(), attach.y(), 0)),
+                                  linkBody(chain, p), Transform(childFrameRotation(chain, p)));
     bodies_[p] = pin.getMobilizedBodyIndex();
   }
   if (plant_force == PlantForce::Actual) {
@@ -69,7 +68,7 @@ SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, Uncerta
   system_.realizeModel(default_state_);
 }
 
-SimTK::State SimbodyBiped::makeState(const Vector9& q, const Vector9& qdot, double t) const {
+SimTK::State SimbodyBiped::makeState(const VectorN& q, const VectorN& qdot, double t) const {
   SimTK::State s = default_state_;
   setQ(s, q);
   setQdot(s, qdot);
@@ -77,66 +76,69 @@ SimTK::State SimbodyBiped::makeState(const Vector9& q, const Vector9& qdot, doub
   return s;
 }
 
-void SimbodyBiped::setQ(SimTK::State& s, const Vector9& q) {
-  for (int i = 0; i < kDof; ++i) s.updQ()[i] = q[i];
+void SimbodyBiped::setQ(SimTK::State& s, const VectorN& q) {
+  for (int i = 0; i < q.size(); ++i) s.updQ()[i] = q[i];
 }
 
-void SimbodyBiped::setQdot(SimTK::State& s, const Vector9& qdot) {
-  for (int i = 0; i < kDof; ++i) s.updU()[i] = qdot[i];
+void SimbodyBiped::setQdot(SimTK::State& s, const VectorN& qdot) {
+  for (int i = 0; i < qdot.size(); ++i) s.updU()[i] = qdot[i];
 }
 
-Vector9 SimbodyBiped::q(const SimTK::State& s) {
-  Vector9 v;
-  for (int i = 0; i < kDof; ++i) v[i] = s.getQ()[i];
+VectorN SimbodyBiped::q(const SimTK::State& s) {
+  VectorN v(s.getNQ());
+  for (int i = 0; i < v.size(); ++i) v[i] = s.getQ()[i];
   return v;
 }
 
-Vector9 SimbodyBiped::qdot(const SimTK::State& s) {
-  Vector9 v;
-  for (int i = 0; i < kDof; ++i) v[i] = s.getU()[i];
+VectorN SimbodyBiped::qdot(const SimTK::State& s) {
+  VectorN v(s.getNU());
+  for (int i = 0; i < v.size(); ++i) v[i] = s.getU()[i];
   return v;
 }
 
-void SimbodyBiped::setTorque(SimTK::State& s, const Vector9& tau) const {
+void SimbodyBiped::setTorque(SimTK::State& s, const VectorN& tau) const {
   if (!plant_) throw std::logic_error("SimbodyBiped::setTorque: this model was built without the plant force");
   plant_->setTorque(s, tau);
 }
 
-Vector9 SimbodyBiped::torque(const SimTK::State& s) const { return plant_ ? plant_->torque(s) : Vector9::Zero(); }
+VectorN SimbodyBiped::torque(const SimTK::State& s) const {
+  return plant_ ? plant_->torque(s) : VectorN::Zero(dynamics_->dof());
+}
 
 std::string SimbodyBiped::lastPlantError() const { return plant_ ? plant_->lastError() : std::string(); }
 
-Matrix9 SimbodyBiped::massMatrix(const SimTK::State& s) const {
+MatrixN SimbodyBiped::massMatrix(const SimTK::State& s) const {
   SimTK::Matrix m;
   matter_.calcM(s, m);
-  Matrix9 out;
-  for (int i = 0; i < kDof; ++i)
-    for (int j = 0; j < kDof; ++j) out(i, j) = m(i, j);
+  const int n = dynamics_->dof();
+  MatrixN out(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) out(i, j) = m(i, j);
   return out;
 }
 
-Vector9 SimbodyBiped::coriolis(const SimTK::State& s) const {
+VectorN SimbodyBiped::coriolis(const SimTK::State& s) const {
   // Inverse dynamics with zero acceleration and no applied forces leaves the velocity terms.
   SimTK::Vector residual;
   matter_.calcResidualForceIgnoringConstraints(s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
-                                               SimTK::Vector(kDof, 0.0), residual);
-  Vector9 out;
-  for (int i = 0; i < kDof; ++i) out[i] = residual[i];
+                                               SimTK::Vector(dynamics_->dof(), 0.0), residual);
+  VectorN out(dynamics_->dof());
+  for (int i = 0; i < out.size(); ++i) out[i] = residual[i];
   return out;
 }
 
-Vector9 SimbodyBiped::gravity(const SimTK::State& s) const {
+VectorN SimbodyBiped::gravity(const SimTK::State& s) const {
   SimTK::Vector applied;
   matter_.multiplyBySystemJacobianTranspose(s, gravity_->getBodyForces(s), applied);
-  Vector9 out;
-  for (int i = 0; i < kDof; ++i) out[i] = -applied[i];  // G is on the left-hand side of M qdd + C + G = tau
+  VectorN out(dynamics_->dof());
+  for (int i = 0; i < out.size(); ++i) out[i] = -applied[i];  // G is on the left-hand side of M qdd + C + G = tau
   return out;
 }
 
-Vector9 SimbodyBiped::accelerations(const SimTK::State& s) const {
+VectorN SimbodyBiped::accelerations(const SimTK::State& s) const {
   system_.realize(s, SimTK::Stage::Acceleration);
-  Vector9 out;
-  for (int i = 0; i < kDof; ++i) out[i] = s.getUDot()[i];
+  VectorN out(dynamics_->dof());
+  for (int i = 0; i < out.size(); ++i) out[i] = s.getUDot()[i];
   return out;
 }
 

@@ -1,13 +1,14 @@
-// The nine-link biped as a Simbody multibody system: a MobilizedBody::Pin tree rooted at the
-// stance toe tip, with gravity, and the actual plant (time-varying masses, friction, disturbance)
-// realized by a custom force (actual_plant_force.hpp).
+// A robot as a Simbody multibody system: a MobilizedBody::Pin tree rooted at the stance contact,
+// built from the robot description's tree (biped/model/chain_geometry.hpp), with gravity, and the
+// actual plant (time-varying masses, friction, disturbance) realized by a custom force
+// (actual_plant_force.hpp).
 //
-// The mobilizer frames are chosen so that each Pin's angle IS the paper's coordinate q_i and its
-// generalized speed is qdot_i: interior ball and ankle angles turn clockwise (a Pin whose F and
-// M frames are both flipped about x), the swing hip and swing ball carry a pi offset in their
-// F frames. So Simbody's q, u, M, C and G are directly those of the paper, with no map.
+// The mobilizer frames are chosen so that each Pin's angle IS the robot file's coordinate q_i and
+// its generalized speed is qdot_i: a joint with sign -1 turns clockwise (a Pin whose F and M
+// frames are both flipped about x), and a joint's offset rotates its F frame about z. So
+// Simbody's q, u, M, C and G are directly those of the description, with no map.
 //
-// The joint torque tau (nine entries, tau_0 the unactuated contact) is a discrete state variable
+// The joint torque tau (n entries, tau_0 the unactuated contact) is a discrete state variable
 // held constant over an integration interval: a zero-order hold, and a change of it correctly
 // invalidates Simbody's cached dynamics.
 #pragma once
@@ -41,23 +42,23 @@ class SimbodyBiped {
   Stance stance() const { return dynamics_->stance(); }
 
   // A state with topology realized and q, qdot, t set (model stage).
-  SimTK::State makeState(const Vector9& q, const Vector9& qdot, double t = 0.0) const;
-  static void setQ(SimTK::State& s, const Vector9& q);
-  static void setQdot(SimTK::State& s, const Vector9& qdot);
-  static Vector9 q(const SimTK::State& s);
-  static Vector9 qdot(const SimTK::State& s);
+  SimTK::State makeState(const VectorN& q, const VectorN& qdot, double t = 0.0) const;
+  static void setQ(SimTK::State& s, const VectorN& q);
+  static void setQdot(SimTK::State& s, const VectorN& qdot);
+  static VectorN q(const SimTK::State& s);
+  static VectorN qdot(const SimTK::State& s);
 
-  void setTorque(SimTK::State& s, const Vector9& tau) const;  // requires PlantForce::Actual
-  Vector9 torque(const SimTK::State& s) const;
+  void setTorque(SimTK::State& s, const VectorN& tau) const;  // requires PlantForce::Actual
+  VectorN torque(const SimTK::State& s) const;
   // The last unphysical-model error the plant force met (empty: none), see ActualPlantForce.
   std::string lastPlantError() const;
 
   // Simbody's own nominal terms (no custom force involved), to cross-check the closed form.
-  Matrix9 massMatrix(const SimTK::State& s) const;       // realize(Position) first
-  Vector9 coriolis(const SimTK::State& s) const;         // realize(Velocity) first
-  Vector9 gravity(const SimTK::State& s) const;          // realize(Position) first
+  MatrixN massMatrix(const SimTK::State& s) const;       // realize(Position) first
+  VectorN coriolis(const SimTK::State& s) const;         // realize(Velocity) first
+  VectorN gravity(const SimTK::State& s) const;          // realize(Position) first
   // Generalized accelerations with every force, the actual plant included.
-  Vector9 accelerations(const SimTK::State& s) const;    // realizes Acceleration
+  VectorN accelerations(const SimTK::State& s) const;    // realizes Acceleration
   double kineticEnergy(const SimTK::State& s) const;     // realize(Velocity) first
   double potentialEnergy(const SimTK::State& s) const;   // gravity only; realize(Position) first
 
@@ -67,7 +68,7 @@ class SimbodyBiped {
   SimTK::GeneralForceSubsystem forces_;
   std::unique_ptr<SimTK::Force::Gravity> gravity_;
   std::unique_ptr<BipedDynamics> dynamics_;
-  std::array<SimTK::MobilizedBodyIndex, kLinks> bodies_{};
+  std::array<SimTK::MobilizedBodyIndex, kMaxDof> bodies_{};
   const ActualPlantForce* plant_ = nullptr;  // owned by the force subsystem
   SimTK::State default_state_;
 };

@@ -18,13 +18,13 @@ void SimbodyPlant::readState() {
   qdot_ = SimbodyBiped::qdot(s);
 }
 
-void SimbodyPlant::setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) {
+void SimbodyPlant::setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) {
   current_ = stance == Stance::Right ? &right_ : &left_;
   current_->integrator.initialize(current_->model.makeState(q, qdot, t));
   readState();
 }
 
-void SimbodyPlant::advance(const Vector9& tau, double t_next) {
+void SimbodyPlant::advance(const VectorN& tau, double t_next) {
   SimTK::RungeKuttaMersonIntegrator& integrator = current_->integrator;
   current_->model.setTorque(integrator.updAdvancedState(), tau);
   integrator.reinitialize(SimTK::Stage::Dynamics, false);

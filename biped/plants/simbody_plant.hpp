@@ -12,12 +12,12 @@ class SimbodyPlant final : public PlantBackend {
  public:
   SimbodyPlant(const RobotDescription& robot, UncertaintyLevels levels, double accuracy);
 
-  void setState(Stance stance, const Vector9& q, const Vector9& qdot, double t) override;
+  void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) override;
   double time() const override { return current_->integrator.getTime(); }
-  const Vector9& q() const override { return q_; }
-  const Vector9& qdot() const override { return qdot_; }
+  const VectorN& q() const override { return q_; }
+  const VectorN& qdot() const override { return qdot_; }
   const BipedDynamics& dynamics() const override { return current_->model.dynamics(); }
-  void advance(const Vector9& tau, double t_next) override;
+  void advance(const VectorN& tau, double t_next) override;
 
  private:
   struct Tree {
@@ -29,7 +29,7 @@ class SimbodyPlant final : public PlantBackend {
 
   Tree right_, left_;
   Tree* current_;
-  Vector9 q_ = Vector9::Zero(), qdot_ = Vector9::Zero();
+  VectorN q_, qdot_;
 };
 
 }  // namespace biped

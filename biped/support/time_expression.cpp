@@ -30,6 +30,11 @@ TimeExpression::TimeExpression(const std::string& text) : text_(text) {
   auto p = std::make_unique<Parser>();
   try {
     p->parser.DefineVar("t", &p->t);
+    // Debian's muParser 2.3 defines _pi as 3.141592653589 (13 digits) and _e likewise; angle
+    // offsets such as "_pi" must be the double nearest pi, or a stance exchange and Simbody's
+    // joint frames drift by 8e-13 rad per turn.
+    p->parser.DefineConst("_pi", 3.14159265358979323846);
+    p->parser.DefineConst("_e", 2.71828182845904523536);
     p->parser.SetExpr(text);
     // Parses, and rejects variables other than t (muParser reports them as unexpected tokens).
     p->parser.Eval();

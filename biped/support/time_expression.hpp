@@ -1,4 +1,5 @@
-// A scalar function of time given as text ("1.6*cos(t)"), evaluated by muParser.
+// A scalar function of time given as text ("1.6*cos(t)"), evaluated by muParser; the constants
+// _pi and _e are the doubles nearest pi and e.
 //
 // Robot files state uncertain masses and disturbances as expressions so that a user changes the
 // robot without recompiling. Constant expressions are folded once at parse time, so a constant
