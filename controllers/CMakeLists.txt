@@ -12,8 +12,7 @@ add_library(biped_controllers
 )
 target_include_directories(biped_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_controllers
-  PRIVATE BIPED_CONTROLLER_GAINS_PATH="${PROJECT_SOURCE_DIR}/controllers/gains/paper.toml"
-          BIPED_STANCE_TOE_GAINS_PATH="${PROJECT_SOURCE_DIR}/controllers/gains/stance_toe.toml")
+  PRIVATE BIPED_CONTROLLER_GAINS_DIR="${PROJECT_SOURCE_DIR}/controllers/gains")
 target_link_libraries(biped_controllers
   PUBLIC biped_model ${CMAKE_DL_LIBS}
   PRIVATE tomlplusplus::tomlplusplus)

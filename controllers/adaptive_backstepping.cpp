@@ -6,51 +6,49 @@
 
 namespace biped {
 
-namespace {
-
-std::array<Srwnn, kActuated> makeNetworks(SrwnnDerivative mode) {
-  std::array<Srwnn, kActuated> networks;
-  networks.fill(Srwnn(mode));
-  return networks;
-}
-
-}  // namespace
-
 AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBacksteppingSettings& settings)
-    : settings_(settings), networks_(makeNetworks(settings.derivative)) {
-  for (int i = 0; i < kActuated; ++i) {
+    : settings_(settings),
+      actuated_(static_cast<int>(settings.K1.size())),
+      networks_(actuated_, Srwnn(settings.derivative)),
+      adaptation_(actuated_),
+      pending_rate_(actuated_) {
+  if (settings_.K2.size() != actuated_ || (settings_.observer && settings_.lambda.size() != actuated_))
+    throw std::invalid_argument("controller 'iabc': K1, K2 and lambda must have one entry per actuated joint (" +
+                                std::to_string(actuated_) + ")");
+  for (int i = 0; i < actuated_; ++i) {
     adaptation_[i] = settings_.adaptation;
-    adaptation_[i].lambda = settings_.lambda[i];
+    adaptation_[i].lambda = settings_.observer ? settings_.lambda[i] : 0.0;
   }
-  for (int l = 1; l <= kActuated; ++l) diagnostic_names_.push_back("Gamma_hat" + std::to_string(l));
+  for (int l = 1; l <= actuated_; ++l) diagnostic_names_.push_back("Gamma_hat" + std::to_string(l));
   if (settings_.observer)
-    for (int l = 1; l <= kActuated; ++l) diagnostic_names_.push_back("W_norm" + std::to_string(l));
+    for (int l = 1; l <= actuated_; ++l) diagnostic_names_.push_back("W_norm" + std::to_string(l));
   diagnostic_names_.push_back("U0");
   diagnostic_names_.push_back("toe_moment_required");
   initializeNetworks();
 }
 
 void AdaptiveBacksteppingController::initializeNetworks() {
-  // One generator for all eight networks, drawn in joint order: the seed fixes every weight.
+  // One generator for all the networks, drawn in joint order: the seed fixes every weight.
   SeededUniform uniform(settings_.seed);
-  for (int i = 0; i < kActuated; ++i) {
+  for (int i = 0; i < actuated_; ++i) {
     networks_[i].setWeights(drawInitialWeights(settings_.initialization, settings_.adaptation.d_floor, uniform));
     networks_[i].clearMemory();
     pending_rate_[i].setZero();
   }
-  gamma_hat_.setZero();
+  gamma_hat_ = ActuatedVector::Zero(actuated_);
 }
 
 void AdaptiveBacksteppingController::reset(const NominalModel& model, bool first_run) {
+  checkGainCount(model, actuated_, settings_.observer ? "controller 'iabc'" : "controller 'backstepping'");
   model_ = model;
   if (first_run || settings_.reinitialize_on_exchange) initializeNetworks();
   toe_command_ = 0.0;
   toe_moment_required_ = 0.0;
 }
 
-Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
+VectorN AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
   checkSample(model_, in, settings_.observer ? "controller 'iabc'" : "controller 'backstepping'");
-  DynamicsTerms terms;
+  DynamicsTerms terms(model_->dof());
   model_->terms(in.q, in.qdot, terms);
 
   const JointReference& r = in.reference;
@@ -59,7 +57,7 @@ Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
   const ActuatedVector Z2 = Z1_dot + settings_.K1.cwiseProduct(Z1);
 
   if (settings_.observer) {
-    for (int i = 0; i < kActuated; ++i) {
+    for (int i = 0; i < actuated_; ++i) {
       const int l = i + 1;
       Srwnn& net = networks_[i];
       net.setWeights(advanceWeights(net.weights(), pending_rate_[i], in.dt, adaptation_[i]));
@@ -79,17 +77,18 @@ Vector9 AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
 void AdaptiveBacksteppingController::diagnostics(std::vector<double>& values) const {
   values.resize(diagnostic_names_.size());
   std::size_t n = 0;
-  for (int i = 0; i < kActuated; ++i) values[n++] = gamma_hat_[i];
+  for (int i = 0; i < actuated_; ++i) values[n++] = gamma_hat_[i];
   if (settings_.observer)
-    for (int i = 0; i < kActuated; ++i) values[n++] = networks_[i].weights().norm();
+    for (int i = 0; i < actuated_; ++i) values[n++] = networks_[i].weights().norm();
   values[n++] = toe_command_;
   values[n] = toe_moment_required_;
 }
 
 const Srwnn& AdaptiveBacksteppingController::network(int joint) const {
   if (!settings_.observer) throw std::logic_error("controller 'backstepping' has no SRWNN (Gamma_hat = 0)");
-  if (joint < 1 || joint > kActuated)
-    throw std::out_of_range("SRWNN of joint " + std::to_string(joint) + " requested; valid: 1..8");
+  if (joint < 1 || joint > actuated_)
+    throw std::out_of_range("SRWNN of joint " + std::to_string(joint) + " requested; valid: 1.." +
+                            std::to_string(actuated_));
   return networks_[joint - 1];
 }
 

@@ -30,12 +30,12 @@
 namespace biped {
 
 struct AdaptiveBacksteppingSettings {
-  ActuatedVector K1 = ActuatedVector::Zero();  // 1/s
-  ActuatedVector K2 = ActuatedVector::Zero();  // 1/s
+  ActuatedVector K1;  // 1/s, one per actuated joint
+  ActuatedVector K2;  // 1/s
   StanceToeGains toe;                          // joint 0, with an actuated stance toe only
   bool observer = true;                        // false: Gamma_hat = 0 (the ablation)
   // Used only with the observer:
-  ActuatedVector lambda = ActuatedVector::Zero();  // lambda_l of eq. (23)
+  ActuatedVector lambda;  // lambda_l of eq. (23)
   AdaptationSettings adaptation;                   // its lambda is replaced by lambda_l per joint
   SrwnnDerivative derivative = SrwnnDerivative::Truncated;
   SrwnnInitialization initialization;
@@ -51,12 +51,13 @@ class AdaptiveBacksteppingController : public Controller {
   // Otherwise the networks keep weights, memory and the pending adaptation step: network l
   // stays with chain joint l, whose role (stance ball, ..., swing ball) is the same in every step.
   void reset(const NominalModel& model, bool first_run) override;
-  Vector9 computeTorque(const ControlInput& in) override;
-  // Gamma_hat1..8 (rad/s^2), then with the observer W_norm1..8 (||W_hat_l||, L2), then U0 and toe_moment_required (N m).
+  VectorN computeTorque(const ControlInput& in) override;
+  // Gamma_hat1..n-1 (rad/s^2), then with the observer W_norm1..n-1 (||W_hat_l||, L2), then U0 and
+  // toe_moment_required (N m).
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
   void diagnostics(std::vector<double>& values) const override;
 
-  // Network of joint l = 1..8 (for tests and inspection; requires the observer).
+  // Network of joint l = 1..n-1 (for tests and inspection; requires the observer).
   const Srwnn& network(int joint) const;
 
  private:
@@ -64,10 +65,11 @@ class AdaptiveBacksteppingController : public Controller {
 
   AdaptiveBacksteppingSettings settings_;
   std::optional<NominalModel> model_;
-  std::array<Srwnn, kActuated> networks_;
-  std::array<AdaptationSettings, kActuated> adaptation_;  // per joint (lambda_l)
-  std::array<Srwnn::Weights, kActuated> pending_rate_;    // W' at the last sample
-  ActuatedVector gamma_hat_ = ActuatedVector::Zero();
+  int actuated_ = 0;                          // n - 1, from the gains
+  std::vector<Srwnn> networks_;                // one per actuated joint
+  std::vector<AdaptationSettings> adaptation_;  // per joint (lambda_l)
+  std::vector<Srwnn::Weights> pending_rate_;    // W' at the last sample
+  ActuatedVector gamma_hat_;
   double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
   double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)
   std::vector<std::string> diagnostic_names_;

@@ -8,14 +8,16 @@ ComputedTorqueController::ComputedTorqueController(const ComputedTorqueGains& ga
     : gains_(gains), diagnostic_names_{"U0", "toe_moment_required"} {}
 
 void ComputedTorqueController::reset(const NominalModel& model, bool /*first_run: CTC has no state*/) {
+  checkGainCount(model, gains_.Kp.size(), "controller 'ctc'");
+  checkGainCount(model, gains_.Kd.size(), "controller 'ctc'");
   model_ = model;
   toe_command_ = 0.0;
   toe_moment_required_ = 0.0;
 }
 
-Vector9 ComputedTorqueController::computeTorque(const ControlInput& in) {
+VectorN ComputedTorqueController::computeTorque(const ControlInput& in) {
   checkSample(model_, in, "controller 'ctc'");
-  DynamicsTerms terms;
+  DynamicsTerms terms(model_->dof());
   model_->terms(in.q, in.qdot, terms);
   const JointReference& r = in.reference;
   const ActuatedVector u = actuatedPart(r.qddot) +

@@ -13,8 +13,8 @@
 namespace biped {
 
 struct ComputedTorqueGains {
-  ActuatedVector Kp = ActuatedVector::Zero();  // 1/s^2
-  ActuatedVector Kd = ActuatedVector::Zero();  // 1/s
+  ActuatedVector Kp;  // 1/s^2, one per actuated joint
+  ActuatedVector Kd;  // 1/s
   StanceToeGains toe;                          // joint 0, with an actuated stance toe only
 };
 
@@ -23,7 +23,7 @@ class ComputedTorqueController : public Controller {
   explicit ComputedTorqueController(const ComputedTorqueGains& gains);
 
   void reset(const NominalModel& model, bool first_run) override;
-  Vector9 computeTorque(const ControlInput& in) override;
+  VectorN computeTorque(const ControlInput& in) override;
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
   void diagnostics(std::vector<double>& values) const override;
 

@@ -1,7 +1,7 @@
 // The interface every control law implements (built-in or plugin).
 //
 // A controller is created by name from typed parameters (controller_registry.hpp), reset with the
-// nominal model before a run, and then asked for the nine joint torques once per control sample.
+// nominal model before a run, and then asked for the n joint torques once per control sample.
 // It sees the robot only through the NominalModel below (never Simbody, never the actual plant):
 // by the paper's Assumption 1 the nominal M, C, G, F are all it may know, plus the measured state
 // (Assumption 2) and the reference.
@@ -23,7 +23,9 @@ class NominalModel {
  public:
   explicit NominalModel(const BipedDynamics& dynamics, StanceToe stance_toe = StanceToe::Passive)
       : dynamics_(&dynamics), stance_toe_(stance_toe) {}
-  void terms(const Vector9& q, const Vector9& qdot, DynamicsTerms& out) const { dynamics_->nominal(q, qdot, out); }
+  void terms(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const { dynamics_->nominal(q, qdot, out); }
+  int dof() const { return dynamics_->dof(); }                  // n: joints 0..n-1
+  const RobotDescription& robot() const { return dynamics_->robot(); }  // names, limits (no actual model)
   Stance stance() const { return dynamics_->stance(); }
   StanceToe stanceToe() const { return stance_toe_; }
 
@@ -32,19 +34,19 @@ class NominalModel {
   StanceToe stance_toe_;
 };
 
-// The reference at one instant: joints 0..8, entry 0 the planned stance-toe angle (tracked only
-// with an actuated stance toe).
+// The reference at one instant: joints 0..n-1, entry 0 the planned stance-contact angle (tracked
+// only with an actuated stance toe).
 struct JointReference {
-  Vector9 q = Vector9::Zero();
-  Vector9 qdot = Vector9::Zero();
-  Vector9 qddot = Vector9::Zero();
+  VectorN q;
+  VectorN qdot;
+  VectorN qddot;
 };
 
 struct ControlInput {
   double t = 0.0;          // s
   double dt = 0.0;         // s, control period (the time since the previous sample)
-  Vector9 q = Vector9::Zero();
-  Vector9 qdot = Vector9::Zero();
+  VectorN q;
+  VectorN qdot;
   JointReference reference;
 };
 
@@ -58,7 +60,7 @@ class Controller {
   virtual void reset(const NominalModel& model, bool first_run) = 0;
 
   // Joint torques in N m; tau[0] = 0 unless model.stanceToe().contact is Actuated (eqs. 36-37).
-  virtual Vector9 computeTorque(const ControlInput& in) = 0;
+  virtual VectorN computeTorque(const ControlInput& in) = 0;
 
   // Named scalar diagnostics for logging, stable across a run (e.g. "Gamma_hat1"). Values are
   // those of the last computeTorque.

@@ -4,16 +4,21 @@
 
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <set>
 
-#if !defined(BIPED_CONTROLLER_GAINS_PATH) || !defined(BIPED_STANCE_TOE_GAINS_PATH)
-#error "BIPED_CONTROLLER_GAINS_PATH and BIPED_STANCE_TOE_GAINS_PATH must be defined by the build"
+#ifndef BIPED_CONTROLLER_GAINS_DIR
+#error "BIPED_CONTROLLER_GAINS_DIR must be defined by the build"
 #endif
 
 namespace biped {
 
-std::string defaultControllerGainsPath() { return BIPED_CONTROLLER_GAINS_PATH; }
-std::string defaultStanceToeGainsPath() { return BIPED_STANCE_TOE_GAINS_PATH; }
+std::string defaultControllerGainsPath(const RobotDescription& robot) {
+  return std::string(BIPED_CONTROLLER_GAINS_DIR) + "/" + robot.name + ".toml";
+}
+std::string defaultStanceToeGainsPath(const RobotDescription& robot) {
+  return std::string(BIPED_CONTROLLER_GAINS_DIR) + "/" + robot.name + "_stance_toe.toml";
+}
 
 namespace {
 
@@ -43,6 +48,41 @@ class GainsReader {
     return n->value<double>().value();
   }
 
+  // A gain per actuated joint of the robot, keyed by joint name: { stance_knee = 100, ... }.
+  ActuatedVector perJoint(const toml::table& t, const std::string& prefix, const std::string& key,
+                          const RobotDescription& robot) const {
+    const toml::node* n = t.get(key);
+    if (!n) fail(prefix + key, "missing");
+    const toml::table* keyed = n->as_table();
+    std::string names;
+    for (int j = 1; j < robot.dof(); ++j) names += (j > 1 ? ", " : "") + robot.joints[j].name;
+    if (!keyed)
+      fail(prefix + key, "must be a table of one number per actuated joint of robot '" + robot.name + "': { " + names +
+                             " }");
+    for (const auto& [k, v] : *keyed) {
+      const int j = robot.jointIndex(std::string(k.str()));
+      if (j < 1)
+        fail(prefix + key + "." + std::string(k.str()),
+             "not an actuated joint of robot '" + robot.name + "' (" + robot.source + "); valid: " + names);
+    }
+    ActuatedVector v(robot.dof() - 1);
+    for (int j = 1; j < robot.dof(); ++j) {
+      const toml::node* g = keyed->get(robot.joints[j].name);
+      if (!g) fail(prefix + key + "." + robot.joints[j].name, "missing; every actuated joint needs a gain: " + names);
+      if (!g->is_number()) fail(prefix + key + "." + robot.joints[j].name, "must be a number");
+      v[j - 1] = g->value<double>().value();
+    }
+    return v;
+  }
+
+  void forRobot(const RobotDescription& robot) const {
+    const toml::node* n = root_.get("robot");
+    const auto name = n ? n->value<std::string>() : std::nullopt;
+    if (!name) fail("robot", "missing: the name of the robot these gains are for (robot = \"" + robot.name + "\")");
+    if (*name != robot.name)
+      fail("robot", "these gains are for robot '" + *name + "', not for '" + robot.name + "' (" + robot.source + ")");
+  }
+
   Eigen::VectorXd list(const toml::table& t, const std::string& prefix, const std::string& key, int size) const {
     const toml::node* n = t.get(key);
     if (!n) fail(prefix + key, "missing");
@@ -63,6 +103,9 @@ class GainsReader {
 };
 
 toml::table parseGainsFile(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path))
+    throw GainsFileError(path + ": cannot open gains file; each robot needs controllers/gains/<robot>.toml and "
+                                "<robot>_stance_toe.toml (docs/robot-file.md, \"Adding a robot\")");
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
@@ -72,22 +115,24 @@ toml::table parseGainsFile(const std::string& path) {
 
 }  // namespace
 
-ControllerGainDefaults loadControllerGains(const std::string& path, const std::string& stance_toe_path) {
+ControllerGainDefaults loadControllerGains(const RobotDescription& robot, const std::string& path,
+                                           const std::string& stance_toe_path) {
   const toml::table root = parseGainsFile(path);
   const GainsReader r(root, path);
-  r.onlyKeys(root, "", {"ctc", "iabc", "srwnn_init"});
+  r.onlyKeys(root, "", {"robot", "ctc", "iabc", "srwnn_init"});
+  r.forRobot(robot);
   ControllerGainDefaults g;
 
   const toml::table& ctc = r.table("ctc");
   r.onlyKeys(ctc, "ctc.", {"Kp", "Kd"});
-  g.Kp = r.list(ctc, "ctc.", "Kp", kActuated);
-  g.Kd = r.list(ctc, "ctc.", "Kd", kActuated);
+  g.Kp = r.perJoint(ctc, "ctc.", "Kp", robot);
+  g.Kd = r.perJoint(ctc, "ctc.", "Kd", robot);
 
   const toml::table& iabc = r.table("iabc");
   r.onlyKeys(iabc, "iabc.", {"K1", "K2", "lambda", "sigma"});
-  g.K1 = r.list(iabc, "iabc.", "K1", kActuated);
-  g.K2 = r.list(iabc, "iabc.", "K2", kActuated);
-  g.lambda = r.list(iabc, "iabc.", "lambda", kActuated);
+  g.K1 = r.perJoint(iabc, "iabc.", "K1", robot);
+  g.K2 = r.perJoint(iabc, "iabc.", "K2", robot);
+  g.lambda = r.perJoint(iabc, "iabc.", "lambda", robot);
   g.sigma = r.number(iabc, "iabc.", "sigma");
 
   const toml::table& init = r.table("srwnn_init");
@@ -102,7 +147,8 @@ ControllerGainDefaults loadControllerGains(const std::string& path, const std::s
 
   const toml::table toe_root = parseGainsFile(stance_toe_path);
   const GainsReader toe(toe_root, stance_toe_path);
-  toe.onlyKeys(toe_root, "", {"ctc", "iabc"});
+  toe.onlyKeys(toe_root, "", {"robot", "ctc", "iabc"});
+  toe.forRobot(robot);
   for (const auto& [name, gains] : {std::pair<std::string, StanceToeGains*>{"ctc", &g.toe_ctc}, {"iabc", &g.toe_iabc}}) {
     const toml::table& t = toe.table(name);
     toe.onlyKeys(t, name + ".", {"kp", "kd"});

@@ -24,7 +24,7 @@ std::string listText(const ActuatedVector& v) {
 
 ActuatedVector actuatedList(const ParameterSet& p, const std::string& name) {
   const std::vector<double>& values = p.realList(name);  // length checked by the spec
-  return Eigen::Map<const ActuatedVector>(values.data());
+  return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
 }
 
 // The parameter specs have inclusive bounds; these must be strictly positive.
@@ -46,21 +46,31 @@ std::vector<ParameterSpec> stanceToeParameters(const StanceToeGains& defaults) {
 
 StanceToeGains stanceToeGains(const ParameterSet& p) { return {p.real("toe_kp"), p.real("toe_kd")}; }
 
-std::vector<ParameterSpec> backsteppingParameters(const ControllerGainDefaults& g) {
+// "joints q1..q4 (stance_knee, ...)": which entry of a per-joint list is which joint.
+std::string jointListText(const RobotDescription& robot) {
+  std::string names;
+  for (int j = 1; j < robot.dof(); ++j) names += (j > 1 ? ", " : "") + robot.joints[j].name;
+  return "joints q1..q" + std::to_string(robot.dof() - 1) + " (" + names + ")";
+}
+
+std::vector<ParameterSpec> backsteppingParameters(const ControllerGainDefaults& g, const RobotDescription& robot) {
+  const int actuated = robot.dof() - 1;
   return {
       realListParameter("K1", listText(g.K1), "1/s",
-                        "K1 of eqs. (8), (22): Z2 = Z1' + K1 Z1, joints q1..q8 (paper: positive definite)", kActuated,
-                        0.0),
-      realListParameter("K2", listText(g.K2), "1/s", "K2 of eq. (22), joints q1..q8 (paper: positive definite)",
-                        kActuated, 0.0),
+                        "K1 of eqs. (8), (22): Z2 = Z1' + K1 Z1, " + jointListText(robot) + " (paper: positive definite)",
+                        actuated, 0.0),
+      realListParameter("K2", listText(g.K2), "1/s", "K2 of eq. (22), " + jointListText(robot) + " (paper: positive definite)",
+                        actuated, 0.0),
   };
 }
 
-std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g) {
+std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, const RobotDescription& robot) {
   const AdaptationSettings a;
   return {
       realListParameter("lambda", listText(g.lambda), "",
-                        "adaptation gains lambda_l of eq. (23), one per SRWNN (0 freezes that network)", kActuated, 0.0),
+                        "adaptation gains lambda_l of eq. (23), one per SRWNN (0 freezes that network), " +
+                            jointListText(robot),
+                        robot.dof() - 1, 0.0),
       realParameter("sigma", g.sigma, "",
                     "leakage gain: sigma of eq. (23) (sigma-modification), or of |Z2| sigma (e-modification); unused "
                     "with projection",
@@ -77,7 +87,7 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g) {
       textParameter("derivative", "truncated", {"truncated", "recursive"},
                     "dGamma_hat/dW: truncated holds the memory phi_jk(N-1) fixed (paper-notes.md table); recursive "
                     "carries the exact sensitivities through the recurrence"),
-      integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all eight networks in order)",
+      integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all the networks in joint order)",
                        0, 9007199254740992L),
       realListParameter("init_weight_range", numberText(g.initialization.weight_min) + "," +
                                                  numberText(g.initialization.weight_max),
@@ -120,14 +130,20 @@ AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool ob
 
 }  // namespace
 
-void registerBuiltinControllers(ControllerRegistry& registry, const std::string& gains_path,
-                                const std::string& stance_toe_gains_path) {
-  const ControllerGainDefaults g = loadControllerGains(gains_path, stance_toe_gains_path);
+void registerBuiltinControllers(ControllerRegistry& registry) {
+  registerBuiltinControllers(registry, loadRobotDescription(defaultRobotPath()));
+}
 
+void registerBuiltinControllers(ControllerRegistry& registry, const RobotDescription& robot, std::string gains_path,
+                                std::string stance_toe_gains_path) {
+  if (gains_path.empty()) gains_path = defaultControllerGainsPath(robot);
+  if (stance_toe_gains_path.empty()) stance_toe_gains_path = defaultStanceToeGainsPath(robot);
+  const ControllerGainDefaults g = loadControllerGains(robot, gains_path, stance_toe_gains_path);
+  const int actuated = robot.dof() - 1;
   std::vector<ControllerRegistry::Entry> entries;
   std::vector<ParameterSpec> ctc = {
-      realListParameter("Kp", listText(g.Kp), "1/s^2", "proportional gains, joints q1..q8", kActuated, 0.0),
-      realListParameter("Kd", listText(g.Kd), "1/s", "derivative gains, joints q1..q8", kActuated, 0.0)};
+      realListParameter("Kp", listText(g.Kp), "1/s^2", "proportional gains, " + jointListText(robot), actuated, 0.0),
+      realListParameter("Kd", listText(g.Kd), "1/s", "derivative gains, " + jointListText(robot), actuated, 0.0)};
   for (ParameterSpec& s : stanceToeParameters(g.toe_ctc)) ctc.push_back(std::move(s));
   entries.push_back({"ctc",
                      "computed-torque control, u = q_d'' + Kd (q_d' - q') + Kp (q_d - q), joint 0 by eq. (37)",
@@ -137,10 +153,10 @@ void registerBuiltinControllers(ControllerRegistry& registry, const std::string&
                            ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd"), stanceToeGains(p)});
                      }});
 
-  std::vector<ParameterSpec> iabc = backsteppingParameters(g);
-  for (ParameterSpec& s : observerParameters(g)) iabc.push_back(std::move(s));
+  std::vector<ParameterSpec> iabc = backsteppingParameters(g, robot);
+  for (ParameterSpec& s : observerParameters(g, robot)) iabc.push_back(std::move(s));
   for (ParameterSpec& s : stanceToeParameters(g.toe_iabc)) iabc.push_back(std::move(s));
-  std::vector<ParameterSpec> backstepping = backsteppingParameters(g);
+  std::vector<ParameterSpec> backstepping = backsteppingParameters(g, robot);
   for (ParameterSpec& s : stanceToeParameters(g.toe_iabc)) backstepping.push_back(std::move(s));
   entries.push_back({"iabc",
                      "intelligent adaptive backstepping (eqs. 22, 23, 36-38) with one SRWNN uncertainty observer per "

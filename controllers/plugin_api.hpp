@@ -28,7 +28,9 @@ namespace biped {
 
 // 2: NominalModel carries the stance-toe law (stanceToe()); a law must honour it (tau_0 = 0
 //    only with a passive toe); controllers/underactuation.hpp is part of the API.
-inline constexpr int kControllerPluginAbiVersion = 2;
+// 3: sizes are the robot's (n joints at run time): computeTorque returns a VectorN, ControlInput,
+//    JointReference and ActuatedVector are VectorN, NominalModel has dof() and robot().
+inline constexpr int kControllerPluginAbiVersion = 3;
 inline constexpr const char* kControllerPluginAbiSymbol = "biped_controller_plugin_abi_version";
 inline constexpr const char* kControllerPluginRegisterSymbol = "biped_register_controllers";
 

@@ -15,12 +15,12 @@
 
 namespace biped {
 
-inline constexpr int kActuated = kDof - 1;  // joints 1..8
-using ActuatedVector = Eigen::Matrix<double, kActuated, 1>;
+// The actuated joints 1..n-1 (every joint but the stance contact), joint l at index l-1.
+using ActuatedVector = VectorN;
 
 struct UnderactuatedTorque {
-  Vector9 tau = Vector9::Zero();  // N m; tau[0] == 0.0 exactly with a passive toe
-  Vector9 U = Vector9::Zero();    // rad/s^2, U[0] from eq. (37) or the toe law, U[1..8] the law's command
+  VectorN tau;  // N m; tau[0] == 0.0 exactly with a passive toe
+  VectorN U;    // rad/s^2, U[0] from eq. (37) or the toe law, U[1..n-1] the law's command
   // Row 0 of M U + C + G + F with U_0 = the toe law's command: the moment the ground must supply
   // at the toe for joint 0 to follow its reference (N m). Equal to tau[0] with an actuated toe;
   // with a passive one it is what eq. (37) leaves out (a diagnostic, never applied).
@@ -40,11 +40,11 @@ UnderactuatedTorque torqueWithStanceToe(const DynamicsTerms& terms, StanceToe co
 
 // For torque-level laws (e.g. the example plugin), which choose tau_1..8 directly: the toe torque
 // that makes joint 0 accelerate as the toe law says on the nominal plant, given those torques
-// (0 with a passive toe). Solves the 8x8 actuated block of M; no allocation.
+// (0 with a passive toe). Solves the actuated block of M; no allocation.
 double stanceToeTorque(const DynamicsTerms& terms, StanceToe contact, const StanceToeGains& gains,
                        const ControlInput& in, const ActuatedVector& tau_actuated);
 
-// Entries 1..8 of a nine-vector (joint l at index l-1).
-inline ActuatedVector actuatedPart(const Vector9& v) { return v.tail<kActuated>(); }
+// Entries 1..n-1 of a joint vector (joint l at index l-1).
+inline ActuatedVector actuatedPart(const VectorN& v) { return v.tail(v.size() - 1); }
 
 }  // namespace biped

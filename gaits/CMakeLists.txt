@@ -4,6 +4,7 @@ add_library(biped_gaits
   polynomial_segment.cpp
   planned_gait.cpp
   builtin_gaits.cpp
+  posture_hold.cpp
 )
 target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(biped_gaits PUBLIC biped_model)

@@ -4,7 +4,10 @@
 
 #include "biped/support/parameters.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <memory>
+#include <string>
 
 namespace biped::gaits {
 
@@ -12,6 +15,17 @@ namespace {
 
 // The paper's initial vector (Section 4): the upright stance of conventions.md.
 constexpr const char* kPaperInitialPosture = "1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92";
+
+// Shortest text that reads back as the same doubles, comma-separated.
+std::string postureText(const std::vector<double>& posture) {
+  std::string text;
+  for (double v : posture) {
+    char buffer[32];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+    text += (text.empty() ? "" : ",") + std::string(buffer, end);
+  }
+  return text;
+}
 
 }  // namespace
 
@@ -68,7 +82,7 @@ GaitSettings gaitSettingsFrom(const ParameterSet& p) {
   s.stance_ball_angle_rad = p.real("stance_ball_angle");
   s.min_knee_flexion_rad = p.real("min_knee_flexion");
   const std::vector<double>& q0 = p.realList("initial_posture");
-  for (int j = 0; j < kDof; ++j) s.initial_posture[j] = q0[j];
+  for (int j = 0; j < kPlannedDof; ++j) s.initial_posture[j] = q0[j];
   s.first_stance = stanceFromString(p.text("first_stance"));
   return s;
 }
@@ -87,10 +101,12 @@ std::vector<double> gatherPivots(int steps, double step_length_m) {
 }
 
 std::unique_ptr<PlannedGait> makeSteadyGait(const RobotDescription& robot, const GaitSettings& settings) {
+  requireNineLinkStructure(robot, "steady");
   return std::make_unique<PlannedGait>(robot, settings, &steadyPivots);
 }
 
 std::unique_ptr<PlannedGait> makeGatherGait(const RobotDescription& robot, const GaitSettings& settings) {
+  requireNineLinkStructure(robot, "gather");
   if (settings.steps % 2 != 0)
     throw ParameterError("steps = " + std::to_string(settings.steps) +
                          " is odd; gather needs an even number of steps (each step out is followed by one that "
@@ -113,6 +129,28 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
                 commonGaitParameters(),
                 [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
                   return makeGatherGait(*shared_robot, gaitSettingsFrom(p));
+                }});
+  // hold: any robot; its default posture is the robot file's standing_posture (zeros without one).
+  std::vector<double> standing = shared_robot->standing_posture_rad;
+  if (standing.empty()) standing.assign(std::max(1, shared_robot->dof()), 0.0);
+  registry.add({"hold", "one single-support step holding a constant posture (any robot): the actuated joints stay, "
+                        "the passive stance contact moves by its own dynamics",
+                {realListParameter("posture", postureText(standing), "rad",
+                                   "q0..q(n-1), the posture held and the start at rest (default: the robot file's "
+                                   "standing_posture)",
+                                   -1, -7.0, 7.0),
+                 realParameter("duration", 1.0, "s", "how long the posture is held", 1e-3, 1e4),
+                 textParameter("stance", "right", {"right", "left"}, "leg in stance")},
+                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  const std::vector<double>& q = p.realList("posture");
+                  // Refused here, before a VectorN (capacity kMaxDof) holds it: the list is any length.
+                  if (static_cast<int>(q.size()) != shared_robot->dof())
+                    throw ParameterError("gait 'hold': posture has " + std::to_string(q.size()) + " angles; robot '" +
+                                         shared_robot->name + "' (" + shared_robot->source + ") has " +
+                                         std::to_string(shared_robot->dof()) + " joints");
+                  return std::make_unique<PostureHold>(
+                      *shared_robot, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())),
+                      p.real("duration"), stanceFromString(p.text("stance")));
                 }});
 }
 

@@ -9,6 +9,7 @@
 #include "biped/model/robot_description.hpp"
 #include "gaits/gait.hpp"
 #include "gaits/planned_gait.hpp"
+#include "gaits/posture_hold.hpp"
 
 #include <memory>
 #include <vector>
@@ -17,7 +18,8 @@ namespace biped::gaits {
 
 using GaitRegistry = Registry<Gait>;
 
-// Adds `steady` and `gather`, planned for `robot` (link lengths from its description).
+// Adds `steady` and `gather`, planned for `robot` (link lengths from its description; they refuse
+// a robot without the nine-link robot's structure when made), and `hold` (any robot).
 void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot);
 // The same for the shipped robot (biped/robots/nine_link.toml).
 void registerBuiltinGaits(GaitRegistry& registry);

@@ -19,9 +19,9 @@
 namespace biped::gaits {
 
 struct GaitSample {
-  Vector9 q_d = Vector9::Zero();      // rad, chain coordinates of the step's stance
-  Vector9 qdot_d = Vector9::Zero();   // rad/s
-  Vector9 qddot_d = Vector9::Zero();  // rad/s^2
+  VectorN q_d;      // rad, tree coordinates of the step's stance
+  VectorN qdot_d;   // rad/s
+  VectorN qddot_d;  // rad/s^2
   Stance stance = Stance::Right;
   int step = 0;
   double phase = 0.0;  // s / T_k in [0, 1]

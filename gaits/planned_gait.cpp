@@ -41,6 +41,30 @@ double legReach(double shank, double thigh, double flexion) {
 
 }  // namespace
 
+void requireNineLinkStructure(const RobotDescription& robot, const std::string& gait) {
+  // The tree of conventions.md: a chain from the stance toe tip, the swing thigh on the hip (the
+  // torso's proximal end), every other joint at the distal end of its parent, points on the axes.
+  constexpr std::array<double, kPlannedDof> sign = {1, -1, -1, 1, 1, 1, 1, 1, 1};
+  constexpr std::array<double, kPlannedDof> offset = {0, kPi, 0, 0, 0, -kPi, 0, 0, -kPi};
+  const auto refuse = [&](const std::string& what) {
+    throw ParameterError("gait '" + gait + "' plans for the toe-ball-ankle legs of the nine-link robot "
+                         "(biped/robots/nine_link.toml, docs/gaits.md); robot '" + robot.name + "' (" + robot.source +
+                         ") " + what);
+  };
+  if (robot.dof() != kPlannedDof)
+    refuse("has " + std::to_string(robot.dof()) + " joints, not " + std::to_string(kPlannedDof));
+  for (int j = 0; j < kPlannedDof; ++j) {
+    const JointData& joint = robot.joints[j];
+    const std::string which = "joint " + std::to_string(j) + " ('" + joint.name + "')";
+    if (joint.parent != j - 1) refuse("has " + which + " on another parent than link " + std::to_string(j - 1));
+    if (joint.sign != sign[j] || std::abs(joint.offset_rad - offset[j]) > 1e-12)
+      refuse("has another angle convention at " + which);
+    const Point2 expected = j == 0 || j == 5 ? Point2::Zero() : Point2(robot.links[j - 1].length_m, 0.0);
+    if ((joint.attach_m - expected).norm() > 1e-12) refuse("attaches " + which + " elsewhere");
+    if (robot.links[j].com_m.y() != 0.0) refuse("has link '" + robot.links[j].name + "''s centre of mass off its axis");
+  }
+}
+
 const JointLimits& planningJointLimits() {
   static const JointLimits limits = [] {
     JointLimits l;
@@ -70,16 +94,16 @@ PlannedGait::PlannedGait(const ChainModel& right, const ChainModel& left, const 
 
   // The initial posture fixes where everything starts.
   const ChainModel& first = chain(settings.first_stance);
-  const Vector9& q_init = settings.initial_posture;
+  const PlannedVector& q_init = settings.initial_posture;
   const Posture start = forwardKinematics(first, q_init);
-  const Point2 swing_toe_init = start.points[kSwingToeTip];
+  const Point2 swing_toe_init = start.swing_contact;
   if (std::abs(swing_toe_init.y()) > 1e-6)
     throw ParameterError("initial_posture puts the swing toe tip at y = " + fmt(swing_toe_init.y()) +
                          " m; both toe tips must start on the ground (|y| <= 1e-6 m)");
   if (q_init[3] < 0.0 || q_init[6] > 0.0)
     throw ParameterError("initial_posture hyperextends a knee (q3 must be >= 0 and q6 <= 0)");
-  const Vector9 phi_init = absoluteAngles(q_init);
-  const Point2 hip_init = start.points[4];
+  const VectorN phi_init = absoluteAngles(first, q_init);
+  const Point2 hip_init = start.joint[4];
 
   // Walking foot postures: the stance foot as planned; the swing foot its mirror image (the same
   // physical shape read from the other end), so it lands ready to be the next stance foot.
@@ -175,7 +199,7 @@ void PlannedGait::checkReachable() const {
     // Touchdown: the hip midway between the toe tips, half a step from each ankle (plus the
     // initial posture's small hip offset, which the plan keeps).
     const Posture p0 = forwardKinematics(chain(s.first_stance), s.initial_posture);
-    const double hip_offset = std::abs(p0.points[4].x() - 0.5 * p0.points[kSwingToeTip].x() - ankle.x());
+    const double hip_offset = std::abs(p0.joint[4].x() - 0.5 * p0.swing_contact.x() - ankle.x());
     const double height = s.hip_height_m - ankle.y();
     if (height < reach) step_length_max = std::min(step_length_max, 2.0 * (std::sqrt(reach * reach - height * height) - hip_offset));
   }
@@ -252,7 +276,7 @@ void PlannedGait::checkPlan() const {
       const std::string where = "step " + std::to_string(k) + " at phase " + fmt(tau);
       if (e.stance_deficit.value > 1.999 || e.swing_deficit.value > 1.999)
         throw ParameterError("the plan folds a leg completely in " + where + ": raise hip_height or lower swing_clearance" + advice);
-      for (int j = 0; j < kDof; ++j)
+      for (int j = 0; j < kPlannedDof; ++j)
         if (e.q[j].value < limits.lower[j] - 1e-12 || e.q[j].value > limits.upper[j] + 1e-12)
           throw ParameterError("the plan takes q" + std::to_string(j) + " to " + fmt(e.q[j].value) + " rad in " + where +
                                ", outside the planning limits [" + fmt(limits.lower[j]) + ", " + fmt(limits.upper[j]) +
@@ -347,7 +371,10 @@ GaitSample PlannedGait::sample(int step, double s) const {
   const double tau = std::clamp(s / p.duration_s, 0.0, 1.0);
   const Evaluation e = evaluate(p, tau, std::max(0.0, s - p.duration_s));
   GaitSample out;
-  for (int j = 0; j < kDof; ++j) {
+  out.q_d.resize(kPlannedDof);
+  out.qdot_d.resize(kPlannedDof);
+  out.qddot_d.resize(kPlannedDof);
+  for (int j = 0; j < kPlannedDof; ++j) {
     out.q_d[j] = e.q[j].value;
     out.qdot_d[j] = e.q[j].rate;
     out.qddot_d[j] = e.q[j].accel;

@@ -29,12 +29,21 @@
 
 namespace biped::gaits {
 
+// The planner is written for the toe-ball-ankle leg of the nine-link robot: nine coordinates in
+// the tree and angle conventions of conventions.md.
+inline constexpr int kPlannedDof = 9;
+using PlannedVector = Eigen::Matrix<double, kPlannedDof, 1>;
+
+// Throws ParameterError, naming the robot file and what differs, unless `robot` has that
+// structure (its numbers may differ): `gait` names the pattern in the message.
+void requireNineLinkStructure(const RobotDescription& robot, const std::string& gait);
+
 // The range of every chain joint the plan may use (rad). The paper gives no joint limits; these
 // are the planner's own, for a human-like posture: knees bend forward only (stance knee q3 >= 0,
 // swing knee q6 <= 0, opposite signs because the angles are counter-clockwise relative angles),
 // hips within +-1.6 rad, ankle and ball interior angles within their anatomical range.
 struct JointLimits {
-  Vector9 lower, upper;
+  PlannedVector lower, upper;
 };
 const JointLimits& planningJointLimits();
 
@@ -50,7 +59,7 @@ struct GaitSettings {
   double stance_toe_angle_rad = 1.92;
   double stance_ball_angle_rad = 1.92;
   double min_knee_flexion_rad = 0.1;
-  Vector9 initial_posture = Vector9::Zero();
+  PlannedVector initial_posture = PlannedVector::Zero();
   Stance first_stance = Stance::Right;
 };
 
@@ -92,7 +101,7 @@ class PlannedGait : public Gait {
   };
   // Everything one evaluation produces, as jets.
   struct Evaluation {
-    std::array<Jet, kDof> q;
+    std::array<Jet, kPlannedDof> q;
     Jet2 hip, stance_ankle, swing_ankle, swing_toe_tip;  // world frame
     Jet torso;
     Jet stance_deficit, swing_deficit;  // 1 - cos(knee flexion); negative = leg over-stretched

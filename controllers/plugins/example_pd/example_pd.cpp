@@ -1,5 +1,5 @@
 // Example controller plugin: joint-space PD control with nominal gravity compensation,
-//   tau_l = G_l(q) + Kp_l (q_d,l - q_l) + Kd_l (q_d,l' - q_l'),  l = 1..8,
+//   tau_l = G_l(q) + Kp_l (q_d,l - q_l) + Kd_l (q_d,l' - q_l'),  l = 1..n-1,
 // and tau_0 = 0 with the paper's passive toe, or, when the model says the stance toe is actuated,
 // the shared joint-0 law's torque (biped::stanceToeTorque of controllers/underactuation.hpp).
 // It is a template for writing plugins (docs/controllers.md), not a law from the paper: it
@@ -14,25 +14,29 @@
 namespace {
 
 using biped::ActuatedVector;
-using biped::kActuated;
 
 class PdGravityController : public biped::Controller {
  public:
   PdGravityController(const ActuatedVector& kp, const ActuatedVector& kd, const biped::StanceToeGains& toe)
       : kp_(kp), kd_(kd), toe_(toe) {}
 
-  void reset(const biped::NominalModel& model, bool /*first_run: no state*/) override { model_ = model; }
+  void reset(const biped::NominalModel& model, bool /*first_run: no state*/) override {
+    if (kp_.size() != model.dof() - 1 || kd_.size() != model.dof() - 1)
+      throw std::invalid_argument("controller 'pd_gravity': Kp and Kd need one gain per actuated joint (" +
+                                  std::to_string(model.dof() - 1) + " for robot '" + model.robot().name + "')");
+    model_ = model;
+  }
 
-  biped::Vector9 computeTorque(const biped::ControlInput& in) override {
+  biped::VectorN computeTorque(const biped::ControlInput& in) override {
     if (!model_) throw std::logic_error("controller 'pd_gravity': computeTorque called before reset");
-    biped::DynamicsTerms terms;
+    const int na = model_->dof() - 1;
+    biped::DynamicsTerms terms(model_->dof());
     model_->terms(in.q, in.qdot, terms);
     const biped::JointReference& r = in.reference;
-    biped::Vector9 tau;
-    tau.tail<kActuated>() = terms.G.tail<kActuated>() +
-                            kp_.cwiseProduct(r.q.tail<kActuated>() - in.q.tail<kActuated>()) +
-                            kd_.cwiseProduct(r.qdot.tail<kActuated>() - in.qdot.tail<kActuated>());
-    tau[0] = biped::stanceToeTorque(terms, model_->stanceToe(), toe_, in, tau.tail<kActuated>());
+    biped::VectorN tau(model_->dof());
+    tau.tail(na) = terms.G.tail(na) + kp_.cwiseProduct(r.q.tail(na) - in.q.tail(na)) +
+                   kd_.cwiseProduct(r.qdot.tail(na) - in.qdot.tail(na));
+    tau[0] = biped::stanceToeTorque(terms, model_->stanceToe(), toe_, in, tau.tail(na));
     return tau;
   }
 
@@ -47,8 +51,11 @@ class PdGravityController : public biped::Controller {
 };
 
 ActuatedVector actuatedList(const biped::ParameterSet& p, const std::string& name) {
-  const std::vector<double>& v = p.realList(name);  // eight entries: the spec says so
-  return Eigen::Map<const ActuatedVector>(v.data());
+  const std::vector<double>& v = p.realList(name);  // one per actuated joint, checked at reset
+  if (v.size() >= static_cast<std::size_t>(biped::kMaxDof))  // more than an ActuatedVector holds
+    throw biped::ParameterError("controller 'pd_gravity': '" + name + "' has " + std::to_string(v.size()) +
+                                " gains; a robot has at most " + std::to_string(biped::kMaxDof - 1) + " actuated joints");
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
 }  // namespace
@@ -59,9 +66,9 @@ BIPED_CONTROLLER_PLUGIN_EXPORT void biped_register_controllers(biped::Controller
   registry.add({"pd_gravity",
                 "example plugin: PD with nominal gravity compensation, tau_l = G_l + Kp e_l + Kd e_l'",
                 {biped::realListParameter("Kp", "3000,3000,3000,3000,3000,3000,3000,3000", "N m/rad",
-                                          "proportional gains, joints q1..q8", kActuated, 0.0),
+                                          "proportional gains, joints q1..q8 of the nine-link robot (one per actuated joint)", -1, 0.0),
                  biped::realListParameter("Kd", "100,100,100,100,100,100,100,100", "N m s/rad",
-                                          "derivative gains, joints q1..q8", kActuated, 0.0),
+                                          "derivative gains, joints q1..q8 (one per actuated joint)", -1, 0.0),
                  biped::realParameter("toe_kp", 10000, "1/s^2", "actuated stance toe only: kp of the joint-0 law", 0.0),
                  biped::realParameter("toe_kd", 500, "1/s", "actuated stance toe only: kd of the joint-0 law", 0.0)},
                 [](const biped::ParameterSet& p) -> std::unique_ptr<biped::Controller> {
