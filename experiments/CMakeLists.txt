@@ -15,7 +15,10 @@ target_link_libraries(biped_engine
   PRIVATE tomlplusplus::tomlplusplus)
 
 add_library(biped_experiments
-  batch/sweep.cpp
+  batch/sweep_common.cpp
+  batch/sweep_file.cpp
+  batch/sweep_results.cpp
+  batch/sweep_workers.cpp
   report/reproduction_report.cpp
   report/svg_canvas.cpp
   cli/cli_common.cpp

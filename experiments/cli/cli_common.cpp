@@ -2,11 +2,11 @@
 
 namespace biped {
 
-CLI::Option* addVector9Option(CLI::App& app, const std::string& name, std::vector<double>& target,
-                              const std::string& description) {
-  return app.add_option(name, target, description + " (9 comma-separated numbers, joints 0..8)")
+CLI::Option* addJointVectorOption(CLI::App& app, const std::string& name, std::vector<double>& target,
+                                  const std::string& description) {
+  return app.add_option(name, target, description + " (comma-separated, one number per joint 0..n-1)")
       ->delimiter(',')
-      ->expected(1, kDof)
+      ->expected(1, kMaxDof)
       ->check(CLI::Validator(
           [](std::string& value) -> std::string {
             try {
@@ -21,11 +21,12 @@ CLI::Option* addVector9Option(CLI::App& app, const std::string& name, std::vecto
           "NUMBER"));
 }
 
-Vector9 toVector9(const std::vector<double>& v) {
-  if (v.size() != static_cast<std::size_t>(kDof))
-    throw CLI::ValidationError("expected 9 values (joints 0..8), got " + std::to_string(v.size()));
-  Vector9 out;
-  for (int i = 0; i < kDof; ++i) out[i] = v[i];
+VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& option) {
+  if (v.size() != static_cast<std::size_t>(dof))
+    throw CLI::ValidationError(option + ": expected " + std::to_string(dof) + " values (joints 0.." +
+                               std::to_string(dof - 1) + " of the robot), got " + std::to_string(v.size()));
+  VectorN out(dof);
+  for (int i = 0; i < dof; ++i) out[i] = v[i];
   return out;
 }
 

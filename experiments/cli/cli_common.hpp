@@ -12,10 +12,12 @@
 
 namespace biped {
 
-// Adds an option taking nine comma-separated numbers (e.g. --q 1.92,1.92,...).
-CLI::Option* addVector9Option(CLI::App& app, const std::string& name, std::vector<double>& target,
-                              const std::string& description);
-Vector9 toVector9(const std::vector<double>& v);
+// Adds an option taking one comma-separated number per joint (e.g. --q 1.92,1.92,...).
+CLI::Option* addJointVectorOption(CLI::App& app, const std::string& name, std::vector<double>& target,
+                                  const std::string& description);
+// Throws CLI::ValidationError naming `option` unless `v` has one value per joint of a robot with
+// `dof` joints.
+VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& option);
 
 
 }  // namespace biped

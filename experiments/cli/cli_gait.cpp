@@ -63,8 +63,9 @@ void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write CSV file");
   out << "t,step,stance";
+  const int n = static_cast<int>(gait.sample(0, 0.0).q_d.size());
   for (const char* prefix : {"qd", "dqd", "ddqd"})
-    for (int j = 0; j < kDof; ++j) out << ',' << prefix << j;
+    for (int j = 0; j < n; ++j) out << ',' << prefix << j;
   out << ",hip_x,hip_y,swing_tip_x,swing_tip_y\n";
   const long samples = std::lround(gait.duration() / dt_s);
   for (long i = 0; i <= samples; ++i) {
@@ -74,8 +75,8 @@ void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
     const gaits::GaitSample g = gait.sample(k, s);
     const gaits::CartesianSample c = gait.cartesian(k, s);
     out << number(t) << ',' << g.step << ',' << toString(g.stance);
-    for (const Vector9* v : {&g.q_d, &g.qdot_d, &g.qddot_d})
-      for (int j = 0; j < kDof; ++j) out << ',' << number((*v)[j]);
+    for (const VectorN* v : {&g.q_d, &g.qdot_d, &g.qddot_d})
+      for (int j = 0; j < n; ++j) out << ',' << number((*v)[j]);
     out << ',' << number(c.hip.x()) << ',' << number(c.hip.y()) << ',' << number(c.swing_toe_tip.x()) << ','
         << number(c.swing_toe_tip.y()) << '\n';
   }

@@ -24,12 +24,12 @@ struct ModelOptions {
 
 void drawPosture(const Posture& p, const std::string& path) {
   double x_min = 0, x_max = 0, y_max = 0;
-  for (const Point2& pt : p.points) {
-    x_min = std::min(x_min, pt.x());
-    x_max = std::max(x_max, pt.x());
-    y_max = std::max(y_max, pt.y());
-  }
-  y_max = std::max(y_max, p.head.y());
+  for (int i = 0; i < p.n; ++i)
+    for (const Point2& pt : {p.joint[i], p.end[i]}) {
+      x_min = std::min(x_min, pt.x());
+      x_max = std::max(x_max, pt.x());
+      y_max = std::max(y_max, pt.y());
+    }
   SvgCanvas canvas(x_min - 0.35, x_max + 0.35, -0.08, y_max + 0.08, 400.0);
   canvas.ground();
   canvas.stickFigure(p, Point2::Zero(), 1.0, true, true);
@@ -41,11 +41,11 @@ void runModel(const ModelOptions& o) {
   if (!o.mass_policy.empty()) robot.mass_policy = massPolicyFromString(o.mass_policy);
   if (o.mass_floor > 0) robot.mass_floor_kg = o.mass_floor;
   const Stance stance = stanceFromString(o.stance);
-  const Vector9 q = toVector9(o.q);
-  const Vector9 qdot = o.qdot.empty() ? Vector9::Zero() : toVector9(o.qdot);
+  const VectorN q = toJointVector(o.q, robot.dof(), "--q");
+  const VectorN qdot = o.qdot.empty() ? VectorN::Zero(robot.dof()) : toJointVector(o.qdot, robot.dof(), "--qdot");
   const BipedDynamics dyn(robot, stance, {o.alpha, o.beta});
 
-  DynamicsTerms nom, act;
+  DynamicsTerms nom(robot.dof()), act(robot.dof());
   dyn.nominal(q, qdot, nom);
   const ActualMasses masses = dyn.actualMasses(o.t);  // throws per the mass policy
   dyn.actual(o.t, q, qdot, act);
@@ -56,10 +56,22 @@ void runModel(const ModelOptions& o) {
   j["qdot"] = toJson(qdot);
   j["t"] = o.t;
   j["stance"] = toString(stance);
+  // points: the joints 0..n-1 and the swing contact; com: the tree links' centres of mass.
   j["points"] = nlohmann::ordered_json::array();
-  for (const Point2& pt : p.points) j["points"].push_back(toJson(pt));
+  for (int i = 0; i < p.n; ++i) j["points"].push_back(toJson(p.joint[i]));
+  j["points"].push_back(toJson(p.swing_contact));
   j["com"] = nlohmann::ordered_json::array();
-  for (const Point2& c : p.com) j["com"].push_back(toJson(c));
+  for (int i = 0; i < p.n; ++i) j["com"].push_back(toJson(p.com[i]));
+  // Per link of the tree (position i), world coordinates with the pivot at the origin.
+  j["links"] = nlohmann::ordered_json::array();
+  for (int i = 0; i < p.n; ++i)
+    j["links"].push_back({{"name", robot.links[dyn.chain().physical_link[i]].name},
+                          {"proximal", toJson(p.joint[i])},
+                          {"distal", toJson(p.end[i])},
+                          {"com", toJson(p.com[i])}});
+  j["swing_contact"] = toJson(p.swing_contact);
+  j["joint_names"] = nlohmann::ordered_json::array();
+  for (const JointData& joint : robot.joints) j["joint_names"].push_back(joint.name);
   j["M"] = toJson(nom.M);
   j["C"] = toJson(nom.C);
   j["G"] = toJson(nom.G);
@@ -79,9 +91,10 @@ void runModel(const ModelOptions& o) {
   j["mass_policy"] = toString(robot.mass_policy);
   j["mass_floor"] = robot.mass_floor_kg;
   j["clamped_links"] = nlohmann::ordered_json::array();
-  for (int pos = 0; pos < kLinks; ++pos)
-    if (masses.clamped_mask & (1u << pos)) j["clamped_links"].push_back(kLinkNames[dyn.chain().physical_link[pos]]);
-  j["masses_order"] = "chain positions 1..9 from the stance toe tip";
+  for (int pos = 0; pos < robot.dof(); ++pos)
+    if (masses.clamped_mask & (1u << pos))
+      j["clamped_links"].push_back(robot.links[dyn.chain().physical_link[pos]].name);
+  j["masses_order"] = "tree positions 1.." + std::to_string(robot.dof()) + " from the stance contact";
   std::cout << j.dump(1) << "\n";
   if (!o.svg.empty()) drawPosture(p, o.svg);
 }
@@ -92,8 +105,8 @@ void addModelCommand(CLI::App& app) {
   auto o = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
       "model", "Print the robot's kinematics and nominal and actual dynamics at one state as JSON");
-  addVector9Option(*cmd, "--q", o->q, "joint angles q0..q8 in rad (paper's relative angles)")->required();
-  addVector9Option(*cmd, "--qdot", o->qdot, "joint velocities in rad/s (default all zero)");
+  addJointVectorOption(*cmd, "--q", o->q, "joint angles q0..q(n-1) in rad (the robot file's coordinates)")->required();
+  addJointVectorOption(*cmd, "--qdot", o->qdot, "joint velocities in rad/s (default all zero)");
   cmd->add_option("--t", o->t, "time in s at which the actual masses and disturbance are evaluated")
       ->capture_default_str();
   cmd->add_option("--stance", o->stance, "stance leg")->check(CLI::IsMember({"right", "left"}))->capture_default_str();

@@ -123,7 +123,7 @@ std::string reproduceCommand(const ReproduceOptions& o) {
 }  // namespace
 
 void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
-  const ControllerRegistry registry = controllersWithPlugins(o.scenario.plugins);
+  const ControllerRegistry registry = controllersWithPlugins(loadScenarioRobot(scenarioFromOptions(o.scenario)), o.scenario.plugins);
   checkOptions(o, registry);
   checkPython(o.python);
   const std::string script = std::string(BIPED_SOURCE_DIR) + "/experiments/report/plot_reproduction.py";

@@ -18,9 +18,10 @@ struct SimulateOptions {
 
 void runSimulate(const SimulateOptions& o) {
   const Scenario scenario = scenarioFromOptions(o.scenario);
-  const ControllerRegistry controllers = controllersWithPlugins(o.scenario.plugins);
+  const RobotDescription robot = loadScenarioRobot(scenario);
+  const ControllerRegistry controllers = controllersWithPlugins(robot, o.scenario.plugins);
   gaits::GaitRegistry gait_registry("gait");
-  gaits::registerBuiltinGaits(gait_registry, loadScenarioRobot(scenario));
+  gaits::registerBuiltinGaits(gait_registry, robot);
   const ScenarioRun run = runScenario(scenario, controllers, gait_registry);
   writeRunOutputs(run, o.out);
   const SimulationResult& r = run.result;
@@ -33,9 +34,9 @@ void runSimulate(const SimulateOptions& o) {
 
 }  // namespace
 
-ControllerRegistry controllersWithPlugins(const std::vector<std::string>& plugins) {
+ControllerRegistry controllersWithPlugins(const RobotDescription& robot, const std::vector<std::string>& plugins) {
   ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+  registerBuiltinControllers(registry, robot);
   for (const auto& p : plugins) loadControllerPlugin(p, registry);
   return registry;
 }
@@ -47,6 +48,8 @@ void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
                  "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
                  "(controller.K1=..., gait.steps=6); repeatable");
   cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
+  cmd.add_option("--robot", o.robot, "robot file (TOML), the scenario key robot; default: the scenario's")
+      ->check(CLI::ExistingFile);
   cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
 }
 
@@ -54,6 +57,7 @@ std::string scenarioFilePath(const ScenarioOptions& o) { return o.config.empty()
 
 Scenario scenarioFromOptions(const ScenarioOptions& o) {
   Scenario scenario = loadScenario(scenarioFilePath(o));
+  if (!o.robot.empty()) applyScenarioSetting(scenario, "robot", o.robot);
   if (!o.controller.empty()) applyScenarioSetting(scenario, "controller", o.controller);
   if (!o.gait.empty()) applyScenarioSetting(scenario, "gait", o.gait);
   for (const auto& s : o.sets) {
@@ -76,12 +80,20 @@ void addSimulateCommand(CLI::App& app) {
 
 void addListCommand(CLI::App& app) {
   auto plugins = std::make_shared<std::vector<std::string>>();
+  auto robot_path = std::make_shared<std::string>(defaultRobotPath());
   CLI::App* cmd = app.add_subcommand("list", "List every controller and gait with its parameters and defaults");
   cmd->add_option("--plugin", *plugins, "also list the controllers of this plugin; repeatable")->check(CLI::ExistingFile);
-  cmd->callback([plugins] {
-    const ControllerRegistry controllers = controllersWithPlugins(*plugins);
+  cmd->add_option("--robot", *robot_path, "the robot whose gains are the controllers' defaults")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  cmd->callback([plugins, robot_path] {
+    const RobotDescription robot = loadRobotDescription(*robot_path);
+    const ControllerRegistry controllers = controllersWithPlugins(robot, *plugins);
     gaits::GaitRegistry gait_registry("gait");
-    gaits::registerBuiltinGaits(gait_registry);
+    gaits::registerBuiltinGaits(gait_registry, robot);
+    std::cout << "Robot " << robot.name << " (" << robot.source << "), joints:";
+    for (const JointData& joint : robot.joints) std::cout << " " << joint.name;
+    std::cout << "\n\n";
     std::cout << "Controllers (--controller NAME, parameters as --set controller.KEY=VALUE):\n";
     for (const auto& e : controllers.entries())
       std::cout << "\n  " << e.name << ": " << e.summary << "\n" << describeParameters(e.parameters, "    ");

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "controllers/controller_registry.hpp"
+#include "biped/model/robot_description.hpp"
 #include "experiments/engine/scenario.hpp"
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@ namespace biped {
 // --config, --set, --plugin, --seed; `controller` and `gait` are set by commands that offer them.
 struct ScenarioOptions {
   std::string config;  // empty: experiments/scenarios/paper.toml
+  std::string robot;  // empty: the scenario's
   std::string controller, gait;
   std::vector<std::string> sets, plugins;
   long seed = -1;  // < 0: the scenario's
@@ -23,9 +25,9 @@ struct ScenarioOptions {
 
 void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o);
 std::string scenarioFilePath(const ScenarioOptions& o);
-// The file, then controller and gait, then every --set in order, then --seed.
+// The file, then robot, controller and gait, then every --set in order, then --seed.
 Scenario scenarioFromOptions(const ScenarioOptions& o);
-ControllerRegistry controllersWithPlugins(const std::vector<std::string>& plugins);
+ControllerRegistry controllersWithPlugins(const RobotDescription& robot, const std::vector<std::string>& plugins);
 
 void addSimulateCommand(CLI::App& app);
 void addListCommand(CLI::App& app);

@@ -35,9 +35,10 @@ struct PlotOptions {
   bool linear_y = false, log_x = false;
 };
 
-ControllerRegistry builtinControllers() {
+// The built-in controllers for the robot of the sweep's base scenario (gains are per robot).
+ControllerRegistry builtinControllers(const std::string& sweep_file) {
   ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+  registerBuiltinControllers(registry, loadScenarioRobot(loadSweepBase(sweep_file)));
   return registry;
 }
 
@@ -49,7 +50,7 @@ void runSweepCommand(const SweepCommandOptions& o) {
   options.jobs = o.jobs;
   if (!o.shard.empty()) options.shard = parseShard(o.shard);
   options.progress = !o.quiet && ::isatty(STDERR_FILENO);
-  const ControllerRegistry controllers = builtinControllers();
+  const ControllerRegistry controllers = builtinControllers(o.file);
   const Sweep sweep = loadSweep(o.file, controllers);
   if (o.check) {
     std::cout << o.file << ": valid, " << sweep.runs.size() << " runs, fingerprint " << sweep.fingerprint << "\n";

@@ -35,11 +35,14 @@ std::string at(double t) {
 
 // Running sums for the summary metrics, so sweeps need not keep the samples.
 struct MetricsAccumulator {
-  Vector9 sum_sq_error = Vector9::Zero(), max_error = Vector9::Zero(), peak_torque = Vector9::Zero();
-  Vector9 sum_sq_gamma = Vector9::Zero(), sum_sq_gamma_error = Vector9::Zero();
+  explicit MetricsAccumulator(int dof)
+      : sum_sq_error(VectorN::Zero(dof)), max_error(VectorN::Zero(dof)), peak_torque(VectorN::Zero(dof)),
+        sum_sq_gamma(VectorN::Zero(dof)), sum_sq_gamma_error(VectorN::Zero(dof)) {}
+  VectorN sum_sq_error, max_error, peak_torque;
+  VectorN sum_sq_gamma, sum_sq_gamma_error;
   long n = 0;
 
-  void add(const Vector9& error, const Vector9& tau, const Vector9& gamma, const Vector9& gamma_hat) {
+  void add(const VectorN& error, const VectorN& tau, const VectorN& gamma, const VectorN& gamma_hat) {
     sum_sq_error += error.cwiseAbs2();
     max_error = max_error.cwiseMax(error.cwiseAbs());
     peak_torque = peak_torque.cwiseMax(tau.cwiseAbs());
@@ -50,7 +53,10 @@ struct MetricsAccumulator {
 
   JointMetrics result() const {
     JointMetrics m;
-    if (n == 0) return m;
+    if (n == 0) {
+      m.rms_error = m.max_error = m.peak_torque = m.rms_gamma = m.rms_gamma_error = VectorN::Zero(sum_sq_error.size());
+      return m;
+    }
     m.rms_error = (sum_sq_error / n).cwiseSqrt();
     m.max_error = max_error;
     m.peak_torque = peak_torque;
@@ -66,6 +72,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
                                     Controller& controller, const SimulationSettings& settings) {
   const auto wall_start = std::chrono::steady_clock::now();
   SimulationResult result;
+  for (const LinkData& link : robot.links) result.link_names.push_back(link.name);
   const bool walk = settings.mode == SimulationSettings::Mode::Walk;
   const double h = settings.sample_period_s;
   const double end_time = settings.duration_s > 0 ? settings.duration_s
@@ -88,18 +95,20 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   result.diagnostic_names = controller.diagnosticNames();
   std::vector<double> diagnostics(result.diagnostic_names.size(), 0.0);
   // Where the observer's estimates are among the diagnostics, for RMS(Gamma - Gamma_hat).
-  std::array<int, kDof> gamma_hat_index;
+  const int n = robot.dof();
+  std::array<int, kMaxDof> gamma_hat_index;
   gamma_hat_index.fill(-1);
   for (std::size_t i = 0; i < result.diagnostic_names.size(); ++i)
-    for (int j = 1; j < kDof; ++j)
+    for (int j = 1; j < n; ++j)
       if (result.diagnostic_names[i] == "Gamma_hat" + std::to_string(j)) gamma_hat_index[j] = static_cast<int>(i);
 
-  MetricsAccumulator metrics;
+  MetricsAccumulator metrics(n);
+  const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
   // One allocation up front rather than a growing vector copied and paged in during the run.
   if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
   ControlInput in;
   UncertaintyTerms uncertainty;
-  Vector9 qdd_actual;
+  VectorN qdd_actual;
   long k = 0;
   double t = 0.0;
   try {
@@ -122,10 +131,10 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
 
       const Posture posture = dyn.posture(in.q);
       const ChainModel& chain = dyn.chain();
-      const Point2 tip = posture.points[kSwingToeTip];
+      const Point2 tip = posture.swing_contact;
       const double phase = (t - step_start) / gait.stepDuration(step);
       if (walk && phase > 0.5 && tip.y() <= 0.0) {
-        const Point2 tip_velocity = pointJacobian(chain.point_coeff.row(kSwingToeTip), in.q) * in.qdot;
+        const Point2 tip_velocity = pointJacobian(chain, chain.swing_contact, in.q) * in.qdot;
         if (tip_velocity.y() < 0.0) {
           TouchdownRecord td;
           td.step = step;
@@ -139,8 +148,8 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           result.touchdowns.push_back(td);
           ++result.steps_completed;
           if (step + 1 == gait.stepCount()) break;  // the walk is over
-          Vector9 q_new, qdot_new;
-          exchangeStance(in.q, impact.qdot_plus, q_new, qdot_new);
+          VectorN q_new, qdot_new;
+          exchangeStance(chain, in.q, impact.qdot_plus, q_new, qdot_new);
           // The new pivot is on the ground: the toe tip's height at detection (under one
           // sample's travel) is dropped.
           pivot_world = Point2(td.x_world, 0.0);
@@ -156,15 +165,17 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
         result.status = "no-touchdown";
         std::ostringstream os;
         os << "step " << step << " did not touch down within touchdown_grace " << settings.touchdown_grace_s
-           << " s of its planned end (swing toe tip " << tip.y() << " m above ground)" << at(t);
+           << " s of its planned end (" << swing_point << " " << tip.y() << " m above ground)" << at(t);
         result.error = os.str();
         break;
       }
-      for (int j = 1; j < kPoints; ++j) {
-        if (posture.points[j].y() < -settings.fall_tolerance_m) {
+      // Every joint but the pivot, then the swing contact point.
+      for (int j = 1; j <= n; ++j) {
+        const Point2& point = j < n ? posture.joint[j] : posture.swing_contact;
+        if (point.y() < -settings.fall_tolerance_m) {
           result.fell = true;
           result.fall_time = t;
-          result.fall_point = j == kSwingToeTip ? "swing toe tip" : "joint " + std::to_string(j);
+          result.fall_point = j == n ? swing_point : "joint " + std::to_string(j);
           break;
         }
       }
@@ -178,7 +189,10 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       in.reference.q = ref.q_d;
       in.reference.qdot = ref.qdot_d;
       in.reference.qddot = ref.qddot_d;
-      const Vector9 tau = controller.computeTorque(in);
+      const VectorN tau = controller.computeTorque(in);
+      if (tau.size() != n)
+        throw RunStopped("the controller returned " + std::to_string(tau.size()) + " torques for " + std::to_string(n) +
+                         " joints" + at(t));
       controller.diagnostics(diagnostics);
       // The actual acceleration at the sample with tau held: the first stage of the advance
       // below, computed once.
@@ -187,14 +201,14 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       // Only the clamp policy can clamp; the other policies would have thrown in startAcceleration().
       if (robot.mass_policy == MassPolicy::Clamp) {
         const ActualMasses masses = dyn.actualMasses(t);
-        for (int p = 0; p < kLinks; ++p)
+        for (int p = 0; p < n; ++p)
           if (masses.clamped_mask & (1u << p)) result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
       }
 
-      Vector9 gamma_hat = Vector9::Zero();
-      for (int j = 1; j < kDof; ++j)
+      VectorN gamma_hat = VectorN::Zero(n);
+      for (int j = 1; j < n; ++j)
         if (gamma_hat_index[j] >= 0) gamma_hat[j] = diagnostics[gamma_hat_index[j]];
-      Vector9 gamma = uncertainty.Gamma;
+      VectorN gamma = uncertainty.Gamma;
       gamma[0] = 0.0;  // joint 0 has no observer
       metrics.add(in.q - ref.q_d, tau, gamma, gamma_hat);
       ++result.samples;

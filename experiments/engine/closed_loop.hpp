@@ -47,7 +47,7 @@ struct SampleRecord {
   double t = 0.0;
   int step = 0;
   Stance stance = Stance::Right;
-  Vector9 q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
+  VectorN q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
   std::vector<double> diagnostics;           // the controller's, named by diagnostic_names
   Point2 pivot_world = Point2::Zero();
 };
@@ -62,11 +62,11 @@ struct TouchdownRecord {
 };
 
 struct JointMetrics {
-  Vector9 rms_error = Vector9::Zero();   // rad (entry 0: stance-toe angle, actual - planned)
-  Vector9 max_error = Vector9::Zero();   // rad
-  Vector9 peak_torque = Vector9::Zero(); // N m
-  Vector9 rms_gamma_error = Vector9::Zero();  // RMS(Gamma - Gamma_hat) (IABC; else RMS Gamma)
-  Vector9 rms_gamma = Vector9::Zero();
+  VectorN rms_error;        // rad (entry 0: stance-contact angle, actual - planned)
+  VectorN max_error;        // rad
+  VectorN peak_torque;      // N m
+  VectorN rms_gamma_error;  // RMS(Gamma - Gamma_hat) (IABC; else RMS Gamma)
+  VectorN rms_gamma;
 };
 
 struct SimulationResult {
@@ -80,6 +80,7 @@ struct SimulationResult {
   int steps_completed = 0;
   std::vector<TouchdownRecord> touchdowns;
   std::uint16_t clamped_links_mask = 0;  // physical links that were ever clamped
+  std::vector<std::string> link_names;   // the robot's links, by physical index (for the mask)
   JointMetrics metrics;
   double wall_time_s = 0.0;
   std::vector<std::string> diagnostic_names;

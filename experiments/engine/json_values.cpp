@@ -2,15 +2,15 @@
 
 namespace biped {
 
-nlohmann::ordered_json toJson(const Vector9& v) {
+nlohmann::ordered_json toJson(const VectorN& v) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
-  for (int i = 0; i < kDof; ++i) j.push_back(v[i]);
+  for (int i = 0; i < v.size(); ++i) j.push_back(v[i]);
   return j;
 }
 
-nlohmann::ordered_json toJson(const Matrix9& m) {
+nlohmann::ordered_json toJson(const MatrixN& m) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
-  for (int i = 0; i < kDof; ++i) j.push_back(toJson(Vector9(m.row(i).transpose())));
+  for (int i = 0; i < m.rows(); ++i) j.push_back(toJson(VectorN(m.row(i).transpose())));
   return j;
 }
 

@@ -7,8 +7,8 @@
 
 namespace biped {
 
-nlohmann::ordered_json toJson(const Vector9& v);
-nlohmann::ordered_json toJson(const Matrix9& m);  // list of rows
+nlohmann::ordered_json toJson(const VectorN& v);
+nlohmann::ordered_json toJson(const MatrixN& m);  // list of rows
 nlohmann::ordered_json toJson(const Point2& p);
 
 }  // namespace biped

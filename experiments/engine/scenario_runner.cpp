@@ -63,9 +63,9 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
   j["end_time"] = r.end_time;
   j["samples"] = r.samples;
   j["steps_completed"] = r.steps_completed;
-  auto actuated = [](const Vector9& v) {
+  auto actuated = [](const VectorN& v) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
-    for (int i = 1; i < kDof; ++i) a.push_back(v[i]);
+    for (int i = 1; i < v.size(); ++i) a.push_back(v[i]);
     return a;
   };
   j["rms_error"] = actuated(r.metrics.rms_error);
@@ -100,8 +100,8 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
                                {"planned_x", td.planned_x},
                                {"impulse", toJson(td.impulse_Ns)}});
   j["clamped_links"] = nlohmann::ordered_json::array();
-  for (int i = 0; i < kLinks; ++i)
-    if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(kLinkNames[i]);
+  for (std::size_t i = 0; i < r.link_names.size(); ++i)
+    if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(r.link_names[i]);
   j["wall_time"] = r.wall_time_s;
   j["real_time_factor"] = r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0;
   return j;
@@ -120,10 +120,11 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
       if (r.diagnostic_names[i] == name) return static_cast<int>(i);
     return -1;
   };
-  std::array<int, kDof> gamma_hat{}, w_norm{};
+  const int n = static_cast<int>(r.metrics.rms_error.size());
+  std::array<int, kMaxDof> gamma_hat{}, w_norm{};
   const int toe_moment = find("toe_moment_required");
   csv << "time,stance,step,pivot_x";
-  for (int j = 0; j < kDof; ++j) {
+  for (int j = 0; j < n; ++j) {
     gamma_hat[j] = find("Gamma_hat" + std::to_string(j));
     w_norm[j] = find("W_norm" + std::to_string(j));
     for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
@@ -133,7 +134,7 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   csv.precision(10);
   for (const SampleRecord& s : r.records) {
     csv << s.t << "," << toString(s.stance) << "," << s.step << "," << s.pivot_world.x();
-    for (int j = 0; j < kDof; ++j) {
+    for (int j = 0; j < n; ++j) {
       csv << "," << s.q[j] << "," << s.q_d[j] << "," << s.q[j] - s.q_d[j] << "," << s.qdot[j] << "," << s.tau[j] << ","
           << s.gamma[j] << "," << (gamma_hat[j] >= 0 ? s.diagnostics[gamma_hat[j]] : 0.0) << ","
           << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);

@@ -54,6 +54,9 @@ std::string text(const Json& v) { return v.is_string() ? tidy(v.get<std::string>
 
 double at(const Json& summary, const char* key, int joint) { return summary.at(key).at(joint - 1).get<double>(); }
 
+// The robot's joint count n, from a summary's per-actuated-joint lists.
+int jointCount(const Json& summary) { return static_cast<int>(summary.at("rms_error").size()) + 1; }
+
 struct Extremum {
   double value = -std::numeric_limits<double>::infinity();
   int joint = 0;
@@ -61,14 +64,14 @@ struct Extremum {
 
 Extremum worst(const Json& summary, const char* key) {
   Extremum e;
-  for (int j = 1; j < kDof; ++j)
+  for (int j = 1; j < jointCount(summary); ++j)
     if (at(summary, key, j) > e.value) e = {at(summary, key, j), j};
   return e;
 }
 
 Extremum peakTorque(const Json& summary) {
   Extremum e;
-  for (int j = 1; j < kDof; ++j) {
+  for (int j = 1; j < jointCount(summary); ++j) {
     const double v = summary.at("peak_abs_torque").at(j).get<double>();
     if (v > e.value) e = {v, j};
   }
@@ -93,7 +96,13 @@ std::string scenarioValue(const std::vector<ReproducedRun>& runs, const std::str
   return out;
 }
 
-std::string list(const std::array<double, kDof>& v) {
+std::vector<double> jointValues(const RobotDescription& robot, double JointData::*value) {
+  std::vector<double> out;
+  for (const JointData& joint : robot.joints) out.push_back(joint.*value);
+  return out;
+}
+
+std::string list(const std::vector<double>& v) {
   std::string out;
   for (double x : v) out += (out.empty() ? "" : ", ") + num(x);
   return "[" + out + "]";
@@ -107,7 +116,7 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
         "RMS(Gamma - Gamma_hat)/RMS(Gamma) |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs)
-    for (int j = 1; j < kDof; ++j)
+    for (int j = 1; j < jointCount(r.summary); ++j)
       md << "| " << r.controller << " | q" << j << " | " << sci(at(r.summary, "rms_error", j)) << " | "
          << sci(at(r.summary, "max_abs_error", j)) << " | " << sci(r.summary.at("peak_abs_torque").at(j).get<double>())
          << " | " << sci(at(r.summary, "rms_gamma", j)) << " | " << (!r.has_network ? "-" : std::isfinite(gammaRatio(r.summary, j)) ? sci(gammaRatio(r.summary, j)) : "n/a (Gamma = 0)")
@@ -192,7 +201,7 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
       else
         md << "differs from " << runs[b].controller << "'s by " << num(100 * (ratio - 1)) << "%";
       Extremum lo{std::numeric_limits<double>::infinity(), 1}, hi;
-      for (int j = 1; j < kDof; ++j) {
+      for (int j = 1; j < jointCount(sa); ++j) {
         const double q = at(sa, "rms_error", j) / at(sb, "rms_error", j);
         if (q < lo.value) lo = {q, j};
         if (q > hi.value) hi = {q, j};
@@ -204,7 +213,7 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
     if (!r.has_network) continue;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     int defined = 0;
-    for (int j = 1; j < kDof; ++j) {
+    for (int j = 1; j < jointCount(r.summary); ++j) {
       const double q = gammaRatio(r.summary, j);
       if (!std::isfinite(q)) continue;  // no uncertainty on that joint: nothing to estimate
       lo = std::min(lo, q), hi = std::max(hi, q), ++defined;
@@ -250,12 +259,15 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
      << "- Controller sample period " << scenarioValue(runs, "sample_period", "s")
      << " (zero-order hold); integrator " << scenarioValue(runs, "integrator") << ", relative accuracy "
      << scenarioValue(runs, "integrator_accuracy") << ".\n"
-     << "- Joint friction (robot file `" << sourceRelativePath(c.robot.source) << "`): viscous nominal " << list(c.robot.friction_nominal.viscous_Nms)
-     << " N m s/rad, actual " << list(c.robot.friction_actual.viscous_Nms) << "; Coulomb nominal "
-     << list(c.robot.friction_nominal.coulomb_Nm) << " N m, actual " << list(c.robot.friction_actual.coulomb_Nm)
-     << ", smoothed over " << num(c.robot.coulomb_velocity_radps) << " rad/s.\n"
-     << "- Disturbance tau_d on joints 0..8 (N m, times beta):";
-  for (const auto& e : c.robot.disturbance_Nm) md << " `" << (e.isConstant() ? num(e(0.0)) : e.text()) << "`";
+     << "- Joint friction (robot file `" << sourceRelativePath(c.robot.source) << "`): viscous nominal "
+     << list(jointValues(c.robot, &JointData::viscous_nominal_Nms)) << " N m s/rad, actual "
+     << list(jointValues(c.robot, &JointData::viscous_actual_Nms)) << "; Coulomb nominal "
+     << list(jointValues(c.robot, &JointData::coulomb_nominal_Nm)) << " N m, actual "
+     << list(jointValues(c.robot, &JointData::coulomb_actual_Nm)) << ", smoothed over "
+     << num(c.robot.coulomb_velocity_radps) << " rad/s.\n"
+     << "- Disturbance tau_d on joints 0.." << c.robot.dof() - 1 << " (N m, times beta):";
+  for (const JointData& joint : c.robot.joints)
+    md << " `" << (joint.disturbance_Nm.isConstant() ? num(joint.disturbance_Nm(0.0)) : joint.disturbance_Nm.text()) << "`";
   md << ".\n- Seed (SRWNN initial weights) " << scenarioValue(runs, "seed") << ".\n";
   std::set<std::string> gaits;
   for (const auto& r : runs) gaits.insert(configuration(r).at("gait").dump());
@@ -307,7 +319,7 @@ ReproducedRun reproducedRun(const std::string& controller, const nlohmann::order
     r.q0_end = result.records.back().q[0];
     double peak = -1.0;
     for (const SampleRecord& s : result.records) {
-      const double m = s.tau.tail<kDof - 1>().cwiseAbs().maxCoeff();
+      const double m = s.tau.tail(s.tau.size() - 1).cwiseAbs().maxCoeff();
       if (m > peak) peak = m, r.peak_torque_time = s.t;
     }
   }
@@ -362,18 +374,20 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
   if (result.records.empty()) throw std::invalid_argument("walk picture " + path + ": the run has no samples");
   const ChainModel right = buildChainModel(robot, Stance::Right);
   const ChainModel left = buildChainModel(robot, Stance::Left);
-  auto posture = [&](const SampleRecord& s, const Vector9& q) { return forwardKinematics(s.stance == Stance::Right ? right : left, q); };
+  auto posture = [&](const SampleRecord& s, const VectorN& q) { return forwardKinematics(s.stance == Stance::Right ? right : left, q); };
+  // The hip: the proximal joint of the first unpaired link (the torso).
+  int hip = 0;
+  while (hip + 1 < right.n && right.part[hip] != 't') ++hip;
   // The window holds every point of every sample, planned and actual.
   double x_min = 0, x_max = 0, y_max = 0;
   for (const SampleRecord& s : result.records)
-    for (const Vector9* q : {&s.q, &s.q_d}) {
+    for (const VectorN* q : {&s.q, &s.q_d}) {
       const Posture p = posture(s, *q);
-      for (const Point2& pt : p.points) {
-        const Point2 w = pt + s.pivot_world;
-        x_min = std::min(x_min, w.x()), x_max = std::max(x_max, w.x()), y_max = std::max(y_max, w.y());
-      }
-      const Point2 head = p.head + s.pivot_world;
-      x_min = std::min(x_min, head.x()), x_max = std::max(x_max, head.x()), y_max = std::max(y_max, head.y());
+      for (int l = 0; l < p.n; ++l)
+        for (const Point2& pt : {p.joint[l], p.end[l]}) {
+          const Point2 w = pt + s.pivot_world;
+          x_min = std::min(x_min, w.x()), x_max = std::max(x_max, w.x()), y_max = std::max(y_max, w.y());
+        }
     }
   SvgCanvas canvas(x_min - 0.25, std::max(x_max + 0.25, x_min + 1.5), -0.08, y_max + 0.15, 300.0);
   canvas.ground(0.0);
@@ -382,11 +396,11 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
   for (std::size_t i = stride; i < result.records.size(); i += stride) {
     const SampleRecord &a = result.records[i - stride], &b = result.records[i];
     const Posture pa = posture(a, a.q_d), pb = posture(b, b.q_d), qa = posture(a, a.q), qb = posture(b, b.q);
-    canvas.line(pa.points[4] + a.pivot_world, pb.points[4] + b.pivot_world, "#aaaaaa", 1.5);
-    canvas.line(qa.points[4] + a.pivot_world, qb.points[4] + b.pivot_world, "#000000", 1.0);
+    canvas.line(pa.joint[hip] + a.pivot_world, pb.joint[hip] + b.pivot_world, "#aaaaaa", 1.5);
+    canvas.line(qa.joint[hip] + a.pivot_world, qb.joint[hip] + b.pivot_world, "#000000", 1.0);
     if (a.stance != b.stance) continue;  // the swing toe becomes the stance toe at an exchange
-    canvas.line(pa.points[kSwingToeTip] + a.pivot_world, pb.points[kSwingToeTip] + b.pivot_world, "#aaaaaa", 1.5);
-    canvas.line(qa.points[kSwingToeTip] + a.pivot_world, qb.points[kSwingToeTip] + b.pivot_world, "#c00000", 1.0);
+    canvas.line(pa.swing_contact + a.pivot_world, pb.swing_contact + b.pivot_world, "#aaaaaa", 1.5);
+    canvas.line(qa.swing_contact + a.pivot_world, qb.swing_contact + b.pivot_world, "#c00000", 1.0);
   }
   // Each physical leg keeps its colour across stance exchanges: right dark blue, left orange.
   const auto swapped = [](const SampleRecord& s) { return s.stance == Stance::Left; };

@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <stdexcept>
+#include <vector>
 
 namespace biped {
 
@@ -45,14 +46,14 @@ void SvgCanvas::ground(double y) {
 
 void SvgCanvas::stickFigure(const Posture& p, Point2 offset, double opacity, bool show_com, bool label_joints,
                             bool swap_leg_colours) {
-  const auto at = [&](int j) { return Point2(p.points[j] + offset); };
   const char* stance = swap_leg_colours ? kSwing : kStance;
   const char* swing = swap_leg_colours ? kStance : kSwing;
-  for (int j = 0; j < 4; ++j) line(at(j), at(j + 1), stance, 4, opacity);
-  line(at(4), p.head + offset, kTorso, 6, opacity);
-  // Thinner than the stance leg so that coinciding legs (the upright posture) both show.
-  for (int j = 5; j < kPoints - 1; ++j) line(at(j), at(j + 1), swing, 2, opacity);
-  for (int j = 0; j < kPoints; ++j) circle(at(j), 3, "white", j < 5 ? stance : swing);
+  const auto colour = [&](int i) { return p.part[i] == 's' ? stance : p.part[i] == 'w' ? swing : kTorso; };
+  // Thinner swing links than stance links so that coinciding legs (an upright posture) both show.
+  for (int i = 0; i < p.n; ++i)
+    line(p.joint[i] + offset, p.end[i] + offset, colour(i), p.part[i] == 's' ? 4 : p.part[i] == 'w' ? 2 : 6, opacity);
+  for (int i = 0; i < p.n; ++i) circle(p.joint[i] + offset, 3, "white", colour(i));
+  circle(p.swing_contact + offset, 3, "white", swing);
   if (show_com) {
     for (const Point2& c : p.com) {
       const Point2 w = c + offset;
@@ -62,12 +63,20 @@ void SvgCanvas::stickFigure(const Posture& p, Point2 offset, double opacity, boo
     }
   }
   if (label_joints) {
-    for (int j = 0; j < kPoints; ++j) {
-      if (j == 5) continue;  // same point as joint 4
-      const std::string name = j == 4 ? "4,5" : j == kSwingToeTip ? "tip" : std::to_string(j);
-      const double side = j < 5 ? -0.06 : 0.02;
-      text(at(j) + Point2(side, 0.01), name, 11);
+    // Joints at one point (the hip) share a label: "4,5".
+    std::vector<bool> done(p.n, false);
+    for (int j = 0; j < p.n; ++j) {
+      if (done[j]) continue;
+      std::string name = std::to_string(j);
+      for (int k = j + 1; k < p.n; ++k)
+        if ((p.joint[k] - p.joint[j]).norm() < 1e-9) {
+          name += "," + std::to_string(k);
+          done[k] = true;
+        }
+      const double side = p.part[j] == 's' ? -0.06 : 0.02;
+      text(p.joint[j] + offset + Point2(side, 0.01), name, 11);
     }
+    text(p.swing_contact + offset + Point2(0.02, 0.01), "c", 11);
   }
 }
 

@@ -1,46 +1,32 @@
-// Sweep files, their expansion and validation, the crash-safe results file, the worker pool and
-// the merge of shards (sweep.hpp).
-//
-// Workers are threads: each run builds its own robot, gait, controller and Simbody system, and
-// the only process-wide state they touch is read-only (the controller registry, muParser's
-// locale); the determinism test checks 1 and 2 workers give bit-identical metrics.
-#include "experiments/batch/sweep.hpp"
+// Sweep files: reading, expanding and validating them, run ids and the fingerprint, shards
+// (sweep_file.hpp).
+#include "experiments/batch/sweep_file.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
-#include "gaits/builtin_gaits.hpp"
+#include "experiments/engine/scenario_runner.hpp"
 
 #include <toml++/toml.h>
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <csignal>
+#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <map>
-#include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
-#include <thread>
 
 namespace biped {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
+using sweep_detail::gaitRegistryFor;
 
 namespace {
 
-constexpr int kFormatVersion = 1;
 constexpr std::size_t kMaxRuns = 1000000;
 
 std::string fnv1a64Hex(const std::string& text, int hex_digits) {
@@ -219,12 +205,6 @@ AxisPoints readAxis(const toml::table& t, const std::string& where, const Scenar
   return a;
 }
 
-gaits::GaitRegistry gaitRegistryFor(const Scenario& s) {
-  gaits::GaitRegistry registry("gait");
-  gaits::registerBuiltinGaits(registry, loadScenarioRobot(s));
-  return registry;
-}
-
 std::string resolvePath(const std::string& path, const std::string& relative_to_file) {
   const fs::path p(path);
   if (p.is_absolute()) return path;
@@ -236,16 +216,23 @@ std::string resolvePath(const std::string& path, const std::string& relative_to_
 
 }  // namespace
 
-Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) {
-  Sweep sweep;
-  sweep.path = path;
+namespace {
+
+struct SweepSource {
+  std::string text;
+  toml::table root;
+  Scenario base;  // with base.set applied
+};
+
+SweepSource readSweepSource(const std::string& path) {
+  SweepSource source;
   if (std::optional<std::string> text = readTextFile(path))
-    sweep.text = std::move(*text);
+    source.text = std::move(*text);
   else
     throw SweepError(path + ": cannot read the sweep file");
-  toml::table root;
+  toml::table& root = source.root;
   try {
-    root = toml::parse(sweep.text, path);
+    root = toml::parse(source.text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ": not valid TOML: " << e.description();
@@ -272,18 +259,32 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     }
   }
   try {
-    sweep.base = loadScenario(scenario_path);
+    source.base = loadScenario(scenario_path);
   } catch (const std::exception& e) {
     throw SweepError(path + ": base.scenario: " + e.what());
   }
   std::stable_partition(base_settings.begin(), base_settings.end(), [](const auto& kv) { return isNameKey(kv.first); });
   for (const auto& [k, v] : base_settings) {
     try {
-      applyScenarioSetting(sweep.base, k, jsonToSettingText(v));
+      applyScenarioSetting(source.base, k, jsonToSettingText(v));
     } catch (const std::exception& e) {
       throw SweepError(path + ": base.set: key '" + k + "': " + e.what());
     }
   }
+  return source;
+}
+
+}  // namespace
+
+Scenario loadSweepBase(const std::string& path) { return readSweepSource(path).base; }
+
+Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) {
+  SweepSource source = readSweepSource(path);
+  Sweep sweep;
+  sweep.path = path;
+  sweep.text = std::move(source.text);
+  const toml::table& root = source.root;
+  sweep.base = std::move(source.base);
   sweep.base.simulation.keep_samples = false;
   try {
     sweep.base_configuration = resolveScenario(sweep.base, controllers, gaitRegistryFor(sweep.base));
@@ -299,6 +300,10 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     std::set<std::string> seen;
     for (std::size_t i = 0; i < list->size(); ++i) {
       AxisPoints a = readAxis(*(*list)[i].as_table(), path + ": axis[" + std::to_string(i) + "]", sweep.base);
+      for (const auto& k : a.axis.keys)
+        if (k == "robot")
+          throw SweepError(path + ": axis[" + std::to_string(i) + "]: key 'robot' cannot be an axis: the controllers' "
+                           "gains are per robot; sweep each robot in a sweep file of its own (base.set robot = ...)");
       for (const auto& k : a.axis.keys)
         if (!seen.insert(k).second)
           throw SweepError(path + ": axis[" + std::to_string(i) + "]: key '" + k + "' is set by an earlier axis too");
@@ -380,322 +385,5 @@ Shard parseShard(const std::string& text) {
 }
 
 bool inShard(std::size_t run_index, const Shard& shard) { return run_index % shard.count == shard.index - 1; }
-
-nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry& controllers) {
-  const auto start = std::chrono::steady_clock::now();
-  json row;
-  row["id"] = run.id;
-  row["index"] = run.index;
-  row["parameters"] = run.parameters;
-  try {
-    const ScenarioRun result = runScenario(run.scenario, controllers, gaitRegistryFor(run.scenario));
-    json summary = summaryJson(result);
-    row["status"] = summary["status"];
-    row["error"] = summary["error"];
-    json metrics;
-    double worst = 0.0;
-    for (const auto& v : summary["rms_error"]) worst = std::max(worst, v.get<double>());
-    metrics["worst_rms_error"] = worst;
-    for (const char* key : {"rms_error", "max_abs_error", "peak_abs_torque", "rms_gamma", "rms_gamma_minus_gamma_hat",
-                            "stance_toe_angle", "steps_completed", "fell", "fall_time", "end_time", "samples",
-                            "clamped_links"})
-      metrics[key] = summary[key];
-    metrics["touchdowns"] = summary["touchdowns"].size();
-    row["metrics"] = metrics;
-  } catch (const std::exception& e) {
-    row["status"] = "error";
-    row["error"] = e.what();
-    row["metrics"] = nullptr;
-  } catch (...) {
-    row["status"] = "error";
-    row["error"] = "unknown exception (not a std::exception)";
-    row["metrics"] = nullptr;
-  }
-  row["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return row;
-}
-
-ResultsFile readResults(const std::string& path) {
-  ResultsFile out;
-  const std::optional<std::string> file = readTextFile(path);
-  if (!file) return out;
-  const std::string& text = *file;
-  std::size_t begin = 0, line = 1;
-  while (begin < text.size()) {
-    const std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) {
-      out.torn_bytes = text.size() - begin;
-      break;
-    }
-    try {
-      json row = json::parse(text.begin() + static_cast<long>(begin), text.begin() + static_cast<long>(end));
-      if (!row.is_object() || !row.contains("id") || !row["id"].is_string()) throw std::invalid_argument("no id");
-      out.rows.push_back(std::move(row));
-    } catch (const std::exception&) {
-      throw SweepError(path + ":" + std::to_string(line) + ": not a results row (a JSON object with an id)");
-    }
-    begin = end + 1;
-    out.valid_bytes = begin;
-    ++line;
-  }
-  return out;
-}
-
-nlohmann::ordered_json comparableRow(const nlohmann::ordered_json& row) {
-  json r = row;
-  r.erase("wall_time");
-  return r;
-}
-
-namespace {
-
-// Set by SIGINT/SIGTERM: workers take no new run. SA_RESETHAND makes a second signal fatal,
-// which loses nothing either (every finished row is already on disk).
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void onStopSignal(int signal) { g_stop_signal = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = onStopSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND | SA_RESTART;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
-void writeFileAtomically(const fs::path& path, const std::string& content) {
-  const fs::path temp = path.string() + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!(out << content) || !out.flush()) throw std::runtime_error(temp.string() + ": cannot write");
-  }
-  fs::rename(temp, path);
-}
-
-json shardJson(const std::optional<Shard>& shard) {
-  if (!shard) return nullptr;
-  return {{"index", shard->index}, {"count", shard->count}, {"rule", "run index % count == index - 1"}};
-}
-
-json sweepJson(const Sweep& sweep, const std::optional<Shard>& shard) {
-  json j;
-  j["format"] = kFormatVersion;
-  j["biped_version"] = BIPED_VERSION;
-  j["sweep_file"] = fs::absolute(sweep.path).string();
-  j["fingerprint"] = sweep.fingerprint;
-  j["runs_total"] = sweep.runs.size();
-  j["shard"] = shardJson(shard);
-  j["axes"] = json::array();
-  for (const auto& a : sweep.axes) j["axes"].push_back({{"name", a.name}, {"keys", a.keys}, {"size", a.size}});
-  j["runs"] = json::array();
-  for (const auto& r : sweep.runs) j["runs"].push_back({{"index", r.index}, {"id", r.id}, {"parameters", r.parameters}});
-  j["sweep_file_content"] = sweep.text;
-  return j;
-}
-
-json readJsonFile(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw SweepError(path.string() + ": cannot read");
-  try {
-    return json::parse(in);
-  } catch (const std::exception& e) {
-    throw SweepError(path.string() + ": not valid JSON: " + e.what());
-  }
-}
-
-std::string clock(double seconds) {
-  const long s = std::lround(std::max(0.0, seconds));
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
-  return buffer;
-}
-
-// One row, one write() to an O_APPEND descriptor, then fsync: a kill leaves whole rows, and at
-// worst a partial last line, which the next start drops.
-void appendRow(int fd, const std::string& line, const std::string& path) {
-  std::size_t done = 0;
-  while (done < line.size()) {
-    const ssize_t n = ::write(fd, line.data() + done, line.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) throw std::runtime_error(path + ": fsync failed: " + std::strerror(errno));
-}
-
-}  // namespace
-
-SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers, const SweepOptions& options) {
-  const fs::path dir(options.out_dir);
-  fs::create_directories(dir);
-  const fs::path sweep_json = dir / "sweep.json", results_path = dir / "results.jsonl";
-  const json shard = shardJson(options.shard);
-  if (fs::exists(sweep_json)) {
-    const json old = readJsonFile(sweep_json);
-    if (old.value("fingerprint", "") != sweep.fingerprint || old["shard"] != shard)
-      throw SweepError(sweep_json.string() + ": " + options.out_dir + " holds results of another sweep or shard (file " +
-                       old.value("sweep_file", "?") + ", " + std::to_string(old.value("runs_total", 0)) +
-                       " runs, fingerprint " + old.value("fingerprint", "?") + ", shard " + old["shard"].dump() +
-                       "); this one is " + sweep.path + " with " + std::to_string(sweep.runs.size()) +
-                       " runs, fingerprint " + sweep.fingerprint + ", shard " + shard.dump() +
-                       ". Resuming would mix them: use another --out directory, or remove this one");
-  } else if (fs::exists(results_path)) {
-    throw SweepError(results_path.string() + " exists without sweep.json beside it: not a sweep directory of this tool; "
-                     "use another --out directory");
-  }
-  writeFileAtomically(sweep_json, sweepJson(sweep, options.shard).dump(1) + "\n");
-  writeFileAtomically(dir / "base_configuration.json", sweep.base_configuration.dump(1) + "\n");
-
-  const ResultsFile existing = readResults(results_path.string());
-  if (existing.torn_bytes > 0) {
-    std::cerr << "sweep: dropping a partial last row of " << results_path.string() << " (" << existing.torn_bytes
-              << " bytes, left by an interrupted write)\n";
-    fs::resize_file(results_path, existing.valid_bytes);
-  }
-  std::map<std::string, std::size_t> index_of;
-  for (const auto& r : sweep.runs) index_of[r.id] = r.index;
-  std::set<std::string> done;
-  for (const auto& row : existing.rows) {
-    const std::string id = row["id"];
-    if (!index_of.count(id))
-      throw SweepError(results_path.string() + ": row id '" + id + "' is not a run of " + sweep.path +
-                       "; use another --out directory");
-    done.insert(id);
-  }
-
-  SweepOutcome outcome;
-  std::vector<const SweepRun*> pending;
-  for (const auto& r : sweep.runs) {
-    if (options.shard && !inShard(r.index, *options.shard)) continue;
-    ++outcome.selected;
-    if (done.count(r.id))
-      ++outcome.skipped;
-    else
-      pending.push_back(&r);
-  }
-
-  const int fd = ::open(results_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(results_path.string() + ": cannot open: " + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-
-  const StopSignals signals;
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0};
-  std::string first_error;
-  const auto start = std::chrono::steady_clock::now();
-  auto progress = [&] {
-    if (!options.progress) return;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const std::size_t now = outcome.finished, left = pending.size() - now;
-    std::ostringstream line;
-    line << "\rsweep: " << outcome.skipped + now << "/" << outcome.selected << " done, " << outcome.failed << " failed, "
-         << clock(elapsed) << " elapsed, ETA " << (now ? clock(elapsed / now * left) : std::string("?")) << "   ";
-    std::cerr << line.str() << std::flush;
-  };
-  progress();
-  auto worker = [&] {
-    while (!g_stop_signal) {
-      const std::size_t i = next++;
-      if (i >= pending.size()) return;
-      const json row = runSweepRun(*pending[i], controllers);
-      const std::lock_guard<std::mutex> lock(mutex);
-      try {
-        // An error message with invalid UTF-8 must not cost the row.
-        appendRow(fd, row.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", results_path.string());
-      } catch (const std::exception& e) {
-        if (first_error.empty()) first_error = e.what();
-        g_stop_signal = -1;
-        return;
-      }
-      ++outcome.finished;
-      if (row["status"] == "error") ++outcome.failed;
-      progress();
-    }
-  };
-  const unsigned jobs = std::max(1u, std::min<unsigned>(options.jobs, static_cast<unsigned>(std::max<std::size_t>(1, pending.size()))));
-  std::vector<std::thread> threads;
-  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (options.progress) std::cerr << "\n";
-  if (!first_error.empty()) throw std::runtime_error(first_error);
-  outcome.interrupted = g_stop_signal != 0;
-  outcome.stop_signal = g_stop_signal;
-  return outcome;
-}
-
-MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::string& out_file) {
-  if (dirs.empty()) throw SweepError("sweep merge: give at least one sweep output directory");
-  MergeReport report;
-  std::string fingerprint;
-  std::map<std::string, std::size_t> expected;  // id -> index
-  std::map<std::string, json> rows;
-  for (const auto& d : dirs) {
-    const fs::path sweep_json = fs::path(d) / "sweep.json";
-    if (!fs::exists(sweep_json)) throw SweepError(d + ": no sweep.json; not an output directory of biped sweep");
-    const json meta = readJsonFile(sweep_json);
-    if (fingerprint.empty()) {
-      fingerprint = meta.value("fingerprint", "");
-      for (const auto& r : meta["runs"]) expected[r["id"].get<std::string>()] = r["index"].get<std::size_t>();
-      for (const auto& [id, index] : expected)
-        if (index >= expected.size()) throw SweepError(sweep_json.string() + ": run index " + std::to_string(index) + " out of range");
-    } else if (meta.value("fingerprint", "") != fingerprint) {
-      throw SweepError(d + ": results of another sweep (fingerprint " + meta.value("fingerprint", "?") + ", not " +
-                       fingerprint + " as " + dirs.front() + "); merge only shards of one sweep");
-    }
-    const ResultsFile results = readResults((fs::path(d) / "results.jsonl").string());
-    if (results.torn_bytes)
-      std::cerr << "sweep merge: " << d << "/results.jsonl ends with a partial row (" << results.torn_bytes
-                << " bytes), ignored\n";
-    for (const auto& row : results.rows) {
-      const std::string id = row["id"];
-      if (!expected.count(id)) throw SweepError(d + "/results.jsonl: row id '" + id + "' is not a run of this sweep");
-      const auto [it, inserted] = rows.emplace(id, row);
-      if (inserted) continue;
-      if (comparableRow(it->second) == comparableRow(row))
-        report.identical_duplicates.push_back(id);
-      else
-        report.conflicting_duplicates.push_back(id);
-    }
-  }
-  report.expected = expected.size();
-  std::vector<const json*> ordered(expected.size(), nullptr);
-  for (const auto& [id, index] : expected) {
-    const auto it = rows.find(id);
-    if (it == rows.end())
-      report.missing.push_back(id);
-    else
-      ordered[index] = &it->second;
-  }
-  std::sort(report.missing.begin(), report.missing.end());
-  std::string text;
-  for (const json* row : ordered)
-    if (row) {
-      text += row->dump() + "\n";
-      ++report.merged;
-    }
-  const fs::path out(out_file);
-  if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  writeFileAtomically(out, text);
-  return report;
-}
 
 }  // namespace biped

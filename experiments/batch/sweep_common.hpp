@@ -1,0 +1,38 @@
+// What the three parts of a sweep share: SweepError, the one error type of every sweep failure
+// (a bad sweep file, a results file that is not ours, a merge of unrelated shards), and the few
+// helpers that more than one part needs. The helpers (namespace sweep_detail) are internal to
+// experiments/batch/; callers include sweep.hpp.
+#pragma once
+
+#include "experiments/engine/scenario.hpp"
+#include "gaits/builtin_gaits.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace biped {
+
+class SweepError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+namespace sweep_detail {
+
+// The gaits planned for the scenario's robot: loading a sweep validates every run against it, and
+// each run is simulated with its own.
+gaits::GaitRegistry gaitRegistryFor(const Scenario& s);
+
+// Writes to path.tmp and renames it over path, so a reader (or a resumed sweep) never sees half a
+// sweep.json or merged results file.
+void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
+
+// A JSON file (sweep.json); a missing or malformed one is a SweepError naming it.
+nlohmann::ordered_json readJsonFile(const std::filesystem::path& path);
+
+}  // namespace sweep_detail
+
+}  // namespace biped
