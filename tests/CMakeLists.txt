@@ -22,6 +22,7 @@ biped_test(test_biped
   biped/test_impact_map.cpp
   biped/test_closed_form_plant.cpp
   biped/test_mass_rate_term.cpp
+  biped/test_random_tree.cpp
   support/allocation_counter.cpp
 )
 

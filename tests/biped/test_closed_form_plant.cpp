@@ -1,9 +1,11 @@
 // The closed-form RK4 plant against the Simbody plant (same plant equation, both stances, actual
-// masses and disturbance, with and without the mass-rate term), its fourth-order convergence in the substeps, the same unphysical-model
-// errors, and no heap allocation per advance.
+// masses and disturbance, with and without the mass-rate term, every shipped robot), its
+// fourth-order convergence in the substeps, the same unphysical-model errors, and no heap
+// allocation per advance for any shipped robot.
 #include "biped/plants/closed_form_plant.hpp"
 #include "biped/plants/simbody_plant.hpp"
 #include "fixtures.hpp"
+#include "robot_test_support.hpp"
 #include "support/allocation_counter.hpp"
 
 #include <catch2/catch.hpp>
@@ -15,37 +17,39 @@ using namespace biped;
 
 namespace {
 
-RobotDescription clampedRobot() {
-  RobotDescription robot = loadRobotDescription(defaultRobotPath());
+RobotDescription clampedRobot(const std::string& path = defaultRobotPath()) {
+  RobotDescription robot = loadRobotDescription(path);
   robot.mass_policy = MassPolicy::Clamp;  // as the paper's scenario
   return robot;
 }
 
 struct Sample {
-  Vector9 q, qdot;
+  VectorN q, qdot;
 };
 
-// A computed-torque hold of the start posture on the nominal model (100 rad/s, critically
+// A computed-torque hold of the robot's reference posture (the paper's initial vector for the
+// nine-link robot) on the nominal model (100 rad/s, critically
 // damped: CTC's gains) plus a 3 Hz ripple of the target, tau_0 = 0, each plant driven by its own state every 0.25 ms
 // as the closed loop drives it. The actual plant differs from the nominal one, so it moves.
 std::vector<Sample> drive(PlantBackend& plant, Stance stance, double t0, double duration) {
   const double h = 2.5e-4;
-  const Vector9 q_hold = test::paperInitialQ();
-  plant.setState(stance, q_hold, Vector9::Constant(0.2), t0);
+  const int dof = plant.dynamics().dof();
+  const VectorN q_hold = test::referencePosture(plant.dynamics().robot());
+  plant.setState(stance, q_hold, VectorN::Constant(dof, 0.2), t0);
   std::vector<Sample> out;
   const int n = static_cast<int>(std::lround(duration / h));
   for (int k = 0; k < n; ++k) {
     const double t = t0 + k * h;
-    Vector9 target = q_hold;
-    for (int j = 1; j < kDof; ++j) target[j] += 0.1 * std::sin(2 * M_PI * 3.0 * t + j);
+    VectorN target = q_hold;
+    for (int j = 1; j < dof; ++j) target[j] += 0.1 * std::sin(2 * M_PI * 3.0 * t + j);
     DynamicsTerms n;
     plant.dynamics().nominal(plant.q(), plant.qdot(), n);
-    Vector9 qdd = -1e4 * (plant.q() - target) - 200.0 * plant.qdot();
+    VectorN qdd = -1e4 * (plant.q() - target) - 200.0 * plant.qdot();
     // The free joint's acceleration that tau_0 = 0 implies (row 0 of the nominal model), so the
     // actuated torques do not fight it.
-    const Vector9 bias = n.C + n.G + n.F;
-    qdd[0] = -(n.M.row(0).tail<8>().dot(qdd.tail<8>()) + bias[0]) / n.M(0, 0);
-    Vector9 tau = n.M * qdd + bias;
+    const VectorN bias = n.C + n.G + n.F;
+    qdd[0] = -(n.M.row(0).tail(dof - 1).dot(qdd.tail(dof - 1)) + bias[0]) / n.M(0, 0);
+    VectorN tau = n.M * qdd + bias;
     tau[0] = 0.0;
     plant.advance(tau, t0 + (k + 1) * h);
     out.push_back({plant.q(), plant.qdot()});
@@ -78,8 +82,8 @@ void checkPlantsAgree(const RobotDescription& robot) {
     const auto b = drive(closed_form, stance, 0.3, 0.2);
     const RunDifference e = difference(a, b);
     double motion = 0;
-    for (const auto& s : a) motion = std::max(motion, (s.q - test::paperInitialQ()).cwiseAbs().maxCoeff());
-    INFO("max |q error| " << e.q << " rad, max |qdot error| " << e.qdot << " rad/s, motion " << motion);
+    for (const auto& s : a) motion = std::max(motion, (s.q - test::referencePosture(robot)).cwiseAbs().maxCoeff());
+    INFO(robot.name << ": max |q error| " << e.q << " rad, max |qdot error| " << e.qdot << " rad/s, motion " << motion);
     CHECK(motion > 0.05);  // the run really moves
     CHECK(e.q < 1e-8);
     CHECK(e.qdot < 1e-6);
@@ -89,7 +93,7 @@ void checkPlantsAgree(const RobotDescription& robot) {
 }  // namespace
 
 TEST_CASE("the closed-form RK4 plant follows the Simbody plant on a driven run, both stances") {
-  checkPlantsAgree(clampedRobot());
+  for (const std::string& path : test::shippedRobotPaths()) checkPlantsAgree(clampedRobot(path));
 }
 
 TEST_CASE("with the mass-rate term both plants still agree, and the term changes the run") {
@@ -104,14 +108,14 @@ TEST_CASE("with the mass-rate term both plants still agree, and the term changes
 
 TEST_CASE("the closed-form plant converges at fourth order in its substeps") {
   const RobotDescription robot = clampedRobot();
-  Vector9 tau = Vector9::Constant(8.0);
+  VectorN tau = VectorN::Constant(9, 8.0);
   tau[0] = 0.0;
   // One interval of 2 ms (away from the clamp), long enough that the error is far above round-off.
   auto endState = [&](int substeps) {
     ClosedFormRk4Plant plant(robot, {1.0, 1.0}, substeps);
-    plant.setState(Stance::Left, test::paperInitialQ(), Vector9::Constant(-0.5), 0.1);
+    plant.setState(Stance::Left, test::paperInitialQ(), VectorN::Constant(9, -0.5), 0.1);
     plant.advance(tau, 0.102);
-    Vector9 x = plant.q();
+    VectorN x = plant.q();
     return std::make_pair(x, plant.qdot());
   };
   const auto exact = endState(256);
@@ -136,9 +140,9 @@ TEST_CASE("both plants stop with the same unphysical-model error") {
   std::string messages[2];
   int i = 0;
   for (PlantBackend* plant : {static_cast<PlantBackend*>(&simbody), static_cast<PlantBackend*>(&closed_form)}) {
-    plant->setState(Stance::Right, test::paperInitialQ(), Vector9::Zero(), 1.0);
+    plant->setState(Stance::Right, test::paperInitialQ(), VectorN::Zero(9), 1.0);
     try {
-      plant->advance(Vector9::Zero(), 2.0);
+      plant->advance(VectorN::Zero(9), 2.0);
     } catch (const UnphysicalModelError& e) {
       messages[i] = e.what();
     }
@@ -151,18 +155,21 @@ TEST_CASE("both plants stop with the same unphysical-model error") {
 }
 
 TEST_CASE("the closed-form plant allocates nothing per advance or stance exchange") {
-  RobotDescription robot = clampedRobot();
+  const std::string path = GENERATE(from_range(test::shippedRobotPaths()));
+  RobotDescription robot = clampedRobot(path);
   robot.mass_rate_term = GENERATE(false, true);
-  INFO("mass_rate_term " << robot.mass_rate_term);
+  INFO(robot.name << ", mass_rate_term " << robot.mass_rate_term);
   ClosedFormRk4Plant plant(robot, {1.0, 1.0}, 2);
-  Vector9 tau = Vector9::Constant(3.0);
+  const int n = robot.dof();
+  const VectorN q0 = test::referencePosture(robot);
+  VectorN tau = VectorN::Constant(n, 3.0);
   // Warm-up on both stances: muParser compiles an expression at its first evaluation.
-  plant.setState(Stance::Left, test::paperInitialQ(), Vector9::Zero(), 0.0);
+  plant.setState(Stance::Left, q0, VectorN::Zero(n), 0.0);
   plant.advance(tau, 2.5e-4);
-  plant.setState(Stance::Right, test::paperInitialQ(), Vector9::Zero(), 0.0);
+  plant.setState(Stance::Right, q0, VectorN::Zero(n), 0.0);
   plant.advance(tau, 2.5e-4);
   const long before = test::heapAllocations();
-  Vector9 qdd;
+  VectorN qdd;
   for (int k = 1; k < 200; ++k) {
     plant.startAcceleration(tau, qdd);
     plant.advance(tau, (k + 1) * 2.5e-4);
@@ -177,14 +184,14 @@ TEST_CASE("the closed-form plant's start acceleration is the plant equation's an
   const RobotDescription robot = clampedRobot();
   ClosedFormRk4Plant asked(robot, {1.0, 1.0}, 1), plain(robot, {1.0, 1.0}, 1);
   SimbodyPlant simbody(robot, {1.0, 1.0}, 1e-7);
-  const Vector9 tau = Vector9::Constant(4.0), other = Vector9::Constant(-2.0);
+  const VectorN tau = VectorN::Constant(9, 4.0), other = VectorN::Constant(9, -2.0);
   for (const Stance stance : {Stance::Right, Stance::Left}) {
-    asked.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
-    plain.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
-    simbody.setState(stance, test::paperInitialQ(), Vector9::Constant(0.3), 0.1);
+    asked.setState(stance, test::paperInitialQ(), VectorN::Constant(9, 0.3), 0.1);
+    plain.setState(stance, test::paperInitialQ(), VectorN::Constant(9, 0.3), 0.1);
+    simbody.setState(stance, test::paperInitialQ(), VectorN::Constant(9, 0.3), 0.1);
     for (int k = 0; k < 20; ++k) {
       const double t_next = 0.1 + (k + 1) * 2.5e-4;
-      Vector9 qdd, expected, qdd_simbody;
+      VectorN qdd, expected, qdd_simbody;
       // Odd samples ask with another torque than the advance holds: the advance must not reuse it.
       asked.startAcceleration(k % 2 ? other : tau, qdd);
       const BipedDynamics& dyn = asked.dynamics();

@@ -1,46 +1,102 @@
-// Shared helpers of the controller tests: the shipped robot's nominal model and random states
-// and references near the paper's upright posture.
+// Shared helpers of the controller tests: the shipped robots (the paper's nine-link robot and
+// RABBIT), their nominal models, and random states and references near a posture of each.
 #pragma once
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "controllers/controller.hpp"
+#include "controllers/controller_registry.hpp"
 
+#include <catch2/catch.hpp>
+
+#include <map>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace biped::test {
 
-inline const RobotDescription& shippedRobot() {
+inline const RobotDescription& nineLinkRobot() {
   static const RobotDescription robot = loadRobotDescription(defaultRobotPath());
   return robot;
 }
 
-// Nominal-model dynamics (alpha = beta = 0: what the controller knows is the whole truth).
-inline BipedDynamics nominalDynamics(Stance stance) { return BipedDynamics(shippedRobot(), stance, {0.0, 0.0}); }
+inline const RobotDescription& rabbitRobot() {
+  static const RobotDescription robot = loadRobotDescription(rabbitRobotPath());
+  return robot;
+}
 
-inline Vector9 uprightPosture() {
-  Vector9 q;
+// The robot of the paper (biped/robots/nine_link.toml).
+inline const RobotDescription& shippedRobot() { return nineLinkRobot(); }
+
+// Every robot shipped in biped/robots/.
+inline std::vector<const RobotDescription*> shippedRobots() { return {&nineLinkRobot(), &rabbitRobot()}; }
+
+// Nominal-model dynamics (alpha = beta = 0: what the controller knows is the whole truth).
+inline BipedDynamics nominalDynamics(Stance stance, const RobotDescription& robot = nineLinkRobot()) {
+  return BipedDynamics(robot, stance, {0.0, 0.0});
+}
+
+// Written out here on purpose (not taken from the robot files): the paper's upright posture of
+// the nine-link robot, and a bent-knee single-support posture of RABBIT.
+inline VectorN uprightPosture() {
+  VectorN q(9);
   q << 1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92;
   return q;
 }
 
-inline Vector9 uniformVector(std::mt19937& rng, double half_width) {
+inline VectorN testPosture(const RobotDescription& robot) {
+  if (robot.name == "nine_link") return uprightPosture();
+  REQUIRE(robot.name == "rabbit");
+  VectorN q(5);
+  q << 1.40, 0.35, -0.20, 0.45, -0.50;
+  return q;
+}
+
+inline VectorN uniformVector(std::mt19937& rng, double half_width, int n = 9) {
   std::uniform_real_distribution<double> u(-half_width, half_width);
-  Vector9 v;
-  for (int j = 0; j < kDof; ++j) v[j] = u(rng);
+  VectorN v(n);
+  for (int j = 0; j < n; ++j) v[j] = u(rng);
   return v;
 }
 
-// A state and a reference near the upright posture, with errors of a few tenths of a radian.
-inline ControlInput randomInput(std::mt19937& rng, double t, double dt) {
+// A state and a reference near the robot's test posture, with errors of a few tenths of a radian.
+inline ControlInput randomInput(std::mt19937& rng, double t, double dt, const RobotDescription& robot = nineLinkRobot()) {
+  const int n = robot.dof();
   ControlInput in;
   in.t = t;
   in.dt = dt;
-  in.q = uprightPosture() + uniformVector(rng, 0.4);
-  in.qdot = uniformVector(rng, 2.0);
-  in.reference.q = in.q + uniformVector(rng, 0.2);
-  in.reference.qdot = in.qdot + uniformVector(rng, 1.0);
-  in.reference.qddot = uniformVector(rng, 5.0);
+  in.q = testPosture(robot) + uniformVector(rng, 0.4, n);
+  in.qdot = uniformVector(rng, 2.0, n);
+  in.reference.q = in.q + uniformVector(rng, 0.2, n);
+  in.reference.qdot = in.qdot + uniformVector(rng, 1.0, n);
+  in.reference.qddot = uniformVector(rng, 5.0, n);
   return in;
+}
+
+// The built-in controllers registered for `robot` with its own gains files.
+inline ControllerRegistry builtinRegistry(const RobotDescription& robot) {
+  ControllerRegistry registry("controller");
+  registerBuiltinControllers(registry, robot);
+  return registry;
+}
+
+// "v,v,...,v": a per-joint list of `count` equal entries, as a parameter override.
+inline std::string constantList(int count, const std::string& value) {
+  std::string text;
+  for (int i = 0; i < count; ++i) text += (i ? "," : "") + value;
+  return text;
+}
+
+// Overrides that make `controller` fit `robot`: the example plugin's pd_gravity has the
+// nine-link robot's eight gains as defaults (a plugin registers without a robot); the built-ins
+// take their defaults from the robot's gains files.
+inline std::map<std::string, std::string> fittingOverrides(const std::string& controller, const RobotDescription& robot,
+                                                           std::map<std::string, std::string> overrides = {}) {
+  if (controller == "pd_gravity" && robot.dof() != 9) {
+    overrides.emplace("Kp", constantList(robot.dof() - 1, "3000"));
+    overrides.emplace("Kd", constantList(robot.dof() - 1, "100"));
+  }
+  return overrides;
 }
 
 }  // namespace biped::test

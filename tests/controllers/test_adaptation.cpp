@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace biped;
@@ -73,34 +74,43 @@ TEST_CASE("With Z2 = 0 the weights decay as exp(-sigma lambda t)") {
 }
 
 TEST_CASE("IABC with Z2 = 0: ||W_hat_l|| decays as (1 - sigma lambda dt)^n at every joint") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  auto controller = registry.create("iabc", {{"sigma", "0.5"}, {"lambda", "2,2,2,2,1,1,1,1"}, {"d_floor", "1e-9"}});
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
-  controller->reset(NominalModel(dynamics), true);
-  const auto& names = controller->diagnosticNames();
-  const auto index = [&](const std::string& name) { return std::find(names.begin(), names.end(), name) - names.begin(); };
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int actuated = robot->dof() - 1;
+    // lambda = 2 on the first half of the actuated joints, 1 on the others.
+    std::string lambda;
+    for (int l = 1; l <= actuated; ++l) lambda += (l > 1 ? "," : "") + std::string(2 * l <= actuated ? "2" : "1");
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    auto controller = registry.create("iabc", {{"sigma", "0.5"}, {"lambda", lambda}, {"d_floor", "1e-9"}});
+    const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+    controller->reset(NominalModel(dynamics), true);
+    const auto& names = controller->diagnosticNames();
+    const auto index = [&](const std::string& name) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      REQUIRE(it != names.end());
+      return it - names.begin();
+    };
 
-  std::mt19937 rng(5);
-  const double dt = 1e-3;
-  std::vector<double> values, initial_norm(9);
-  for (int n = 0; n <= 500; ++n) {
-    ControlInput in = test::randomInput(rng, n * dt, n == 0 ? 0.0 : dt);
-    // Exactly on the reference: Z1 = 0 and Z2 = Z1' + K1 Z1 = 0, so only the leakage acts.
-    in.reference.q = in.q;
-    in.reference.qdot = in.qdot;
-    controller->computeTorque(in);
-    controller->diagnostics(values);
-    for (int l = 1; l <= 8; ++l) {
-      const double norm = values[index("W_norm" + std::to_string(l))];
-      if (n == 0) {
-        initial_norm[l] = norm;
-        continue;
+    std::mt19937 rng(5);
+    const double dt = 1e-3;
+    std::vector<double> values, initial_norm(actuated + 1);
+    for (int n = 0; n <= 500; ++n) {
+      ControlInput in = test::randomInput(rng, n * dt, n == 0 ? 0.0 : dt, *robot);
+      // Exactly on the reference: Z1 = 0 and Z2 = Z1' + K1 Z1 = 0, so only the leakage acts.
+      in.reference.q = in.q;
+      in.reference.qdot = in.qdot;
+      controller->computeTorque(in);
+      controller->diagnostics(values);
+      for (int l = 1; l <= actuated; ++l) {
+        const double norm = values[index("W_norm" + std::to_string(l))];
+        if (n == 0) {
+          initial_norm[l] = norm;
+          continue;
+        }
+        const double sigma_lambda = 0.5 * (2 * l <= actuated ? 2.0 : 1.0);
+        const double expected = std::pow(1.0 - sigma_lambda * dt, n) * initial_norm[l];
+        INFO(robot->name << ", joint " << l << ", sample " << n);
+        REQUIRE(norm == Approx(expected).epsilon(1e-12));
       }
-      const double sigma_lambda = 0.5 * (l <= 4 ? 2.0 : 1.0);
-      const double expected = std::pow(1.0 - sigma_lambda * dt, n) * initial_norm[l];
-      INFO("joint " << l << ", sample " << n);
-      REQUIRE(norm == Approx(expected).epsilon(1e-12));
     }
   }
 }
@@ -161,7 +171,7 @@ TEST_CASE("The seed parameter makes IABC runs reproducible") {
     auto controller = registry.create("iabc", {{"seed", seed}});
     controller->reset(NominalModel(dynamics), true);
     std::mt19937 rng(11);
-    Vector9 tau = Vector9::Zero();
+    VectorN tau = VectorN::Zero(9);
     for (int n = 0; n < 20; ++n) tau += controller->computeTorque(test::randomInput(rng, n * 1e-4, 1e-4));
     return tau;
   };

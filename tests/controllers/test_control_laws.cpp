@@ -1,10 +1,15 @@
-// The laws as control laws: eq. (37) leaves the stance toe without torque at every sample for
-// every registered controller, CTC, IABC and the ablation make the nominal plant accelerate
-// exactly as their command says, a sample allocates nothing, and reset means what it says; with an
-// actuated stance toe every law drives q0 by the shared joint-0 law.
+// The laws as control laws, on every shipped robot (the nine-link robot of the paper and
+// RABBIT): eq. (37) leaves the stance contact without torque at every sample for every
+// registered controller, CTC, IABC and the ablation make the nominal plant accelerate exactly as
+// their command says, a sample allocates nothing, reset means what it says and refuses gains
+// that do not fit the robot; with an actuated stance toe every law drives q0 by the shared
+// joint-0 law; and on RABBIT's nominal closed-form plant the built-in laws hold its standing
+// posture.
 #include "support/allocation_counter.hpp"
 #include "controller_test_support.hpp"
+#include "biped/plants/closed_form_plant.hpp"
 #include "controllers/adaptive_backstepping.hpp"
+#include "controllers/computed_torque.hpp"
 #include "controllers/controller_registry.hpp"
 #include "controllers/plugin_loader.hpp"
 #include "controllers/underactuation.hpp"
@@ -13,14 +18,12 @@
 
 #include <Eigen/LU>
 
-
 using namespace biped;
 
 namespace {
 
-ControllerRegistry registryWithEverything() {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+ControllerRegistry registryWithEverything(const RobotDescription& robot) {
+  ControllerRegistry registry = test::builtinRegistry(robot);
   loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
   return registry;
 }
@@ -32,220 +35,269 @@ std::size_t index(const std::vector<std::string>& names, const std::string& name
 }
 
 // qdd = M^{-1} (tau - C - G - F): the nominal plant's response to tau.
-Vector9 nominalAcceleration(const BipedDynamics& dynamics, const ControlInput& in, const Vector9& tau) {
-  DynamicsTerms t;
+VectorN nominalAcceleration(const BipedDynamics& dynamics, const ControlInput& in, const VectorN& tau) {
+  DynamicsTerms t(dynamics.dof());
   dynamics.nominal(in.q, in.qdot, t);
   return t.M.partialPivLu().solve(tau - t.C - t.G - t.F);
+}
+
+// The default gains of each robot, written out (controllers/gains/<robot>.toml is what is tested).
+struct LawGains {
+  ActuatedVector Kp, Kd, K1, K2;
+};
+
+LawGains defaultGains(const RobotDescription& robot) {
+  LawGains g;
+  if (robot.name == "nine_link") {
+    g.Kp = ActuatedVector::Constant(8, 1e4);
+    g.Kd = ActuatedVector::Constant(8, 500);
+    g.K1.resize(8);
+    g.K2.resize(8);
+    g.K1 << 700, 300, 300, 500, 900, 900, 900, 900;
+    g.K2 << 200, 100, 100, 100, 100, 100, 200, 200;
+    return g;
+  }
+  REQUIRE(robot.name == "rabbit");
+  g.Kp = ActuatedVector::Constant(4, 1e4);
+  g.Kd = ActuatedVector::Constant(4, 200);
+  g.K1 = ActuatedVector::Constant(4, 100);
+  g.K2 = ActuatedVector::Constant(4, 100);
+  return g;
 }
 
 }  // namespace
 
 TEST_CASE("Eq. (37): the toe row of M U + C + G + F vanishes and U keeps the law's command") {
   std::mt19937 rng(1);
-  for (const Stance stance : {Stance::Right, Stance::Left}) {
-    const BipedDynamics dynamics = test::nominalDynamics(stance);
-    for (int n = 0; n < 50; ++n) {
-      const ControlInput in = test::randomInput(rng, 0, 0);
-      DynamicsTerms t;
-      dynamics.nominal(in.q, in.qdot, t);
-      const ActuatedVector u = actuatedPart(test::uniformVector(rng, 50.0));
-      const UnderactuatedTorque out = torqueWithPassiveToe(t, u);
-      CHECK(out.tau[0] == 0.0);
-      CHECK((actuatedPart(out.U) - u).norm() == 0.0);
-      const Vector9 full = t.M * out.U + t.C + t.G + t.F;
-      CHECK(std::abs(full[0]) <= 1e-12 * (t.M.row(0).cwiseAbs() * out.U.cwiseAbs() + std::abs(t.G[0])));
-      CHECK((actuatedPart(full) - actuatedPart(out.tau)).cwiseAbs().maxCoeff() <= 1e-12 * out.tau.cwiseAbs().maxCoeff());
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int n = robot->dof();
+    for (const Stance stance : {Stance::Right, Stance::Left}) {
+      const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
+      for (int k = 0; k < 50; ++k) {
+        INFO(robot->name << ", sample " << k);
+        const ControlInput in = test::randomInput(rng, 0, 0, *robot);
+        DynamicsTerms t(n);
+        dynamics.nominal(in.q, in.qdot, t);
+        const ActuatedVector u = actuatedPart(test::uniformVector(rng, 50.0, n));
+        const UnderactuatedTorque out = torqueWithPassiveToe(t, u);
+        REQUIRE(out.tau.size() == n);
+        REQUIRE(out.U.size() == n);
+        CHECK(out.tau[0] == 0.0);
+        CHECK((actuatedPart(out.U) - u).norm() == 0.0);
+        const VectorN full = t.M * out.U + t.C + t.G + t.F;
+        CHECK(std::abs(full[0]) <= 1e-12 * (t.M.row(0).cwiseAbs() * out.U.cwiseAbs() + std::abs(t.G[0])));
+        CHECK((actuatedPart(full) - actuatedPart(out.tau)).cwiseAbs().maxCoeff() <= 1e-12 * out.tau.cwiseAbs().maxCoeff());
+      }
     }
   }
 }
 
 TEST_CASE("tau_0 = 0 at every sample for every controller, in both stances") {
-  const ControllerRegistry registry = registryWithEverything();
-  REQUIRE(registry.entries().size() >= 4);
-  std::mt19937 rng(2);
-  for (const auto& entry : registry.entries()) {
-    // The stance set on one model object (as at an exchange), and a model built for it.
-    BipedDynamics exchanged = test::nominalDynamics(Stance::Right);
-    const BipedDynamics left = test::nominalDynamics(Stance::Left);
-    auto controller = registry.create(entry.name, {});
-    controller->reset(NominalModel(exchanged), true);
-    for (int n = 0; n < 300; ++n) {
-      if (n == 100) {
-        exchanged.setStance(Stance::Left);
-        controller->reset(NominalModel(exchanged), false);
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = registryWithEverything(*robot);
+    REQUIRE(registry.entries().size() >= 4);
+    std::mt19937 rng(2);
+    for (const auto& entry : registry.entries()) {
+      // The stance set on one model object (as at an exchange), and a model built for it.
+      BipedDynamics exchanged = test::nominalDynamics(Stance::Right, *robot);
+      const BipedDynamics left = test::nominalDynamics(Stance::Left, *robot);
+      auto controller = registry.create(entry.name, test::fittingOverrides(entry.name, *robot));
+      controller->reset(NominalModel(exchanged), true);
+      for (int n = 0; n < 300; ++n) {
+        if (n == 100) {
+          exchanged.setStance(Stance::Left);
+          controller->reset(NominalModel(exchanged), false);
+        }
+        if (n == 200) controller->reset(NominalModel(left), false);
+        const VectorN tau = controller->computeTorque(test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0, *robot));
+        INFO(robot->name << ", " << entry.name << ", sample " << n);
+        REQUIRE(tau.size() == robot->dof());
+        REQUIRE(tau.allFinite());
+        REQUIRE(tau[0] == 0.0);
       }
-      if (n == 200) controller->reset(NominalModel(left), false);
-      const Vector9 tau = controller->computeTorque(test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0));
-      INFO(entry.name << ", sample " << n);
-      REQUIRE(tau.allFinite());
-      REQUIRE(tau[0] == 0.0);
     }
   }
 }
 
-TEST_CASE("CTC drives the nominal plant exactly: qdd_l = q_d'' + Kd e' + Kp e on joints 1..8") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  const ActuatedVector Kp = ActuatedVector::Constant(1e4), Kd = ActuatedVector::Constant(500);
+TEST_CASE("CTC drives the nominal plant exactly: qdd_l = q_d'' + Kd e' + Kp e on the actuated joints") {
   std::mt19937 rng(3);
-  for (const Stance stance : {Stance::Right, Stance::Left}) {
-    const BipedDynamics dynamics = test::nominalDynamics(stance);
-    auto ctc = registry.create("ctc", {});
-    ctc->reset(NominalModel(dynamics), true);
-    std::vector<double> diagnostics;
-    for (int n = 0; n < 50; ++n) {
-      const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4);
-      const Vector9 qdd = nominalAcceleration(dynamics, in, ctc->computeTorque(in));
-      const JointReference& r = in.reference;
-      const ActuatedVector u = actuatedPart(r.qddot) +
-                               Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
-                               Kp.cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q));
-      INFO("sample " << n);
-      REQUIRE((actuatedPart(qdd) - u).cwiseAbs().maxCoeff() <= 1e-8 * u.cwiseAbs().maxCoeff());
-      ctc->diagnostics(diagnostics);
-      REQUIRE(diagnostics.at(index(ctc->diagnosticNames(), "U0")) == Approx(qdd[0]).epsilon(1e-8).margin(1e-8));
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    const LawGains g = defaultGains(*robot);
+    for (const Stance stance : {Stance::Right, Stance::Left}) {
+      const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
+      auto ctc = registry.create("ctc", {});
+      ctc->reset(NominalModel(dynamics), true);
+      std::vector<double> diagnostics;
+      for (int n = 0; n < 50; ++n) {
+        const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
+        const VectorN qdd = nominalAcceleration(dynamics, in, ctc->computeTorque(in));
+        const JointReference& r = in.reference;
+        const ActuatedVector u = actuatedPart(r.qddot) +
+                                 g.Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
+                                 g.Kp.cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q));
+        INFO(robot->name << ", sample " << n);
+        REQUIRE((actuatedPart(qdd) - u).cwiseAbs().maxCoeff() <= 1e-8 * u.cwiseAbs().maxCoeff());
+        ctc->diagnostics(diagnostics);
+        REQUIRE(diagnostics.at(index(ctc->diagnosticNames(), "U0")) == Approx(qdd[0]).epsilon(1e-8).margin(1e-8));
+      }
     }
   }
 }
 
 TEST_CASE("IABC and the ablation drive the nominal plant exactly: qdd_l = u_l of eq. (38)") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  ActuatedVector K1, K2;
-  K1 << 700, 300, 300, 500, 900, 900, 900, 900;
-  K2 << 200, 100, 100, 100, 100, 100, 200, 200;
   std::mt19937 rng(4);
-  for (const std::string name : {"iabc", "backstepping"}) {
-    for (const Stance stance : {Stance::Right, Stance::Left}) {
-      const BipedDynamics dynamics = test::nominalDynamics(stance);
-      auto controller = name == "iabc" ? registry.create(name, {{"derivative", "recursive"}}) : registry.create(name, {});
-      controller->reset(NominalModel(dynamics), true);
-      const auto& names = controller->diagnosticNames();
-      std::vector<double> diagnostics;
-      double largest_gamma_hat = 0;
-      for (int n = 0; n < 50; ++n) {
-        const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4);
-        const Vector9 qdd = nominalAcceleration(dynamics, in, controller->computeTorque(in));
-        controller->diagnostics(diagnostics);
-        REQUIRE(diagnostics.size() == names.size());
-        const JointReference& r = in.reference;
-        const ActuatedVector Z1 = actuatedPart(in.q) - actuatedPart(r.q);
-        const ActuatedVector Z1_dot = actuatedPart(in.qdot) - actuatedPart(r.qdot);
-        const ActuatedVector Z2 = Z1_dot + K1.cwiseProduct(Z1);
-        ActuatedVector gamma_hat;
-        for (int l = 1; l <= 8; ++l) gamma_hat[l - 1] = diagnostics[index(names, "Gamma_hat" + std::to_string(l))];
-        const ActuatedVector u = -gamma_hat - K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) - K2.cwiseProduct(Z2) - Z1;
-        INFO(name << ", sample " << n);
-        REQUIRE((actuatedPart(qdd) - u).cwiseAbs().maxCoeff() <= 1e-8 * u.cwiseAbs().maxCoeff());
-        REQUIRE(diagnostics[index(names, "U0")] == Approx(qdd[0]).epsilon(1e-8).margin(1e-8));
-        largest_gamma_hat = std::max(largest_gamma_hat, gamma_hat.cwiseAbs().maxCoeff());
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    const LawGains g = defaultGains(*robot);
+    const int actuated = robot->dof() - 1;
+    for (const std::string name : {"iabc", "backstepping"}) {
+      for (const Stance stance : {Stance::Right, Stance::Left}) {
+        const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
+        auto controller =
+            name == "iabc" ? registry.create(name, {{"derivative", "recursive"}}) : registry.create(name, {});
+        controller->reset(NominalModel(dynamics), true);
+        const auto& names = controller->diagnosticNames();
+        std::vector<double> diagnostics;
+        double largest_gamma_hat = 0;
+        for (int n = 0; n < 50; ++n) {
+          const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
+          const VectorN qdd = nominalAcceleration(dynamics, in, controller->computeTorque(in));
+          controller->diagnostics(diagnostics);
+          REQUIRE(diagnostics.size() == names.size());
+          const JointReference& r = in.reference;
+          const ActuatedVector Z1 = actuatedPart(in.q) - actuatedPart(r.q);
+          const ActuatedVector Z1_dot = actuatedPart(in.qdot) - actuatedPart(r.qdot);
+          const ActuatedVector Z2 = Z1_dot + g.K1.cwiseProduct(Z1);
+          ActuatedVector gamma_hat(actuated);
+          for (int l = 1; l <= actuated; ++l)
+            gamma_hat[l - 1] = diagnostics[index(names, "Gamma_hat" + std::to_string(l))];
+          const ActuatedVector u =
+              -gamma_hat - g.K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) - g.K2.cwiseProduct(Z2) - Z1;
+          INFO(robot->name << ", " << name << ", sample " << n);
+          REQUIRE((actuatedPart(qdd) - u).cwiseAbs().maxCoeff() <= 1e-8 * u.cwiseAbs().maxCoeff());
+          REQUIRE(diagnostics[index(names, "U0")] == Approx(qdd[0]).epsilon(1e-8).margin(1e-8));
+          largest_gamma_hat = std::max(largest_gamma_hat, gamma_hat.cwiseAbs().maxCoeff());
+        }
+        INFO(robot->name << ", " << name);
+        if (name == "iabc")
+          CHECK(largest_gamma_hat > 0.0);  // the observer is in the loop
+        else
+          CHECK(largest_gamma_hat == 0.0);  // the ablation: Gamma_hat = 0
       }
-      if (name == "iabc")
-        CHECK(largest_gamma_hat > 0.0);  // the observer is in the loop
-      else
-        CHECK(largest_gamma_hat == 0.0);  // the ablation: Gamma_hat = 0
     }
   }
 }
 
 TEST_CASE("IABC's Gamma_hat is its networks' output for inputs (q_l, q_l'), and W_norm their weight norm") {
-  AdaptiveBacksteppingSettings s;
-  s.K1 = ActuatedVector::Constant(100);
-  s.K2 = ActuatedVector::Constant(50);
-  s.lambda = ActuatedVector::Constant(0.5);
-  s.seed = 9;
-  AdaptiveBacksteppingController controller(s);
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
-  controller.reset(NominalModel(dynamics), true);
-  std::mt19937 rng(6);
-  std::vector<double> diagnostics;
-  for (int n = 0; n < 10; ++n) {
-    const ControlInput in = test::randomInput(rng, n * 1e-3, 1e-3);
-    // The first sample runs each network from its initial weights and an empty memory.
-    std::array<double, 8> first_output{};
-    if (n == 0)
-      for (int l = 1; l <= 8; ++l) {
-        Srwnn fresh = controller.network(l);
-        first_output[l - 1] = fresh.step(Srwnn::Input(in.q[l], in.qdot[l]));
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int actuated = robot->dof() - 1;
+    AdaptiveBacksteppingSettings s;
+    s.K1 = ActuatedVector::Constant(actuated, 100);
+    s.K2 = ActuatedVector::Constant(actuated, 50);
+    s.lambda = ActuatedVector::Constant(actuated, 0.5);
+    s.seed = 9;
+    AdaptiveBacksteppingController controller(s);
+    const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+    controller.reset(NominalModel(dynamics), true);
+    REQUIRE(controller.diagnosticNames().size() == static_cast<std::size_t>(2 * actuated + 2));
+    CHECK_THROWS_WITH(controller.network(actuated + 1),
+                      Catch::Contains("valid: 1.." + std::to_string(actuated)));
+    std::mt19937 rng(6);
+    std::vector<double> diagnostics;
+    for (int n = 0; n < 10; ++n) {
+      INFO(robot->name << ", sample " << n);
+      const ControlInput in = test::randomInput(rng, n * 1e-3, 1e-3, *robot);
+      // The first sample runs each network from its initial weights and an empty memory.
+      std::vector<double> first_output(actuated);
+      if (n == 0)
+        for (int l = 1; l <= actuated; ++l) {
+          Srwnn fresh = controller.network(l);
+          first_output[l - 1] = fresh.step(Srwnn::Input(in.q[l], in.qdot[l]));
+        }
+      controller.computeTorque(in);
+      controller.diagnostics(diagnostics);
+      REQUIRE(controller.diagnosticNames()[0] == "Gamma_hat1");
+      REQUIRE(controller.diagnosticNames()[actuated] == "W_norm1");
+      for (int l = 1; l <= actuated; ++l) {
+        const Srwnn& net = controller.network(l);
+        CHECK(diagnostics[l - 1] == net.output());
+        CHECK(diagnostics[actuated + l - 1] == net.weights().norm());
+        if (n == 0) CHECK(net.output() == first_output[l - 1]);
       }
-    controller.computeTorque(in);
-    controller.diagnostics(diagnostics);
-    REQUIRE(controller.diagnosticNames()[0] == "Gamma_hat1");
-    REQUIRE(controller.diagnosticNames()[8] == "W_norm1");
-    for (int l = 1; l <= 8; ++l) {
-      const Srwnn& net = controller.network(l);
-      CHECK(diagnostics[l - 1] == net.output());
-      CHECK(diagnostics[8 + l - 1] == net.weights().norm());
-      if (n == 0) CHECK(net.output() == first_output[l - 1]);
     }
   }
 }
 
-TEST_CASE("A control sample allocates nothing") {
-  const ControllerRegistry registry = registryWithEverything();
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
+TEST_CASE("A control sample allocates nothing, for every controller on every shipped robot") {
   std::mt19937 rng(7);
-  for (const auto& entry : registry.entries()) {
-    for (const StanceToe toe : {StanceToe::Passive, StanceToe::Actuated}) {
-      auto controller = registry.create(entry.name, {});
-      controller->reset(NominalModel(dynamics, toe), true);
-      std::vector<double> diagnostics;
-      ControlInput in = test::randomInput(rng, 0, 0);
-      controller->computeTorque(in);
-      controller->diagnostics(diagnostics);  // sizes the vector once
-      const long before = test::heapAllocations();
-      for (int n = 1; n <= 100; ++n) {
-        in.t = n * 1e-4;
-        in.dt = 1e-4;
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = registryWithEverything(*robot);
+    const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+    for (const auto& entry : registry.entries()) {
+      for (const StanceToe toe : {StanceToe::Passive, StanceToe::Actuated}) {
+        auto controller = registry.create(entry.name, test::fittingOverrides(entry.name, *robot));
+        controller->reset(NominalModel(dynamics, toe), true);
+        std::vector<double> diagnostics;
+        ControlInput in = test::randomInput(rng, 0, 0, *robot);
         controller->computeTorque(in);
-        controller->diagnostics(diagnostics);
+        controller->diagnostics(diagnostics);  // sizes the vector once
+        const long before = test::heapAllocations();
+        for (int n = 1; n <= 100; ++n) {
+          in.t = n * 1e-4;
+          in.dt = 1e-4;
+          controller->computeTorque(in);
+          controller->diagnostics(diagnostics);
+        }
+        const long allocations = test::heapAllocations() - before;
+        INFO(robot->name << ", " << entry.name << ", stance toe " << toString(toe));
+        CHECK(allocations == 0);
       }
-      const long allocations = test::heapAllocations() - before;
-      INFO(entry.name << ", stance toe " << toString(toe));
-      CHECK(allocations == 0);
     }
   }
 }
 
 TEST_CASE("reset: a first run starts from the seeded weights, an exchange keeps them unless told otherwise") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
-  const NominalModel model(dynamics);
-  const auto weights = [](const Controller& c) {
-    const auto& iabc = dynamic_cast<const AdaptiveBacksteppingController&>(c);
-    std::array<Srwnn::Weights, 8> W;
-    std::array<Srwnn::NodeValues, 8> memory;
-    for (int l = 1; l <= 8; ++l) {
-      W[l - 1] = iabc.network(l).weights();
-      memory[l - 1] = iabc.network(l).memory();
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int actuated = robot->dof() - 1;
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+    const NominalModel model(dynamics);
+    const auto weights = [actuated](const Controller& c) {
+      const auto& iabc = dynamic_cast<const AdaptiveBacksteppingController&>(c);
+      std::vector<Srwnn::Weights> W;
+      std::vector<Srwnn::NodeValues> memory;
+      for (int l = 1; l <= actuated; ++l) {
+        W.push_back(iabc.network(l).weights());
+        memory.push_back(iabc.network(l).memory());
+      }
+      return std::make_pair(W, memory);
+    };
+    const auto drive = [robot](Controller& c) {
+      std::mt19937 rng(8);
+      for (int n = 0; n < 50; ++n) c.computeTorque(test::randomInput(rng, n * 1e-3, 1e-3, *robot));
+    };
+    for (const std::string on_exchange : {"keep", "reinitialize"}) {
+      INFO(robot->name << ", on_exchange = " << on_exchange);
+      auto controller =
+          registry.create("iabc", {{"lambda", test::constantList(actuated, "5")}, {"on_exchange", on_exchange}});
+      controller->reset(model, true);
+      const auto initial = weights(*controller);
+      drive(*controller);
+      const auto learned = weights(*controller);
+      CHECK(learned.first != initial.first);
+      controller->reset(model, false);  // a stance exchange
+      CHECK(weights(*controller) == (on_exchange == "keep" ? learned : initial));
+      drive(*controller);
+      controller->reset(model, true);  // a new run: the seeded weights and an empty memory
+      CHECK(weights(*controller) == initial);
+      for (const auto& memory : initial.second) CHECK(memory.isZero(0.0));
     }
-    return std::make_pair(W, memory);
-  };
-  const auto drive = [](Controller& c) {
-    std::mt19937 rng(8);
-    for (int n = 0; n < 50; ++n) c.computeTorque(test::randomInput(rng, n * 1e-3, 1e-3));
-  };
-  for (const std::string on_exchange : {"keep", "reinitialize"}) {
-    INFO("on_exchange = " << on_exchange);
-    auto controller = registry.create("iabc", {{"lambda", "5,5,5,5,5,5,5,5"}, {"on_exchange", on_exchange}});
-    controller->reset(model, true);
-    const auto initial = weights(*controller);
-    drive(*controller);
-    const auto learned = weights(*controller);
-    CHECK(learned.first != initial.first);
-    controller->reset(model, false);  // a stance exchange
-    CHECK(weights(*controller) == (on_exchange == "keep" ? learned : initial));
-    drive(*controller);
-    controller->reset(model, true);  // a new run: the seeded weights and an empty memory
-    CHECK(weights(*controller) == initial);
-    for (const auto& memory : initial.second) CHECK(memory.isZero(0.0));
   }
 }
 
-TEST_CASE("A sample before reset or with a bad period is refused with a reason") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+TEST_CASE("A sample before reset, with a bad period or of another size is refused with a reason") {
+  const ControllerRegistry registry = test::builtinRegistry(test::nineLinkRobot());
   std::mt19937 rng(9);
   for (const std::string name : {"ctc", "iabc", "backstepping"}) {
     auto controller = registry.create(name, {});
@@ -254,49 +306,111 @@ TEST_CASE("A sample before reset or with a bad period is refused with a reason")
     controller->reset(NominalModel(dynamics), true);
     CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, -1e-4)),
                       Catch::Contains("'" + name + "'") && Catch::Contains("finite and >= 0"));
+    // A state of RABBIT's five joints for the nine-link robot's model.
+    CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, 1e-4, test::rabbitRobot())),
+                      Catch::Contains("'" + name + "'") && Catch::Contains("5 joint values") &&
+                          Catch::Contains("robot with 9 joints"));
   }
 }
 
+TEST_CASE("A controller whose gains do not fit the robot's joint count is refused at reset") {
+  const RobotDescription& nine_link = test::nineLinkRobot();
+  const RobotDescription& rabbit = test::rabbitRobot();
+  const BipedDynamics nine_link_model = test::nominalDynamics(Stance::Right, nine_link);
+  const BipedDynamics rabbit_model = test::nominalDynamics(Stance::Right, rabbit);
+  std::mt19937 rng(13);
+
+  // The nine-link robot's controllers (eight gains per list) on RABBIT, and RABBIT's on the
+  // nine-link robot: refused, naming the law, both counts and the robot.
+  const auto refused = [&](Controller& c, const BipedDynamics& model, const std::string& law, int gains,
+                           const RobotDescription& robot) {
+    INFO(law << " with " << gains << " gains on " << robot.name);
+    CHECK_THROWS_AS(c.reset(NominalModel(model), true), std::invalid_argument);
+    CHECK_THROWS_WITH(c.reset(NominalModel(model), true),
+                      Catch::Contains("controller '" + law + "'") && Catch::Contains(std::to_string(gains)) &&
+                          Catch::Contains("robot '" + robot.name + "' has " + std::to_string(robot.dof() - 1)));
+    // Nothing was reset: a sample is still refused as before any reset.
+    CHECK_THROWS_WITH(c.computeTorque(test::randomInput(rng, 0, 0, robot)), Catch::Contains("before reset"));
+  };
+  const ControllerRegistry for_nine_link = test::builtinRegistry(nine_link);
+  const ControllerRegistry for_rabbit = test::builtinRegistry(rabbit);
+  for (const std::string name : {"ctc", "iabc", "backstepping"}) {
+    auto eight = for_nine_link.create(name, {});
+    refused(*eight, rabbit_model, name, 8, rabbit);
+    auto four = for_rabbit.create(name, {});
+    refused(*four, nine_link_model, name, 4, nine_link);
+    // Once reset on its own robot, a later reset with the other robot is refused too.
+    eight->reset(NominalModel(nine_link_model), true);
+    CHECK_THROWS_WITH(eight->reset(NominalModel(rabbit_model), false), Catch::Contains("robot 'rabbit' has 4"));
+  }
+
+  // Built directly: CTC checks both lists.
+  ComputedTorqueGains ctc_gains;
+  ctc_gains.Kp = ActuatedVector::Constant(4, 1e4);
+  ctc_gains.Kd = ActuatedVector::Constant(8, 200);
+  ComputedTorqueController mixed(ctc_gains);
+  CHECK_THROWS_WITH(mixed.reset(NominalModel(rabbit_model), true),
+                    Catch::Contains("controller 'ctc'") && Catch::Contains("gains are for 8") &&
+                        Catch::Contains("robot 'rabbit' has 4"));
+  // IABC's lists must agree with each other when it is built.
+  AdaptiveBacksteppingSettings s;
+  s.K1 = ActuatedVector::Constant(4, 100);
+  s.K2 = ActuatedVector::Constant(4, 100);
+  s.lambda = ActuatedVector::Constant(8, 0.01);
+  CHECK_THROWS_WITH(AdaptiveBacksteppingController(s), Catch::Contains("one entry per actuated joint (4)"));
+
+  // The example plugin's defaults are the nine-link robot's eight gains.
+  ControllerRegistry with_plugin = test::builtinRegistry(rabbit);
+  loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, with_plugin);
+  auto pd = with_plugin.create("pd_gravity", {});
+  CHECK_THROWS_WITH(pd->reset(NominalModel(rabbit_model), true),
+                    Catch::Contains("controller 'pd_gravity'") && Catch::Contains("4 for robot 'rabbit'"));
+  CHECK_THROWS_WITH(pd->computeTorque(test::randomInput(rng, 0, 0, rabbit)), Catch::Contains("before reset"));
+}
+
 TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 by the shared joint-0 law") {
-  const ControllerRegistry registry = registryWithEverything();
   const StanceToeGains toe{2.0e4, 300.0};
   std::mt19937 rng(10);
-  for (const auto& entry : registry.entries()) {
-    for (const Stance stance : {Stance::Right, Stance::Left}) {
-      const BipedDynamics dynamics = test::nominalDynamics(stance);
-      auto controller = registry.create(entry.name, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
-      auto passive = registry.create(entry.name, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
-      controller->reset(NominalModel(dynamics, StanceToe::Actuated), true);
-      passive->reset(NominalModel(dynamics), true);
-      std::vector<double> diagnostics;
-      for (int n = 0; n < 30; ++n) {
-        const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0);
-        INFO(entry.name << ", sample " << n);
-        const Vector9 tau = controller->computeTorque(in);
-        const Vector9 qdd = nominalAcceleration(dynamics, in, tau);
-        const JointReference& r = in.reference;
-        const double u0 = r.qddot[0] + toe.kd * (r.qdot[0] - in.qdot[0]) + toe.kp * (r.q[0] - in.q[0]);
-        REQUIRE(tau[0] != 0.0);
-        REQUIRE(qdd[0] == Approx(u0).epsilon(1e-8).margin(1e-8 * std::abs(u0)));
-        const Vector9 tau_passive = passive->computeTorque(in);
-        REQUIRE(tau_passive[0] == 0.0);
-        if (entry.name == "pd_gravity") {
-          // A torque-level law keeps its own torques on joints 1..8; only tau_0 is added.
-          REQUIRE((actuatedPart(tau) - actuatedPart(tau_passive)).cwiseAbs().maxCoeff() == 0.0);
-          continue;
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = registryWithEverything(*robot);
+    for (const auto& entry : registry.entries()) {
+      for (const Stance stance : {Stance::Right, Stance::Left}) {
+        const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
+        const auto overrides = test::fittingOverrides(entry.name, *robot, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
+        auto controller = registry.create(entry.name, overrides);
+        auto passive = registry.create(entry.name, overrides);
+        controller->reset(NominalModel(dynamics, StanceToe::Actuated), true);
+        passive->reset(NominalModel(dynamics), true);
+        std::vector<double> diagnostics;
+        for (int n = 0; n < 30; ++n) {
+          const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0, *robot);
+          INFO(robot->name << ", " << entry.name << ", sample " << n);
+          const VectorN tau = controller->computeTorque(in);
+          const VectorN qdd = nominalAcceleration(dynamics, in, tau);
+          const JointReference& r = in.reference;
+          const double u0 = r.qddot[0] + toe.kd * (r.qdot[0] - in.qdot[0]) + toe.kp * (r.q[0] - in.q[0]);
+          REQUIRE(tau[0] != 0.0);
+          REQUIRE(qdd[0] == Approx(u0).epsilon(1e-8).margin(1e-8 * std::abs(u0)));
+          const VectorN tau_passive = passive->computeTorque(in);
+          REQUIRE(tau_passive[0] == 0.0);
+          if (entry.name == "pd_gravity") {
+            // A torque-level law keeps its own torques on the actuated joints; only tau_0 is added.
+            REQUIRE((actuatedPart(tau) - actuatedPart(tau_passive)).cwiseAbs().maxCoeff() == 0.0);
+            continue;
+          }
+          // An acceleration-level law keeps its command on the actuated joints (eq. 36 with all rows).
+          const VectorN qdd_passive = nominalAcceleration(dynamics, in, tau_passive);
+          REQUIRE((actuatedPart(qdd) - actuatedPart(qdd_passive)).cwiseAbs().maxCoeff() <=
+                  1e-8 * actuatedPart(qdd).cwiseAbs().maxCoeff());
+          // toe_moment_required: tau_0 when actuated; what the passive toe would have needed, the
+          // same number, since both see the same state and command.
+          controller->diagnostics(diagnostics);
+          const double actuated_moment = diagnostics.at(index(controller->diagnosticNames(), "toe_moment_required"));
+          REQUIRE(actuated_moment == tau[0]);
+          passive->diagnostics(diagnostics);
+          const double passive_moment = diagnostics.at(index(passive->diagnosticNames(), "toe_moment_required"));
+          REQUIRE(passive_moment == Approx(tau[0]).epsilon(1e-9));
         }
-        // An acceleration-level law keeps its command on joints 1..8 (eq. 36 with all rows).
-        const Vector9 qdd_passive = nominalAcceleration(dynamics, in, tau_passive);
-        REQUIRE((actuatedPart(qdd) - actuatedPart(qdd_passive)).cwiseAbs().maxCoeff() <=
-                1e-8 * actuatedPart(qdd).cwiseAbs().maxCoeff());
-        // toe_moment_required: tau_0 when actuated; what the passive toe would have needed, the
-        // same number, since both see the same state and command.
-        controller->diagnostics(diagnostics);
-        const double actuated_moment = diagnostics.at(index(controller->diagnosticNames(), "toe_moment_required"));
-        REQUIRE(actuated_moment == tau[0]);
-        passive->diagnostics(diagnostics);
-        const double passive_moment = diagnostics.at(index(passive->diagnosticNames(), "toe_moment_required"));
-        REQUIRE(passive_moment == Approx(tau[0]).epsilon(1e-9));
       }
     }
   }
@@ -304,17 +418,83 @@ TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 b
 
 TEST_CASE("stanceToeTorque and torqueWithStanceToe: passive gives exactly no toe torque") {
   std::mt19937 rng(11);
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
-  for (int n = 0; n < 20; ++n) {
-    const ControlInput in = test::randomInput(rng, 0, 0);
-    DynamicsTerms t;
-    dynamics.nominal(in.q, in.qdot, t);
-    const ActuatedVector u = actuatedPart(test::uniformVector(rng, 50.0));
-    const UnderactuatedTorque out = torqueWithStanceToe(t, StanceToe::Passive, {1e4, 500}, in, u);
-    CHECK(out.tau[0] == 0.0);
-    CHECK(out.tau == torqueWithPassiveToe(t, u).tau);
-    CHECK(stanceToeTorque(t, StanceToe::Passive, {1e4, 500}, in, u) == 0.0);
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int n = robot->dof();
+    const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+    for (int k = 0; k < 20; ++k) {
+      INFO(robot->name << ", sample " << k);
+      const ControlInput in = test::randomInput(rng, 0, 0, *robot);
+      DynamicsTerms t(n);
+      dynamics.nominal(in.q, in.qdot, t);
+      const ActuatedVector u = actuatedPart(test::uniformVector(rng, 50.0, n));
+      const UnderactuatedTorque out = torqueWithStanceToe(t, StanceToe::Passive, {1e4, 500}, in, u);
+      CHECK(out.tau[0] == 0.0);
+      CHECK(out.tau == torqueWithPassiveToe(t, u).tau);
+      CHECK(stanceToeTorque(t, StanceToe::Passive, {1e4, 500}, in, u) == 0.0);
+    }
   }
   CHECK(stanceToeFromString("actuated") == StanceToe::Actuated);
   CHECK_THROWS_WITH(stanceToeFromString("pinned"), Catch::Contains("'pinned'") && Catch::Contains("passive, actuated"));
+}
+
+TEST_CASE("RABBIT: ctc, iabc and backstepping hold its standing posture on the nominal closed-form plant") {
+  // Single support on the right foot for 0.5 s at the default 0.25 ms sample period, the
+  // controller driven here sample by sample with a zero-order hold, as the closed loop does. The
+  // standing posture puts the nominal centre of mass over the foot, so on the nominal plant
+  // (alpha = beta = 0) the passive contact angle q0 stays too: nothing but the controller's own
+  // error moves the robot.
+  const RobotDescription& robot = test::rabbitRobot();
+  const int n = robot.dof();
+  REQUIRE(robot.standing_posture_rad.size() == 5u);
+  const VectorN posture = Eigen::Map<const Eigen::VectorXd>(robot.standing_posture_rad.data(), n);
+  const ControllerRegistry registry = test::builtinRegistry(robot);
+  const double h = 2.5e-4;
+  const int samples = 2000;
+  for (const std::string name : {"ctc", "iabc", "backstepping"}) {
+    INFO(name);
+    ClosedFormRk4Plant plant(robot, {0.0, 0.0}, 1);
+    plant.setState(Stance::Right, posture, VectorN::Zero(n), 0.0);
+    auto controller = registry.create(name, {});
+    controller->reset(NominalModel(plant.dynamics()), true);
+    ControlInput in;
+    in.reference.q = posture;
+    in.reference.qdot = VectorN::Zero(n);
+    in.reference.qddot = VectorN::Zero(n);
+    double worst_actuated = 0.0, worst_contact = 0.0, worst_rate = 0.0;
+    long allocations = 0;
+    for (int k = 0; k < samples; ++k) {
+      // One sample of the loop, counted (the assertions, which may allocate, come after).
+      const long before = test::heapAllocations();
+      in.t = k * h;
+      in.dt = k ? h : 0.0;
+      in.q = plant.q();
+      in.qdot = plant.qdot();
+      const VectorN tau = controller->computeTorque(in);
+      plant.advance(tau, (k + 1) * h);
+      if (k > 0) allocations += test::heapAllocations() - before;  // the first sample may size things
+      REQUIRE(tau.size() == n);
+      REQUIRE(tau.allFinite());
+      REQUIRE(tau[0] == 0.0);  // the point foot is passive
+      worst_actuated = std::max(worst_actuated, (actuatedPart(plant.q()) - actuatedPart(posture)).cwiseAbs().maxCoeff());
+      worst_contact = std::max(worst_contact, std::abs(plant.q()[0] - posture[0]));
+      worst_rate = std::max(worst_rate, plant.qdot().cwiseAbs().maxCoeff());
+    }
+    INFO("worst actuated error " << worst_actuated << " rad, contact drift " << worst_contact << " rad, rate "
+                                 << worst_rate << " rad/s");
+    CHECK(plant.time() == Approx(samples * h).epsilon(1e-12));
+    // CTC and the ablation see the exact model and start on the reference: only rounding and
+    // the 1e-8 m of the standing posture's centre of mass move anything (measured: 4e-8 rad on
+    // q0, less on the others). IABC's networks start from random weights, an output of order
+    // 1 rad/s^2 against error dynamics of 1e4 /s^2 (measured: 2e-5 rad, 8e-4 rad/s).
+    const double tolerance = name == "iabc" ? 2e-4 : 1e-6;
+    CHECK(worst_actuated < tolerance);
+    CHECK(worst_contact < tolerance);
+    CHECK(worst_rate < 10 * tolerance);
+    // Still standing: every joint well above the ground, the lifted swing foot too.
+    const Posture p = plant.dynamics().posture(plant.q());
+    for (int j = 1; j < n; ++j) CHECK(p.joint[j].y() > 0.3);
+    CHECK(p.swing_contact.y() > 0.0);
+    // The closed loop's per-sample work, controller and plant, allocates nothing.
+    CHECK(allocations == 0);
+  }
 }

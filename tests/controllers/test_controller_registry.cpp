@@ -1,5 +1,8 @@
 // Controllers by name: the built-ins exist, unknown names and bad parameters are refused with
-// the valid choices, and the defaults are the gains file's (the paper's Section 4 values).
+// the valid choices, and the defaults are the robot's gains files' (for the nine-link robot the
+// paper's Section 4 values, for RABBIT the project's). A gains file is per robot, its per-joint
+// gains keyed by joint name; a defective one is refused naming the file and the key.
+#include "controller_test_support.hpp"
 #include "controllers/controller_registry.hpp"
 #include "biped/support/text_file.hpp"
 
@@ -18,10 +21,14 @@ namespace {
 
 std::string readFile(const std::string& path) { return readTextFile(path).value_or(""); }
 
+const RobotDescription& nineLink() { return test::nineLinkRobot(); }
+const RobotDescription& rabbit() { return test::rabbitRobot(); }
+
 // A copy of a shipped gains file with one substitution, in a fresh temporary directory.
 std::string editedGainsFile(const std::string& pattern, const std::string& replacement,
-                            const std::string& source = defaultControllerGainsPath()) {
+                            const std::string& source = defaultControllerGainsPath(nineLink())) {
   const std::string text = readFile(source);
+  REQUIRE_FALSE(text.empty());
   const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
   REQUIRE(edited != text);
   const auto dir = std::filesystem::temp_directory_path() / ("biped_gains_" + std::to_string(::getpid()));
@@ -31,29 +38,53 @@ std::string editedGainsFile(const std::string& pattern, const std::string& repla
   return path;
 }
 
+void removeEdited(const std::string& path) { std::filesystem::remove_all(std::filesystem::path(path).parent_path()); }
+
 std::string defaultOf(const ControllerRegistry& registry, const std::string& controller, const std::string& key) {
   return registry.resolve(controller, {}).asText().at(key);
+}
+
+const ParameterSpec& specOf(const ControllerRegistry& registry, const std::string& controller, const std::string& key) {
+  for (const ParameterSpec& spec : registry.find(controller).parameters)
+    if (spec.name == key) return spec;
+  FAIL("controller '" << controller << "' has no parameter '" << key << "'");
+  throw std::logic_error("unreachable");
 }
 
 }  // namespace
 
 TEST_CASE("The built-in controllers are registered; an unknown name lists the valid ones") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  CHECK(registry.contains("ctc"));
-  CHECK(registry.contains("iabc"));
-  CHECK(registry.contains("backstepping"));
-  CHECK_THROWS_WITH(registry.create("iabcc", {}),
-                    Catch::Contains("unknown controller 'iabcc'") && Catch::Contains("valid: ctc, iabc, backstepping"));
-  for (const auto& e : registry.entries()) {
-    CHECK_FALSE(e.summary.empty());
-    for (const auto& p : e.parameters) CHECK_FALSE(p.doc.empty());
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    INFO(robot->name);
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    CHECK(registry.contains("ctc"));
+    CHECK(registry.contains("iabc"));
+    CHECK(registry.contains("backstepping"));
+    CHECK_THROWS_WITH(registry.create("iabcc", {}),
+                      Catch::Contains("unknown controller 'iabcc'") && Catch::Contains("valid: ctc, iabc, backstepping"));
+    for (const auto& e : registry.entries()) {
+      CHECK_FALSE(e.summary.empty());
+      for (const auto& p : e.parameters) CHECK_FALSE(p.doc.empty());
+    }
   }
 }
 
+TEST_CASE("The gains files are per robot: controllers/gains/<robot>.toml and <robot>_stance_toe.toml") {
+  const std::string dir = std::string(BIPED_SOURCE_DIR) + "/controllers/gains/";
+  CHECK(defaultControllerGainsPath(nineLink()) == dir + "nine_link.toml");
+  CHECK(defaultStanceToeGainsPath(nineLink()) == dir + "nine_link_stance_toe.toml");
+  CHECK(defaultControllerGainsPath(rabbit()) == dir + "rabbit.toml");
+  CHECK(defaultStanceToeGainsPath(rabbit()) == dir + "rabbit_stance_toe.toml");
+  // The overload without a robot is the nine-link robot's, with its files.
+  ControllerRegistry implicit("controller");
+  registerBuiltinControllers(implicit);
+  const ControllerRegistry explicit_robot = test::builtinRegistry(nineLink());
+  for (const auto& e : explicit_robot.entries())
+    CHECK(implicit.resolve(e.name, {}).asText() == explicit_robot.resolve(e.name, {}).asText());
+}
+
 TEST_CASE("Defaults are the paper's gains (Section 4)") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+  const ControllerRegistry registry = test::builtinRegistry(nineLink());
   CHECK(defaultOf(registry, "ctc", "Kp") == "10000,10000,10000,10000,10000,10000,10000,10000");
   CHECK(defaultOf(registry, "ctc", "Kd") == "500,500,500,500,500,500,500,500");
   for (const std::string name : {"iabc", "backstepping"}) {
@@ -67,70 +98,176 @@ TEST_CASE("Defaults are the paper's gains (Section 4)") {
   CHECK(defaultOf(registry, "iabc", "init_theta") == "0");
   CHECK(defaultOf(registry, "iabc", "derivative") == "truncated");
   CHECK(defaultOf(registry, "iabc", "robust_modification") == "sigma");
+  // The lists are in joint order, and their documentation says which entry is which joint.
+  CHECK(specOf(registry, "ctc", "Kp").list_size == 8);
+  CHECK_THAT(specOf(registry, "iabc", "K1").doc,
+             Catch::Contains("joints q1..q8 (stance_ball, stance_ankle, stance_knee, stance_hip, swing_hip, swing_knee, "
+                             "swing_ankle, swing_ball)"));
 }
 
-TEST_CASE("The actuated-toe gains toe_kp, toe_kd come from stance_toe.toml, per law") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+TEST_CASE("RABBIT's controllers have 4-entry gain lists with rabbit.toml's defaults") {
+  const ControllerRegistry registry = test::builtinRegistry(rabbit());
+  REQUIRE(rabbit().dof() == 5);
+  for (const auto& [controller, key] : std::vector<std::pair<std::string, std::string>>{
+           {"ctc", "Kp"}, {"ctc", "Kd"}, {"iabc", "K1"}, {"iabc", "K2"}, {"iabc", "lambda"}, {"backstepping", "K1"},
+           {"backstepping", "K2"}}) {
+    INFO(controller << "." << key);
+    CHECK(specOf(registry, controller, key).list_size == 4);
+    CHECK(registry.resolve(controller, {}).realList(key).size() == 4u);
+    CHECK_THAT(specOf(registry, controller, key).doc,
+               Catch::Contains("joints q1..q4 (stance_knee, stance_hip, swing_hip, swing_knee)"));
+  }
+  CHECK(defaultOf(registry, "ctc", "Kp") == "10000,10000,10000,10000");
+  CHECK(defaultOf(registry, "ctc", "Kd") == "200,200,200,200");
+  for (const std::string name : {"iabc", "backstepping"}) {
+    CHECK(defaultOf(registry, name, "K1") == "100,100,100,100");
+    CHECK(defaultOf(registry, name, "K2") == "100,100,100,100");
+  }
+  CHECK(defaultOf(registry, "iabc", "lambda") == "0.01,0.01,0.01,0.01");
+  CHECK(defaultOf(registry, "iabc", "sigma") == "0.001");
+  CHECK(defaultOf(registry, "iabc", "init_weight_range") == "-1,1");
+  CHECK(defaultOf(registry, "iabc", "init_d_max") == "1");
+  CHECK(defaultOf(registry, "iabc", "init_theta") == "0");
+  // rabbit_stance_toe.toml.
+  CHECK(defaultOf(registry, "ctc", "toe_kp") == "10000");
+  CHECK(defaultOf(registry, "ctc", "toe_kd") == "200");
+  for (const std::string name : {"iabc", "backstepping"}) {
+    CHECK(defaultOf(registry, name, "toe_kp") == "10001");
+    CHECK(defaultOf(registry, name, "toe_kd") == "200");
+  }
+  // A list of the nine-link robot's length is refused for RABBIT.
+  CHECK_THROWS_WITH(registry.create("ctc", {{"Kp", "1,2,3,4,5,6,7,8"}}),
+                    Catch::Contains("'Kp'") && Catch::Contains("list of 4"));
+  CHECK(registry.create("ctc", {{"Kp", "1,2,3,4"}}) != nullptr);
+}
+
+TEST_CASE("The actuated-toe gains toe_kp, toe_kd come from <robot>_stance_toe.toml, per law") {
+  const ControllerRegistry registry = test::builtinRegistry(nineLink());
   CHECK(defaultOf(registry, "ctc", "toe_kp") == "10000");
   CHECK(defaultOf(registry, "ctc", "toe_kd") == "500");
   for (const std::string name : {"iabc", "backstepping"}) {
     CHECK(defaultOf(registry, name, "toe_kp") == "140001");
     CHECK(defaultOf(registry, name, "toe_kd") == "900");
   }
-  const std::string path = editedGainsFile("kp = 10000 ", "kp = 123 ", defaultStanceToeGainsPath());
+  const std::string path = editedGainsFile("kp = 10000 ", "kp = 123 ", defaultStanceToeGainsPath(nineLink()));
   ControllerRegistry edited("controller");
-  registerBuiltinControllers(edited, defaultControllerGainsPath(), path);
+  registerBuiltinControllers(edited, nineLink(), "", path);  // empty: the robot's own gains file
   CHECK(defaultOf(edited, "ctc", "toe_kp") == "123");
-  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  CHECK(defaultOf(edited, "ctc", "Kp") == "10000,10000,10000,10000,10000,10000,10000,10000");
+  removeEdited(path);
   CHECK_THROWS_WITH(registry.create("ctc", {{"toe_kp", "-1"}}), Catch::Contains("'toe_kp'"));
 }
 
 TEST_CASE("A defective stance-toe gains file is refused, naming the file and the key") {
   const auto refused = [](const std::string& pattern, const std::string& replacement, const std::string& why) {
-    const std::string path = editedGainsFile(pattern, replacement, defaultStanceToeGainsPath());
+    const std::string path = editedGainsFile(pattern, replacement, defaultStanceToeGainsPath(nineLink()));
     ControllerRegistry registry("controller");
     INFO(why);
-    CHECK_THROWS_WITH(registerBuiltinControllers(registry, defaultControllerGainsPath(), path),
+    CHECK_THROWS_AS(registerBuiltinControllers(registry, nineLink(), "", path), GainsFileError);
+    CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "", path),
                       Catch::Contains(path) && Catch::Contains(why));
     CHECK(registry.entries().empty());
-    std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+    removeEdited(path);
   };
   refused("kd = 900 ", "kd = -900 ", "iabc.kd': must be >= 0");
   refused("kd = 500 ", "kdd = 500 ", "ctc.kdd': unknown key");
   refused("kp = 140001 ", "kp = \"stiff\" ", "iabc.kp': must be a number");
   refused("\\[iabc\\]", "[iabcc]", "iabcc': unknown key");
+  refused("robot = \"nine_link\"", "robot = \"rabbit\"", "'robot': these gains are for robot 'rabbit', not for 'nine_link'");
+  refused("robot = \"nine_link\"\n", "", "'robot': missing");
+  // RABBIT's own stance-toe file, for the nine-link robot.
+  ControllerRegistry registry("controller");
+  CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "", defaultStanceToeGainsPath(rabbit())),
+                    Catch::Contains(defaultStanceToeGainsPath(rabbit())) && Catch::Contains("'robot'") &&
+                        Catch::Contains("for robot 'rabbit', not for 'nine_link'"));
+  CHECK(registry.entries().empty());
 }
 
 TEST_CASE("Defaults come from the gains file, not from the code") {
   const std::string path = editedGainsFile("sigma = 0\\.001", "sigma = 0.25");
   ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry, path);
+  registerBuiltinControllers(registry, nineLink(), path);
   CHECK(defaultOf(registry, "iabc", "sigma") == "0.25");
-  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  removeEdited(path);
+  // A per-joint gain is read by its joint's name, wherever it stands in the table.
+  const std::string moved = editedGainsFile("K1 = \\{ stance_ball = 700, stance_ankle = 300,",
+                                            "K1 = { stance_ankle = 333, stance_ball = 777,");
+  ControllerRegistry reordered("controller");
+  registerBuiltinControllers(reordered, nineLink(), moved);
+  CHECK(defaultOf(reordered, "iabc", "K1") == "777,333,300,500,900,900,900,900");
+  removeEdited(moved);
+  // RABBIT's file, edited, for RABBIT.
+  const std::string rabbit_path =
+      editedGainsFile("swing_knee = 200 \\}", "swing_knee = 250 }", defaultControllerGainsPath(rabbit()));
+  ControllerRegistry rabbit_registry("controller");
+  registerBuiltinControllers(rabbit_registry, rabbit(), rabbit_path);
+  CHECK(defaultOf(rabbit_registry, "ctc", "Kd") == "200,200,200,250");
+  removeEdited(rabbit_path);
 }
 
 TEST_CASE("A defective gains file is refused, naming the file and the key") {
-  const auto refused = [](const std::string& pattern, const std::string& replacement, const std::string& why) {
-    const std::string path = editedGainsFile(pattern, replacement);
+  const auto refused = [](const std::string& pattern, const std::string& replacement, const std::string& why,
+                          const RobotDescription& robot = nineLink()) {
+    const std::string path = editedGainsFile(pattern, replacement, defaultControllerGainsPath(robot));
     ControllerRegistry registry("controller");
     INFO(why);
-    CHECK_THROWS_WITH(registerBuiltinControllers(registry, path), Catch::Contains(path) && Catch::Contains(why));
+    CHECK_THROWS_AS(registerBuiltinControllers(registry, robot, path), GainsFileError);
+    CHECK_THROWS_WITH(registerBuiltinControllers(registry, robot, path), Catch::Contains(path) && Catch::Contains(why));
     CHECK(registry.entries().empty());
-    std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+    removeEdited(path);
   };
-  refused("Kd = \\[500, ", "Kd = [", "ctc.Kd': must be a list of 8 numbers");
+  // A joint missing from a per-joint table: the key names the table and the joint.
+  refused("stance_ankle = 500, ", "", "key 'ctc.Kd.stance_ankle': missing; every actuated joint needs a gain");
+  refused(", swing_knee = 200 \\}", " }", "key 'ctc.Kd.swing_knee': missing", rabbit());
+  // A joint name the robot does not have, or its unactuated contact joint: the valid names listed.
+  refused("stance_hip = 10000,", "stance_hipp = 10000,",
+          "key 'ctc.Kp.stance_hipp': not an actuated joint of robot 'nine_link' (" + nineLink().source +
+              "); valid: stance_ball, stance_ankle, stance_knee, stance_hip, swing_hip, swing_knee, swing_ankle, "
+              "swing_ball");
+  refused("lambda = \\{ ", "lambda = { contact = 0.01, ", "key 'iabc.lambda.contact': not an actuated joint");
+  // The nine-link robot's joint names in RABBIT's file.
+  refused("Kp = \\{ stance_knee", "Kp = { stance_ankle = 10000, stance_knee", "key 'ctc.Kp.stance_ankle': not an actuated "
+          "joint of robot 'rabbit'", rabbit());
+  // The old format, a list in joint order, is no longer a gains file.
+  refused("Kd = \\{[^}]*\\}", "Kd = [500, 500, 500, 500, 500, 500, 500, 500]",
+          "key 'ctc.Kd': must be a table of one number per actuated joint of robot 'nine_link': { stance_ball, ");
+  refused("stance_knee = 300,", "stance_knee = \"soft\",", "key 'iabc.K1.stance_knee': must be a number");
+  // A file for another robot, or for no robot.
+  refused("robot = \"nine_link\"", "robot = \"rabbit\"",
+          "key 'robot': these gains are for robot 'rabbit', not for 'nine_link' (" + nineLink().source + ")");
+  refused("robot = \"rabbit\"", "robot = \"nine_link\"", "these gains are for robot 'nine_link', not for 'rabbit'", rabbit());
+  refused("robot = \"nine_link\"\n", "", "key 'robot': missing");
+  // The other checks of the format.
   refused("sigma = 0\\.001", "sigma = 0.001\nsigmaa = 1", "iabc.sigmaa': unknown key");
-  refused("K2 = \\[200", "K2 = [-200", "parameter 'K2'");
+  refused("K2 = \\{ stance_ball = 200", "K2 = { stance_ball = -200", "parameter 'K2'");
   refused("theta = 0\\.0", "", "srwnn_init.theta': missing");
+
+  // Another robot's file (RABBIT's gains for the nine-link robot, and the other way round).
+  for (const auto& [robot, other] : {std::pair{&nineLink(), &rabbit()}, std::pair{&rabbit(), &nineLink()}}) {
+    ControllerRegistry registry("controller");
+    const std::string path = defaultControllerGainsPath(*other);
+    CHECK_THROWS_WITH(registerBuiltinControllers(registry, *robot, path),
+                      Catch::Contains(path) && Catch::Contains("key 'robot'") &&
+                          Catch::Contains("for robot '" + other->name + "', not for '" + robot->name + "'"));
+    CHECK(registry.entries().empty());
+  }
+
+  // A missing file, given or the robot's default.
   ControllerRegistry registry("controller");
-  CHECK_THROWS_WITH(registerBuiltinControllers(registry, "/nonexistent/gains.toml"),
-                    Catch::Contains("/nonexistent/gains.toml"));
+  CHECK_THROWS_AS(registerBuiltinControllers(registry, nineLink(), "/nonexistent/gains.toml"), GainsFileError);
+  CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "/nonexistent/gains.toml"),
+                    Catch::Contains("/nonexistent/gains.toml") && Catch::Contains("cannot open gains file"));
+  CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "", "/nonexistent/stance_toe.toml"),
+                    Catch::Contains("/nonexistent/stance_toe.toml") && Catch::Contains("cannot open gains file"));
+  RobotDescription unknown = rabbit();
+  unknown.name = "no_such_robot";
+  CHECK_THROWS_WITH(registerBuiltinControllers(registry, unknown),
+                    Catch::Contains("controllers/gains/no_such_robot.toml") && Catch::Contains("cannot open gains file"));
+  CHECK(registry.entries().empty());
 }
 
 TEST_CASE("A bad parameter says which and why") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
+  const ControllerRegistry registry = test::builtinRegistry(nineLink());
   CHECK_THROWS_WITH(registry.create("ctc", {{"Kp", "1,2,3"}}),
                     Catch::Contains("controller 'ctc'") && Catch::Contains("'Kp'") && Catch::Contains("list of 8"));
   CHECK_THROWS_WITH(registry.create("iabc", {{"K1", "700,300,300,-500,900,900,900,900"}}),
@@ -152,20 +289,28 @@ TEST_CASE("A bad parameter says which and why") {
 }
 
 TEST_CASE("Diagnostics are named per law") {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry);
-  const std::vector<std::string> ctc = registry.create("ctc", {})->diagnosticNames();
-  CHECK(ctc == std::vector<std::string>{"U0", "toe_moment_required"});
-  const std::vector<std::string> iabc = registry.create("iabc", {})->diagnosticNames();
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    INFO(robot->name);
+    const int actuated = robot->dof() - 1;
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    const std::vector<std::string> ctc = registry.create("ctc", {})->diagnosticNames();
+    CHECK(ctc == std::vector<std::string>{"U0", "toe_moment_required"});
+    const std::vector<std::string> iabc = registry.create("iabc", {})->diagnosticNames();
+    REQUIRE(iabc.size() == static_cast<std::size_t>(2 * actuated + 2));
+    CHECK(iabc.front() == "Gamma_hat1");
+    CHECK(iabc[actuated - 1] == "Gamma_hat" + std::to_string(actuated));
+    CHECK(iabc[actuated] == "W_norm1");
+    CHECK(iabc[2 * actuated - 1] == "W_norm" + std::to_string(actuated));
+    CHECK(iabc[2 * actuated] == "U0");
+    CHECK(iabc.back() == "toe_moment_required");
+    const std::vector<std::string> ablation = registry.create("backstepping", {})->diagnosticNames();
+    CHECK(ablation.size() == static_cast<std::size_t>(actuated + 2));
+    CHECK(ablation.front() == "Gamma_hat1");
+    CHECK(ablation.back() == "toe_moment_required");
+  }
+  // The nine-link robot's, as the paper numbers them.
+  const std::vector<std::string> iabc = test::builtinRegistry(nineLink()).create("iabc", {})->diagnosticNames();
   REQUIRE(iabc.size() == 18);
-  CHECK(iabc.front() == "Gamma_hat1");
   CHECK(iabc[7] == "Gamma_hat8");
-  CHECK(iabc[8] == "W_norm1");
   CHECK(iabc[15] == "W_norm8");
-  CHECK(iabc[16] == "U0");
-  CHECK(iabc.back() == "toe_moment_required");
-  const std::vector<std::string> ablation = registry.create("backstepping", {})->diagnosticNames();
-  CHECK(ablation.size() == 10);
-  CHECK(ablation.front() == "Gamma_hat1");
-  CHECK(ablation.back() == "toe_moment_required");
 }

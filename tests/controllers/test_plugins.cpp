@@ -45,19 +45,52 @@ TEST_CASE("The example plugin loads, registers pd_gravity and runs it") {
   controller->reset(NominalModel(dynamics), true);
   std::mt19937 rng(12);
   const ControlInput in = test::randomInput(rng, 0.0, 1e-4);
-  const Vector9 tau = controller->computeTorque(in);
-  DynamicsTerms t;
+  const VectorN tau = controller->computeTorque(in);
+  DynamicsTerms t(9);
   dynamics.nominal(in.q, in.qdot, t);
+  REQUIRE(tau.size() == 9);
   CHECK(tau[0] == 0.0);
   for (int l = 1; l <= 8; ++l) {
     const double expected = t.G[l] + 100.0 * l * (in.reference.q[l] - in.q[l]) + 100.0 * (in.reference.qdot[l] - in.qdot[l]);
     CHECK(tau[l] == Approx(expected).epsilon(1e-12));
   }
-  // Its parameters are checked like a built-in's.
-  CHECK_THROWS_WITH(registry.create("pd_gravity", {{"Kd", "1"}}), Catch::Contains("'Kd'") && Catch::Contains("list of 8"));
+  // Its parameters are checked like a built-in's; the length of its lists, one per actuated joint
+  // of a robot it does not know when it registers, at reset.
+  CHECK_THROWS_WITH(registry.create("pd_gravity", {{"Kd", "-1,1,1,1,1,1,1,1"}}),
+                    Catch::Contains("'Kd'") && Catch::Contains("out of range"));
+  auto short_kd = registry.create("pd_gravity", {{"Kd", "1"}});
+  CHECK_THROWS_WITH(short_kd->reset(NominalModel(dynamics), true),
+                    Catch::Contains("'pd_gravity'") && Catch::Contains("one gain per actuated joint (8 for robot 'nine_link')"));
+  // More gains than any robot has joints: refused when made.
+  CHECK_THROWS_WITH(registry.create("pd_gravity", {{"Kp", test::constantList(kMaxDof, "1")}}),
+                    Catch::Contains("'pd_gravity'") && Catch::Contains("'Kp' has 16 gains") &&
+                        Catch::Contains("at most 15 actuated joints"));
   // Loading it again would register the name twice.
   CHECK_THROWS_WITH(loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry),
                     Catch::Contains("'pd_gravity', which is already registered"));
+}
+
+TEST_CASE("The example plugin runs on RABBIT with one gain per actuated joint") {
+  const RobotDescription& rabbit = test::rabbitRobot();
+  ControllerRegistry registry = test::builtinRegistry(rabbit);
+  loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
+  auto controller = registry.create("pd_gravity", {{"Kp", "100,200,300,400"}, {"Kd", "10,20,30,40"}});
+  std::mt19937 rng(14);
+  for (const Stance stance : {Stance::Right, Stance::Left}) {
+    const BipedDynamics dynamics = test::nominalDynamics(stance, rabbit);
+    controller->reset(NominalModel(dynamics), true);
+    const ControlInput in = test::randomInput(rng, 0.0, 1e-4, rabbit);
+    const VectorN tau = controller->computeTorque(in);
+    DynamicsTerms t(5);
+    dynamics.nominal(in.q, in.qdot, t);
+    REQUIRE(tau.size() == 5);
+    CHECK(tau[0] == 0.0);
+    for (int l = 1; l <= 4; ++l) {
+      const double expected =
+          t.G[l] + 100.0 * l * (in.reference.q[l] - in.q[l]) + 10.0 * l * (in.reference.qdot[l] - in.qdot[l]);
+      CHECK(tau[l] == Approx(expected).epsilon(1e-12));
+    }
+  }
 }
 
 TEST_CASE("Plugin load errors say why, naming the file") {

@@ -126,10 +126,10 @@ TEST_CASE("walking.toml with the paper's passive toe: tau_0 = 0 at every sample,
   // moment joint 0 would have needed. At t = 0 the plan is at rest (five vanishing derivatives),
   // so that moment is the nominal gravity torque about the pivot, G_0 = -m g x_com.
   const BipedDynamics nominal(loadRobotDescription(defaultRobotPath()), Stance::Right, {0.0, 0.0});
-  Vector9 q_init;
+  VectorN q_init(9);
   q_init << 1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92;
-  DynamicsTerms terms;
-  nominal.nominal(q_init, Vector9::Zero(), terms);
+  DynamicsTerms terms(9);
+  nominal.nominal(q_init, VectorN::Zero(9), terms);
   for (const char* controller : {"ctc", "iabc", "backstepping"}) {
     INFO(controller);
     const ScenarioRun r = run({{"controller", controller}, {"stance_toe", "passive"}, {"sample_period", "0.00025"}},
@@ -260,7 +260,7 @@ TEST_CASE("the closed-form plant gives the Simbody plant's metrics on the paper'
   CHECK(closed_form.result.clamped_links_mask == simbody.result.clamped_links_mask);
   const JointMetrics& a = simbody.result.metrics;
   const JointMetrics& b = closed_form.result.metrics;
-  auto relative = [](const Vector9& x, const Vector9& y) { return (x - y).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff(); };
+  auto relative = [](const VectorN& x, const VectorN& y) { return (x - y).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff(); };
   INFO("relative differences: rms error " << relative(b.rms_error, a.rms_error) << ", max error "
                                           << relative(b.max_error, a.max_error) << ", peak torque "
                                           << relative(b.peak_torque, a.peak_torque) << ", rms gamma error "

@@ -1,5 +1,6 @@
-// Helpers shared by the gait tests: the gaits built from the registry as a user gets them, and a
-// sampling grid that covers every step including its first and last instants.
+// Helpers shared by the gait tests: the gaits built from the registry as a user gets them (for the
+// nine-link robot, whose structure the planned patterns need, and for RABBIT, which only `hold`
+// serves), and a sampling grid that covers every step including its first and last instants.
 #pragma once
 
 #include "biped/model/chain_geometry.hpp"
@@ -18,12 +19,22 @@ inline const biped::RobotDescription& robot() {
   return r;
 }
 
+inline const biped::RobotDescription& rabbit() {
+  static const biped::RobotDescription r = biped::loadRobotDescription(biped::rabbitRobotPath());
+  return r;
+}
+
+// Every robot shipped in biped/robots/.
+inline std::vector<const biped::RobotDescription*> shippedRobots() { return {&robot(), &rabbit()}; }
+
+inline biped::gaits::GaitRegistry registryFor(const biped::RobotDescription& r) {
+  biped::gaits::GaitRegistry reg("gait");
+  biped::gaits::registerBuiltinGaits(reg, r);
+  return reg;
+}
+
 inline const biped::gaits::GaitRegistry& registry() {
-  static const biped::gaits::GaitRegistry reg = [] {
-    biped::gaits::GaitRegistry r("gait");
-    biped::gaits::registerBuiltinGaits(r, robot());
-    return r;
-  }();
+  static const biped::gaits::GaitRegistry reg = registryFor(robot());
   return reg;
 }
 
@@ -33,12 +44,13 @@ inline std::unique_ptr<biped::gaits::Gait> make(const std::string& name,
 }
 
 // Written out here on purpose (not taken from the gait's default): the test asserts the paper.
-inline biped::Vector9 paperInitialVector() {
-  biped::Vector9 q;
+inline biped::VectorN paperInitialVector() {
+  biped::VectorN q(9);
   q << 1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92;
   return q;
 }
 
+// The planned patterns (nine-link robot only); `hold` has its own tests.
 inline const std::vector<std::string>& patterns() {
   static const std::vector<std::string> names = {"steady", "gather"};
   return names;

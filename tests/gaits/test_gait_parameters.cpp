@@ -26,10 +26,11 @@ std::string errorOf(const std::string& name, const std::map<std::string, std::st
 
 }  // namespace
 
-TEST_CASE("the registry offers steady and gather, and an unknown name lists the valid ones") {
+TEST_CASE("the registry offers steady, gather and hold, and an unknown name lists the valid ones") {
   const GaitRegistry& reg = gait_test::registry();
   CHECK(reg.contains("steady"));
   CHECK(reg.contains("gather"));
+  CHECK(reg.contains("hold"));
   try {
     reg.create("stroll", {});
     FAIL("an unknown gait was created");
@@ -38,28 +39,36 @@ TEST_CASE("the registry offers steady and gather, and an unknown name lists the 
     CHECK(message.find("stroll") != std::string::npos);
     CHECK(message.find("steady") != std::string::npos);
     CHECK(message.find("gather") != std::string::npos);
+    CHECK(message.find("hold") != std::string::npos);
   }
   // The default-robot overload registers the same gaits.
   GaitRegistry other("gait");
   registerBuiltinGaits(other);
   CHECK(other.create("steady", {})->stepCount() == reg.create("steady", {})->stepCount());
+  CHECK(other.create("hold", {})->at(0.0).q_d == reg.create("hold", {})->at(0.0).q_d);
 }
 
 TEST_CASE("every parameter is documented with a default and a range") {
-  for (const auto& entry : gait_test::registry().entries()) {
-    INFO(entry.name);
-    CHECK(!entry.summary.empty());
-    for (const ParameterSpec& spec : entry.parameters) {
-      INFO(spec.name);
-      CHECK(!spec.doc.empty());
-      CHECK(!spec.default_value.empty());
-      if (spec.kind == ParameterSpec::Kind::Real || spec.kind == ParameterSpec::Kind::Integer) {
-        CHECK(spec.min > -1e299);
-        CHECK(spec.max < 1e299);
+  for (const RobotDescription* robot : gait_test::shippedRobots()) {
+    const GaitRegistry reg = gait_test::registryFor(*robot);
+    for (const auto& entry : reg.entries()) {
+      INFO(robot->name << ", " << entry.name);
+      CHECK(!entry.summary.empty());
+      for (const ParameterSpec& spec : entry.parameters) {
+        INFO(spec.name);
+        CHECK(!spec.doc.empty());
+        CHECK(!spec.default_value.empty());
+        if (spec.kind == ParameterSpec::Kind::Real || spec.kind == ParameterSpec::Kind::Integer) {
+          CHECK(spec.min > -1e299);
+          CHECK(spec.max < 1e299);
+        }
       }
+      const ParameterSet defaults = reg.resolve(entry.name, {});
+      if (entry.name == "hold")
+        CHECK(defaults.real("duration") > 0.0);
+      else
+        CHECK(defaults.integer("steps") >= 4);
     }
-    const ParameterSet defaults = gait_test::registry().resolve(entry.name, {});
-    CHECK(defaults.integer("steps") >= 4);
   }
 }
 

@@ -25,7 +25,10 @@ TEST_CASE("both patterns start at the paper's upright vector at rest and end at 
     const GaitSample start = gait->at(0.0);
     CHECK(start.step == 0);
     CHECK(start.phase == 0.0);
-    for (int j = 0; j < kDof; ++j) {
+    REQUIRE(start.q_d.size() == 9);
+    REQUIRE(start.qdot_d.size() == 9);
+    REQUIRE(start.qddot_d.size() == 9);
+    for (int j = 0; j < 9; ++j) {
       INFO("joint " << j);
       CHECK(std::abs(start.q_d[j] - gait_test::paperInitialVector()[j]) < 1e-12);
       CHECK(std::abs(start.qdot_d[j]) < 1e-12);
@@ -51,7 +54,8 @@ TEST_CASE("the derivatives agree with central finite differences of the referenc
         const GaitSample mid = gait->sample(k, s);
         const GaitSample before = gait->sample(k, s - h);
         const GaitSample after = gait->sample(k, s + h);
-        for (int j = 0; j < kDof; ++j) {
+        REQUIRE(mid.q_d.size() == kPlannedDof);
+        for (int j = 0; j < kPlannedDof; ++j) {
           const double fd_velocity = angleDifference(after.q_d[j], before.q_d[j]) / (2 * h);
           const double fd_acceleration = (after.qdot_d[j] - before.qdot_d[j]) / (2 * h);
           worst_velocity = std::max(worst_velocity, std::abs(fd_velocity - mid.qdot_d[j]) / std::max(1.0, std::abs(mid.qdot_d[j])));
@@ -74,11 +78,14 @@ TEST_CASE("q_d, qdot_d and qddot_d are continuous across every step boundary onc
       const GaitSample end = gait->sample(k, gait->stepDuration(k));
       const GaitSample next = gait->sample(k + 1, 0.0);
       CHECK(next.stance == otherStance(end.stance));
-      Vector9 q_relabelled, qdot_relabelled, unused, qddot_relabelled;
-      exchangeStance(end.q_d, end.qdot_d, q_relabelled, qdot_relabelled);
+      const ChainModel chain = gait_test::chainFor(end.stance);
+      VectorN q_relabelled, qdot_relabelled, unused, qddot_relabelled;
+      exchangeStance(chain, end.q_d, end.qdot_d, q_relabelled, qdot_relabelled);
       // The relabelling is linear in the rates, so accelerations map like velocities.
-      exchangeStance(end.q_d, end.qddot_d, unused, qddot_relabelled);
-      for (int j = 0; j < kDof; ++j) {
+      exchangeStance(chain, end.q_d, end.qddot_d, unused, qddot_relabelled);
+      REQUIRE(next.q_d.size() == kPlannedDof);
+      REQUIRE(q_relabelled.size() == kPlannedDof);
+      for (int j = 0; j < kPlannedDof; ++j) {
         INFO("joint " << j);
         CHECK(std::abs(angleDifference(q_relabelled[j], next.q_d[j])) < 1e-9);
         CHECK(std::abs(qdot_relabelled[j] - next.qdot_d[j]) < 1e-9);
@@ -117,4 +124,17 @@ TEST_CASE("sampling the reference does not allocate") {
   const long after = biped::test::heapAllocations();
   CHECK(std::isfinite(sink));
   CHECK(after == before);
+  // Nor does `hold`, on any robot.
+  for (const RobotDescription* robot : gait_test::shippedRobots()) {
+    INFO(robot->name);
+    const auto hold = gait_test::registryFor(*robot).create("hold", {{"duration", "2"}});
+    const long hold_before = biped::test::heapAllocations();
+    for (int i = 0; i < 2000; ++i) {
+      const double t = 2.0 * i / 1999.0;
+      sink += hold->at(t).q_d.sum();
+      sink += hold->cartesian(hold->stepAt(t), t).hip.x();
+    }
+    CHECK(std::isfinite(sink));
+    CHECK(biped::test::heapAllocations() == hold_before);
+  }
 }
