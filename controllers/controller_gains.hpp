@@ -26,7 +26,7 @@ struct ControllerGainDefaults {
   ActuatedVector K1, K2, lambda;        // [iabc]
   double sigma = 0.0;                   // [iabc]
   SrwnnInitialization initialization;   // [srwnn_init]
-  // From the second file (stance_toe.toml): the joint-0 law's gains, used with an actuated toe.
+  // From the second file (<robot>_stance_toe.toml): the joint-0 law's gains, used with an actuated toe.
   StanceToeGains toe_ctc, toe_iabc;     // [ctc], [iabc] (iabc also for backstepping)
 };
 

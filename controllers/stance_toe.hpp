@@ -5,7 +5,7 @@
 // reference like the others (docs/controllers.md, "The actuated stance toe"). The contact mode is
 // a property of the robot's contact, told to the controller by NominalModel::stanceToe(); the
 // gains are the controller's own parameters (toe_kp, toe_kd; defaults from
-// controllers/gains/stance_toe.toml); the law is in controllers/underactuation.hpp.
+// controllers/gains/<robot>_stance_toe.toml); the law is in controllers/underactuation.hpp.
 #pragma once
 
 #include <stdexcept>

@@ -119,13 +119,14 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
   const auto shared_robot = std::make_shared<const RobotDescription>(robot);
   registry.add({"steady",
                 "Fig. 3(b): a first half step, then the swing leg passes the stance leg every step; a last half step "
-                "brings the legs together",
+                "brings the legs together (robots with the nine-link robot's structure)",
                 commonGaitParameters(),
                 [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
                   return makeSteadyGait(*shared_robot, gaitSettingsFrom(p));
                 }});
   registry.add({"gather",
-                "Fig. 3(a): one leg steps forward, the other joins it (legs together after every second step)",
+                "Fig. 3(a): one leg steps forward, the other joins it (legs together after every second step; robots with the "
+                "nine-link robot's structure)",
                 commonGaitParameters(),
                 [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
                   return makeGatherGait(*shared_robot, gaitSettingsFrom(p));

@@ -55,10 +55,7 @@ struct ChainKernel {
       md.K += Mat(across.transpose().lazyProduct(weighted_across));
       md.S = Mat(along.transpose().lazyProduct(weighted_across) - across.transpose().lazyProduct(weighted));
       md.h_across = Vec(across.transpose().lazyProduct(masses));
-    } else {
-      md.S = MatrixN::Zero(chain.n, chain.n);
-      md.h_across = VectorN::Zero(chain.n);
-    }
+    }  // else S and h~ stay empty: nothing reads them, and copies of an instant stay small
     return md;
   }
 
@@ -69,8 +66,8 @@ struct ChainKernel {
     const Vec w = angle_map::times<N>(chain, qdot);
     const auto K = fixedView<N>(masses.K);
     Mat m_phi = K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
-    const auto S = fixedView<N>(masses.S);
-    if (chain.has_across) m_phi += S.cwiseProduct(sn.lazyProduct(cs.transpose()) - cs.lazyProduct(sn.transpose()));
+    if (chain.has_across)
+      m_phi += fixedView<N>(masses.S).cwiseProduct(sn.lazyProduct(cs.transpose()) - cs.lazyProduct(sn.transpose()));
     m_phi.diagonal() += fixedView<N>(chain.inertia_kgm2);
     angle_map::congruence<N>(chain, m_phi, out.M);
     // C_phi_j = sum_k (K_jk sin(phi_j - phi_k) - S_jk cos(phi_j - phi_k)) w_k^2.
@@ -81,6 +78,7 @@ struct ChainKernel {
     Vec c_phi = sn.cwiseProduct(kc) - cs.cwiseProduct(ks);
     Vec g_phi = gravity_mps2 * fixedView<N>(masses.h).cwiseProduct(cs);
     if (chain.has_across) {
+      const auto S = fixedView<N>(masses.S);
       const Vec sc = S.lazyProduct(cw2);
       const Vec ss = S.lazyProduct(sw2);
       c_phi -= cs.cwiseProduct(sc) + sn.cwiseProduct(ss);

@@ -37,9 +37,9 @@ struct DynamicsTerms {
 // one, so it is computed once and passed in.
 struct MassDistribution {
   MatrixN K;
-  MatrixN S;        // zero unless chain.has_across
+  MatrixN S;        // empty unless chain.has_across
   VectorN h;
-  VectorN h_across;  // zero unless chain.has_across
+  VectorN h_across;  // empty unless chain.has_across
 };
 MassDistribution massDistribution(const ChainModel& chain, const VectorN& masses_kg);
 

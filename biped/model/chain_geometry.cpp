@@ -291,8 +291,10 @@ void exchangeStance(const ChainModel& chain, const VectorN& q, const VectorN& qd
   dispatchSize(n, [&](auto size) {
     constexpr int N = decltype(size)::value;
     const auto row = fixedRow<N>(chain.exchange_map, 0);
-    qn[0] = wrapAngle(row.dot(fixedView<N>(q)) + chain.exchange_offset_rad[0] + chain.exchange_turn_rad);
-    qdn[0] = row.dot(fixedView<N>(qdot));
+    // phi'_0 = sign_0 q'_0 + offset_0 (for the nine-link robot sign 1 and offset 0: exact).
+    const double phi0 = row.dot(fixedView<N>(q)) + chain.exchange_offset_rad[0] + chain.exchange_turn_rad;
+    qn[0] = wrapAngle(chain.angle_sign[0] * (phi0 - chain.joint_offset_rad[0]));
+    qdn[0] = chain.angle_sign[0] * row.dot(fixedView<N>(qdot));
   });
   q_new = qn;
   qdot_new = qdn;

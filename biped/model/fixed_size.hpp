@@ -2,8 +2,9 @@
 // bounded capacity); the kernels that run per integration stage (closed-form dynamics, the
 // factorizations, forward kinematics, the impact map) are templates on the size N and are
 // instantiated with N fixed for the shipped robots' sizes (RABBIT 5, the nine-link 9), where Eigen
-// unrolls them, and with N = Dynamic for any other robot. Same results, to the last bit, as code
-// written for that size alone: the reductions run in the same order.
+// unrolls them, and with N = Dynamic for any other robot. At a fixed size the results are, to the
+// last bit, those of code written for that size alone (the nine-link robot's of 0c69ff8: the test
+// baseline:nine_link_results_unchanged); the general path agrees with them to rounding.
 #pragma once
 
 #include "biped/model/types.hpp"

@@ -172,7 +172,8 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
 
   r.onlyKeys(root, "", {"name", "gravity", "standing_posture", "links", "joints", "contacts", "mirror", "friction",
                         "actual_model"});
-  d.name = root["name"].value_or(std::string("unnamed"));
+  // The name picks the robot's gains files (controllers/gains/<name>.toml): required.
+  d.name = r.text(root, "", "name");
   d.gravity_mps2 = root.get("gravity") ? r.positive(root, "", "gravity") : 9.81;
 
   // Links, by name; stored below in the order of the joints that carry them.

@@ -19,7 +19,6 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-JOINTS = range(1, 9)  # actuated joints q1..q8
 EXCHANGES_NOTE = "\ndotted: touchdowns (stance exchanges, where the stance-relative angles jump)"
 
 
@@ -55,6 +54,25 @@ def mark_exchanges(axes, runs, colours):
 def same_reference(runs, column):
     first = next(iter(runs.values()))[column]
     return all(r[column].shape == first.shape and np.allclose(r[column], first, rtol=0, atol=1e-12) for r in runs.values())
+
+
+def actuated_joints(runs):
+    """The actuated joints 1..n-1 of the robot, from the columns q0, q1, ... of the first run."""
+    first = next(iter(runs.values()))
+    n = 0
+    while f"q{n}" in first:
+        n += 1
+    return list(range(1, n))
+
+
+def halves(joints):
+    """The actuated joints split in two figures like the paper's (q1..q4 and q5..q8 of nine)."""
+    k = (len(joints) + 1) // 2
+    return [joints[:k], joints[k:]] if len(joints) > 1 else [joints]
+
+
+def span(joints):
+    return f"q{joints[0]}-q{joints[-1]}", f"q{joints[0]}..q{joints[-1]}"
 
 
 def plot_reference(ax, runs, column, colours):
@@ -118,7 +136,7 @@ def network_figure(run, name, joints, colour):
 def torque_figure(runs, colours):
     """tau1..tau8, and the stance-toe moment tau0 first when a run's toe is actuated."""
     actuated = [name for name, r in runs.items() if actuated_toe(r)]
-    joints = ([0] if actuated else []) + list(JOINTS)
+    joints = ([0] if actuated else []) + actuated_joints(runs)
     rows = (len(joints) + 1) // 2
     fig, axes = plt.subplots(rows, 2, figsize=(11, 2.3 * rows), sharex=True, squeeze=False)
     for k, j in enumerate(joints):
@@ -196,17 +214,20 @@ def main():
         plt.close(fig)
         manifest.append({"file": file, "caption": caption})
 
-    save(joint_figure(runs, [1, 2, 3, 4], colours, f"joint angles and errors q1..q4 ({names})"), "fig5_joints_q1-q4.png",
-         f"Fig. 5 equivalent: joint angles q1..q4, actual ({names}) against desired, and their tracking errors")
-    save(joint_figure(runs, [5, 6, 7, 8], colours, f"joint angles and errors q5..q8 ({names})"), "fig6_joints_q5-q8.png",
-         f"Fig. 6 equivalent: joint angles q5..q8, actual ({names}) against desired, and their tracking errors")
+    joints = actuated_joints(runs)
+    for fig, part in zip((5, 6), halves(joints)):
+        file_span, text_span = span(part)
+        save(joint_figure(runs, part, colours, f"joint angles and errors {text_span} ({names})"),
+             f"fig{fig}_joints_{file_span}.png",
+             f"Fig. {fig} equivalent: joint angles {text_span}, actual ({names}) against desired, and their tracking errors")
     for name in a.network:
-        save(network_figure(runs[name], name, [1, 2, 3, 4], colours[name]), f"fig7_srwnn_q1-q4_{name}.png",
-             f"Fig. 7 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 1..4")
-        save(network_figure(runs[name], name, [5, 6, 7, 8], colours[name]), f"fig8_srwnn_q5-q8_{name}.png",
-             f"Fig. 8 equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and ||W_hat||, networks 5..8")
+        for fig, part in zip((7, 8), halves(joints)):
+            file_span, text_span = span(part)
+            save(network_figure(runs[name], name, part, colours[name]), f"fig{fig}_srwnn_{file_span}_{name}.png",
+                 f"Fig. {fig} equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and "
+                 f"||W_hat||, networks {part[0]}..{part[-1]}")
     save(torque_figure(runs, colours), "fig9_torques.png",
-         f"Fig. 9 equivalent: control torques tau1..tau8 ({names})"
+         f"Fig. 9 equivalent: control torques tau1..tau{joints[-1]} ({names})"
          + ("" if toe_kind(runs) == "passive" else f", and the stance-toe moment tau0 ({toe_kind(runs)} toe)"))
     save(stance_toe_figure(runs, colours), "stance_toe.png",
          f"The stance-toe angle q0 ({toe_kind(runs)} toe), planned against actual (the paper shows none)")

@@ -294,7 +294,7 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
        << " with d in (0, " << value("init_d_max") << "] and theta " << value("init_theta") << ", seed " << value("seed")
        << ", at a stance exchange " << value("on_exchange") << " (docs/controllers.md).\n";
   }
-  md << "\nController parameters as resolved (defaults from controllers/gains/paper.toml and the code, then overrides):\n\n";
+  md << "\nController parameters as resolved (defaults from the robot's gains files in controllers/gains/ and the code, then overrides):\n\n";
   for (const auto& r : runs) {
     md << "- " << r.controller << ":";
     for (const auto& [k, v] : configuration(r).at("controller").at("parameters").items()) md << " " << k << " = `" << text(v) << "`;";
@@ -331,8 +331,12 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   std::ostringstream md;
   md << "# Reproduction of Section 4\n\n"
      << "Yoo, Park and Choi, *Robust Control of Planar Biped Robots in Single Support Phase Using Intelligent Adaptive "
-        "Backstepping Technique*, Section 4: the nine-link biped of Table 1 with its actual (time-varying) masses and the "
-        "disturbance tau_d, controlled by";
+        "Backstepping Technique*, Section 4: ";
+  if (c.robot.name == "nine_link")
+    md << "the nine-link biped of Table 1 with its actual (time-varying) masses and the disturbance tau_d, controlled by";
+  else
+    md << "the experiment of the paper's Section 4 on robot `" << c.robot.name << "` (`" << sourceRelativePath(c.robot.source)
+       << "`) with its actual model and disturbance, controlled by";
   for (std::size_t i = 0; i < runs.size(); ++i) md << (i ? ", " : " ") << "`" << runs[i].controller << "`";
   md << " on scenario `" << sourceRelativePath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
         "workbench.\n\n";

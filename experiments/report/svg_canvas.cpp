@@ -55,8 +55,8 @@ void SvgCanvas::stickFigure(const Posture& p, Point2 offset, double opacity, boo
   for (int i = 0; i < p.n; ++i) circle(p.joint[i] + offset, 3, "white", colour(i));
   circle(p.swing_contact + offset, 3, "white", swing);
   if (show_com) {
-    for (const Point2& c : p.com) {
-      const Point2 w = c + offset;
+    for (int i = 0; i < p.n; ++i) {
+      const Point2 w = p.com[i] + offset;
       const double d = 4.0 / scale_;
       line({w.x() - d, w.y()}, {w.x() + d, w.y()}, "#c00000", 1.5, opacity);
       line({w.x(), w.y() - d}, {w.x(), w.y() + d}, "#c00000", 1.5, opacity);
