@@ -1,24 +1,17 @@
 #include "controllers/controller_registry.hpp"
 
+#include "biped/support/number_text.hpp"
 #include "controllers/adaptive_backstepping.hpp"
 #include "controllers/computed_torque.hpp"
-
-#include <charconv>
 
 namespace biped {
 
 namespace {
 
-// Shortest text that reads back as the same double ("0.01", not "0.01000000000000000021").
-std::string numberText(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
 
 std::string listText(const ActuatedVector& v) {
   std::string text;
-  for (int i = 0; i < v.size(); ++i) text += (i ? "," : "") + numberText(v[i]);
+  for (int i = 0; i < v.size(); ++i) text += (i ? "," : "") + shortestText(v[i]);
   return text;
 }
 
@@ -89,8 +82,8 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
                     "carries the exact sensitivities through the recurrence"),
       integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all the networks in joint order)",
                        0, 9007199254740992L),
-      realListParameter("init_weight_range", numberText(g.initialization.weight_min) + "," +
-                                                 numberText(g.initialization.weight_max),
+      realListParameter("init_weight_range", shortestText(g.initialization.weight_min) + "," +
+                                                 shortestText(g.initialization.weight_max),
                         "", "initial a_k, m_jk, w_j uniform in [min, max]", 2),
       realParameter("init_d_max", g.initialization.d_max, "", "initial d_jk uniform in (0, init_d_max], init_d_max > 0",
                     0.0),

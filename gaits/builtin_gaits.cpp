@@ -2,10 +2,10 @@
 
 #include "gaits/builtin_gaits.hpp"
 
+#include "biped/support/number_text.hpp"
 #include "biped/support/parameters.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <memory>
 #include <string>
 
@@ -19,11 +19,7 @@ constexpr const char* kPaperInitialPosture = "1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57
 // Shortest text that reads back as the same doubles, comma-separated.
 std::string postureText(const std::vector<double>& posture) {
   std::string text;
-  for (double v : posture) {
-    char buffer[32];
-    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
-    text += (text.empty() ? "" : ",") + std::string(buffer, end);
-  }
+  for (double v : posture) text += (text.empty() ? "" : ",") + shortestText(v);
   return text;
 }
 

@@ -170,6 +170,11 @@ VectorN BipedDynamics::disturbance(double t) const {
 
 ActualInstant BipedDynamics::actualInstant(double t) const {
   ActualInstant a;
+  actualInstant(t, a);
+  return a;
+}
+
+void BipedDynamics::actualInstant(double t, ActualInstant& a) const {
   a.t = t;
   a.masses = actualMasses(t);
   // K and h are linear in the masses: the base plus a term per link off the base, i.e. the
@@ -178,7 +183,10 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
   for (int p = 0; p < chain_.n; ++p) {
     const double delta = a.masses.kg[p] - base_masses_kg_[p];
     if (delta == 0.0) continue;
-    a.distribution.K += delta * link_outer_[p];
+    dispatchSize(chain_.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      fixedView<N>(a.distribution.K) += delta * fixedView<N>(link_outer_[p]);
+    });
     a.distribution.h += delta * chain_.com_along.row(p).transpose();
     if (chain_.has_across) {
       const VectorN along = chain_.com_along.row(p).transpose(), across = chain_.com_across.row(p).transpose();
@@ -188,7 +196,6 @@ ActualInstant BipedDynamics::actualInstant(double t) const {
   }
   a.disturbance_Nm = disturbance(t);
   a.mass_rate_kgps = robot_.mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain_.n);
-  return a;
 }
 
 void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {

@@ -89,6 +89,8 @@ class BipedDynamics {
   VectorN disturbance(double t) const;  // beta * tau_d(t), chain joints
   // Throws UnphysicalModelError per the mass policy, like actualMasses.
   ActualInstant actualInstant(double t) const;
+  // The same into `out`, reusing its storage (the integrator's per-stage form: no copies).
+  void actualInstant(double t, ActualInstant& out) const;
   // The plant alone: qdd of Mbar qdd = tau - Cbar - Gbar - Fbar - tau_d (no nominal terms, for
   // integrators). Throws UnphysicalModelError when Mbar is not positive definite.
   void actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot, const VectorN& tau,
@@ -102,7 +104,9 @@ class BipedDynamics {
   void uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                    const VectorN& qdd_actual, UncertaintyTerms& out) const;
 
-  Posture posture(const VectorN& q) const { return forwardKinematics(chain_, q); }
+  Posture posture(const VectorN& q, PostureParts parts = PostureParts::All) const {
+    return forwardKinematics(chain_, q, parts);
+  }
   double kineticEnergy(const VectorN& q, const VectorN& qdot) const;
   double potentialEnergy(const VectorN& q) const;  // zero at y = 0
 

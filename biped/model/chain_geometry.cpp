@@ -227,13 +227,14 @@ Point2 pointPosition(const ChainModel& chain, const PointCoefficients& point, co
   return dispatchSize(chain.n, [&](auto size) { return Kinematics<decltype(size)::value>(chain, q).at(point); });
 }
 
-Posture forwardKinematics(const ChainModel& chain, const VectorN& q) {
+Posture forwardKinematics(const ChainModel& chain, const VectorN& q, PostureParts parts) {
   return dispatchSize(chain.n, [&](auto size) {
     const Kinematics<decltype(size)::value> k(chain, q);
     Posture out;
     out.n = chain.n;
     for (int i = 0; i < chain.n; ++i) {
       out.joint[i] = k.at(chain.joint_along, chain.joint_across, i);
+      if (parts == PostureParts::JointsAndContact) continue;
       out.end[i] = k.at(chain.end_along, chain.end_across, i);
       out.com[i] = k.at(chain.com_along, chain.com_across, i);
     }

@@ -90,7 +90,10 @@ struct Posture {
   Point2 swing_contact = Point2::Zero();
   std::array<char, kMaxDof> part{};   // ChainModel::part
 };
-Posture forwardKinematics(const ChainModel& chain, const VectorN& q);
+// Which points forwardKinematics computes: everything, or only the joints and the swing contact
+// (what the closed loop watches every sample: touchdown and falls).
+enum class PostureParts { All, JointsAndContact };
+Posture forwardKinematics(const ChainModel& chain, const VectorN& q, PostureParts parts = PostureParts::All);
 Point2 pointPosition(const ChainModel& chain, const PointCoefficients& point, const VectorN& q);
 
 // Jacobian d p / d q (2 x n) of a point, and the velocity-product term (d/dt J) qdot, for impact

@@ -34,16 +34,20 @@ decltype(auto) dispatchSize(int n, F&& f) {
 
 // Views of the runtime-sized storage as size-N objects (no copy).
 template <int N>
-Eigen::Map<const MatT<N>> fixedView(const MatrixN& m) {
+[[gnu::always_inline]] inline Eigen::Map<const MatT<N>> fixedView(const MatrixN& m) {
   return Eigen::Map<const MatT<N>>(m.data(), m.rows(), m.cols());
 }
 template <int N>
-Eigen::Map<const VecT<N>> fixedView(const VectorN& v) {
+[[gnu::always_inline]] inline Eigen::Map<const VecT<N>> fixedView(const VectorN& v) {
   return Eigen::Map<const VecT<N>>(v.data(), v.size());
+}
+template <int N>
+[[gnu::always_inline]] inline Eigen::Map<MatT<N>> fixedView(MatrixN& m) {
+  return Eigen::Map<MatT<N>>(m.data(), m.rows(), m.cols());
 }
 // Row i of an n x n matrix (stride n between its entries).
 template <int N>
-Eigen::Map<const RowT<N>, 0, Eigen::InnerStride<>> fixedRow(const MatrixN& m, int i) {
+[[gnu::always_inline]] inline Eigen::Map<const RowT<N>, 0, Eigen::InnerStride<>> fixedRow(const MatrixN& m, int i) {
   return Eigen::Map<const RowT<N>, 0, Eigen::InnerStride<>>(m.data() + i, 1, m.cols(), Eigen::InnerStride<>(m.rows()));
 }
 

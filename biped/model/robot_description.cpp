@@ -1,6 +1,7 @@
 #include "biped/model/robot_description.hpp"
 
 #include "biped/model/chain_geometry.hpp"
+#include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
@@ -53,13 +54,6 @@ int RobotDescription::jointIndex(const std::string& joint_name) const {
 
 namespace {
 
-std::string numberText(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -108,7 +102,7 @@ class Reader {
 
   double positive(const toml::table& t, const std::string& prefix, const std::string& key) const {
     const double v = constant(t, prefix, key);
-    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + numberText(v));
+    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + shortestText(v));
     return v;
   }
 
@@ -121,7 +115,7 @@ class Reader {
   double nonNegative(const toml::table& t, const std::string& prefix, const std::string& key) const {
     if (!t.get(key)) return 0.0;
     const double v = constant(t, prefix, key);
-    if (v < 0.0) fail(prefix + key, "must not be negative, got " + numberText(v));
+    if (v < 0.0) fail(prefix + key, "must not be negative, got " + shortestText(v));
     return v;
   }
 

@@ -7,6 +7,8 @@
 
 #include "biped/plants/plant_backend.hpp"
 
+#include <array>
+
 namespace biped {
 
 class ClosedFormRk4Plant final : public PlantBackend {
@@ -33,8 +35,12 @@ class ClosedFormRk4Plant final : public PlantBackend {
   int substeps_;
   double t_ = 0.0;
   VectorN q_, qdot_;
-  ActualInstant start_instant_;
-  bool start_instant_valid_ = false;  // start_instant_ is current_'s at t_ (not after setState)
+  // The instants at a substep's start and end trade roles in two buffers (no instant is copied);
+  // instants_[start_] is the one at t_.
+  std::array<ActualInstant, 2> instants_;
+  int start_ = 0;
+  ActualInstant mid_instant_;
+  bool start_instant_valid_ = false;  // instants_[start_] is current_'s at t_ (not after setState)
   VectorN start_tau_, start_qdd_;
   bool start_qdd_valid_ = false;  // start_qdd_ is the acceleration at the current state with start_tau_
 };

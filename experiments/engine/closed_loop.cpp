@@ -129,7 +129,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
         throw RunStopped(os.str());
       }
 
-      const Posture posture = dyn.posture(in.q);
+      const Posture posture = dyn.posture(in.q, PostureParts::JointsAndContact);
       const ChainModel& chain = dyn.chain();
       const Point2 tip = posture.swing_contact;
       const double phase = (t - step_start) / gait.stepDuration(step);
