@@ -241,10 +241,14 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
 }
 
 void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, const ReportContext& c) {
+  const bool paper_robot = c.robot.name == "nine_link";
   md << "## Choices where the paper is silent (from the resolved configurations)\n\n"
      << "- Uncertainty level alpha = " << scenarioValue(runs, "alpha") << ", disturbance scale beta = "
-     << scenarioValue(runs, "beta") << " (1: Table 1 and Section 4's tau_d as printed).\n"
-     << "- Negative Table 1 masses: mass policy " << scenarioValue(runs, "mass_policy") << ", floor "
+     << scenarioValue(runs, "beta")
+     << (paper_robot ? " (1: Table 1 and Section 4's tau_d as printed).\n"
+                     : " (1: the robot file's actual model and disturbance).\n")
+     << (paper_robot ? "- Negative Table 1 masses" : "- Negative actual masses") << ": mass policy "
+     << scenarioValue(runs, "mass_policy") << ", floor "
      << scenarioValue(runs, "mass_floor", "kg") << "; links clamped during the run: ";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     std::string clamped;
