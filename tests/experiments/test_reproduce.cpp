@@ -225,3 +225,28 @@ TEST_CASE("reproduce: bad options fail clearly before any run") {
   CHECK_FALSE(fs::exists(out / "iabc"));
   fs::remove_all(out);
 }
+
+TEST_CASE("reproduce: RABBIT's hold gives a table row per actuated joint and figures of its four joints") {
+  // Robots as data: the same command for a five-link robot (experiments/scenarios/rabbit_hold.toml).
+  const fs::path out = scratch("rabbit");
+  REQUIRE(reproduce({"--config", std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/rabbit_hold.toml", "--out",
+                     out.string(), "--set", "gait.duration=0.05", "--set", "plant=closed-form", "--dpi", "40"}) == "");
+  const std::string report = readFile(out / "report.md");
+  CHECK(report.find("robot `rabbit`") != std::string::npos);
+  CHECK(report.find("Table 1") == std::string::npos);
+  for (const std::string controller : {"iabc", "ctc", "backstepping"}) {
+    INFO(controller);
+    const nlohmann::json summary = nlohmann::json::parse(readFile(out / controller / "summary.json"));
+    REQUIRE(summary["rms_error"].size() == 4);
+    CHECK(summary["status"] == "ok");
+    for (int j = 1; j <= 4; ++j) CHECK(rows(report, controller, "q" + std::to_string(j)).size() == 1);
+    CHECK(rows(report, controller, "q5").empty());
+  }
+  // The paper's two joint figures split the actuated joints in halves: q1..q2 and q3..q4.
+  for (const char* figure : {"fig5_joints_q1-q2.png", "fig6_joints_q3-q4.png", "fig7_srwnn_q1-q2_iabc.png",
+                             "fig8_srwnn_q3-q4_iabc.png", "fig9_torques.png"}) {
+    INFO(figure);
+    CHECK(fs::file_size(out / "figures" / figure) > 0);
+  }
+  fs::remove_all(out);
+}
