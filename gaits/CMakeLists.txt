@@ -5,6 +5,7 @@ add_library(biped_gaits
   planned_gait.cpp
   builtin_gaits.cpp
   posture_hold.cpp
+  bezier.cpp
 )
 target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(biped_gaits PUBLIC biped_model)
