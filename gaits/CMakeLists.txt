@@ -7,6 +7,7 @@ add_library(biped_gaits
   posture_hold.cpp
   bezier.cpp
   virtual_constraints.cpp
+  hybrid_zero_dynamics.cpp
 )
 target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(biped_gaits PUBLIC biped_model)
