@@ -3,6 +3,7 @@
 #pragma once
 
 #include <charconv>
+#include <sstream>
 #include <string>
 
 namespace biped {
@@ -11,6 +12,15 @@ inline std::string shortestText(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
+}
+
+// 17 significant digits ("0.29999999999999999"): the text the parameter echoes and constant
+// expressions have always had (configurations and run ids depend on it).
+inline std::string seventeenDigitText(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
 }
 
 }  // namespace biped

@@ -1,5 +1,7 @@
 #include "biped/support/time_expression.hpp"
 
+#include "biped/support/number_text.hpp"
+
 #include <muParser.h>
 
 #include <sstream>
@@ -13,18 +15,10 @@ struct TimeExpression::Parser {
   double t = 0.0;
 };
 
-namespace {
-std::string formatConstant(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-}  // namespace
 
 TimeExpression::TimeExpression() : text_("0") {}
 
-TimeExpression::TimeExpression(double constant) : text_(formatConstant(constant)), constant_(constant) {}
+TimeExpression::TimeExpression(double constant) : text_(seventeenDigitText(constant)), constant_(constant) {}
 
 TimeExpression::TimeExpression(const std::string& text) : text_(text) {
   auto p = std::make_unique<Parser>();
