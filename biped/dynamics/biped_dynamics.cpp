@@ -59,15 +59,9 @@ void BipedDynamics::cacheMassDistributions() {
       if (!std::isfinite(v) || v < 0.0) v = l.mass_nominal_kg;  // actualMasses throws for it
     }
     base_masses_kg_[p] = v;
-    const VectorN c = chain_.com_along.row(p).transpose();
-    link_outer_[p] = c.lazyProduct(c.transpose());
-    if (chain_.has_across) {
-      // K and S are linear in the masses too: the full rank-two update of a link off the axis.
-      VectorN one = VectorN::Zero(chain_.n);
-      one[p] = 1.0;
-      const MassDistribution unit = massDistribution(chain_, one);
-      link_outer_[p] = unit.K;
-    }
+    VectorN unit = VectorN::Zero(chain_.n);
+    unit[p] = 1.0;
+    link_unit_[p] = massDistribution(chain_, unit);
   }
   base_distribution_ = massDistribution(chain_, base_masses_kg_);
 }
@@ -183,15 +177,15 @@ void BipedDynamics::actualInstant(double t, ActualInstant& a) const {
   for (int p = 0; p < chain_.n; ++p) {
     const double delta = a.masses.kg[p] - base_masses_kg_[p];
     if (delta == 0.0) continue;
+    const MassDistribution& unit = link_unit_[p];
     dispatchSize(chain_.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
-      fixedView<N>(a.distribution.K) += delta * fixedView<N>(link_outer_[p]);
+      fixedView<N>(a.distribution.K) += delta * fixedView<N>(unit.K);
     });
-    a.distribution.h += delta * chain_.com_along.row(p).transpose();
+    a.distribution.h += delta * unit.h;
     if (chain_.has_across) {
-      const VectorN along = chain_.com_along.row(p).transpose(), across = chain_.com_across.row(p).transpose();
-      a.distribution.S += delta * (along.lazyProduct(across.transpose()) - across.lazyProduct(along.transpose()));
-      a.distribution.h_across += delta * across;
+      a.distribution.S += delta * unit.S;
+      a.distribution.h_across += delta * unit.h_across;
     }
   }
   a.disturbance_Nm = disturbance(t);

@@ -131,7 +131,9 @@ class BipedDynamics {
   // nominal ones of the others, so that only the time-varying links need a term.
   VectorN base_masses_kg_;
   MassDistribution base_distribution_;
-  std::array<MatrixN, kMaxDof> link_outer_{};  // com_along.row(p)^T com_along.row(p)
+  // The distribution of a unit mass on link p alone: K, S, h, h~ are linear in the masses, so an
+  // instant adds delta_p times it for every link off the base.
+  std::array<MassDistribution, kMaxDof> link_unit_{};
 };
 
 }  // namespace biped

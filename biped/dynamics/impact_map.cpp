@@ -25,7 +25,7 @@ ImpactResult impactKernel(const ChainModel& chain, const VectorN& masses_kg, con
   const int extended = n + 2;
   // Extended mass matrix from the centres of mass: T = 1/2 sum m |vb + J_i qdot|^2 + 1/2 I w^2.
   Extended me = Extended::Zero(extended, extended);
-  const MatT<N> a = angleMap(chain);
+  const auto a = fixedView<N>(chain.angle_map);
   for (int i = 0; i < n; ++i) {
     const Jacobian j = pointJacobian(chain, chain.com(i), q);
     const double m = masses_kg[i];

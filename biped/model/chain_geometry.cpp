@@ -82,15 +82,6 @@ void buildExchangeMap(const RobotDescription& robot, ChainModel& c) {
 
 }  // namespace
 
-MatrixN angleMap(const ChainModel& chain) {
-  MatrixN a = MatrixN::Zero(chain.n, chain.n);
-  for (int i = 0; i < chain.n; ++i) {
-    if (chain.parent[i] >= 0) a.row(i) = a.row(chain.parent[i]);
-    a(i, i) = chain.angle_sign[i];
-  }
-  return a;
-}
-
 VectorN absoluteAngles(const ChainModel& chain, const VectorN& q) {
   return angleMapTimes(chain, q) + chain.angle_offset_rad;
 }
@@ -164,6 +155,12 @@ ChainModel buildChainModel(const RobotDescription& robot, Stance stance) {
     c.part[p] = robot.mirror[p] == p ? 't' : below_trunk ? 's' : 'w';
   }
   c.has_across = !c.com_across.isZero(0.0) || !c.joint_across.isZero(0.0) || !c.swing_contact.across.isZero(0.0);
+  // A(i, j) = sign_j for j = i and every ancestor j of i.
+  c.angle_map = MatrixN::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    if (c.parent[i] >= 0) c.angle_map.row(i) = c.angle_map.row(c.parent[i]);
+    c.angle_map(i, i) = c.angle_sign[i];
+  }
   c.sign_outer = c.angle_sign * c.angle_sign.transpose();
   c.is_chain = true;
   for (int p = 1; p < n; ++p) c.is_chain = c.is_chain && c.parent[p] == p - 1;
@@ -216,8 +213,7 @@ struct Kinematics {
         dp_dphi(1, k) -= point.across[k] * sn[k];
       }
     }
-    const Mat a = angleMap(chain);
-    return Jac(dp_dphi * a);
+    return Jac(dp_dphi * fixedView<N>(chain.angle_map));
   }
 };
 
@@ -253,8 +249,7 @@ Point2 pointBiasAcceleration(const ChainModel& chain, const PointCoefficients& p
   return dispatchSize(chain.n, [&](auto size) {
     constexpr int N = decltype(size)::value;
     const VecT<N> phi = absoluteAngles(chain, q);
-    const MatT<N> a = angleMap(chain);
-    const VecT<N> w = a * fixedView<N>(qdot);
+    const VecT<N> w = fixedView<N>(chain.angle_map) * fixedView<N>(qdot);
     Point2 acc = Point2::Zero();
     for (int k = 0; k < chain.n; ++k) {
       const Point2 u(std::cos(phi[k]), std::sin(phi[k]));

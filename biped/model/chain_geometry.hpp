@@ -37,6 +37,7 @@ struct ChainModel {
   std::array<int, kMaxDof> physical_link{};  // tree position -> link of the description
   std::array<int, kMaxDof> physical_joint{};  // tree joint -> joint of the description (friction)
   VectorN angle_sign;        // sign_i of the angle convention
+  MatrixN angle_map;         // A, dense (for Jacobians and the impact map; the products use the tree)
   MatrixN sign_outer;        // sign_j sign_k, for A^T X A
   bool is_chain = false;     // parent(i) = i - 1 for every link: the products with A take the short path
   VectorN joint_offset_rad;  // offset_i: phi_i = phi_parent + sign_i q_i + offset_i
@@ -74,9 +75,10 @@ ChainModel buildChainModel(const RobotDescription& robot, Stance stance);
 // the old tree has the same physical point. Throws RobotFileError naming the link otherwise.
 void checkMirrorImage(const RobotDescription& robot);
 
-// phi = A q + b. A as a dense matrix (for tests and impact maps), and products with A by its
-// tree structure (sums along the tree, no multiplications) for the per-evaluation work.
-MatrixN angleMap(const ChainModel& chain);
+// phi = A q + b. A as a dense matrix (chain.angle_map, for tests and impact maps), and products
+// with A by its tree structure (sums along the tree, no multiplications) for the per-evaluation
+// work.
+inline const MatrixN& angleMap(const ChainModel& chain) { return chain.angle_map; }
 VectorN absoluteAngles(const ChainModel& chain, const VectorN& q);
 VectorN angleMapTimes(const ChainModel& chain, const VectorN& x);
 VectorN angleMapTransposeTimes(const ChainModel& chain, const VectorN& v);
