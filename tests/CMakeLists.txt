@@ -23,6 +23,7 @@ biped_test(test_biped
   biped/test_closed_form_plant.cpp
   biped/test_mass_rate_term.cpp
   biped/test_random_tree.cpp
+  biped/test_generic_scalar_dynamics.cpp
   support/allocation_counter.cpp
 )
 
