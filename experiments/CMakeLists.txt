@@ -24,6 +24,7 @@ add_library(biped_experiments
   cli/cli_common.cpp
   cli/cli_model.cpp
   cli/cli_gait.cpp
+  cli/cli_gait_optimize.cpp
   cli/cli_simulate.cpp
   cli/cli_reproduce.cpp
   cli/cli_sweep.cpp

@@ -8,6 +8,11 @@ add_library(biped_gaits
   bezier.cpp
   virtual_constraints.cpp
   hybrid_zero_dynamics.cpp
+  gait_optimizer.cpp
+  periodic_gait_file.cpp
+  zero_dynamics_gait.cpp
 )
+target_compile_definitions(biped_gaits PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(biped_gaits PUBLIC biped_model)
+find_package(NLopt REQUIRED)
+target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt tomlplusplus::tomlplusplus)

@@ -4,6 +4,10 @@
 
 #include "biped/support/number_text.hpp"
 #include "biped/support/parameters.hpp"
+#include "gaits/periodic_gait_file.hpp"
+#include "gaits/zero_dynamics_gait.hpp"
+
+#include <filesystem>
 
 #include <algorithm>
 #include <memory>
@@ -149,6 +153,35 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
                       *shared_robot, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())),
                       p.real("duration"), stanceFromString(p.text("stance")));
                 }});
+  // hzd: a periodic gait for the zero dynamics from its gait file (any robot it was designed for).
+  registry.add({"hzd",
+                "a periodic gait designed for the zero dynamics (`biped gait optimize`): virtual constraints on the "
+                "phase theta(q), the reference follows the measured state, the stance contact stays passive",
+                {textParameter("file", "gaits/periodic/" + shared_robot->name + ".toml", {},
+                               "gait file written by `biped gait optimize` (relative paths: from the working directory, "
+                               "else from the source tree; default: the robot's shipped gait)"),
+                 integerParameter("steps", 10, "number of steps to walk", 1, 100000),
+                 textParameter("start", "orbit", {"orbit"},
+                               "orbit: start on the periodic orbit, just after an impact, at the fixed point's velocity")},
+                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  const std::string path = gaitFilePath(p.text("file"));
+                  if (path.empty()) throw ParameterError("gait 'hzd': file is required (a gait file of `biped gait optimize`)");
+                  try {
+                    return std::make_unique<ZeroDynamicsGait>(*shared_robot, readGaitFile(path, *shared_robot),
+                                                              static_cast<int>(p.integer("steps")), path);
+                  } catch (const ParameterError&) {
+                    throw;
+                  } catch (const std::exception& e) {
+                    throw ParameterError(std::string("gait 'hzd': ") + e.what());
+                  }
+                }});
+}
+
+std::string gaitFilePath(const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
+  const fs::path from_root = fs::path(BIPED_SOURCE_DIR) / path;
+  return fs::exists(from_root) ? from_root.string() : path;
 }
 
 void registerBuiltinGaits(GaitRegistry& registry) {

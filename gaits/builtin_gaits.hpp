@@ -34,6 +34,10 @@ GaitSettings gaitSettingsFrom(const ParameterSet& parameters);
 std::vector<double> steadyPivots(int steps, double step_length_m);
 std::vector<double> gatherPivots(int steps, double step_length_m);
 
+// A gait file path as the `hzd` gait resolves it: as given when it exists or is absolute, else
+// from the source tree's root (so shipped gaits, "gaits/periodic/rabbit.toml", load from anywhere).
+std::string gaitFilePath(const std::string& path);
+
 std::unique_ptr<PlannedGait> makeSteadyGait(const RobotDescription& robot, const GaitSettings& settings);
 std::unique_ptr<PlannedGait> makeGatherGait(const RobotDescription& robot, const GaitSettings& settings);
 

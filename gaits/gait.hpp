@@ -10,8 +10,13 @@
 // to the old ones by biped::exchangeStance.
 //
 // Sampling is allocation-free: the closed loop calls it at the controller rate (5-10 kHz).
+//
+// A gait may instead depend on the measured state (virtual constraints, zero_dynamics_gait.hpp):
+// then stateDependent() is true and the loop asks sampleAtState(), whose phase (not the time)
+// says how far the step has come. The time-based gaits keep sample() and need nothing else.
 #pragma once
 
+#include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/types.hpp"
 
 #include <string>
@@ -58,6 +63,14 @@ class Gait {
   // (planned_gait.hpp) the swing toe tip alone keeps descending at that speed until it lands.
   virtual GaitSample sample(int step, double s) const = 0;
   virtual CartesianSample cartesian(int step, double s) const = 0;
+
+  // A reference that follows the measured state (q, qdot in the stance's coordinates; `model`:
+  // the plant's dynamics, of which a gait may use the nominal part only). Default: sample(step, s).
+  virtual bool stateDependent() const { return false; }
+  virtual GaitSample sampleAtState(int step, double s, const VectorN& /*q*/, const VectorN& /*qdot*/,
+                                   const BipedDynamics& /*model*/) const {
+    return sample(step, s);
+  }
 
   // Sum of the step durations, s.
   double duration() const;

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libsimbody-dev libeigen3-dev catch2 libcli11-dev
-  libtomlplusplus-dev nlohmann-json3-dev libmuparser-dev libbenchmark-dev
+  libtomlplusplus-dev nlohmann-json3-dev libmuparser-dev libbenchmark-dev libnlopt-cxx-dev
   python3-sympy python3-numpy python3-matplotlib
   parallel slurm-wlm munge
 )

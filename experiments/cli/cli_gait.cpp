@@ -2,6 +2,8 @@
 
 #include "experiments/cli/cli_gait.hpp"
 
+#include "experiments/cli/cli_gait_optimize.hpp"
+
 #include "biped/model/chain_geometry.hpp"
 #include "biped/support/parameters.hpp"
 #include "biped/model/robot_description.hpp"
@@ -156,7 +158,7 @@ std::string parameterHelp() {
 void addGaitCommand(CLI::App& app) {
   auto options = std::make_shared<GaitOptions>();
   CLI::App* cmd = app.add_subcommand("gait", "Plan a walking pattern; write its joint reference (CSV) and stick figures (SVG)");
-  cmd->add_option("--pattern", options->pattern, "walking pattern: steady or gather")->required();
+  cmd->add_option("--pattern", options->pattern, "walking pattern: steady, gather or hold (required without a subcommand)");
   cmd->add_option("--steps", options->steps, "number of steps (shorthand for --set steps=N)")->check(CLI::PositiveNumber);
   cmd->add_option("--step-length", options->step_length_m, "m, distance between successive pivots (--set step_length=S)")
       ->check(CLI::NonNegativeNumber);
@@ -166,11 +168,16 @@ void addGaitCommand(CLI::App& app) {
   cmd->add_option("--figure-interval", options->figure_interval_s, "s, time between stick figures in the SVG")->capture_default_str()
       ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--set", options->assignments, "gait parameter key=value (repeatable)");
-  cmd->add_option("--out", options->csv_path, "CSV file to write")->required();
+  cmd->add_option("--out", options->csv_path, "CSV file to write (required without a subcommand)");
   cmd->add_option("--svg", options->svg_path, "SVG file of stick figures to write");
   cmd->add_option("--robot", options->robot_path, "robot description TOML (default: biped/robots/nine_link.toml)");
   cmd->footer(parameterHelp());
-  cmd->callback([options] {
+  addGaitOptimizeCommand(*cmd);
+  cmd->require_subcommand(0, 1);
+  cmd->callback([options, cmd] {
+    if (cmd->got_subcommand("optimize")) return;
+    if (options->pattern.empty()) throw CLI::RequiredError("--pattern");
+    if (options->csv_path.empty()) throw CLI::RequiredError("--out");
     try {
       runGait(*options);
     } catch (const CLI::Error&) {

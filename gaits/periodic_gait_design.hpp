@@ -1,0 +1,71 @@
+// A periodic walking gait designed for the zero dynamics (docs/gaits.md, "Gaits for the zero
+// dynamics"): the virtual constraints of one step (phase variable, theta+, theta-, Bezier
+// coefficients), the orbit they give on the nominal model, what was asked of the design, and
+// how the solver got there. Written by `biped gait optimize`, read by the `hzd` gait; the file
+// format is a TOML file of the same sections (gaits/periodic_gait_file.cpp).
+#pragma once
+
+#include "gaits/bezier.hpp"
+
+#include <string>
+#include <vector>
+
+namespace biped::gaits {
+
+// What the design must satisfy, with defaults (the `[request]` table of a gait file, the keys of
+// `biped gait optimize --config`).
+struct GaitDesignRequest {
+  int degree = 5;                    // of the Bezier polynomials (3..12)
+  int grid_intervals = 24;           // even: Simpson's rule for V_Z, the period and the cost
+  double step_length_m = 0.3;        // swing contact lands this far ahead of the stance contact
+  double speed_mps = 0.0;            // > 0: the average speed is constrained to it; 0: free
+  double multiplier_bound = 0.8;     // the Poincare map's multiplier delta^2 at most this
+  double friction_coefficient = 0.6; // mu: |F_x| <= mu F_y at the stance contact, and the impulse
+  double min_normal_force_fraction = 0.2;  // F_y >= this times the weight, all along the step
+  double swing_clearance_m = 0.04;   // swing contact above 4 s (1 - s) times this (peak mid-step)
+  double min_phase_rate_fraction = 0.2;    // zeta(theta) >= this^2 zeta+: thetadot never near zero
+  double max_joint_speed_radps = 10.0;     // |qdot_j| of every actuated joint along the orbit
+  int max_evaluations = 3000;
+  double tolerance = 1e-8;           // SLSQP's relative tolerance on the cost and the variables
+  double constraint_tolerance = 1e-7;  // on each scaled constraint
+};
+
+// The orbit of a design on the nominal model, at the fixed point of the Poincare map.
+struct OrbitSummary {
+  double delta = 0.0;           // sigma+ = delta sigma- at the impact
+  double multiplier = 0.0;      // delta^2
+  double zeta_plus = 0.0;       // zeta = sigma^2 / 2 just after the impact on the orbit
+  double thetadot_plus_radps = 0.0;
+  double step_period_s = 0.0;
+  double speed_mps = 0.0;
+  double step_length_m = 0.0;
+  double min_normal_force_N = 0.0;
+  double peak_friction_ratio = 0.0;  // max |F_x| / F_y over the step
+  double impulse_friction_ratio = 0.0;  // |P_x| / P_y of the impact impulse
+  double old_contact_lift_mps = 0.0;    // vertical velocity of the old stance contact after impact
+  double min_swing_clearance_m = 0.0;   // min over 0.1 <= s <= 0.9 of the swing contact height
+  double cost = 0.0;            // integral of |tau|^2 dt per step length, N^2 m s
+  std::vector<double> peak_torque_Nm;  // per joint (0: the passive contact, zero)
+};
+
+struct SolverRecord {
+  std::string name;         // e.g. "NLopt 2.7.1 LD_SLSQP"
+  std::string status;       // NLopt's result
+  int evaluations = 0;
+  double time_s = 0.0;
+  double max_violation = 0.0;  // of the scaled constraints at the result
+  std::string active_constraint;  // the most violated (or most nearly active) constraint
+};
+
+struct PeriodicGaitDesign {
+  std::string robot_name;
+  std::string robot_path;
+  std::vector<double> phase;  // c: theta = c q (n entries)
+  double theta_plus_rad = 0.0, theta_minus_rad = 0.0;
+  BezierCoefficients alpha;   // (n - 1) x (degree + 1)
+  GaitDesignRequest request;
+  OrbitSummary orbit;
+  SolverRecord solver;
+};
+
+}  // namespace biped::gaits
