@@ -286,12 +286,16 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
       const generic::Vec2<S> joint = generic::point<S>(trig[i], chain.joint_along.row(j), chain.joint_across.row(j));
       ineq(-joint[1] / ctx.ell, "joint " + ctx.robot->joints[j].name + " above the ground" + (names ? at(i) : ""));
       const JointData& jd = ctx.robot->joints[j];
+      // Joint limits at the grid points (alpha_2..alpha_M are also bounded by them; bounding
+      // alpha_0, alpha_1 too, which would hold the limits everywhere by the convex hull property,
+      // is too strict: alpha_1 carries the post-impact velocity and leaves the range when a joint
+      // is fast after the impact).
+      if (std::isfinite(jd.upper_rad)) ineq(q[i][j] - jd.upper_rad, "the upper limit of " + jd.name + (names ? at(i) : ""));
+      if (std::isfinite(jd.lower_rad)) ineq(jd.lower_rad - q[i][j], "the lower limit of " + jd.name + (names ? at(i) : ""));
       if (std::isfinite(jd.torque_limit_Nm)) {
         ineq((tau[j] - jd.torque_limit_Nm) / jd.torque_limit_Nm, "the torque limit of " + jd.name + (names ? at(i) : ""));
         ineq((-tau[j] - jd.torque_limit_Nm) / jd.torque_limit_Nm, "the torque limit of " + jd.name + (names ? at(i) : ""));
       }
-      if (std::isfinite(jd.upper_rad)) ineq(q[i][j] - jd.upper_rad, "the upper limit of " + jd.name + (names ? at(i) : ""));
-      if (std::isfinite(jd.lower_rad)) ineq(jd.lower_rad - q[i][j], "the lower limit of " + jd.name + (names ? at(i) : ""));
     }
     const S thetadot = sqrt(floorPositive<S>(thd2, 1e-8));
     for (int j = 1; j < n; ++j) {
@@ -480,6 +484,7 @@ struct PostureProblem {
   const DesignContext* ctx;
   VectorN stand;
   int hip;
+  double hip_fraction;  // of the step length, ahead of the stance contact
 };
 
 void evalPosture(const PostureProblem& p, const double* x, std::vector<AD>& out) {
@@ -492,19 +497,24 @@ void evalPosture(const PostureProblem& p, const double* x, std::vector<AD>& out)
   AD cost = AD(0.0);
   for (int i = 1; i < n; ++i) cost += (q[i] - p.stand[i]) * (q[i] - p.stand[i]);
   out = {cost, sw[1] / p.ctx->ell, (sw[0] - p.ctx->request.step_length_m) / p.ctx->ell,
-         (hp[0] - 0.5 * p.ctx->request.step_length_m) / p.ctx->ell};
+         (hp[0] - p.hip_fraction * p.ctx->request.step_length_m) / p.ctx->ell};
 }
 
-// The starting point: the pre-impact posture nearest the standing posture with the swing contact
-// at the step length on the ground and the hip midway (a small SLSQP problem of its own), the
+// A starting point: the pre-impact posture nearest the standing posture with the swing contact
+// at the step length on the ground and the hip at a fraction of it (a small SLSQP problem of its own), the
 // post-impact posture its exchange, the coefficients in a straight line between them, and zeta+
 // so that thetadot stays away from zero.
-std::vector<double> initialGuess(const DesignContext& ctx) {
+struct Start {
+  double hip_fraction = 0.5;  // the pre-impact hip's place between the feet
+  double zeta_factor = 1.0;   // scales the kinetic part of the initial zeta+
+};
+
+std::vector<double> initialGuess(const DesignContext& ctx, const Start& start) {
   const int n = ctx.n;
   const int hip = hipTreeIndex(ctx.chain);
   const RobotDescription& robot = *ctx.robot;
   const VectorN q_stand = Eigen::Map<const VectorN>(robot.standing_posture_rad.data(), n);
-  PostureProblem pp{&ctx, q_stand, hip};
+  PostureProblem pp{&ctx, q_stand, hip, start.hip_fraction};
   nlopt::opt posture_opt(nlopt::LD_SLSQP, n);
   posture_opt.set_min_objective(
       [](unsigned nv, const double* x, double* grad, void* data) -> double {
@@ -561,7 +571,7 @@ std::vector<double> initialGuess(const DesignContext& ctx) {
   const double speed = ctx.request.speed_mps > 0 ? ctx.request.speed_mps : 0.3 * ctx.velocity_scale;
   const double thetadot = span * speed / ctx.request.step_length_m;
   const double kappa = std::max(trial.kappa_mean, 0.1 * ctx.kappa_scale);
-  return packVariables(ctx, alpha, theta_minus, trial.v_z_max + 0.5 * kappa * kappa * thetadot * thetadot);
+  return packVariables(ctx, alpha, theta_minus, trial.v_z_max + start.zeta_factor * 0.5 * kappa * kappa * thetadot * thetadot);
 }
 
 std::string nloptResultName(nlopt::result r) {
@@ -614,83 +624,19 @@ void fillBlock(const std::vector<AD>& values, unsigned m, double* result, unsign
   }
 }
 
-}  // namespace
-
-std::vector<double> hipLinePhase(const RobotDescription& robot) {
-  const ChainModel chain = buildChainModel(robot, robot.reference_stance);
-  const int n = chain.n;
-  if (static_cast<int>(robot.standing_posture_rad.size()) != n)
-    throw GaitDesignError("gait design: robot '" + robot.name + "' (" + robot.source +
-                          ") has no standing_posture; the phase variable is linearised there");
-  const VectorN q = Eigen::Map<const VectorN>(robot.standing_posture_rad.data(), n);
-  const int hip = hipTreeIndex(chain);
-  const Posture posture = forwardKinematics(chain, q);
-  const Point2 p = posture.joint[hip];
-  const Jacobian2N j = pointJacobian(chain, chain.joint(hip), q);
-  // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2).
-  std::vector<double> c(n);
-  for (int k = 0; k < n; ++k) c[k] = (p.x() * j(1, k) - p.y() * j(0, k)) / p.squaredNorm();
-  c[0] = chain.angle_sign[0];  // exact: q0 turns the whole robot about the contact
-  return c;
-}
-
-OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign& design, int grid_intervals,
-                        std::vector<std::string>* violations) {
-  GaitDesignRequest rq = design.request;
-  rq.degree = static_cast<int>(design.alpha.cols()) - 1;
-  const DesignContext ctx = makeContext(robot, rq, grid_intervals + grid_intervals % 2);
-  std::vector<VectorN> alpha(ctx.m + 1);
-  for (int k = 0; k <= ctx.m; ++k) alpha[k] = design.alpha.col(k);
-  // zeta+ at the fixed point of this grid's Poincare map.
-  Evaluation<double> first, second;
-  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, ctx.zeta_scale), first, nullptr);
-  const double mult = first.orbit.multiplier;
-  const double zeta_star = mult < 1.0 ? -mult * first.v_z_minus / (1.0 - mult) : 0.0;
-  ConstraintNames names;
-  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, zeta_star), second, &names);
-  if (violations) {
-    double worst = 0.0;
-    const std::string text = violatedConstraints(second.inequality, second.equality, names, 1e-6, worst);
-    violations->clear();
-    if (mult >= 1.0) violations->push_back("the multiplier is " + std::to_string(mult) + " (no stable fixed point)");
-    if (!text.empty()) violations->push_back(text);
-  }
-  return second.orbit;
-}
-
-PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignRequest& request,
-                                const DesignProgress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  if (!(request.step_length_m > 0))
-    throw GaitDesignError("gait design: step_length " + std::to_string(request.step_length_m) +
-                          " m is not valid; valid: > 0");
-  const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
-  const int nv = ctx.variables();
-  if (nv > kMaxVariables)
-    throw GaitDesignError("gait design: " + std::to_string(nv) + " variables (degree " + std::to_string(ctx.m) +
-                          ") exceed the " + std::to_string(kMaxVariables) + " the optimiser is built for; lower degree");
-  std::vector<double> x = initialGuess(ctx);
-
-  Problem problem{&ctx, {}, {}, 0, progress};
+// One SLSQP solve of `ctx`'s problem from x (updated in place); returns NLopt's result.
+std::string solveOnce(Problem& problem, const DesignContext& ctx, std::vector<double>& x, const std::vector<double>& lower,
+                      const std::vector<double>& upper, double cost_weight) {
+  problem.ctx = &ctx;
+  problem.last_x.clear();
+  problem.cost_weight = cost_weight;
   problem.at(x.data());
   const unsigned n_ineq = static_cast<unsigned>(problem.last.inequality.size());
   const unsigned n_eq = static_cast<unsigned>(problem.last.equality.size());
-
-  nlopt::opt opt(nlopt::LD_SLSQP, nv);
-  std::vector<double> lower(nv), upper(nv);
-  for (int k = 2; k <= ctx.m; ++k)
-    for (int r = 0; r < ctx.na; ++r) {
-      const JointData& jd = robot.joints[r + 1];
-      lower[(k - 2) * ctx.na + r] = std::isfinite(jd.lower_rad) ? jd.lower_rad : -2.0 * M_PI;
-      upper[(k - 2) * ctx.na + r] = std::isfinite(jd.upper_rad) ? jd.upper_rad : 2.0 * M_PI;
-    }
-  lower[nv - 2] = x[nv - 2] - 1.5;
-  upper[nv - 2] = x[nv - 2] + 1.5;
-  lower[nv - 1] = 1e-4;
-  upper[nv - 1] = 1e3;
+  const GaitDesignRequest& request = ctx.request;
+  nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(x.size()));
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
-  for (int j = 0; j < nv; ++j) x[j] = std::clamp(x[j], lower[j], upper[j]);
   opt.set_min_objective(
       [](unsigned nvars, const double* xv, double* grad, void* data) -> double {
         Problem& p = *static_cast<Problem*>(data);
@@ -713,43 +659,143 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
       &problem, std::vector<double>(n_eq, request.constraint_tolerance));
   opt.set_ftol_rel(request.tolerance);
   opt.set_xtol_rel(request.tolerance);
-  opt.set_maxeval(request.max_evaluations);
+  opt.set_maxeval(std::max(1, request.max_evaluations - problem.evaluations));
+  double cost = 0.0;
+  try {
+    return nloptResultName(opt.optimize(x, cost));
+  } catch (const nlopt::roundoff_limited&) {
+    return "roundoff limited";
+  } catch (const std::exception& e) {
+    return std::string("failed: ") + e.what();
+  }
+}
+
+}  // namespace
+
+std::vector<double> hipLinePhase(const RobotDescription& robot) {
+  const ChainModel chain = buildChainModel(robot, robot.reference_stance);
+  const int n = chain.n;
+  if (static_cast<int>(robot.standing_posture_rad.size()) != n)
+    throw GaitDesignError("gait design: robot '" + robot.name + "' (" + robot.source +
+                          ") has no standing_posture; the phase variable is linearised there");
+  const VectorN q = Eigen::Map<const VectorN>(robot.standing_posture_rad.data(), n);
+  const int hip = hipTreeIndex(chain);
+  const Posture posture = forwardKinematics(chain, q);
+  const Point2 p = posture.joint[hip];
+  const Jacobian2N j = pointJacobian(chain, chain.joint(hip), q);
+  // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2).
+  std::vector<double> c(n);
+  for (int k = 0; k < n; ++k) c[k] = (p.x() * j(1, k) - p.y() * j(0, k)) / p.squaredNorm();
+  c[0] = chain.angle_sign[0];  // exact: q0 turns the whole robot about the contact
+  return c;
+}
+
+OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign& design, int grid_intervals,
+                        std::vector<std::string>* violations, double tolerance) {
+  GaitDesignRequest rq = design.request;
+  rq.degree = static_cast<int>(design.alpha.cols()) - 1;
+  const DesignContext ctx = makeContext(robot, rq, grid_intervals + grid_intervals % 2);
+  std::vector<VectorN> alpha(ctx.m + 1);
+  for (int k = 0; k <= ctx.m; ++k) alpha[k] = design.alpha.col(k);
+  // zeta+ at the fixed point of this grid's Poincare map.
+  Evaluation<double> first, second;
+  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, ctx.zeta_scale), first, nullptr);
+  const double mult = first.orbit.multiplier;
+  const double zeta_star = mult < 1.0 ? -mult * first.v_z_minus / (1.0 - mult) : 0.0;
+  ConstraintNames names;
+  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, zeta_star), second, &names);
+  if (violations) {
+    double worst = 0.0;
+    const std::string text = violatedConstraints(second.inequality, second.equality, names, tolerance, worst);
+    violations->clear();
+    if (mult >= 1.0) violations->push_back("the multiplier is " + std::to_string(mult) + " (no stable fixed point)");
+    if (!text.empty()) violations->push_back(text);
+  }
+  return second.orbit;
+}
+
+PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignRequest& request,
+                                const DesignProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!(request.step_length_m > 0))
+    throw GaitDesignError("gait design: step_length " + std::to_string(request.step_length_m) +
+                          " m is not valid; valid: > 0");
+  const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
+  const int nv = ctx.variables();
+  if (nv > kMaxVariables)
+    throw GaitDesignError("gait design: " + std::to_string(nv) + " variables (degree " + std::to_string(ctx.m) +
+                          ") exceed the " + std::to_string(kMaxVariables) + " the optimiser is built for; lower degree");
+
+  std::vector<double> lower(nv), upper(nv);
+  for (int k = 2; k <= ctx.m; ++k)
+    for (int r = 0; r < ctx.na; ++r) {
+      const JointData& jd = robot.joints[r + 1];
+      lower[(k - 2) * ctx.na + r] = std::isfinite(jd.lower_rad) ? jd.lower_rad : -2.0 * M_PI;
+      upper[(k - 2) * ctx.na + r] = std::isfinite(jd.upper_rad) ? jd.upper_rad : 2.0 * M_PI;
+    }
+  lower[nv - 1] = 1e-4;
+  upper[nv - 1] = 1e3;
 
   PeriodicGaitDesign design;
   design.solver.name = "NLopt " + std::to_string(nlopt::version_major()) + "." + std::to_string(nlopt::version_minor()) +
                        "." + std::to_string(nlopt::version_bugfix()) + " LD_SLSQP";
-  // Rounds (a continuation, deterministic): SLSQP can stop on its cost tolerance at a point that
-  // is not yet feasible, so the first round solves a relaxed problem (friction coefficient x1.5,
-  // half the normal-force margin, three times the joint speed limit, the cost weighed by 1e-3: feasibility first), the second the
-  // true constraints with the small weight, the rest the true problem, each from where the last
-  // stopped, until one ends feasible. Only the true problem's result is returned.
-  constexpr int kRounds = 6;
-  DesignContext relaxed = ctx;
-  relaxed.request.friction_coefficient *= 1.5;
-  relaxed.request.min_normal_force_fraction *= 0.5;
-  relaxed.request.max_joint_speed_radps *= 3.0;
-  const auto violation = [&]() {
-    double v = 0.0;
-    for (const AD& c : problem.last.inequality) v = std::max(v, c.value());
-    for (const AD& c : problem.last.equality) v = std::max(v, std::abs(c.value()));
-    return v;
-  };
-  for (int round = 0; round < kRounds; ++round) {
-    problem.ctx = round == 0 ? &relaxed : &ctx;
-    problem.last_x.clear();
-    problem.cost_weight = round <= 1 ? 1e-3 : 1.0;
-    double cost = 0.0;
-    try {
-      design.solver.status = nloptResultName(opt.optimize(x, cost));
-    } catch (const nlopt::roundoff_limited&) {
-      design.solver.status = "roundoff limited";
-    } catch (const std::exception& e) {
-      design.solver.status = std::string("failed: ") + e.what();
+  Problem problem{&ctx, {}, {}, 0, progress};
+  // Starts (deterministic, in this order; the first that ends feasible is kept, else the least
+  // violated): the hip midway between the feet and the reference kinetic energy first, then the
+  // hip a little behind or ahead and more or less kinetic energy.
+  const Start starts[] = {{0.5, 1.0}, {0.5, 2.0}, {0.4, 1.0}, {0.6, 1.0}, {0.5, 0.5}, {0.4, 2.0}, {0.6, 2.0}};
+  std::vector<double> x, best_x;
+  double best_violation = std::numeric_limits<double>::infinity();
+  int starts_tried = 0;
+  for (const Start& st : starts) {
+    ++starts_tried;
+    x = initialGuess(ctx, st);
+    lower[nv - 2] = x[nv - 2] - 1.5;
+    upper[nv - 2] = x[nv - 2] + 1.5;
+    for (int j = 0; j < nv; ++j) x[j] = std::clamp(x[j], lower[j], upper[j]);
+    // A continuation (deterministic). SLSQP can stop on its cost tolerance at a point that is not
+    // yet feasible, so each stage has rounds: the first stage's first round solves a relaxed problem
+    // (friction coefficient x1.5, half the normal-force margin, three times the joint speed limit),
+    // the next round the true constraints, both with the cost weighed by 1e-3 (feasibility first),
+    // the rest the true problem, each from where the last stopped, until one ends feasible. A fine
+    // grid is reached through the default one (24 intervals): the coarse solution is a near-feasible
+    // start on the fine grid. Only the true problem's result on the requested grid is returned.
+    constexpr int kRounds = 6, kCoarseGrid = 24;
+    std::vector<int> grids;
+    if (request.grid_intervals > kCoarseGrid) grids.push_back(kCoarseGrid);
+    grids.push_back(request.grid_intervals);
+    const auto violation = [&]() {
+      double v = 0.0;
+      for (const AD& c : problem.last.inequality) v = std::max(v, c.value());
+      for (const AD& c : problem.last.equality) v = std::max(v, std::abs(c.value()));
+      return v;
+    };
+    for (std::size_t stage = 0; stage < grids.size(); ++stage) {
+      const DesignContext staged = grids[stage] == ctx.grid ? ctx : makeContext(robot, request, grids[stage]);
+      DesignContext relaxed = staged;
+      relaxed.request.friction_coefficient *= 1.5;
+      relaxed.request.min_normal_force_fraction *= 0.5;
+      relaxed.request.max_joint_speed_radps *= 3.0;
+      const int first_true_round = stage == 0 ? 2 : 0;
+      for (int round = 0; round < kRounds; ++round) {
+        const bool relax = stage == 0 && round == 0;
+        design.solver.status = solveOnce(problem, relax ? relaxed : staged, x, lower, upper,
+                                         round < first_true_round ? 1e-3 : 1.0);
+        problem.at(x.data());
+        if (round >= first_true_round && violation() <= 10 * request.constraint_tolerance) break;
+        if (problem.evaluations >= request.max_evaluations) break;
+      }
     }
-    problem.at(x.data());
-    if (round > 1 && violation() <= 10 * request.constraint_tolerance) break;
-    if (problem.evaluations >= request.max_evaluations) break;
+    const double v = violation();
+    if (v < best_violation) {
+      best_violation = v;
+      best_x = x;
+    }
+    if (v <= 10 * request.constraint_tolerance || problem.evaluations >= request.max_evaluations) break;
   }
+  x = best_x;
+  design.solver.starts = starts_tried;
+  problem.ctx = &ctx;
   // The design at the solver's point, with names for the report.
   Evaluation<double> final_eval;
   ConstraintNames names;
@@ -771,7 +817,9 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
   for (int k = 0; k <= ctx.m; ++k) design.alpha.col(k) = final_eval.alpha[k];
   design.request = request;
   // The record: the orbit recomputed on a fine grid (the design grid's quadratures are coarse).
-  design.orbit = checkOrbit(robot, design, 200);
+  std::vector<std::string> excess;
+  design.orbit = checkOrbit(robot, design, 200, &excess);
+  for (const std::string& e : excess) design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
   return design;
 }
 

@@ -51,10 +51,11 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
 
 // The orbit of virtual constraints on the nominal model, on a fine grid (the numbers a gait file
 // reports, and its re-verification): zero dynamics, contact forces, torques, clearances.
-// `violations` receives each constraint of the design whose scaled value exceeds the tolerance,
-// named.
+// `violations` receives each kind of constraint of the design whose scaled value exceeds
+// `tolerance` somewhere, named with its worst value (between the design grid's points a
+// constraint can be exceeded slightly: docs/gaits.md).
 OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign& design, int grid_intervals,
-                        std::vector<std::string>* violations = nullptr);
+                        std::vector<std::string>* violations = nullptr, double tolerance = 1e-6);
 
 // The phase variable this project uses: the absolute angle of the line from the stance contact to
 // the hip (the proximal joint of the first unpaired link), linearised at the standing posture, so

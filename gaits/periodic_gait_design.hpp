@@ -25,7 +25,7 @@ struct GaitDesignRequest {
   double swing_clearance_m = 0.04;   // swing contact above 4 s (1 - s) times this (peak mid-step)
   double min_phase_rate_fraction = 0.2;    // zeta(theta) >= this^2 zeta+: thetadot never near zero
   double max_joint_speed_radps = 10.0;     // |qdot_j| of every actuated joint along the orbit
-  int max_evaluations = 3000;
+  int max_evaluations = 8000;
   double tolerance = 1e-8;           // SLSQP's relative tolerance on the cost and the variables
   double constraint_tolerance = 1e-7;  // on each scaled constraint
 };
@@ -46,12 +46,16 @@ struct OrbitSummary {
   double min_swing_clearance_m = 0.0;   // min over 0.1 <= s <= 0.9 of the swing contact height
   double cost = 0.0;            // integral of |tau|^2 dt per step length, N^2 m s
   std::vector<double> peak_torque_Nm;  // per joint (0: the passive contact, zero)
+  // Constraints exceeded between the design grid's points (checked on 200 intervals), with the
+  // worst scaled excess of each kind; empty when none is exceeded by more than 1e-6.
+  std::string between_grid_excess;
 };
 
 struct SolverRecord {
   std::string name;         // e.g. "NLopt 2.7.1 LD_SLSQP"
   std::string status;       // NLopt's result
   int evaluations = 0;
+  int starts = 1;           // starting points tried (gait_optimizer.cpp)
   double time_s = 0.0;
   double max_violation = 0.0;  // of the scaled constraints at the result
   std::string active_constraint;  // the most violated (or most nearly active) constraint

@@ -78,10 +78,13 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "min_swing_clearance = " << shortestText(o.min_swing_clearance_m) << "   # m, for 0.1 <= s <= 0.9\n"
      << "cost = " << shortestText(o.cost) << "               # integral of |tau|^2 dt per m, N^2 m s\n"
      << "peak_torque = " << list(o.peak_torque_Nm) << "   # N m\n"
+     << "# constraints exceeded between the design grid's points (200 intervals; scaled excess)\n"
+     << "between_grid_excess = " << quoted(o.between_grid_excess) << "\n"
      << "\n[solver]\n"
      << "name = " << quoted(d.solver.name) << "\n"
      << "status = " << quoted(d.solver.status) << "\n"
      << "evaluations = " << d.solver.evaluations << "\n"
+     << "starts = " << d.solver.starts << "\n"
      << "time = " << shortestText(d.solver.time_s) << "   # s, wall\n"
      << "max_violation = " << shortestText(d.solver.max_violation) << "\n"
      << "active_constraints = " << quoted(d.solver.active_constraint) << "\n";
@@ -191,6 +194,7 @@ PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription&
     s.old_contact_lift_mps = (*o)["old_contact_lift"].value_or(0.0);
     s.min_swing_clearance_m = (*o)["min_swing_clearance"].value_or(0.0);
     s.cost = (*o)["cost"].value_or(0.0);
+    s.between_grid_excess = (*o)["between_grid_excess"].value_or(std::string());
     if (const toml::array* a = (*o)["peak_torque"].as_array())
       for (const auto& v : *a) s.peak_torque_Nm.push_back(v.value_or(0.0));
   }
@@ -198,6 +202,7 @@ PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription&
     d.solver.name = (*s)["name"].value_or(std::string());
     d.solver.status = (*s)["status"].value_or(std::string());
     d.solver.evaluations = static_cast<int>((*s)["evaluations"].value_or<int64_t>(0));
+    d.solver.starts = static_cast<int>((*s)["starts"].value_or<int64_t>(1));
     d.solver.time_s = (*s)["time"].value_or(0.0);
     d.solver.max_violation = (*s)["max_violation"].value_or(0.0);
     d.solver.active_constraint = (*s)["active_constraints"].value_or(std::string());

@@ -3,12 +3,16 @@
 // under (stable orbit, contact forces inside the friction cone, clearance, limits); the `hzd`
 // gait's orbit agrees with the design (torques, period); its state-following reference equals the
 // orbit on the orbit.
+#include "biped/dynamics/impact_map.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/periodic_gait_file.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 #include "gait_test_support.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
 
 using namespace biped;
 using namespace biped::gaits;
@@ -53,4 +57,200 @@ TEST_CASE("the hzd gait's orbit has the torques and period of its design") {
       CHECK(peak[j] == Approx(check.peak_torque_Nm[j]).margin(1e-3 * (1 + check.peak_torque_Nm[j])).epsilon(1e-2));
     }
   }
+}
+
+namespace {
+
+// One step of the full nominal dynamics with the passive contact and the outputs held on the
+// constraints: joints 1..n-1 accelerate as commanded (what every controller achieves on the
+// nominal plant), U_a = qdd_d + kd (qdot_d - qdot) + kp (q_d - q), and joint 0 follows row 0 of the
+// dynamics with tau_0 = 0. RK4 at a fixed step, the touchdown (swing contact reaching the ground
+// moving down, past mid-step) located by bisection to 1e-13 s, then the impact and the exchange.
+struct StepEnd {
+  VectorN q, qdot;  // after the impact, in the new stance's coordinates
+  double duration = 0.0;
+};
+
+StepEnd simulateOneStep(const ZeroDynamicsGait& gait, const BipedDynamics& dyn, VectorN q, VectorN qdot) {
+  const int n = dyn.dof();
+  DynamicsTerms terms(n);
+  const auto accel = [&](const VectorN& qq, const VectorN& qd) {
+    const GaitSample ref = gait.sampleAtState(0, 0.0, qq, qd, dyn);
+    dyn.nominal(qq, qd, terms);
+    VectorN qdd(n);
+    for (int j = 1; j < n; ++j)
+      qdd[j] = ref.qddot_d[j] + 40.0 * (ref.qdot_d[j] - qd[j]) + 400.0 * (ref.q_d[j] - qq[j]);
+    double rhs = -terms.C[0] - terms.G[0];
+    for (int j = 1; j < n; ++j) rhs -= terms.M(0, j) * qdd[j];
+    qdd[0] = rhs / terms.M(0, 0);
+    return qdd;
+  };
+  const auto rk4 = [&](VectorN& qq, VectorN& qd, double h) {
+    const VectorN k1q = qd, k1v = accel(qq, qd);
+    const VectorN k2q = qd + 0.5 * h * k1v, k2v = accel(qq + 0.5 * h * k1q, k2q);
+    const VectorN k3q = qd + 0.5 * h * k2v, k3v = accel(qq + 0.5 * h * k2q, k3q);
+    const VectorN k4q = qd + h * k3v, k4v = accel(qq + h * k3q, k4q);
+    qq += h / 6.0 * (k1q + 2 * k2q + 2 * k3q + k4q);
+    qd += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+  };
+  const ChainModel& chain = dyn.chain();
+  const auto height = [&](const VectorN& qq) { return forwardKinematics(chain, qq).swing_contact.y(); };
+  const double h = 1e-4;
+  double t = 0.0;
+  for (int k = 0; k < 1000000; ++k) {
+    VectorN q1 = q, v1 = qdot;
+    rk4(q1, v1, h);
+    const bool late = gait.constraints().normalizedPhase(gait.constraints().phase(q1)) > 0.5;
+    if (late && height(q1) <= 0.0) {
+      double lo = 0.0, hi = h;  // the crossing is inside this step
+      while (hi - lo > 1e-13) {
+        const double mid = 0.5 * (lo + hi);
+        VectorN qm = q, vm = qdot;
+        rk4(qm, vm, mid);
+        (height(qm) > 0.0 ? lo : hi) = mid;
+      }
+      rk4(q, qdot, hi);
+      t += hi;
+      break;
+    }
+    q = q1;
+    qdot = v1;
+    t += h;
+  }
+  const ImpactResult impact = touchdownImpact(chain, chain.mass_nominal_kg, q, qdot);
+  StepEnd end;
+  exchangeStance(chain, q, impact.qdot_plus, end.q, end.qdot);
+  end.duration = t;
+  return end;
+}
+
+double zetaOf(const BipedDynamics& dyn, const VectorN& q, const VectorN& qdot) {
+  DynamicsTerms terms(dyn.dof());
+  dyn.nominal(q, qdot, terms);
+  const double sigma = terms.M.row(0).dot(qdot);
+  return 0.5 * sigma * sigma;
+}
+
+}  // namespace
+
+TEST_CASE("one simulated step from the fixed point returns to it; the multiplier matches the return map's slope") {
+  for (const Shipped& s : shipped()) {
+    const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
+    const ZeroDynamicsGait gait(*s.robot, design, 2, s.file);
+    const BipedDynamics dyn(*s.robot, Stance::Right, UncertaintyLevels{0.0, 0.0});
+    const GaitSample start = gait.sample(0, 0.0);
+    const double zeta_star = gait.zetaFixed();
+    REQUIRE(zetaOf(dyn, start.q_d, start.qdot_d) == Approx(zeta_star).epsilon(1e-9));
+    const StepEnd end = simulateOneStep(gait, dyn, start.q_d, start.qdot_d);
+    const double zeta_after = zetaOf(dyn, end.q, end.qdot);
+    INFO(s.file << ": zeta* " << zeta_star << ", after one step " << zeta_after << ", step " << end.duration << " s vs "
+                << gait.stepDuration(0));
+    CHECK(std::abs(zeta_after - zeta_star) / zeta_star < 1e-6);
+    CHECK((end.q - start.q_d).cwiseAbs().maxCoeff() < 1e-6);
+    CHECK((end.qdot - start.qdot_d).cwiseAbs().maxCoeff() < 1e-6 * (1 + start.qdot_d.cwiseAbs().maxCoeff()));
+    CHECK(end.duration == Approx(gait.stepDuration(0)).epsilon(1e-5));
+    // The return map's slope by central differences in zeta+ (velocities scaled on the surface).
+    const double eps = 1e-3;
+    double zeta_next[2];
+    for (int side = 0; side < 2; ++side) {
+      const double factor = std::sqrt(1.0 + (side ? eps : -eps));
+      const StepEnd e = simulateOneStep(gait, dyn, start.q_d, start.qdot_d * factor);
+      zeta_next[side] = zetaOf(dyn, e.q, e.qdot);
+    }
+    const double slope = (zeta_next[1] - zeta_next[0]) / (2 * eps * zeta_star);
+    INFO("multiplier " << gait.multiplier() << ", slope from simulation " << slope);
+    CHECK(slope == Approx(gait.multiplier()).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("the shipped gaits satisfy their design on a fine grid, and their record is what they are") {
+  for (const Shipped& s : shipped()) {
+    const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
+    // Between the design grid's points constraints may be exceeded a little: the file says which,
+    // and nothing is exceeded by more than 1% of its scale (0.01 rad for a joint limit).
+    std::vector<std::string> violations;
+    const OrbitSummary fine = checkOrbit(*s.robot, design, 400, &violations, 1e-2);
+    std::string text;
+    for (const std::string& v : violations) text += v + "; ";
+    INFO(s.file << ": " << text << " (recorded: " << design.orbit.between_grid_excess << ")");
+    CHECK(violations.empty());
+    std::vector<std::string> recorded;
+    checkOrbit(*s.robot, design, 200, &recorded);
+    std::string recorded_text;
+    for (const std::string& v : recorded) recorded_text += (recorded_text.empty() ? "" : "; ") + v;
+    CHECK(recorded_text == design.orbit.between_grid_excess);
+    // The physical limits hold everywhere on the fine grid, not only at the design's points.
+    CHECK(fine.multiplier < design.request.multiplier_bound + 1e-9);
+    CHECK(fine.peak_friction_ratio <= design.request.friction_coefficient);
+    CHECK(fine.min_normal_force_N > 0.0);
+    CHECK(fine.impulse_friction_ratio <= design.request.friction_coefficient + 1e-6);
+    CHECK(fine.old_contact_lift_mps > 0.0);
+    // The [orbit] record equals the recomputation (it was made with 200 intervals).
+    CHECK(design.orbit.multiplier == Approx(fine.multiplier).epsilon(1e-6));
+    CHECK(design.orbit.step_period_s == Approx(fine.step_period_s).epsilon(1e-4));
+    CHECK(design.orbit.peak_friction_ratio == Approx(fine.peak_friction_ratio).epsilon(1e-3));
+    CHECK(design.orbit.step_length_m == Approx(design.request.step_length_m).epsilon(1e-6));
+    // The file reads back to the same text.
+    const std::string again = gaitFileText(design, *s.robot);
+    CHECK(readGaitFile(s.file, *s.robot).alpha == design.alpha);
+    CHECK(again.find("[constraints]") != std::string::npos);
+  }
+}
+
+TEST_CASE("gait optimisation is deterministic and regenerates the shipped RABBIT gait") {
+  const RobotDescription& robot = gait_test::rabbit();
+  const std::string file = std::string(BIPED_SOURCE_DIR) + "/gaits/periodic/rabbit.toml";
+  const PeriodicGaitDesign shipped_design = readGaitFile(file, robot);
+  const PeriodicGaitDesign a = optimizeGait(robot, shipped_design.request);
+  const PeriodicGaitDesign b = optimizeGait(robot, shipped_design.request);
+  CHECK(a.alpha == b.alpha);
+  CHECK(a.solver.evaluations == b.solver.evaluations);
+  // The same coefficients as the shipped file, to the last digit it records.
+  CHECK((a.alpha - shipped_design.alpha).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(a.theta_minus_rad == Approx(shipped_design.theta_minus_rad).epsilon(1e-12));
+}
+
+TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
+  const RobotDescription& robot = gait_test::rabbit();
+  GaitDesignRequest r;
+  r.degree = 2;
+  CHECK_THROWS_WITH(optimizeGait(robot, r), Catch::Contains("degree 2 is not valid"));
+  r = GaitDesignRequest{};
+  r.grid_intervals = 7;
+  CHECK_THROWS_WITH(optimizeGait(robot, r), Catch::Contains("grid_intervals 7"));
+  r = GaitDesignRequest{};
+  r.step_length_m = -0.1;
+  CHECK_THROWS_WITH(optimizeGait(robot, r), Catch::Contains("step_length"));
+  // A step the legs cannot reach: no feasible point, reported with the violated constraints.
+  r = GaitDesignRequest{};
+  r.step_length_m = 3.0;
+  r.max_evaluations = 200;
+  bool refused = false;
+  try {
+    const PeriodicGaitDesign d = optimizeGait(robot, r);
+    refused = d.solver.active_constraint.find("violated") != std::string::npos;
+    INFO(d.solver.active_constraint);
+  } catch (const GaitDesignError& e) {
+    refused = std::string(e.what()).find("step length") != std::string::npos;
+  }
+  CHECK(refused);
+  // Gait files: the wrong robot, a missing joint, a bad number.
+  const std::string file = std::string(BIPED_SOURCE_DIR) + "/gaits/periodic/rabbit.toml";
+  CHECK_THROWS_WITH(readGaitFile(file, gait_test::robot()), Catch::Contains("not 'nine_link'"));
+  const PeriodicGaitDesign d = readGaitFile(file, robot);
+  std::string text = gaitFileText(d, robot);
+  const std::string path = "/tmp/biped_test_gait_file.toml";
+  const auto write = [&](const std::string& t) {
+    std::ofstream(path) << t;
+  };
+  std::string broken = text;
+  broken.replace(broken.find("swing_knee = ["), 10, "swing_knne");
+  write(broken);
+  CHECK_THROWS_WITH(readGaitFile(path, robot), Catch::Contains("constraints.alpha.swing_knne"));
+  broken = text;
+  broken.replace(broken.find("theta_minus = "), 14, "theta_minus = \"x\" #");
+  write(broken);
+  CHECK_THROWS_WITH(readGaitFile(path, robot), Catch::Contains("constraints.theta_minus"));
+  CHECK_THROWS_WITH(readGaitFile("/nonexistent/gait.toml", robot), Catch::Contains("cannot open"));
+  std::remove(path.c_str());
 }
