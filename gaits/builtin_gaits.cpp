@@ -161,14 +161,17 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
                                "gait file written by `biped gait optimize` (relative paths: from the working directory, "
                                "else from the source tree; default: the robot's shipped gait)"),
                  integerParameter("steps", 10, "number of steps to walk", 1, 100000),
-                 textParameter("start", "orbit", {"orbit"},
-                               "orbit: start on the periodic orbit, just after an impact, at the fixed point's velocity")},
+                 textParameter("start", "orbit", {"orbit", "rest"},
+                               "orbit: start on the periodic orbit just after an impact, at the fixed point's velocity; "
+                               "rest: released at rest on the step's surface where the centre of mass has just passed "
+                               "the contact, reaching the orbit by the multiplier per step (docs/gaits.md)")},
                 [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
                   const std::string path = gaitFilePath(p.text("file"));
                   if (path.empty()) throw ParameterError("gait 'hzd': file is required (a gait file of `biped gait optimize`)");
                   try {
-                    return std::make_unique<ZeroDynamicsGait>(*shared_robot, readGaitFile(path, *shared_robot),
-                                                              static_cast<int>(p.integer("steps")), path);
+                    return std::make_unique<ZeroDynamicsGait>(
+                        *shared_robot, readGaitFile(path, *shared_robot), static_cast<int>(p.integer("steps")), path,
+                        p.text("start") == "rest" ? ZeroDynamicsGait::Start::Rest : ZeroDynamicsGait::Start::Orbit);
                   } catch (const ParameterError&) {
                     throw;
                   } catch (const std::exception& e) {

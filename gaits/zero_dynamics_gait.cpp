@@ -25,7 +25,7 @@ double phaseAcceleration(const DynamicsTerms& terms, const VirtualConstraints::S
 }  // namespace
 
 ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const PeriodicGaitDesign& design, int steps,
-                                   std::string source)
+                                   std::string source, Start start)
     : constraints_(constraintsOf(design)),
       right_(buildChainModel(robot, Stance::Right)),
       left_(buildChainModel(robot, Stance::Left)),
@@ -40,80 +40,96 @@ ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const Periodic
   zeta_fixed_ = z.zeta_fixed;
   multiplier_ = z.multiplier;
   first_stance_ = robot.reference_stance;
-  // The orbit on a fine grid of theta: V_Z by cumulative Simpson over half-steps, thetadot from
-  // zeta* - V_Z, the time by Simpson on dt/dtheta = 1/thetadot.
+  // V_Z on a fine grid of theta by cumulative Simpson over half-steps; thetadot from zeta; the
+  // time by the corrected trapezoid of dt/dtheta = 1/thetadot.
   const int intervals = 400;
   const double a = constraints_.thetaPlus(), b = constraints_.thetaMinus(), h = (b - a) / intervals;
   const double sign = b > a ? 1.0 : -1.0;
   DynamicsTerms terms(robot.dof());
-  struct Point {
-    double kappa_g0, thetadot, thetaddot;
-  };
-  const auto at = [&](double theta, double zeta) {
+  const auto kappaG0 = [&](double theta, double& kappa) {
     const auto p = constraints_.surface(theta);
     nominal.nominal(p.q, VectorN::Zero(robot.dof()), terms);
-    const double kappa = terms.M.row(0).dot(p.lambda);
-    Point out{kappa * terms.G[0], 0.0, 0.0};
-    if (zeta >= 0) {
-      out.thetadot = sign * std::sqrt(2.0 * std::max(zeta, 0.0)) / kappa;
-      nominal.nominal(p.q, p.lambda * out.thetadot, terms);
-      out.thetaddot = phaseAcceleration(terms, p, out.thetadot);
-    }
-    return out;
+    kappa = terms.M.row(0).dot(p.lambda);
+    return kappa * terms.G[0];
   };
-  std::vector<double> v(intervals + 1, 0.0);
-  double previous = at(a, -1).kappa_g0;
+  std::vector<double> v(intervals + 1, 0.0), kappa(intervals + 1, 0.0);
+  double unused = 0.0, previous = kappaG0(a, kappa[0]);
   for (int i = 0; i < intervals; ++i) {
-    const double mid = at(a + (i + 0.5) * h, -1).kappa_g0, next = at(a + (i + 1) * h, -1).kappa_g0;
+    const double mid = kappaG0(a + (i + 0.5) * h, unused), next = kappaG0(a + (i + 1) * h, kappa[i + 1]);
     v[i + 1] = v[i] + h / 6.0 * (previous + 4.0 * mid + next);
     previous = next;
   }
-  table_t_.assign(intervals + 1, 0.0);
-  table_theta_.resize(intervals + 1);
-  table_thetadot_.resize(intervals + 1);
-  table_thetaddot_.resize(intervals + 1);
-  for (int i = 0; i <= intervals; ++i) {
-    const Point p = at(a + i * h, zeta_fixed_ - v[i]);
-    table_theta_[i] = a + i * h;
-    table_thetadot_[i] = p.thetadot;
-    table_thetaddot_[i] = p.thetaddot;
+  // The phase from grid index `from` with zeta(theta) = zeta_from - (V_Z(theta) - V_Z(theta_from)).
+  const auto tabulate = [&](int from, double zeta_from) {
+    PhaseTable t;
+    for (int i = from; i <= intervals; ++i) {
+      const double theta = a + i * h, zeta = zeta_from - (v[i] - v[from]);
+      const auto p = constraints_.surface(theta);
+      const double thetadot = sign * std::sqrt(2.0 * std::max(zeta, 0.0)) / kappa[i];
+      nominal.nominal(p.q, p.lambda * thetadot, terms);
+      t.theta.push_back(theta);
+      t.thetadot.push_back(thetadot);
+      t.thetaddot.push_back(phaseAcceleration(terms, p, thetadot));
+    }
+    t.t.assign(t.theta.size(), 0.0);
+    for (std::size_t i = 0; i + 1 < t.theta.size(); ++i) {
+      if (t.thetadot[i] == 0.0) {
+        // From rest: thetadot ~ thetaddot0 t, theta - theta0 ~ thetaddot0 t^2 / 2 over the first interval.
+        t.t[i + 1] = t.t[i] + std::sqrt(2.0 * h / t.thetaddot[i]);
+        continue;
+      }
+      const double f0 = 1.0 / t.thetadot[i], f1 = 1.0 / t.thetadot[i + 1];
+      const double d0 = -t.thetaddot[i] / std::pow(t.thetadot[i], 3);  // d(1/thetadot)/dtheta
+      const double d1 = -t.thetaddot[i + 1] / std::pow(t.thetadot[i + 1], 3);
+      t.t[i + 1] = t.t[i] + h * (f0 + f1) / 2.0 + h * h * (d0 - d1) / 12.0;
+    }
+    return t;
+  };
+  orbit_ = tabulate(0, zeta_fixed_);
+  if (start == Start::Orbit) {
+    first_ = orbit_;
+  } else {
+    // Released at rest past the top of V_Z: V_Z must fall from there to theta- without rising back.
+    const int top = static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+    const double drop = v[top] - v[intervals];
+    int from = top;
+    while (from < intervals && v[from] > v[top] - 0.05 * drop) ++from;
+    const bool falls = drop > 0 && from < intervals &&
+                       std::all_of(v.begin() + from + 1, v.end(), [&](double x) { return x < v[from]; });
+    if (!falls)
+      throw std::invalid_argument(source + ": start = rest: released at rest anywhere on this step the robot does not "
+                                  "fall forward through its end (V_Z does not fall to theta-)");
+    first_ = tabulate(from, 0.0);
   }
-  for (int i = 0; i < intervals; ++i) {
-    // The trapezoid of dt/dtheta = 1/thetadot with its end slopes (corrected trapezoid, fourth order).
-    const double f0 = 1.0 / table_thetadot_[i], f1 = 1.0 / table_thetadot_[i + 1];
-    const double d0 = -table_thetaddot_[i] / std::pow(table_thetadot_[i], 3);  // d(1/thetadot)/dtheta
-    const double d1 = -table_thetaddot_[i + 1] / std::pow(table_thetadot_[i + 1], 3);
-    table_t_[i + 1] = table_t_[i] + h * (f0 + f1) / 2.0 + h * h * (d0 - d1) / 12.0;
-  }
-  period_s_ = table_t_.back();
   const Posture end = forwardKinematics(right_, constraints_.surface(b).q);
   step_length_m_ = end.swing_contact.x();
 }
 
-void ZeroDynamicsGait::orbitPhase(double s, double& theta, double& thetadot, double& thetaddot) const {
-  const int last = static_cast<int>(table_t_.size()) - 1;
-  if (s > period_s_) {  // a late touchdown: the phase goes on at its last rate and acceleration
-    const double late = s - period_s_;
-    thetaddot = table_thetaddot_[last];
-    thetadot = table_thetadot_[last] + thetaddot * late;
-    theta = table_theta_[last] + table_thetadot_[last] * late + 0.5 * thetaddot * late * late;
+void ZeroDynamicsGait::phaseAt(const PhaseTable& table, double s, double& theta, double& thetadot, double& thetaddot) {
+  const int last = static_cast<int>(table.t.size()) - 1;
+  const double duration = table.t.back();
+  if (s > duration) {  // a late touchdown: the phase goes on at its last rate and acceleration
+    const double late = s - duration;
+    thetaddot = table.thetaddot[last];
+    thetadot = table.thetadot[last] + thetaddot * late;
+    theta = table.theta[last] + table.thetadot[last] * late + 0.5 * thetaddot * late * late;
     return;
   }
   s = std::max(s, 0.0);
-  const int i = std::clamp(static_cast<int>(std::upper_bound(table_t_.begin(), table_t_.end(), s) - table_t_.begin()) - 1,
+  const int i = std::clamp(static_cast<int>(std::upper_bound(table.t.begin(), table.t.end(), s) - table.t.begin()) - 1,
                            0, last - 1);
   // Cubic Hermite in time between the two table points (values theta, slopes thetadot).
-  const double dt = table_t_[i + 1] - table_t_[i], u = (s - table_t_[i]) / dt;
+  const double dt = table.t[i + 1] - table.t[i], u = (s - table.t[i]) / dt;
   const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u, h01 = -2 * u * u * u + 3 * u * u,
                h11 = u * u * u - u * u;
-  theta = h00 * table_theta_[i] + h10 * dt * table_thetadot_[i] + h01 * table_theta_[i + 1] + h11 * dt * table_thetadot_[i + 1];
-  thetadot = (1 - u) * table_thetadot_[i] + u * table_thetadot_[i + 1];
-  thetaddot = (1 - u) * table_thetaddot_[i] + u * table_thetaddot_[i + 1];
+  theta = h00 * table.theta[i] + h10 * dt * table.thetadot[i] + h01 * table.theta[i + 1] + h11 * dt * table.thetadot[i + 1];
+  thetadot = (1 - u) * table.thetadot[i] + u * table.thetadot[i + 1];
+  thetaddot = (1 - u) * table.thetaddot[i] + u * table.thetaddot[i + 1];
 }
 
 GaitSample ZeroDynamicsGait::sample(int step, double s) const {
   double theta = 0.0, thetadot = 0.0, thetaddot = 0.0;
-  orbitPhase(s, theta, thetadot, thetaddot);
+  phaseAt(table(step), s, theta, thetadot, thetaddot);
   const auto p = constraints_.surface(theta);
   GaitSample out;
   out.q_d = p.q;

@@ -14,6 +14,14 @@
 //
 // In time (sample(), for the start state, plots and the CSV) the gait is the orbit itself: theta(t)
 // from the fixed point of the Poincare map, by integrating dt = dtheta / thetadot(theta).
+//
+// Two starts. `orbit`: step 0 starts just after an impact at the fixed point's velocity.
+// `rest`: the robot is held at rest on the step's own constraint surface at theta_0, the first
+// phase past the top of V_Z where V_Z has fallen by 5% of its drop to theta- (the centre of mass
+// just past the contact, so gravity turns it forward), and released: zeta = V_Z(theta_0) - V_Z
+// grows from 0 through the rest of step 0, and the Poincare map brings the post-impact zeta to
+// zeta* by the factor delta^2 per step. No separate transition gait is designed; step 0 is the
+// remainder of the periodic step, from theta_0.
 #pragma once
 
 #include "biped/model/chain_geometry.hpp"
@@ -29,10 +37,12 @@ class ZeroDynamicsGait : public Gait {
  public:
   // Throws std::invalid_argument (naming the gait file) when the design has no periodic orbit
   // (multiplier >= 1, or thetadot reaching zero).
-  ZeroDynamicsGait(const RobotDescription& robot, const PeriodicGaitDesign& design, int steps, std::string source);
+  enum class Start { Orbit, Rest };
+  ZeroDynamicsGait(const RobotDescription& robot, const PeriodicGaitDesign& design, int steps, std::string source,
+                   Start start = Start::Orbit);
 
   int stepCount() const override { return steps_; }
-  double stepDuration(int) const override { return period_s_; }
+  double stepDuration(int step) const override { return table(step).t.back(); }
   Stance stance(int step) const override { return step % 2 == 0 ? first_stance_ : otherStance(first_stance_); }
   Point2 pivot(int step) const override { return Point2(step * step_length_m_, 0.0); }
   GaitSample sample(int step, double s) const override;
@@ -46,18 +56,24 @@ class ZeroDynamicsGait : public Gait {
   double zetaFixed() const { return zeta_fixed_; }
   double multiplier() const { return multiplier_; }
   double stepLength() const { return step_length_m_; }
+  double period() const { return orbit_.t.back(); }
+  double releasePhase() const { return first_.theta.front(); }  // theta at t = 0
 
  private:
-  // theta, thetadot, thetaddot on the orbit s seconds into a step.
-  void orbitPhase(double s, double& theta, double& thetadot, double& thetaddot) const;
+  // The phase along a step, tabulated: time, theta, thetadot, thetaddot (monotone in time).
+  struct PhaseTable {
+    std::vector<double> t, theta, thetadot, thetaddot;
+  };
+  const PhaseTable& table(int step) const { return step == 0 ? first_ : orbit_; }
+  // theta, thetadot, thetaddot s seconds into the step of `table`.
+  static void phaseAt(const PhaseTable& table, double s, double& theta, double& thetadot, double& thetaddot);
 
   VirtualConstraints constraints_;
   ChainModel right_, left_;
   Stance first_stance_ = Stance::Right;
   int steps_ = 1;
-  double period_s_ = 0.0, step_length_m_ = 0.0, zeta_fixed_ = 0.0, multiplier_ = 0.0;
-  // The orbit tabulated over the step: time, theta, thetadot, thetaddot (monotone in time).
-  std::vector<double> table_t_, table_theta_, table_thetadot_, table_thetaddot_;
+  double step_length_m_ = 0.0, zeta_fixed_ = 0.0, multiplier_ = 0.0;
+  PhaseTable orbit_, first_;
   mutable DynamicsTerms terms_;  // scratch of sampleAtState (a gait serves one simulation)
 };
 

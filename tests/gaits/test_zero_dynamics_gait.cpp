@@ -5,6 +5,7 @@
 // orbit on the orbit.
 #include "biped/dynamics/impact_map.hpp"
 #include "gaits/gait_optimizer.hpp"
+#include "gaits/hybrid_zero_dynamics.hpp"
 #include "gaits/periodic_gait_file.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 #include "gait_test_support.hpp"
@@ -253,4 +254,32 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
   CHECK_THROWS_WITH(readGaitFile(path, robot), Catch::Contains("constraints.theta_minus"));
   CHECK_THROWS_WITH(readGaitFile("/nonexistent/gait.toml", robot), Catch::Contains("cannot open"));
   std::remove(path.c_str());
+}
+
+TEST_CASE("released at rest, the walk's first impact lands where the Poincare map says, then converges") {
+  const Shipped s = shipped().front();  // RABBIT
+  const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
+  const ZeroDynamicsGait gait(*s.robot, design, 4, s.file, ZeroDynamicsGait::Start::Rest);
+  const BipedDynamics dyn(*s.robot, Stance::Right, UncertaintyLevels{0.0, 0.0});
+  const GaitSample start = gait.sample(0, 0.0);
+  CHECK(start.qdot_d.cwiseAbs().maxCoeff() == 0.0);
+  // The release point is past the top of V_Z: gravity turns the robot forward from rest.
+  const double theta0 = gait.releasePhase();
+  const VirtualConstraints& vc = gait.constraints();
+  CHECK(vc.normalizedPhase(theta0) > 0.0);
+  CHECK(vc.normalizedPhase(theta0) < 1.0);
+  const double v0 = zeroDynamicsPotential(dyn, vc, theta0, 400), v_minus = zeroDynamicsPotential(dyn, vc, vc.thetaMinus(), 400);
+  StepEnd end = simulateOneStep(gait, dyn, start.q_d, start.qdot_d);
+  double zeta = zetaOf(dyn, end.q, end.qdot);
+  const double delta2 = gait.multiplier();
+  INFO("zeta after the first step " << zeta << ", predicted " << delta2 * (v0 - v_minus) << ", zeta* " << gait.zetaFixed());
+  CHECK(zeta == Approx(delta2 * (v0 - v_minus)).epsilon(1e-5));
+  CHECK(gait.stepDuration(0) == Approx(end.duration).epsilon(1e-3));
+  // Each further step shrinks the distance to zeta* by delta^2.
+  for (int k = 0; k < 3; ++k) {
+    const double before = zeta;
+    end = simulateOneStep(gait, dyn, end.q, end.qdot);
+    zeta = zetaOf(dyn, end.q, end.qdot);
+    CHECK((zeta - gait.zetaFixed()) / (before - gait.zetaFixed()) == Approx(delta2).epsilon(1e-4));
+  }
 }
