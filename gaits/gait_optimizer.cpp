@@ -40,6 +40,7 @@ struct DesignContext {
   double total_mass_kg = 0.0, gravity = 9.81;
   RowN phase;  // c
   int n = 0, na = 0, m = 0, grid = 0;
+  int torso = 0;  // tree index of the unpaired link (its proximal joint is the hip)
   std::vector<double> s;                      // grid points in [0, 1]
   std::vector<VectorN> basis, dbasis, ddbasis;  // B_k(s_i), B_k'(s_i), B_k''(s_i), k = 0..m
   double ell = 1.0;           // m: hip height at the standing posture
@@ -278,6 +279,8 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
     ineq((rq.min_phase_rate_fraction * rq.min_phase_rate_fraction * zeta_plus - zeta) / ctx.zeta_scale,
          "the phase rate margin" + (names ? at(i) : ""));
     ineq((0.05 * ctx.kappa_scale - kappa[i]) / ctx.kappa_scale, "kappa > 0" + (names ? at(i) : ""));
+    // The torso upright within the lean bound: its direction's vertical part at least cos(bound).
+    ineq((std::cos(rq.max_torso_lean_rad) - trig[i].s[ctx.torso]) / 1.0, "the torso lean" + (names ? at(i) : ""));
     const generic::Vec2<S> swing = generic::point<S>(trig[i], chain.swing_contact.along, chain.swing_contact.across);
     if (i > 0 && i < g)
       ineq((rq.swing_clearance_m * 4.0 * ctx.s[i] * (1.0 - ctx.s[i]) - swing[1]) / ctx.ell,
@@ -371,6 +374,12 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
   o.peak_torque_Nm = peak_torque;
 }
 
+int hipTreeIndex(const ChainModel& chain) {
+  for (int i = 1; i < chain.n; ++i)
+    if (chain.part[i] == 't') return i;
+  throw GaitDesignError("gait design: the robot has no unpaired link (torso) whose proximal joint is the hip");
+}
+
 DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest& rq, int grid) {
   if (robot.dof() < 3) throw GaitDesignError("gait design: robot '" + robot.name + "' (" + robot.source + ") has " +
                                              std::to_string(robot.dof()) + " joints; at least 3 are needed");
@@ -396,6 +405,7 @@ DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest
   ctx.md = massDistribution(ctx.chain, ctx.chain.mass_nominal_kg);
   ctx.total_mass_kg = ctx.chain.mass_nominal_kg.sum();
   ctx.gravity = robot.gravity_mps2;
+  ctx.torso = hipTreeIndex(ctx.chain);
   const std::vector<double> c = hipLinePhase(robot);
   ctx.phase = Eigen::Map<const RowN>(c.data(), static_cast<Eigen::Index>(c.size()));
   // Bernstein basis and its derivatives: a Bezier curve with the identity as coefficients.
@@ -427,11 +437,6 @@ DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest
   return ctx;
 }
 
-int hipTreeIndex(const ChainModel& chain) {
-  for (int i = 1; i < chain.n; ++i)
-    if (chain.part[i] == 't') return i;
-  throw GaitDesignError("gait design: the robot has no unpaired link (torso) whose proximal joint is the hip");
-}
 
 std::string violatedConstraints(const std::vector<double>& ineq, const std::vector<double>& eq,
                                 const ConstraintNames& names, double tol, double& worst) {

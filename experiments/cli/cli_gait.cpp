@@ -133,12 +133,15 @@ void runGait(const GaitOptions& o) {
     // Title: the pattern and the parameters that shape the picture, short numbers.
     const ParameterSet resolved = registry.resolve(o.pattern, overrides);
     std::string title = o.pattern + ":";
+    // The keys a pattern declares among these (the hzd gait has steps, file and start only).
     for (const char* key : {"steps", "step_length", "step_time", "hip_height", "swing_clearance", "torso_pitch"}) {
-      const double value = resolved.real(key);
+      if (!resolved.asText().count(key)) continue;
       char buffer[64];
-      std::snprintf(buffer, sizeof buffer, " %s=%g", key, value);
+      std::snprintf(buffer, sizeof buffer, " %s=%g", key, resolved.real(key));
       title += buffer;
     }
+    for (const char* key : {"file", "start"})
+      if (resolved.asText().count(key)) title += std::string(" ") + key + "=" + resolved.text(key);
     writeSvg(*gait, robot, o.figure_interval_s, title, o.svg_path);
   }
 }
