@@ -54,7 +54,7 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry
     metrics["worst_rms_error"] = worst;
     for (const char* key : {"rms_error", "max_abs_error", "peak_abs_torque", "rms_gamma", "rms_gamma_minus_gamma_hat",
                             "stance_toe_angle", "steps_completed", "fell", "fall_time", "end_time", "samples",
-                            "clamped_links"})
+                            "clamped_links", "contact"})
       metrics[key] = summary[key];
     metrics["touchdowns"] = summary["touchdowns"].size();
     row["metrics"] = metrics;

@@ -143,6 +143,15 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   std::vector<ReproducedRun> runs;
   ReportContext context;
   std::vector<std::string> plot = {o.python, script, "--out", (out / "figures").string(), "--dpi", std::to_string(o.dpi)};
+  {
+    // The stance contact's limits, for the contact figure (the runs differ by controller only).
+    std::ostringstream mu, floor;
+    mu.precision(17);
+    floor.precision(17);
+    mu << scenarios.front().simulation.friction_coefficient;
+    floor << scenarios.front().simulation.min_normal_force_N;
+    plot.insert(plot.end(), {"--friction-coefficient", mu.str(), "--min-normal-force", floor.str()});
+  }
   const RobotDescription robot = loadScenarioRobot(scenarios.front());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const std::string& name = o.controllers[i];

@@ -1,5 +1,6 @@
 #include "experiments/engine/closed_loop.hpp"
 
+#include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/dynamics/impact_map.hpp"
 
 #include <chrono>
@@ -17,6 +18,16 @@ SimulationSettings::Mode simulationModeFromString(const std::string& text) {
   if (text == "walk") return SimulationSettings::Mode::Walk;
   if (text == "single-support") return SimulationSettings::Mode::SingleSupport;
   throw std::invalid_argument("mode '" + text + "' is not valid; valid: walk, single-support");
+}
+
+std::string toString(SimulationSettings::ContactLimits c) {
+  return c == SimulationSettings::ContactLimits::Stop ? "stop" : "record";
+}
+
+SimulationSettings::ContactLimits contactLimitsFromString(const std::string& text) {
+  if (text == "stop") return SimulationSettings::ContactLimits::Stop;
+  if (text == "record") return SimulationSettings::ContactLimits::Record;
+  throw std::invalid_argument("contact_limits '" + text + "' is not valid; valid: stop, record");
 }
 
 namespace {
@@ -66,6 +77,106 @@ struct MetricsAccumulator {
   }
 };
 
+// The ground's force on the stance contact (N, world x forward, y up) from the actual plant at one
+// sample: the rate of the total linear momentum plus the weight, F = sum_i m_i a_com_i + m g y^,
+// with the actual masses at t and the actual acceleration qdd with tau held. The masses are
+// taken as constant over the instant: with time-varying masses (Table 1's m1, m3) the
+// momentum's rate would also carry sum_i (dm_i/dt) v_com_i, which is not included (the paper's
+// plant equation has no such term either unless robot.mass_rate_term).
+//
+// `md` needs only what generic::contactForce reads, the mass-weighted centre of mass h = A^T m,
+// h~ = B^T m of the distribution (planar_dynamics.cpp; A, B: the centre-of-mass coefficient rows):
+// filled here from the masses, K and S left empty. (BipedDynamics::actualInstant fills all of it
+// and also evaluates the disturbance expressions, twice the cost, 0.25 us a sample.)
+Point2 contactForce(const ChainModel& chain, const ActualMasses& masses, MassDistribution& md, double gravity_mps2,
+                    const VectorN& q, const VectorN& qdot, const VectorN& qdd) {
+  md.h.noalias() = chain.com_along.transpose() * masses.kg;
+  if (chain.has_across) md.h_across.noalias() = chain.com_across.transpose() * masses.kg;
+  const generic::Trig<double> trig = generic::trig<double>(chain, q);
+  const generic::Vec2<double> f =
+      generic::contactForce<double>(chain, md, masses.kg.sum(), gravity_mps2, trig, qdot, qdd);
+  return Point2(f[0], f[1]);
+}
+
+// The contact checks of every sample and touchdown and their metrics (ContactMetrics). A
+// violation's text is composed once, at the first violation (with "stop", the one that ends the run).
+class ContactMonitor {
+ public:
+  explicit ContactMonitor(const SimulationSettings& settings) : settings_(settings) {}
+
+  // The violation of a sample's force, nullptr when none.
+  const char* sample(double t, int step, const Point2& f) {
+    if (!sampled_ || f.y() < m_.min_normal_force_N) {
+      m_.min_normal_force_N = f.y();
+      m_.min_normal_force_time = t;
+    }
+    sampled_ = true;
+    if (f.y() > 0.0 && std::abs(f.x()) / f.y() > m_.peak_friction_ratio) {
+      m_.peak_friction_ratio = std::abs(f.x()) / f.y();
+      m_.peak_friction_ratio_time = t;
+    }
+    const double mu = settings_.friction_coefficient;
+    const char* kind = f.y() < settings_.min_normal_force_N ? "lift-off" : std::abs(f.x()) > mu * f.y() ? "slip" : nullptr;
+    if (!kind) return nullptr;
+    ++m_.violating_samples;
+    if (m_.first_violation.empty()) {
+      std::ostringstream os;
+      if (kind[0] == 'l')
+        os << "stance contact would lift off in step " << step << ": normal force F_y = " << f.y()
+           << " N is below min_normal_force " << settings_.min_normal_force_N << " N (F_x = " << f.x() << " N)";
+      else
+        os << "stance contact would slip in step " << step << ": friction ratio |F_x|/F_y = " << std::abs(f.x()) / f.y()
+           << " exceeds friction_coefficient " << mu << " (F_x = " << f.x() << " N, F_y = " << f.y() << " N)";
+      os << at(t);
+      violation(kind, t, os.str());
+    }
+    return kind;
+  }
+
+  // The violation of a touchdown (impulse outside the friction cone, old contact not lifting),
+  // nullptr when none; sets the record's flags.
+  const char* touchdown(TouchdownRecord& td, const ImpactResult& impact) {
+    const double mu = settings_.friction_coefficient;
+    const Point2& p = impact.impulse_Ns;
+    td.old_contact_velocity_y = impact.base_velocity.y();
+    td.impulse_in_friction_cone = p.y() > 0.0 && std::abs(p.x()) <= mu * p.y();
+    const char* kind = !td.impulse_in_friction_cone ? "impact-slip" : td.old_contact_velocity_y <= 0.0 ? "no-lift-off" : nullptr;
+    if (!kind) return nullptr;
+    ++m_.violating_touchdowns;
+    if (m_.first_violation.empty()) {
+      std::ostringstream os;
+      os << "touchdown of step " << td.step << ": ";
+      if (kind[0] == 'i') {
+        os << "the impulse on the new contact (" << p.x() << ", " << p.y() << ") N s is outside the friction cone: ";
+        if (p.y() > 0.0)
+          os << "|L_x|/L_y = " << std::abs(p.x()) / p.y() << " exceeds friction_coefficient " << mu;
+        else
+          os << "its normal part L_y = " << p.y() << " N s is not positive";
+      } else {
+        os << "the old stance contact does not leave the ground: its vertical velocity after the impact is "
+           << td.old_contact_velocity_y << " m/s (must be > 0)";
+      }
+      os << at(td.t);
+      violation(kind, td.t, os.str());
+    }
+    return kind;
+  }
+
+  bool stops() const { return settings_.contact_limits == SimulationSettings::ContactLimits::Stop; }
+  const ContactMetrics& metrics() const { return m_; }
+
+ private:
+  void violation(const char* kind, double t, std::string text) {
+    m_.first_violation = kind;
+    m_.first_violation_time = t;
+    m_.first_violation_text = std::move(text);
+  }
+
+  const SimulationSettings& settings_;
+  ContactMetrics m_;
+  bool sampled_ = false;
+};
+
 }  // namespace
 
 SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLevels levels, const gaits::Gait& gait,
@@ -103,12 +214,15 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       if (result.diagnostic_names[i] == "Gamma_hat" + std::to_string(j)) gamma_hat_index[j] = static_cast<int>(i);
 
   MetricsAccumulator metrics(n);
+  ContactMonitor contact(settings);
+  const char* contact_stop = nullptr;  // the violation that ends the run (contact_limits "stop")
   const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
   // One allocation up front rather than a growing vector copied and paged in during the run.
   if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
   ControlInput in;
   UncertaintyTerms uncertainty;
   VectorN qdd_actual;
+  MassDistribution contact_distribution;  // its centre-of-mass part, for the contact force
   long k = 0;
   double t = 0.0;
   try {
@@ -145,8 +259,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           const ActualMasses masses = dyn.actualMasses(t);
           const ImpactResult impact = touchdownImpact(chain, masses.kg, in.q, in.qdot);
           td.impulse_Ns = impact.impulse_Ns;
+          const char* impact_violation = contact.touchdown(td, impact);
           result.touchdowns.push_back(td);
           ++result.steps_completed;
+          if (impact_violation && contact.stops()) {
+            contact_stop = impact_violation;  // the toe did land: the touchdown counts, the impact is not physical
+            break;
+          }
           if (step + 1 == gait.stepCount()) break;  // the walk is over
           VectorN q_new, qdot_new;
           exchangeStance(chain, in.q, impact.qdot_plus, q_new, qdot_new);
@@ -198,11 +317,15 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       // below, computed once.
       plant->startAcceleration(tau, qdd_actual);
       dyn.uncertaintyFromAcceleration(in.q, in.qdot, tau, qdd_actual, uncertainty);
+      const ActualMasses masses = dyn.actualMasses(t);
+      const Point2 contact_force =
+          contactForce(chain, masses, contact_distribution, robot.gravity_mps2, in.q, in.qdot, qdd_actual);
+      const char* contact_violation = contact.sample(t, step, contact_force);
       // Only the clamp policy can clamp; the other policies would have thrown in startAcceleration().
       if (robot.mass_policy == MassPolicy::Clamp) {
-        const ActualMasses masses = dyn.actualMasses(t);
         for (int p = 0; p < n; ++p)
-          if (masses.clamped_mask & (1u << p)) result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
+          if (masses.clamped_mask & (1u << p))
+            result.clamped_links_mask |= static_cast<std::uint16_t>(1u << chain.physical_link[p]);
       }
 
       VectorN gamma_hat = VectorN::Zero(n);
@@ -225,7 +348,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
         r.gamma = uncertainty.Gamma;
         r.diagnostics = diagnostics;
         r.pivot_world = pivot_world;
+        r.contact_force_N = contact_force;
         result.records.push_back(std::move(r));
+      }
+      // The violating sample is recorded (its force is in the time series), then the run ends.
+      if (contact_violation && contact.stops()) {
+        contact_stop = contact_violation;
+        break;
       }
 
       if (t + 0.5 * h >= end_time) break;
@@ -245,8 +374,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
     result.status = "error";
     result.error = std::string(e.what()) + at(t);
   }
+  if (contact_stop && result.status == "ok") {
+    result.status = contact_stop;
+    result.error = contact.metrics().first_violation_text;
+  }
   result.end_time = t;
   result.metrics = metrics.result();
+  result.contact = contact.metrics();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

@@ -11,6 +11,14 @@
 // told (it keeps what it learned) and the reference continues with the next step from the
 // touchdown instant. A touchdown earlier or later than planned is recorded; beyond the planned end
 // the gait holds the landing posture for at most `touchdown_grace_s`.
+//
+// The stance contact (joint 0, a pin at the stance toe tip or point foot) is checked every sample
+// against what the ground can supply: the ground's force on it, F = sum_i m_i a_com_i + m g y^ of
+// the actual plant at the sample (actual masses at t, the actual acceleration with tau held), must
+// have F_y >= min_normal_force and |F_x| <= mu F_y; at a touchdown the impulse on the new contact
+// must lie in the friction cone and the old contact must leave the ground (its vertical velocity
+// after the impact > 0). contact_limits "stop" ends the run at the first violation with status
+// lift-off, slip, impact-slip or no-lift-off; "record" only reports them (ContactMetrics).
 #pragma once
 
 #include "biped/dynamics/biped_dynamics.hpp"
@@ -38,10 +46,17 @@ struct SimulationSettings {
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
   StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel (stance_toe.hpp)
+  // The stance contact's limits (see above). stop: a violation ends the run; record: it is only reported.
+  enum class ContactLimits { Stop, Record };
+  double friction_coefficient = 0.6;  // mu (-), Coulomb friction of the ground at the stance contact
+  double min_normal_force_N = 0.0;    // N, the normal force F_y below which the contact lifts off
+  ContactLimits contact_limits = ContactLimits::Stop;
 };
 
 std::string toString(SimulationSettings::Mode m);
 SimulationSettings::Mode simulationModeFromString(const std::string& text);  // throws std::invalid_argument
+std::string toString(SimulationSettings::ContactLimits c);  // "stop" | "record"
+SimulationSettings::ContactLimits contactLimitsFromString(const std::string& text);  // throws std::invalid_argument
 
 struct SampleRecord {
   double t = 0.0;
@@ -50,6 +65,9 @@ struct SampleRecord {
   VectorN q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
   std::vector<double> diagnostics;           // the controller's, named by diagnostic_names
   Point2 pivot_world = Point2::Zero();
+  // The ground's force on the stance contact at the sample (N, world frame: x forward, y up), from
+  // the actual plant with tau held: F = sum_i m_i a_com_i + m g y^.
+  Point2 contact_force_N = Point2::Zero();
 };
 
 struct TouchdownRecord {
@@ -58,7 +76,28 @@ struct TouchdownRecord {
   double planned_t = 0.0;  // s, when the plan (started at the step's actual start) lands
   double x_world = 0.0;    // m, where the toe tip landed
   double planned_x = 0.0;  // m
-  Point2 impulse_Ns = Point2::Zero();
+  Point2 impulse_Ns = Point2::Zero();  // on the new contact, world frame
+  // The old stance contact's vertical velocity right after the impact (m/s; > 0: it leaves the
+  // ground, as the impact map assumes), and whether the impulse lies in the friction cone
+  // (impulse_Ns.y() > 0 and |impulse_Ns.x()| <= mu impulse_Ns.y()).
+  double old_contact_velocity_y = 0.0;
+  bool impulse_in_friction_cone = true;
+};
+
+// The stance contact over a run (every sample, every touchdown; in "stop" and "record" alike).
+struct ContactMetrics {
+  double min_normal_force_N = 0.0;       // smallest F_y over the samples (N); 0 when no sample
+  double min_normal_force_time = -1.0;   // s
+  // Largest |F_x| / F_y over the samples with F_y > 0 (-); -1 when there is none.
+  double peak_friction_ratio = -1.0;
+  double peak_friction_ratio_time = -1.0;  // s
+  long violating_samples = 0;              // samples with F_y < min_normal_force or |F_x| > mu F_y
+  int violating_touchdowns = 0;            // impulse outside the cone or old contact not lifting
+  // The first violation: "" when none, else lift-off | slip | impact-slip | no-lift-off, its time
+  // and what it was (the text of the stop status's error).
+  std::string first_violation;
+  double first_violation_time = -1.0;
+  std::string first_violation_text;
 };
 
 struct JointMetrics {
@@ -70,8 +109,9 @@ struct JointMetrics {
 };
 
 struct SimulationResult {
-  std::string status = "ok";  // ok | fell | no-touchdown | error
-  std::string error;          // what and when, for status error
+  // ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | error
+  std::string status = "ok";
+  std::string error;          // what and when, for every status but ok
   bool fell = false;
   double fall_time = -1.0;
   std::string fall_point;
@@ -82,6 +122,7 @@ struct SimulationResult {
   std::uint16_t clamped_links_mask = 0;  // physical links that were ever clamped
   std::vector<std::string> link_names;   // the robot's links, by physical index (for the mask)
   JointMetrics metrics;
+  ContactMetrics contact;
   double wall_time_s = 0.0;
   std::vector<std::string> diagnostic_names;
   std::vector<SampleRecord> records;  // when keep_samples

@@ -65,7 +65,8 @@ std::string tomlValueAsText(const toml::node& n, const std::string& where) {
 const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
       "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
-      "plant_substeps", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe", "seed"};
+      "plant_substeps", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
+      "friction_coefficient", "min_normal_force", "contact_limits", "seed"};
   return keys;
 }
 
@@ -125,6 +126,12 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     sim.fall_tolerance_m = number(key, value, 0, 1);
   } else if (key == "stance_toe") {
     sim.stance_toe = choice(key, value, stanceToeFromString);
+  } else if (key == "friction_coefficient") {
+    sim.friction_coefficient = number(key, value, 1e-9, 1e6);
+  } else if (key == "min_normal_force") {
+    sim.min_normal_force_N = number(key, value, 0, 1e7);
+  } else if (key == "contact_limits") {
+    sim.contact_limits = choice(key, value, contactLimitsFromString);
   } else if (key == "seed") {
     s.seed = static_cast<unsigned long>(integer(key, value, 0, 4294967295.0));
   } else {
@@ -217,6 +224,9 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["touchdown_grace"] = s.simulation.touchdown_grace_s;
   j["fall_tolerance"] = s.simulation.fall_tolerance_m;
   j["stance_toe"] = toString(s.simulation.stance_toe);
+  j["friction_coefficient"] = s.simulation.friction_coefficient;
+  j["min_normal_force"] = s.simulation.min_normal_force_N;
+  j["contact_limits"] = toString(s.simulation.contact_limits);
   j["seed"] = s.seed;
   j["controller"] = {{"name", s.controller}, {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
   j["gait"] = {{"name", s.gait}, {"parameters", gait_resolved.empty() ? s.gait_parameters : gait_resolved}};

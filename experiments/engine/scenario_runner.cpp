@@ -98,7 +98,24 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
                                {"early_by", td.planned_t - td.t},
                                {"x", td.x_world},
                                {"planned_x", td.planned_x},
-                               {"impulse", toJson(td.impulse_Ns)}});
+                               {"impulse", toJson(td.impulse_Ns)},
+                               {"old_contact_velocity_y", td.old_contact_velocity_y},
+                               {"impulse_in_friction_cone", td.impulse_in_friction_cone}});
+  // The stance contact against the ground's limits (configuration: friction_coefficient,
+  // min_normal_force, contact_limits), over every sample and touchdown of the run.
+  const ContactMetrics& c = r.contact;
+  auto time_or_null = [](double t) { return t >= 0 ? nlohmann::ordered_json(t) : nlohmann::ordered_json(nullptr); };
+  j["contact"] = {{"min_normal_force", r.samples > 0 ? nlohmann::ordered_json(c.min_normal_force_N) : nlohmann::ordered_json(nullptr)},
+                  {"min_normal_force_time", time_or_null(c.min_normal_force_time)},
+                  {"peak_friction_ratio", c.peak_friction_ratio >= 0 ? nlohmann::ordered_json(c.peak_friction_ratio)
+                                                                     : nlohmann::ordered_json(nullptr)},
+                  {"peak_friction_ratio_time", time_or_null(c.peak_friction_ratio_time)},
+                  {"violating_samples", c.violating_samples},
+                  {"violating_touchdowns", c.violating_touchdowns},
+                  {"first_violation", c.first_violation.empty() ? nlohmann::ordered_json(nullptr)
+                                                                : nlohmann::ordered_json(c.first_violation)},
+                  {"first_violation_time", time_or_null(c.first_violation_time)},
+                  {"first_violation_text", c.first_violation_text}};
   j["clamped_links"] = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < r.link_names.size(); ++i)
     if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(r.link_names[i]);
@@ -130,7 +147,7 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
     for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
   }
   if (toe_moment >= 0) csv << ",toe_moment_required";
-  csv << "\n";
+  csv << ",contact_fx_N,contact_fy_N\n";
   csv.precision(10);
   for (const SampleRecord& s : r.records) {
     csv << s.t << "," << toString(s.stance) << "," << s.step << "," << s.pivot_world.x();
@@ -140,7 +157,7 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
           << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);
     }
     if (toe_moment >= 0) csv << "," << s.diagnostics[toe_moment];
-    csv << "\n";
+    csv << "," << s.contact_force_N.x() << "," << s.contact_force_N.y() << "\n";
   }
   const std::string json_path = (fs::path(directory) / "summary.json").string();
   std::ofstream js(json_path);

@@ -6,6 +6,7 @@ Writes PNG files into --out and a manifest figures.json (file and caption of eac
 which the report reads, so the figure list lives in one place.
 
 usage: plot_reproduction.py --out DIR --run NAME=CSV [--run NAME=CSV ...] [--network NAME ...] [--dpi N]
+                            [--friction-coefficient MU] [--min-normal-force N]
 """
 import argparse
 import csv
@@ -178,6 +179,36 @@ def stance_toe_figure(runs, colours):
     return fig
 
 
+def contact_figure(runs, colours, mu, min_normal_force):
+    """The ground's force on the stance contact (contact_fx_N, contact_fy_N) and the friction ratio
+    |F_x|/F_y it needs (where F_y > 0), against the scenario's limits."""
+    fig, (ax_f, ax_r) = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+    peak = 0.0
+    for name, r in runs.items():
+        ax_f.plot(r["time"], r["contact_fy_N"], lw=1.0, color=colours[name], label=f"F_y ({name})")
+        ax_f.plot(r["time"], r["contact_fx_N"], lw=0.8, ls="--", color=colours[name], label=f"F_x ({name})")
+        fy = r["contact_fy_N"]
+        ratio = np.full(fy.shape, np.nan)
+        up = fy > 0
+        ratio[up] = np.abs(r["contact_fx_N"][up]) / fy[up]
+        peak = max(peak, float(np.max(ratio[up]))) if np.any(up) else peak
+        ax_r.plot(r["time"], ratio, lw=1.0, color=colours[name], label=name)
+    ax_f.axhline(min_normal_force, color="k", lw=0.8, ls=":", label=f"min normal force {min_normal_force:g} N")
+    ax_r.axhline(mu, color="k", lw=0.8, ls=":", label=f"friction coefficient mu = {mu:g}")
+    ax_f.set_ylabel("ground force on the stance contact (N)")
+    ax_r.set_ylabel("|F_x| / F_y (where F_y > 0)")
+    if peak > 10 * mu:  # a ratio near F_y = 0 dwarfs the rest
+        ax_r.set_yscale("log")
+    ax_r.set_xlabel("time (s)")
+    for ax in (ax_f, ax_r):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    mark_exchanges([ax_f, ax_r], runs, colours)
+    fig.suptitle("stance contact: the ground's force F = sum m_i a_com_i + m g, and the friction it needs")
+    fig.tight_layout()
+    return fig
+
+
 def toe_kind(runs):
     actuated = [name for name, r in runs.items() if actuated_toe(r)]
     if not actuated:
@@ -191,6 +222,8 @@ def main():
     parser.add_argument("--run", action="append", required=True, metavar="NAME=CSV", help="a run's timeseries.csv")
     parser.add_argument("--network", action="append", default=[], metavar="NAME", help="a run whose controller has SRWNNs")
     parser.add_argument("--dpi", type=int, default=110)
+    parser.add_argument("--friction-coefficient", type=float, default=0.6, help="the scenario's mu (line in the contact figure)")
+    parser.add_argument("--min-normal-force", type=float, default=0.0, help="the scenario's min_normal_force, N")
     a = parser.parse_args()
 
     runs = {}
@@ -231,6 +264,10 @@ def main():
          + ("" if toe_kind(runs) == "passive" else f", and the stance-toe moment tau0 ({toe_kind(runs)} toe)"))
     save(stance_toe_figure(runs, colours), "stance_toe.png",
          f"The stance-toe angle q0 ({toe_kind(runs)} toe), planned against actual (the paper shows none)")
+    if all("contact_fx_N" in r and "contact_fy_N" in r for r in runs.values()):
+        save(contact_figure(runs, colours, a.friction_coefficient, a.min_normal_force), "contact_force.png",
+             f"The ground's force on the stance contact ({names}) and the friction ratio |F_x|/F_y it needs, against "
+             f"mu = {a.friction_coefficient:g} and the min normal force {a.min_normal_force:g} N (the paper shows none)")
 
     with open(os.path.join(a.out, "figures.json"), "w") as f:
         json.dump(manifest, f, indent=1)

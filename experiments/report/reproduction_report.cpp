@@ -108,6 +108,40 @@ std::string list(const std::vector<double>& v) {
   return "[" + out + "]";
 }
 
+// A number of a summary, or "-" when it is null (no sample, no violation).
+std::string sciOrDash(const Json& v) { return v.is_null() ? "-" : sci(v.get<double>()); }
+std::string numOrDash(const Json& v) { return v.is_null() ? "-" : num(v.get<double>()); }
+
+// The stance contact against what the ground can supply (summary "contact").
+void contactTable(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
+  md << "Stance contact (the ground's force on the stance toe tip, F = sum_i m_i a_com_i + m g of the actual plant at every "
+        "sample; friction coefficient mu "
+     << scenarioValue(runs, "friction_coefficient") << ", min normal force " << scenarioValue(runs, "min_normal_force", "N")
+     << ", contact limits " << scenarioValue(runs, "contact_limits")
+     << " (stop: the first violation ends the run with its status; record: it is only reported)):\n\n"
+     << "| controller | min F_y (N) | at t (s) | peak abs F_x / F_y | at t (s) | samples beyond the limits | touchdowns beyond "
+        "the limits | first violation |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    const Json& c = r.summary.at("contact");
+    md << "| " << r.controller << " | " << sciOrDash(c.at("min_normal_force")) << " | " << numOrDash(c.at("min_normal_force_time"))
+       << " | " << sciOrDash(c.at("peak_friction_ratio")) << " | " << numOrDash(c.at("peak_friction_ratio_time")) << " | "
+       << c.at("violating_samples").get<long>() << " | " << c.at("violating_touchdowns").get<int>() << " | "
+       << (c.at("first_violation").is_null() ? std::string("none")
+                                             : "`" + c.at("first_violation").get<std::string>() + "` at t = " +
+                                                   num(c.at("first_violation_time").get<double>()) + " s")
+       << " |\n";
+  }
+  md << "\n";
+  for (const auto& r : runs) {
+    const Json& c = r.summary.at("contact");
+    if (!c.at("first_violation").is_null())
+      md << "- " << r.controller << ": first beyond the contact limits: " << c.at("first_violation_text").get<std::string>()
+         << ".\n";
+  }
+  md << "\n";
+}
+
 void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
   md << "## Results\n\n"
      << "Per joint (errors are actual minus desired over the whole run; RMS(Gamma - Gamma_hat)/RMS(Gamma) is 1 when the "
@@ -152,19 +186,25 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
     md << ".\n";
   }
   md << "\n";
+  contactTable(md, runs);
   if (std::none_of(runs.begin(), runs.end(), [](const ReproducedRun& r) { return !r.summary.at("touchdowns").empty(); })) {
     md << "No run has a touchdown.\n\n";
     return;
   }
-  md << "Touchdowns (the swing toe tip reaching the ground; x of the toe tip in the world, planned by the gait):\n\n"
-     << "| controller | step | t (s) | planned t (s) | t - planned (s) | x (m) | planned x (m) | x - planned (m) |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+  md << "Touchdowns (the swing toe tip reaching the ground; x of the toe tip in the world, planned by the gait; the old "
+        "stance toe's vertical velocity right after the impact, which must be positive for it to leave the ground; whether "
+        "the impulse on the new contact lies in the friction cone):\n\n"
+     << "| controller | step | t (s) | planned t (s) | t - planned (s) | x (m) | planned x (m) | x - planned (m) | old toe "
+        "v_y after impact (m/s) | impulse in friction cone |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs)
     for (const auto& td : r.summary.at("touchdowns")) {
       const double t = td.at("t").get<double>(), pt = td.at("planned_t").get<double>();
       const double x = td.at("x").get<double>(), px = td.at("planned_x").get<double>();
       md << "| " << r.controller << " | " << td.at("step").get<int>() << " | " << num(t) << " | " << num(pt) << " | "
-         << sci(t - pt) << " | " << num(x) << " | " << num(px) << " | " << sci(x - px) << " |\n";
+         << sci(t - pt) << " | " << num(x) << " | " << num(px) << " | " << sci(x - px) << " | "
+         << sci(td.at("old_contact_velocity_y").get<double>()) << " | "
+         << (td.at("impulse_in_friction_cone").get<bool>() ? "yes" : "no") << " |\n";
     }
   md << "\n";
 }
@@ -272,7 +312,10 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
      << "- Disturbance tau_d on joints 0.." << c.robot.dof() - 1 << " (N m, times beta):";
   for (const JointData& joint : c.robot.joints)
     md << " `" << (joint.disturbance_Nm.isConstant() ? num(joint.disturbance_Nm(0.0)) : joint.disturbance_Nm.text()) << "`";
-  md << ".\n- Seed (SRWNN initial weights) " << scenarioValue(runs, "seed") << ".\n";
+  md << ".\n- Stance contact (the paper models none: its toe is a pin): friction coefficient mu "
+     << scenarioValue(runs, "friction_coefficient") << ", min normal force " << scenarioValue(runs, "min_normal_force", "N")
+     << ", contact limits " << scenarioValue(runs, "contact_limits") << ".\n";
+  md << "- Seed (SRWNN initial weights) " << scenarioValue(runs, "seed") << ".\n";
   std::set<std::string> gaits;
   for (const auto& r : runs) gaits.insert(configuration(r).at("gait").dump());
   for (const auto& g : gaits) {
@@ -285,7 +328,7 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
   static const std::set<std::string> named = {"robot",     "alpha",    "beta",           "mass_policy",     "mass_floor",
                                               "mode",      "duration", "touchdown_grace", "fall_tolerance", "max_joint_speed",
                                               "sample_period", "integrator", "integrator_accuracy", "seed", "controller",
-                                              "gait"};
+                                              "gait", "friction_coefficient", "min_normal_force", "contact_limits"};
   for (const auto& [k, v] : configuration(runs.front()).items())
     if (!named.count(k)) md << "- " << k << " " << scenarioValue(runs, k) << ".\n";
   for (const auto& r : runs) {

@@ -3,10 +3,12 @@
 line per value of the other parameters. Called by `biped sweep plot`; usable on its own:
 
     /usr/bin/python3 experiments/report/sweep_plot.py OUT_DIR_OR_RESULTS.jsonl [--x alpha] [--series controller]
-        [--metric worst_rms_error | rms_error[q3] | peak_abs_torque[q5] | steps_completed ...] [--out FILE.png] [--linear-y] [--log-x]
+        [--metric worst_rms_error | rms_error[q3] | peak_abs_torque[q5] | steps_completed | contact.peak_friction_ratio ...]
+        [--out FILE.png] [--linear-y] [--log-x]
 
 Runs with status "error" have no metrics: they are counted in the legend; runs that fell are
-drawn hollow.
+drawn hollow, runs stopped at a stance-contact limit (status lift-off, slip, impact-slip,
+no-lift-off) as crosses. Statuses: docs/experiments.md ("Results").
 """
 import argparse
 import json
@@ -21,7 +23,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
 UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": "N m",
-         "end_time": "s", "fall_time": "s", "rms_gamma": "rad/s^2", "rms_gamma_minus_gamma_hat": "rad/s^2"}
+         "end_time": "s", "fall_time": "s", "rms_gamma": "rad/s^2", "rms_gamma_minus_gamma_hat": "rad/s^2",
+         "contact.min_normal_force": "N", "contact.min_normal_force_time": "s", "contact.peak_friction_ratio": "-",
+         "contact.peak_friction_ratio_time": "s", "contact.first_violation_time": "s"}
+# Statuses of a run that the stance contact's limits stopped (contact_limits = "stop").
+CONTACT_STATUSES = ("lift-off", "slip", "impact-slip", "no-lift-off")
 
 
 def fail(message):
@@ -50,16 +56,25 @@ def load(path):
 
 
 def metric_value(row, metric):
-    m = re.fullmatch(r"([a-z_]+)(?:\[q(\d)\])?", metric)
+    m = re.fullmatch(r"([a-z_]+)(?:\.([a-z_]+))?(?:\[q(\d)\])?", metric)
     if not m:
-        fail(f"--metric '{metric}': expected NAME or NAME[qJ], e.g. worst_rms_error, rms_error[q3]")
-    name, joint = m.group(1), m.group(2)
+        fail(f"--metric '{metric}': expected NAME, NAME[qJ] or GROUP.NAME, e.g. worst_rms_error, rms_error[q3], "
+             f"contact.peak_friction_ratio")
+    name, field, joint = m.group(1), m.group(2), m.group(3)
     metrics = row.get("metrics")
     if metrics is None:
         return None
     if name not in metrics:
         fail(f"--metric '{metric}': rows have no metric '{name}'; valid: {', '.join(metrics)}")
     v = metrics[name]
+    if isinstance(v, dict):
+        if field is None or field not in v:
+            fail(f"--metric '{metric}': '{name}' is a group; choose one of {', '.join(name + '.' + k for k in v)}")
+        v = v[field]
+        if v is not None and not isinstance(v, (int, float)):
+            fail(f"--metric '{metric}' is not a number")
+    elif field is not None:
+        fail(f"--metric '{metric}': '{name}' is not a group")
     if joint is None:
         if isinstance(v, list):
             fail(f"--metric '{name}' is per joint; choose one, e.g. {name}[q1]")
@@ -117,7 +132,10 @@ def main():
         text = label + (f" ({errors} error{'s' if errors > 1 else ''})" if errors else "")
         line, = ax.plot([q[0] for q in points], [q[1] for q in points], "-", label=text)
         for px, py, s in points:
-            ax.plot(px, py, "o", color=line.get_color(), mfc="none" if s == "fell" else line.get_color(), ms=4)
+            if s in CONTACT_STATUSES:
+                ax.plot(px, py, "x", color=line.get_color(), ms=5)
+            else:
+                ax.plot(px, py, "o", color=line.get_color(), mfc="none" if s == "fell" else line.get_color(), ms=4)
     if log_y:
         ax.set_yscale("log")
     if a.log_x:
@@ -130,7 +148,7 @@ def main():
     unit = UNITS.get(base)
     ax.set_xlabel(x)
     ax.set_ylabel(a.metric + (f" ({unit})" if unit else ""))
-    ax.set_title(f"{a.metric} against {x} ({len(rows)} runs; hollow: fell)", fontsize=10)
+    ax.set_title(f"{a.metric} against {x} ({len(rows)} runs; hollow: fell; x: stopped at a contact limit)", fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
     out = a.out or os.path.join(a.input if os.path.isdir(a.input) else os.path.dirname(os.path.abspath(results)),

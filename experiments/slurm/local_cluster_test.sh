@@ -111,7 +111,9 @@ done
 [ $ready -eq 1 ] || { log "the node did not become idle: $(sinfo -N 2>&1 | tail -n 2)"; exit 1; }
 log "cluster up ($(sinfo -h -o '%P %D %T'))"
 
-read -r array merge < <("$here/submit.sh" "$sweep" "$tmp/out" "$n")
+# BIPED: the binary under test (submit.sh defaults to the checkout's build/bin/biped, which may be
+# another build, or none).
+read -r array merge < <(BIPED="$biped" "$here/submit.sh" "$sweep" "$tmp/out" "$n")
 log "submitted array job $array (shards 1-$n) and merge job $merge (afterok)"
 for _ in $(seq 600); do
   [ -z "$(squeue -h -j "$array,$merge" 2>/dev/null)" ] && break

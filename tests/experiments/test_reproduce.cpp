@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -137,9 +138,9 @@ TEST_CASE("reproduce: a short run gives a report whose tables are the runs' summ
     }
   }
   for (const char* f : {"fig5_joints_q1-q4.png", "fig6_joints_q5-q8.png", "fig7_srwnn_q1-q4_iabc.png",
-                        "fig8_srwnn_q5-q8_iabc.png", "fig9_torques.png", "stance_toe.png"})
+                        "fig8_srwnn_q5-q8_iabc.png", "fig9_torques.png", "stance_toe.png", "contact_force.png"})
     CHECK(report.find(std::string("](figures/") + f + ")") != std::string::npos);
-  CHECK(pngs == 6);  // Figs. 7-8 only for the controller with SRWNNs
+  CHECK(pngs == 7);  // Figs. 7-8 only for the controller with SRWNNs
   CHECK(svgs == 3);  // one walk per controller
   fs::remove_all(out);
 }
@@ -156,7 +157,7 @@ TEST_CASE("reproduce: a walk with touchdowns lists each in the touchdown table, 
   for (const auto& td : touchdowns) {
     const auto r = rows(report, "ctc", std::to_string(td["step"].get<int>()));
     REQUIRE(r.size() == 1);
-    REQUIRE(r[0].size() == 8);
+    REQUIRE(r[0].size() == 10);
     auto same = [](const std::string& cell, double expected) { CHECK(number(cell) == Approx(expected).epsilon(6e-4)); };
     same(r[0][2], td["t"].get<double>());
     same(r[0][3], td["planned_t"].get<double>());
@@ -164,7 +165,21 @@ TEST_CASE("reproduce: a walk with touchdowns lists each in the touchdown table, 
     same(r[0][5], td["x"].get<double>());
     same(r[0][6], td["planned_x"].get<double>());
     same(r[0][7], td["x"].get<double>() - td["planned_x"].get<double>());
+    same(r[0][8], td["old_contact_velocity_y"].get<double>());
+    CHECK(r[0][9] == (td["impulse_in_friction_cone"].get<bool>() ? "yes" : "no"));
   }
+  // The stance contact's row: walking.toml records its violations (contact_limits = "record").
+  const auto& contact = summary["contact"];
+  char min_force[32];
+  std::snprintf(min_force, sizeof min_force, "%.3e", contact["min_normal_force"].get<double>());
+  const auto contact_row = rows(report, "ctc", min_force);
+  REQUIRE(contact_row.size() == 1);
+  REQUIRE(contact_row[0].size() == 8);
+  CHECK(number(contact_row[0][3]) == Approx(contact["peak_friction_ratio"].get<double>()).epsilon(6e-4));
+  CHECK(number(contact_row[0][5]) == contact["violating_samples"].get<long>());
+  CHECK(number(contact_row[0][6]) == contact["violating_touchdowns"].get<int>());
+  CHECK(summary["configuration"]["contact_limits"] == "record");
+  CHECK(report.find("contact limits `record`") != std::string::npos);
   const auto run = rows(report, "ctc", summary["status"].get<std::string>());
   REQUIRE(run.size() == 1);
   CHECK(summary["peak_abs_torque"][0].get<double>() > 0);  // the toe is actuated
