@@ -295,13 +295,15 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
       // is fast after the impact).
       if (std::isfinite(jd.upper_rad)) ineq(q[i][j] - jd.upper_rad, "the upper limit of " + jd.name + (names ? at(i) : ""));
       if (std::isfinite(jd.lower_rad)) ineq(jd.lower_rad - q[i][j], "the lower limit of " + jd.name + (names ? at(i) : ""));
-      if (std::isfinite(jd.torque_limit_Nm)) {
-        ineq((tau[j] - jd.torque_limit_Nm) / jd.torque_limit_Nm, "the torque limit of " + jd.name + (names ? at(i) : ""));
-        ineq((-tau[j] - jd.torque_limit_Nm) / jd.torque_limit_Nm, "the torque limit of " + jd.name + (names ? at(i) : ""));
+      const double torque_limit =
+          rq.max_torque_Nm > 0 ? std::min(rq.max_torque_Nm, jd.torque_limit_Nm) : jd.torque_limit_Nm;
+      if (std::isfinite(torque_limit)) {
+        ineq((tau[j] - torque_limit) / torque_limit, "the torque limit of " + jd.name + (names ? at(i) : ""));
+        ineq((-tau[j] - torque_limit) / torque_limit, "the torque limit of " + jd.name + (names ? at(i) : ""));
       }
     }
     const S thetadot = sqrt(floorPositive<S>(thd2, 1e-8));
-    for (int j = 1; j < n; ++j) {
+    for (int j = 0; j < n; ++j) {  // the passive contact too: a flipping toe is no walk
       const S speed = lam[i][j] * thetadot;
       ineq((speed - rq.max_joint_speed_radps) / rq.max_joint_speed_radps,
            "the speed limit of " + ctx.robot->joints[j].name + (names ? at(i) : ""));

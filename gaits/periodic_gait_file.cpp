@@ -61,6 +61,7 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "min_phase_rate_fraction = " << shortestText(r.min_phase_rate_fraction) << "\n"
      << "max_joint_speed = " << shortestText(r.max_joint_speed_radps) << "\n"
      << "max_torso_lean = " << shortestText(r.max_torso_lean_rad) << "\n"
+     << "max_torque = " << shortestText(r.max_torque_Nm) << "\n"
      << "max_evaluations = " << r.max_evaluations << "\n"
      << "tolerance = " << shortestText(r.tolerance) << "\n"
      << "constraint_tolerance = " << shortestText(r.constraint_tolerance) << "\n"
@@ -177,6 +178,7 @@ PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription&
     q.min_phase_rate_fraction = (*r)["min_phase_rate_fraction"].value_or(q.min_phase_rate_fraction);
     q.max_joint_speed_radps = (*r)["max_joint_speed"].value_or(q.max_joint_speed_radps);
     q.max_torso_lean_rad = (*r)["max_torso_lean"].value_or(q.max_torso_lean_rad);
+    q.max_torque_Nm = (*r)["max_torque"].value_or(q.max_torque_Nm);
     q.max_evaluations = static_cast<int>((*r)["max_evaluations"].value_or<int64_t>(q.max_evaluations));
     q.tolerance = (*r)["tolerance"].value_or(q.tolerance);
     q.constraint_tolerance = (*r)["constraint_tolerance"].value_or(q.constraint_tolerance);

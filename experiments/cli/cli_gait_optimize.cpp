@@ -54,6 +54,7 @@ void applyConfig(const std::string& path, gaits::GaitDesignRequest& r) {
       {"min_phase_rate_fraction", &r.min_phase_rate_fraction, 0.0, 0.99},
       {"max_joint_speed", &r.max_joint_speed_radps, 0.1, 1000.0},
       {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
+      {"max_torque", &r.max_torque_Nm, 0.0, 1e6},
       {"tolerance", &r.tolerance, 1e-14, 1e-2},
       {"constraint_tolerance", &r.constraint_tolerance, 1e-12, 1e-2},
   };

@@ -186,9 +186,14 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   for (const LinkData& link : robot.links) result.link_names.push_back(link.name);
   const bool walk = settings.mode == SimulationSettings::Mode::Walk;
   const double h = settings.sample_period_s;
+  // A gait that follows the state sets its own pace (a walk started from rest, or slowed by
+  // uncertainty, takes longer than the orbit's period per step): the run ends at the last
+  // touchdown, with ten times the planned duration as a cap.
   const double end_time = settings.duration_s > 0 ? settings.duration_s
-                          : walk                  ? gait.duration() + settings.touchdown_grace_s
-                                                  : gait.stepDuration(0);
+                          : !walk                 ? gait.stepDuration(0)
+                          : gait.stateDependent() ? 10.0 * gait.duration() + settings.touchdown_grace_s
+                                                  : gait.duration() + settings.touchdown_grace_s;
+  double phase_end_time = -1.0;  // state-following gait: when this step's phase reached 1
 
   PlantOptions plant_options;
   plant_options.simbody_accuracy = settings.integrator_accuracy;
@@ -246,7 +251,12 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       const Posture posture = dyn.posture(in.q, PostureParts::JointsAndContact);
       const ChainModel& chain = dyn.chain();
       const Point2 tip = posture.swing_contact;
-      const double phase = (t - step_start) / gait.stepDuration(step);
+      // The reference, sampled once per sample; how far the step has come is the time for a
+      // time-based gait and the phase variable for one that follows the state (zero_dynamics_gait.hpp).
+      const bool state_gait = gait.stateDependent();
+      const gaits::GaitSample ref = state_gait ? gait.sampleAtState(step, t - step_start, in.q, in.qdot, dyn)
+                                               : gait.sample(step, t - step_start);
+      const double phase = state_gait ? ref.phase : (t - step_start) / gait.stepDuration(step);
       if (walk && phase > 0.5 && tip.y() <= 0.0) {
         const Point2 tip_velocity = pointJacobian(chain, chain.swing_contact, in.q) * in.qdot;
         if (tip_velocity.y() < 0.0) {
@@ -274,17 +284,24 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           pivot_world = Point2(td.x_world, 0.0);
           ++step;
           step_start = t;
+          phase_end_time = -1.0;
           plant->setState(gait.stance(step), q_new, qdot_new, t);
           controller.reset(NominalModel(plant->dynamics(), settings.stance_toe), false);
           --k;  // redo this sample on the new stance
           continue;
         }
       }
-      if (walk && t - step_start > gait.stepDuration(step) + settings.touchdown_grace_s) {
+      // Late: past the planned end by touchdown_grace (a time-based gait), or touchdown_grace after
+      // the phase reached the step's end (a state-following gait, whose steps have no planned time).
+      if (state_gait && phase >= 1.0 && phase_end_time < 0.0) phase_end_time = t;
+      const bool late = state_gait ? phase_end_time >= 0.0 && t - phase_end_time > settings.touchdown_grace_s
+                                   : t - step_start > gait.stepDuration(step) + settings.touchdown_grace_s;
+      if (walk && late) {
         result.status = "no-touchdown";
         std::ostringstream os;
-        os << "step " << step << " did not touch down within touchdown_grace " << settings.touchdown_grace_s
-           << " s of its planned end (" << swing_point << " " << tip.y() << " m above ground)" << at(t);
+        os << "step " << step << " did not touch down within touchdown_grace " << settings.touchdown_grace_s << " s of "
+           << (state_gait ? "its phase reaching the step's end" : "its planned end") << " (" << swing_point << " "
+           << tip.y() << " m above ground)" << at(t);
         result.error = os.str();
         break;
       }
@@ -304,7 +321,6 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
         break;
       }
 
-      const gaits::GaitSample ref = gait.sample(step, t - step_start);
       in.reference.q = ref.q_d;
       in.reference.qdot = ref.qdot_d;
       in.reference.qddot = ref.qddot_d;

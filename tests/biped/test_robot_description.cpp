@@ -106,8 +106,14 @@ TEST_CASE("the shipped nine-link robot is Table 1 verbatim") {
     CHECK(r.joints[j].viscous_actual_Nms == 0.0);
     CHECK(r.joints[j].coulomb_actual_Nm == 0.0);
     CHECK(std::isinf(r.joints[j].torque_limit_Nm));
-    CHECK(std::isinf(r.joints[j].lower_rad));
-    CHECK(std::isinf(r.joints[j].upper_rad));
+  }
+  // Joint limits: the file's stated assumption (the paper gives none), for the gait optimiser.
+  const std::vector<std::pair<double, double>> limits = {
+      {-INFINITY, INFINITY}, {1.2, 3.1}, {1.2, 2.45}, {0.0, 2.2}, {-2.0, 0.5}, {-0.5, 2.0}, {-2.2, 0.0}, {1.2, 2.45}, {1.2, 3.1}};
+  for (int j = 0; j < 9; ++j) {
+    INFO(r.joints[j].name);
+    CHECK(r.joints[j].lower_rad == limits[j].first);
+    CHECK(r.joints[j].upper_rad == limits[j].second);
   }
   CHECK(r.jointIndex("no_such_joint") == -1);
   CHECK(r.linkIndex("no_such_link") == -1);
@@ -277,9 +283,9 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("joints[0].name") && Catch::Contains("non-empty string"));
     CHECK_THROWS_WITH(parse(edited("actuated = false", "actuated = 0")),
                       Catch::Contains("joints[0].actuated") && Catch::Contains("true or false"));
-    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nlimits = [1]")),
+    CHECK_THROWS_WITH(parse(edited("limits = \\[0, 2\\.2\\]", "limits = [1]")),
                       Catch::Contains("joints[3].limits") && Catch::Contains("[lower, upper]"));
-    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nlimits = [1, -1]")),
+    CHECK_THROWS_WITH(parse(edited("limits = \\[0, 2\\.2\\]", "limits = [1, -1]")),
                       Catch::Contains("joints[3].limits") && Catch::Contains("lower must be below upper"));
     CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ntorque_limit = -5")),
                       Catch::Contains("joints[3].torque_limit") && Catch::Contains("must be positive"));
@@ -293,7 +299,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
     CHECK_THROWS_WITH(parse(edited("coulomb_velocity = 0.01", "coulomb_velocity = 0")),
                       Catch::Contains("friction.coulomb_velocity") && Catch::Contains("must be positive"));
     // Limits, torque limits and friction, when given, are read.
-    const RobotDescription r = parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nlimits = [-0.1, 2.5]\n"
+    const RobotDescription r = parse(edited("limits = \\[0, 2\\.2\\]", "limits = [-0.1, 2.5]\n"
                                                                       "torque_limit = 150\nviscous_nominal = 0.3\n"
                                                                       "coulomb_actual = \"1/4\""));
     CHECK(r.joints[3].lower_rad == -0.1);
