@@ -22,6 +22,7 @@ class VirtualConstraints {
   double phase(const VectorN& q) const { return phase_.dot(q); }  // theta = c q, rad
   double phaseRate(const VectorN& qdot) const { return phase_.dot(qdot); }
   double normalizedPhase(double theta) const { return (theta - theta_plus_) / (theta_minus_ - theta_plus_); }
+  const RowN& phaseRow() const { return phase_; }  // c
   double thetaPlus() const { return theta_plus_; }
   double thetaMinus() const { return theta_minus_; }
   const BezierCurve& outputs() const { return outputs_; }

@@ -3,8 +3,12 @@
 # (or the directory given): out/reproduce/report.md with its figures, tables and runs
 # (docs/experiments.md), the same report for the walking extension (out/reproduce-walking:
 # actuated stance toe, all six steps land; docs/experiments.md, "Walking (extension)"), the
-# model report (the robot at the paper's initial posture), and RABBIT holding its standing
-# posture (out/reproduce-rabbit: the robots-as-data check, docs/robot-file.md).
+# model report (the robot at the paper's initial posture), RABBIT holding its standing posture
+# (out/reproduce-rabbit: the robots-as-data check, docs/robot-file.md), and the walks with the
+# passive stance toe on gaits designed for the zero dynamics (docs/gaits.md): the paper's robot on
+# its toe tips (out/reproduce-passive-toe), RABBIT under the paper's uncertainty level
+# (out/reproduce-rabbit-walk) and from rest (out/reproduce-rabbit-from-rest), and the steps walked
+# against the uncertainty level for both robots (out/walk-uncertainty-<robot>).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -22,3 +26,21 @@ echo "reproduce: walking extension report in $out/reproduce-walking/report.md"
 # foot with the same three controllers (docs/robot-file.md, "Adding a robot").
 build/bin/biped reproduce --config experiments/scenarios/rabbit_hold.toml --out "$out/reproduce-rabbit"
 echo "reproduce: RABBIT hold report in $out/reproduce-rabbit/report.md"
+# Passive-toe walking (docs/gaits.md): 20 steps each (50 in the sweeps; the time series of a
+# 50-step run is about 130 MB per controller).
+build/bin/biped reproduce --config experiments/scenarios/nine_link_walk.toml --set gait.steps=20 \
+  --out "$out/reproduce-passive-toe"
+echo "reproduce: passive-toe walk of the nine-link robot in $out/reproduce-passive-toe/report.md"
+build/bin/biped reproduce --config experiments/scenarios/rabbit_walk.toml --set alpha=1 --set beta=1 \
+  --set gait.steps=20 --out "$out/reproduce-rabbit-walk"
+echo "reproduce: RABBIT walking at alpha = beta = 1 in $out/reproduce-rabbit-walk/report.md"
+build/bin/biped reproduce --config experiments/scenarios/rabbit_walk.toml --set gait.start=rest \
+  --set gait.steps=20 --out "$out/reproduce-rabbit-from-rest"
+echo "reproduce: RABBIT walking from rest in $out/reproduce-rabbit-from-rest/report.md"
+for robot in nine_link rabbit; do
+  rm -rf "$out/walk-uncertainty-$robot"
+  build/bin/biped sweep "experiments/sweeps/${robot}_walk_uncertainty.toml" --out "$out/walk-uncertainty-$robot" --jobs 2
+  build/bin/biped sweep plot "$out/walk-uncertainty-$robot" --x uncertainty --metric steps_completed --series controller --linear-y \
+    --out "$out/walk-uncertainty-$robot/steps_walked.png"
+  echo "reproduce: steps walked against uncertainty, $robot: $out/walk-uncertainty-$robot/steps_walked.png"
+done

@@ -7,6 +7,7 @@
 #include "biped/support/parameters.hpp"
 #include "experiments/report/reproduction_report.hpp"
 #include "experiments/engine/scenario_runner.hpp"
+#include "gaits/zero_dynamics_gait.hpp"
 
 #include <sys/wait.h>
 
@@ -153,6 +154,29 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
     plot.insert(plot.end(), {"--friction-coefficient", mu.str(), "--min-normal-force", floor.str()});
   }
   const RobotDescription robot = loadScenarioRobot(scenarios.front());
+  {
+    // A gait for the zero dynamics: its phase variable and its orbit over one step, for the phase
+    // portrait and the Poincare iterates.
+    const std::unique_ptr<gaits::Gait> gait =
+        gaits.find(scenarios.front().gait).make(gaits.resolve(scenarios.front().gait, scenarios.front().gait_parameters));
+    if (const auto* hzd = dynamic_cast<const gaits::ZeroDynamicsGait*>(gait.get())) {
+      const fs::path orbit = out / "figures" / "orbit.csv";
+      std::ofstream csv(orbit);
+      csv.precision(17);
+      csv << "time,theta,thetadot\n";
+      const double period = hzd->period();
+      for (int k = 0; k <= 400; ++k) {
+        const gaits::GaitSample g = hzd->sample(1, period * k / 400.0);  // step 1: on the orbit
+        csv << period * k / 400.0 << ',' << hzd->constraints().phase(g.q_d) << ','
+            << hzd->constraints().phaseRate(g.qdot_d) << '\n';
+      }
+      if (!csv) throw std::runtime_error(orbit.string() + ": cannot write");
+      std::ostringstream phase;
+      phase.precision(17);
+      for (int j = 0; j < hzd->constraints().dof(); ++j) phase << (j ? "," : "") << hzd->constraints().phaseRow()[j];
+      plot.insert(plot.end(), {"--phase", phase.str(), "--orbit", orbit.string()});
+    }
+  }
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     const std::string& name = o.controllers[i];
     const std::string tag = "reproduce: [" + std::to_string(i + 1) + "/" + std::to_string(scenarios.size()) + "] " + name;

@@ -7,6 +7,7 @@ which the report reads, so the figure list lives in one place.
 
 usage: plot_reproduction.py --out DIR --run NAME=CSV [--run NAME=CSV ...] [--network NAME ...] [--dpi N]
                             [--friction-coefficient MU] [--min-normal-force N]
+                            [--phase c0,c1,... --orbit CSV]   (a gait for the zero dynamics)
 """
 import argparse
 import csv
@@ -209,6 +210,58 @@ def contact_figure(runs, colours, mu, min_normal_force):
     return fig
 
 
+def phase_of(run, c):
+    """theta = c q and thetadot = c qdot of a run (the gait's phase variable)."""
+    theta = sum(cj * run[f"q{j}"] for j, cj in enumerate(c))
+    thetadot = sum(cj * run[f"qdot{j}"] for j, cj in enumerate(c))
+    return theta, thetadot
+
+
+def phase_portrait_figure(runs, colours, c, orbit):
+    """The zero dynamics' phase plane: every run's (theta, thetadot) over all its steps against the
+    designed periodic orbit (one step from theta+ to theta-, the jump at the impact closing it)."""
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    for name, r in runs.items():
+        theta, thetadot = phase_of(r, c)
+        ax.plot(theta, thetadot, lw=0.6, color=colours[name], alpha=0.8, label=name)
+    ax.plot(orbit["theta"], orbit["thetadot"], "k--", lw=1.6, label="designed orbit (one step)")
+    ax.plot([orbit["theta"][-1], orbit["theta"][0]], [orbit["thetadot"][-1], orbit["thetadot"][0]], "k:", lw=1.0,
+            label="impact (the jump to the next step)")
+    ax.set_xlabel("phase theta = c q (rad)")
+    ax.set_ylabel("thetadot (rad/s)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.suptitle("hybrid zero dynamics: phase portrait of the walk against the periodic orbit")
+    fig.tight_layout()
+    return fig
+
+
+def poincare_figure(runs, colours, c, orbit):
+    """The Poincare section just after each impact: thetadot+ of step k against the fixed point's,
+    and the distance to it (log scale: a straight line of slope log(delta^2) when it converges)."""
+    fig, (ax_v, ax_d) = plt.subplots(1, 2, figsize=(11, 4.5))
+    fixed = orbit["thetadot"][0]
+    for name, r in runs.items():
+        _, thetadot = phase_of(r, c)
+        steps = r["step"].astype(int)
+        firsts = np.r_[0, np.nonzero(np.diff(steps))[0] + 1]  # the first sample of every step
+        k = steps[firsts]
+        ax_v.plot(k, thetadot[firsts], "o-", ms=3, lw=0.8, color=colours[name], label=name)
+        distance = np.abs(thetadot[firsts] - fixed)
+        ax_d.semilogy(k, np.maximum(distance, 1e-12), "o-", ms=3, lw=0.8, color=colours[name], label=name)
+    ax_v.axhline(fixed, color="k", ls="--", lw=1.0, label=f"fixed point {fixed:.4g} rad/s")
+    ax_v.set_xlabel("step k")
+    ax_v.set_ylabel("thetadot just after the impact (rad/s)")
+    ax_d.set_xlabel("step k")
+    ax_d.set_ylabel("|thetadot+ - fixed point| (rad/s)")
+    for ax in (ax_v, ax_d):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Poincare iterates: the post-impact phase rate, step by step")
+    fig.tight_layout()
+    return fig
+
+
 def toe_kind(runs):
     actuated = [name for name, r in runs.items() if actuated_toe(r)]
     if not actuated:
@@ -224,7 +277,11 @@ def main():
     parser.add_argument("--dpi", type=int, default=110)
     parser.add_argument("--friction-coefficient", type=float, default=0.6, help="the scenario's mu (line in the contact figure)")
     parser.add_argument("--min-normal-force", type=float, default=0.0, help="the scenario's min_normal_force, N")
+    parser.add_argument("--phase", help="c of the phase variable theta = c q, comma-separated (a gait for the zero dynamics)")
+    parser.add_argument("--orbit", help="CSV of the designed orbit over one step (columns theta, thetadot)")
     a = parser.parse_args()
+    if bool(a.phase) != bool(a.orbit):
+        parser.error("--phase and --orbit go together")
 
     runs = {}
     for spec in a.run:
@@ -268,6 +325,15 @@ def main():
         save(contact_figure(runs, colours, a.friction_coefficient, a.min_normal_force), "contact_force.png",
              f"The ground's force on the stance contact ({names}) and the friction ratio |F_x|/F_y it needs, against "
              f"mu = {a.friction_coefficient:g} and the min normal force {a.min_normal_force:g} N (the paper shows none)")
+
+    if a.phase:
+        c = [float(x) for x in a.phase.split(",")]
+        orbit = load(a.orbit)
+        save(phase_portrait_figure(runs, colours, c, orbit), "phase_portrait.png",
+             f"The zero dynamics' phase plane: (theta, thetadot) of every step ({names}) against the designed periodic "
+             f"orbit (the paper shows none)")
+        save(poincare_figure(runs, colours, c, orbit), "poincare_iterates.png",
+             f"Poincare iterates: the phase rate just after each impact ({names}) and its distance to the fixed point")
 
     with open(os.path.join(a.out, "figures.json"), "w") as f:
         json.dump(manifest, f, indent=1)
