@@ -1,0 +1,139 @@
+// Walking with the passive stance toe (docs/gaits.md): the shipped periodic gaits tracked in the
+// closed loop with tau_0 = 0 by every controller on the nominal plant; the post-impact phase rate
+// stays at the orbit's fixed point, a walk released at rest converges to it step by step, the
+// stance contact stays inside the friction cone; the per-sample work allocates nothing; the `hzd`
+// gait's parameters are checked by name.
+#include "experiments/engine/scenario_runner.hpp"
+#include "gaits/zero_dynamics_gait.hpp"
+#include "support/allocation_counter.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace biped;
+
+namespace {
+
+struct RobotRegistries {
+  RobotDescription robot;
+  ControllerRegistry controllers{"controller"};
+  gaits::GaitRegistry gaits{"gait"};
+  explicit RobotRegistries(const std::string& path) : robot(loadRobotDescription(path)) {
+    registerBuiltinControllers(controllers, robot);
+    gaits::registerBuiltinGaits(gaits, robot);
+  }
+};
+
+const RobotRegistries& rabbit() {
+  static const RobotRegistries r(rabbitRobotPath());
+  return r;
+}
+const RobotRegistries& nineLink() {
+  static const RobotRegistries r(defaultRobotPath());
+  return r;
+}
+
+Scenario walk(const std::string& file, const std::vector<std::pair<std::string, std::string>>& settings) {
+  Scenario s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/" + file);
+  for (const auto& [k, v] : settings) applyScenarioSetting(s, k, v);
+  return s;
+}
+
+// thetadot just after each impact (the first sample of every step), from the records.
+std::vector<double> postImpactPhaseRates(const SimulationResult& r, const gaits::ZeroDynamicsGait& gait) {
+  std::vector<double> out;
+  int step = -1;
+  for (const SampleRecord& s : r.records)
+    if (s.step != step) {
+      step = s.step;
+      out.push_back(gait.constraints().phaseRate(s.qdot));
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the orbit, inside the friction cone") {
+  // How close the post-impact phase rate stays to the fixed point: touchdown is detected at the
+  // first sample past the ground (4 kHz), so each impact comes up to a sample late; the nine-link
+  // robot's toe rolls fast at the end of its step, which makes that 1% of thetadot+.
+  struct Case {
+    const RobotRegistries* reg;
+    const char* file;
+    double rate_tolerance;
+  };
+  for (const Case& c : {Case{&rabbit(), "rabbit_walk.toml", 2e-3}, Case{&nineLink(), "nine_link_walk.toml", 2e-2}}) {
+    for (const char* controller : {"ctc", "iabc", "backstepping"}) {
+      INFO(c.file << ", " << controller);
+      const Scenario s = walk(c.file, {{"controller", controller}, {"gait.steps", "8"}});
+      const PreparedScenario p = prepareScenario(s, c.reg->controllers, c.reg->gaits);
+      const auto& gait = dynamic_cast<const gaits::ZeroDynamicsGait&>(*p.gait);
+      const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
+      INFO(r.status << ": " << r.error);
+      REQUIRE(r.status == "ok");
+      CHECK(r.steps_completed == 8);
+      CHECK(r.contact.violating_samples == 0);
+      CHECK(r.contact.peak_friction_ratio < 0.6);
+      CHECK(r.contact.min_normal_force_N > 0.0);
+      for (const SampleRecord& rec : r.records) REQUIRE(rec.tau[0] == 0.0);  // the passive toe, exactly
+      // Every step is the design's length (within the swing contact's travel in a sample, which
+      // touchdown detection overshoots) and the phase rate after every impact the fixed point's.
+      double previous_x = 0.0;
+      for (const TouchdownRecord& td : r.touchdowns) {
+        CHECK(td.x_world - previous_x == Approx(gait.stepLength()).margin(1e-3));
+        previous_x = td.x_world;
+      }
+      const double fixed = gait.constraints().phaseRate(gait.sample(1, 0.0).qdot_d);
+      for (double rate : postImpactPhaseRates(r, gait)) CHECK(rate == Approx(fixed).epsilon(c.rate_tolerance));
+    }
+  }
+}
+
+TEST_CASE("released at rest, the closed loop converges to the orbit by about the multiplier per step") {
+  const Scenario s = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "8"}, {"gait.start", "rest"}});
+  const PreparedScenario p = prepareScenario(s, rabbit().controllers, rabbit().gaits);
+  const auto& gait = dynamic_cast<const gaits::ZeroDynamicsGait&>(*p.gait);
+  const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
+  INFO(r.status << ": " << r.error);
+  REQUIRE(r.status == "ok");
+  CHECK(r.records.front().qdot.cwiseAbs().maxCoeff() == 0.0);
+  const double fixed = gait.constraints().phaseRate(gait.sample(1, 0.0).qdot_d);
+  const std::vector<double> rates = postImpactPhaseRates(r, gait);
+  REQUIRE(rates.size() == 8);
+  // zeta = (kappa thetadot)^2 / 2: near the orbit the distance in thetadot shrinks by delta^2 too.
+  for (std::size_t k = 2; k + 1 < rates.size(); ++k) {
+    const double ratio = std::abs(rates[k + 1] - fixed) / std::abs(rates[k] - fixed);
+    INFO("step " << k << ": ratio " << ratio << ", multiplier " << gait.multiplier());
+    CHECK(ratio == Approx(gait.multiplier()).margin(0.05));
+  }
+  CHECK(std::abs(rates.back() - fixed) < 0.02 * std::abs(rates[1] - fixed));
+}
+
+TEST_CASE("the hzd gait's per-sample work allocates nothing") {
+  Scenario s = walk("rabbit_walk.toml", {{"controller", "iabc"}, {"gait.steps", "4"}});
+  s.simulation.keep_samples = false;
+  const PreparedScenario p = prepareScenario(s, rabbit().controllers, rabbit().gaits);
+  auto allocations = [&](double duration) {
+    SimulationSettings settings = s.simulation;
+    settings.duration_s = duration;
+    const long before = test::heapAllocations();
+    const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, settings);
+    const long used = test::heapAllocations() - before;
+    REQUIRE(r.status == "ok");
+    return used;
+  };
+  CHECK(allocations(0.3) == allocations(0.6));  // within the first step: no touchdown in either
+}
+
+TEST_CASE("the hzd gait's parameters are refused by name") {
+  const auto make = [](const RobotRegistries& reg, std::map<std::string, std::string> p) {
+    return reg.gaits.find("hzd").make(reg.gaits.resolve("hzd", p));
+  };
+  CHECK_THROWS_WITH(make(rabbit(), {{"file", "/nonexistent/gait.toml"}}), Catch::Contains("cannot open the gait file"));
+  CHECK_THROWS_WITH(make(rabbit(), {{"file", "gaits/periodic/nine_link.toml"}}),
+                    Catch::Contains("not 'rabbit'"));
+  CHECK_THROWS_WITH(make(rabbit(), {{"start", "running"}}), Catch::Contains("orbit") && Catch::Contains("rest"));
+  CHECK_THROWS_WITH(make(rabbit(), {{"steps", "0"}}), Catch::Contains("steps"));
+  CHECK(make(nineLink(), {})->stateDependent());  // the default file is the robot's shipped gait
+}
