@@ -127,9 +127,7 @@ void ZeroDynamicsGait::phaseAt(const PhaseTable& table, double s, double& theta,
   thetaddot = (1 - u) * table.thetaddot[i] + u * table.thetaddot[i + 1];
 }
 
-GaitSample ZeroDynamicsGait::sample(int step, double s) const {
-  double theta = 0.0, thetadot = 0.0, thetaddot = 0.0;
-  phaseAt(table(step), s, theta, thetadot, thetaddot);
+GaitSample ZeroDynamicsGait::onSurface(int step, double theta, double thetadot, double thetaddot) const {
   const auto p = constraints_.surface(theta);
   GaitSample out;
   out.q_d = p.q;
@@ -137,24 +135,24 @@ GaitSample ZeroDynamicsGait::sample(int step, double s) const {
   out.qddot_d = p.lambda * thetaddot + p.dlambda * (thetadot * thetadot);
   out.stance = stance(step);
   out.step = step;
-  out.phase = std::clamp(constraints_.normalizedPhase(theta), 0.0, 1.0);
+  out.phase = constraints_.normalizedPhase(theta);
+  return out;
+}
+
+GaitSample ZeroDynamicsGait::sample(int step, double s) const {
+  double theta = 0.0, thetadot = 0.0, thetaddot = 0.0;
+  phaseAt(table(step), s, theta, thetadot, thetaddot);
+  GaitSample out = onSurface(step, theta, thetadot, thetaddot);
+  out.phase = std::clamp(out.phase, 0.0, 1.0);
   return out;
 }
 
 GaitSample ZeroDynamicsGait::sampleAtState(int step, double, const VectorN& q, const VectorN& qdot,
                                            const BipedDynamics& model) const {
   const double theta = constraints_.phase(q), thetadot = constraints_.phaseRate(qdot);
-  const auto p = constraints_.surface(theta);
   model.nominal(q, qdot, terms_);
-  const double thetaddot = phaseAcceleration(terms_, p, thetadot);
-  GaitSample out;
-  out.q_d = p.q;
-  out.qdot_d = p.lambda * thetadot;
-  out.qddot_d = p.lambda * thetaddot + p.dlambda * (thetadot * thetadot);
-  out.stance = stance(step);
-  out.step = step;
-  out.phase = constraints_.normalizedPhase(theta);  // unclamped: beyond 1 the step is late
-  return out;
+  // The phase is left unclamped: beyond 1 the step is late.
+  return onSurface(step, theta, thetadot, phaseAcceleration(terms_, constraints_.surface(theta), thetadot));
 }
 
 CartesianSample ZeroDynamicsGait::cartesian(int step, double s) const {

@@ -65,6 +65,8 @@ class ZeroDynamicsGait : public Gait {
     std::vector<double> t, theta, thetadot, thetaddot;
   };
   const PhaseTable& table(int step) const { return step == 0 ? first_ : orbit_; }
+  // The reference on the surface at theta with the phase's rate and acceleration.
+  GaitSample onSurface(int step, double theta, double thetadot, double thetaddot) const;
   // theta, thetadot, thetaddot s seconds into the step of `table`.
   static void phaseAt(const PhaseTable& table, double s, double& theta, double& thetadot, double& thetaddot);
 

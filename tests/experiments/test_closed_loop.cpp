@@ -3,6 +3,8 @@
 // detection and the stance exchange; the actuated-toe extension (walking.toml) walks every step.
 #include "experiments/engine/scenario_runner.hpp"
 
+#include "experiment_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -11,19 +13,7 @@ using namespace biped;
 
 namespace {
 
-struct Registries {
-  ControllerRegistry controllers{"controller"};
-  gaits::GaitRegistry gaits{"gait"};
-  Registries() {
-    registerBuiltinControllers(controllers);
-    gaits::registerBuiltinGaits(gaits);
-  }
-};
-
-const Registries& registries() {
-  static const Registries r;
-  return r;
-}
+using experiment_test::registries;
 
 ScenarioRun run(const std::vector<std::pair<std::string, std::string>>& settings,
                 const std::string& file = paperScenarioPath()) {

@@ -7,6 +7,8 @@
 #include "experiments/engine/scenario_runner.hpp"
 #include "support/allocation_counter.hpp"
 
+#include "experiment_test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -20,19 +22,7 @@ using namespace biped;
 
 namespace {
 
-struct Registries {
-  ControllerRegistry controllers{"controller"};
-  gaits::GaitRegistry gaits{"gait"};
-  Registries() {
-    registerBuiltinControllers(controllers);
-    gaits::registerBuiltinGaits(gaits);
-  }
-};
-
-const Registries& registries() {
-  static const Registries r;
-  return r;
-}
+using experiment_test::registries;
 
 std::string scenarioFile(const std::string& name) { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/" + name; }
 
@@ -343,11 +333,8 @@ TEST_CASE("the closed loop with its contact checks allocates nothing per sample"
     s.simulation.keep_samples = false;
     const PreparedScenario p = prepareScenario(s, registries().controllers, registries().gaits);
     auto allocations = [&](double duration) {
-      SimulationSettings settings = s.simulation;
-      settings.duration_s = duration;
-      const long before = test::heapAllocations();
-      const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, settings);
-      const long used = test::heapAllocations() - before;
+      SimulationResult r;
+      const long used = experiment_test::runAllocations(p, s, duration, r);
       REQUIRE(r.status == "ok");
       CHECK((r.contact.violating_samples > 0) == (std::string(mu) == "1e-4"));
       return used;
