@@ -379,11 +379,18 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   md << "# Reproduction of Section 4\n\n"
      << "Yoo, Park and Choi, *Robust Control of Planar Biped Robots in Single Support Phase Using Intelligent Adaptive "
         "Backstepping Technique*, Section 4: ";
+  // The uncertainty levels of the runs (they differ by controller only): 1 is the robot file's
+  // actual model and disturbance, 0 the nominal model.
+  const auto& first = configuration(runs.front());
+  std::ostringstream levels;
+  levels << "at the uncertainty levels alpha = " << first.value("alpha", 1.0) << ", beta = " << first.value("beta", 1.0)
+         << " (1: the actual model and disturbance, 0: the nominal model)";
   if (c.robot.name == "nine_link")
-    md << "the nine-link biped of Table 1 with its actual (time-varying) masses and the disturbance tau_d, controlled by";
+    md << "the nine-link biped of Table 1 with its actual (time-varying) masses and the disturbance tau_d " << levels.str()
+       << ", controlled by";
   else
     md << "the experiment of the paper's Section 4 on robot `" << c.robot.name << "` (`" << sourceRelativePath(c.robot.source)
-       << "`) with its actual model and disturbance, controlled by";
+       << "`) with its actual model and disturbance " << levels.str() << ", controlled by";
   for (std::size_t i = 0; i < runs.size(); ++i) md << (i ? ", " : " ") << "`" << runs[i].controller << "`";
   md << " on scenario `" << sourceRelativePath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
         "workbench.\n\n";
