@@ -26,16 +26,16 @@ echo "reproduce: walking extension report in $out/reproduce-walking/report.md"
 # foot with the same three controllers (docs/robot-file.md, "Adding a robot").
 build/bin/biped reproduce --config experiments/scenarios/rabbit_hold.toml --out "$out/reproduce-rabbit"
 echo "reproduce: RABBIT hold report in $out/reproduce-rabbit/report.md"
-# Passive-toe walking (docs/gaits.md): 20 steps each (50 in the sweeps; the time series of a
-# 50-step run is about 130 MB per controller).
-build/bin/biped reproduce --config experiments/scenarios/nine_link_walk.toml --set gait.steps=20 \
+# Passive-toe walking (docs/gaits.md): 20 steps each (50 in the sweeps), the time series at 1 kHz
+# (record_every = 4 control samples, and the first of every step).
+build/bin/biped reproduce --config experiments/scenarios/nine_link_walk.toml --set gait.steps=20 --set record_every=4 \
   --out "$out/reproduce-passive-toe"
 echo "reproduce: passive-toe walk of the nine-link robot in $out/reproduce-passive-toe/report.md"
 build/bin/biped reproduce --config experiments/scenarios/rabbit_walk.toml --set alpha=1 --set beta=1 \
-  --set gait.steps=20 --out "$out/reproduce-rabbit-walk"
+  --set gait.steps=20 --set record_every=4 --out "$out/reproduce-rabbit-walk"
 echo "reproduce: RABBIT walking at alpha = beta = 1 in $out/reproduce-rabbit-walk/report.md"
 build/bin/biped reproduce --config experiments/scenarios/rabbit_walk.toml --set gait.start=rest \
-  --set gait.steps=20 --out "$out/reproduce-rabbit-from-rest"
+  --set gait.steps=20 --set record_every=4 --out "$out/reproduce-rabbit-from-rest"
 echo "reproduce: RABBIT walking from rest in $out/reproduce-rabbit-from-rest/report.md"
 for robot in nine_link rabbit; do
   rm -rf "$out/walk-uncertainty-$robot"

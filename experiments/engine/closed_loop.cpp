@@ -223,7 +223,9 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   const char* contact_stop = nullptr;  // the violation that ends the run (contact_limits "stop")
   const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
   // One allocation up front rather than a growing vector copied and paged in during the run.
-  if (settings.keep_samples) result.records.reserve(static_cast<std::size_t>(end_time / h) + 2);
+  if (settings.keep_samples)
+    result.records.reserve(static_cast<std::size_t>(end_time / h / std::max(1, settings.record_every)) + 2);
+  long samples_in_step = 0;  // since this step's first sample: record_every keeps that one always
   ControlInput in;
   UncertaintyTerms uncertainty;
   VectorN qdd_actual;
@@ -285,6 +287,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
           ++step;
           step_start = t;
           phase_end_time = -1.0;
+          samples_in_step = 0;
           plant->setState(gait.stance(step), q_new, qdot_new, t);
           controller.reset(NominalModel(plant->dynamics(), settings.stance_toe), false);
           --k;  // redo this sample on the new stance
@@ -351,7 +354,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       gamma[0] = 0.0;  // joint 0 has no observer
       metrics.add(in.q - ref.q_d, tau, gamma, gamma_hat);
       ++result.samples;
-      if (settings.keep_samples) {
+      // The metrics above use every sample; the records every record_every-th, the first of
+      // each step (the post-impact state, for the Poincare iterates), the last when the run
+      // reaches its duration, and a sample that ends it at a contact limit.
+      const bool last_sample = t + 0.5 * h >= end_time || (contact_violation && contact.stops());
+      const bool record =
+          settings.keep_samples && (samples_in_step++ % std::max(1, settings.record_every) == 0 || last_sample);
+      if (record) {
         SampleRecord r;
         r.t = t;
         r.step = step;

@@ -45,6 +45,7 @@ struct SimulationSettings {
   double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
+  int record_every = 1;                // keep_samples: every N-th sample and the first of each step
   StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel (stance_toe.hpp)
   // The stance contact's limits (see above). stop: a violation ends the run; record: it is only reported.
   enum class ContactLimits { Stop, Record };

@@ -65,7 +65,7 @@ std::string tomlValueAsText(const toml::node& n, const std::string& where) {
 const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
       "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
-      "plant_substeps", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
+      "plant_substeps", "record_every", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
       "friction_coefficient", "min_normal_force", "contact_limits", "seed"};
   return keys;
 }
@@ -114,6 +114,8 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     sim.plant = choice(key, value, plantKindFromString);
   } else if (key == "plant_substeps") {
     sim.plant_substeps = static_cast<int>(integer(key, value, 1, 1e4));
+  } else if (key == "record_every") {
+    sim.record_every = static_cast<int>(integer(key, value, 1, 1e6));
   } else if (key == "integrator_accuracy") {
     sim.integrator_accuracy = number(key, value, 1e-14, 1e-2);
   } else if (key == "duration") {
@@ -219,6 +221,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
                         : "classic RK4 of the closed-form actual dynamics, plant_substeps fixed steps per sample";
   j["integrator_accuracy"] = s.simulation.integrator_accuracy;
   j["plant_substeps"] = s.simulation.plant_substeps;
+  j["record_every"] = s.simulation.record_every;
   j["duration"] = s.simulation.duration_s;
   j["max_joint_speed"] = s.simulation.max_joint_speed_radps;
   j["touchdown_grace"] = s.simulation.touchdown_grace_s;

@@ -139,3 +139,36 @@ TEST_CASE("the hzd gait's parameters are refused by name") {
   CHECK_THROWS_WITH(make(rabbit(), {{"steps", "0"}}), Catch::Contains("steps"));
   CHECK(make(nineLink(), {})->stateDependent());  // the default file is the robot's shipped gait
 }
+
+TEST_CASE("record_every thins the time series and keeps each step's first sample, not the metrics") {
+  Scenario full = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "3"}});
+  Scenario thin = full;
+  applyScenarioSetting(thin, "record_every", "7");
+  const PreparedScenario p = prepareScenario(full, rabbit().controllers, rabbit().gaits);
+  const PreparedScenario q = prepareScenario(thin, rabbit().controllers, rabbit().gaits);
+  const SimulationResult a = simulateClosedLoop(p.robot, full.levels, *p.gait, *p.controller, full.simulation);
+  const SimulationResult b = simulateClosedLoop(q.robot, thin.levels, *q.gait, *q.controller, thin.simulation);
+  REQUIRE(a.status == "ok");
+  REQUIRE(b.status == "ok");
+  CHECK(b.samples == a.samples);
+  CHECK(b.metrics.rms_error == a.metrics.rms_error);
+  CHECK(b.metrics.peak_torque == a.metrics.peak_torque);
+  CHECK(b.records.size() < a.records.size() / 6);
+  // A walk ends at its last touchdown, which no sample before it can know: within 7 samples.
+  CHECK(a.records.back().t - b.records.back().t < 7 * full.simulation.sample_period_s);
+  // The first sample of every step is there, and every kept record is the full run's.
+  std::size_t j = 0;
+  int step = -1;
+  for (const SampleRecord& r : a.records) {
+    const bool first = r.step != step;
+    step = r.step;
+    if (j < b.records.size() && b.records[j].t == r.t) {
+      CHECK(b.records[j].q == r.q);
+      ++j;
+    } else {
+      CHECK_FALSE(first);
+    }
+  }
+  CHECK(j == b.records.size());
+  CHECK_THROWS_WITH(applyScenarioSetting(thin, "record_every", "0"), Catch::Contains("record_every"));
+}
