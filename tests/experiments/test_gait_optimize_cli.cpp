@@ -1,0 +1,84 @@
+// `biped gait optimize` as a user runs it (a child process): it writes a gait file that the `hzd`
+// gait walks, and refuses bad options and design files naming what is wrong.
+#include "sweep_test_support.hpp"
+#include "biped/support/text_file.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using biped::test::ScratchDir;
+
+namespace {
+
+struct Outcome {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome runBiped(const std::string& arguments) {
+  const std::string command = std::string(BIPED_EXECUTABLE) + " " + arguments + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) o.output += buffer;
+  const int status = pclose(pipe);
+  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+const std::string kRabbit = std::string(BIPED_SOURCE_DIR) + "/biped/robots/rabbit.toml";
+
+}  // namespace
+
+TEST_CASE("biped gait optimize writes a gait file that the hzd gait walks") {
+  ScratchDir dir("gait_optimize_cli");
+  const std::string gait = dir / "gait.toml";
+  const Outcome o = runBiped("gait optimize --robot " + kRabbit + " --step-length 0.45 --speed 0.6 --quiet --out " + gait);
+  INFO(o.output);
+  REQUIRE(o.status == 0);
+  CHECK(o.output.find("max violation") != std::string::npos);
+  const std::string text = biped::readTextFile(gait).value_or("");
+  CHECK(text.find("name = \"NLopt") != std::string::npos);
+  CHECK(text.find("step_length = 0.45") != std::string::npos);
+  const Outcome walk = runBiped("simulate --config " + std::string(BIPED_SOURCE_DIR) +
+                                "/experiments/scenarios/rabbit_walk.toml --set gait.file=" + gait +
+                                " --set gait.steps=3 --set controller=ctc --out " + (dir / "run"));
+  INFO(walk.output);
+  CHECK(walk.status == 0);
+  CHECK(walk.output.find("status ok, 3 steps") != std::string::npos);
+}
+
+TEST_CASE("biped gait optimize refuses bad options and design files by name") {
+  ScratchDir dir("gait_optimize_cli_bad");
+  const std::string out = " --out " + (dir / "g.toml");
+  Outcome o = runBiped("gait optimize --robot " + kRabbit + " --degree 2" + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("--degree") != std::string::npos);
+  o = runBiped("gait optimize --robot /nonexistent.toml" + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("/nonexistent.toml") != std::string::npos);
+  o = runBiped("gait optimize --robot " + kRabbit);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("--out") != std::string::npos);
+  std::string config = dir.write("design.toml", "[design]\nfriction_coefficent = 0.5\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("design.friction_coefficent") != std::string::npos);
+  CHECK(o.output.find("friction_coefficient") != std::string::npos);  // the valid keys are listed
+  config = dir.write("design.toml", "[design]\ngrid_intervals = 25\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("grid_intervals") != std::string::npos);
+  // A robot whose contact joint is actuated has no zero dynamics to plan for (the robot loader
+  // refuses it, naming the key).
+  std::string robot = biped::readTextFile(kRabbit).value_or("");
+  robot.replace(robot.find("actuated = false"), 16, "actuated = true ");
+  const std::string actuated = dir.write("actuated.toml", robot);
+  o = runBiped("gait optimize --robot " + actuated + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("joints[0].actuated") != std::string::npos);
+}
