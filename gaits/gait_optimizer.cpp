@@ -69,40 +69,6 @@ struct Evaluation {
   OrbitSummary orbit;
 };
 
-double wrapToPi(double a) { return a - 2.0 * M_PI * std::floor((a + M_PI) / (2.0 * M_PI)); }
-
-// The configuration part of the stance exchange (biped::exchangeStance) for any scalar: rows 1..
-// of P with their offsets; row 0 reads the new pivot link's direction, wrapped on its value.
-template <class S>
-SVec<S> exchangeConfiguration(const ChainModel& chain, const SVec<S>& q) {
-  const int n = chain.n;
-  SVec<S> out(n);
-  for (int p = 0; p < n; ++p) {
-    S sum = S(0.0);
-    for (int k = 0; k < n; ++k)
-      if (chain.exchange_map(p, k) != 0.0) sum += chain.exchange_map(p, k) * q[k];
-    out[p] = sum + chain.exchange_offset_rad[p];
-  }
-  const S phi0 = out[0] + chain.exchange_turn_rad;
-  const S unwrapped = chain.angle_sign[0] * (phi0 - chain.joint_offset_rad[0]);
-  const double value = generic::valueOf(unwrapped);
-  out[0] = unwrapped + (wrapToPi(value) - value);
-  return out;
-}
-
-template <class S>
-SVec<S> exchangeVelocity(const ChainModel& chain, const SVec<S>& qdot) {
-  const int n = chain.n;
-  SVec<S> out(n);
-  for (int p = 0; p < n; ++p) {
-    S sum = S(0.0);
-    for (int k = 0; k < n; ++k)
-      if (chain.exchange_map(p, k) != 0.0) sum += chain.exchange_map(p, k) * qdot[k];
-    out[p] = p == 0 ? chain.angle_sign[0] * sum : sum;
-  }
-  return out;
-}
-
 template <class S>
 S dotPhase(const RowN& c, const SVec<S>& v) {
   S sum = S(0.0);
@@ -192,7 +158,7 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
     }
     q_minus[0] = (theta_minus - ca) / ctx.phase[0];
   }
-  const SVec<S> q_plus = exchangeConfiguration<S>(chain, q_minus);
+  const SVec<S> q_plus = generic::exchangeConfiguration<S>(chain, q_minus);
   const S theta_plus = dotPhase<S>(ctx.phase, q_plus);
   const S span = theta_minus - theta_plus;
   {
@@ -205,7 +171,7 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
   }
   const generic::Trig<S> trig_minus = generic::trig<S>(chain, q_minus);
   const generic::Impact<S> impact = generic::touchdown<S>(chain, ctx.md, ctx.total_mass_kg, trig_minus, lam_minus);
-  const SVec<S> qdot_plus = exchangeVelocity<S>(chain, impact.qdot_plus);  // for thetadot- = 1
+  const SVec<S> qdot_plus = generic::exchangeVelocity<S>(chain, impact.qdot_plus);  // for thetadot- = 1
   const S thetadot_plus_unit = dotPhase<S>(ctx.phase, qdot_plus);
   for (int r = 0; r < na; ++r) {
     alpha[0][r] = q_plus[r + 1];
@@ -377,9 +343,10 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
 }
 
 int hipTreeIndex(const ChainModel& chain) {
-  for (int i = 1; i < chain.n; ++i)
-    if (chain.part[i] == 't') return i;
-  throw GaitDesignError("gait design: the robot has no unpaired link (torso) whose proximal joint is the hip");
+  const int hip = hipLink(chain);
+  if (chain.part[hip] != 't')
+    throw GaitDesignError("gait design: the robot has no unpaired link (torso) whose proximal joint is the hip");
+  return hip;
 }
 
 DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest& rq, int grid) {
@@ -565,7 +532,7 @@ std::vector<double> initialGuess(const DesignContext& ctx, const Start& start) {
   }
   const VectorN q_minus = Eigen::Map<const VectorN>(xq.data(), n);
   SVec<double> qm = q_minus;
-  const SVec<double> qp = exchangeConfiguration<double>(ctx.chain, qm);
+  const SVec<double> qp = generic::exchangeConfiguration<double>(ctx.chain, qm);
   std::vector<VectorN> alpha(ctx.m + 1, VectorN(ctx.na));
   for (int k = 0; k <= ctx.m; ++k)
     alpha[k] = qp.tail(ctx.na) + (double(k) / ctx.m) * (q_minus.tail(ctx.na) - qp.tail(ctx.na));

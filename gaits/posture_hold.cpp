@@ -26,8 +26,7 @@ GaitSample PostureHold::sample(int step, double s) const {
 
 CartesianSample PostureHold::cartesian(int, double) const {
   const Posture p = forwardKinematics(chain_, posture_);
-  int hip = 0;
-  while (hip + 1 < p.n && p.part[hip] != 't') ++hip;
+  const int hip = hipLink(chain_);
   CartesianSample out;
   out.hip = p.joint[hip];
   out.stance_ankle = Point2::Zero();

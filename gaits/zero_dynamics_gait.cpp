@@ -159,8 +159,7 @@ CartesianSample ZeroDynamicsGait::cartesian(int step, double s) const {
   const GaitSample g = sample(step, s);
   const ChainModel& chain = g.stance == Stance::Right ? right_ : left_;
   const Posture p = forwardKinematics(chain, g.q_d);
-  int hip = 0;
-  while (hip + 1 < p.n && p.part[hip] != 't') ++hip;
+  const int hip = hipLink(chain);
   const Point2 origin = pivot(step);
   CartesianSample out;
   out.pivot = origin;

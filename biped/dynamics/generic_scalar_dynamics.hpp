@@ -187,6 +187,38 @@ Vec2<S> contactForce(const ChainModel& chain, const MassDistribution& md, double
   return f;
 }
 
+// The stance exchange of biped::exchangeStance for any scalar: rows 1.. of P with their offsets;
+// row 0 reads the new pivot link's direction, wrapped to (-pi, pi] on its value (the wrap is a
+// constant shift, so it carries no derivative).
+template <class S>
+Vec<S> exchangeConfiguration(const ChainModel& chain, const Vec<S>& q) {
+  const int n = chain.n;
+  Vec<S> out(n);
+  for (int p = 0; p < n; ++p) {
+    S sum = S(0.0);
+    for (int k = 0; k < n; ++k)
+      if (chain.exchange_map(p, k) != 0.0) sum += chain.exchange_map(p, k) * q[k];
+    out[p] = sum + chain.exchange_offset_rad[p];
+  }
+  const S unwrapped = chain.angle_sign[0] * (out[0] + chain.exchange_turn_rad - chain.joint_offset_rad[0]);
+  const double value = valueOf(unwrapped);
+  out[0] = unwrapped + (wrapAngle(value) - value);
+  return out;
+}
+
+template <class S>
+Vec<S> exchangeVelocity(const ChainModel& chain, const Vec<S>& qdot) {
+  const int n = chain.n;
+  Vec<S> out(n);
+  for (int p = 0; p < n; ++p) {
+    S sum = S(0.0);
+    for (int k = 0; k < n; ++k)
+      if (chain.exchange_map(p, k) != 0.0) sum += chain.exchange_map(p, k) * qdot[k];
+    out[p] = p == 0 ? chain.angle_sign[0] * sum : sum;
+  }
+  return out;
+}
+
 // Solves A X = B in place (B becomes X) by Gaussian elimination with partial pivoting on the
 // values; small dense systems only.
 template <class S>

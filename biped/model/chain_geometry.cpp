@@ -260,6 +260,12 @@ Point2 pointBiasAcceleration(const ChainModel& chain, const PointCoefficients& p
   });
 }
 
+int hipLink(const ChainModel& chain) {
+  int hip = 0;
+  while (hip + 1 < chain.n && chain.part[hip] != 't') ++hip;
+  return hip;
+}
+
 double wrapAngle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a <= 0.0) a += 2.0 * kPi;

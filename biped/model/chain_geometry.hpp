@@ -113,4 +113,8 @@ void exchangeStance(const ChainModel& chain, const VectorN& q, const VectorN& qd
 // Wraps an angle to (-pi, pi].
 double wrapAngle(double a);
 
+// The tree index of the first unpaired link (the torso), whose proximal joint is the hip; the last
+// link when every link has a mirror image.
+int hipLink(const ChainModel& chain);
+
 }  // namespace biped

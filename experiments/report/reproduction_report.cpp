@@ -434,8 +434,7 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
   const ChainModel left = buildChainModel(robot, Stance::Left);
   auto posture = [&](const SampleRecord& s, const VectorN& q) { return forwardKinematics(s.stance == Stance::Right ? right : left, q); };
   // The hip: the proximal joint of the first unpaired link (the torso).
-  int hip = 0;
-  while (hip + 1 < right.n && right.part[hip] != 't') ++hip;
+  const int hip = hipLink(right);
   // The window holds every point of every sample, planned and actual.
   double x_min = 0, x_max = 0, y_max = 0;
   for (const SampleRecord& s : result.records)

@@ -1,6 +1,7 @@
 // The scalar-generic closed form (biped/dynamics/generic_scalar_dynamics.hpp), evaluated with
 // double, against the fixed-size kernels, the point Jacobians and touchdownImpact, on the shipped
-// robots in both stances and on random trees with off-axis points; and its AD derivatives against
+// robots in both stances and on random trees with off-axis points (the stance exchange too); and
+// its AD derivatives against
 // central differences.
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/dynamics/impact_map.hpp"
@@ -65,6 +66,10 @@ TEST_CASE("generic closed form with double equals the fixed-size kernels, points
         f += masses[i] * (pointJacobian(chain, chain.com(i), q) * qdd + pointBiasAcceleration(chain, chain.com(i), q, qdot));
       const auto f_generic = generic::contactForce<double>(chain, md, masses.sum(), 9.81, t, qdot, qdd);
       worst_force = std::max(worst_force, (f_generic - f).norm() / f.norm());
+      VectorN q_new, qdot_new;
+      exchangeStance(chain, q, qdot, q_new, qdot_new);
+      worst_points = std::max({worst_points, (generic::exchangeConfiguration<double>(chain, q) - q_new).cwiseAbs().maxCoeff(),
+                               (generic::exchangeVelocity<double>(chain, qdot) - qdot_new).cwiseAbs().maxCoeff()});
       const ImpactResult impact = touchdownImpact(chain, masses, q, qdot);
       const auto generic_impact = generic::touchdown<double>(chain, md, masses.sum(), t, qdot);
       worst_impact = std::max({worst_impact, (generic_impact.qdot_plus - impact.qdot_plus).cwiseAbs().maxCoeff() / std::max(1.0, impact.qdot_plus.cwiseAbs().maxCoeff()),

@@ -4,6 +4,7 @@
 // gait's orbit agrees with the design (torques, period); its state-following reference equals the
 // orbit on the orbit.
 #include "biped/dynamics/impact_map.hpp"
+#include "biped/support/text_file.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/hybrid_zero_dynamics.hpp"
 #include "gaits/periodic_gait_file.hpp"
@@ -194,10 +195,8 @@ TEST_CASE("the shipped gaits satisfy their design on a fine grid, and their reco
     CHECK(design.orbit.step_period_s == Approx(fine.step_period_s).epsilon(1e-4));
     CHECK(design.orbit.peak_friction_ratio == Approx(fine.peak_friction_ratio).epsilon(5e-3));  // 200 vs 400 intervals
     CHECK(design.orbit.step_length_m == Approx(design.request.step_length_m).epsilon(1e-6));
-    // The file reads back to the same text.
-    const std::string again = gaitFileText(design, *s.robot);
-    CHECK(readGaitFile(s.file, *s.robot).alpha == design.alpha);
-    CHECK(again.find("[constraints]") != std::string::npos);
+    // The file reads back to the same text: every number round-trips.
+    CHECK(gaitFileText(design, *s.robot) == biped::readTextFile(s.file).value_or(""));
   }
 }
 
