@@ -1,14 +1,19 @@
 #!/usr/bin/python3
-"""Draws a sweep summary (PNG): one metric of the rows of `biped sweep` against one parameter, one
-line per value of the other parameters. Called by `biped sweep plot`; usable on its own:
+"""Draws a sweep summary: one metric of the rows of `biped sweep` against one parameter, one line
+per value of the other parameters, as PNG (300 dpi), PDF and SVG. Called by `biped sweep plot`;
+usable on its own:
 
     /usr/bin/python3 experiments/report/sweep_plot.py OUT_DIR_OR_RESULTS.jsonl [--x alpha] [--series controller]
         [--metric worst_rms_error | rms_error[q3] | peak_abs_torque[q5] | steps_completed | contact.peak_friction_ratio ...]
-        [--out FILE.png] [--linear-y] [--log-x]
+        [--out FILE.png] [--dpi 300] [--linear-y] [--log-x]
 
-Runs with status "error" have no metrics: they are counted in the legend; runs that fell are
-drawn hollow, runs stopped at a stance-contact limit (status lift-off, slip, impact-slip,
-no-lift-off) as crosses. Statuses: docs/experiments.md ("Results").
+Without --series: one line per controller when the rows hold several controllers (a controller
+axis, or a case axis that sets `controller`), one per value of each other axis that varies beside
+--x. Controllers keep the colour and line style of every figure (figure_style.py). Runs with status
+"error" have no metrics: they are counted in the legend; runs that fell are drawn hollow, runs
+stopped at a stance-contact limit (status lift-off, slip, impact-slip, no-lift-off) as crosses.
+Statuses: docs/experiments.md ("Results"). Every problem (a bad option, a malformed results line,
+an unwritable --out) is one line on stderr and exit status 2.
 """
 import argparse
 import json
@@ -16,23 +21,45 @@ import os
 import re
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_style as fs  # noqa: E402  (sets the Agg backend)
 
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 
-UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": "N m",
-         "end_time": "s", "fall_time": "s", "rms_gamma": "rad/s^2", "rms_gamma_minus_gamma_hat": "rad/s^2",
+UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": r"$\mathrm{N\,m}$",
+         "end_time": "s", "fall_time": "s", "rms_gamma": r"$\mathrm{rad/s^2}$",
+         "rms_gamma_minus_gamma_hat": r"$\mathrm{rad/s^2}$",
          "contact.min_normal_force": "N", "contact.min_normal_force_time": "s", "contact.peak_friction_ratio": "-",
          "contact.peak_friction_ratio_time": "s", "contact.first_violation_time": "s"}
+# How a metric reads on the y axis ({j}: the joint of NAME[qJ]).
+METRIC_NAMES = {
+    "worst_rms_error": "RMS tracking error of the worst joint",
+    "rms_error": r"RMS error $\mathrm{{RMS}}(q_{{{j}}} - q_{{{j}}}^{{\mathrm{{d}}}})$",
+    "max_abs_error": r"max error $\max|q_{{{j}}} - q_{{{j}}}^{{\mathrm{{d}}}}|$",
+    "peak_abs_torque": r"peak torque $\max|\tau_{{{j}}}|$",
+    "rms_gamma": r"$\mathrm{{RMS}}(\Gamma_{{{j}}})$",
+    "rms_gamma_minus_gamma_hat": r"$\mathrm{{RMS}}(\Gamma_{{{j}}} - \hat{{\Gamma}}_{{{j}}})$",
+    "steps_completed": "steps completed",
+    "end_time": "end time",
+    "fall_time": "fall time",
+    "contact.min_normal_force": r"min normal force $F_y$",
+    "contact.peak_friction_ratio": r"peak friction ratio $|F_x|/F_y$",
+}
+# How a parameter reads on the x axis.
+PARAMETER_NAMES = {"alpha": r"model uncertainty $\alpha$", "beta": r"disturbance scale $\beta$",
+                   "gain_scale": r"gain scale $s$", "sample_period": r"sample period $T_s$ (s)",
+                   "friction_coefficient": r"friction coefficient $\mu$", "duration": "duration (s)"}
 # Statuses of a run that the stance contact's limits stopped (contact_limits = "stop").
 CONTACT_STATUSES = ("lift-off", "slip", "impact-slip", "no-lift-off")
 
 
+class PlotError(Exception):
+    pass
+
+
 def fail(message):
-    print("sweep plot: " + message, file=sys.stderr)
-    sys.exit(2)
+    raise PlotError(message)
 
 
 def load(path):
@@ -40,16 +67,28 @@ def load(path):
     rows = []
     try:
         with open(results) as f:
-            for line in f:
-                if line.endswith("\n"):  # a partial last line is an interrupted write, not a row
-                    rows.append(json.loads(line))
+            for number, line in enumerate(f, 1):
+                if not line.endswith("\n"):  # a partial last line is an interrupted write, not a row
+                    continue
+                if not line.strip():
+                    continue
+                try:
+                    row = json.loads(line)
+                except ValueError as e:
+                    fail(f"{results}:{number}: not a JSON row ({e})")
+                if not isinstance(row, dict) or not isinstance(row.get("parameters"), dict) or "status" not in row:
+                    fail(f"{results}:{number}: not a sweep result row (needs an object with 'parameters' and 'status')")
+                rows.append(row)
     except OSError as e:
-        fail(f"cannot read {results}: {e}")
+        fail(f"cannot read {results}: {e.strerror or e}")
     axes = None
     meta = os.path.join(path, "sweep.json") if os.path.isdir(path) else None
     if meta and os.path.exists(meta):
-        with open(meta) as f:
-            axes = [a["name"] for a in json.load(f)["axes"]]
+        try:
+            with open(meta) as f:
+                axes = [a["name"] for a in json.load(f)["axes"]]
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            fail(f"{meta}: not a sweep description ({e})")
     if not rows:
         fail(f"{results} has no rows")
     return rows, axes, results
@@ -78,64 +117,161 @@ def metric_value(row, metric):
     if joint is None:
         if isinstance(v, list):
             fail(f"--metric '{name}' is per joint; choose one, e.g. {name}[q1]")
+        if v is not None and not isinstance(v, (int, float)):
+            fail(f"--metric '{metric}' is not a number")
         return float(v) if v is not None else None
+    if not isinstance(v, list):
+        fail(f"--metric '{metric}': '{name}' is not per joint; use --metric {name}")
     j = int(joint)
-    # Lists of 8 are joints q1..q8 (the actuated ones), lists of 9 are q0..q8.
-    offset = 1 if len(v) == 8 else 0
+    # Lists of n-1 are the actuated joints q1.., lists of n are q0.. (peak_abs_torque): the
+    # rows' stance-toe metric tells which.
+    offset = 0 if name == "peak_abs_torque" else 1
     if not 0 <= j - offset < len(v):
         fail(f"--metric '{metric}': joint q{j} is not in this metric")
     return float(v[j - offset])
+
+
+def metric_label(metric):
+    m = re.fullmatch(r"([a-z_.]+?)(?:\[q(\d)\])?", metric)
+    name, joint = (m.group(1), m.group(2)) if m else (metric, None)
+    text = METRIC_NAMES.get(name)
+    if text is None:
+        text = metric.replace("$", r"\$")
+    elif "{j}" in text or "{{" in text:
+        text = text.format(j=joint if joint is not None else "j")
+    unit = UNITS.get(name)
+    return text + (f" ({unit})" if unit else "")
 
 
 def scalar(v):
     return isinstance(v, (int, float, str, bool))
 
 
-def main():
+def number(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def output_stem(a, results, x):
+    if a.out:
+        stem, ext = os.path.splitext(a.out)
+        if ext.lower() not in (".png", ".pdf", ".svg"):
+            fail(f"--out '{a.out}': expected a .png, .pdf or .svg file name (the PNG, PDF and SVG are all written)")
+        return stem
+    directory = a.input if os.path.isdir(a.input) else os.path.dirname(os.path.abspath(results))
+    return os.path.join(directory, re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{a.metric}_vs_{x}"))
+
+
+def check_writable(stem, given):
+    directory = os.path.dirname(os.path.abspath(stem)) or "."
+    what = f"--out '{given}'" if given else f"'{stem}.png'"
+    if not os.path.isdir(directory):
+        fail(f"cannot write {what}: directory '{directory}' does not exist")
+    for ext in fs.FORMATS:
+        path = f"{stem}.{ext}"
+        if os.path.isdir(path):
+            fail(f"cannot write {what}: '{path}' is a directory")
+        existed = os.path.exists(path)
+        try:
+            with open(path, "ab"):
+                pass
+        except OSError as e:
+            fail(f"cannot write {what}: {path}: {e.strerror or e}")
+        if not existed:
+            os.remove(path)
+
+
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("input")
     p.add_argument("--x")
     p.add_argument("--series")
     p.add_argument("--metric", default="worst_rms_error")
-    p.add_argument("--out")
+    p.add_argument("--out", help="FILE.png (FILE.pdf and FILE.svg are written beside it)")
+    p.add_argument("--dpi", type=int, default=fs.DPI)
     p.add_argument("--linear-y", action="store_true")
     p.add_argument("--log-x", action="store_true")
-    a = p.parse_args()
+    a = p.parse_args(argv)
+    if not 30 <= a.dpi <= 1200:
+        fail(f"--dpi {a.dpi}: expected 30 .. 1200")
 
     rows, axes, results = load(a.input)
-    names = axes or list(rows[0]["parameters"])
-    varying = [n for n in names if scalar(rows[0]["parameters"].get(n, ""))
-               and len({json.dumps(r["parameters"].get(n)) for r in rows}) > 1]
-    x = a.x or next((n for n in varying if all(isinstance(r["parameters"].get(n), (int, float)) for r in rows)), None)
-    if x is None:
-        fail("no numeric parameter varies in these rows; give --x")
-    if any(x not in r["parameters"] for r in rows):
-        fail(f"--x '{x}' is not a parameter of every row; parameters: {', '.join(rows[0]['parameters'])}")
-    series_keys = [a.series] if a.series else [n for n in varying if n != x]
-    for k in series_keys:
-        if k not in rows[0]["parameters"]:
-            fail(f"--series '{k}' is not a parameter; parameters: {', '.join(rows[0]['parameters'])}")
+    parameters = list(rows[0]["parameters"])
+    names = axes or parameters
+    # The values of a parameter over all rows (JSON text, so lists and numbers compare alike).
+    def values(n):
+        return {json.dumps(r["parameters"].get(n)) for r in rows}
+    varying = [n for n in names if scalar(rows[0]["parameters"].get(n, "")) and len(values(n)) > 1]
+    numeric = [n for n in varying if all(number(r["parameters"].get(n)) for r in rows)]
+    if a.x is not None:
+        x = a.x
+        if any(x not in r["parameters"] for r in rows):
+            fail(f"--x '{x}' is not a parameter of every row; parameters: {', '.join(parameters)}")
+        if not all(number(r["parameters"][x]) for r in rows):
+            texts = sorted({str(r["parameters"][x]) for r in rows})
+            fail(f"--x '{x}' is not numeric (values {', '.join(texts[:5])}{', ...' if len(texts) > 5 else ''}); "
+                 f"give a numeric parameter as --x" + (f" ({', '.join(numeric)})" if numeric else "")
+                 + (f" and '{x}' as --series" if x == "controller" or len(texts) > 1 else ""))
+    else:
+        x = next(iter(numeric), None)
+        if x is None:
+            fail("no numeric parameter varies in these rows; give --x")
+    controllers = [] if x == "controller" else list(dict.fromkeys(str(r["parameters"].get("controller")) for r in rows
+                                                                 if "controller" in r["parameters"]))
+    if a.series:
+        series_keys = [a.series]
+        if any(a.series not in r["parameters"] for r in rows):
+            fail(f"--series '{a.series}' is not a parameter of every row; parameters: {', '.join(parameters)}")
+    else:
+        others = [n for n in varying if n != x and n != "controller"]
+        # A case axis that sets x too (alpha and beta of one `uncertainty` case) is x, not a series.
+        others = [n for n in others if not all(
+            json.dumps(r["parameters"].get(n)) == json.dumps(s["parameters"].get(n))
+            for r in rows for s in rows if r["parameters"][x] == s["parameters"][x])]
+        series_keys = (["controller"] if len(controllers) > 1 else []) + others
 
     groups = {}
     for r in rows:
         label = ", ".join(f"{k}={r['parameters'][k]}" if len(series_keys) > 1 else str(r["parameters"][k])
                           for k in series_keys) or a.metric
         groups.setdefault(label, []).append(r)
+    # Colours and line styles: a controller's own when the series are controllers (or include them).
+    by_controller = "controller" in series_keys
+    names_for_style = controllers if by_controller else list(groups)
+    styles = fs.styles_for(names_for_style)
+    generic = fs.styles_for([f"series {k}" for k in range(len(groups))])
+    variants = ("-", (0, (4.0, 2.0)), (0, (1.0, 1.5)), (0, (6.0, 1.5, 1.0, 1.5)))
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
+    stem = output_stem(a, results, x)
+    check_writable(stem, a.out)
+
+    fs.apply()
+    fig, ax = plt.subplots(figsize=(5.5, 3.6))
     log_y = not a.linear_y
-    for label, group in groups.items():
+    seen = {}
+    for k, (label, group) in enumerate(groups.items()):
+        if by_controller:
+            c = str(group[0]["parameters"].get("controller"))
+            style = dict(styles[c])
+            n = seen.get(c, 0)
+            seen[c] = n + 1
+            if n:  # a second series of one controller (another value of a further axis)
+                style["linestyle"] = variants[n % len(variants)]
+        else:
+            style = dict(styles.get(label) if label in fs.CONTROLLERS else generic[f"series {k}"])
         points = sorted((float(r["parameters"][x]), metric_value(r, a.metric), r["status"]) for r in group
                         if r["status"] != "error")
         points = [(px, py, s) for px, py, s in points if py is not None and not (log_y and py <= 0)]
         errors = sum(r["status"] == "error" for r in group)
         text = label + (f" ({errors} error{'s' if errors > 1 else ''})" if errors else "")
-        line, = ax.plot([q[0] for q in points], [q[1] for q in points], "-", label=text)
+        marker = style.pop("marker", "o")
+        ax.plot([q[0] for q in points], [q[1] for q in points], **fs.line_kwargs(style), label=text)
+        colour = style["color"]
         for px, py, s in points:
             if s in CONTACT_STATUSES:
-                ax.plot(px, py, "x", color=line.get_color(), ms=5)
+                ax.plot(px, py, "x", color=colour, ms=5, zorder=style["zorder"] + 1)
             else:
-                ax.plot(px, py, "o", color=line.get_color(), mfc="none" if s == "fell" else line.get_color(), ms=4)
+                ax.plot(px, py, marker, color=colour, mfc="none" if s == "fell" else colour, ms=3.5,
+                        zorder=style["zorder"] + 1)
     if log_y:
         ax.set_yscale("log")
     if a.log_x:
@@ -144,19 +280,27 @@ def main():
         ax.set_xticks(sorted({float(r["parameters"][x]) for r in rows}))
         ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
         ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
-    base = re.sub(r"\[.*", "", a.metric)
-    unit = UNITS.get(base)
-    ax.set_xlabel(x)
-    ax.set_ylabel(a.metric + (f" ({unit})" if unit else ""))
-    ax.set_title(f"{a.metric} against {x} ({len(rows)} runs; hollow: fell; x: stopped at a contact limit)", fontsize=10)
+    ax.set_xlabel(PARAMETER_NAMES.get(x, x.replace("$", r"\$")))
+    ax.set_ylabel(metric_label(a.metric))
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    out = a.out or os.path.join(a.input if os.path.isdir(a.input) else os.path.dirname(os.path.abspath(results)),
-                                re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{a.metric}_vs_{x}") + ".png")
+    fig.suptitle(f"{len(rows)} runs; filled: ok, hollow: fell, $\\times$: stopped at a contact limit", fontsize=8)
     fig.tight_layout()
-    fig.savefig(out, dpi=120)
-    print(f"sweep plot: wrote {out}", file=sys.stderr)
+    fs.figure_legend(fig, [ax])
+    try:
+        files = fs.save(fig, os.path.dirname(os.path.abspath(stem)), os.path.basename(stem), dpi=a.dpi)
+    except OSError as e:
+        fail(f"cannot write {a.out or stem + '.png'}: {e.strerror or e}")
+    written = ", ".join(os.path.join(os.path.dirname(stem), files[f]) for f in fs.FORMATS)
+    print(f"sweep plot: wrote {written}", file=sys.stderr)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        sys.exit(main())
+    except PlotError as e:
+        print(f"sweep plot: {e}", file=sys.stderr)
+        sys.exit(2)
+    except Exception as e:  # noqa: BLE001  (never a traceback: one line and the cause)
+        print(f"sweep plot: unexpected error: {type(e).__name__}: {e}", file=sys.stderr)
+        sys.exit(2)
