@@ -21,6 +21,7 @@ add_library(biped_experiments
   batch/sweep_workers.cpp
   report/reproduction_report.cpp
   report/svg_canvas.cpp
+  report/walk_animation.cpp
   cli/cli_common.cpp
   cli/cli_model.cpp
   cli/cli_gait.cpp
@@ -28,6 +29,7 @@ add_library(biped_experiments
   cli/cli_simulate.cpp
   cli/cli_reproduce.cpp
   cli/cli_sweep.cpp
+  cli/cli_animate.cpp
 )
 target_include_directories(biped_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_experiments PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

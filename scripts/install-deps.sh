@@ -7,8 +7,9 @@ packages=(
   build-essential cmake pkg-config
   libsimbody-dev libeigen3-dev catch2 libcli11-dev
   libtomlplusplus-dev nlohmann-json3-dev libmuparser-dev libbenchmark-dev libnlopt-cxx-dev
-  python3-sympy python3-numpy python3-matplotlib
+  python3-sympy python3-numpy python3-matplotlib python3-pil
   parallel slurm-wlm munge
+  chromium  # the animated walk in a real headless browser (tests/experiments/browser_animation_test.sh)
 )
 
 missing=()

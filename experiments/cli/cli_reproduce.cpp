@@ -2,6 +2,7 @@
 // DIR/<controller>/, draws the figures with experiments/report/plot_reproduction.py and the walk
 // with SvgCanvas, and writes DIR/report.md (experiments/report/reproduction_report.hpp).
 #include "experiments/cli/cli_reproduce.hpp"
+#include "experiments/cli/cli_animate.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/parameters.hpp"
@@ -195,6 +196,9 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
       title << name << ": gait " << scenarios[i].gait << ", status " << r.status << ", t = 0 .. " << r.end_time << " s";
       writeWalkSvg(r, robot, title.str(), (out / walk).string());
       context.walk_pictures.push_back(walk);
+      const std::string animation = "figures/walk_" + name + ".html";  // the animated walk (biped animate)
+      writeAnimationFile(r.records, robot, title.str(), (out / animation).string(), 0.0);
+      context.walk_animations.push_back(animation);
     }
     progress << tag << ": status " << r.status << ", " << r.steps_completed << " steps, t_end " << r.end_time << " s, "
              << r.wall_time_s << " s wall; wrote " << dir.string() << "/\n"

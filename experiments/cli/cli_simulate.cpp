@@ -2,10 +2,12 @@
 
 #include "biped/support/parameters.hpp"
 #include "controllers/plugin_loader.hpp"
+#include "experiments/cli/cli_animate.hpp"
 #include "experiments/engine/scenario_runner.hpp"
 
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace biped {
 
@@ -14,6 +16,8 @@ namespace {
 struct SimulateOptions {
   ScenarioOptions scenario;
   std::string out;
+  std::string animate;  // FILE.html|.gif|.mp4 written after the run (cli_animate.hpp)
+  std::string python = "/usr/bin/python3";
 };
 
 void runSimulate(const SimulateOptions& o) {
@@ -22,6 +26,7 @@ void runSimulate(const SimulateOptions& o) {
   const ControllerRegistry controllers = controllersWithPlugins(robot, o.scenario.plugins);
   gaits::GaitRegistry gait_registry("gait");
   gaits::registerBuiltinGaits(gait_registry, robot);
+  if (!o.animate.empty()) checkAnimationOutput(o.animate, o.python);
   const ScenarioRun run = runScenario(scenario, controllers, gait_registry);
   writeRunOutputs(run, o.out);
   const SimulationResult& r = run.result;
@@ -29,6 +34,13 @@ void runSimulate(const SimulateOptions& o) {
             << (r.error.empty() ? "" : " (" + r.error + ")") << ", " << r.steps_completed << " steps, t_end "
             << r.end_time << " s, real-time factor " << (r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0)
             << "; wrote " << o.out << "/timeseries.csv and summary.json\n";
+  if (!o.animate.empty() && !r.records.empty()) {
+    std::ostringstream title;
+    title.precision(4);
+    title << scenario.controller << ": gait " << scenario.gait << ", status " << r.status << ", t = 0 .. " << r.end_time << " s";
+    writeAnimationFile(r.records, robot, title.str(), o.animate, 0.0, o.python);
+    std::cerr << "simulate: wrote " << o.animate << "\n";
+  }
   if (r.status == "error") throw std::runtime_error("run stopped: " + r.error + " (partial results written)");
 }
 
@@ -75,6 +87,8 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--gait", o->scenario.gait, "gait name (biped list); default: the scenario's");
   addScenarioOptions(*cmd, o->scenario);
   cmd->add_option("--out", o->out, "output directory for timeseries.csv and summary.json")->required();
+  cmd->add_option("--animate", o->animate, "also write the animated walk: FILE.html, FILE.gif or FILE.mp4 (biped animate)");
+  cmd->add_option("--python", o->python, "Python 3 interpreter for --animate FILE.gif|.mp4")->capture_default_str();
   cmd->callback([o] { runSimulate(*o); });
 }
 

@@ -1,4 +1,5 @@
 // The `biped` command line: one executable, one subcommand per task.
+#include "experiments/cli/cli_animate.hpp"
 #include "experiments/cli/cli_gait.hpp"
 #include "experiments/cli/cli_model.hpp"
 #include "experiments/cli/cli_reproduce.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   biped::addListCommand(app);
   biped::addReproduceCommand(app);
   biped::addSweepCommand(app);
+  biped::addAnimateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -406,6 +406,13 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
           "(darker is later; right leg dark blue, left leg orange, the stance leg thick), hip and swing-toe paths planned "
           "(grey) and actual (black, red), the planned posture at the end (faint).**\n\n![walk "
        << runs[i].controller << "](" << c.walk_pictures[i] << ")\n\n";
+  if (!c.walk_animations.empty()) {
+    md << "Animated walks (self-contained HTML pages: play, pause, speed, time slider; the actual and the planned posture):";
+    for (std::size_t i = 0; i < c.walk_animations.size(); ++i)
+      md << (i ? "," : "") << " [" << c.walk_animations[i].substr(c.walk_animations[i].rfind('/') + 1) << "]("
+         << c.walk_animations[i] << ")";
+    md << ".\n\n";
+  }
   choices(md, runs, c);
   md << "## How to reproduce\n\n```sh\n" << c.command << "\n```\n\n";
   md << "Overrides on the command line: " << (c.overrides.empty() ? "none" : "");

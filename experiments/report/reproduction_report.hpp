@@ -34,6 +34,7 @@ struct ReportContext {
   RobotDescription robot;              // the scenario's robot (friction, disturbance)
   nlohmann::json figures;              // [{file, caption}], paths relative to the report
   std::vector<std::string> walk_pictures;  // per run, relative to the report
+  std::vector<std::string> walk_animations;  // per run as walk_pictures: the animated walks (HTML pages)
 };
 
 std::string reproductionReport(const std::vector<ReproducedRun>& runs, const ReportContext& context);

@@ -20,3 +20,14 @@ add_test(NAME slurm:gnu_parallel
           ${CMAKE_CURRENT_BINARY_DIR}/gnu_parallel_sweep $<TARGET_FILE:biped>
           ${PROJECT_SOURCE_DIR}/experiments/slurm/parallel.sh ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml)
 set_tests_properties(slurm:gnu_parallel PROPERTIES LABELS "slurm;cluster" TIMEOUT 300)
+
+# The animated walk (issue 11): frames against the kinematics, `biped animate` and
+# `biped simulate --animate` as a child process (pages, GIFs, errors); and the page in a real
+# headless browser (chromium from scripts/install-deps.sh; skipped, exit 77, only without it).
+biped_test(test_animate test_animate.cpp)
+target_link_libraries(test_animate PRIVATE biped_experiments)
+target_compile_definitions(test_animate PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+add_dependencies(test_animate biped)
+add_test(NAME browser:animated_walk
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_animation_test.sh $<TARGET_FILE:biped> ${CMAKE_CURRENT_BINARY_DIR}/browser_animation)
+set_tests_properties(browser:animated_walk PROPERTIES LABELS "browser;animation" SKIP_RETURN_CODE 77 TIMEOUT 120)

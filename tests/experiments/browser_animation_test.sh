@@ -1,0 +1,64 @@
+#!/bin/sh
+# The animated walk (biped animate RUN_DIR --out walk.html) in a real headless browser, Debian's
+# chromium: the page loads without a script error (its body's data-status is "ready"), and
+# screenshots at two times (#t=0.1, #t=0.6) differ. Exit 77 (ctest: skipped) only when chromium is
+# not installed; scripts/install-deps.sh installs it, so CI runs this.
+# usage: browser_animation_test.sh BIPED SCRATCH_DIR
+set -eu
+biped=$1
+dir=$2
+browser=$(command -v chromium || command -v chromium-browser || true)
+if [ -z "$browser" ]; then
+  echo "browser_animation_test: SKIPPED: chromium is not installed (apt-get install chromium; scripts/install-deps.sh)"
+  exit 77
+fi
+rm -rf "$dir"
+mkdir -p "$dir"
+# A short run: the paper's scenario in single support for 0.7 s, on the fast closed-form plant.
+"$biped" simulate --set mode=single-support --set duration=0.7 --set plant=closed-form --set record_every=4 \
+  --controller ctc --out "$dir/run" --animate "$dir/walk.html"
+"$biped" animate "$dir/run" --out "$dir/walk_animate.html"
+cmp -s "$dir/walk.html" "$dir/walk_animate.html" || { echo "FAIL: biped animate and simulate --animate wrote different pages"; exit 1; }
+
+run_browser() {
+  # A profile of its own, so that concurrent runs do not share one; no network is needed.
+  "$browser" --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir="$dir/profile" \
+    --virtual-time-budget=3000 "$@" 2>"$dir/chromium.log"
+}
+
+dom=$(run_browser --dump-dom "file://$dir/walk.html")
+status=$(printf '%s' "$dom" | grep -o 'data-status="[^"]*"' | head -n 1)
+if [ "$status" != 'data-status="ready"' ]; then
+  echo "FAIL: the page's status is ${status:-missing}, not data-status=\"ready\""
+  printf '%s\n' "$dom" | grep -o 'id="readout"[^<]*' || true
+  cat "$dir/chromium.log"
+  exit 1
+fi
+printf '%s' "$dom" | grep -q 't = 0.000 s' || { echo "FAIL: the page does not show t = 0.000 s at the start"; exit 1; }
+# Each chromium start takes about 4 s here: one page load for the DOM, two for the screenshots.
+
+run_browser --screenshot="$dir/a.png" --window-size=800,600 "file://$dir/walk.html#t=0.1"
+run_browser --screenshot="$dir/b.png" --window-size=800,600 "file://$dir/walk.html#t=0.6"
+for f in a b; do
+  [ -s "$dir/$f.png" ] || { echo "FAIL: no screenshot $dir/$f.png"; cat "$dir/chromium.log"; exit 1; }
+done
+if cmp -s "$dir/a.png" "$dir/b.png"; then
+  echo "FAIL: the screenshots at t = 0.1 s and t = 0.6 s are the same"
+  exit 1
+fi
+# Not only the time readout: the drawing below the controls differs (the robot moved).
+if /usr/bin/python3 -c "import PIL" 2>/dev/null; then
+  /usr/bin/python3 - "$dir/a.png" "$dir/b.png" <<'PY' || exit 1
+import sys
+from PIL import Image, ImageChops
+a, b = (Image.open(p).convert("RGB") for p in sys.argv[1:3])
+w, h = a.size
+box = (0, int(0.2 * h), w, h)
+diff = ImageChops.difference(a.crop(box), b.crop(box)).convert("L").point(lambda v: 255 if v > 40 else 0)
+changed = sum(1 for v in diff.getdata() if v)
+print(f"browser_animation_test: {changed} pixels of the drawing differ")
+sys.exit(0 if changed > 200 else "FAIL: the drawings at t = 0.1 s and t = 0.6 s are (almost) the same")
+PY
+fi
+echo "browser_animation_test: ok (ready; screenshots at 0.1 s and 0.6 s differ: $(wc -c <"$dir/a.png") and $(wc -c <"$dir/b.png") bytes)"
+rm -rf "$dir"
