@@ -209,7 +209,9 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   if (const int status = run(command); status != 0)
     throw std::runtime_error("reproduce: the plot script failed (exit status " + std::to_string(status) + "): " + command);
   context.figures = nlohmann::json::parse(readFile((out / "figures" / "figures.json").string()));
-  for (auto& f : context.figures) f["file"] = "figures/" + f.at("file").get<std::string>();
+  for (auto& f : context.figures)  // the PNG (`file`) and its vector twins (`pdf`, `svg`), relative to the report
+    for (const char* key : {"file", "pdf", "svg"})
+      if (f.contains(key)) f[key] = "figures/" + f.at(key).get<std::string>();
 
   context.command = reproduceCommand(o);
   context.scenario_file = scenarioFilePath(o.scenario);
@@ -234,7 +236,7 @@ void addReproduceCommand(CLI::App& app) {
   cmd->add_option("--controllers", *controllers, "comma-separated controller names (biped list)")->capture_default_str();
   addScenarioOptions(*cmd, o->scenario);
   cmd->add_option("--python", o->python, "Python 3 interpreter with matplotlib and numpy")->capture_default_str();
-  cmd->add_option("--dpi", o->dpi, "resolution of the PNG figures")->capture_default_str()->check(CLI::Range(30, 600));
+  cmd->add_option("--dpi", o->dpi, "resolution of the PNG figures (PDF and SVG are written beside them)")->capture_default_str()->check(CLI::Range(30, 600));
   cmd->callback([o, controllers] {
     o->controllers = splitList(*controllers);
     runReproduce(*o, std::cerr);

@@ -93,6 +93,9 @@ def main():
     label = ax.text(0.01, 0.98, "", transform=ax.transAxes, va="top", family="monospace", fontsize=9)
     if a.title:
         ax.set_title(a.title, fontsize=9)
+    # The limits of a frame before the layout, so that the axis labels are inside the figure.
+    ax.set_xlim(x_min - 0.15, x_min - 0.15 + width)
+    ax.set_ylim(y_lo, y_hi)
     fig.tight_layout()
 
     def draw(f):

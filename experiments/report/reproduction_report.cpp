@@ -453,18 +453,31 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
           x_min = std::min(x_min, w.x()), x_max = std::max(x_max, w.x()), y_max = std::max(y_max, w.y());
         }
     }
-  SvgCanvas canvas(x_min - 0.25, std::max(x_max + 0.25, x_min + 1.5), -0.08, y_max + 0.15, 300.0);
+  // Axes in metres left and below the window, the title above it, the legend under the axes.
+  const double wx_min = x_min - 0.25, wx_max = std::max(x_max + 0.25, x_min + 1.5), wy_min = -0.08, wy_max = y_max + 0.15;
+  const double ppm = 300.0, plot_width_px = (wx_max - wx_min) * ppm;
+  const double legend_column_px = 290;
+  const int legend_columns = std::max(1, std::min(3, static_cast<int>(plot_width_px / legend_column_px)));
+  const int legend_rows = (9 + legend_columns - 1) / legend_columns;
+  SvgMargins margins;
+  margins.left = 62, margins.right = 16, margins.top = 30, margins.bottom = 50 + 17.0 * legend_rows + 24;
+  SvgCanvas canvas(wx_min, wx_max, wy_min, wy_max, ppm, margins);
+  canvas.axes();
   canvas.ground(0.0);
+  // A 0.1 m scale bar in the top right corner of the window (0.5 m on a long walk).
+  const double bar = wx_max - wx_min > 3.0 ? 0.5 : 0.1;
+  canvas.scaleBar({wx_max - 0.06 - bar, wy_max - 0.06}, bar);
+  const char *planned_path = "#aaaaaa", *hip_path = "#000000", *toe_path = "#c00000";
   // Paths from about 300 segments a step's worth of picture: finer adds bytes, not detail.
   const std::size_t stride = std::max<std::size_t>(1, result.records.size() / 300);
   for (std::size_t i = stride; i < result.records.size(); i += stride) {
     const SampleRecord &a = result.records[i - stride], &b = result.records[i];
     const Posture pa = posture(a, a.q_d), pb = posture(b, b.q_d), qa = posture(a, a.q), qb = posture(b, b.q);
-    canvas.line(pa.joint[hip] + a.pivot_world, pb.joint[hip] + b.pivot_world, "#aaaaaa", 1.5);
-    canvas.line(qa.joint[hip] + a.pivot_world, qb.joint[hip] + b.pivot_world, "#000000", 1.0);
+    canvas.line(pa.joint[hip] + a.pivot_world, pb.joint[hip] + b.pivot_world, planned_path, 1.5);
+    canvas.line(qa.joint[hip] + a.pivot_world, qb.joint[hip] + b.pivot_world, hip_path, 1.0);
     if (a.stance != b.stance) continue;  // the swing toe becomes the stance toe at an exchange
-    canvas.line(pa.swing_contact + a.pivot_world, pb.swing_contact + b.pivot_world, "#aaaaaa", 1.5);
-    canvas.line(qa.swing_contact + a.pivot_world, qb.swing_contact + b.pivot_world, "#c00000", 1.0);
+    canvas.line(pa.swing_contact + a.pivot_world, pb.swing_contact + b.pivot_world, planned_path, 1.5, 1.0, "5 3");
+    canvas.line(qa.swing_contact + a.pivot_world, qb.swing_contact + b.pivot_world, toe_path, 1.0);
   }
   // Each physical leg keeps its colour across stance exchanges: right dark blue, left orange.
   const auto swapped = [](const SampleRecord& s) { return s.stance == Stance::Left; };
@@ -485,7 +498,26 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
   }
   char every[64];
   std::snprintf(every, sizeof every, "; a figure every %g ms", 1e3 * interval);
-  canvas.text({x_min - 0.2, y_max + 0.08}, title + every, 12);
+  canvas.textAtPixels(margins.left, 20, title + every, 13);
+  // The legend: what each colour and line is (the stick figures' links, joints, paths, ground).
+  auto entry = [](std::string label, std::string colour, double width, double opacity = 1.0, std::string dash = "",
+                  double marker = 0) {
+    SvgLegendEntry e;
+    e.label = std::move(label), e.colour = std::move(colour), e.width_px = width, e.opacity = opacity;
+    e.dash = std::move(dash), e.marker_px = marker;
+    return e;
+  };
+  const std::vector<SvgLegendEntry> legend = {
+      entry("right leg (thick: stance)", SvgCanvas::stanceColour(), 4),
+      entry("left leg (thin: swing)", SvgCanvas::swingColour(), 2),
+      entry("torso", SvgCanvas::torsoColour(), 6),
+      entry("joint (actual postures: light early, dark late)", SvgCanvas::stanceColour(), 0, 1.0, "", 3),
+      entry("planned posture at the end", SvgCanvas::stanceColour(), 4, 0.2),
+      entry("hip path, actual", hip_path, 1.0),
+      entry("swing-toe path, actual", toe_path, 1.0),
+      entry("planned paths: hip, toe (dashed)", planned_path, 1.5),
+      entry("ground (y = 0)", "#7a6a53", 2.0)};
+  canvas.legend(legend, margins.left, margins.top + (wy_max - wy_min) * ppm + 50, legend_columns, legend_column_px);
   canvas.save(path);
 }
 

@@ -217,7 +217,7 @@ paused at 0.35 s.</p>
     }
     var unit = el("text", {x: x1 - 0.3 * fs, y: -(y0 + 0.4 * fs), "font-size": fs, "text-anchor": "end", fill: "#444"}, gridLayer);
     unit.textContent = "x (m)";
-    var unitY = el("text", {x: x0 + 0.3 * fs, y: -(y1 - 1.2 * fs), "font-size": fs, fill: "#444"}, gridLayer);
+    var unitY = el("text", {x: x0 + 3 * fs, y: -(y1 - 1.2 * fs), "font-size": fs, fill: "#444"}, gridLayer);
     unitY.textContent = "y (m)";
     ground.setAttribute("x1", x0); ground.setAttribute("x2", x1);
     ground.setAttribute("y1", 0); ground.setAttribute("y2", 0);

@@ -31,3 +31,10 @@ add_dependencies(test_animate biped)
 add_test(NAME browser:animated_walk
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_animation_test.sh $<TARGET_FILE:biped> ${CMAKE_CURRENT_BINARY_DIR}/browser_animation)
 set_tests_properties(browser:animated_walk PROPERTIES LABELS "browser;animation" SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# Figures fit for a paper (issue 11): the style table, the plot scripts' PNG/PDF/SVG output,
+# `biped sweep plot` as a child process (default series, one-line errors), the walk picture.
+biped_test(test_figures test_figures.cpp)
+target_link_libraries(test_figures PRIVATE biped_experiments)
+target_compile_definitions(test_figures PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+add_dependencies(test_figures biped)
