@@ -18,7 +18,7 @@ struct ReproduceOptions {
   std::vector<std::string> controllers = {"iabc", "ctc", "backstepping"};
   std::string out;
   std::string python = "/usr/bin/python3";
-  int dpi = 100;
+  int dpi = 300;
 };
 
 // Bad options, names and parameters throw before the first run; progress lines go to `progress`.

@@ -32,6 +32,7 @@ struct MergeOptions {
 
 struct PlotOptions {
   std::string input, x, series, metric = "worst_rms_error", out;
+  int dpi = 300;
   bool linear_y = false, log_x = false;
 };
 
@@ -97,6 +98,7 @@ void runPlotCommand(const PlotOptions& o) {
   if (!o.x.empty()) args.insert(args.end(), {"--x", o.x});
   if (!o.series.empty()) args.insert(args.end(), {"--series", o.series});
   if (!o.out.empty()) args.insert(args.end(), {"--out", o.out});
+  args.insert(args.end(), {"--dpi", std::to_string(o.dpi)});
   if (o.linear_y) args.push_back("--linear-y");
   if (o.log_x) args.push_back("--log-x");
   std::vector<char*> argv;
@@ -105,6 +107,7 @@ void runPlotCommand(const PlotOptions& o) {
   pid_t pid = 0;
   if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
     throw std::runtime_error("sweep plot: cannot start /usr/bin/python3 (install python3-matplotlib)");
+  // The script reports every problem itself, as one line naming the option, file or line.
   int status = 0;
   waitpid(pid, &status, 0);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw CLI::RuntimeError(WIFEXITED(status) ? WEXITSTATUS(status) : 1);
@@ -135,15 +138,18 @@ void addSweepCommand(CLI::App& app) {
   merge->callback([m] { runMergeCommand(*m); });
 
   auto p = std::make_shared<PlotOptions>();
-  CLI::App* plot = cmd->add_subcommand("plot", "Draw a metric against one axis, one line per value of the others (PNG)");
+  CLI::App* plot = cmd->add_subcommand(
+      "plot", "Draw a metric against one axis, one line per controller and per value of the other axes (PNG, PDF, SVG)");
   plot->add_option("input", p->input, "a sweep output directory, or a results file (.jsonl, e.g. from merge)")
       ->required()
       ->check(CLI::ExistingPath);
   plot->add_option("--x", p->x, "parameter on the x axis (default: the first numeric axis)");
-  plot->add_option("--series", p->series, "parameter giving one line per value (default: the other axes)");
+  plot->add_option("--series", p->series,
+                   "parameter giving one line per value (default: the controller when several, and the other axes)");
   plot->add_option("--metric", p->metric,
                    "metric of the rows: worst_rms_error (default), steps_completed, end_time, or rms_error[J] etc.");
-  plot->add_option("--out", p->out, "PNG file (default: DIR/<metric>_vs_<x>.png)");
+  plot->add_option("--out", p->out, "PNG file; the PDF and SVG are written beside it (default: DIR/<metric>_vs_<x>.png)");
+  plot->add_option("--dpi", p->dpi, "resolution of the PNG")->capture_default_str()->check(CLI::Range(30, 1200));
   plot->add_flag("--linear-y", p->linear_y, "linear y axis (default log)");
   plot->add_flag("--log-x", p->log_x, "logarithmic x axis (e.g. for gain scales)");
   plot->callback([p] { runPlotCommand(*p); });

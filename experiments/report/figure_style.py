@@ -15,11 +15,18 @@ the gaps of the dashes show the curve below.
 import os
 import zlib
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")  # files only, no display
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+
+def _pyplot():
+    """matplotlib.pyplot with the Agg backend (files only, no display), imported when first
+    drawn: the style table and the checks of the options stay fast (sweep_plot.py's errors)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 DPI = 300
 FORMATS = ("png", "pdf", "svg")
@@ -55,7 +62,7 @@ CONTROLLERS = {
                     "marker": "D"},
 }
 # Plugins and other names: colours and dashes none of the known controllers use.
-FALLBACK_COLOURS = ("#E69F00", "#56B4E9", "#882255", "#117733", "#332288", "#999933", "#AA4499", "#44AA99")
+FALLBACK_COLOURS = ("#E69F00", "#56B4E9", "#882255", "#661100", "#332288", "#999933", "#AA4499", "#5D3A9B")
 FALLBACK_DASHES = ((0, (3.0, 1.0, 1.0, 1.0, 1.0, 1.0)), (0, (8.0, 2.0)), "-", (0, (2.0, 2.0)))
 FALLBACK_MARKERS = ("v", "P", "X", "*", "h", "<", ">", "p")
 
@@ -70,7 +77,7 @@ LIMIT = {"color": "black", "linestyle": (0, (5.0, 2.0, 1.0, 2.0)), "linewidth": 
 
 def apply():
     """Sets the rcParams of every figure (call once, before drawing)."""
-    plt.rcParams.update(RC)
+    _pyplot().rcParams.update(RC)
 
 
 def _fallback(name, k=0):
@@ -126,7 +133,7 @@ def save(fig, out_dir, stem, dpi=DPI, formats=FORMATS):
         fig.savefig(os.path.join(out_dir, name), dpi=dpi if fmt == "png" else None, format=fmt,
                     metadata=None if fmt != "png" else {"Software": "biped (matplotlib)"})
         files[fmt] = name
-    plt.close(fig)
+    _pyplot().close(fig)
     return files
 
 

@@ -19,15 +19,18 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import figure_style as fs  # noqa: E402  (sets the Agg backend)
+import figure_style as fs  # noqa: E402
 
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")  # files only, no display
 import matplotlib.lines as mlines  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 TIME = r"time $t$ (s)"
 RAD_S2 = r"$\mathrm{rad/s^2}$"
-NM = r"$\mathrm{N\,m}$"
+NM = "N m"
 
 
 def load(path):

@@ -22,12 +22,9 @@ import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import figure_style as fs  # noqa: E402  (sets the Agg backend)
+import figure_style as fs  # noqa: E402  (matplotlib itself is imported once the options are checked)
 
-import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402
-
-UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": r"$\mathrm{N\,m}$",
+UNITS = {"rms_error": "rad", "max_abs_error": "rad", "worst_rms_error": "rad", "peak_abs_torque": "N m",
          "end_time": "s", "fall_time": "s", "rms_gamma": r"$\mathrm{rad/s^2}$",
          "rms_gamma_minus_gamma_hat": r"$\mathrm{rad/s^2}$",
          "contact.min_normal_force": "N", "contact.min_normal_force_time": "s", "contact.peak_friction_ratio": "-",
@@ -244,7 +241,10 @@ def main(argv=None):
     stem = output_stem(a, results, x)
     check_writable(stem, a.out)
 
-    fs.apply()
+    fs.apply()  # imports matplotlib with the Agg backend
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
     log_y = not a.linear_y
     seen = {}
@@ -291,7 +291,8 @@ def main(argv=None):
     except OSError as e:
         fail(f"cannot write {a.out or stem + '.png'}: {e.strerror or e}")
     written = ", ".join(os.path.join(os.path.dirname(stem), files[f]) for f in fs.FORMATS)
-    print(f"sweep plot: wrote {written}", file=sys.stderr)
+    print(f"sweep plot: {len(groups)} line{'s' if len(groups) > 1 else ''} ({'; '.join(groups)}) of {a.metric} "
+          f"against {x}; wrote {written}", file=sys.stderr)
     return 0
 
 
