@@ -4,19 +4,24 @@
 
 namespace biped {
 
-ComputedTorqueController::ComputedTorqueController(const ComputedTorqueGains& gains)
-    : gains_(gains), diagnostic_names_{"U0", "toe_moment_required"} {}
+ComputedTorqueGains matchedComputedTorqueGains(const ActuatedVector& K1, const ActuatedVector& K2,
+                                               const StanceToeGains& toe) {
+  return {(K1.cwiseProduct(K2).array() + 1.0).matrix(), K1 + K2, toe};
+}
+
+ComputedTorqueController::ComputedTorqueController(const ComputedTorqueGains& gains, std::string name)
+    : gains_(gains), owner_("controller '" + name + "'"), diagnostic_names_{"U0", "toe_moment_required"} {}
 
 void ComputedTorqueController::reset(const NominalModel& model, bool /*first_run: CTC has no state*/) {
-  checkGainCount(model, gains_.Kp.size(), "controller 'ctc'");
-  checkGainCount(model, gains_.Kd.size(), "controller 'ctc'");
+  checkGainCount(model, gains_.Kp.size(), owner_.c_str());
+  checkGainCount(model, gains_.Kd.size(), owner_.c_str());
   model_ = model;
   toe_command_ = 0.0;
   toe_moment_required_ = 0.0;
 }
 
 VectorN ComputedTorqueController::computeTorque(const ControlInput& in) {
-  checkSample(model_, in, "controller 'ctc'");
+  checkSample(model_, in, owner_.c_str());
   DynamicsTerms terms(model_->dof());
   model_->terms(in.q, in.qdot, terms);
   const JointReference& r = in.reference;

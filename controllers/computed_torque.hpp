@@ -9,6 +9,7 @@
 #include "controllers/underactuation.hpp"
 
 #include <optional>
+#include <string>
 
 namespace biped {
 
@@ -18,9 +19,18 @@ struct ComputedTorqueGains {
   StanceToeGains toe;                          // joint 0, with an actuated stance toe only
 };
 
+// The CTC gains whose error dynamics on the nominal model equal the backstepping law's
+// (adaptive_backstepping.hpp with Gamma_hat = 0): with e = q - q_d, Z2 = e' + K1 e and
+// u = q_d'' - K1 e' - K2 Z2 - e give e'' + (K1 + K2) e' + (K1 K2 + 1) e = 0, so
+// Kp = K1 K2 + 1 (1/s^2) and Kd = K1 + K2 (1/s), joint by joint. The controller `ctc_matched`
+// uses them: the comparison of CTC and IABC at equal closed-loop poles.
+ComputedTorqueGains matchedComputedTorqueGains(const ActuatedVector& K1, const ActuatedVector& K2,
+                                               const StanceToeGains& toe);
+
 class ComputedTorqueController : public Controller {
  public:
-  explicit ComputedTorqueController(const ComputedTorqueGains& gains);
+  // `name` is the registry's name, for messages ("ctc" or "ctc_matched").
+  ComputedTorqueController(const ComputedTorqueGains& gains, std::string name);
 
   void reset(const NominalModel& model, bool first_run) override;
   VectorN computeTorque(const ControlInput& in) override;
@@ -29,6 +39,7 @@ class ComputedTorqueController : public Controller {
 
  private:
   ComputedTorqueGains gains_;
+  std::string owner_;  // "controller '<name>'"
   std::optional<NominalModel> model_;
   double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
   double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)

@@ -143,7 +143,7 @@ void registerBuiltinControllers(ControllerRegistry& registry, const RobotDescrip
                      ctc,
                      [](const ParameterSet& p) -> std::unique_ptr<Controller> {
                        return std::make_unique<ComputedTorqueController>(
-                           ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd"), stanceToeGains(p)});
+                           ComputedTorqueGains{actuatedList(p, "Kp"), actuatedList(p, "Kd"), stanceToeGains(p)}, "ctc");
                      }});
 
   std::vector<ParameterSpec> iabc = backsteppingParameters(g, robot);
@@ -162,6 +162,17 @@ void registerBuiltinControllers(ControllerRegistry& registry, const RobotDescrip
                      "ablation: the iabc law with Gamma_hat = 0 (no SRWNN), eqs. (14), (36)-(38)",
                      backstepping, [](const ParameterSet& p) -> std::unique_ptr<Controller> {
                        return std::make_unique<AdaptiveBacksteppingController>(backsteppingSettings(p, false));
+                     }});
+
+  // The same parameters as backstepping's: the matched gains follow iabc's K1, K2 (and a --set of them).
+  entries.push_back({"ctc_matched",
+                     "computed-torque control at the backstepping law's closed-loop poles: Kp = K1 K2 + 1, "
+                     "Kd = K1 + K2 from iabc's K1, K2 (e'' + (K1 + K2) e' + (K1 K2 + 1) e = 0 on the nominal model)",
+                     backstepping,
+                     [](const ParameterSet& p) -> std::unique_ptr<Controller> {
+                       return std::make_unique<ComputedTorqueController>(
+                           matchedComputedTorqueGains(actuatedList(p, "K1"), actuatedList(p, "K2"), stanceToeGains(p)),
+                           "ctc_matched");
                      }});
 
   // A default outside its parameter's range (a negative gain in the file) is the file's fault:

@@ -120,13 +120,19 @@ TEST_CASE("tau_0 = 0 at every sample for every controller, in both stances") {
 }
 
 TEST_CASE("CTC drives the nominal plant exactly: qdd_l = q_d'' + Kd e' + Kp e on the actuated joints") {
+  // ctc with the gains file's Kp, Kd; ctc_matched with Kp = K1 K2 + 1, Kd = K1 + K2 from K1, K2.
   std::mt19937 rng(3);
   for (const RobotDescription* robot : test::shippedRobots()) {
     const ControllerRegistry registry = test::builtinRegistry(*robot);
-    const LawGains g = defaultGains(*robot);
+    for (const std::string name : {"ctc", "ctc_matched"})
     for (const Stance stance : {Stance::Right, Stance::Left}) {
+      LawGains g = defaultGains(*robot);
+      if (name == "ctc_matched") {
+        g.Kp = (g.K1.cwiseProduct(g.K2).array() + 1.0).matrix();
+        g.Kd = g.K1 + g.K2;
+      }
       const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
-      auto ctc = registry.create("ctc", {});
+      auto ctc = registry.create(name, {});
       ctc->reset(NominalModel(dynamics), true);
       std::vector<double> diagnostics;
       for (int n = 0; n < 50; ++n) {
@@ -136,10 +142,38 @@ TEST_CASE("CTC drives the nominal plant exactly: qdd_l = q_d'' + Kd e' + Kp e on
         const ActuatedVector u = actuatedPart(r.qddot) +
                                  g.Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
                                  g.Kp.cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q));
-        INFO(robot->name << ", sample " << n);
+        INFO(robot->name << ", " << name << ", sample " << n);
         REQUIRE((actuatedPart(qdd) - u).cwiseAbs().maxCoeff() <= 1e-8 * u.cwiseAbs().maxCoeff());
         ctc->diagnostics(diagnostics);
         REQUIRE(diagnostics.at(index(ctc->diagnosticNames(), "U0")) == Approx(qdd[0]).epsilon(1e-8).margin(1e-8));
+      }
+    }
+  }
+}
+
+TEST_CASE("ctc_matched is the backstepping ablation's law: the same torque at every state, and it follows K1, K2") {
+  // u = q_d'' - K1 e' - K2 (e' + K1 e) - e = q_d'' - (K1 + K2) e' - (K1 K2 + 1) e: equal to rounding.
+  std::mt19937 rng(31);
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    const int actuated = robot->dof() - 1;
+    std::string k1, k2;
+    for (int i = 0; i < actuated; ++i) {
+      k1 += (i ? "," : "") + std::to_string(50 + 37 * i);
+      k2 += (i ? "," : "") + std::to_string(20 + 11 * i);
+    }
+    using Overrides = std::map<std::string, std::string>;
+    for (const Overrides& overrides : {Overrides{}, Overrides{{"K1", k1}, {"K2", k2}}}) {
+      const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
+      auto matched = registry.create("ctc_matched", overrides);
+      auto ablation = registry.create("backstepping", overrides);
+      matched->reset(NominalModel(dynamics), true);
+      ablation->reset(NominalModel(dynamics), true);
+      for (int n = 0; n < 50; ++n) {
+        const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
+        const VectorN a = matched->computeTorque(in), b = ablation->computeTorque(in);
+        INFO(robot->name << ", overrides " << overrides.size() << ", sample " << n);
+        REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + b.cwiseAbs().maxCoeff()));
       }
     }
   }
@@ -299,7 +333,7 @@ TEST_CASE("reset: a first run starts from the seeded weights, an exchange keeps 
 TEST_CASE("A sample before reset, with a bad period or of another size is refused with a reason") {
   const ControllerRegistry registry = test::builtinRegistry(test::nineLinkRobot());
   std::mt19937 rng(9);
-  for (const std::string name : {"ctc", "iabc", "backstepping"}) {
+  for (const std::string name : {"ctc", "ctc_matched", "iabc", "backstepping"}) {
     auto controller = registry.create(name, {});
     CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, 0)), Catch::Contains("before reset"));
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
@@ -334,7 +368,7 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   };
   const ControllerRegistry for_nine_link = test::builtinRegistry(nine_link);
   const ControllerRegistry for_rabbit = test::builtinRegistry(rabbit);
-  for (const std::string name : {"ctc", "iabc", "backstepping"}) {
+  for (const std::string name : {"ctc", "ctc_matched", "iabc", "backstepping"}) {
     auto eight = for_nine_link.create(name, {});
     refused(*eight, rabbit_model, name, 8, rabbit);
     auto four = for_rabbit.create(name, {});
@@ -348,7 +382,7 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   ComputedTorqueGains ctc_gains;
   ctc_gains.Kp = ActuatedVector::Constant(4, 1e4);
   ctc_gains.Kd = ActuatedVector::Constant(8, 200);
-  ComputedTorqueController mixed(ctc_gains);
+  ComputedTorqueController mixed(ctc_gains, "ctc");
   CHECK_THROWS_WITH(mixed.reset(NominalModel(rabbit_model), true),
                     Catch::Contains("controller 'ctc'") && Catch::Contains("gains are for 8") &&
                         Catch::Contains("robot 'rabbit' has 4"));
@@ -437,7 +471,7 @@ TEST_CASE("stanceToeTorque and torqueWithStanceToe: passive gives exactly no toe
   CHECK_THROWS_WITH(stanceToeFromString("pinned"), Catch::Contains("'pinned'") && Catch::Contains("passive, actuated"));
 }
 
-TEST_CASE("RABBIT: ctc, iabc and backstepping hold its standing posture on the nominal closed-form plant") {
+TEST_CASE("RABBIT: ctc, ctc_matched, iabc and backstepping hold its standing posture on the nominal closed-form plant") {
   // Single support on the right foot for 0.5 s at the default 0.25 ms sample period, the
   // controller driven here sample by sample with a zero-order hold, as the closed loop does. The
   // standing posture puts the nominal centre of mass over the foot, so on the nominal plant
@@ -450,7 +484,7 @@ TEST_CASE("RABBIT: ctc, iabc and backstepping hold its standing posture on the n
   const ControllerRegistry registry = test::builtinRegistry(robot);
   const double h = 2.5e-4;
   const int samples = 2000;
-  for (const std::string name : {"ctc", "iabc", "backstepping"}) {
+  for (const std::string name : {"ctc", "ctc_matched", "iabc", "backstepping"}) {
     INFO(name);
     ClosedFormRk4Plant plant(robot, {0.0, 0.0}, 1);
     plant.setState(Stance::Right, posture, VectorN::Zero(n), 0.0);

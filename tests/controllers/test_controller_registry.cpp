@@ -61,7 +61,7 @@ TEST_CASE("The built-in controllers are registered; an unknown name lists the va
     CHECK(registry.contains("iabc"));
     CHECK(registry.contains("backstepping"));
     CHECK_THROWS_WITH(registry.create("iabcc", {}),
-                      Catch::Contains("unknown controller 'iabcc'") && Catch::Contains("valid: ctc, iabc, backstepping"));
+                      Catch::Contains("unknown controller 'iabcc'") && Catch::Contains("valid: ctc, iabc, backstepping, ctc_matched"));
     for (const auto& e : registry.entries()) {
       CHECK_FALSE(e.summary.empty());
       for (const auto& p : e.parameters) CHECK_FALSE(p.doc.empty());
