@@ -1,9 +1,10 @@
-// The shortest text that reads back as the same double ("0.01", not "0.01000000000000000021"),
-// for messages and for defaults written as text.
+// The shortest text that reads back as the same double ("0.3", not "0.29999999999999999";
+// std::to_chars): the one way a number becomes text in messages, help texts, echoed
+// configurations, run ids and files written for people. Data files with a fixed precision
+// (timeseries.csv) say so where they are written.
 #pragma once
 
 #include <charconv>
-#include <sstream>
 #include <string>
 
 namespace biped {
@@ -12,15 +13,6 @@ inline std::string shortestText(double v) {
   char buffer[32];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
   return std::string(buffer, result.ptr);
-}
-
-// 17 significant digits ("0.29999999999999999"): the text the parameter echoes and constant
-// expressions have always had (configurations and run ids depend on it).
-inline std::string seventeenDigitText(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
 }
 
 }  // namespace biped

@@ -14,8 +14,8 @@ namespace {
 std::string rangeText(const ParameterSpec& s) {
   const bool lo = s.min > -1e299, hi = s.max < 1e299;
   if (!lo && !hi) return "any number";
-  if (lo && hi) return "[" + seventeenDigitText(s.min) + ", " + seventeenDigitText(s.max) + "]";
-  return lo ? ">= " + seventeenDigitText(s.min) : "<= " + seventeenDigitText(s.max);
+  if (lo && hi) return "[" + shortestText(s.min) + ", " + shortestText(s.max) + "]";
+  return lo ? ">= " + shortestText(s.min) : "<= " + shortestText(s.max);
 }
 
 bool parseReal(const std::string& text, double& out) {
@@ -33,7 +33,7 @@ ParameterSpec realParameter(std::string name, double default_value, std::string 
   ParameterSpec s;
   s.name = std::move(name);
   s.kind = ParameterSpec::Kind::Real;
-  s.default_value = seventeenDigitText(default_value);
+  s.default_value = shortestText(default_value);
   s.unit = std::move(unit);
   s.doc = std::move(doc);
   s.min = min;
@@ -129,7 +129,7 @@ ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const st
           throw ParameterError(where + " must be a whole number");
         if (v < s.min || v > s.max) throw ParameterError(where + " is out of range; valid: " + rangeText(s));
         set.reals_[s.name] = v;
-        set.text_[s.name] = s.kind == ParameterSpec::Kind::Integer ? std::to_string(static_cast<long>(v)) : seventeenDigitText(v);
+        set.text_[s.name] = s.kind == ParameterSpec::Kind::Integer ? std::to_string(static_cast<long>(v)) : shortestText(v);
         break;
       }
       case ParameterSpec::Kind::Boolean: {
@@ -170,7 +170,7 @@ ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const st
                                (s.list_size >= 0 ? std::to_string(s.list_size) : std::string("one or more")) +
                                " comma-separated numbers");
         std::string canon;
-        for (double v : values) canon += (canon.empty() ? "" : ",") + seventeenDigitText(v);
+        for (double v : values) canon += (canon.empty() ? "" : ",") + shortestText(v);
         set.lists_[s.name] = values;
         set.text_[s.name] = canon;
         break;

@@ -18,7 +18,7 @@ struct TimeExpression::Parser {
 
 TimeExpression::TimeExpression() : text_("0") {}
 
-TimeExpression::TimeExpression(double constant) : text_(seventeenDigitText(constant)), constant_(constant) {}
+TimeExpression::TimeExpression(double constant) : text_(shortestText(constant)), constant_(constant) {}
 
 TimeExpression::TimeExpression(const std::string& text) : text_(text) {
   auto p = std::make_unique<Parser>();

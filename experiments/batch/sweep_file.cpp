@@ -1,6 +1,8 @@
 // Sweep files: reading, expanding and validating them, run ids and the fingerprint, shards
 // (sweep_file.hpp).
 #include "experiments/batch/sweep_file.hpp"
+
+#include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
@@ -40,13 +42,6 @@ std::string fnv1a64Hex(const std::string& text, int hex_digits) {
   return std::string(buffer).substr(16 - hex_digits);
 }
 
-std::string numberText(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
-
 // A TOML value as JSON (kept in the rows) and as the text applyScenarioSetting takes.
 json tomlToJson(const toml::node& n, const std::string& where) {
   if (n.is_string()) return n.as_string()->get();
@@ -65,7 +60,7 @@ std::string jsonToSettingText(const json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
-  if (v.is_number()) return numberText(v.get<double>());
+  if (v.is_number()) return shortestText(v.get<double>());
   std::string out;  // an array: comma-separated, as --set takes list parameters
   for (const auto& e : v) out += (out.empty() ? "" : ",") + jsonToSettingText(e);
   return out;
@@ -129,7 +124,7 @@ std::vector<json> rangeValues(const toml::table& r, const std::string& where) {
   if (count < 1 || count > static_cast<long long>(kMaxRuns))
     throw SweepError(where + ".range: count = " + std::to_string(count) + " is out of range; valid: 1.." + std::to_string(kMaxRuns));
   if (seed < 0) throw SweepError(where + ".range: seed must be >= 0");
-  if (!(lo <= hi)) throw SweepError(where + ".range: min = " + numberText(lo) + " > max = " + numberText(hi) + "; need min <= max");
+  if (!(lo <= hi)) throw SweepError(where + ".range: min = " + shortestText(lo) + " > max = " + shortestText(hi) + "; need min <= max");
   if (scale != "linear" && scale != "log")
     throw SweepError(where + ".range: scale = '" + scale + "' is not valid; valid: linear, log");
   if (scale == "log" && !(lo > 0)) throw SweepError(where + ".range: scale = 'log' needs min > 0");
@@ -324,7 +319,7 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
   std::map<std::string, gaits::GaitRegistry> gait_registries;
   auto gaitsFor = [&](const Scenario& s) -> const gaits::GaitRegistry& {
     const std::string key = s.robot_path + "|" + (s.mass_policy ? toString(*s.mass_policy) : "") + "|" +
-                            (s.mass_floor_kg ? numberText(*s.mass_floor_kg) : "");
+                            (s.mass_floor_kg ? shortestText(*s.mass_floor_kg) : "");
     auto it = gait_registries.find(key);
     if (it == gait_registries.end()) it = gait_registries.emplace(key, gaitRegistryFor(s)).first;
     return it->second;

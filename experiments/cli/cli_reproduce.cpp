@@ -3,6 +3,7 @@
 // with SvgCanvas, and writes DIR/report.md (experiments/report/reproduction_report.hpp).
 #include "experiments/cli/cli_reproduce.hpp"
 #include "experiments/cli/cli_animate.hpp"
+#include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/parameters.hpp"
@@ -147,12 +148,8 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   std::vector<std::string> plot = {o.python, script, "--out", (out / "figures").string(), "--dpi", std::to_string(o.dpi)};
   {
     // The stance contact's limits, for the contact figure (the runs differ by controller only).
-    std::ostringstream mu, floor;
-    mu.precision(17);
-    floor.precision(17);
-    mu << scenarios.front().simulation.friction_coefficient;
-    floor << scenarios.front().simulation.min_normal_force_N;
-    plot.insert(plot.end(), {"--friction-coefficient", mu.str(), "--min-normal-force", floor.str()});
+    plot.insert(plot.end(), {"--friction-coefficient", shortestText(scenarios.front().simulation.friction_coefficient),
+                              "--min-normal-force", shortestText(scenarios.front().simulation.min_normal_force_N)});
   }
   const RobotDescription robot = loadScenarioRobot(scenarios.front());
   {
@@ -163,19 +160,17 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
     if (const auto* hzd = dynamic_cast<const gaits::ZeroDynamicsGait*>(gait.get())) {
       const fs::path orbit = out / "figures" / "orbit.csv";
       std::ofstream csv(orbit);
-      csv.precision(17);
       csv << "time,theta,thetadot\n";
       const double period = hzd->period();
       for (int k = 0; k <= 400; ++k) {
         const gaits::GaitSample g = hzd->sample(1, period * k / 400.0);  // step 1: on the orbit
-        csv << period * k / 400.0 << ',' << hzd->constraints().phase(g.q_d) << ','
-            << hzd->constraints().phaseRate(g.qdot_d) << '\n';
+        csv << shortestText(period * k / 400.0) << ',' << shortestText(hzd->constraints().phase(g.q_d)) << ','
+            << shortestText(hzd->constraints().phaseRate(g.qdot_d)) << '\n';
       }
       if (!csv) throw std::runtime_error(orbit.string() + ": cannot write");
-      std::ostringstream phase;
-      phase.precision(17);
-      for (int j = 0; j < hzd->constraints().dof(); ++j) phase << (j ? "," : "") << hzd->constraints().phaseRow()[j];
-      plot.insert(plot.end(), {"--phase", phase.str(), "--orbit", orbit.string()});
+      std::string phase;
+      for (int j = 0; j < hzd->constraints().dof(); ++j) phase += (j ? "," : "") + shortestText(hzd->constraints().phaseRow()[j]);
+      plot.insert(plot.end(), {"--phase", phase, "--orbit", orbit.string()});
     }
   }
   for (std::size_t i = 0; i < scenarios.size(); ++i) {

@@ -1,5 +1,7 @@
 #include "experiments/engine/scenario.hpp"
 
+#include "biped/support/number_text.hpp"
+
 #include <toml++/toml.h>
 
 #include <cerrno>
@@ -45,12 +47,7 @@ double integer(const std::string& key, const std::string& value, double min, dou
 std::string tomlValueAsText(const toml::node& n, const std::string& where) {
   if (auto s = n.value<std::string>(); s && n.is_string()) return *s;
   if (n.is_integer()) return std::to_string(n.as_integer()->get());
-  if (n.is_floating_point()) {
-    std::ostringstream os;
-    os.precision(17);
-    os << n.as_floating_point()->get();
-    return os.str();
-  }
+  if (n.is_floating_point()) return shortestText(n.as_floating_point()->get());
   if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
   if (const toml::array* a = n.as_array()) {
     std::string out;

@@ -33,8 +33,8 @@ std::string num(double v) {
   return b;
 }
 
-// A number or a comma-separated list of numbers with at most ten significant digits (the
-// registries echo 17, "0.29999999999999999"); other text as it is.
+// A number or a comma-separated list of numbers with at most ten significant digits (computed
+// values such as a gait's fitted posture, shortest in the echo, can carry 17); other text as it is.
 std::string tidy(const std::string& s) {
   std::string out;
   std::stringstream in(s);
