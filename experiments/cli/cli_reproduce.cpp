@@ -224,7 +224,7 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
 
 void addReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
-  auto controllers = std::make_shared<std::string>("iabc,ctc,backstepping");
+  auto controllers = std::make_shared<std::string>("iabc,ctc,backstepping,ctc_matched");
   CLI::App* cmd = app.add_subcommand(
       "reproduce", "Reproduce Section 4: run each controller on the scenario, write DIR/report.md with figures and tables");
   cmd->add_option("--out", o->out, "output directory (report.md, figures/, <controller>/)")->required();

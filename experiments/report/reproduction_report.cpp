@@ -249,6 +249,7 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
       md << " (" << sci(wb.value) << " rad, q" << wb.joint << "); joint by joint, the ratio of their RMS errors ranges from "
          << num(lo.value) << " (q" << lo.joint << ") to " << num(hi.value) << " (q" << hi.joint << ").\n";
     }
+  gainsAgainstMethod(md, runs);
   for (const auto& r : runs) {
     if (!r.has_network) continue;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -409,8 +410,8 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   if (!c.walk_animations.empty()) {
     md << "Animated walks (self-contained HTML pages: play, pause, speed, time slider; the actual and the planned posture):";
     for (std::size_t i = 0; i < c.walk_animations.size(); ++i)
-      md << (i ? "," : "") << " [" << c.walk_animations[i].substr(c.walk_animations[i].rfind('/') + 1) << "]("
-         << c.walk_animations[i] << ")";
+      md << (i ? "," : "") << " [" << c.walk_animations[i].substr(c.walk_animations[i].rfind('/') + 1) << "](./"
+         << c.walk_animations[i] << ")";  // "./": a page to open, not one of the report's figures
     md << ".\n\n";
   }
   choices(md, runs, c);

@@ -228,7 +228,7 @@ TEST_CASE("reproduce: bad options fail clearly before any run") {
     CHECK(error.find(expected) != std::string::npos);
     CHECK_FALSE(fs::exists(out / "report.md"));
   };
-  fails({"--controllers", "iabc,nope"}, "unknown controller 'nope'; valid: ctc, iabc, backstepping");
+  fails({"--controllers", "iabc,nope"}, "unknown controller 'nope'; valid: ctc, iabc, backstepping, ctc_matched");
   fails({"--controllers", "iabc,iabc"}, "names 'iabc' twice");
   fails({"--set", "controller.nope=1"}, "no selected controller has parameter 'nope'");
   fails({"--set", "controller=ctc"}, "choose the controllers with --controllers");
