@@ -230,11 +230,15 @@ TEST_CASE("biped animate writes a GIF through matplotlib, and an MP4 only with f
   INFO(o.output);
   REQUIRE(o.status == 0);
   CHECK(readTextFile(dir / "walk.gif").value_or("").rfind("GIF89a", 0) == 0);
+  o = runBiped("animate " + run + " --out " + (dir / "walk.mp4") + " --fps 10 --dpi 40");
   if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) {
-    o = runBiped("animate " + run + " --out " + (dir / "walk.mp4"));
     CHECK(o.status != 0);
     CHECK(contains(o.output, "ffmpeg"));
     CHECK(contains(o.output, ".gif"));
+  } else {
+    INFO(o.output);
+    CHECK(o.status == 0);
+    CHECK(readTextFile(dir / "walk.mp4").value_or("(missing)").substr(4, 4) == "ftyp");  // an MP4 container
   }
   o = runBiped("animate " + run + " --out " + (dir / "walk.gif") + " --python /nonexistent/python3");
   CHECK(o.status != 0);
