@@ -2,9 +2,16 @@
 
 #include "controllers/controller_checks.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace biped {
+
+SrwnnInputScaling srwnnInputScalingFromString(const std::string& text) {
+  if (text == "none") return SrwnnInputScaling::None;
+  if (text == "joint_range") return SrwnnInputScaling::JointRange;
+  throw std::invalid_argument("SRWNN input scaling '" + text + "' is not valid; valid: none, joint_range");
+}
 
 AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBacksteppingSettings& settings)
     : settings_(settings),
@@ -15,6 +22,14 @@ AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBac
   if (settings_.K2.size() != actuated_ || (settings_.observer && settings_.lambda.size() != actuated_))
     throw std::invalid_argument("controller 'iabc': K1, K2 and lambda must have one entry per actuated joint (" +
                                 std::to_string(actuated_) + ")");
+  if (settings_.output_scale.size() == 0) output_scale_ = ActuatedVector::Ones(actuated_);
+  else if (settings_.output_scale.size() == 1) output_scale_ = ActuatedVector::Constant(actuated_, settings_.output_scale[0]);
+  else if (settings_.output_scale.size() == actuated_) output_scale_ = settings_.output_scale;
+  else
+    throw std::invalid_argument("controller 'iabc': output_scale must have 1 or " + std::to_string(actuated_) +
+                                " entries (one per actuated joint), not " + std::to_string(settings_.output_scale.size()));
+  input_center_ = ActuatedVector::Zero(actuated_);
+  input_half_range_ = ActuatedVector::Ones(actuated_);
   for (int i = 0; i < actuated_; ++i) {
     adaptation_[i] = settings_.adaptation;
     adaptation_[i].lambda = settings_.observer ? settings_.lambda[i] : 0.0;
@@ -41,6 +56,17 @@ void AdaptiveBacksteppingController::initializeNetworks() {
 void AdaptiveBacksteppingController::reset(const NominalModel& model, bool first_run) {
   checkGainCount(model, actuated_, settings_.observer ? "controller 'iabc'" : "controller 'backstepping'");
   model_ = model;
+  // Input scaling from the limits of chain joint l (the same role, stance ball ..., in either stance).
+  for (int i = 0; i < actuated_; ++i) {
+    input_center_[i] = 0.0;
+    input_half_range_[i] = 1.0;
+    if (settings_.input_scaling != SrwnnInputScaling::JointRange) continue;
+    const JointData& joint = model.robot().joints[static_cast<std::size_t>(i + 1)];
+    if (std::isfinite(joint.lower_rad) && std::isfinite(joint.upper_rad) && joint.upper_rad > joint.lower_rad) {
+      input_center_[i] = 0.5 * (joint.lower_rad + joint.upper_rad);
+      input_half_range_[i] = 0.5 * (joint.upper_rad - joint.lower_rad);
+    }
+  }
   if (first_run || settings_.reinitialize_on_exchange) initializeNetworks();
   toe_command_ = 0.0;
   toe_moment_required_ = 0.0;
@@ -61,8 +87,14 @@ VectorN AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
       const int l = i + 1;
       Srwnn& net = networks_[i];
       net.setWeights(advanceWeights(net.weights(), pending_rate_[i], in.dt, adaptation_[i]));
-      gamma_hat_[i] = net.step(Srwnn::Input(in.q[l], in.qdot[l]));
-      pending_rate_[i] = adaptationRate(net.weights(), net.gradient(), Z2[i], adaptation_[i]);
+      const Srwnn::Input x = settings_.input_scaling == SrwnnInputScaling::None
+                                 ? Srwnn::Input(in.q[l], in.qdot[l])
+                                 : Srwnn::Input((in.q[l] - input_center_[i]) / input_half_range_[i],
+                                                in.qdot[l] / input_half_range_[i]);
+      // s_l = 1 (the default) multiplies exactly: the paper's numbers bit for bit.
+      gamma_hat_[i] = output_scale_[i] * net.step(x);
+      const Srwnn::Weights gradient = output_scale_[i] * net.gradient();  // dGamma_hat_l / dW
+      pending_rate_[i] = adaptationRate(net.weights(), gradient, Z2[i], adaptation_[i]);
     }
   }
 

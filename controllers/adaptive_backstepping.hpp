@@ -16,6 +16,13 @@
 //
 // One computeTorque call is one sample: the weights advance over the interval dt that just
 // ended, each network's recurrence runs once, and the new rate is kept for the next sample.
+//
+// Options of a research implementation (not the paper's; the defaults are the paper's law):
+//   input scaling  joint_range: network l sees x = ((q_l - c_l) / h_l, q_l' / h_l) with c_l, h_l the
+//                  centre and half-width of joint l's limits in the robot file (q_l' in half-ranges
+//                  per second); a joint without two finite limits keeps its raw inputs.
+//   output scale   Gamma_hat_l = s_l y_l, so the adaptation uses the gradient s_l Theta_l of Gamma_hat_l.
+//   normalization  srwnn_adaptation.hpp (lambda Theta Z2 / (1 + |Theta|^2)).
 #pragma once
 
 #include "controllers/controller.hpp"
@@ -29,6 +36,10 @@
 
 namespace biped {
 
+enum class SrwnnInputScaling { None, JointRange };
+// "none" | "joint_range"; throws std::invalid_argument naming the valid ones.
+SrwnnInputScaling srwnnInputScalingFromString(const std::string& text);
+
 struct AdaptiveBacksteppingSettings {
   ActuatedVector K1;  // 1/s, one per actuated joint
   ActuatedVector K2;  // 1/s
@@ -41,6 +52,8 @@ struct AdaptiveBacksteppingSettings {
   SrwnnInitialization initialization;
   std::uint64_t seed = 1;
   bool reinitialize_on_exchange = false;  // at a stance exchange: back to the seeded weights
+  SrwnnInputScaling input_scaling = SrwnnInputScaling::None;  // None: x = (q_l, q_l'), the paper's
+  ActuatedVector output_scale;  // s_l, Gamma_hat_l = s_l y_l; empty: 1 for every joint (the paper)
 };
 
 class AdaptiveBacksteppingController : public Controller {
@@ -69,6 +82,8 @@ class AdaptiveBacksteppingController : public Controller {
   std::vector<Srwnn> networks_;                // one per actuated joint
   std::vector<AdaptationSettings> adaptation_;  // per joint (lambda_l)
   std::vector<Srwnn::Weights> pending_rate_;    // W' at the last sample
+  ActuatedVector output_scale_;                 // s_l (1: the paper)
+  ActuatedVector input_center_, input_half_range_;  // c_l, h_l of input_scaling = joint_range (0, 1: raw)
   ActuatedVector gamma_hat_;
   double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
   double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)

@@ -62,8 +62,8 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
   return {
       realListParameter("lambda", listText(g.lambda), "",
                         "adaptation gains lambda_l of eq. (23), one per SRWNN (0 freezes that network), " +
-                            jointListText(robot),
-                        robot.dof() - 1, 0.0),
+                            jointListText(robot) + "; one value: the same for every network",
+                        -1, 0.0),
       realParameter("sigma", g.sigma, "",
                     "leakage gain: sigma of eq. (23) (sigma-modification), or of |Z2| sigma (e-modification); unused "
                     "with projection",
@@ -91,6 +91,17 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
       textParameter("on_exchange", "keep", {"keep", "reinitialize"},
                     "at a stance exchange: keep what the networks learned (network l stays with chain joint l), or "
                     "go back to the seeded initial weights"),
+      textParameter("adaptation_normalization", "none", {"none", "normalized"},
+                    "not the paper's: none: eq. (23) as printed; normalized: the gradient term divided by "
+                    "1 + |Theta|^2, W' = lambda Theta Z2 / (1 + |Theta|^2) - leakage"),
+      textParameter("input_scaling", "none", {"none", "joint_range"},
+                    "not the paper's: none: network inputs (q_l, q_l') raw; joint_range: ((q_l - c_l) / h_l, "
+                    "q_l' / h_l) with c_l, h_l the centre and half-width of joint l's limits in the robot file "
+                    "(a joint without two finite limits keeps its raw inputs)"),
+      realListParameter("output_scale", "1", "rad/s^2",
+                        "not the paper's: Gamma_hat_l = s_l y_l (the adaptation uses the gradient s_l Theta_l); one "
+                        "factor for every network or one per actuated joint, each > 0; 1: the paper",
+                        -1, 0.0),
   };
 }
 
@@ -101,7 +112,17 @@ AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool ob
   s.toe = stanceToeGains(p);
   s.observer = observer;
   if (!observer) return s;
-  s.lambda = actuatedList(p, "lambda");
+  const std::vector<double>& lambda = p.realList("lambda");
+  if (lambda.size() == 1) {
+    s.lambda = ActuatedVector::Constant(s.K1.size(), lambda[0]);
+  } else {
+    if (static_cast<Eigen::Index>(lambda.size()) != s.K1.size())
+      throw ParameterError("controller 'iabc': parameter 'lambda' = '" + p.asText().at("lambda") + "' has " +
+                           std::to_string(lambda.size()) + " entries; give one value or " +
+                           std::to_string(s.K1.size()) + " (a list of " + std::to_string(s.K1.size()) +
+                           ", one per actuated joint)");
+    s.lambda = actuatedList(p, "lambda");
+  }
   s.adaptation.sigma = p.real("sigma");
   s.adaptation.modification = robustModificationFromString(p.text("robust_modification"));
   const std::string owner = "controller 'iabc'";
@@ -118,6 +139,18 @@ AdaptiveBacksteppingSettings backsteppingSettings(const ParameterSet& p, bool ob
   s.initialization.d_max = positiveReal(p, "init_d_max", owner);
   s.initialization.theta = p.real("init_theta");
   s.reinitialize_on_exchange = p.text("on_exchange") == "reinitialize";
+  s.adaptation.normalization = adaptationNormalizationFromString(p.text("adaptation_normalization"));
+  s.input_scaling = srwnnInputScalingFromString(p.text("input_scaling"));
+  const std::vector<double>& scale = p.realList("output_scale");
+  if (scale.size() != 1 && static_cast<Eigen::Index>(scale.size()) != s.K1.size())
+    throw ParameterError(owner + ": parameter 'output_scale' = '" + p.asText().at("output_scale") + "' has " +
+                         std::to_string(scale.size()) + " entries; give one factor or " +
+                         std::to_string(s.K1.size()) + " (one per actuated joint)");
+  for (double v : scale)
+    if (!(v > 0.0))
+      throw ParameterError(owner + ": parameter 'output_scale' = '" + p.asText().at("output_scale") +
+                           "' must be > 0 (one factor, or one per actuated joint)");
+  s.output_scale = actuatedList(p, "output_scale");
   return s;
 }
 

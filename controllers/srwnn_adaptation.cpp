@@ -14,9 +14,16 @@ RobustModification robustModificationFromString(const std::string& text) {
                               "' is not valid; valid: sigma, e-modification, projection");
 }
 
+AdaptationNormalization adaptationNormalizationFromString(const std::string& text) {
+  if (text == "none") return AdaptationNormalization::None;
+  if (text == "normalized") return AdaptationNormalization::Normalized;
+  throw std::invalid_argument("adaptation normalization '" + text + "' is not valid; valid: none, normalized");
+}
+
 Srwnn::Weights adaptationRate(const Srwnn::Weights& W, const Srwnn::Weights& Theta, double z2,
                               const AdaptationSettings& settings) {
   Srwnn::Weights rate = settings.lambda * z2 * Theta;
+  if (settings.normalization == AdaptationNormalization::Normalized) rate /= 1.0 + Theta.squaredNorm();
   switch (settings.modification) {
     case RobustModification::Sigma: rate -= settings.sigma * settings.lambda * W; break;
     case RobustModification::EModification: rate -= settings.sigma * settings.lambda * std::abs(z2) * W; break;

@@ -7,6 +7,12 @@
 //   projection     (Remark 1): W' = lambda Theta Z2, with W kept in K_W = {||W|| <= k_w} by the
 //                               projection after each step
 //
+// Normalization (an option, not the paper's; default none): `normalized` divides the gradient
+// term by 1 + |Theta|^2, the normalized gradient law of adaptive control (Ioannou and Sun, ch. 4):
+//   W' = lambda Theta Z2 / (1 + Theta^T Theta) - (the leakage above, not normalized)
+// so the effective gain lambda / (1 + |Theta|^2) falls where the gradient is large and a large
+// lambda cannot make the Euler step of the gradient term arbitrarily stiff.
+//
 // The law is continuous-time; the controller is sampled, so it is integrated with forward Euler
 // over each sample interval: W(N) = W(N-1) + dt_N W'(N-1), where W'(N-1) is the rate at the
 // previous sample (its weights, gradient and Z2) and dt_N the time between the samples. With
@@ -32,10 +38,15 @@ enum class RobustModification { Sigma, EModification, Projection };
 // "sigma" | "e-modification" | "projection"; throws std::invalid_argument naming the valid ones.
 RobustModification robustModificationFromString(const std::string& text);
 
+enum class AdaptationNormalization { None, Normalized };
+// "none" | "normalized"; throws std::invalid_argument naming the valid ones.
+AdaptationNormalization adaptationNormalizationFromString(const std::string& text);
+
 struct AdaptationSettings {
   double lambda = 0.01;  // lambda_l, the adaptation gain of this network
   double sigma = 0.001;  // leakage gain (sigma and e-modification)
   RobustModification modification = RobustModification::Sigma;
+  AdaptationNormalization normalization = AdaptationNormalization::None;  // None: eq. (23) as printed
   double weight_bound = 100.0;  // k_w, radius of K_W (projection)
   double d_floor = 0.01;        // lower bound of every d_jk
 };

@@ -54,8 +54,26 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry
     metrics["worst_rms_error"] = worst;
     for (const char* key : {"rms_error", "max_abs_error", "peak_abs_torque", "rms_gamma", "rms_gamma_minus_gamma_hat",
                             "stance_toe_angle", "steps_completed", "fell", "fall_time", "end_time", "samples",
-                            "clamped_links", "contact"})
+                            "clamped_links", "contact", "gamma_ratio", "max_weight_norm"})
       metrics[key] = summary[key];
+    // The observer study's scalars: the gamma-ratio range over the joints and the largest weight norm.
+    double ratio_min = 0.0, ratio_max = 0.0, weights = 0.0;
+    bool any_ratio = false;
+    for (const auto& v : summary["gamma_ratio"])
+      if (v.is_number() && std::isfinite(v.get<double>())) {
+        const double x = v.get<double>();
+        ratio_min = any_ratio ? std::min(ratio_min, x) : x;
+        ratio_max = any_ratio ? std::max(ratio_max, x) : x;
+        any_ratio = true;
+      }
+    metrics["min_gamma_ratio"] = any_ratio ? json(ratio_min) : json(nullptr);
+    metrics["max_gamma_ratio"] = any_ratio ? json(ratio_max) : json(nullptr);
+    bool weights_finite = summary["max_weight_norm"].is_array();
+    for (const auto& v : summary["max_weight_norm"]) {
+      if (v.is_number() && std::isfinite(v.get<double>())) weights = std::max(weights, v.get<double>());
+      else weights_finite = false;  // a diverged network: NaN or infinite
+    }
+    metrics["peak_weight_norm"] = weights_finite ? json(weights) : json(nullptr);
     metrics["touchdowns"] = summary["touchdowns"].size();
     row["metrics"] = metrics;
   } catch (const std::exception& e) {

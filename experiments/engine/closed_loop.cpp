@@ -48,10 +48,16 @@ std::string at(double t) {
 struct MetricsAccumulator {
   explicit MetricsAccumulator(int dof)
       : sum_sq_error(VectorN::Zero(dof)), max_error(VectorN::Zero(dof)), peak_torque(VectorN::Zero(dof)),
-        sum_sq_gamma(VectorN::Zero(dof)), sum_sq_gamma_error(VectorN::Zero(dof)) {}
+        sum_sq_gamma(VectorN::Zero(dof)), sum_sq_gamma_error(VectorN::Zero(dof)), max_weight_norm(VectorN::Zero(dof)) {}
   VectorN sum_sq_error, max_error, peak_torque;
   VectorN sum_sq_gamma, sum_sq_gamma_error;
+  VectorN max_weight_norm;
   long n = 0;
+
+  // ||W_hat_j|| of the sample (NaN propagates: a diverged network shows as NaN, not as a bound).
+  void addWeightNorm(int j, double norm) {
+    if (!(norm <= max_weight_norm[j])) max_weight_norm[j] = norm;
+  }
 
   void add(const VectorN& error, const VectorN& tau, const VectorN& gamma, const VectorN& gamma_hat) {
     sum_sq_error += error.cwiseAbs2();
@@ -66,6 +72,7 @@ struct MetricsAccumulator {
     JointMetrics m;
     if (n == 0) {
       m.rms_error = m.max_error = m.peak_torque = m.rms_gamma = m.rms_gamma_error = VectorN::Zero(sum_sq_error.size());
+      m.max_weight_norm = max_weight_norm;
       return m;
     }
     m.rms_error = (sum_sq_error / n).cwiseSqrt();
@@ -73,6 +80,7 @@ struct MetricsAccumulator {
     m.peak_torque = peak_torque;
     m.rms_gamma = (sum_sq_gamma / n).cwiseSqrt();
     m.rms_gamma_error = (sum_sq_gamma_error / n).cwiseSqrt();
+    m.max_weight_norm = max_weight_norm;
     return m;
   }
 };
@@ -212,11 +220,14 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   std::vector<double> diagnostics(result.diagnostic_names.size(), 0.0);
   // Where the observer's estimates are among the diagnostics, for RMS(Gamma - Gamma_hat).
   const int n = robot.dof();
-  std::array<int, kMaxDof> gamma_hat_index;
+  std::array<int, kMaxDof> gamma_hat_index, weight_norm_index;
   gamma_hat_index.fill(-1);
+  weight_norm_index.fill(-1);
   for (std::size_t i = 0; i < result.diagnostic_names.size(); ++i)
-    for (int j = 1; j < n; ++j)
+    for (int j = 1; j < n; ++j) {
       if (result.diagnostic_names[i] == "Gamma_hat" + std::to_string(j)) gamma_hat_index[j] = static_cast<int>(i);
+      if (result.diagnostic_names[i] == "W_norm" + std::to_string(j)) weight_norm_index[j] = static_cast<int>(i);
+    }
 
   MetricsAccumulator metrics(n);
   ContactMonitor contact(settings);
@@ -353,6 +364,8 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       VectorN gamma = uncertainty.Gamma;
       gamma[0] = 0.0;  // joint 0 has no observer
       metrics.add(in.q - ref.q_d, tau, gamma, gamma_hat);
+      for (int j = 1; j < n; ++j)
+        if (weight_norm_index[j] >= 0) metrics.addWeightNorm(j, diagnostics[weight_norm_index[j]]);
       ++result.samples;
       // The metrics above use every sample; the records every record_every-th, the first of
       // each step (the post-impact state, for the Poincare iterates), the last when the run

@@ -107,6 +107,7 @@ struct JointMetrics {
   VectorN peak_torque;      // N m
   VectorN rms_gamma_error;  // RMS(Gamma - Gamma_hat) (IABC; else RMS Gamma)
   VectorN rms_gamma;
+  VectorN max_weight_norm;  // max over the samples of ||W_hat_l|| (diagnostics W_norm<l>; 0 without them)
 };
 
 struct SimulationResult {

@@ -73,6 +73,17 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
   j["peak_abs_torque"] = toJson(r.metrics.peak_torque);
   j["rms_gamma"] = actuated(r.metrics.rms_gamma);
   j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
+  // The observer study (docs/experiments.md): RMS(Gamma - Gamma_hat) / RMS(Gamma) per joint (null
+  // where Gamma is 0) and the largest ||W_hat_l|| of the run (null without SRWNNs).
+  j["gamma_ratio"] = nlohmann::ordered_json::array();
+  for (int i = 1; i < r.metrics.rms_gamma.size(); ++i)
+    j["gamma_ratio"].push_back(r.metrics.rms_gamma[i] > 0.0
+                                   ? nlohmann::ordered_json(r.metrics.rms_gamma_error[i] / r.metrics.rms_gamma[i])
+                                   : nlohmann::ordered_json(nullptr));
+  const bool has_weights =
+      std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "W_norm1") != r.diagnostic_names.end();
+  j["max_weight_norm"] = has_weights && r.metrics.max_weight_norm.size() > 0 ? actuated(r.metrics.max_weight_norm)
+                                                                              : nlohmann::ordered_json(nullptr);
   j["stance_toe_angle"] = {{"rms_actual_minus_planned", r.metrics.rms_error[0]},
                            {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
   // The toe moment the ground must supply for q0 to follow its plan (underactuation.hpp): with a

@@ -9,6 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+#include <vector>
 
 using namespace biped;
 
@@ -177,4 +181,193 @@ TEST_CASE("The seed parameter makes IABC runs reproducible") {
   };
   CHECK((run("3") - run("3")).norm() == 0.0);
   CHECK((run("3") - run("4")).norm() > 0.0);
+}
+
+// ---------------------------------------------------------------- the observer study's options
+// (docs/controllers.md, "Options beyond the paper"): adaptation_normalization, input_scaling,
+// output_scale. Each test fails if its option were ignored or computed otherwise.
+
+TEST_CASE("Normalized adaptation divides the gradient term by 1 + |Theta|^2, not the leakage") {
+  const Srwnn::Weights W = someWeights(), Theta = someGradient();
+  AdaptationSettings s;
+  s.lambda = 0.3;
+  s.sigma = 0.05;
+  const double z2 = -1.7;
+  // By hand: |Theta|^2 = 3.9223, so the gradient term is 0.3 (-1.7) Theta / 4.9223.
+  s.normalization = AdaptationNormalization::Normalized;
+  s.modification = RobustModification::Sigma;
+  const Srwnn::Weights sigma_rate = adaptationRate(W, Theta, z2, s);
+  CHECK(sigma_rate[0] == Approx(0.3 * -1.7 * 1.9 / 4.9223 - 0.05 * 0.3 * 0.3).epsilon(1e-14));  // -0.2013592
+  CHECK(sigma_rate[0] == Approx(-0.20135919184121245).epsilon(1e-14));
+  CHECK(sigma_rate[8] == Approx(-0.03422202019381184).epsilon(1e-14));
+  s.modification = RobustModification::EModification;
+  CHECK(adaptationRate(W, Theta, z2, s)[0] == Approx(-0.20450919184121244).epsilon(1e-14));
+  s.modification = RobustModification::Projection;
+  CHECK((adaptationRate(W, Theta, z2, s) - 0.3 * -1.7 * Theta / 4.9223).norm() < 1e-15);
+  // With Z2 = 0 only the leakage acts, as without normalization.
+  s.modification = RobustModification::Sigma;
+  const Srwnn::Weights leak = adaptationRate(W, Theta, 0.0, s);
+  CHECK((leak + 0.05 * 0.3 * W).norm() < 1e-16);
+  // none is eq. (23) as printed, bit for bit.
+  s.normalization = AdaptationNormalization::None;
+  CHECK((adaptationRate(W, Theta, z2, s) - (0.3 * Theta * z2 - 0.05 * 0.3 * W)).norm() < 1e-15);
+  CHECK(adaptationNormalizationFromString("none") == AdaptationNormalization::None);
+  CHECK(adaptationNormalizationFromString("normalized") == AdaptationNormalization::Normalized);
+  CHECK_THROWS_WITH(adaptationNormalizationFromString("unit"), Catch::Contains("valid: none, normalized"));
+}
+
+namespace {
+
+// Two samples of iabc replicated by hand from the seeded weights: network inputs, output scale and
+// adaptation rule as documented. `scaled` gives each joint's (centre, half-width) or (0, 1).
+void checkTwoSamplesByHand(const RobotDescription& robot, const std::map<std::string, std::string>& overrides,
+                           const std::vector<std::pair<double, double>>& scaling, const std::vector<double>& scale,
+                           AdaptationNormalization normalization) {
+  const int actuated = robot.dof() - 1;
+  const ControllerRegistry registry = test::builtinRegistry(robot);
+  auto controller = registry.create("iabc", overrides);
+  auto* iabc = dynamic_cast<AdaptiveBacksteppingController*>(controller.get());
+  REQUIRE(iabc != nullptr);
+  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, robot);
+  controller->reset(NominalModel(dynamics), true);
+
+  const ParameterSet p = registry.resolve("iabc", overrides);
+  AdaptationSettings s;
+  s.sigma = p.real("sigma");
+  s.normalization = normalization;
+  const std::vector<double>& lambda = p.realList("lambda");
+  const std::vector<double>& K1 = p.realList("K1");
+  SeededUniform uniform(1);
+  std::vector<Srwnn> nets(actuated);
+  SrwnnInitialization init;
+  init.weight_min = p.realList("init_weight_range")[0];
+  init.weight_max = p.realList("init_weight_range")[1];
+  init.d_max = p.real("init_d_max");
+  init.theta = p.real("init_theta");
+  s.d_floor = p.real("d_floor");
+  for (int i = 0; i < actuated; ++i) nets[i].setWeights(drawInitialWeights(init, s.d_floor, uniform));
+  std::vector<Srwnn::Weights> rate(actuated, Srwnn::Weights::Zero());
+
+  std::mt19937 rng(21);
+  const double dt = 2.5e-4;
+  std::vector<double> values;
+  for (int n = 0; n < 2; ++n) {
+    const ControlInput in = test::randomInput(rng, n * dt, n == 0 ? 0.0 : dt, robot);
+    controller->computeTorque(in);
+    controller->diagnostics(values);
+    for (int i = 0; i < actuated; ++i) {
+      const int l = i + 1;
+      s.lambda = lambda[i];
+      nets[i].setWeights(advanceWeights(nets[i].weights(), rate[i], in.dt, s));
+      const auto [c, h] = scaling[i];
+      const double y = nets[i].step(Srwnn::Input((in.q[l] - c) / h, in.qdot[l] / h));
+      const double z2 = (in.qdot[l] - in.reference.qdot[l]) + K1[i] * (in.q[l] - in.reference.q[l]);
+      rate[i] = adaptationRate(nets[i].weights(), scale[i] * nets[i].gradient(), z2, s);
+      INFO(robot.name << ", sample " << n << ", joint " << l);
+      CHECK(values[i] == Approx(scale[i] * y).epsilon(1e-13));
+      CHECK((iabc->network(l).weights() - nets[i].weights()).norm() <= 1e-13 * nets[i].weights().norm());
+    }
+  }
+  // A third sample: the weights advanced with the rate of sample 1 (where the options act).
+  const ControlInput in = test::randomInput(rng, 2 * dt, dt, robot);
+  controller->computeTorque(in);
+  for (int i = 0; i < actuated; ++i) {
+    s.lambda = lambda[i];
+    const Srwnn::Weights expected = advanceWeights(nets[i].weights(), rate[i], dt, s);
+    INFO(robot.name << ", sample 2, joint " << i + 1);
+    CHECK((iabc->network(i + 1).weights() - expected).norm() <= 1e-13 * expected.norm());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("IABC options: input_scaling, output_scale and adaptation_normalization as documented, by hand") {
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int actuated = robot->dof() - 1;
+    const std::vector<std::pair<double, double>> raw(actuated, {0.0, 1.0});
+    std::vector<std::pair<double, double>> ranged;
+    for (int l = 1; l <= actuated; ++l) {
+      const JointData& j = robot->joints[l];
+      REQUIRE(std::isfinite(j.lower_rad));  // every shipped actuated joint has both limits
+      ranged.push_back({0.5 * (j.lower_rad + j.upper_rad), 0.5 * (j.upper_rad - j.lower_rad)});
+    }
+    if (robot->name == "nine_link") {  // stance_ball's limits [1.2, 3.1] (biped/robots/nine_link.toml)
+      CHECK(ranged[0].first == Approx(2.15));
+      CHECK(ranged[0].second == Approx(0.95));
+    }
+    const std::vector<double> one(actuated, 1.0), two_and_half(actuated, 2.5);
+    std::vector<double> per_joint;
+    std::string per_joint_text;
+    for (int l = 1; l <= actuated; ++l) {
+      per_joint.push_back(0.5 * l);
+      per_joint_text += (l > 1 ? "," : "") + std::to_string(0.5 * l);
+    }
+    const auto None = AdaptationNormalization::None, Normalized = AdaptationNormalization::Normalized;
+    // lambda large enough that the adaptation moves the weights visibly in one sample.
+    const std::string lambda = "lambda";
+    std::string big;
+    for (int l = 1; l <= actuated; ++l) big += (l > 1 ? "," : "") + std::string("1000");
+    // defaults: the paper's law
+    checkTwoSamplesByHand(*robot, {{lambda, big}}, raw, one, None);
+    // normalized
+    checkTwoSamplesByHand(*robot, {{lambda, big}, {"adaptation_normalization", "normalized"}}, raw, one, Normalized);
+    // joint_range
+    checkTwoSamplesByHand(*robot, {{lambda, big}, {"input_scaling", "joint_range"}}, ranged, one, None);
+    // one output scale
+    checkTwoSamplesByHand(*robot, {{lambda, big}, {"output_scale", "2.5"}}, raw, two_and_half, None);
+    // all three, per-joint output scale
+    checkTwoSamplesByHand(*robot,
+                            {{lambda, big},
+                             {"adaptation_normalization", "normalized"},
+                             {"input_scaling", "joint_range"},
+                             {"output_scale", per_joint_text}},
+                            ranged, per_joint, Normalized);
+  }
+}
+
+TEST_CASE("Each IABC option changes the torques; the defaults are the options off") {
+  const ControllerRegistry registry = test::builtinRegistry(test::nineLinkRobot());
+  const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
+  const auto run = [&](std::map<std::string, std::string> overrides) {
+    overrides["lambda"] = "100,100,100,100,100,100,100,100";
+    auto controller = registry.create("iabc", overrides);
+    controller->reset(NominalModel(dynamics), true);
+    std::mt19937 rng(3);
+    VectorN tau = VectorN::Zero(9);
+    for (int n = 0; n < 20; ++n) tau += controller->computeTorque(test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0));
+    return tau;
+  };
+  const VectorN base = run({});
+  CHECK((run({{"adaptation_normalization", "none"}, {"input_scaling", "none"}, {"output_scale", "1"}}) - base).norm() ==
+        0.0);
+  CHECK((run({{"output_scale", "1,1,1,1,1,1,1,1"}}) - base).norm() == 0.0);
+  // One lambda for every network is the list of eight equal gains.
+  auto one = registry.create("iabc", {{"lambda", "100"}});
+  auto eight = registry.create("iabc", {{"lambda", "100,100,100,100,100,100,100,100"}});
+  one->reset(NominalModel(dynamics), true);
+  eight->reset(NominalModel(dynamics), true);
+  std::mt19937 rng(3);
+  for (int n = 0; n < 20; ++n) {
+    const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0);
+    REQUIRE((one->computeTorque(in) - eight->computeTorque(in)).norm() == 0.0);
+  }
+  CHECK((run({{"adaptation_normalization", "normalized"}}) - base).norm() > 1e-6);
+  CHECK((run({{"input_scaling", "joint_range"}}) - base).norm() > 1e-6);
+  CHECK((run({{"output_scale", "3"}}) - base).norm() > 1e-6);
+}
+
+TEST_CASE("input_scaling = joint_range leaves a joint without two finite limits unscaled") {
+  RobotDescription robot = test::nineLinkRobot();
+  robot.joints[3].lower_rad = -std::numeric_limits<double>::infinity();  // stance_knee: upper only
+  robot.joints[5].upper_rad = std::numeric_limits<double>::infinity();   // swing_hip: lower only
+  const int actuated = robot.dof() - 1;
+  std::vector<std::pair<double, double>> scaling;
+  for (int l = 1; l <= actuated; ++l) {
+    const JointData& j = robot.joints[l];
+    if (l == 3 || l == 5) scaling.push_back({0.0, 1.0});
+    else scaling.push_back({0.5 * (j.lower_rad + j.upper_rad), 0.5 * (j.upper_rad - j.lower_rad)});
+  }
+  checkTwoSamplesByHand(robot,
+                        {{"lambda", "1000,1000,1000,1000,1000,1000,1000,1000"}, {"input_scaling", "joint_range"}},
+                        scaling, std::vector<double>(actuated, 1.0), AdaptationNormalization::None);
 }

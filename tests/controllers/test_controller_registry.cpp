@@ -112,7 +112,7 @@ TEST_CASE("RABBIT's controllers have 4-entry gain lists with rabbit.toml's defau
            {"ctc", "Kp"}, {"ctc", "Kd"}, {"iabc", "K1"}, {"iabc", "K2"}, {"iabc", "lambda"}, {"backstepping", "K1"},
            {"backstepping", "K2"}}) {
     INFO(controller << "." << key);
-    CHECK(specOf(registry, controller, key).list_size == 4);
+    CHECK(specOf(registry, controller, key).list_size == (key == "lambda" ? -1 : 4));  // lambda: also one value
     CHECK(registry.resolve(controller, {}).realList(key).size() == 4u);
     CHECK_THAT(specOf(registry, controller, key).doc,
                Catch::Contains("joints q1..q4 (stance_knee, stance_hip, swing_hip, swing_knee)"));
@@ -313,4 +313,42 @@ TEST_CASE("Diagnostics are named per law") {
   REQUIRE(iabc.size() == 18);
   CHECK(iabc[7] == "Gamma_hat8");
   CHECK(iabc[15] == "W_norm8");
+}
+
+TEST_CASE("The observer study's options: named iabc parameters, the paper's behaviour by default, bad values refused") {
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    INFO(robot->name);
+    const ControllerRegistry registry = test::builtinRegistry(*robot);
+    CHECK(defaultOf(registry, "iabc", "adaptation_normalization") == "none");
+    CHECK(defaultOf(registry, "iabc", "input_scaling") == "none");
+    CHECK(defaultOf(registry, "iabc", "output_scale") == "1");
+    CHECK(specOf(registry, "iabc", "adaptation_normalization").choices == std::vector<std::string>{"none", "normalized"});
+    CHECK(specOf(registry, "iabc", "input_scaling").choices == std::vector<std::string>{"none", "joint_range"});
+    for (const ParameterSpec& spec : registry.find("backstepping").parameters) {
+      CHECK(spec.name != "adaptation_normalization");
+      CHECK(spec.name != "input_scaling");
+      CHECK(spec.name != "output_scale");
+    }
+    const int actuated = robot->dof() - 1;
+    std::string per_joint;
+    for (int l = 1; l <= actuated; ++l) per_joint += (l > 1 ? "," : "") + std::to_string(l);
+    CHECK_NOTHROW(registry.create("iabc", {{"output_scale", per_joint}}));
+    CHECK_NOTHROW(registry.create("iabc", {{"output_scale", "0.5"}}));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"output_scale", "1,2"}}),
+                      Catch::Contains("'output_scale'") && Catch::Contains("has 2 entries") &&
+                          Catch::Contains("one factor or " + std::to_string(actuated)));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"output_scale", "0"}}),
+                      Catch::Contains("'output_scale'") && Catch::Contains("must be > 0"));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"output_scale", "-1"}}),
+                      Catch::Contains("'output_scale'") && Catch::Contains("out of range"));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"adaptation_normalization", "unit"}}),
+                      Catch::Contains("'adaptation_normalization'") && Catch::Contains("valid: none, normalized"));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"input_scaling", "range"}}),
+                      Catch::Contains("'input_scaling'") && Catch::Contains("valid: none, joint_range"));
+    // lambda: one value for every network (the study's sweep axes), or one per actuated joint.
+    CHECK_NOTHROW(registry.create("iabc", {{"lambda", "1000"}}));
+    CHECK_THROWS_WITH(registry.create("iabc", {{"lambda", "1,2"}}),
+                      Catch::Contains("'lambda'") && Catch::Contains("has 2 entries") &&
+                          Catch::Contains("list of " + std::to_string(actuated)));
+  }
 }

@@ -266,3 +266,106 @@ TEST_CASE("sweep merge: reports identical and conflicting duplicates and missing
   runSweep(other, c, SweepOptions{dir / "other", 1, Shard{1, 9}, false});
   CHECK_THROWS_WITH(mergeSweepResults({dir / "s1", dir / "other"}, dir / "x.jsonl"), Catch::Contains("another sweep"));
 }
+
+// ---------------------------------------------------------------- the observer study
+// (docs/experiments.md, "Observer study"): the shipped files expand as documented, and one short
+// study point shows the options reach the controller.
+
+namespace {
+
+std::string shippedSweep(const std::string& name) { return std::string(BIPED_SOURCE_DIR) + "/experiments/sweeps/" + name; }
+
+std::set<std::string> valuesOf(const Sweep& s, const std::string& parameter) {
+  std::set<std::string> out;
+  for (const auto& r : s.runs) out.insert(r.parameters[parameter].dump());
+  return out;
+}
+
+const ControllerRegistry& rabbitControllers() {
+  static const ControllerRegistry registry = [] {
+    ControllerRegistry r("controller");
+    registerBuiltinControllers(r, loadRobotDescription(rabbitRobotPath()));
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace
+
+TEST_CASE("sweep: the observer study's files expand to the documented runs") {
+  const Sweep lambda = loadSweep(shippedSweep("observer_lambda.toml"), test::builtinControllers());
+  CHECK(lambda.runs.size() == 11 * 2 * 3 * 2);
+  CHECK(valuesOf(lambda, "controller.lambda").size() == 11);
+  CHECK(valuesOf(lambda, "controller.derivative") == std::set<std::string>{"\"recursive\"", "\"truncated\""});
+  CHECK(valuesOf(lambda, "controller.robust_modification").size() == 3);
+  CHECK(valuesOf(lambda, "controller.adaptation_normalization").size() == 2);
+  for (const auto& r : lambda.runs) {
+    REQUIRE(r.scenario.controller == "iabc");
+    REQUIRE(r.scenario.simulation.mode == SimulationSettings::Mode::SingleSupport);
+  }
+  // The first run is the paper's IABC (lambda = 0.01, truncated, sigma, no normalization).
+  const auto& first = lambda.runs.front().configuration["controller"]["parameters"];
+  CHECK(first["lambda"] == "0.01");
+  CHECK(first["derivative"] == "truncated");
+  CHECK(first["robust_modification"] == "sigma");
+  CHECK(first["adaptation_normalization"] == "none");
+  CHECK(first["input_scaling"] == "none");
+  CHECK(first["output_scale"] == "1");
+  CHECK(lambda.runs.back().configuration["controller"]["parameters"]["lambda"] == "1e+08");
+
+  const Sweep options = loadSweep(shippedSweep("observer_options.toml"), test::builtinControllers());
+  CHECK(options.runs.size() == 5 * 2 * 3 * 2);
+  CHECK(valuesOf(options, "controller.input_scaling") == std::set<std::string>{"\"joint_range\"", "\"none\""});
+  CHECK(valuesOf(options, "controller.output_scale").size() == 3);
+  CHECK(options.runs[2].configuration["controller"]["parameters"]["output_scale"] == "10");
+
+  const Sweep rabbit = loadSweep(shippedSweep("observer_rabbit_walk.toml"), rabbitControllers());
+  CHECK(rabbit.runs.size() == 9 * 3 * 2);
+  for (const auto& r : rabbit.runs) {
+    REQUIRE(r.scenario.controller == "iabc");
+    REQUIRE(r.scenario.levels.alpha == 1.0);
+    REQUIRE(r.scenario.levels.beta == 1.0);
+    REQUIRE(r.scenario.simulation.mode == SimulationSettings::Mode::Walk);
+    REQUIRE(r.configuration["gait"]["parameters"]["steps"] == "50");
+  }
+  const Sweep nine_link = loadSweep(shippedSweep("observer_nine_link_walk.toml"), test::builtinControllers());
+  CHECK(nine_link.runs.size() == 7 * 3 * 2);
+  for (const auto& r : nine_link.runs) {
+    REQUIRE(r.scenario.controller == "iabc");
+    REQUIRE(r.scenario.levels.alpha == 0.02);
+    REQUIRE(r.configuration["gait"]["parameters"]["steps"] == "50");
+  }
+}
+
+TEST_CASE("sweep: an observer study point: lambda = 1000 removes uncertainty that lambda = 0.01 does not") {
+  const ScratchDir dir("sweep_observer");
+  // A short single-support run (0.2 s, 800 samples) of the paper's scenario, as observer_lambda.toml.
+  const Sweep s = load(dir,
+                       "[base]\nscenario = \"" + std::string(BIPED_SOURCE_DIR) +
+                           "/experiments/scenarios/paper.toml\"\n"
+                           "set = { mode = \"single-support\", plant = \"closed-form\", contact_limits = \"stop\", "
+                           "duration = 0.2, controller = \"iabc\" }\n"
+                           "[[axis]]\nkey = \"controller.lambda\"\nvalues = [0.01, 1000.0]\n"
+                           "[[axis]]\nkey = \"controller.adaptation_normalization\"\nvalues = [\"none\", \"normalized\"]\n");
+  REQUIRE(s.runs.size() == 4);
+  std::vector<nlohmann::ordered_json> m;
+  for (const auto& run : s.runs) {
+    const nlohmann::ordered_json row = runSweepRun(run, test::builtinControllers());
+    INFO(row.dump());
+    REQUIRE(row["status"] == "ok");
+    m.push_back(row["metrics"]);
+  }
+  // The study's metrics are there: a gamma ratio per joint, their range, the weight norms.
+  REQUIRE(m[0]["gamma_ratio"].size() == 8);
+  REQUIRE(m[0]["max_weight_norm"].size() == 8);
+  for (const auto& x : m) {
+    CHECK(x["min_gamma_ratio"].get<double>() <= x["max_gamma_ratio"].get<double>());
+    CHECK(x["peak_weight_norm"].get<double>() > 0.0);
+  }
+  const double paper = m[0]["max_gamma_ratio"].get<double>(), fast = m[2]["max_gamma_ratio"].get<double>();
+  CHECK(paper > 0.95);        // the paper's gain removes almost nothing
+  CHECK(fast < 0.9 * paper);  // lambda reaches the law
+  CHECK(m[2]["peak_weight_norm"].get<double>() > m[0]["peak_weight_norm"].get<double>());
+  // normalization reaches the law too: it changes the result at lambda = 1000.
+  CHECK(m[3]["max_gamma_ratio"].get<double>() != fast);
+}
