@@ -278,6 +278,7 @@ def poincare_figure(runs, styles, c, orbit):
         ax_v.plot(k, thetadot[firsts], **kw, label=name)
         distance = np.abs(thetadot[firsts] - fixed)
         ax_d.semilogy(k, np.maximum(distance, 1e-12), **kw, label=name)
+    ax_v.ticklabel_format(axis="y", useOffset=False)  # the rates themselves, not an offset
     ax_v.set_xlabel("step $k$")
     ax_v.set_ylabel(r"$\dot{\theta}^+$ just after the impact (rad/s)")
     ax_d.set_xlabel("step $k$")
