@@ -100,15 +100,15 @@ void checkAnimationOutput(const std::string& path, const std::string& python) {
     throw std::runtime_error("animation file " + path + ": python interpreter '" + python +
                              "' not found; install the Debian package python3 (scripts/install-deps.sh), name one with "
                              "--python, or write .html");
+  if (kind == "mp4" && run("command -v ffmpeg > /dev/null 2>&1") != 0)
+    throw std::runtime_error("animation file " + path +
+                             ": writing .mp4 needs ffmpeg, which is not on the PATH; install the Debian package ffmpeg, or "
+                             "write .gif or .html");
   const std::string modules = kind == "gif" ? "matplotlib, numpy, PIL" : "matplotlib, numpy";
   if (run(shellCommand({python, "-c", "import " + modules}) + " > /dev/null 2>&1") != 0)
     throw std::runtime_error("animation file " + path + ": '" + python + "' cannot import " + modules +
                              "; install the Debian packages python3-matplotlib, python3-numpy" +
                              (kind == "gif" ? ", python3-pil" : "") + " (scripts/install-deps.sh), or write .html");
-  if (kind == "mp4" && run("command -v ffmpeg > /dev/null 2>&1") != 0)
-    throw std::runtime_error("animation file " + path +
-                             ": writing .mp4 needs ffmpeg, which is not on the PATH; install the Debian package ffmpeg, or "
-                             "write .gif or .html");
 }
 
 void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
@@ -121,7 +121,6 @@ void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDes
     writeWalkHtml(animation, path);
     return;
   }
-  checkAnimationOutput(path, python);
   // The script reads the decimated positions from a scratch file; one frame per row, played at
   // the rate of simulated time.
   static std::atomic<int> counter{0};

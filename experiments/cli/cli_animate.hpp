@@ -38,7 +38,9 @@ double defaultAnimationFps(const std::string& kind);
 void checkAnimationOutput(const std::string& path, const std::string& python);
 
 // Writes the animation of `records` to `path` (html, gif or mp4 by its extension), at most
-// `max_fps` frames per second of simulated time (<= 0: defaultAnimationFps).
+// `max_fps` frames per second of simulated time (<= 0: defaultAnimationFps). For gif and mp4 call
+// checkAnimationOutput first (before a run): here a missing interpreter or module is only the
+// script's failure.
 void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
                         const std::string& path, double max_fps, const std::string& python = "/usr/bin/python3",
                         int dpi = 80);

@@ -207,7 +207,7 @@ TEST_CASE("walk positions CSV and page: documented columns, a row per frame, sel
   CHECK_FALSE(contains(rest, "https:"));
 }
 
-TEST_CASE("biped animate writes the page and the positions of a run directory; simulate --animate the same page") {
+TEST_CASE("biped animate writes the page and the positions of a run directory, simulate --animate the same page") {
   ScratchDir dir("animate_cli");
   const std::string run = simulatePaper(dir, " --animate " + (dir / "sim.html"));
   const Outcome o = runBiped("animate " + run + " --out " + (dir / "walk.html") + " --positions " + (dir / "positions.csv"));
