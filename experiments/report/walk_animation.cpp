@@ -109,7 +109,7 @@ h1 { font-size: 15px; font-weight: normal; margin: 0 0 8px 0; }
 <p class="legend">Solid: the actual posture (q); dashed, faint: the planned posture (q_d). Right leg dark blue, left leg
 orange, torso grey, the stance leg thick; grey line: the planned hip path, black: the actual one. Axes in metres (x forward,
 y up, the ground at y = 0). Keys: space plays and pauses, arrows step one frame. Open with <code>#t=0.35</code> to start
-paused at 0.35 s.</p>
+paused at 0.35 s, <code>#play=1</code> to start playing.</p>
 <script id="walk-data" type="application/json">@DATA@</script>
 <script>
 (function () {
@@ -276,9 +276,10 @@ paused at 0.35 s.</p>
     var t = parseFloat(params.get("t"));
     if (!isNaN(t)) { setPlaying(false); time = Math.min(Math.max(t, t0), tEnd); }
     var s = params.get("speed");
-    if (s !== null) speedBox.value = s;
+    if (s !== null && Array.prototype.some.call(speedBox.options, function (o) { return o.value === s; })) speedBox.value = s;
     if (params.get("follow") === "0") follow.checked = false;
     render();
+    if (params.get("play") === "1") setPlaying(true);
   }
   slider.min = t0; slider.max = tEnd;
   slider.addEventListener("input", function () { setPlaying(false); time = parseFloat(slider.value); render(); });

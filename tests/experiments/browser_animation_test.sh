@@ -1,8 +1,8 @@
 #!/bin/sh
 # The animated walk (biped animate RUN_DIR --out walk.html) in a real headless browser, Debian's
-# chromium: the page loads without a script error (its body's data-status is "ready"), and
-# screenshots at two times (#t=0.1, #t=0.6) differ. Exit 77 (ctest: skipped) only when chromium is
-# not installed; scripts/install-deps.sh installs it, so CI runs this.
+# chromium: the page loads and plays without a script error (its body's data-status is "ready",
+# the time shown advances), and screenshots at two times (#t=0.1, #t=0.6) differ. Exit 77 (ctest:
+# skipped) only when chromium is not installed; scripts/install-deps.sh installs it, so CI runs this.
 # usage: browser_animation_test.sh BIPED SCRATCH_DIR
 set -eu
 biped=$1
@@ -26,7 +26,8 @@ run_browser() {
     --virtual-time-budget=3000 "$@" 2>"$dir/chromium.log"
 }
 
-dom=$(run_browser --dump-dom "file://$dir/walk.html")
+# Playing (#play=1) for the virtual time budget: loads, draws and advances without a script error.
+dom=$(run_browser --dump-dom "file://$dir/walk.html#play=1")
 status=$(printf '%s' "$dom" | grep -o 'data-status="[^"]*"' | head -n 1)
 if [ "$status" != 'data-status="ready"' ]; then
   echo "FAIL: the page's status is ${status:-missing}, not data-status=\"ready\""
@@ -34,7 +35,10 @@ if [ "$status" != 'data-status="ready"' ]; then
   cat "$dir/chromium.log"
   exit 1
 fi
-printf '%s' "$dom" | grep -q 't = 0.000 s' || { echo "FAIL: the page does not show t = 0.000 s at the start"; exit 1; }
+shown=$(printf '%s' "$dom" | grep -o 't = [0-9.]* s' | head -n 1)
+case "$shown" in
+  "t = 0.000 s" | "") echo "FAIL: playing did not advance the time (${shown:-no time shown})"; exit 1 ;;
+esac
 # Each chromium start takes about 4 s here: one page load for the DOM, two for the screenshots.
 
 run_browser --screenshot="$dir/a.png" --window-size=800,600 "file://$dir/walk.html#t=0.1"
