@@ -47,17 +47,12 @@ done
 # The observer study (docs/experiments.md, "Observer study"): the SRWNN's adaptation gain lambda
 # from the paper's 0.01 to divergence, both gradient forms, the robust modifications, the
 # normalized law, input and output scaling, in single support and on the 50-step passive-toe walks
-# (288 runs on the closed-form plant and six figures: 2 min 13 s wall, 100 s CPU, measured on a shared
-# 2-core machine).
+# (288 runs on the closed-form plant, then the tables and one figure: 1 min 21 s wall, 87 s CPU,
+# measured on a shared 2-core machine at load 3-5).
 study="$out/observer-study"
 for sweep in lambda options rabbit_walk nine_link_walk; do
   rm -rf "$study/${sweep//_/-}"
   build/bin/biped sweep "experiments/sweeps/observer_$sweep.toml" --out "$study/${sweep//_/-}" --jobs 2
 done
-for plot in lambda:max_gamma_ratio lambda:worst_rms_error options:max_gamma_ratio rabbit-walk:max_gamma_ratio \
-            rabbit-walk:steps_completed nine-link-walk:steps_completed; do
-  dir="$study/${plot%%:*}" metric="${plot#*:}"
-  scale=""; [ "$metric" = steps_completed ] && scale="--linear-y"
-  build/bin/biped sweep plot "$dir" --x controller.lambda --log-x --metric "$metric" $scale --out "$dir/$metric.png"
-done
-echo "reproduce: observer study (SRWNN adaptation gain, modifications, options) in $study/"
+/usr/bin/python3 experiments/report/observer_study.py "$study"
+echo "reproduce: observer study in $study/observer_study.md, observer_study.png"
