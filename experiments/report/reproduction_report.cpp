@@ -209,6 +209,30 @@ void resultsTables(std::ostringstream& md, const std::vector<ReproducedRun>& run
   md << "\n";
 }
 
+const ReproducedRun* runNamed(const std::vector<ReproducedRun>& runs, const std::string& name) {
+  for (const auto& r : runs)
+    if (r.controller == name) return &r;
+  return nullptr;
+}
+
+// With ctc_matched (CTC at the backstepping law's poles) among the runs, the error ratios split
+// into what the gains do (ctc against ctc_matched) and what the method does at equal poles.
+void gainsAgainstMethod(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
+  const ReproducedRun* matched = runNamed(runs, "ctc_matched");
+  if (!matched) return;
+  const Json& p = configuration(*matched).at("controller").at("parameters");
+  const double m = worst(matched->summary, "rms_error").value;
+  md << "- Gains against method: `ctc_matched` is CTC with Kp = K1 K2 + 1, Kd = K1 + K2 from K1 = `" << text(p.at("K1"))
+     << "`, K2 = `" << text(p.at("K2"))
+     << "`, so that on the nominal model its error obeys e'' + (K1 + K2) e' + (K1 K2 + 1) e = 0, the backstepping "
+        "law's. Worst-joint RMS error relative to `ctc_matched` ("
+     << sci(m) << " rad):";
+  for (const auto& r : runs)
+    if (&r != matched) md << " " << r.controller << " " << num(worst(r.summary, "rms_error").value / m) << ";";
+  md << " a factor between `ctc` and `ctc_matched` is the gains', a factor between `ctc_matched` and `backstepping` or "
+        "`iabc` is the method's at equal closed-loop poles (between `backstepping` and `iabc`, the SRWNN's).\n";
+}
+
 // Ratios and differences between every pair of runs, the observer's effect and the stance toe,
 // phrased from the numbers.
 void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -80,7 +81,7 @@ TEST_CASE("reproduce: a short run gives a report whose tables are the runs' summ
   const std::string report = readFile(out / "report.md");
   REQUIRE_FALSE(report.empty());
 
-  for (const std::string controller : {"iabc", "ctc", "backstepping"}) {
+  for (const std::string controller : {"iabc", "ctc", "backstepping", "ctc_matched"}) {
     INFO(controller);
     REQUIRE(fs::file_size(out / controller / "timeseries.csv") > 0);
     const nlohmann::json summary = nlohmann::json::parse(readFile(out / controller / "summary.json"));
@@ -116,32 +117,37 @@ TEST_CASE("reproduce: a short run gives a report whose tables are the runs' summ
     CHECK(nlohmann::json::parse(report.substr(begin, end - begin)) == summary["configuration"]);
   }
   CHECK(report.find("duration `0.05` s") != std::string::npos);
+  // The matched-gains comparison: the K1, K2 it was built from and each run's error relative to it.
+  CHECK(report.find("- Gains against method: `ctc_matched` is CTC with Kp = K1 K2 + 1, Kd = K1 + K2 from K1 = "
+                    "`700,300,300,500,900,900,900,900`, K2 = `200,100,100,100,100,100,200,200`") != std::string::npos);
+  CHECK(report.find("Worst-joint RMS error relative to `ctc_matched`") != std::string::npos);
   CHECK(report.find("mass policy `clamp`, floor `0.01` kg") != std::string::npos);
-  CHECK(report.find("build/bin/biped reproduce --out " + out.string() + " --set duration=0.05 --controllers iabc,ctc,backstepping") !=
+  CHECK(report.find("build/bin/biped reproduce --out " + out.string() + " --set duration=0.05 --controllers iabc,ctc,backstepping,ctc_matched\n") !=
         std::string::npos);
 
   // Every referenced figure exists and is a non-empty PNG or SVG; the paper's five are there.
-  const std::regex image(R"(\]\((figures/[^)]+)\))");
-  int pngs = 0, svgs = 0;
+  const std::regex image(R"(\]\((?:\./)?(figures/[^)]+)\))");
+  std::map<std::string, int> linked;  // by extension
   for (auto it = std::sregex_iterator(report.begin(), report.end(), image); it != std::sregex_iterator(); ++it) {
     const fs::path file = out / (*it)[1].str();
     INFO(file);
     REQUIRE(fs::exists(file));
     const std::string bytes = readFile(file);
     REQUIRE(bytes.size() > 1000);
-    if (file.extension() == ".png") {
-      CHECK(bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n");
-      ++pngs;
-    } else {
-      CHECK(bytes.find("<svg") != std::string::npos);
-      ++svgs;
-    }
+    const std::string extension = file.extension().string();
+    ++linked[extension];
+    if (extension == ".png") CHECK(bytes.substr(0, 8) == "\x89PNG\r\n\x1a\n");
+    if (extension == ".pdf") CHECK(bytes.substr(0, 5) == "%PDF-");
+    if (extension == ".svg" || extension == ".html") CHECK(bytes.find("<svg") != std::string::npos);
   }
+  const int pngs = linked[".png"];
   for (const char* f : {"fig5_joints_q1-q4.png", "fig6_joints_q5-q8.png", "fig7_srwnn_q1-q4_iabc.png",
                         "fig8_srwnn_q5-q8_iabc.png", "fig9_torques.png", "stance_toe.png", "contact_force.png"})
     CHECK(report.find(std::string("](figures/") + f + ")") != std::string::npos);
   CHECK(pngs == 7);  // Figs. 7-8 only for the controller with SRWNNs
-  CHECK(svgs == 3);  // one walk per controller
+  CHECK(linked[".html"] == 4);  // one animated walk per controller
+  for (const char* f : {"walk_iabc.svg", "walk_ctc.svg", "walk_backstepping.svg", "walk_ctc_matched.svg"})  // its stick figures
+    CHECK(report.find(std::string("](figures/") + f + ")") != std::string::npos);
   fs::remove_all(out);
 }
 
