@@ -40,4 +40,5 @@ target_link_libraries(biped_experiments
 
 add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_experiments)
+target_compile_definitions(biped PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -200,13 +200,26 @@ AxisPoints readAxis(const toml::table& t, const std::string& where, const Scenar
   return a;
 }
 
-std::string resolvePath(const std::string& path, const std::string& relative_to_file) {
+// A path relative to the sweep file, else to the shipped sweeps' folder (a copied shipped sweep
+// file keeps working), else to the source tree's root; none existing is an error naming each place.
+std::string resolvePath(const std::string& path, const std::string& relative_to_file, const std::string& key) {
   const fs::path p(path);
-  if (p.is_absolute()) return path;
-  const fs::path beside = fs::path(relative_to_file).parent_path() / p;
-  if (fs::exists(beside)) return beside.string();
-  const fs::path from_root = fs::path(BIPED_SOURCE_DIR) / p;
-  return fs::exists(from_root) ? from_root.string() : beside.string();
+  if (p.is_absolute()) {
+    if (!fs::exists(p)) throw SweepError(relative_to_file + ": " + key + " = '" + path + "': no such file");
+    return path;
+  }
+  const fs::path root(BIPED_SOURCE_DIR);
+  const std::vector<std::pair<std::string, fs::path>> candidates = {
+      {"beside the sweep file", fs::path(relative_to_file).parent_path() / p},
+      {"beside the shipped sweep files", root / "experiments" / "sweeps" / p},
+      {"in the source tree", root / p}};
+  std::string looked;
+  for (const auto& [where, candidate] : candidates) {
+    if (fs::exists(candidate)) return candidate.string();
+    looked += (looked.empty() ? "" : ", ") + where + " (" + candidate.lexically_normal().string() + ")";
+  }
+  throw SweepError(relative_to_file + ": " + key + " = '" + path + "': no such file; looked " + looked +
+                   "; give a path relative to one of these, or an absolute one");
 }
 
 }  // namespace
@@ -246,7 +259,8 @@ SweepSource readSweepSource(const std::string& path) {
     if (auto bad = findUnknownKey(*base, {"scenario", "set"}))
       throw SweepError(path + ": base." + bad->key + ": " + bad->message);
     if (base->contains("scenario"))
-      scenario_path = resolvePath(required<std::string>(*base, "scenario", path + ": base", "a path to a scenario file"), path);
+      scenario_path = resolvePath(required<std::string>(*base, "scenario", path + ": base", "a path to a scenario file"), path,
+                                  "base.scenario");
     if (base->contains("set")) {
       const toml::table* set = (*base)["set"].as_table();
       if (!set) throw SweepError(path + ": base.set must be a table of scenario keys");

@@ -13,10 +13,12 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
 
 int main(int argc, char** argv) {
-  CLI::App app{"biped: simulation and control workbench for the nine-link planar biped"};
+  CLI::App app{"biped: simulation and control workbench for planar biped robots"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "biped " BIPED_VERSION);
   biped::addModelCommand(app);
   biped::addGaitCommand(app);
   biped::addSimulateCommand(app);
@@ -24,6 +26,18 @@ int main(int argc, char** argv) {
   biped::addReproduceCommand(app);
   biped::addSweepCommand(app);
   biped::addAnimateCommand(app);
+  // CLI11 reads an unknown first word as a stray argument ("A subcommand is required"): name it.
+  const auto known = [&app](const std::string& word) {
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (sub->check_name(word)) return true;
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
+    std::string valid;
+    for (const CLI::App* sub : app.get_subcommands({})) valid += (valid.empty() ? "" : ", ") + sub->get_name();
+    std::cerr << "biped: unknown subcommand '" << argv[1] << "'; valid: " << valid << " (biped --help)\n";
+    return static_cast<int>(CLI::ExitCodes::ExtrasError);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -87,16 +87,5 @@ inline std::string constantList(int count, const std::string& value) {
   return text;
 }
 
-// Overrides that make `controller` fit `robot`: the example plugin's pd_gravity has the
-// nine-link robot's eight gains as defaults (a plugin registers without a robot); the built-ins
-// take their defaults from the robot's gains files.
-inline std::map<std::string, std::string> fittingOverrides(const std::string& controller, const RobotDescription& robot,
-                                                           std::map<std::string, std::string> overrides = {}) {
-  if (controller == "pd_gravity" && robot.dof() != 9) {
-    overrides.emplace("Kp", constantList(robot.dof() - 1, "3000"));
-    overrides.emplace("Kd", constantList(robot.dof() - 1, "100"));
-  }
-  return overrides;
-}
 
 }  // namespace biped::test

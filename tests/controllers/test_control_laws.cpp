@@ -101,7 +101,7 @@ TEST_CASE("tau_0 = 0 at every sample for every controller, in both stances") {
       // The stance set on one model object (as at an exchange), and a model built for it.
       BipedDynamics exchanged = test::nominalDynamics(Stance::Right, *robot);
       const BipedDynamics left = test::nominalDynamics(Stance::Left, *robot);
-      auto controller = registry.create(entry.name, test::fittingOverrides(entry.name, *robot));
+      auto controller = registry.create(entry.name, {});
       controller->reset(NominalModel(exchanged), true);
       for (int n = 0; n < 300; ++n) {
         if (n == 100) {
@@ -270,7 +270,7 @@ TEST_CASE("A control sample allocates nothing, for every controller on every shi
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
     for (const auto& entry : registry.entries()) {
       for (const StanceToe toe : {StanceToe::Passive, StanceToe::Actuated}) {
-        auto controller = registry.create(entry.name, test::fittingOverrides(entry.name, *robot));
+        auto controller = registry.create(entry.name, {});
         controller->reset(NominalModel(dynamics, toe), true);
         std::vector<double> diagnostics;
         ControlInput in = test::randomInput(rng, 0, 0, *robot);
@@ -393,12 +393,12 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   s.lambda = ActuatedVector::Constant(8, 0.01);
   CHECK_THROWS_WITH(AdaptiveBacksteppingController(s), Catch::Contains("one entry per actuated joint (4)"));
 
-  // The example plugin's defaults are the nine-link robot's eight gains.
+  // The example plugin's per-joint lists are checked against the robot at reset.
   ControllerRegistry with_plugin = test::builtinRegistry(rabbit);
   loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, with_plugin);
-  auto pd = with_plugin.create("pd_gravity", {});
+  auto pd = with_plugin.create("pd_limited", {{"omega", "50,50,50,50,50,50,50,50"}});
   CHECK_THROWS_WITH(pd->reset(NominalModel(rabbit_model), true),
-                    Catch::Contains("controller 'pd_gravity'") && Catch::Contains("4 for robot 'rabbit'"));
+                    Catch::Contains("controller 'pd_limited'") && Catch::Contains("4 for robot 'rabbit'"));
   CHECK_THROWS_WITH(pd->computeTorque(test::randomInput(rng, 0, 0, rabbit)), Catch::Contains("before reset"));
 }
 
@@ -410,7 +410,7 @@ TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 b
     for (const auto& entry : registry.entries()) {
       for (const Stance stance : {Stance::Right, Stance::Left}) {
         const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
-        const auto overrides = test::fittingOverrides(entry.name, *robot, {{"toe_kp", "20000"}, {"toe_kd", "300"}});
+        const std::map<std::string, std::string> overrides = {{"toe_kp", "20000"}, {"toe_kd", "300"}};
         auto controller = registry.create(entry.name, overrides);
         auto passive = registry.create(entry.name, overrides);
         controller->reset(NominalModel(dynamics, StanceToe::Actuated), true);
@@ -427,17 +427,14 @@ TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 b
           REQUIRE(qdd[0] == Approx(u0).epsilon(1e-8).margin(1e-8 * std::abs(u0)));
           const VectorN tau_passive = passive->computeTorque(in);
           REQUIRE(tau_passive[0] == 0.0);
-          if (entry.name == "pd_gravity") {
-            // A torque-level law keeps its own torques on the actuated joints; only tau_0 is added.
-            REQUIRE((actuatedPart(tau) - actuatedPart(tau_passive)).cwiseAbs().maxCoeff() == 0.0);
-            continue;
-          }
           // An acceleration-level law keeps its command on the actuated joints (eq. 36 with all rows).
           const VectorN qdd_passive = nominalAcceleration(dynamics, in, tau_passive);
           REQUIRE((actuatedPart(qdd) - actuatedPart(qdd_passive)).cwiseAbs().maxCoeff() <=
                   1e-8 * actuatedPart(qdd).cwiseAbs().maxCoeff());
-          // toe_moment_required: tau_0 when actuated; what the passive toe would have needed, the
-          // same number, since both see the same state and command.
+          // toe_moment_required (the built-ins report it): tau_0 when actuated; what the passive toe
+          // would have needed, the same number, since both see the same state and command.
+          const auto& names = controller->diagnosticNames();
+          if (std::find(names.begin(), names.end(), "toe_moment_required") == names.end()) continue;
           controller->diagnostics(diagnostics);
           const double actuated_moment = diagnostics.at(index(controller->diagnosticNames(), "toe_moment_required"));
           REQUIRE(actuated_moment == tau[0]);

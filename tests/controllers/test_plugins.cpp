@@ -7,6 +7,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <fstream>
 #include <sstream>
 
@@ -33,63 +35,74 @@ void refused(const std::string& path, const std::string& why) {
 
 }  // namespace
 
-TEST_CASE("The example plugin loads, registers pd_gravity and runs it") {
-  ControllerRegistry registry = builtins();
-  const std::vector<std::string> added = loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
-  REQUIRE(added == std::vector<std::string>{"pd_gravity"});
-  REQUIRE(registry.contains("pd_gravity"));
-  CHECK(registry.find("pd_gravity").parameters.size() == 4);  // Kp, Kd, toe_kp, toe_kd
-
-  auto controller = registry.create("pd_gravity", {{"Kp", "100,200,300,400,500,600,700,800"}});
-  const BipedDynamics dynamics = test::nominalDynamics(Stance::Left);
-  controller->reset(NominalModel(dynamics), true);
-  std::mt19937 rng(12);
-  const ControlInput in = test::randomInput(rng, 0.0, 1e-4);
-  const VectorN tau = controller->computeTorque(in);
-  DynamicsTerms t(9);
+// The example's law, written out: u = q_d'' + omega^2 e + 2 zeta omega e' per actuated joint,
+// through the shared eq. (37) step, then clipped.
+VectorN examplePdTorque(const BipedDynamics& dynamics, const ControlInput& in, const ActuatedVector& omega,
+                        const ActuatedVector& zeta, double max_torque) {
+  DynamicsTerms t(dynamics.dof());
   dynamics.nominal(in.q, in.qdot, t);
-  REQUIRE(tau.size() == 9);
-  CHECK(tau[0] == 0.0);
-  for (int l = 1; l <= 8; ++l) {
-    const double expected = t.G[l] + 100.0 * l * (in.reference.q[l] - in.q[l]) + 100.0 * (in.reference.qdot[l] - in.qdot[l]);
-    CHECK(tau[l] == Approx(expected).epsilon(1e-12));
-  }
-  // Its parameters are checked like a built-in's; the length of its lists, one per actuated joint
-  // of a robot it does not know when it registers, at reset.
-  CHECK_THROWS_WITH(registry.create("pd_gravity", {{"Kd", "-1,1,1,1,1,1,1,1"}}),
-                    Catch::Contains("'Kd'") && Catch::Contains("out of range"));
-  auto short_kd = registry.create("pd_gravity", {{"Kd", "1"}});
-  CHECK_THROWS_WITH(short_kd->reset(NominalModel(dynamics), true),
-                    Catch::Contains("'pd_gravity'") && Catch::Contains("one gain per actuated joint (8 for robot 'nine_link')"));
-  // More gains than any robot has joints: refused when made.
-  CHECK_THROWS_WITH(registry.create("pd_gravity", {{"Kp", test::constantList(kMaxDof, "1")}}),
-                    Catch::Contains("'pd_gravity'") && Catch::Contains("'Kp' has 16 gains") &&
-                        Catch::Contains("at most 15 actuated joints"));
-  // Loading it again would register the name twice.
-  CHECK_THROWS_WITH(loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry),
-                    Catch::Contains("'pd_gravity', which is already registered"));
+  const JointReference& r = in.reference;
+  const ActuatedVector u = actuatedPart(r.qddot) + omega.cwiseAbs2().cwiseProduct(actuatedPart(r.q) - actuatedPart(in.q)) +
+                           (2.0 * zeta.cwiseProduct(omega)).cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot));
+  VectorN tau = torqueWithPassiveToe(t, u).tau;
+  if (max_torque > 0)
+    for (int l = 1; l < tau.size(); ++l) tau[l] = std::clamp(tau[l], -max_torque, max_torque);
+  return tau;
 }
 
-TEST_CASE("The example plugin runs on RABBIT with one gain per actuated joint") {
-  const RobotDescription& rabbit = test::rabbitRobot();
-  ControllerRegistry registry = test::builtinRegistry(rabbit);
-  loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
-  auto controller = registry.create("pd_gravity", {{"Kp", "100,200,300,400"}, {"Kd", "10,20,30,40"}});
-  std::mt19937 rng(14);
-  for (const Stance stance : {Stance::Right, Stance::Left}) {
-    const BipedDynamics dynamics = test::nominalDynamics(stance, rabbit);
-    controller->reset(NominalModel(dynamics), true);
-    const ControlInput in = test::randomInput(rng, 0.0, 1e-4, rabbit);
-    const VectorN tau = controller->computeTorque(in);
-    DynamicsTerms t(5);
-    dynamics.nominal(in.q, in.qdot, t);
-    REQUIRE(tau.size() == 5);
-    CHECK(tau[0] == 0.0);
-    for (int l = 1; l <= 4; ++l) {
-      const double expected =
-          t.G[l] + 100.0 * l * (in.reference.q[l] - in.q[l]) + 10.0 * l * (in.reference.qdot[l] - in.qdot[l]);
-      CHECK(tau[l] == Approx(expected).epsilon(1e-12));
+TEST_CASE("The example plugin loads, registers pd_limited and computes its documented law on both robots") {
+  for (const RobotDescription* robot : test::shippedRobots()) {
+    const int na = robot->dof() - 1;
+    ControllerRegistry registry = test::builtinRegistry(*robot);
+    const std::vector<std::string> added = loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry);
+    REQUIRE(added == std::vector<std::string>{"pd_limited"});
+    CHECK(registry.find("pd_limited").parameters.size() == 5);  // omega, zeta, max_torque, toe_kp, toe_kd
+    std::string per_joint;
+    ActuatedVector omega(na);
+    for (int l = 1; l <= na; ++l) {
+      omega[l - 1] = 20.0 * l;
+      per_joint += (l > 1 ? "," : "") + std::to_string(20 * l);
     }
+    std::mt19937 rng(12);
+    for (const Stance stance : {Stance::Right, Stance::Left}) {
+      const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
+      for (const double limit : {0.0, 50.0}) {
+        auto controller = registry.create("pd_limited", {{"omega", per_joint}, {"zeta", "0.7"}, {"max_torque", std::to_string(limit)}});
+        controller->reset(NominalModel(dynamics), true);
+        std::vector<double> diagnostics;
+        int clipped_somewhere = 0;
+        for (int n = 0; n < 20; ++n) {
+          const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
+          const VectorN tau = controller->computeTorque(in);
+          const VectorN expected = examplePdTorque(dynamics, in, omega, ActuatedVector::Constant(na, 0.7), limit);
+          INFO(robot->name << ", limit " << limit << ", sample " << n);
+          REQUIRE(tau.size() == robot->dof());
+          CHECK(tau[0] == 0.0);
+          CHECK((tau - expected).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));
+          controller->diagnostics(diagnostics);
+          REQUIRE(controller->diagnosticNames() == std::vector<std::string>{"clipped_joints"});
+          const VectorN unclipped = examplePdTorque(dynamics, in, omega, ActuatedVector::Constant(na, 0.7), 0.0);
+          int over = 0;
+          for (int l = 1; l <= na; ++l) over += limit > 0 && std::abs(unclipped[l]) > limit;
+          CHECK(diagnostics.at(0) == over);
+          clipped_somewhere += over;
+        }
+        if (limit > 0) CHECK(clipped_somewhere > 0);  // the limit was exercised
+      }
+    }
+    // Parameters are checked like a built-in's; list lengths against the robot at reset.
+    CHECK_THROWS_WITH(registry.create("pd_limited", {{"zeta", "-1"}}), Catch::Contains("'zeta'") && Catch::Contains("out of range"));
+    auto wrong = registry.create("pd_limited", {{"omega", "1,2"}});
+    CHECK_THROWS_WITH(wrong->reset(NominalModel(test::nominalDynamics(Stance::Right, *robot)), true),
+                      Catch::Contains("'pd_limited'") &&
+                          Catch::Contains("one value or one per actuated joint (" + std::to_string(na) + " for robot '" +
+                                          robot->name + "')"));
+    CHECK_THROWS_WITH(registry.create("pd_limited", {{"omega", test::constantList(kMaxDof, "1")}}),
+                      Catch::Contains("'pd_limited'") && Catch::Contains("'omega' has 16 values") &&
+                          Catch::Contains("at most 15 actuated joints"));
+    // Loading it again would register the name twice.
+    CHECK_THROWS_WITH(loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry),
+                      Catch::Contains("'pd_limited', which is already registered"));
   }
 }
 

@@ -38,3 +38,10 @@ biped_test(test_figures test_figures.cpp)
 target_link_libraries(test_figures PRIVATE biped_experiments)
 target_compile_definitions(test_figures PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_figures biped)
+
+# The command line where a new user trips (issue 11, item 7), and the example plugin walking.
+biped_test(test_cli test_cli_friction.cpp)
+target_link_libraries(test_cli PRIVATE biped_experiments)
+target_compile_definitions(test_cli PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>" BIPED_VERSION="${PROJECT_VERSION}"
+  EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>")
+add_dependencies(test_cli biped example_pd)

@@ -9,6 +9,7 @@
 #include "experiments/report/walk_animation.hpp"
 #include "biped/support/text_file.hpp"
 #include "experiment_test_support.hpp"
+#include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,25 +24,10 @@
 
 using namespace biped;
 using biped::test::ScratchDir;
+using biped::test::Outcome;
+using biped::test::runBiped;
 
 namespace {
-
-struct Outcome {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome runBiped(const std::string& arguments) {
-  const std::string command = std::string(BIPED_EXECUTABLE) + " " + arguments + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) o.output += buffer;
-  const int status = pclose(pipe);
-  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

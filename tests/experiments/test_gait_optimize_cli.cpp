@@ -1,5 +1,6 @@
 // `biped gait optimize` as a user runs it (a child process): it writes a gait file that the `hzd`
 // gait walks, and refuses bad options and design files naming what is wrong.
+#include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 #include "biped/support/text_file.hpp"
 
@@ -10,25 +11,10 @@
 #include <string>
 
 using biped::test::ScratchDir;
+using biped::test::Outcome;
+using biped::test::runBiped;
 
 namespace {
-
-struct Outcome {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome runBiped(const std::string& arguments) {
-  const std::string command = std::string(BIPED_EXECUTABLE) + " " + arguments + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) o.output += buffer;
-  const int status = pclose(pipe);
-  o.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
 
 const std::string kRabbit = std::string(BIPED_SOURCE_DIR) + "/biped/robots/rabbit.toml";
 

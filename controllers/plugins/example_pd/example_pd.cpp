@@ -1,13 +1,21 @@
-// Example controller plugin: joint-space PD control with nominal gravity compensation,
-//   tau_l = G_l(q) + Kp_l (q_d,l - q_l) + Kd_l (q_d,l' - q_l'),  l = 1..n-1,
-// and tau_0 = 0 with the paper's passive toe, or, when the model says the stance toe is actuated,
-// the shared joint-0 law's torque (biped::stanceToeTorque of controllers/underactuation.hpp).
-// It is a template for writing plugins (docs/controllers.md), not a law from the paper: it
-// needs no model of the inertia, so it shows how far a model-light law gets on the same gait.
+// Example controller plugin: PD control in acceleration form with a torque limit,
+//   u_l = q_d,l'' + omega_l^2 (q_d,l - q_l) + 2 zeta_l omega_l (q_d,l' - q_l'),  l = 1..n-1,
+// mapped to torques by the shared step every acceleration-level law takes
+// (biped::torqueWithStanceToe of controllers/underactuation.hpp: eq. (37) keeps tau_0 = 0 with the
+// paper's passive toe, the joint-0 law drives an actuated one; tau = M U + C + G + F, nominal
+// terms), then each actuated torque clipped to +-max_torque (0: no limit). It shows what a plugin
+// needs: parameters with units and ranges, the nominal model through NominalModel, the stance
+// toe honoured, named diagnostics. Why not PD plus gravity alone: with a passive toe a law must
+// choose tau_1..n-1 so that the toe row needs no torque; torques chosen joint by joint (the
+// previous example, tau = G + Kp e + Kd e') spin the nine-link robot's light toe link within a
+// millisecond. One omega suits every joint because the law works in accelerations; omega dt << 1
+// keeps the zero-order hold harmless (0.025 at the defaults). A template for writing plugins
+// (docs/controllers.md), not a law from the paper.
 // Built standalone (CMakeLists.txt beside this file) or by the project's build; loaded with
-// `biped simulate --plugin example_pd.so --controller pd_gravity ...`.
+// `biped simulate --plugin example_pd.so --controller pd_limited ...`.
 #include "controllers/plugin_api.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
@@ -15,46 +23,57 @@ namespace {
 
 using biped::ActuatedVector;
 
-class PdGravityController : public biped::Controller {
+class PdLimitedController : public biped::Controller {
  public:
-  PdGravityController(const ActuatedVector& kp, const ActuatedVector& kd, const biped::StanceToeGains& toe)
-      : kp_(kp), kd_(kd), toe_(toe) {}
+  PdLimitedController(const ActuatedVector& omega, const ActuatedVector& zeta, double max_torque,
+                      const biped::StanceToeGains& toe)
+      : omega_(omega), zeta_(zeta), max_torque_(max_torque), toe_(toe), diagnostic_names_{"clipped_joints"} {}
 
   void reset(const biped::NominalModel& model, bool /*first_run: no state*/) override {
-    if (kp_.size() != model.dof() - 1 || kd_.size() != model.dof() - 1)
-      throw std::invalid_argument("controller 'pd_gravity': Kp and Kd need one gain per actuated joint (" +
-                                  std::to_string(model.dof() - 1) + " for robot '" + model.robot().name + "')");
+    const int na = model.dof() - 1;
+    for (ActuatedVector* v : {&omega_, &zeta_}) {  // one value applies to every joint
+      if (v->size() == 1) *v = ActuatedVector::Constant(na, (*v)[0]);
+      if (v->size() != na)
+        throw std::invalid_argument("controller 'pd_limited': omega and zeta need one value or one per actuated joint (" +
+                                    std::to_string(na) + " for robot '" + model.robot().name + "')");
+    }
     model_ = model;
+    clipped_ = 0;
   }
 
   biped::VectorN computeTorque(const biped::ControlInput& in) override {
-    if (!model_) throw std::logic_error("controller 'pd_gravity': computeTorque called before reset");
+    if (!model_) throw std::logic_error("controller 'pd_limited': computeTorque called before reset");
     const int na = model_->dof() - 1;
     biped::DynamicsTerms terms(model_->dof());
     model_->terms(in.q, in.qdot, terms);
     const biped::JointReference& r = in.reference;
-    biped::VectorN tau(model_->dof());
-    tau.tail(na) = terms.G.tail(na) + kp_.cwiseProduct(r.q.tail(na) - in.q.tail(na)) +
-                   kd_.cwiseProduct(r.qdot.tail(na) - in.qdot.tail(na));
-    tau[0] = biped::stanceToeTorque(terms, model_->stanceToe(), toe_, in, tau.tail(na));
+    const ActuatedVector u = r.qddot.tail(na) + omega_.cwiseAbs2().cwiseProduct(r.q.tail(na) - in.q.tail(na)) +
+                             (2.0 * zeta_.cwiseProduct(omega_)).cwiseProduct(r.qdot.tail(na) - in.qdot.tail(na));
+    biped::VectorN tau = biped::torqueWithStanceToe(terms, model_->stanceToe(), toe_, in, u).tau;
+    clipped_ = 0;
+    if (max_torque_ > 0.0)
+      for (int l = 1; l <= na; ++l)
+        if (std::abs(tau[l]) > max_torque_) tau[l] = std::clamp(tau[l], -max_torque_, max_torque_), ++clipped_;
     return tau;
   }
 
-  const std::vector<std::string>& diagnosticNames() const override { return no_diagnostics_; }
-  void diagnostics(std::vector<double>& values) const override { values.clear(); }
+  const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
+  void diagnostics(std::vector<double>& values) const override { values.assign({static_cast<double>(clipped_)}); }
 
  private:
-  ActuatedVector kp_, kd_;
+  ActuatedVector omega_, zeta_;
+  double max_torque_;
   biped::StanceToeGains toe_;
   std::optional<biped::NominalModel> model_;
-  std::vector<std::string> no_diagnostics_;
+  std::vector<std::string> diagnostic_names_;
+  int clipped_ = 0;  // actuated torques clipped at the last sample
 };
 
 ActuatedVector actuatedList(const biped::ParameterSet& p, const std::string& name) {
-  const std::vector<double>& v = p.realList(name);  // one per actuated joint, checked at reset
+  const std::vector<double>& v = p.realList(name);  // one, or one per actuated joint (checked at reset)
   if (v.size() >= static_cast<std::size_t>(biped::kMaxDof))  // more than an ActuatedVector holds
-    throw biped::ParameterError("controller 'pd_gravity': '" + name + "' has " + std::to_string(v.size()) +
-                                " gains; a robot has at most " + std::to_string(biped::kMaxDof - 1) + " actuated joints");
+    throw biped::ParameterError("controller 'pd_limited': '" + name + "' has " + std::to_string(v.size()) +
+                                " values; a robot has at most " + std::to_string(biped::kMaxDof - 1) + " actuated joints");
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
@@ -63,16 +82,19 @@ ActuatedVector actuatedList(const biped::ParameterSet& p, const std::string& nam
 BIPED_CONTROLLER_PLUGIN_ABI
 
 BIPED_CONTROLLER_PLUGIN_EXPORT void biped_register_controllers(biped::ControllerRegistry& registry) {
-  registry.add({"pd_gravity",
-                "example plugin: PD with nominal gravity compensation, tau_l = G_l + Kp e_l + Kd e_l'",
-                {biped::realListParameter("Kp", "3000,3000,3000,3000,3000,3000,3000,3000", "N m/rad",
-                                          "proportional gains, joints q1..q8 of the nine-link robot (one per actuated joint)", -1, 0.0),
-                 biped::realListParameter("Kd", "100,100,100,100,100,100,100,100", "N m s/rad",
-                                          "derivative gains, joints q1..q8 (one per actuated joint)", -1, 0.0),
+  registry.add({"pd_limited",
+                "example plugin: PD in acceleration form, u = q_d'' + omega^2 e + 2 zeta omega e', through eq. (37), "
+                "torques clipped to +-max_torque",
+                {biped::realListParameter("omega", "50", "rad/s",
+                                          "natural frequency of each joint's error (one value, or one per actuated joint)",
+                                          -1, 0.0),
+                 biped::realListParameter("zeta", "1", "", "damping ratio (one value, or one per actuated joint)", -1, 0.0),
+                 biped::realParameter("max_torque", 0.0, "N m", "limit of every actuated torque (0: no limit)", 0.0),
                  biped::realParameter("toe_kp", 10000, "1/s^2", "actuated stance toe only: kp of the joint-0 law", 0.0),
                  biped::realParameter("toe_kd", 500, "1/s", "actuated stance toe only: kd of the joint-0 law", 0.0)},
                 [](const biped::ParameterSet& p) -> std::unique_ptr<biped::Controller> {
-                  return std::make_unique<PdGravityController>(actuatedList(p, "Kp"), actuatedList(p, "Kd"),
+                  return std::make_unique<PdLimitedController>(actuatedList(p, "omega"), actuatedList(p, "zeta"),
+                                                               p.real("max_torque"),
                                                                biped::StanceToeGains{p.real("toe_kp"), p.real("toe_kd")});
                 }});
 }

@@ -1,0 +1,93 @@
+// The command line where a new user trips (issue 11, item 7): `biped --version`; an unknown
+// subcommand named with the valid ones; help texts and `biped list` print numbers in their
+// shortest form; a copied sweep file finds the shipped scenario it names, and one whose base
+// path resolves nowhere says where it looked; the example plugin walks whole steps of both
+// robots' passive-toe gaits at the default sample period.
+#include "cli_test_support.hpp"
+#include "sweep_test_support.hpp"
+#include "biped/support/text_file.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+using biped::test::runBiped;
+using biped::test::ScratchDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+const std::string kSource = BIPED_SOURCE_DIR;
+
+}  // namespace
+
+TEST_CASE("cli: --version, and an unknown subcommand named with the valid ones") {
+  const auto version = runBiped("--version");
+  CHECK(version.status == 0);
+  CHECK(version.output == "biped " BIPED_VERSION "\n");
+  const auto unknown = runBiped("frobnicate --out x");
+  CHECK(unknown.status != 0);
+  CHECK(contains(unknown.output, "unknown subcommand 'frobnicate'"));
+  CHECK(contains(unknown.output, "valid: model, gait, simulate, list, reproduce, sweep, animate"));
+}
+
+TEST_CASE("cli: help texts and the controller list print numbers in their shortest form") {
+  // 17 significant digits ("0.29999999999999999") or a printed 1e300 ("1000000...") are the defects
+  // (an integer bound such as the seed's 2^53 = 9007199254740992 is not).
+  const std::regex long_number(R"([0-9]\.[0-9]{12,}|[0-9]{18,})");
+  for (const std::string& args : std::vector<std::string>{"--help", "list", "list --robot " + kSource + "/biped/robots/rabbit.toml", "model --help",
+                                 "gait --help", "gait optimize --help", "simulate --help", "sweep --help", "reproduce --help",
+                                 "animate --help"}) {
+    INFO(args);
+    const auto o = runBiped(args);
+    CHECK(o.status == 0);
+    std::smatch m;
+    if (std::regex_search(o.output, m, long_number)) FAIL("long number '" << m.str() << "' in: biped " << args);
+  }
+  CHECK(contains(runBiped("gait --help").output, "step_length = 0.3 [m]"));
+}
+
+TEST_CASE("cli: a copied sweep file finds the shipped scenario; one whose base path resolves nowhere says where it looked") {
+  const ScratchDir dir("copied-sweep");
+  std::string text = biped::readTextFile(kSource + "/experiments/sweeps/gains.toml").value();
+  const std::string copy = dir.write("gains.toml", text);
+  const auto found = runBiped("sweep " + copy + " --out " + (dir / "out") + " --jobs 2");
+  CHECK(found.status == 0);
+  CHECK(fs::exists(dir / "out/results.jsonl"));
+
+  const std::string moved = std::regex_replace(text, std::regex(R"(\.\./scenarios/paper\.toml)"), "../nothere/paper.toml");
+  const std::string moved_path = dir.write("moved.toml", moved);
+  const auto missing = runBiped("sweep " + moved_path + " --out " + (dir / "out2"));
+  CHECK(missing.status == 2);
+  CHECK(contains(missing.output, moved_path + ": base.scenario = '../nothere/paper.toml': no such file"));
+  CHECK(contains(missing.output, "beside the sweep file (" + (fs::path(copy).parent_path().parent_path() / "nothere" / "paper.toml").string() + ")"));
+  CHECK(contains(missing.output, "beside the shipped sweep files (" + kSource + "/experiments/nothere/paper.toml)"));
+  CHECK_FALSE(fs::exists(dir / "out2/results.jsonl"));
+}
+
+TEST_CASE("cli: the example plugin walks whole steps of both robots' passive-toe gaits at the default period") {
+  // pd_limited with its defaults (omega 50 rad/s, zeta 1), the shipped walk scenarios on the
+  // closed-form plant, contact limits enforced: every planned step touches down.
+  const ScratchDir dir("example-plugin-walk");
+  for (const std::string robot : {"rabbit", "nine_link"}) {
+    INFO(robot);
+    const fs::path out = dir / robot;
+    const auto o = runBiped("simulate --config " + kSource + "/experiments/scenarios/" + robot + "_walk.toml --plugin " +
+                            EXAMPLE_PD_PLUGIN_PATH + " --set controller=pd_limited --set plant=closed-form --set gait.steps=3 "
+                            "--out " + out.string());
+    INFO(o.output);
+    REQUIRE(o.status == 0);
+    const nlohmann::json summary = nlohmann::json::parse(biped::readTextFile((out / "summary.json").string()).value());
+    CHECK(summary.at("status") == "ok");
+    CHECK(summary.at("steps_completed") == 3);
+    CHECK(summary.at("configuration").at("contact_limits") == "stop");
+    for (const auto& e : summary.at("rms_error")) CHECK(e.get<double>() < 0.05);
+  }
+}
