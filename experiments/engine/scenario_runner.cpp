@@ -135,6 +135,44 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
   return j;
 }
 
+namespace {
+
+struct TimeseriesColumn {
+  std::string name, unit, description;
+};
+
+// The columns of timeseries.csv in order, for the header and the sidecar that documents them
+// (docs/experiments.md, "The time series"). An observer column is empty in every row when the
+// controller has no such diagnostic (not 0, which would read as a perfect estimate).
+std::vector<TimeseriesColumn> timeseriesColumns(int n, bool toe_moment) {
+  std::vector<TimeseriesColumn> c = {
+      {"time", "s", "time of the control sample"},
+      {"stance", "", "stance leg: right or left"},
+      {"step", "", "step index, 0 first (a touchdown starts the next)"},
+      {"pivot_x", "m", "world x of the stance contact point (y = 0, the ground)"}};
+  for (int j = 0; j < n; ++j) {
+    const std::string J = std::to_string(j);
+    c.push_back({"q" + J, "rad", "joint " + J + " angle, the robot's coordinates (docs/model.md); joint 0 the stance contact"});
+    c.push_back({"q_d" + J, "rad", "joint " + J + " reference of the gait"});
+    c.push_back({"error" + J, "rad", "q" + J + " - q_d" + J});
+    c.push_back({"qdot" + J, "rad/s", "joint " + J + " rate"});
+    c.push_back({"tau" + J, "N m", "joint " + J + " torque commanded (held over the sample); tau0 = 0 with a passive toe"});
+    c.push_back({"Gamma" + J, "rad/s^2",
+                 "true lumped uncertainty of joint " + J + ", eq. (1): the actual plant's acceleration minus the nominal "
+                 "model's for the same torque"});
+    c.push_back({"Gamma_hat" + J, "rad/s^2", "the controller's estimate of Gamma" + J + " (SRWNN output); empty without an observer"});
+    c.push_back({"W_norm" + J, "", "Euclidean norm of the SRWNN weights of joint " + J + "; empty without an observer"});
+  }
+  if (toe_moment)
+    c.push_back({"toe_moment_required", "N m",
+                 "moment the stance toe would need for the commanded accelerations (0 when the toe law is met)"});
+  c.push_back({"contact_fx_N", "N", "ground force on the stance contact, x (walking direction)"});
+  c.push_back({"contact_fy_N", "N", "ground force on the stance contact, y (up)"});
+  return c;
+}
+
+}  // namespace
+
 void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   namespace fs = std::filesystem;
   fs::create_directories(directory);
@@ -151,25 +189,42 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   const int n = static_cast<int>(r.metrics.rms_error.size());
   std::array<int, kMaxDof> gamma_hat{}, w_norm{};
   const int toe_moment = find("toe_moment_required");
-  csv << "time,stance,step,pivot_x";
   for (int j = 0; j < n; ++j) {
     gamma_hat[j] = find("Gamma_hat" + std::to_string(j));
     w_norm[j] = find("W_norm" + std::to_string(j));
-    for (const char* c : {"q", "q_d", "error", "qdot", "tau", "Gamma", "Gamma_hat", "W_norm"}) csv << "," << c << j;
   }
-  if (toe_moment >= 0) csv << ",toe_moment_required";
-  csv << ",contact_fx_N,contact_fy_N\n";
+  const std::vector<TimeseriesColumn> columns = timeseriesColumns(n, toe_moment >= 0);
+  for (std::size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].name;
+  csv << "\n";
+  // Ten significant digits: a fixed precision for a data file (the summary's metrics, computed
+  // from every sample at full precision, are the numbers to compare).
   csv.precision(10);
   for (const SampleRecord& s : r.records) {
     csv << s.t << "," << toString(s.stance) << "," << s.step << "," << s.pivot_world.x();
     for (int j = 0; j < n; ++j) {
       csv << "," << s.q[j] << "," << s.q_d[j] << "," << s.q[j] - s.q_d[j] << "," << s.qdot[j] << "," << s.tau[j] << ","
-          << s.gamma[j] << "," << (gamma_hat[j] >= 0 ? s.diagnostics[gamma_hat[j]] : 0.0) << ","
-          << (w_norm[j] >= 0 ? s.diagnostics[w_norm[j]] : 0.0);
+          << s.gamma[j] << ",";
+      if (gamma_hat[j] >= 0) csv << s.diagnostics[gamma_hat[j]];
+      csv << ",";
+      if (w_norm[j] >= 0) csv << s.diagnostics[w_norm[j]];
     }
     if (toe_moment >= 0) csv << "," << s.diagnostics[toe_moment];
     csv << "," << s.contact_force_N.x() << "," << s.contact_force_N.y() << "\n";
   }
+  if (!csv) throw std::runtime_error(csv_path + ": write failed");
+  // The sidecar: every column's name, unit and meaning, in order (machine-readable docs).
+  nlohmann::ordered_json sidecar;
+  sidecar["file"] = "timeseries.csv";
+  sidecar["rows"] = "one per recorded control sample (record_every: every N-th, the first of every step and the last)";
+  sidecar["empty_cell"] = "the controller has no such quantity (Gamma_hat, W_norm without an SRWNN observer)";
+  sidecar["positions"] = "world positions of every joint point per sample: biped animate RUN_DIR --positions FILE.csv";
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const TimeseriesColumn& c : columns) list.push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
+  sidecar["columns"] = list;
+  const std::string sidecar_path = (fs::path(directory) / "timeseries.columns.json").string();
+  std::ofstream side(sidecar_path);
+  side << sidecar.dump(1) << "\n";
+  if (!side) throw std::runtime_error(sidecar_path + ": cannot write");
   const std::string json_path = (fs::path(directory) / "summary.json").string();
   std::ofstream js(json_path);
   if (!js) throw std::runtime_error(json_path + ": cannot write");

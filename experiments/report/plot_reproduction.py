@@ -38,7 +38,8 @@ def load(path):
     with open(path, newline="") as f:
         header = next(csv.reader(f))
     numeric = [i for i, name in enumerate(header) if name != "stance"]
-    data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=numeric, ndmin=2)
+    # An empty cell is a quantity the controller does not have (Gamma_hat without an observer): NaN.
+    data = np.genfromtxt(path, delimiter=",", skip_header=1, usecols=numeric, filling_values=np.nan, ndmin=2)
     return {header[i]: data[:, k] for k, i in enumerate(numeric)}
 
 

@@ -106,6 +106,8 @@ def parameters_key(parameters):
 
 
 def csv_number(text):
+    if text == "":
+        return None  # a quantity the controller does not have (Gamma_hat, W_norm without an observer)
     try:
         v = int(text)
         return v
