@@ -10,6 +10,7 @@ packages=(
   python3-sympy python3-numpy python3-matplotlib python3-pil
   parallel slurm-wlm munge
   chromium  # the animated walk in a real headless browser (tests/experiments/browser_animation_test.sh)
+  libmujoco-dev liburdfdom-dev  # biped export: MuJoCo and urdfdom read the exported models (tests/experiments/test_export.cpp)
 )
 
 missing=()
