@@ -9,6 +9,7 @@ add_library(biped_model
   model/types.cpp
   model/robot_description.cpp
   model/chain_geometry.cpp
+  model/robot_export.cpp
   dynamics/planar_dynamics.cpp
   dynamics/biped_dynamics.cpp
   dynamics/impact_map.cpp
