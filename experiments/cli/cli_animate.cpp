@@ -1,4 +1,6 @@
 #include "experiments/cli/cli_animate.hpp"
+#include "experiments/cli/shell_command.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include "biped/support/text_file.hpp"
 #include "experiments/report/walk_animation.hpp"
@@ -21,24 +23,6 @@ namespace biped {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string shellCommand(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : " ") + quoted(w);
-  return out;
-}
-
-// Exit status of a shell command, -1 when it did not exit normally.
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 std::string extensionOf(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
@@ -100,12 +84,12 @@ void checkAnimationOutput(const std::string& path, const std::string& python) {
     throw std::runtime_error("animation file " + path + ": python interpreter '" + python +
                              "' not found; install the Debian package python3 (scripts/install-deps.sh), name one with "
                              "--python, or write .html");
-  if (kind == "mp4" && run("command -v ffmpeg > /dev/null 2>&1") != 0)
+  if (kind == "mp4" && runShellCommand("command -v ffmpeg > /dev/null 2>&1") != 0)
     throw std::runtime_error("animation file " + path +
                              ": writing .mp4 needs ffmpeg, which is not on the PATH; install the Debian package ffmpeg, or "
                              "write .gif or .html");
   const std::string modules = kind == "gif" ? "matplotlib, numpy, PIL" : "matplotlib, numpy";
-  if (run(shellCommand({python, "-c", "import " + modules}) + " > /dev/null 2>&1") != 0)
+  if (runShellCommand(shellCommand({python, "-c", "import " + modules}) + " > /dev/null 2>&1") != 0)
     throw std::runtime_error("animation file " + path + ": '" + python + "' cannot import " + modules +
                              "; install the Debian packages python3-matplotlib, python3-numpy" +
                              (kind == "gif" ? ", python3-pil" : "") + " (scripts/install-deps.sh), or write .html");
@@ -135,7 +119,7 @@ void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDes
                     "--hip", std::to_string(animation.hip), "--fps", rate.str(), "--dpi", std::to_string(dpi), "--title",
                     title}) +
       " > /dev/null";
-  const int status = run(command);
+  const int status = runShellCommand(command);
   std::error_code ignored;
   fs::remove(scratch, ignored);
   if (status != 0)

@@ -2,6 +2,8 @@
 // DIR/<controller>/, draws the figures with experiments/report/plot_reproduction.py and the walk
 // with SvgCanvas, and writes DIR/report.md (experiments/report/reproduction_report.hpp).
 #include "experiments/cli/cli_reproduce.hpp"
+#include "experiments/cli/shell_command.hpp"
+#include "experiments/cli/cli_common.hpp"
 #include "experiments/cli/cli_animate.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
@@ -28,34 +30,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string shellQuoted(const std::string& s) {
-  if (!s.empty() &&
-      s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-./=,:+") == std::string::npos)
-    return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string shellCommand(const std::vector<std::string>& words) {
-  std::string out;
-  for (const auto& w : words) out += (out.empty() ? "" : " ") + shellQuoted(w);
-  return out;
-}
-
-// Exit status of a shell command, -1 when it did not exit normally.
-int run(const std::string& command) {
-  const int status = std::system(command.c_str());
-  return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // Before any run: the figures need the interpreter with matplotlib and numpy.
 void checkPython(const std::string& python) {
   if (!fs::exists(python))
     throw std::runtime_error("reproduce: python interpreter '" + python +
                              "' not found; install the Debian package python3 (scripts/install-deps.sh) or name one with "
                              "--python");
-  if (run(shellCommand({python, "-c", "import matplotlib, numpy"}) + " > /dev/null 2>&1") != 0)
+  if (runShellCommand(shellCommand({python, "-c", "import matplotlib, numpy"}) + " > /dev/null 2>&1") != 0)
     throw std::runtime_error("reproduce: '" + python +
                              "' cannot import matplotlib and numpy; install the Debian packages python3-matplotlib and "
                              "python3-numpy (scripts/install-deps.sh)");
@@ -201,7 +182,7 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   }
   progress << "reproduce: drawing figures (" << script << ")\n" << std::flush;
   const std::string command = shellCommand(plot);
-  if (const int status = run(command); status != 0)
+  if (const int status = runShellCommand(command); status != 0)
     throw std::runtime_error("reproduce: the plot script failed (exit status " + std::to_string(status) + "): " + command);
   context.figures = nlohmann::json::parse(readFile((out / "figures" / "figures.json").string()));
   for (auto& f : context.figures)  // the PNG (`file`) and its vector twins (`pdf`, `svg`), relative to the report

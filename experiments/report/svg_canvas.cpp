@@ -1,4 +1,5 @@
 #include "experiments/report/svg_canvas.hpp"
+#include "experiments/report/xml_text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -13,21 +14,6 @@ const char* kStance = "#1f4e79";
 const char* kSwing = "#d9822b";
 const char* kTorso = "#555555";
 const char* kCom = "#c00000";
-
-std::string escaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '\'': out += "&apos;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // A tick value without trailing zeros: 0.5, 1, 1.25, -0.2.
 std::string tickLabel(double v) {
@@ -85,7 +71,7 @@ void SvgCanvas::textAtPixels(double x_px, double y_px, const std::string& s, dou
   body_ << "<text x='" << x_px << "' y='" << y_px << "' font-family='sans-serif' font-size='" << size_px
         << "' fill='" << colour << "'";
   if (anchor != "start") body_ << " text-anchor='" << anchor << "'";
-  body_ << ">" << escaped(s) << "</text>\n";
+  body_ << ">" << xmlEscaped(s) << "</text>\n";
 }
 
 void SvgCanvas::ground(double y) {

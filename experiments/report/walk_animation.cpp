@@ -1,4 +1,5 @@
 #include "experiments/report/walk_animation.hpp"
+#include "experiments/report/xml_text.hpp"
 
 #include "biped/support/text_file.hpp"
 
@@ -303,20 +304,6 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
 </html>
 )HTML";
 
-std::string htmlEscaped(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 void replaceAll(std::string& text, const std::string& from, const std::string& to) {
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
@@ -497,7 +484,7 @@ std::string walkHtml(const WalkAnimation& a) {
   replaceAll(data, "<", "\\u003c");  // nothing in the data can close the script element
   replaceAll(data, "@", "\\u0040");  // nor look like a placeholder of the page
   std::string page = kPage;
-  replaceAll(page, "@TITLE@", htmlEscaped(a.title));
+  replaceAll(page, "@TITLE@", xmlEscaped(a.title));
   replaceAll(page, "@DATA@", data);
   return page;
 }
