@@ -9,6 +9,7 @@
 #include "experiments/engine/scenario_runner.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -163,11 +164,65 @@ void appendRow(int fd, const std::string& line, const std::string& path) {
   if (::fsync(fd) != 0) throw std::runtime_error(path + ": fsync failed: " + std::strerror(errno));
 }
 
+// The exclusive lock of one output directory (DIR/sweep.lock, flock): two `biped sweep`
+// processes on one --out would both run every pending run and append duplicate rows, so the
+// second is refused, naming the first. The kernel drops the lock when the holder exits, however
+// it ends (SIGKILL included): there is never a stale lock to remove, and the file stays.
+// Shards of one sweep write separate directories (shard-I-of-N) and do not contend.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) : path_((dir / "sweep.lock").string()) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(errno));
+    int rc;
+    while ((rc = ::flock(fd_, LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
+    }
+    if (rc != 0) {
+      const int error = errno;
+      if (error == EWOULDBLOCK) {
+        std::string holder = holderText();
+        ::close(fd_);
+        throw SweepError(dir.string() + " is in use by another biped sweep (" +
+                         (holder.empty() ? std::string("holder unknown") : holder) + "; lock " + path_ +
+                         "): two processes on one --out would run the same runs twice. Wait for it to finish (then "
+                         "rerun this command to resume), or use another --out directory");
+      }
+      // A file system without flock (some network file systems): run, but say what is not guarded.
+      std::cerr << "sweep: warning: cannot lock " << path_ << " (" << std::strerror(error)
+                << "); make sure no other process writes to " << dir.string() << "\n";
+      return;
+    }
+    char host[256] = "?";
+    ::gethostname(host, sizeof host - 1);
+    const std::string text = "pid " + std::to_string(::getpid()) + " on " + host + "\n";
+    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, text.data(), text.size(), 0) < 0) {
+      // Only informative: the lock itself is held.
+    }
+  }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+  ~DirectoryLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+
+ private:
+  std::string holderText() const {
+    char buffer[512] = {};
+    const ssize_t n = ::pread(fd_, buffer, sizeof buffer - 1, 0);
+    std::string text = n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : std::string();
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    return text;
+  }
+  std::string path_;
+  int fd_ = -1;
+};
+
 }  // namespace
 
 SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers, const SweepOptions& options) {
   const fs::path dir(options.out_dir);
   fs::create_directories(dir);
+  const DirectoryLock lock(dir);  // held until the sweep returns
   const fs::path sweep_json = dir / "sweep.json", results_path = dir / "results.jsonl";
   const json shard = shardJson(options.shard);
   if (fs::exists(sweep_json)) {

@@ -8,8 +8,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 using namespace biped;
@@ -136,4 +138,48 @@ TEST_CASE("docs/controllers.md shows the example plugin's source as it is") {
   const auto code = source.find("#include");  // the source without its opening comment
   REQUIRE(code != std::string::npos);
   CHECK(docs.find(source.substr(code)) != std::string::npos);
+}
+
+// dlopen dies of SIGBUS on a truncated library instead of failing (issue 13): such files are
+// refused by their size and ELF headers before dlopen, with a message saying what is wrong.
+TEST_CASE("Truncated copies, text, empty files and directories named .so are refused before dlopen") {
+  char pattern[] = "/tmp/biped_test_plugins_XXXXXX";
+  REQUIRE(mkdtemp(pattern));
+  const std::filesystem::path dir(pattern);
+  std::ifstream in(EXAMPLE_PD_PLUGIN_PATH, std::ios::binary);
+  const std::string library((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(library.size() > 30000);
+  auto write = [&](const std::string& name, const std::string& bytes) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  };
+  // Cut inside the ELF header, the program headers, the segments, the section headers, one byte short.
+  for (const std::size_t length : {std::size_t(1), std::size_t(4), std::size_t(20), std::size_t(63), std::size_t(64),
+                                   std::size_t(100), std::size_t(1000), std::size_t(4096), std::size_t(20000),
+                                   library.size() / 2, library.size() - 64, library.size() - 1}) {
+    const std::string path = write("truncated_" + std::to_string(length) + ".so", library.substr(0, length));
+    refused(path, "cannot be loaded as a shared library");
+    refused(path, length < 4 ? "not an ELF file" : "truncated");
+  }
+  refused(write("empty.so", ""), "the file is empty (0 bytes)");
+  refused(write("text.so", "This is not a library.\n"), "not an ELF file");
+  refused(write("elf_magic_only.so", "\x7f" "ELF"), "truncated");
+  std::string executable = library;  // e_type patched to ET_EXEC
+  executable[16] = 2;
+  executable[17] = 0;
+  refused(write("executable.so", executable), "not a shared object");
+  std::string other_machine = library;  // e_machine patched to EM_AARCH64 (183) / EM_X86_64 (62)
+  other_machine[18] = static_cast<char>(other_machine[18] == 62 ? 183 : 62);
+  other_machine[19] = 0;
+  refused(write("other_machine.so", other_machine), "built for another machine");
+  std::string thirty_two = library;
+  thirty_two[4] = 1;  // ELFCLASS32
+  refused(write("class32.so", thirty_two), "32-bit ELF file");
+  std::filesystem::create_directory(dir / "directory.so");
+  refused((dir / "directory.so").string(), "not a regular file (a directory)");
+  // The whole file still loads.
+  ControllerRegistry registry("controller");
+  CHECK(loadControllerPlugin(write("complete.so", library), registry) == std::vector<std::string>{"pd_limited"});
+  std::filesystem::remove_all(dir);
 }

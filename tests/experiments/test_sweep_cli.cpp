@@ -158,3 +158,42 @@ TEST_CASE("sweep CLI: merge exits non-zero for missing runs unless --allow-missi
   CHECK(WEXITSTATUS(allowed) == 0);
   CHECK(readResults(dir / "m.jsonl").rows.size() == 2);
 }
+
+TEST_CASE("sweep CLI: a second sweep on a directory in use is refused naming the first; the first finishes without duplicates") {
+  const ScratchDir dir("sweep_cli_lock");
+  const std::string file = dir.write("sweep.toml", sweepText());
+  const std::string out = dir / "out", results = dir / "out/results.jsonl";
+  const pid_t first = spawnBiped({"sweep", file, "--out", out, "--jobs", "1"}, dir / "first.err");
+  waitForRows(first, results, 1);  // it holds the lock now
+  const int second = waitStatus(spawnBiped({"sweep", file, "--out", out, "--jobs", "1"}, dir / "second.err"));
+  CHECK(WIFEXITED(second));
+  CHECK(WEXITSTATUS(second) == 2);
+  const std::string message = slurp(dir / "second.err");
+  CHECK_THAT(message, Catch::Contains(out + " is in use by another biped sweep") &&
+                          Catch::Contains("pid " + std::to_string(first)) && Catch::Contains("another --out"));
+  int status = 0;
+  REQUIRE(waitpid(first, &status, WNOHANG) == 0);  // refused while the first still ran
+  CHECK(WEXITSTATUS(waitStatus(first)) == 0);
+  REQUIRE(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", dir / "clean", "--jobs", "2"}, dir / "clean.err"))) == 0);
+  checkComplete(results, dir / "clean/results.jsonl");
+  // The lock goes with its holder: the same command again resumes (nothing left to run).
+  CHECK(WEXITSTATUS(waitStatus(spawnBiped({"sweep", file, "--out", out}, dir / "again.err"))) == 0);
+  CHECK_THAT(slurp(dir / "again.err"), Catch::Contains(std::to_string(kRuns) + " already done"));
+  CHECK(readResults(results).rows.size() == kRuns);
+}
+
+TEST_CASE("sweep CLI: shards of one sweep run at the same time, each in its own directory, and merge complete") {
+  const ScratchDir dir("sweep_cli_shards");
+  const std::string file = dir.write("sweep.toml", sweepText());
+  std::vector<pid_t> shards;
+  for (int i = 1; i <= 3; ++i)
+    shards.push_back(spawnBiped({"sweep", file, "--out", dir / ("shard-" + std::to_string(i) + "-of-3"), "--shard",
+                                 std::to_string(i) + "/3"},
+                                dir / ("shard" + std::to_string(i) + ".err")));
+  for (const pid_t pid : shards) CHECK(WEXITSTATUS(waitStatus(pid)) == 0);
+  const int merged = waitStatus(spawnBiped({"sweep", "merge", dir / "shard-1-of-3", dir / "shard-2-of-3",
+                                            dir / "shard-3-of-3", "--out", dir / "merged.jsonl"},
+                                           dir / "merge.err"));
+  CHECK(WEXITSTATUS(merged) == 0);
+  CHECK(readResults(dir / "merged.jsonl").rows.size() == kRuns);
+}
