@@ -1,5 +1,7 @@
 #include "controllers/controller_gains.hpp"
 
+#include "biped/support/numeric_check.hpp"
+#include "biped/support/text_file.hpp"
 #include "biped/support/toml_keys.hpp"
 
 #include <toml++/toml.h>
@@ -34,6 +36,16 @@ class GainsReader {
     if (const auto unknown = findUnknownKey(t, allowed)) fail(prefix + unknown->key, unknown->message);
   }
 
+  // Every gain finite and within +-kMaxGain (biped/support/numeric_check.hpp).
+  double checked(double v, const std::string& key) const {
+    try {
+      return requireFinite(v, source_, "key '" + key + "'", -kMaxGain, kMaxGain);
+    } catch (const NumericInputError& e) {
+      throw GainsFileError(e.what());
+    }
+  }
+  static constexpr double kMaxGain = 1e9;
+
   const toml::table& table(const std::string& name) const {
     const toml::node* n = root_.get(name);
     if (!n) fail(name, "missing table");
@@ -45,7 +57,7 @@ class GainsReader {
     const toml::node* n = t.get(key);
     if (!n) fail(prefix + key, "missing");
     if (!n->is_number()) fail(prefix + key, "must be a number");
-    return n->value<double>().value();
+    return checked(n->value<double>().value(), prefix + key);
   }
 
   // A gain per actuated joint of the robot, keyed by joint name: { stance_knee = 100, ... }.
@@ -70,7 +82,7 @@ class GainsReader {
       const toml::node* g = keyed->get(robot.joints[j].name);
       if (!g) fail(prefix + key + "." + robot.joints[j].name, "missing; every actuated joint needs a gain: " + names);
       if (!g->is_number()) fail(prefix + key + "." + robot.joints[j].name, "must be a number");
-      v[j - 1] = g->value<double>().value();
+      v[j - 1] = checked(g->value<double>().value(), prefix + key + "." + robot.joints[j].name);
     }
     return v;
   }
@@ -92,7 +104,7 @@ class GainsReader {
     Eigen::VectorXd v(size);
     for (int i = 0; i < size; ++i) {
       if (!(*a)[i].is_number()) fail(prefix + key, "entry " + std::to_string(i + 1) + " is not a number");
-      v[i] = (*a)[i].value<double>().value();
+      v[i] = checked((*a)[i].value<double>().value(), prefix + key + "[" + std::to_string(i) + "]");
     }
     return v;
   }
@@ -107,7 +119,11 @@ toml::table parseGainsFile(const std::string& path) {
     throw GainsFileError(path + ": cannot open gains file; each robot needs controllers/gains/<robot>.toml and "
                                 "<robot>_stance_toe.toml (docs/robot-file.md, \"Adding a robot\")");
   try {
-    return toml::parse_file(path);
+    const std::optional<std::string> text = readConfigurationFile(path);
+    if (!text) throw GainsFileError(path + ": cannot open gains file");
+    return toml::parse(*text, path);
+  } catch (const TextFileError& e) {
+    throw GainsFileError(e.what());
   } catch (const toml::parse_error& e) {
     throw GainsFileError(path + ": " + std::string(e.description()));
   }

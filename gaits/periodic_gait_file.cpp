@@ -101,7 +101,7 @@ void writeGaitFile(const PeriodicGaitDesign& design, const RobotDescription& rob
 }
 
 PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription& robot) {
-  const std::optional<std::string> text = readTextFile(path);
+  const std::optional<std::string> text = readConfigurationFile(path);
   if (!text) throw GaitFileError(path + ": cannot open the gait file");
   toml::table root;
   try {

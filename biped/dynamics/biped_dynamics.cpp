@@ -108,7 +108,16 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
     const double actual = l.mass_actual_kg(t);
     double v = l.mass_nominal_kg + levels_.alpha * (actual - l.mass_nominal_kg);
     if (!std::isfinite(v) || v < 0.0) {
-      if (robot_.mass_policy == MassPolicy::Error || !std::isfinite(v)) {
+      if (!std::isfinite(v)) {  // no policy applies: clamping a NaN or an infinity would hide the model's error
+        std::ostringstream os;
+        os.precision(6);
+        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot_.name << ") is " << v
+           << " kg at t = " << t << " s (alpha = " << levels_.alpha << ", mass_actual = \"" << l.mass_actual_kg.text()
+           << "\" is " << actual << "): not a finite number; mass_actual must be finite at every time of the run "
+              "(mass_policy \"" << toString(robot_.mass_policy) << "\" applies to negative masses only)";
+        throw UnphysicalModelError(os.str());
+      }
+      if (robot_.mass_policy == MassPolicy::Error) {
         std::ostringstream os;
         os.precision(6);
         os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot_.name << ") is " << v << " kg at t = " << t

@@ -2,6 +2,7 @@
 
 #include "biped/model/chain_geometry.hpp"
 #include "biped/support/number_text.hpp"
+#include "biped/support/numeric_check.hpp"
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
@@ -54,6 +55,14 @@ int RobotDescription::jointIndex(const std::string& joint_name) const {
 
 namespace {
 
+// The physically sensible ranges of a robot file's numbers (docs/robot-file.md, "Numbers").
+constexpr double kMaxGravity = 1000.0;     // m/s^2
+constexpr double kMaxMass = 1e5;           // kg, per link
+constexpr double kMaxLinkLength = 100.0;   // m
+constexpr double kMaxInertia = 1e5;        // kg m^2
+constexpr double kMaxTorque = 1e9;         // N m
+constexpr double kMaxFriction = 1e6;       // N m s/rad, N m, rad/s
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -100,24 +109,51 @@ class Reader {
     return constant(t.get(key), prefix + key);
   }
 
-  double positive(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    const double v = constant(t, prefix, key);
-    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + shortestText(v));
+  // The one numeric check (biped/support/numeric_check.hpp): finite and within [lo, hi] (or (lo, hi]).
+  double ranged(double v, const std::string& key, double lo, double hi, LowerBound lower = LowerBound::Inclusive) const {
+    try {
+      return requireFinite(v, source_, "key '" + key + "'", lo, hi, lower);
+    } catch (const NumericInputError& e) {
+      throw RobotFileError(e.what());
+    }
+  }
+
+  // Positive and at most `hi` (the physically sensible ranges: docs/robot-file.md, "Numbers").
+  double positive(const toml::table& t, const std::string& prefix, const std::string& key, double hi) const {
+    const double v = constant(t.get(key), prefix + key, 0.0, hi, LowerBound::Exclusive);
+    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + shortestText(v) + "; valid: " + rangeText(0.0, hi, LowerBound::Exclusive));
     return v;
   }
 
-  double constant(const toml::node* n, const std::string& key) const {
+  double constant(const toml::table& t, const std::string& prefix, const std::string& key, double lo, double hi) const {
+    return constant(t.get(key), prefix + key, lo, hi);
+  }
+
+  double constant(const toml::node* n, const std::string& key, double lo = -kMaxLength, double hi = kMaxLength,
+                  LowerBound lower = LowerBound::Inclusive) const {
     const double v = expression(n, key, false)(0.0);
-    if (!std::isfinite(v)) fail(key, "must be a finite number");
+    // positive() and nonNegative() say "must be positive" / "must not be negative" themselves.
+    if (std::isfinite(v) && lo == 0.0 && v <= 0.0) return v;
+    return ranged(v, key, lo, hi, lower);
+  }
+
+  double nonNegative(const toml::table& t, const std::string& prefix, const std::string& key, double hi) const {
+    if (!t.get(key)) return 0.0;
+    const double v = constant(t, prefix, key, 0.0, hi);
+    if (v < 0.0) fail(prefix + key, "must not be negative, got " + shortestText(v) + "; valid: " + rangeText(0.0, hi));
     return v;
   }
 
-  double nonNegative(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    if (!t.get(key)) return 0.0;
-    const double v = constant(t, prefix, key);
-    if (v < 0.0) fail(prefix + key, "must not be negative, got " + shortestText(v));
-    return v;
+  // A time expression, finite at t = 0 (a constant "1/0" is refused here, not as a state that is
+  // not finite in the middle of a run).
+  TimeExpression finiteExpression(const toml::table& t, const std::string& prefix, const std::string& key) const {
+    TimeExpression e = expression(t, prefix, key, true);
+    const double v0 = e(0.0);
+    if (!std::isfinite(v0)) fail(prefix + key, "'" + e.text() + "' is " + shortestText(v0) + " at t = 0; it must be finite");
+    return e;
   }
+
+  static constexpr double kMaxLength = 100.0;  // m, also the bound of angles in rad
 
   Point2 point(const toml::table& t, const std::string& prefix, const std::string& key) const {
     const toml::node* n = t.get(key);
@@ -168,7 +204,7 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
                         "actual_model"});
   // The name picks the robot's gains files (controllers/gains/<name>.toml): required.
   d.name = r.text(root, "", "name");
-  d.gravity_mps2 = root.get("gravity") ? r.positive(root, "", "gravity") : 9.81;
+  d.gravity_mps2 = root.get("gravity") ? r.positive(root, "", "gravity", kMaxGravity) : 9.81;
 
   // Links, by name; stored below in the order of the joints that carry them.
   const toml::table& links = r.table(root, "", "links");
@@ -182,12 +218,12 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
     r.onlyKeys(lt, prefix, {"mass_nominal", "mass_actual", "length", "com", "inertia"});
     LinkData l;
     l.name = name;
-    l.mass_nominal_kg = r.positive(lt, prefix, "mass_nominal");
-    l.mass_actual_kg = r.expression(lt, prefix, "mass_actual", true);
-    l.length_m = r.positive(lt, prefix, "length");
+    l.mass_nominal_kg = r.positive(lt, prefix, "mass_nominal", kMaxMass);
+    l.mass_actual_kg = r.finiteExpression(lt, prefix, "mass_actual");
+    l.length_m = r.positive(lt, prefix, "length", kMaxLinkLength);
     if (!lt.get("com")) r.fail(prefix + "com", "missing: the centre of mass [x, y] in the link frame, m");
     l.com_m = r.point(lt, prefix, "com");
-    l.inertia_kgm2 = r.positive(lt, prefix, "inertia");
+    l.inertia_kgm2 = r.positive(lt, prefix, "inertia", kMaxInertia);
     by_name.emplace(name, std::move(l));
   }
   if (by_name.size() > static_cast<std::size_t>(kMaxDof))
@@ -250,12 +286,12 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
       j.upper_rad = r.constant(a->get(1), prefix + "limits[1]");
       if (!(j.lower_rad < j.upper_rad)) r.fail(prefix + "limits", "lower must be below upper");
     }
-    if (jt.get("torque_limit")) j.torque_limit_Nm = r.positive(jt, prefix, "torque_limit");
-    j.viscous_nominal_Nms = r.nonNegative(jt, prefix, "viscous_nominal");
-    j.coulomb_nominal_Nm = r.nonNegative(jt, prefix, "coulomb_nominal");
-    j.viscous_actual_Nms = r.nonNegative(jt, prefix, "viscous_actual");
-    j.coulomb_actual_Nm = r.nonNegative(jt, prefix, "coulomb_actual");
-    if (jt.get("disturbance")) j.disturbance_Nm = r.expression(jt, prefix, "disturbance", true);
+    if (jt.get("torque_limit")) j.torque_limit_Nm = r.positive(jt, prefix, "torque_limit", kMaxTorque);
+    j.viscous_nominal_Nms = r.nonNegative(jt, prefix, "viscous_nominal", kMaxFriction);
+    j.coulomb_nominal_Nm = r.nonNegative(jt, prefix, "coulomb_nominal", kMaxFriction);
+    j.viscous_actual_Nms = r.nonNegative(jt, prefix, "viscous_actual", kMaxFriction);
+    j.coulomb_actual_Nm = r.nonNegative(jt, prefix, "coulomb_actual", kMaxFriction);
+    if (jt.get("disturbance")) j.disturbance_Nm = r.finiteExpression(jt, prefix, "disturbance");
     link_position[child] = static_cast<int>(i);
     d.links.push_back(link->second);
     d.joints.push_back(std::move(j));
@@ -318,7 +354,7 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
     if (!fn->is_table()) r.fail("friction", "must be a table");
     const toml::table& ft = *fn->as_table();
     r.onlyKeys(ft, "friction.", {"coulomb_velocity"});
-    if (ft.get("coulomb_velocity")) d.coulomb_velocity_radps = r.positive(ft, "friction.", "coulomb_velocity");
+    if (ft.get("coulomb_velocity")) d.coulomb_velocity_radps = r.positive(ft, "friction.", "coulomb_velocity", kMaxFriction);
   }
 
   if (const toml::node* an = root.get("actual_model")) {
@@ -334,7 +370,7 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
         r.fail("actual_model.mass_policy", e.what());
       }
     }
-    if (at.get("mass_floor")) d.mass_floor_kg = r.positive(at, "actual_model.", "mass_floor");
+    if (at.get("mass_floor")) d.mass_floor_kg = r.positive(at, "actual_model.", "mass_floor", kMaxMass);
     d.mass_rate_term = r.boolean(at, "actual_model.", "mass_rate_term", false);
   }
   if (const toml::node* sn = root.get("standing_posture")) {
@@ -349,7 +385,12 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
 }
 
 RobotDescription loadRobotDescription(const std::string& path) {
-  const std::optional<std::string> text = readTextFile(path);
+  std::optional<std::string> text;
+  try {
+    text = readConfigurationFile(path);
+  } catch (const TextFileError& e) {
+    throw RobotFileError(std::string(e.what()) + " (robot file)");
+  }
   if (!text) throw RobotFileError(path + ": cannot open robot file");
   return parseRobotDescription(*text, path);
 }

@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <stdexcept>
+#include <chrono>
 #include <string>
 
 namespace biped {
@@ -22,9 +23,20 @@ class PlantStopped : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An advance ran past the deadline set by setWallDeadline (the closed loop's max_wall_time).
+class WallTimeExceeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class PlantBackend {
  public:
   virtual ~PlantBackend() = default;
+
+  // A backend whose advance can take unbounded wall time (Simbody's error-controlled steps
+  // shrinking on a diverging state) checks the clock inside it and throws WallTimeExceeded past
+  // `deadline`; the default (fixed-cost advances) ignores it, the caller checks between samples.
+  virtual void setWallDeadline(std::chrono::steady_clock::time_point deadline) { (void)deadline; }
 
   // Starts the plant, or restarts it after an impact, on `stance`'s tree.
   virtual void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) = 0;

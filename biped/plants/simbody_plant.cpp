@@ -24,6 +24,16 @@ void SimbodyPlant::setState(Stance stance, const VectorN& q, const VectorN& qdot
   readState();
 }
 
+// Internal steps per stepTo call before it returns to check the clock: far above a sample's
+// usual few steps, so runs that meet no deadline integrate exactly as without the limit.
+constexpr int kStepsBetweenClockChecks = 2000;
+
+void SimbodyPlant::setWallDeadline(std::chrono::steady_clock::time_point deadline) {
+  deadline_ = deadline;
+  for (Tree* tree : {&right_, &left_})
+    tree->integrator.setInternalStepLimit(deadline == std::chrono::steady_clock::time_point::max() ? 0 : kStepsBetweenClockChecks);
+}
+
 void SimbodyPlant::advance(const VectorN& tau, double t_next) {
   SimTK::RungeKuttaMersonIntegrator& integrator = current_->integrator;
   current_->model.setTorque(integrator.updAdvancedState(), tau);
@@ -39,6 +49,15 @@ void SimbodyPlant::advance(const VectorN& tau, double t_next) {
       const std::string why = current_->model.lastPlantError();
       if (!why.empty()) throw UnphysicalModelError(why);
       throw;
+    }
+    // The step limit below only pauses stepTo (the next call continues where it stopped): a
+    // sample taking that many internal steps has its clock checked.
+    if (status == SimTK::Integrator::ReachedStepLimit && std::chrono::steady_clock::now() > deadline_) {
+      std::ostringstream os;
+      os.precision(6);
+      os << "the wall-time limit passed while the integrator was at t = " << integrator.getTime()
+         << " s (step size " << integrator.getPreviousStepSizeTaken() << " s)";
+      throw WallTimeExceeded(os.str());
     }
     if (status == SimTK::Integrator::EndOfSimulation || status == SimTK::Integrator::InvalidSuccessfulStepStatus) {
       std::ostringstream os;

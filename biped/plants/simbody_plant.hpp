@@ -18,6 +18,7 @@ class SimbodyPlant final : public PlantBackend {
   const VectorN& qdot() const override { return qdot_; }
   const BipedDynamics& dynamics() const override { return current_->model.dynamics(); }
   void advance(const VectorN& tau, double t_next) override;
+  void setWallDeadline(std::chrono::steady_clock::time_point deadline) override;
 
  private:
   struct Tree {
@@ -30,6 +31,7 @@ class SimbodyPlant final : public PlantBackend {
   Tree right_, left_;
   Tree* current_;
   VectorN q_, qdot_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace biped

@@ -1,6 +1,7 @@
 #include "biped/support/parameters.hpp"
 
 #include "biped/support/number_text.hpp"
+#include "biped/support/numeric_check.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -11,20 +12,7 @@ namespace biped {
 
 namespace {
 
-std::string rangeText(const ParameterSpec& s) {
-  const bool lo = s.min > -1e299, hi = s.max < 1e299;
-  if (!lo && !hi) return "any number";
-  if (lo && hi) return "[" + shortestText(s.min) + ", " + shortestText(s.max) + "]";
-  return lo ? ">= " + shortestText(s.min) : "<= " + shortestText(s.max);
-}
-
-bool parseReal(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return errno == 0 && end && *end == '\0' && std::isfinite(out);
-}
+std::string rangeText(const ParameterSpec& s) { return biped::rangeText(s.min, s.max); }
 
 }  // namespace
 
@@ -124,7 +112,8 @@ ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const st
       case ParameterSpec::Kind::Real:
       case ParameterSpec::Kind::Integer: {
         double v = 0;
-        if (!parseReal(text, v)) throw ParameterError(where + " is not a number");
+        if (const std::string why = parseDecimal(text, v); !why.empty())
+          throw ParameterError(where + " " + why + "; valid: " + rangeText(s));
         if (s.kind == ParameterSpec::Kind::Integer && v != std::floor(v))
           throw ParameterError(where + " must be a whole number");
         if (v < s.min || v > s.max) throw ParameterError(where + " is out of range; valid: " + rangeText(s));
@@ -161,7 +150,8 @@ ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const st
           const auto a = item.find_first_not_of(' '), b = item.find_last_not_of(' ');
           const std::string trimmed = a == std::string::npos ? "" : item.substr(a, b - a + 1);
           double v = 0;
-          if (!parseReal(trimmed, v)) throw ParameterError(where + ": '" + trimmed + "' is not a number");
+          if (const std::string why = parseDecimal(trimmed, v); !why.empty())
+            throw ParameterError(where + ": '" + trimmed + "' " + why + "; valid: " + rangeText(s));
           if (v < s.min || v > s.max) throw ParameterError(where + ": " + trimmed + " is out of range; valid: " + rangeText(s));
           values.push_back(v);
         }

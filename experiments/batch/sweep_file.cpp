@@ -128,6 +128,16 @@ std::vector<json> rangeValues(const toml::table& r, const std::string& where) {
   if (scale != "linear" && scale != "log")
     throw SweepError(where + ".range: scale = '" + scale + "' is not valid; valid: linear, log");
   if (scale == "log" && !(lo > 0)) throw SweepError(where + ".range: scale = 'log' needs min > 0");
+  // integer = true: the values are the whole numbers in [min, max] (a draw is rounded, then kept
+  // inside them); none there is an error, and one alone would repeat the same run `count` times.
+  const double int_lo = std::ceil(lo), int_hi = std::floor(hi);
+  if (integer && int_lo > int_hi)
+    throw SweepError(where + ".range: integer = true but [min, max] = [" + shortestText(lo) + ", " + shortestText(hi) +
+                     "] contains no integer; give bounds around at least two integers");
+  if (integer && int_lo == int_hi && count > 1)
+    throw SweepError(where + ".range: integer = true and [min, max] = [" + shortestText(lo) + ", " + shortestText(hi) +
+                     "] contains the one integer " + shortestText(int_lo) + ": all " + std::to_string(count) +
+                     " runs would be identical; widen the range or write values = [" + shortestText(int_lo) + "]");
   // Uniform in [min, max] (or in log), from the top 53 bits of mt19937_64: the same values on
   // every platform, unlike std::uniform_real_distribution whose algorithm is unspecified.
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
@@ -136,7 +146,7 @@ std::vector<json> rangeValues(const toml::table& r, const std::string& where) {
     const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
     double v = scale == "log" ? std::exp(std::log(lo) + u * (std::log(hi) - std::log(lo))) : lo + u * (hi - lo);
     if (integer)
-      values.emplace_back(static_cast<long long>(std::llround(v)));
+      values.emplace_back(static_cast<long long>(std::clamp(static_cast<double>(std::llround(v)), int_lo, int_hi)));
     else
       values.emplace_back(v);
   }
@@ -234,7 +244,7 @@ struct SweepSource {
 
 SweepSource readSweepSource(const std::string& path) {
   SweepSource source;
-  if (std::optional<std::string> text = readTextFile(path))
+  if (std::optional<std::string> text = readConfigurationFile(path))
     source.text = std::move(*text);
   else
     throw SweepError(path + ": cannot read the sweep file");

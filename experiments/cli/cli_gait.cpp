@@ -1,10 +1,12 @@
 // `biped gait`: options, CSV of the joint reference, SVG of stick figures (docs/gaits.md).
 
 #include "experiments/cli/cli_gait.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include "experiments/cli/cli_gait_optimize.hpp"
 
 #include "biped/model/chain_geometry.hpp"
+#include "biped/support/number_text.hpp"
 #include "biped/support/parameters.hpp"
 #include "biped/model/robot_description.hpp"
 #include "experiments/report/svg_canvas.hpp"
@@ -24,6 +26,9 @@ namespace biped {
 
 namespace {
 
+// The CSV a request may write unless --max-output-bytes says otherwise (docs/gaits.md).
+constexpr double kDefaultMaxCsvBytes = 2e9;
+
 struct GaitOptions {
   std::string pattern;
   int steps = 0;             // 0: the gait's default
@@ -35,6 +40,7 @@ struct GaitOptions {
   std::string csv_path;
   std::string svg_path;
   std::string robot_path;
+  double max_output_bytes = kDefaultMaxCsvBytes;  // 0: no limit
 };
 
 std::string number(double v) {
@@ -59,6 +65,21 @@ std::map<std::string, std::string> collectOverrides(const GaitOptions& o) {
   shorthand("step_length", "--step-length", o.step_length_m >= 0, number(o.step_length_m));
   shorthand("step_time", "--step-time", o.step_time_s >= 0, number(o.step_time_s));
   return overrides;
+}
+
+// Refuses, before anything is written, a CSV whose size would exceed the limit: rows (duration /
+// dt + 1) times the widest row (every number "%.10g", at most 17 characters and a comma).
+void checkCsvSize(const gaits::Gait& gait, double dt_s, double max_bytes) {
+  if (max_bytes <= 0) return;
+  const int n = static_cast<int>(gait.sample(0, 0.0).q_d.size());
+  const double rows = std::floor(gait.duration() / dt_s + 0.5) + 1.0;
+  const double row_bytes = 18.0 * (3 * n + 5) + 8.0;  // t, step, stance, 3n joint values, 4 Cartesian
+  const double bytes = rows * row_bytes;
+  if (bytes > max_bytes)
+    throw std::runtime_error("the CSV would have " + shortestText(rows) + " rows (duration " + shortestText(gait.duration()) +
+                             " s / --dt " + shortestText(dt_s) + " s), up to " + shortestText(std::ceil(bytes / 1e6)) +
+                             " MB, above --max-output-bytes = " + shortestText(max_bytes) +
+                             " bytes; raise --dt, shorten the gait, or raise --max-output-bytes (0: no limit)");
 }
 
 void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
@@ -128,6 +149,7 @@ void runGait(const GaitOptions& o) {
   gaits::registerBuiltinGaits(registry, robot);
   const std::map<std::string, std::string> overrides = collectOverrides(o);
   const std::unique_ptr<gaits::Gait> gait = registry.create(o.pattern, overrides);
+  checkCsvSize(*gait, o.dt_s, o.max_output_bytes);
   writeCsv(*gait, o.dt_s, o.csv_path);
   if (!o.svg_path.empty()) {
     // Title: the pattern and the parameters that shape the picture, short numbers.
@@ -162,18 +184,22 @@ void addGaitCommand(CLI::App& app) {
   auto options = std::make_shared<GaitOptions>();
   CLI::App* cmd = app.add_subcommand("gait", "Plan a walking pattern; write its joint reference (CSV) and stick figures (SVG)");
   cmd->add_option("--pattern", options->pattern, "walking pattern: steady, gather or hold (required without a subcommand)");
-  cmd->add_option("--steps", options->steps, "number of steps (shorthand for --set steps=N)")->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", options->steps, "number of steps (shorthand for --set steps=N)")->check(integerIn(1, 1e6));
   cmd->add_option("--step-length", options->step_length_m, "m, distance between successive pivots (--set step_length=S)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(numberIn(0.0, 100.0));
   cmd->add_option("--step-time", options->step_time_s, "s, duration of each step (--set step_time=T)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--dt", options->dt_s, "s, CSV sample interval")->capture_default_str()->check(CLI::Range(1e-6, 1.0));
+      ->check(numberIn(0.0, 1e4, LowerBound::Exclusive));
+  cmd->add_option("--dt", options->dt_s, "s, CSV sample interval")->capture_default_str()->check(numberIn(1e-6, 1.0));
   cmd->add_option("--figure-interval", options->figure_interval_s, "s, time between stick figures in the SVG")->capture_default_str()
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(numberIn(0.01, 10.0));
   cmd->add_option("--set", options->assignments, "gait parameter key=value (repeatable)");
   cmd->add_option("--out", options->csv_path, "CSV file to write (required without a subcommand)");
   cmd->add_option("--svg", options->svg_path, "SVG file of stick figures to write");
   cmd->add_option("--robot", options->robot_path, "robot description TOML (default: biped/robots/nine_link.toml)");
+  cmd->add_option("--max-output-bytes", options->max_output_bytes,
+                  "refuse a CSV larger than this many bytes, before writing it (0: no limit)")
+      ->check(numberIn(0.0, 1e15))
+      ->capture_default_str();
   cmd->footer(parameterHelp());
   addGaitOptimizeCommand(*cmd);
   cmd->require_subcommand(0, 1);

@@ -1,4 +1,5 @@
 #include "experiments/cli/cli_gait_optimize.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include "biped/model/robot_description.hpp"
 #include "biped/support/text_file.hpp"
@@ -28,7 +29,7 @@ struct OptimizeOptions {
 
 // The [design] table of a --config file: the keys of GaitDesignRequest.
 void applyConfig(const std::string& path, gaits::GaitDesignRequest& r) {
-  const std::optional<std::string> text = readTextFile(path);
+  const std::optional<std::string> text = readConfigurationFile(path);
   if (!text) throw std::runtime_error(path + ": cannot open the design configuration");
   toml::table root;
   try {
@@ -133,10 +134,10 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
   cmd->add_option("--config", options->config_path, "design configuration TOML (a [design] table; docs/gaits.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--step-length", options->step_length_m, "m, step length (overrides the configuration)")
-      ->check(CLI::Range(1e-3, 5.0));
+      ->check(numberIn(1e-3, 5.0));
   cmd->add_option("--speed", options->speed_mps, "m/s, average speed (0: free; overrides the configuration)")
-      ->check(CLI::Range(0.0, 10.0));
-  cmd->add_option("--degree", options->degree, "Bezier degree (overrides the configuration)")->check(CLI::Range(3, 12));
+      ->check(numberIn(0.0, 10.0));
+  cmd->add_option("--degree", options->degree, "Bezier degree (overrides the configuration)")->check(integerIn(3, 12));
   cmd->add_option("--out", options->out_path, "gait file to write (TOML)")->required();
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {

@@ -105,20 +105,22 @@ void addModelCommand(CLI::App& app) {
   auto o = std::make_shared<ModelOptions>();
   CLI::App* cmd = app.add_subcommand(
       "model", "Print the robot's kinematics and nominal and actual dynamics at one state as JSON");
-  addJointVectorOption(*cmd, "--q", o->q, "joint angles q0..q(n-1) in rad (the robot file's coordinates)")->required();
-  addJointVectorOption(*cmd, "--qdot", o->qdot, "joint velocities in rad/s (default all zero)");
+  addJointVectorOption(*cmd, "--q", o->q, "joint angles q0..q(n-1) in rad (the robot file's coordinates)", -100.0, 100.0)
+      ->required();
+  addJointVectorOption(*cmd, "--qdot", o->qdot, "joint velocities in rad/s (default all zero)", -1e4, 1e4);
   cmd->add_option("--t", o->t, "time in s at which the actual masses and disturbance are evaluated")
+      ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--stance", o->stance, "stance leg")->check(CLI::IsMember({"right", "left"}))->capture_default_str();
   cmd->add_option("--robot", o->robot, "robot description (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--alpha", o->alpha, "uncertainty level: scales actual minus nominal model (0 nominal, 1 paper)")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(numberIn(0.0, 1e3))
       ->capture_default_str();
-  cmd->add_option("--beta", o->beta, "disturbance scale (0 none, 1 paper)")->check(CLI::Range(0.0, 1e6))->capture_default_str();
+  cmd->add_option("--beta", o->beta, "disturbance scale (0 none, 1 paper)")->check(numberIn(0.0, 1e3))->capture_default_str();
   cmd->add_option("--mass-policy", o->mass_policy, "override the robot file's actual_model.mass_policy")
       ->check(CLI::IsMember({"error", "clamp", "allow"}));
   cmd->add_option("--mass-floor", o->mass_floor, "override actual_model.mass_floor in kg (used by clamp)")
-      ->check(CLI::PositiveNumber);
+      ->check(numberIn(0.0, 1e5, LowerBound::Exclusive));
   cmd->add_option("--svg", o->svg, "also draw the posture (links, joints, centres of mass, ground) to this SVG file");
   cmd->callback([o] { runModel(*o); });
 }

@@ -1,4 +1,5 @@
 #include "experiments/cli/cli_simulate.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include "biped/support/parameters.hpp"
 #include "controllers/plugin_loader.hpp"
@@ -27,6 +28,7 @@ void runSimulate(const SimulateOptions& o) {
   gaits::GaitRegistry gait_registry("gait");
   gaits::registerBuiltinGaits(gait_registry, robot);
   if (!o.animate.empty()) checkAnimationOutput(o.animate, o.python);
+  requireWritableDirectory(o.out, "--out");  // before the run spends its time
   const ScenarioRun run = runScenario(scenario, controllers, gait_registry);
   writeRunOutputs(run, o.out);
   const SimulationResult& r = run.result;
@@ -41,7 +43,8 @@ void runSimulate(const SimulateOptions& o) {
     writeAnimationFile(r.records, robot, title.str(), o.animate, 0.0, o.python);
     std::cerr << "simulate: wrote " << o.animate << "\n";
   }
-  if (r.status == "error") throw std::runtime_error("run stopped: " + r.error + " (partial results written)");
+  if (r.status == "error" || r.status == "wall-time-limit")
+    throw std::runtime_error("run stopped: " + r.error + " (partial results written)");
 }
 
 }  // namespace
@@ -62,7 +65,7 @@ void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
   cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
   cmd.add_option("--robot", o.robot, "robot file (TOML), the scenario key robot; default: the scenario's")
       ->check(CLI::ExistingFile);
-  cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(CLI::NonNegativeNumber);
+  cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(integerIn(0, 4294967295.0));
 }
 
 std::string scenarioFilePath(const ScenarioOptions& o) { return o.config.empty() ? paperScenarioPath() : o.config; }

@@ -1,6 +1,7 @@
 // `biped sweep FILE --out DIR`, `biped sweep merge DIR... --out FILE` and `biped sweep plot`:
 // the command-line face of experiments/batch/sweep.hpp (docs/experiments.md).
 #include "experiments/cli/cli_sweep.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include "experiments/batch/sweep.hpp"
 
@@ -53,6 +54,7 @@ void runSweepCommand(const SweepCommandOptions& o) {
   options.progress = !o.quiet && ::isatty(STDERR_FILENO);
   const ControllerRegistry controllers = builtinControllers(o.file);
   const Sweep sweep = loadSweep(o.file, controllers);
+  if (!o.check) requireWritableDirectory(o.out, "--out");  // before the first run
   if (o.check) {
     std::cout << o.file << ": valid, " << sweep.runs.size() << " runs, fingerprint " << sweep.fingerprint << "\n";
     for (const auto& r : sweep.runs) std::cout << r.id << " " << r.parameters.dump() << "\n";
@@ -121,7 +123,7 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_option("file", o->file, "sweep file (TOML; docs/experiments.md, examples in experiments/sweeps/)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "output directory: results.jsonl, sweep.json, base_configuration.json");
-  cmd->add_option("--jobs,-j", o->jobs, "worker threads (default 1)")->check(CLI::Range(1u, 1024u));
+  cmd->add_option("--jobs,-j", o->jobs, "worker threads (default 1)")->check(integerIn(1, 1024));
   cmd->add_option("--shard", o->shard,
                   "run only shard I of N (1-based, 1 <= I <= N): the runs whose index % N == I - 1");
   cmd->add_flag("--check", o->check, "validate the file and list its runs (id, parameters); run nothing");
@@ -149,7 +151,7 @@ void addSweepCommand(CLI::App& app) {
   plot->add_option("--metric", p->metric,
                    "metric of the rows: worst_rms_error (default), steps_completed, end_time, or rms_error[J] etc.");
   plot->add_option("--out", p->out, "PNG file; the PDF and SVG are written beside it (default: DIR/<metric>_vs_<x>.png)");
-  plot->add_option("--dpi", p->dpi, "resolution of the PNG")->capture_default_str()->check(CLI::Range(30, 1200));
+  plot->add_option("--dpi", p->dpi, "resolution of the PNG")->capture_default_str()->check(integerIn(30, 1200));
   plot->add_flag("--linear-y", p->linear_y, "linear y axis (default log)");
   plot->add_flag("--log-x", p->log_x, "logarithmic x axis (e.g. for gain scales)");
   plot->callback([p] { runPlotCommand(*p); });

@@ -2,6 +2,7 @@
 
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/dynamics/impact_map.hpp"
+#include "biped/support/number_text.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -207,6 +208,12 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   plant_options.simbody_accuracy = settings.integrator_accuracy;
   plant_options.closed_form_substeps = settings.plant_substeps;
   const std::unique_ptr<PlantBackend> plant = makePlant(settings.plant, robot, levels, plant_options);
+  const bool wall_limited = settings.max_wall_time_s > 0.0;
+  const auto wall_deadline =
+      wall_limited ? wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                      std::chrono::duration<double>(settings.max_wall_time_s))
+                   : std::chrono::steady_clock::time_point::max();
+  plant->setWallDeadline(wall_deadline);
 
   int step = 0;
   double step_start = 0.0;
@@ -235,7 +242,8 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
   // One allocation up front rather than a growing vector copied and paged in during the run.
   if (settings.keep_samples)
-    result.records.reserve(static_cast<std::size_t>(end_time / h / std::max(1, settings.record_every)) + 2);
+    result.records.reserve(static_cast<std::size_t>(
+                               std::min(1e6, end_time / h / std::max(1, settings.record_every))) + 2);  // at most 1e6 up front
   long samples_in_step = 0;  // since this step's first sample: record_every keeps that one always
   ControlInput in;
   UncertaintyTerms uncertainty;
@@ -252,6 +260,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       in.qdot = plant->qdot();
       const BipedDynamics& dyn = plant->dynamics();
 
+      if (wall_limited && std::chrono::steady_clock::now() > wall_deadline) {
+        result.status = "wall-time-limit";
+        std::ostringstream os;
+        os << "the run took more than max_wall_time = " << settings.max_wall_time_s << " s of wall-clock time" << at(t);
+        result.error = os.str();
+        break;
+      }
       if (!in.q.allFinite() || !in.qdot.allFinite()) throw RunStopped("state is not finite" + at(t));
       int fastest = 0;
       if (in.qdot.cwiseAbs().maxCoeff(&fastest) > settings.max_joint_speed_radps) {
@@ -399,6 +414,10 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       // Zero-order hold: tau is held over [t, t + h].
       plant->advance(tau, (k + 1) * h);
     }
+  } catch (const WallTimeExceeded& e) {
+    result.status = "wall-time-limit";
+    result.error = "the run took more than max_wall_time = " + shortestText(settings.max_wall_time_s) +
+                   " s of wall-clock time: " + e.what();
   } catch (const UnphysicalModelError& e) {
     result.status = "error";
     result.error = std::string("unphysical actual model: ") + e.what();

@@ -52,6 +52,9 @@ struct SimulationSettings {
   double friction_coefficient = 0.6;  // mu (-), Coulomb friction of the ground at the stance contact
   double min_normal_force_N = 0.0;    // N, the normal force F_y below which the contact lifts off
   ContactLimits contact_limits = ContactLimits::Stop;
+  // s of wall-clock time a run may take (0: no limit); past it the run ends with status
+  // wall-time-limit and what was recorded up to then (also inside one slow Simbody sample).
+  double max_wall_time_s = 3600.0;
 };
 
 std::string toString(SimulationSettings::Mode m);
@@ -111,7 +114,7 @@ struct JointMetrics {
 };
 
 struct SimulationResult {
-  // ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | error
+  // ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | error
   std::string status = "ok";
   std::string error;          // what and when, for every status but ok
   bool fell = false;

@@ -1,6 +1,8 @@
 #include "experiments/engine/scenario.hpp"
 
 #include "biped/support/number_text.hpp"
+#include "biped/support/numeric_check.hpp"
+#include "biped/support/text_file.hpp"
 
 #include <toml++/toml.h>
 
@@ -14,18 +16,13 @@ namespace biped {
 
 namespace {
 
+// The one numeric check (biped/support/numeric_check.hpp), as a ScenarioError.
 double number(const std::string& key, const std::string& value, double min, double max) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || errno != 0 || *end != '\0' || !std::isfinite(v))
-    throw ScenarioError("scenario key '" + key + "' = '" + value + "' is not a number");
-  if (v < min || v > max) {
-    std::ostringstream os;
-    os << "scenario key '" << key << "' = " << value << " is out of range; valid: [" << min << ", " << max << "]";
-    throw ScenarioError(os.str());
+  try {
+    return requireNumber(value, "", "scenario key '" + key + "'", min, max);
+  } catch (const NumericInputError& e) {
+    throw ScenarioError(e.what());
   }
-  return v;
 }
 
 // A named choice (mode, plant, ...): the parser's message, which lists the valid names, with the key.
@@ -39,9 +36,11 @@ auto choice(const std::string& key, const std::string& value, Parse parse) {
 }
 
 double integer(const std::string& key, const std::string& value, double min, double max) {
-  const double v = number(key, value, min, max);
-  if (v != std::floor(v)) throw ScenarioError("scenario key '" + key + "' = " + value + " is not an integer");
-  return v;
+  try {
+    return requireInteger(value, "", "scenario key '" + key + "'", min, max);
+  } catch (const NumericInputError& e) {
+    throw ScenarioError(e.what());
+  }
 }
 
 std::string tomlValueAsText(const toml::node& n, const std::string& where) {
@@ -63,7 +62,7 @@ const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
       "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
       "plant_substeps", "record_every", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
-      "friction_coefficient", "min_normal_force", "contact_limits", "seed"};
+      "friction_coefficient", "min_normal_force", "contact_limits", "max_wall_time", "seed"};
   return keys;
 }
 
@@ -129,6 +128,8 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     sim.friction_coefficient = number(key, value, 1e-9, 1e6);
   } else if (key == "min_normal_force") {
     sim.min_normal_force_N = number(key, value, 0, 1e7);
+  } else if (key == "max_wall_time") {
+    sim.max_wall_time_s = number(key, value, 0, 1e7);
   } else if (key == "contact_limits") {
     sim.contact_limits = choice(key, value, contactLimitsFromString);
   } else if (key == "seed") {
@@ -144,7 +145,14 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
 Scenario loadScenario(const std::string& path) {
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    std::optional<std::string> text;
+    try {
+      text = readConfigurationFile(path);
+    } catch (const TextFileError& e) {
+      throw ScenarioError(std::string(e.what()) + " (scenario file)");
+    }
+    if (!text) throw ScenarioError(path + ": cannot open the scenario file");
+    root = toml::parse(*text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ": not valid TOML: " << e.description();
@@ -227,6 +235,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["friction_coefficient"] = s.simulation.friction_coefficient;
   j["min_normal_force"] = s.simulation.min_normal_force_N;
   j["contact_limits"] = toString(s.simulation.contact_limits);
+  j["max_wall_time"] = s.simulation.max_wall_time_s;
   j["seed"] = s.seed;
   j["controller"] = {{"name", s.controller}, {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
   j["gait"] = {{"name", s.gait}, {"parameters", gait_resolved.empty() ? s.gait_parameters : gait_resolved}};
