@@ -31,6 +31,7 @@ add_library(biped_experiments
   cli/cli_sweep.cpp
   cli/cli_animate.cpp
   cli/shell_command.cpp
+  cli/cli_export.cpp
 )
 target_include_directories(biped_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(biped_experiments PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

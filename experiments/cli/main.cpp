@@ -1,5 +1,6 @@
 // The `biped` command line: one executable, one subcommand per task.
 #include "experiments/cli/cli_animate.hpp"
+#include "experiments/cli/cli_export.hpp"
 #include "experiments/cli/cli_gait.hpp"
 #include "experiments/cli/cli_model.hpp"
 #include "experiments/cli/cli_reproduce.hpp"
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   biped::addReproduceCommand(app);
   biped::addSweepCommand(app);
   biped::addAnimateCommand(app);
+  biped::addExportCommand(app);
   // CLI11 reads an unknown first word as a stray argument ("A subcommand is required"): name it.
   const auto known = [&app](const std::string& word) {
     for (const CLI::App* sub : app.get_subcommands({}))
