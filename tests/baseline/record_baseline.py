@@ -6,7 +6,7 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# 0c69ff8b8cb3d035896be7ac86783cb48994def2 (a clean clone, built with scripts/build.sh), with
+# 490987583491007993aebbe687c6341192f36c0d (a clean clone, its biped target built as scripts/build.sh does), with
 #   /usr/bin/python3 tests/baseline/record_baseline.py --biped /tmp/baseline-main/build/bin/biped \
 #       --source-dir /tmp/baseline-main --out tests/fixtures/baseline
 # Run with /usr/bin/python3 (the interpreter with numpy and matplotlib, which `biped reproduce` uses).
