@@ -122,6 +122,7 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   gaits::registerBuiltinGaits(gaits, loadScenarioRobot(scenarios.front()));
   for (const auto& s : scenarios) gaits.resolve(s.gait, s.gait_parameters);
 
+  requireWritableDirectory(o.out, "--out");
   const fs::path out(o.out);
   fs::create_directories(out / "figures");
   std::vector<ReproducedRun> runs;
@@ -212,7 +213,7 @@ void addReproduceCommand(CLI::App& app) {
   cmd->add_option("--controllers", *controllers, "comma-separated controller names (biped list)")->capture_default_str();
   addScenarioOptions(*cmd, o->scenario);
   cmd->add_option("--python", o->python, "Python 3 interpreter with matplotlib and numpy")->capture_default_str();
-  cmd->add_option("--dpi", o->dpi, "resolution of the PNG figures (PDF and SVG are written beside them)")->capture_default_str()->check(CLI::Range(30, 600));
+  cmd->add_option("--dpi", o->dpi, "resolution of the PNG figures (PDF and SVG are written beside them)")->capture_default_str()->check(integerIn(30, 600));
   cmd->callback([o, controllers] {
     o->controllers = splitList(*controllers);
     runReproduce(*o, std::cerr);
