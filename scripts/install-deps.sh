@@ -9,6 +9,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libmuparser-dev libbenchmark-dev libnlopt-cxx-dev
   python3-sympy python3-numpy python3-matplotlib python3-pil
   parallel slurm-wlm munge
+  clang libclang-rt-14-dev  # libFuzzer targets of the parsers (scripts/fuzz.sh, tests/fuzz/README.md)
   chromium  # the animated walk in a real headless browser (tests/experiments/browser_animation_test.sh)
   libmujoco-dev liburdfdom-dev  # biped export: MuJoCo and urdfdom read the exported models (tests/experiments/test_export.cpp)
 )
