@@ -46,3 +46,23 @@ target_link_libraries(test_cli PRIVATE biped_experiments)
 target_compile_definitions(test_cli PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>" BIPED_VERSION="${PROJECT_VERSION}"
   EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>")
 add_dependencies(test_cli biped example_pd)
+
+# Export to MJCF and URDF (issue 12, item 3): MuJoCo (libmujoco-dev) as a second engine, its M and
+# bias forces against the closed form at random states; the URDF through urdfdom (liburdfdom-dev);
+# `biped export` as a child process. Both packages come from scripts/install-deps.sh (so CI runs
+# the test); without them the test is not built, and configuring says so. (find_library rather
+# than Debian's mujocoConfig.cmake, whose target names an include directory that does not exist.)
+find_path(BIPED_MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(BIPED_MUJOCO_LIBRARY mujoco)
+find_path(BIPED_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h)
+find_library(BIPED_URDFDOM_MODEL_LIBRARY urdfdom_model)
+if(BIPED_MUJOCO_INCLUDE_DIR AND BIPED_MUJOCO_LIBRARY AND BIPED_URDFDOM_INCLUDE_DIR AND BIPED_URDFDOM_MODEL_LIBRARY)
+  biped_test(test_export test_export.cpp)
+  target_include_directories(test_export SYSTEM PRIVATE ${BIPED_MUJOCO_INCLUDE_DIR} ${BIPED_URDFDOM_INCLUDE_DIR})
+  target_link_libraries(test_export PRIVATE biped_experiments ${BIPED_MUJOCO_LIBRARY} ${BIPED_URDFDOM_MODEL_LIBRARY})
+  target_compile_definitions(test_export PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+  add_dependencies(test_export biped)
+else()
+  message(WARNING "test_export not built: MuJoCo (libmujoco-dev) or urdfdom (liburdfdom-dev) not found; "
+                  "scripts/install-deps.sh installs both")
+endif()
