@@ -66,3 +66,11 @@ else()
   message(WARNING "test_export not built: MuJoCo (libmujoco-dev) or urdfdom (liburdfdom-dev) not found; "
                   "scripts/install-deps.sh installs both")
 endif()
+
+# Bad inputs (issue 13): numbers checked finite and in range with file, key, value and range in the
+# message; special and oversized configuration files; --out and the gait CSV size checked before
+# writing; integer sweep ranges; the wall-time limit. Loaders as a library and `biped` as a child process.
+biped_test(test_bad_inputs test_bad_inputs.cpp)
+target_link_libraries(test_bad_inputs PRIVATE biped_experiments)
+target_compile_definitions(test_bad_inputs PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+add_dependencies(test_bad_inputs biped)
