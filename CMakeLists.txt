@@ -24,11 +24,11 @@ find_package(nlohmann_json REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
-# Sanitizer build (scripts/test.sh builds build-asan with -DBIPED_SANITIZE=address,undefined):
+# Sanitizer build (scripts/sanitize.sh builds build-asan with -DBIPED_SANITIZE=address,undefined):
 # every target, plugins included, compiled and linked with the sanitizers; -O1 -g and no NDEBUG
 # (Simbody 3.7, above). UBSan findings are errors (-fno-sanitize-recover), so a test fails on one.
 set(BIPED_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
-# Fuzz build (scripts/test.sh's build-fuzz, tests/fuzz/): clang's libFuzzer targets of the parsers,
+# Fuzz build (scripts/fuzz.sh's build-fuzz, tests/fuzz/): clang's libFuzzer targets of the parsers,
 # everything instrumented for coverage (fuzzer-no-link) and under ASan + UBSan.
 option(BIPED_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 if(BIPED_FUZZ)

@@ -29,24 +29,27 @@ biped_test(test_biped
 )
 
 # Benchmarks: built with the project, run by scripts/bench.sh, never by ctest (no timed tests).
-find_package(benchmark REQUIRED)
-add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
-target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
-add_executable(bench_closed_loop benchmarks/bench_closed_loop.cpp)
-target_link_libraries(bench_closed_loop PRIVATE biped_experiments benchmark::benchmark)
-add_executable(bench_gait_optimize benchmarks/bench_gait_optimize.cpp)
-target_link_libraries(bench_gait_optimize PRIVATE biped_gaits benchmark::benchmark)
-target_compile_definitions(bench_gait_optimize PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(BIPED_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_dynamics benchmarks/bench_dynamics.cpp)
+  target_link_libraries(bench_dynamics PRIVATE biped_model benchmark::benchmark)
+  add_executable(bench_closed_loop benchmarks/bench_closed_loop.cpp)
+  target_link_libraries(bench_closed_loop PRIVATE biped_experiments benchmark::benchmark)
+  add_executable(bench_gait_optimize benchmarks/bench_gait_optimize.cpp)
+  target_link_libraries(bench_gait_optimize PRIVATE biped_gaits benchmark::benchmark)
+  target_compile_definitions(bench_gait_optimize PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 add_subdirectory(gaits)
 add_subdirectory(controllers)
 add_subdirectory(experiments)
+add_subdirectory(fuzz)
 
 # Results baseline (refactor guard): the results of `biped reproduce` (paper and walking scenarios)
-# and of the shipped sweeps on the nine-link robot, compared to a relative 1e-12 with the values
-# recorded from commit 0c69ff8 in tests/fixtures/baseline/ (tests/baseline/record_baseline.py;
-# what is compared and what is left out: tests/baseline/baseline_common.py). paper_1000.toml is
-# compared on its shard 1/4 (251 of 1002 runs) to keep this under a minute on 2 cores (~25 s).
+# and of the shipped sweeps (both robots' walks and the observer study included), compared to a
+# relative 1e-12 with the values recorded from commit 4909875 in tests/fixtures/baseline/
+# (tests/baseline/record_baseline.py; what is compared and what is left out:
+# tests/baseline/baseline_common.py). paper_1000.toml is compared on its shard 1/4 (251 of 1002 runs).
 add_test(NAME baseline:nine_link_results_unchanged
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/baseline/compare_baseline.py --biped $<TARGET_FILE:biped>
           --source-dir ${PROJECT_SOURCE_DIR} --fixtures ${PROJECT_SOURCE_DIR}/tests/fixtures/baseline)
