@@ -2,6 +2,7 @@
 
 #include "biped/model/chain_geometry.hpp"
 #include "biped/support/number_text.hpp"
+#include "biped/support/xml_text.hpp"
 
 #include <cmath>
 #include <set>
@@ -16,21 +17,6 @@ namespace {
 const double kHalfPi = 1.5707963267948966;
 
 std::string num(double v) { return shortestText(v); }
-
-std::string xmlEscape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // XML comments may not contain "--".
 std::string commentSafe(std::string text) {
@@ -151,7 +137,7 @@ std::string exportUrdf(const RobotDescription& robot, Stance stance) {
     << headerComment(tree, "URDF has no gravity element: gravity is the consumer's, the\n"
                            "     robot file's is " + num(tree.gravity) + " m/s^2. A limit's effort -1 or velocity -1 means\n"
                            "     no limit in the robot file; effort 0 on the passive contact joint.")
-    << "<robot name=\"" << xmlEscape(tree.name) << "\">\n"
+    << "<robot name=\"" << xmlEscaped(tree.name) << "\">\n"
     << "  <link name=\"" << kExportWorldLink << "\"/>\n"
     << "  <link name=\"" << kExportContactFrame << "\"/>\n"
     << "  <joint name=\"" << kExportWorldLink << "_to_" << kExportContactFrame << "\" type=\"fixed\">\n"
@@ -161,7 +147,7 @@ std::string exportUrdf(const RobotDescription& robot, Stance stance) {
     << "  </joint>\n";
   for (const ExportLink& l : tree.links) {
     const double izz = l.inertia;
-    s << "  <link name=\"" << xmlEscape(l.link_name) << "\">\n"
+    s << "  <link name=\"" << xmlEscaped(l.link_name) << "\">\n"
       << "    <inertial>\n"
       << "      <origin xyz=\"" << xyz(l.com) << "\" rpy=\"0 0 0\"/>\n"
       << "      <mass value=\"" << num(l.mass) << "\"/>\n"
@@ -175,10 +161,10 @@ std::string exportUrdf(const RobotDescription& robot, Stance stance) {
       << "  </link>\n";
     const std::string parent = l.parent < 0 ? kExportContactFrame : tree.links[l.parent].link_name;
     const double effort = !l.actuated ? 0.0 : std::isfinite(l.torque_limit) ? l.torque_limit : -1.0;
-    s << "  <joint name=\"" << xmlEscape(l.joint_name) << "\" type=\"" << (l.limited() ? "revolute" : "continuous")
+    s << "  <joint name=\"" << xmlEscaped(l.joint_name) << "\" type=\"" << (l.limited() ? "revolute" : "continuous")
       << "\">\n"
-      << "    <parent link=\"" << xmlEscape(parent) << "\"/>\n"
-      << "    <child link=\"" << xmlEscape(l.link_name) << "\"/>\n"
+      << "    <parent link=\"" << xmlEscaped(parent) << "\"/>\n"
+      << "    <child link=\"" << xmlEscaped(l.link_name) << "\"/>\n"
       << "    <origin xyz=\"" << xyz(l.attach) << "\" rpy=\"0 0 " << num(l.offset) << "\"/>\n"
       << "    <axis xyz=\"0 0 " << num(l.sign) << "\"/>\n"
       << "    <limit";
@@ -218,7 +204,7 @@ std::string exportMjcf(const RobotDescription& robot, Stance stance) {
   s << "<?xml version=\"1.0\"?>\n"
     << headerComment(tree, "Geoms are for looking only (no contact, no mass: inertiafromgeom is\n"
                            "     false). Gravity is the robot file's.")
-    << "<mujoco model=\"" << xmlEscape(tree.name) << "\">\n"
+    << "<mujoco model=\"" << xmlEscaped(tree.name) << "\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "  <option gravity=\"0 0 " << num(-tree.gravity) << "\"/>\n"
     << "  <default>\n"
@@ -227,14 +213,14 @@ std::string exportMjcf(const RobotDescription& robot, Stance stance) {
     << "  <worldbody>\n"
     << "    <body name=\"" << kExportContactFrame << "\" quat=\"" << num(std::cos(kHalfPi / 2)) << " "
     << num(std::sin(kHalfPi / 2)) << " 0 0\">\n"
-    << "      <site name=\"" << xmlEscape(toString(tree.stance) + "_contact") << "\" pos=\"0 0 0\" size=\"0.015\"/>\n";
+    << "      <site name=\"" << xmlEscaped(toString(tree.stance) + "_contact") << "\" pos=\"0 0 0\" size=\"0.015\"/>\n";
   // Depth-first, each body inside its parent.
   const auto body = [&](const auto& self, int p, int depth) -> void {
     const ExportLink& l = tree.links[p];
     const std::string in(static_cast<std::size_t>(2 * depth), ' ');
-    s << in << "<body name=\"" << xmlEscape(l.link_name) << "\" pos=\"" << xyz(l.attach) << "\" quat=\""
+    s << in << "<body name=\"" << xmlEscaped(l.link_name) << "\" pos=\"" << xyz(l.attach) << "\" quat=\""
       << quatZ(l.offset) << "\">\n"
-      << in << "  <joint name=\"" << xmlEscape(l.joint_name) << "\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 0 "
+      << in << "  <joint name=\"" << xmlEscaped(l.joint_name) << "\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 0 "
       << num(l.sign) << "\"";
     if (l.limited())
       s << " limited=\"true\" range=\"" << num(l.lower) << " " << num(l.upper) << "\"";
@@ -243,9 +229,9 @@ std::string exportMjcf(const RobotDescription& robot, Stance stance) {
     s << " damping=\"" << num(l.damping) << "\"/>\n"
       << in << "  <inertial pos=\"" << xyz(l.com) << "\" mass=\"" << num(l.mass) << "\" diaginertia=\""
       << num(thinAxisInertia(l.inertia)) << " " << num(l.inertia) << " " << num(l.inertia) << "\"/>\n"
-      << in << "  <geom name=\"" << xmlEscape(l.link_name) << "\" fromto=\"0 0 0 " << num(l.length) << " 0 0\"/>\n";
+      << in << "  <geom name=\"" << xmlEscaped(l.link_name) << "\" fromto=\"0 0 0 " << num(l.length) << " 0 0\"/>\n";
     if (p == tree.swing_contact_link)
-      s << in << "  <site name=\"" << xmlEscape(toString(otherStance(tree.stance)) + "_contact") << "\" pos=\""
+      s << in << "  <site name=\"" << xmlEscaped(toString(otherStance(tree.stance)) + "_contact") << "\" pos=\""
         << xyz(tree.swing_contact) << "\" size=\"0.015\"/>\n";
     for (const int c : children[p]) self(self, c, depth + 1);
     s << in << "</body>\n";
@@ -259,7 +245,7 @@ std::string exportMjcf(const RobotDescription& robot, Stance stance) {
     s << "  <actuator>\n";
     for (const ExportLink& l : tree.links) {
       if (!l.actuated) continue;
-      s << "    <motor name=\"" << xmlEscape(l.joint_name) << "\" joint=\"" << xmlEscape(l.joint_name) << "\" gear=\"1\"";
+      s << "    <motor name=\"" << xmlEscaped(l.joint_name) << "\" joint=\"" << xmlEscaped(l.joint_name) << "\" gear=\"1\"";
       if (std::isfinite(l.torque_limit))
         s << " ctrllimited=\"true\" ctrlrange=\"" << num(-l.torque_limit) << " " << num(l.torque_limit) << "\"";
       else

@@ -1,5 +1,5 @@
 #include "experiments/report/svg_canvas.hpp"
-#include "experiments/report/xml_text.hpp"
+#include "biped/support/xml_text.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
 #include "experiments/report/walk_animation.hpp"
-#include "experiments/report/xml_text.hpp"
+#include "biped/support/xml_text.hpp"
 
 #include "biped/support/text_file.hpp"
 

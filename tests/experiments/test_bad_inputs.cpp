@@ -333,9 +333,13 @@ TEST_CASE("bad inputs: a sweep's integer range holds integers") {
 
 TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial results") {
   ++bad_inputs;
-  Scenario s = loadScenario(paperScenarioPath());
+  // A run of seconds (50 steps of the nine-link passive-toe walk, about 50 s simulated) against a
+  // 0.2 s limit: far past the set-up, far before the end on any machine (the paper's 0.9 s run
+  // with 0.05 s finished inside the limit on an idle machine), so the limit ends it mid-run.
+  Scenario s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/nine_link_walk.toml");
   applyScenarioSetting(s, "plant", "closed-form");
-  applyScenarioSetting(s, "max_wall_time", "0.05");
+  applyScenarioSetting(s, "gait.steps", "50");
+  applyScenarioSetting(s, "max_wall_time", "0.2");
   const RobotDescription robot = loadScenarioRobot(s);
   ControllerRegistry controllers("controller");
   registerBuiltinControllers(controllers, robot);
@@ -345,11 +349,11 @@ TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial 
   const ScenarioRun run = runScenario(s, controllers, gaits);
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
   CHECK(run.result.status == "wall-time-limit");
-  CHECK(contains(run.result.error, "max_wall_time = 0.05 s"));
+  CHECK(contains(run.result.error, "max_wall_time = 0.2 s"));
   CHECK(run.result.samples > 0);
   CHECK(!run.result.records.empty());
   CHECK(run.result.end_time > 0.0);
-  CHECK(summaryJson(run)["configuration"]["max_wall_time"] == 0.05);
+  CHECK(summaryJson(run)["configuration"]["max_wall_time"] == 0.2);
 
   // Inside one Simbody sample: CTC at a 10 ms sample diverges, nothing else stops it (speed limit
   // 1e6, fall tolerance 1 m), and from t = 0.07 s Simbody's error control shrinks its steps to

@@ -1,4 +1,4 @@
-// Text inside SVG and HTML: the five characters XML reserves replaced by their entities, so a
+// Text inside XML, SVG and HTML (exported URDF/MJCF, the SVG canvas, the walk page): the five characters XML reserves replaced by their entities, so a
 // title or label with '<' or '&' (a file name, "alpha < 1") cannot break the document.
 #pragma once
 
