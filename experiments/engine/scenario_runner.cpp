@@ -137,10 +137,6 @@ nlohmann::ordered_json summaryJson(const ScenarioRun& run) {
 
 namespace {
 
-struct TimeseriesColumn {
-  std::string name, unit, description;
-};
-
 // The columns of timeseries.csv in order, for the header and the sidecar that documents them
 // (docs/experiments.md, "The time series"). An observer column is empty in every row when the
 // controller has no such diagnostic (not 0, which would read as a perfect estimate).
@@ -172,6 +168,12 @@ std::vector<TimeseriesColumn> timeseriesColumns(int n, bool toe_moment) {
 }
 
 }  // namespace
+
+std::vector<TimeseriesColumn> timeseriesColumns(const SimulationResult& r) {
+  const bool toe_moment =
+      std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required") != r.diagnostic_names.end();
+  return timeseriesColumns(static_cast<int>(r.metrics.rms_error.size()), toe_moment);
+}
 
 void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   namespace fs = std::filesystem;

@@ -38,6 +38,15 @@ nlohmann::ordered_json resolveScenario(const Scenario& scenario, const Controlle
 
 // summary.json content: configuration, metrics, touchdowns, status.
 nlohmann::ordered_json summaryJson(const ScenarioRun& run);
+
+// One column of timeseries.csv: its name, unit and meaning, as in the sidecar
+// timeseries.columns.json. The Python module (experiments/python) keys its arrays by the names.
+struct TimeseriesColumn {
+  std::string name, unit, description;
+};
+// The columns of a run's timeseries.csv, in order.
+std::vector<TimeseriesColumn> timeseriesColumns(const SimulationResult& result);
+
 // DIR/timeseries.csv and DIR/summary.json (DIR is created).
 void writeRunOutputs(const ScenarioRun& run, const std::string& directory);
 
