@@ -1,31 +1,34 @@
 # The Python module `biped` (docs/python.md): a pybind11 front end to the same libraries as the
 # `biped` command line (experiments/cli/): robots and their dynamics, gaits, scenario runs, sweep
 # results, as numpy arrays and dicts. Built into ${CMAKE_BINARY_DIR}/python/ (the tests import it
-# from there) and installed under ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages (component python).
+# from there) and installed to <prefix>/lib/python3/dist-packages (component python, below).
 #
 # Debian's /usr/bin/python3 (with python3-numpy, python3-pytest) is the interpreter; a `python3`
 # earlier on the PATH (pyenv) is another one without them (shared/reference/toolchain-notes.md).
 set(BIPED_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 the module is built for and its tests run with")
-if(NOT DEFINED BIPED_PYTHON OR BIPED_PYTHON)
-  set(PYTHON_EXECUTABLE ${BIPED_PYTHON_EXECUTABLE} CACHE FILEPATH "Python for pybind11 (BIPED_PYTHON_EXECUTABLE)")
-  find_package(pybind11 CONFIG QUIET)
+if(DEFINED BIPED_PYTHON AND NOT BIPED_PYTHON)
+  message(STATUS "Python module not built (BIPED_PYTHON is OFF)")
+  return()
 endif()
-# Off by default in the sanitizer and fuzz builds: an instrumented module loads into Python only
-# with the sanitizer runtime preloaded.
+set(PYTHON_EXECUTABLE ${BIPED_PYTHON_EXECUTABLE} CACHE FILEPATH "Python for pybind11 (BIPED_PYTHON_EXECUTABLE)")
+find_package(pybind11 CONFIG QUIET)
+# On by default when pybind11 is found, but in the sanitizer and fuzz builds: an instrumented
+# module loads into Python only with the sanitizer runtime preloaded.
 if(pybind11_FOUND AND NOT BIPED_SANITIZE AND NOT BIPED_FUZZ)
-  option(BIPED_PYTHON "Build the Python module (experiments/python, needs pybind11-dev and python3-dev)" ON)
+  set(biped_python_default ON)
 else()
-  option(BIPED_PYTHON "Build the Python module (experiments/python, needs pybind11-dev and python3-dev)" OFF)
-  if(BIPED_PYTHON AND NOT pybind11_FOUND)
-    message(FATAL_ERROR "BIPED_PYTHON is ON but pybind11 was not found (apt-get install pybind11-dev python3-dev)")
-  endif()
-  if(NOT pybind11_FOUND)
-    message(STATUS "Python module not built: pybind11 not found (scripts/install-deps.sh installs pybind11-dev python3-dev)")
-  elseif(NOT BIPED_PYTHON)
-    message(STATUS "Python module not built in a sanitizer or fuzz build (-DBIPED_PYTHON=ON builds it)")
-  endif()
+  set(biped_python_default OFF)
+endif()
+option(BIPED_PYTHON "Build the Python module (experiments/python, needs pybind11-dev and python3-dev)" ${biped_python_default})
+if(BIPED_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "BIPED_PYTHON is ON but pybind11 was not found (apt-get install pybind11-dev python3-dev)")
 endif()
 if(NOT BIPED_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(STATUS "Python module not built: pybind11 not found (scripts/install-deps.sh installs pybind11-dev python3-dev)")
+  else()
+    message(STATUS "Python module not built in a sanitizer or fuzz build (-DBIPED_PYTHON=ON builds it)")
+  endif()
   return()
 endif()
 
