@@ -50,10 +50,126 @@ endif()
 # Benchmarks are built with the tests unless turned off (the sanitizer build does not need them).
 option(BIPED_BENCHMARKS "Build the benchmarks (tests/benchmarks, run by scripts/bench.sh)" ON)
 
+# The shipped data (robots, gains, scenarios, sweeps, gait files, report scripts) is one folder laid
+# out like the source tree, installed as <prefix>/${BIPED_DATA_SUBDIR}; programs find it relative to
+# their own location (biped/support/data_directory.hpp). The build tree gets the same layout: a link
+# <build>/share/biped -> the source tree, so build/bin/biped and the tests need no compiled-in path.
+include(GNUInstallDirs)
+set(BIPED_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/biped")
+if(NOT IS_ABSOLUTE "${BIPED_DATA_SUBDIR}")
+  get_filename_component(data_parent "${CMAKE_BINARY_DIR}/${BIPED_DATA_SUBDIR}" DIRECTORY)
+  file(MAKE_DIRECTORY "${data_parent}")
+  file(CREATE_LINK "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/${BIPED_DATA_SUBDIR}" SYMBOLIC)
+endif()
+
 add_subdirectory(biped)
 add_subdirectory(gaits)
 add_subdirectory(controllers)
 add_subdirectory(experiments)
+
+# Install (docs/installing.md): the program, the data, the docs, the headers, the static libraries
+# and the CMake package biped (targets biped::model, ::gaits, ::controllers, ::engine, ::experiments,
+# ::plugin, ::biped). Two export sets: a plugin needs only Eigen (find_package(biped COMPONENTS
+# plugin)); the libraries need everything the project links.
+set(biped_libraries biped_model biped_gaits biped_controllers biped_engine biped_experiments)
+foreach(target ${biped_libraries} biped_plugin)
+  string(REPLACE "biped_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+endforeach()
+set_target_properties(biped PROPERTIES EXPORT_NAME biped)
+install(TARGETS biped biped_plugin EXPORT bipedPluginTargets
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ${biped_libraries} EXPORT bipedTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set(biped_package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/biped)
+install(EXPORT bipedPluginTargets NAMESPACE biped:: DESTINATION ${biped_package_dir})
+install(EXPORT bipedTargets NAMESPACE biped:: DESTINATION ${biped_package_dir})
+# Headers keep the source tree's include paths ("controllers/plugin_api.hpp") under include/biped/.
+foreach(room biped gaits controllers experiments)
+  file(GLOB_RECURSE room_headers RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${room}/*.hpp)
+  foreach(header ${room_headers})
+    if(NOT header MATCHES "^controllers/plugins/")
+      get_filename_component(header_dir ${header} DIRECTORY)
+      install(FILES ${header} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/biped/${header_dir})
+    endif()
+  endforeach()
+endforeach()
+set(biped_data_dest ${BIPED_DATA_SUBDIR})
+install(DIRECTORY biped/robots DESTINATION ${biped_data_dest}/biped)
+install(DIRECTORY controllers/gains DESTINATION ${biped_data_dest}/controllers)
+install(DIRECTORY gaits/periodic DESTINATION ${biped_data_dest}/gaits)
+install(DIRECTORY experiments/scenarios experiments/sweeps DESTINATION ${biped_data_dest}/experiments)
+install(DIRECTORY experiments/report DESTINATION ${biped_data_dest}/experiments FILES_MATCHING PATTERN "*.py")
+install(PROGRAMS experiments/slurm/submit.sh experiments/slurm/parallel.sh
+  DESTINATION ${biped_data_dest}/experiments/slurm)
+install(FILES experiments/slurm/sweep_array.sbatch experiments/slurm/merge.sbatch
+  DESTINATION ${biped_data_dest}/experiments/slurm)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY controllers/plugins/example_pd DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+include(CMakePackageConfigHelpers)
+file(WRITE ${CMAKE_BINARY_DIR}/bipedConfig.cmake.in [=[
+# biped's CMake package: find_package(biped [COMPONENTS plugin])
+#   biped::plugin       headers + Eigen, for a controller plugin (a MODULE library)
+#   biped::biped        the installed program
+#   biped::model, biped::gaits, biped::controllers, biped::engine, biped::experiments
+#                       the static libraries (not with COMPONENTS plugin alone; they need Simbody,
+#                       NLopt, toml++, muParser, CLI11, nlohmann_json)
+#   biped_DATA_DIR      the installed data folder (robots, gains, scenarios, sweeps)
+@PACKAGE_INIT@
+# Before any find_dependency: a dependency's own config may redefine PACKAGE_PREFIX_DIR.
+set_and_check(biped_DATA_DIR "@PACKAGE_BIPED_DATA_SUBDIR@")
+include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.3 NO_MODULE)
+include("${CMAKE_CURRENT_LIST_DIR}/bipedPluginTargets.cmake")
+set(biped_libraries_wanted TRUE)
+if(biped_FIND_COMPONENTS)
+  set(biped_libraries_wanted FALSE)
+  foreach(component ${biped_FIND_COMPONENTS})
+    if(component STREQUAL "libraries")
+      set(biped_libraries_wanted TRUE)
+    elseif(NOT component STREQUAL "plugin")
+      set(biped_FOUND FALSE)
+      set(biped_NOT_FOUND_MESSAGE "unknown component '${component}'; valid: plugin, libraries")
+      return()
+    endif()
+  endforeach()
+endif()
+if(biped_libraries_wanted)
+  find_dependency(Simbody)
+  find_dependency(tomlplusplus)
+  find_dependency(muparser)
+  find_dependency(NLopt)
+  find_dependency(CLI11)
+  find_dependency(nlohmann_json)
+  find_dependency(Threads)
+  include("${CMAKE_CURRENT_LIST_DIR}/bipedTargets.cmake")
+endif()
+]=])
+configure_package_config_file(${CMAKE_BINARY_DIR}/bipedConfig.cmake.in ${CMAKE_BINARY_DIR}/bipedConfig.cmake
+  INSTALL_DESTINATION ${biped_package_dir} PATH_VARS BIPED_DATA_SUBDIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/bipedConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/bipedConfig.cmake ${CMAKE_BINARY_DIR}/bipedConfigVersion.cmake
+  DESTINATION ${biped_package_dir})
+
+# Installing (and cpack) takes the build as it is, without building `all` first, so the install
+# tests never rebuild the tree they test.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+# `cpack -G DEB` in the build folder makes biped_<version>_<arch>.deb (prefix /usr); its runtime
+# dependencies come from dpkg-shlibdeps, plus the Python packages the figures need.
+set(CPACK_PACKAGE_NAME biped)
+set(CPACK_PACKAGE_VENDOR "biped")
+set(CPACK_PACKAGE_CONTACT "biped maintainers <biped@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Simulation and control workbench for planar biped robots")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
+include(CPack)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -3,6 +3,7 @@
 # nominal and actual terms, the impact map), plants/ (the Simbody tree with the actual plant as a
 # custom force, and the closed-form RK4 plant).
 add_library(biped_model
+  support/data_directory.cpp
   support/text_file.cpp
   support/parameters.cpp
   support/time_expression.cpp
@@ -19,10 +20,11 @@ add_library(biped_model
   plants/simbody_plant.cpp
   plants/closed_form_plant.cpp
 )
-target_include_directories(biped_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(biped_model PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(biped_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
+# The data folder is found relative to the binary, through the install layout (support/data_directory.hpp).
+target_compile_definitions(biped_model PRIVATE BIPED_DATA_SUBDIR="${BIPED_DATA_SUBDIR}")
 target_link_libraries(biped_model
-  PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES}
+  PUBLIC Eigen3::Eigen ${Simbody_LIBRARIES} ${CMAKE_DL_LIBS}
   PRIVATE tomlplusplus::tomlplusplus muparser::muparser)
 target_include_directories(biped_model SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Simbody's headers use std::iterator (deprecated in C++17) and trip a GCC 12 -Warray-bounds

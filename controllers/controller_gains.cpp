@@ -1,5 +1,6 @@
 #include "controllers/controller_gains.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/text_file.hpp"
 #include "biped/support/toml_keys.hpp"
@@ -9,17 +10,13 @@
 #include <filesystem>
 #include <set>
 
-#ifndef BIPED_CONTROLLER_GAINS_DIR
-#error "BIPED_CONTROLLER_GAINS_DIR must be defined by the build"
-#endif
-
 namespace biped {
 
 std::string defaultControllerGainsPath(const RobotDescription& robot) {
-  return std::string(BIPED_CONTROLLER_GAINS_DIR) + "/" + robot.name + ".toml";
+  return dataPath("controllers/gains/" + robot.name + ".toml");
 }
 std::string defaultStanceToeGainsPath(const RobotDescription& robot) {
-  return std::string(BIPED_CONTROLLER_GAINS_DIR) + "/" + robot.name + "_stance_toe.toml";
+  return dataPath("controllers/gains/" + robot.name + "_stance_toe.toml");
 }
 
 namespace {

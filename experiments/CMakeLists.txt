@@ -8,8 +8,7 @@ add_library(biped_engine
   engine/scenario.cpp
   engine/scenario_runner.cpp
 )
-target_include_directories(biped_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(biped_engine PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(biped_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 target_link_libraries(biped_engine
   PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
@@ -33,9 +32,8 @@ add_library(biped_experiments
   cli/shell_command.cpp
   cli/cli_export.cpp
 )
-target_include_directories(biped_experiments PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(biped_experiments PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BIPED_VERSION="${PROJECT_VERSION}")
+target_include_directories(biped_experiments PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
+target_compile_definitions(biped_experiments PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 target_link_libraries(biped_experiments
   PUBLIC biped_engine CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
@@ -44,3 +42,6 @@ add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_experiments)
 target_compile_definitions(biped PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The Python module `biped` (option BIPED_PYTHON, on when pybind11 is found; docs/python.md).
+add_subdirectory(python)

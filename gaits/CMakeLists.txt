@@ -12,7 +12,6 @@ add_library(biped_gaits
   periodic_gait_file.cpp
   zero_dynamics_gait.cpp
 )
-target_compile_definitions(biped_gaits PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(biped_gaits PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(biped_gaits PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 find_package(NLopt REQUIRED)
 target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt tomlplusplus::tomlplusplus)

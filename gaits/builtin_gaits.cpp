@@ -2,6 +2,7 @@
 
 #include "gaits/builtin_gaits.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/parameters.hpp"
 #include "gaits/periodic_gait_file.hpp"
@@ -183,8 +184,7 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
 std::string gaitFilePath(const std::string& path) {
   namespace fs = std::filesystem;
   if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
-  const fs::path from_root = fs::path(BIPED_SOURCE_DIR) / path;
-  return fs::exists(from_root) ? from_root.string() : path;
+  return shippedFileOr(path);
 }
 
 void registerBuiltinGaits(GaitRegistry& registry) {

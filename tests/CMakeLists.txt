@@ -44,6 +44,8 @@ add_subdirectory(gaits)
 add_subdirectory(controllers)
 add_subdirectory(experiments)
 add_subdirectory(fuzz)
+add_subdirectory(python)
+add_subdirectory(install)
 
 # Results baseline (refactor guard): the results of `biped reproduce` (paper and walking scenarios)
 # and of the shipped sweeps (both robots' walks and the observer study included), compared to a

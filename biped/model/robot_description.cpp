@@ -1,6 +1,7 @@
 #include "biped/model/robot_description.hpp"
 
 #include "biped/model/chain_geometry.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/text_file.hpp"
@@ -15,10 +16,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#ifndef BIPED_SOURCE_DIR
-#error "BIPED_SOURCE_DIR must be defined by the build"
-#endif
 
 namespace biped {
 
@@ -38,8 +35,8 @@ MassPolicy massPolicyFromString(const std::string& text) {
   throw std::invalid_argument("mass policy '" + text + "' is not valid; valid: error, clamp, allow");
 }
 
-std::string defaultRobotPath() { return std::string(BIPED_SOURCE_DIR) + "/biped/robots/nine_link.toml"; }
-std::string rabbitRobotPath() { return std::string(BIPED_SOURCE_DIR) + "/biped/robots/rabbit.toml"; }
+std::string defaultRobotPath() { return dataPath("biped/robots/nine_link.toml"); }
+std::string rabbitRobotPath() { return dataPath("biped/robots/rabbit.toml"); }
 
 int RobotDescription::linkIndex(const std::string& link_name) const {
   for (std::size_t i = 0; i < links.size(); ++i)

@@ -2,6 +2,7 @@
 // (sweep_file.hpp).
 #include "experiments/batch/sweep_file.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 
@@ -211,18 +212,18 @@ AxisPoints readAxis(const toml::table& t, const std::string& where, const Scenar
 }
 
 // A path relative to the sweep file, else to the shipped sweeps' folder (a copied shipped sweep
-// file keeps working), else to the source tree's root; none existing is an error naming each place.
+// file keeps working), else to the data folder (biped/support/data_directory.hpp); none existing is an error naming each place.
 std::string resolvePath(const std::string& path, const std::string& relative_to_file, const std::string& key) {
   const fs::path p(path);
   if (p.is_absolute()) {
     if (!fs::exists(p)) throw SweepError(relative_to_file + ": " + key + " = '" + path + "': no such file");
     return path;
   }
-  const fs::path root(BIPED_SOURCE_DIR);
+  const fs::path& root = dataDirectory();
   const std::vector<std::pair<std::string, fs::path>> candidates = {
       {"beside the sweep file", fs::path(relative_to_file).parent_path() / p},
       {"beside the shipped sweep files", root / "experiments" / "sweeps" / p},
-      {"in the source tree", root / p}};
+      {"in the data folder", root / p}};
   std::string looked;
   for (const auto& [where, candidate] : candidates) {
     if (fs::exists(candidate)) return candidate.string();

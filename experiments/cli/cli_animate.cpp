@@ -2,6 +2,7 @@
 #include "experiments/cli/shell_command.hpp"
 #include "experiments/cli/cli_common.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/text_file.hpp"
 #include "experiments/report/walk_animation.hpp"
 
@@ -30,16 +31,16 @@ std::string extensionOf(const std::string& path) {
   return ext;
 }
 
-std::string scriptPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/report/animate_walk.py"; }
+std::string scriptPath() { return dataPath("experiments/report/animate_walk.py"); }
 
 // The robot file named by a run's configuration: as given when absolute, else relative to the
-// repository root, the current directory or the run directory, the first that exists.
+// data folder, the current directory or the run directory, the first that exists.
 std::string resolveRobot(const std::string& path, const fs::path& run_dir) {
   if (fs::path(path).is_absolute()) {
     if (!fs::exists(path)) throw std::runtime_error("animate: robot file " + path + " (from the run's summary.json) not found; name one with --robot");
     return path;
   }
-  const std::vector<fs::path> candidates = {fs::path(BIPED_SOURCE_DIR) / path, fs::path(path), run_dir / path};
+  const std::vector<fs::path> candidates = {dataDirectory() / path, fs::path(path), run_dir / path};
   for (const auto& c : candidates)
     if (fs::exists(c)) return c.string();
   std::string tried;

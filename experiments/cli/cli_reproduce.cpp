@@ -5,6 +5,7 @@
 #include "experiments/cli/shell_command.hpp"
 #include "experiments/cli/cli_common.hpp"
 #include "experiments/cli/cli_animate.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 
@@ -110,7 +111,7 @@ void runReproduce(const ReproduceOptions& o, std::ostream& progress) {
   const ControllerRegistry registry = controllersWithPlugins(loadScenarioRobot(scenarioFromOptions(o.scenario)), o.scenario.plugins);
   checkOptions(o, registry);
   checkPython(o.python);
-  const std::string script = std::string(BIPED_SOURCE_DIR) + "/experiments/report/plot_reproduction.py";
+  const std::string script = dataPath("experiments/report/plot_reproduction.py");
 
   // Every scenario and parameter is checked before the first run starts.
   std::vector<Scenario> scenarios;

@@ -4,6 +4,7 @@
 #include "experiments/cli/cli_common.hpp"
 
 #include "experiments/batch/sweep.hpp"
+#include "biped/support/data_directory.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -95,7 +96,7 @@ void runMergeCommand(const MergeOptions& o) {
 }
 
 void runPlotCommand(const PlotOptions& o) {
-  const std::string script = std::string(BIPED_SOURCE_DIR) + "/experiments/report/sweep_plot.py";
+  const std::string script = dataPath("experiments/report/sweep_plot.py");
   std::vector<std::string> args = {"/usr/bin/python3", script, o.input, "--metric", o.metric};
   if (!o.x.empty()) args.insert(args.end(), {"--x", o.x});
   if (!o.series.empty()) args.insert(args.end(), {"--series", o.series});

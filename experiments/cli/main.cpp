@@ -8,6 +8,7 @@
 #include "experiments/cli/cli_sweep.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/parameters.hpp"
 #include "biped/model/robot_description.hpp"
 
@@ -19,7 +20,14 @@
 int main(int argc, char** argv) {
   CLI::App app{"biped: simulation and control workbench for planar biped robots"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "biped " BIPED_VERSION);
+  // The data folder too: which installation (or build tree) this program reads its robots from.
+  app.set_version_flag("--version", [] {
+    try {
+      return std::string("biped " BIPED_VERSION "\ndata: ") + biped::dataDirectory().string();
+    } catch (const std::exception& e) {
+      return std::string("biped " BIPED_VERSION "\ndata: not found (") + e.what() + ")";
+    }
+  });
   biped::addModelCommand(app);
   biped::addGaitCommand(app);
   biped::addSimulateCommand(app);

@@ -1,5 +1,6 @@
 #include "experiments/engine/scenario.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/text_file.hpp"
@@ -66,13 +67,8 @@ const std::vector<std::string>& scenarioKeys() {
   return keys;
 }
 
-std::string paperScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/paper.toml"; }
-std::string walkingScenarioPath() { return std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/walking.toml"; }
-
-std::string sourceRelativePath(const std::string& path) {
-  const std::string root = std::string(BIPED_SOURCE_DIR) + "/";
-  return path.rfind(root, 0) == 0 ? path.substr(root.size()) : path;
-}
+std::string paperScenarioPath() { return dataPath("experiments/scenarios/paper.toml"); }
+std::string walkingScenarioPath() { return dataPath("experiments/scenarios/walking.toml"); }
 
 void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value) {
   auto& sim = s.simulation;
@@ -87,9 +83,8 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     if (value != s.gait) s.gait_parameters.clear();
     s.gait = value;
   } else if (key == "robot") {
-    // Relative to the source tree when the file is there (what configurations echo), else as given.
-    const std::filesystem::path from_root = std::filesystem::path(BIPED_SOURCE_DIR) / value;
-    s.robot_path = std::filesystem::path(value).is_relative() && std::filesystem::exists(from_root) ? from_root.string() : value;
+    // A shipped robot when the data folder has the file (what configurations echo), else as given.
+    s.robot_path = shippedFileOr(value);
   } else if (key == "alpha") {
     s.levels.alpha = number(key, value, 0.0, 1e3);
   } else if (key == "beta") {
@@ -189,12 +184,12 @@ Scenario loadScenario(const std::string& path) {
     if (what.rfind(path, 0) == 0) throw;
     throw ScenarioError(path + ": " + what);
   }
-  // A relative robot path is relative to the repository root when it exists there, else to the file.
+  // A relative robot path names a shipped robot when the data folder has it, else is relative to the file.
   namespace fs = std::filesystem;
   const fs::path robot(s.robot_path);
   if (robot.is_relative()) {
-    const fs::path from_root = fs::path(BIPED_SOURCE_DIR) / robot;
-    s.robot_path = fs::exists(from_root) ? from_root.string() : (fs::path(path).parent_path() / robot).string();
+    const std::string shipped = shippedFileOr(s.robot_path);
+    s.robot_path = shipped != s.robot_path ? shipped : (fs::path(path).parent_path() / robot).string();
   }
   return s;
 }
@@ -211,7 +206,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
                                       const std::map<std::string, std::string>& gait_resolved) {
   nlohmann::ordered_json j;
   const RobotDescription robot = loadScenarioRobot(s);
-  j["robot"] = sourceRelativePath(s.robot_path);
+  j["robot"] = dataRelativePath(s.robot_path);
   j["alpha"] = s.levels.alpha;
   j["beta"] = s.levels.beta;
   j["mass_policy"] = toString(robot.mass_policy);

@@ -6,6 +6,7 @@
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_description.hpp"
+#include "biped/support/data_directory.hpp"
 #include "experiments/engine/closed_loop.hpp"
 
 #include <nlohmann/json.hpp>
@@ -54,9 +55,8 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
 // The shipped Section 4 scenario, and the same with the actuated-toe extension that walks.
 std::string paperScenarioPath();
 std::string walkingScenarioPath();
-// A path inside the source tree relative to its root (else unchanged): what configurations echo,
-// so that results, run ids and reports read the same in every checkout. Relative robot paths
-// resolve from the root first, so an echoed configuration loads again as it ran.
-std::string sourceRelativePath(const std::string& path);
+// Configurations echo shipped files relative to the data folder (dataRelativePath,
+// biped/support/data_directory.hpp), so results, run ids and reports read the same in every
+// checkout and install; relative robot paths resolve there first, so an echo loads again as it ran.
 
 }  // namespace biped

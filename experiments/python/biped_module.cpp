@@ -7,6 +7,7 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 #include "biped/model/robot_description.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/parameters.hpp"
@@ -715,6 +716,9 @@ PYBIND11_MODULE(biped, m) {
       "results). Errors are biped.Error (InputError: a ValueError; RunError, UnphysicalModelError,\n"
       "PluginError: RuntimeErrors) with the messages of the biped command line.";
   m.attr("__version__") = BIPED_VERSION;
+  m.def("data_directory", [] { return biped::dataDirectory().string(); },
+        "The data folder in use (robots, gains, scenarios; docs/installing.md): $BIPED_DATA_DIR, else\n"
+        "share/biped beside the installed module or the build tree. Raises RunError when none is found.");
 
   // --- errors ------------------------------------------------------------------------------
   b::g_error = b::newException(m, "Error", py::make_tuple(py::handle(PyExc_Exception)),

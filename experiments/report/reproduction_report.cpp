@@ -328,7 +328,7 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
      << "- Controller sample period " << scenarioValue(runs, "sample_period", "s")
      << " (zero-order hold); integrator " << scenarioValue(runs, "integrator") << ", relative accuracy "
      << scenarioValue(runs, "integrator_accuracy") << ".\n"
-     << "- Joint friction (robot file `" << sourceRelativePath(c.robot.source) << "`): viscous nominal "
+     << "- Joint friction (robot file `" << dataRelativePath(c.robot.source) << "`): viscous nominal "
      << list(jointValues(c.robot, &JointData::viscous_nominal_Nms)) << " N m s/rad, actual "
      << list(jointValues(c.robot, &JointData::viscous_actual_Nms)) << "; Coulomb nominal "
      << list(jointValues(c.robot, &JointData::coulomb_nominal_Nm)) << " N m, actual "
@@ -414,10 +414,10 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
     md << "the nine-link biped of Table 1 with its actual (time-varying) masses and the disturbance tau_d " << levels.str()
        << ", controlled by";
   else
-    md << "the experiment of the paper's Section 4 on robot `" << c.robot.name << "` (`" << sourceRelativePath(c.robot.source)
+    md << "the experiment of the paper's Section 4 on robot `" << c.robot.name << "` (`" << dataRelativePath(c.robot.source)
        << "`) with its actual model and disturbance " << levels.str() << ", controlled by";
   for (std::size_t i = 0; i < runs.size(); ++i) md << (i ? ", " : " ") << "`" << runs[i].controller << "`";
-  md << " on scenario `" << sourceRelativePath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
+  md << " on scenario `" << dataRelativePath(c.scenario_file) << "`. The paper gives no numbers; everything below is measured by this "
         "workbench.\n\n";
   resultsTables(md, runs);
   findings(md, runs);
@@ -442,7 +442,7 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
   md << "## How to reproduce\n\n```sh\n" << c.command << "\n```\n\n";
   md << "Overrides on the command line: " << (c.overrides.empty() ? "none" : "");
   for (std::size_t i = 0; i < c.overrides.size(); ++i) md << (i ? ", " : "") << "`" << c.overrides[i] << "`";
-  md << ". Scenario file `" << sourceRelativePath(c.scenario_file) << "`:\n\n```toml\n" << c.scenario_text
+  md << ". Scenario file `" << dataRelativePath(c.scenario_file) << "`:\n\n```toml\n" << c.scenario_text
      << (c.scenario_text.empty() || c.scenario_text.back() == '\n' ? "" : "\n") << "```\n\n"
      << "Each run's samples and summary are in `<controller>/timeseries.csv` and `<controller>/summary.json` next to this "
         "report:";

@@ -25,10 +25,4 @@ target_compile_definitions(test_controllers PRIVATE
   NOT_A_LIBRARY_PATH="${CMAKE_CURRENT_SOURCE_DIR}/plugins/not_a_library.so")
 add_dependencies(test_controllers example_pd)
 
-# The example plugin builds on its own, against the headers only, as a user would build it.
-add_test(NAME controllers:example_plugin_builds_standalone
-  COMMAND ${CMAKE_COMMAND}
-    -DPLUGIN_SOURCE_DIR=${PROJECT_SOURCE_DIR}/controllers/plugins/example_pd
-    -DBIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-    -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/example_pd_standalone
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/build_standalone_plugin.cmake)
+# The example plugin built out of tree against the installed package: tests/install/.

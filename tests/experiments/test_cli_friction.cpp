@@ -31,7 +31,8 @@ const std::string kSource = BIPED_SOURCE_DIR;
 TEST_CASE("cli: --version, and an unknown subcommand named with the valid ones") {
   const auto version = runBiped("--version");
   CHECK(version.status == 0);
-  CHECK(version.output == "biped " BIPED_VERSION "\n");
+  // The build tree's program reads the source tree's data, through <build>/share/biped.
+  CHECK(version.output == "biped " BIPED_VERSION "\ndata: " + std::filesystem::canonical(kSource).string() + "\n");
   const auto unknown = runBiped("frobnicate --out x");
   CHECK(unknown.status != 0);
   CHECK(contains(unknown.output, "unknown subcommand 'frobnicate'"));

@@ -273,11 +273,11 @@ TEST_CASE("plant settings are checked and echoed") {
   CHECK(scenarioToJson(s, {}, {})["plant_substeps"] == 3);
 }
 
-TEST_CASE("configurations echo the robot file relative to the source tree, and load again as echoed") {
+TEST_CASE("configurations echo the robot file relative to the data folder, and load again as echoed") {
   Scenario s = loadScenario(paperScenarioPath());
   const nlohmann::ordered_json echoed = resolveScenario(s, registries().controllers, registries().gaits);
   REQUIRE(echoed.at("robot") == "biped/robots/nine_link.toml");
   applyScenarioSetting(s, "robot", echoed.at("robot").get<std::string>());
   CHECK(resolveScenario(s, registries().controllers, registries().gaits) == echoed);
-  CHECK(sourceRelativePath("/elsewhere/robot.toml") == "/elsewhere/robot.toml");
+  CHECK(dataRelativePath("/elsewhere/robot.toml") == "/elsewhere/robot.toml");
 }

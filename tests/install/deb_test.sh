@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The Debian package (issue 12): `cpack -G DEB` makes biped_<version>_<arch>.deb with the program,
+# data, docs, headers, libraries and CMake package under /usr, runtime dependencies from
+# dpkg-shlibdeps; unpacked anywhere (dpkg-deb -x), its program finds the data beside itself.
+#   deb_test.sh BUILD_DIR WORK_DIR
+set -euo pipefail
+build=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+fail() { echo "deb test: $*" >&2; exit 1; }
+(cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/out") > "$work/cpack.log" 2>&1 \
+  || { cat "$work/cpack.log"; fail "cpack -G DEB failed"; }
+deb=$(ls "$work"/out/biped_*.deb 2>/dev/null | head -n 1)
+[ -n "$deb" ] || { cat "$work/cpack.log"; fail "cpack made no biped_*.deb"; }
+echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
+dpkg-deb -f "$deb" Package Version Architecture Depends
+depends=$(dpkg-deb -f "$deb" Depends)
+for d in libsimbody python3-matplotlib python3-numpy libnlopt; do
+  grep -q "$d" <<< "$depends" || fail "Depends lacks $d: $depends"
+done
+dpkg-deb -c "$deb" | awk '{print $NF}' > "$work/contents.txt"
+for f in ./usr/bin/biped ./usr/share/biped/biped/robots/rabbit.toml ./usr/share/biped/controllers/gains/rabbit.toml \
+         ./usr/share/biped/experiments/scenarios/paper.toml ./usr/lib/cmake/biped/bipedConfig.cmake \
+         ./usr/include/biped/controllers/plugin_api.hpp ./usr/share/doc/biped/installing.md; do
+  grep -qx "$f" "$work/contents.txt" || fail "the package lacks $f"
+done
+dpkg-deb -x "$deb" "$work/root"
+version=$("$work/root/usr/bin/biped" --version)
+echo "$version"
+[ "$(sed -n 2p <<< "$version")" = "data: $(cd "$work/root/usr/share/biped" && pwd -P)" ] || fail "the unpacked program does not read its data beside itself"
+"$work/root/usr/bin/biped" model --robot "$work/root/usr/share/biped/biped/robots/rabbit.toml" --q 0,0,0,0,0 > /dev/null \
+  || fail "the unpacked program cannot evaluate RABBIT"
+echo "deb test passed"
