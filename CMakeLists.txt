@@ -28,7 +28,7 @@ add_compile_options(-Wall -Wextra)
 # every target, plugins included, compiled and linked with the sanitizers; -O1 -g and no NDEBUG
 # (Simbody 3.7, above). UBSan findings are errors (-fno-sanitize-recover), so a test fails on one.
 set(BIPED_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
-# Fuzz build (scripts/fuzz.sh's build-fuzz, tests/fuzz/): clang's libFuzzer targets of the parsers,
+# Fuzz build (build-asan of scripts/sanitize.sh and scripts/fuzz.sh, tests/fuzz/): clang's libFuzzer targets of the parsers,
 # everything instrumented for coverage (fuzzer-no-link) and under ASan + UBSan.
 option(BIPED_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
 if(BIPED_FUZZ)
@@ -41,7 +41,13 @@ if(BIPED_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(BIPED_SANITIZE)
-  add_compile_options(-fsanitize=${BIPED_SANITIZE} -fno-omit-frame-pointer -O1 -g)
+  # Reports need file:line only: clang's line tables build the sanitizer tree faster than full -g.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(sanitize_debug -gline-tables-only)
+  else()
+    set(sanitize_debug -g)
+  endif()
+  add_compile_options(-fsanitize=${BIPED_SANITIZE} -fno-omit-frame-pointer -O1 ${sanitize_debug})
   add_link_options(-fsanitize=${BIPED_SANITIZE})
   if(BIPED_SANITIZE MATCHES "undefined")
     add_compile_options(-fno-sanitize-recover=undefined)

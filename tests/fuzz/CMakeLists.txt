@@ -1,7 +1,7 @@
 # Fuzz targets of the parsers (tests/fuzz/README.md). Every build has a replay executable per
 # target (the target's source with replay_main.cpp) and the ctest fuzz:replay_<target>, which runs
 # the regressions (inputs that once crashed or hung) and the seeds. With BIPED_FUZZ=ON (clang,
-# scripts/fuzz.sh's build-fuzz) the libFuzzer executables fuzz_<target> are built as well.
+# build-asan of scripts/sanitize.sh and scripts/fuzz.sh) the libFuzzer executables fuzz_<target> are built as well.
 set(fuzz_robot_seeds ${PROJECT_SOURCE_DIR}/biped/robots)
 set(fuzz_scenario_seeds ${PROJECT_SOURCE_DIR}/experiments/scenarios)
 set(fuzz_sweep_seeds ${PROJECT_SOURCE_DIR}/experiments/sweeps ${PROJECT_SOURCE_DIR}/experiments/slurm/test_sweep.toml)
