@@ -334,26 +334,35 @@ TEST_CASE("bad inputs: a sweep's integer range holds integers") {
 TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial results") {
   ++bad_inputs;
   // A run of seconds (50 steps of the nine-link passive-toe walk, about 50 s simulated) against a
-  // 0.2 s limit: far past the set-up, far before the end on any machine (the paper's 0.9 s run
-  // with 0.05 s finished inside the limit on an idle machine), so the limit ends it mid-run.
+  // limit that ends it mid-run. The limit counts from the start of the closed loop, so one below the
+  // loop's set-up (0.2 s is, under ASan) ends the run before its first sample: the limit doubles
+  // from 0.2 s until a run gets past the set-up, which proves the partial results on any machine.
   Scenario s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/nine_link_walk.toml");
   applyScenarioSetting(s, "plant", "closed-form");
   applyScenarioSetting(s, "gait.steps", "50");
-  applyScenarioSetting(s, "max_wall_time", "0.2");
   const RobotDescription robot = loadScenarioRobot(s);
   ControllerRegistry controllers("controller");
   registerBuiltinControllers(controllers, robot);
   gaits::GaitRegistry gaits("gait");
   gaits::registerBuiltinGaits(gaits, robot);
-  const auto start = std::chrono::steady_clock::now();
-  const ScenarioRun run = runScenario(s, controllers, gaits);
-  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+  double limit = 0.2;
+  ScenarioRun run;
+  for (int attempt = 0; attempt < 8; ++attempt, limit *= 2) {
+    applyScenarioSetting(s, "max_wall_time", shortestText(limit));
+    const auto start = std::chrono::steady_clock::now();
+    run = runScenario(s, controllers, gaits);
+    CHECK(std::chrono::steady_clock::now() - start < std::chrono::duration<double>(limit + 20.0));
+    REQUIRE(run.result.status == "wall-time-limit");  // never the whole walk
+    if (run.result.samples > 0) break;
+  }
+  INFO("limit " << limit << " s");
   CHECK(run.result.status == "wall-time-limit");
-  CHECK(contains(run.result.error, "max_wall_time = 0.2 s"));
+  CHECK(contains(run.result.error, "max_wall_time = " + shortestText(limit) + " s"));
   CHECK(run.result.samples > 0);
   CHECK(!run.result.records.empty());
   CHECK(run.result.end_time > 0.0);
-  CHECK(summaryJson(run)["configuration"]["max_wall_time"] == 0.2);
+  CHECK(run.result.end_time < 40.0);  // mid-walk: 50 steps take about 50 s
+  CHECK(summaryJson(run)["configuration"]["max_wall_time"] == limit);
 
   // Inside one Simbody sample: CTC at a 10 ms sample diverges, nothing else stops it (speed limit
   // 1e6, fall tolerance 1 m), and from t = 0.07 s Simbody's error control shrinks its steps to
