@@ -3,7 +3,9 @@
 // (biped/support/numeric_check.hpp, the one helper); only regular files of bounded size are read
 // as configuration; an oversized gait CSV is refused before writing; `--out` is checked before a
 // run; a sweep's integer range holds integers; a run has a wall-time limit. Each case is counted
-// (kBadInputs below) and the total printed by the last test case.
+// and the total printed at the end of a run of the whole binary (BadInputCount below).
+// Before any Catch include (the support headers include it): the listener interface below.
+#define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 
@@ -17,6 +19,8 @@
 #include "experiments/engine/scenario_runner.hpp"
 
 #include <catch2/catch.hpp>
+
+#include <iostream>
 
 #include <sys/stat.h>
 
@@ -382,8 +386,13 @@ TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial 
   CHECK(wall < 15.0);
 }
 
-TEST_CASE("bad inputs: the count") {
-  // Printed for the report: how many bad inputs the cases above try (when run in one process).
-  WARN("bad inputs tried: " << bad_inputs);
-  CHECK(bad_inputs >= 0);
-}
+// How many bad inputs the cases tried, printed when the binary runs them in one process
+// (`build/tests/experiments/test_bad_inputs`); a listener, not a test case, since ctest runs each
+// case alone.
+struct BadInputCount : Catch::TestEventListenerBase {
+  using TestEventListenerBase::TestEventListenerBase;
+  void testRunEnded(const Catch::TestRunStats& stats) override {
+    if (stats.totals.testCases.total() > 1) std::cout << "bad inputs tried: " << bad_inputs << "\n";
+  }
+};
+CATCH_REGISTER_LISTENER(BadInputCount)
