@@ -33,7 +33,7 @@ for t in "${targets[@]}"; do
     echo "fuzz: $t: $n executions, no finding ($(($(date +%s) - t0)) s; $(grep -h '^stat::number_of_executed_units' "build-asan/fuzz_$t.log" | awk '{print $2}') units run, corpus $(ls "$corpus" | wc -l) files)"
   else
     echo "fuzz: $t: FAILED after $(($(date +%s) - t0)) s; input in $artifacts/, log build-asan/fuzz_$t.log:" >&2
-    grep -E 'ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==' "build-asan/fuzz_$t.log" | head -n 20 >&2
+    grep -E 'ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==' "build-asan/fuzz_$t.log" | head -n 20 >&2 || true
     failed+=("$t")
   fi
 done

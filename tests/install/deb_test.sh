@@ -9,8 +9,9 @@ rm -rf "$work" && mkdir -p "$work"
 fail() { echo "deb test: $*" >&2; exit 1; }
 (cd "$work" && cpack -G DEB --config "$build/CPackConfig.cmake" -B "$work/out") > "$work/cpack.log" 2>&1 \
   || { cat "$work/cpack.log"; fail "cpack -G DEB failed"; }
-deb=$(ls "$work"/out/biped_*.deb 2>/dev/null | head -n 1)
-[ -n "$deb" ] || { cat "$work/cpack.log"; fail "cpack made no biped_*.deb"; }
+debs=("$work"/out/biped_*.deb)
+[ -f "${debs[0]}" ] || { cat "$work/cpack.log"; fail "cpack made no biped_*.deb"; }
+deb=${debs[0]}
 echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 dpkg-deb -f "$deb" Package Version Architecture Depends
 depends=$(dpkg-deb -f "$deb" Depends)

@@ -49,7 +49,10 @@ cp -r "$prefix/share/doc/biped/examples/example_pd" "$work/example_pd"
 cmake -S "$work/example_pd" -B "$work/plugin-build" -DCMAKE_PREFIX_PATH="$prefix" > "$work/plugin.log" 2>&1 \
   || { cat "$work/plugin.log"; fail "configuring the example plugin against the installed package failed"; }
 cmake --build "$work/plugin-build" >> "$work/plugin.log" 2>&1 || { cat "$work/plugin.log"; fail "building the example plugin failed"; }
-"$prefix/bin/biped" list --plugin "$work/plugin-build/example_pd.so" | grep -q pd_limited || fail "the installed program does not list pd_limited"
+# To a file, then grep: `biped list | grep -q` under pipefail fails whenever grep's early exit
+# makes biped's remaining writes die of SIGPIPE.
+"$prefix/bin/biped" list --plugin "$work/plugin-build/example_pd.so" > "$work/list.txt" || fail "the installed program cannot list the plugin"
+grep -q pd_limited "$work/list.txt" || fail "the installed program does not list pd_limited"
 "$prefix/bin/biped" simulate --config "$prefix/share/biped/experiments/scenarios/rabbit_walk.toml" \
   --plugin "$work/plugin-build/example_pd.so" --set controller=pd_limited --set plant=closed-form --set gait.steps=2 \
   --out "$work/run" > "$work/run.log" 2>&1 || { cat "$work/run.log"; fail "the installed program failed to run the plugin"; }
