@@ -183,8 +183,7 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
 
 std::string gaitFilePath(const std::string& path) {
   namespace fs = std::filesystem;
-  if (path.empty() || fs::path(path).is_absolute() || fs::exists(path)) return path;
-  return shippedFileOr(path);
+  return fs::exists(path) ? path : shippedFileOr(path);  // shippedFileOr keeps empty and absolute paths
 }
 
 void registerBuiltinGaits(GaitRegistry& registry) {
