@@ -43,7 +43,7 @@ void runSimulate(const SimulateOptions& o) {
     writeAnimationFile(r.records, robot, title.str(), o.animate, 0.0, o.python);
     std::cerr << "simulate: wrote " << o.animate << "\n";
   }
-  if (r.status == "error" || r.status == "wall-time-limit")
+  if (stoppedShortOfResult(r))
     throw std::runtime_error("run stopped: " + r.error + " (partial results written)");
 }
 

@@ -188,6 +188,20 @@ class ContactMonitor {
 
 }  // namespace
 
+bool stoppedShortOfResult(const SimulationResult& r) {
+  return r.status == "error" || r.status == "wall-time-limit" || r.status == "timeseries-limit";
+}
+
+RunEnd runEnd(const gaits::Gait& gait, const SimulationSettings& settings) {
+  if (settings.duration_s > 0) return {settings.duration_s, settings.duration_s};
+  if (settings.mode != SimulationSettings::Mode::Walk) return {gait.stepDuration(0), gait.stepDuration(0)};
+  // A gait that follows the state sets its own pace (a walk started from rest, or slowed by
+  // uncertainty, takes longer than the orbit's period per step): the run ends at the last
+  // touchdown, with ten times the planned duration as a cap.
+  const double planned = gait.duration() + settings.touchdown_grace_s;
+  return {planned, gait.stateDependent() ? 10.0 * gait.duration() + settings.touchdown_grace_s : planned};
+}
+
 SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLevels levels, const gaits::Gait& gait,
                                     Controller& controller, const SimulationSettings& settings) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -195,13 +209,7 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
   for (const LinkData& link : robot.links) result.link_names.push_back(link.name);
   const bool walk = settings.mode == SimulationSettings::Mode::Walk;
   const double h = settings.sample_period_s;
-  // A gait that follows the state sets its own pace (a walk started from rest, or slowed by
-  // uncertainty, takes longer than the orbit's period per step): the run ends at the last
-  // touchdown, with ten times the planned duration as a cap.
-  const double end_time = settings.duration_s > 0 ? settings.duration_s
-                          : !walk                 ? gait.stepDuration(0)
-                          : gait.stateDependent() ? 10.0 * gait.duration() + settings.touchdown_grace_s
-                                                  : gait.duration() + settings.touchdown_grace_s;
+  const double end_time = runEnd(gait, settings).latest_s;
   double phase_end_time = -1.0;  // state-following gait: when this step's phase reached 1
 
   PlantOptions plant_options;
@@ -388,6 +396,13 @@ SimulationResult simulateClosedLoop(const RobotDescription& robot, UncertaintyLe
       const bool last_sample = t + 0.5 * h >= end_time || (contact_violation && contact.stops());
       const bool record =
           settings.keep_samples && (samples_in_step++ % std::max(1, settings.record_every) == 0 || last_sample);
+      if (record && settings.max_records > 0 && static_cast<long>(result.records.size()) >= settings.max_records) {
+        result.status = "timeseries-limit";
+        result.error = "the time series reached its limit of " + std::to_string(settings.max_records) +
+                       " rows (max_timeseries_bytes)" + at(t) + ", past the planned end " +
+                       shortestText(runEnd(gait, settings).planned_s) + " s; raise record_every or max_timeseries_bytes";
+        break;
+      }
       if (record) {
         SampleRecord r;
         r.t = t;

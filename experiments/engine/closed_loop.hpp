@@ -46,6 +46,14 @@ struct SimulationSettings {
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
   int record_every = 1;                // keep_samples: every N-th sample and the first of each step
+  // keep_samples: the largest time series (bytes of timeseries.csv, bounded from above) a run may
+  // record; a run that could record more by its planned end is refused before it starts
+  // (runScenario). 0: no limit.
+  double max_timeseries_bytes = 2e9;
+  // keep_samples: the records a run may keep (0: no limit), which runScenario derives from
+  // max_timeseries_bytes; a run that reaches it (a gait that follows the state, past its plan) ends
+  // with status timeseries-limit and the records so far.
+  long max_records = 0;
   StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel (stance_toe.hpp)
   // The stance contact's limits (see above). stop: a violation ends the run; record: it is only reported.
   enum class ContactLimits { Stop, Record };
@@ -56,6 +64,14 @@ struct SimulationSettings {
   // wall-time-limit and what was recorded up to then (also inside one slow Simbody sample).
   double max_wall_time_s = 3600.0;
 };
+
+// When a run ends (s). planned_s: duration_s when set, else the gait's duration (one step in single
+// support) plus touchdown_grace_s. latest_s: the same, except for a gait that follows the state,
+// whose run ends at its last touchdown, ten times its duration at the latest.
+struct RunEnd {
+  double planned_s = 0.0, latest_s = 0.0;
+};
+RunEnd runEnd(const gaits::Gait& gait, const SimulationSettings& settings);
 
 std::string toString(SimulationSettings::Mode m);
 SimulationSettings::Mode simulationModeFromString(const std::string& text);  // throws std::invalid_argument
@@ -114,7 +130,8 @@ struct JointMetrics {
 };
 
 struct SimulationResult {
-  // ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | error
+  // ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit |
+  // timeseries-limit | error
   std::string status = "ok";
   std::string error;          // what and when, for every status but ok
   bool fell = false;
@@ -132,6 +149,10 @@ struct SimulationResult {
   std::vector<std::string> diagnostic_names;
   std::vector<SampleRecord> records;  // when keep_samples
 };
+
+// The run stopped short of a result, for a reason of the software, not of the robot: status error,
+// wall-time-limit or timeseries-limit. `biped simulate` exits 2 for it, Python's check= raises.
+bool stoppedShortOfResult(const SimulationResult& r);
 
 // Runs one scenario. The controller is reset at the start. Never throws for what happens in the
 // simulation (unphysical model, divergence): those end the run with status "error" and what was

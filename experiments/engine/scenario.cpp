@@ -63,7 +63,7 @@ const std::vector<std::string>& scenarioKeys() {
   static const std::vector<std::string> keys = {
       "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
       "plant_substeps", "record_every", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
-      "friction_coefficient", "min_normal_force", "contact_limits", "max_wall_time", "seed"};
+      "friction_coefficient", "min_normal_force", "contact_limits", "max_wall_time", "max_timeseries_bytes", "seed"};
   return keys;
 }
 
@@ -125,6 +125,8 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
     sim.min_normal_force_N = number(key, value, 0, 1e7);
   } else if (key == "max_wall_time") {
     sim.max_wall_time_s = number(key, value, 0, 1e7);
+  } else if (key == "max_timeseries_bytes") {
+    sim.max_timeseries_bytes = number(key, value, 0, 1e15);
   } else if (key == "contact_limits") {
     sim.contact_limits = choice(key, value, contactLimitsFromString);
   } else if (key == "seed") {
@@ -231,6 +233,7 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["min_normal_force"] = s.simulation.min_normal_force_N;
   j["contact_limits"] = toString(s.simulation.contact_limits);
   j["max_wall_time"] = s.simulation.max_wall_time_s;
+  j["max_timeseries_bytes"] = s.simulation.max_timeseries_bytes;
   j["seed"] = s.seed;
   j["controller"] = {{"name", s.controller}, {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
   j["gait"] = {{"name", s.gait}, {"parameters", gait_resolved.empty() ? s.gait_parameters : gait_resolved}};

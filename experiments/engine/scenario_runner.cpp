@@ -1,5 +1,6 @@
 #include "experiments/engine/scenario_runner.hpp"
 
+#include "biped/support/number_text.hpp"
 #include "experiments/engine/json_values.hpp"
 
 #include <algorithm>
@@ -24,6 +25,30 @@ ResolvedParameters resolveRunParameters(const Scenario& scenario, const Controll
   return {controllers.resolve(scenario.controller, controller_overrides), gaits.resolve(scenario.gait, scenario.gait_parameters)};
 }
 
+std::vector<TimeseriesColumn> timeseriesColumns(int n, bool toe_moment);
+
+// The settings of the run, with max_records from max_timeseries_bytes: rows of the widest kind
+// (every column a 10-digit number, at most 17 characters and a separator). A run whose rows by its
+// planned end (every record_every-th sample, the first of every step and the last) would exceed
+// them is refused before it starts.
+SimulationSettings limitTimeseries(const PreparedScenario& p, SimulationSettings sim) {
+  if (!sim.keep_samples || sim.max_timeseries_bytes <= 0) return sim;
+  const double columns = static_cast<double>(timeseriesColumns(p.robot.dof(), true).size());
+  const double max_rows = std::floor(sim.max_timeseries_bytes / (18.0 * columns));
+  const double end_time = runEnd(*p.gait, sim).planned_s;
+  const double samples = std::floor(end_time / sim.sample_period_s) + 1.0;
+  const double rows = std::ceil(samples / sim.record_every) + p.gait->stepCount() + 1.0;
+  if (rows > max_rows)
+    throw ScenarioError("the time series could have " + shortestText(rows) + " rows of " + shortestText(columns) +
+                        " columns (the run's end " + shortestText(end_time) + " s / sample_period " +
+                        shortestText(sim.sample_period_s) + " s / record_every " + std::to_string(sim.record_every) +
+                        "), up to " + shortestText(std::ceil(rows * columns * 18.0 / 1e6)) +
+                        " MB, above scenario key 'max_timeseries_bytes' = " + shortestText(sim.max_timeseries_bytes) +
+                        "; raise record_every, shorten duration or the gait, or raise max_timeseries_bytes (0: no limit)");
+  sim.max_records = static_cast<long>(std::max(1.0, max_rows));
+  return sim;
+}
+
 }  // namespace
 
 nlohmann::ordered_json resolveScenario(const Scenario& scenario, const ControllerRegistry& controllers,
@@ -46,9 +71,10 @@ PreparedScenario prepareScenario(const Scenario& scenario, const ControllerRegis
 ScenarioRun runScenario(const Scenario& scenario, const ControllerRegistry& controllers,
                         const gaits::GaitRegistry& gaits) {
   const PreparedScenario p = prepareScenario(scenario, controllers, gaits);
+  const SimulationSettings simulation = limitTimeseries(p, scenario.simulation);
   ScenarioRun run;
   run.configuration = p.configuration;
-  run.result = simulateClosedLoop(p.robot, scenario.levels, *p.gait, *p.controller, scenario.simulation);
+  run.result = simulateClosedLoop(p.robot, scenario.levels, *p.gait, *p.controller, simulation);
   return run;
 }
 

@@ -7,6 +7,7 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 #include "biped/model/robot_description.hpp"
+#include "biped/model/robot_export.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
@@ -553,7 +554,7 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
     if (!out_dir.empty()) writeRunOutputs(result->run, out_dir);
   }
   const SimulationResult& r = result->run.result;
-  if (check && (r.status == "error" || r.status == "wall-time-limit"))
+  if (check && stoppedShortOfResult(r))
     throw std::runtime_error("run stopped: " + r.error + (out_dir.empty() ? "" : " (partial results written)"));
   return result;
 }
@@ -914,6 +915,12 @@ PYBIND11_MODULE(biped, m) {
         const b::BipedDynamics dyn = r.dynamics(stance, 0.0, 0.0);
         return dyn.potentialEnergy(b::jointVector(q, r.dof(), "q", -100, 100));
       }, "q"_a, "stance"_a = "right", "J, nominal masses, zero at y = 0")
+      .def("export", [](const PyRobot& r, const std::string& format, const std::string& stance) {
+        return b::exportRobot(r.robot, b::stanceFromString(stance), b::exportFormatFromString(format));
+      }, "format"_a, "stance"_a = "right",
+           "The nominal single-support tree as the text of a URDF ('urdf') or MJCF ('mjcf', MuJoCo) model, as "
+           "biped export writes it: its joint angles are the robot's coordinates q, so the same q gives the same "
+           "inertia matrix (docs/robot-file.md, \"Exporting a robot\").")
       .def("__repr__", [](const PyRobot& r) {
         return "biped.Robot('" + r.robot.name + "', dof=" + std::to_string(r.dof()) + ", source='" + r.robot.source + "')";
       });
@@ -982,7 +989,8 @@ PYBIND11_MODULE(biped, m) {
   // --- runs --------------------------------------------------------------------------------
   py::class_<PyRun, std::shared_ptr<PyRun>>(m, "Run", "The result of simulate(): time series, summary, configuration.")
       .def_property_readonly("status", [](const PyRun& r) { return r.run.result.status; },
-                             "ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | error")
+                             "ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | "
+                             "timeseries-limit | error")
       .def_property_readonly("error", [](const PyRun& r) { return r.run.result.error; })
       .def_property_readonly("controller", [](const PyRun& r) { return r.controller; })
       .def_property_readonly("gait", [](const PyRun& r) { return r.gait; })
@@ -1023,8 +1031,8 @@ PYBIND11_MODULE(biped, m) {
         "['key=value', ...], each exactly --set key=value (scenario keys, controller, gait, controller.<p>,\n"
         "gait.<p>; lists as comma-separated values), applied in order after robot, controller and gait and\n"
         "before seed (the command line's order). plugins: controller plugin paths (--plugin). out: also write\n"
-        "the run's files there (--out). check: raise RunError for a run that stopped (status error or\n"
-        "wall-time-limit), as the command line exits 2; by default the Run reports it in status.\n"
+        "the run's files there (--out). check: raise RunError for a run that stopped (status error,\n"
+        "wall-time-limit or timeseries-limit), as the command line exits 2; by default the Run reports it in status.\n"
         "The GIL is released while the run is built and simulated: threads can run several at once.");
 
   // --- sweeps ------------------------------------------------------------------------------

@@ -314,6 +314,58 @@ TEST_CASE("bad inputs: --out is checked before the run; an oversized gait CSV is
   CHECK(fs::exists(csv));
 }
 
+TEST_CASE("bad inputs: a run whose time series could exceed max_timeseries_bytes is refused before it starts") {
+  ScratchDir dir("bad_timeseries");
+  // 1e10 samples of the paper's robot: some 14 TB of CSV and as much memory, refused at once.
+  const auto start = std::chrono::steady_clock::now();
+  refused("simulate --set duration=10000 --set sample_period=1e-6 --out " + (dir / "huge"),
+          {"rows of 79 columns (the run's end 10000 s / sample_period 1e-06 s / record_every 1)", "above scenario key 'max_timeseries_bytes' = 2e+09", "raise record_every"});
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
+  CHECK_FALSE(fs::exists(fs::path(dir / "huge") / "timeseries.csv"));
+  refused("simulate --set max_timeseries_bytes=nan --out " + (dir / "nan"), {"max_timeseries_bytes", "'nan' is not a number"});
+  refused("simulate --set max_timeseries_bytes=-1 --out " + (dir / "neg"), {"max_timeseries_bytes", "valid: [0, 1e+15]"});
+
+  // The bound is an upper bound of the file that is written, and not a loose one: a run whose CSV
+  // has S bytes is refused at S - 1 and runs at 3 S.
+  Scenario s = loadScenario(paperScenarioPath());
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+           {"mode", "single-support"}, {"plant", "closed-form"}, {"duration", "0.05"}, {"record_every", "3"},
+           {"max_timeseries_bytes", "0"}})
+    applyScenarioSetting(s, k, v);
+  const RobotDescription robot = loadScenarioRobot(s);
+  ControllerRegistry controllers("controller");
+  registerBuiltinControllers(controllers, robot);
+  gaits::GaitRegistry gaits("gait");
+  gaits::registerBuiltinGaits(gaits, robot);
+  const ScenarioRun unlimited = runScenario(s, controllers, gaits);
+  REQUIRE(unlimited.result.status == "ok");
+  writeRunOutputs(unlimited, dir / "unlimited");
+  const auto written = static_cast<double>(fs::file_size(fs::path(dir / "unlimited") / "timeseries.csv"));
+  applyScenarioSetting(s, "max_timeseries_bytes", shortestText(written - 1));
+  CHECK(contains(messageOf([&] { runScenario(s, controllers, gaits); }), "above scenario key 'max_timeseries_bytes'"));
+  applyScenarioSetting(s, "max_timeseries_bytes", shortestText(3 * written));
+  CHECK(runScenario(s, controllers, gaits).result.status == "ok");
+  // Sweeps keep no samples, so the limit does not apply to them.
+  applyScenarioSetting(s, "max_timeseries_bytes", "1");
+  s.simulation.keep_samples = false;
+  CHECK(runScenario(s, controllers, gaits).result.status == "ok");
+
+  // A run that reaches its rows anyway (a gait that follows the state, past its plan) ends with its
+  // own status and the rows so far: the loop's limit, set directly.
+  ++bad_inputs;
+  s.simulation.keep_samples = true;
+  SimulationSettings limited = s.simulation;
+  limited.max_records = 10;
+  const PreparedScenario p = prepareScenario(s, controllers, gaits);
+  const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, limited);
+  CHECK(r.status == "timeseries-limit");
+  CHECK(stoppedShortOfResult(r));
+  CHECK(contains(r.error, "the time series reached its limit of 10 rows (max_timeseries_bytes) at t = "));
+  CHECK(r.records.size() == 10);
+  CHECK(r.end_time > 0.0);
+  CHECK(r.end_time < 0.05);
+}
+
 TEST_CASE("bad inputs: a sweep's integer range holds integers") {
   ScratchDir dir("bad_sweep");
   const std::string none = dir.write("none.toml", "[[axis]]\nkey = \"seed\"\nrange = { min = 0.5, max = 0.7, count = 3, seed = 1, integer = true }\n");

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import biped
-from conftest import SOURCE_DIR, cli_error, cli_json, fixture
+from conftest import SOURCE_DIR, cli_error, cli_json, fixture, run_cli
 
 Q = [1.92, 1.92, 1.57, 0.1, -0.2, 0.3, -0.4, 1.57, 1.92]
 QDOT = [0.3, -0.2, 0.1, 0.5, -0.7, 0.2, 0.4, -0.1, 0.6]
@@ -147,3 +147,19 @@ def test_bad_arguments_raise_input_errors():
         robot.actual(Q, alpha=-1)
     with pytest.raises(ValueError):  # biped.InputError is a ValueError
         biped.Robot(mass_policy="sometimes")
+
+
+@pytest.mark.parametrize("name,stance,fmt", [("nine_link", "right", "mjcf"), ("rabbit", "left", "urdf")])
+def test_export_is_the_cli_file(tmp_path, name, stance, fmt):
+    out = tmp_path / f"{name}.{fmt}"
+    run_cli("export", "--robot", os.path.join(SOURCE_DIR, f"biped/robots/{name}.toml"), "--stance", stance,
+            "--format", fmt, "--out", out)
+    assert biped.Robot(name).export(fmt, stance=stance) == out.read_text()
+
+
+def test_export_refuses_unknown_format_and_stance():
+    robot = biped.Robot("rabbit")
+    with pytest.raises(biped.InputError, match="unknown export format 'sdf'; valid: urdf, mjcf"):
+        robot.export("sdf")
+    with pytest.raises(biped.InputError, match="stance 'middle' is not valid; valid: right, left"):
+        robot.export("urdf", stance="middle")

@@ -136,6 +136,7 @@ def test_controller_gait_seed_and_scenario_file_as_in_the_cli(tmp_path):
     {"controller.K9": 1},
     {"controller": "nonesuch"},
     {"gait.steps": 0},
+    {"duration": 10000, "sample_period": 1e-6},  # a time series above max_timeseries_bytes
 ])
 def test_override_errors_are_the_cli_messages(overrides):
     args = [a for k, v in overrides.items() for a in ("--set", f"{k}={v}")]
