@@ -233,7 +233,7 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
     }
     return lo;
   }
-  var time = t0, playing = false, last = null, view = null;
+  var time = t0, playing = false, last = null, view = null, timer = null;
   function render() {
     var f = frameAt(time), x0, x1, y0, y1;
     if (follow.checked) {
@@ -255,21 +255,26 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
     readout.textContent = "t = " + time.toFixed(3) + " s (sample " + D.t[f].toFixed(4) + " s)   step " + D.step[f] +
       "   stance " + (D.stance[f] === "r" ? "right" : "left") + "   of " + tEnd.toFixed(3) + " s";
   }
-  function tick(stamp) {
+  // A timer, not requestAnimationFrame: headless browsers (the test, a screenshot tool) deliver
+  // animation frames only now and then, timers always; the time shown is performance.now()'s.
+  function tick() {
+    timer = null;
     if (!playing) return;
-    if (last !== null) time += (stamp - last) / 1000 * parseFloat(speedBox.value);
-    last = stamp;
+    var now = performance.now();
+    if (last !== null) time += (now - last) / 1000 * parseFloat(speedBox.value);
+    last = now;
     if (time >= tEnd) { time = tEnd; setPlaying(false); }
     render();
-    if (playing) requestAnimationFrame(tick);
+    if (playing) timer = setTimeout(tick, 1000 / 60);
   }
   function setPlaying(p) {
     playing = p;
     button.textContent = p ? "Pause" : "Play";
+    if (timer !== null) { clearTimeout(timer); timer = null; }
     if (p) {
       if (time >= tEnd) time = t0;
       last = null;
-      requestAnimationFrame(tick);
+      tick();
     }
   }
   function fromLocation() {
