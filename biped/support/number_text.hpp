@@ -15,4 +15,9 @@ inline std::string shortestText(double v) {
   return std::string(buffer, result.ptr);
 }
 
+// The most bytes one number of a CSV written with ten significant digits ("%.10g", precision 10)
+// takes with its separator: "-1.234567891e-100" and a comma. The size guards of the gait CSV and
+// of timeseries.csv bound a file by it before writing.
+constexpr double kMaxCsvNumberBytes = 18.0;
+
 }  // namespace biped

@@ -68,12 +68,12 @@ std::map<std::string, std::string> collectOverrides(const GaitOptions& o) {
 }
 
 // Refuses, before anything is written, a CSV whose size would exceed the limit: rows (duration /
-// dt + 1) times the widest row (every number "%.10g", at most 17 characters and a comma).
+// dt + 1) times the widest row (every number kMaxCsvNumberBytes).
 void checkCsvSize(const gaits::Gait& gait, double dt_s, double max_bytes) {
   if (max_bytes <= 0) return;
   const int n = static_cast<int>(gait.sample(0, 0.0).q_d.size());
   const double rows = std::floor(gait.duration() / dt_s + 0.5) + 1.0;
-  const double row_bytes = 18.0 * (3 * n + 5) + 8.0;  // t, step, stance, 3n joint values, 4 Cartesian
+  const double row_bytes = kMaxCsvNumberBytes * (3 * n + 5) + 8.0;  // t, step, stance, 3n joint values, 4 Cartesian
   const double bytes = rows * row_bytes;
   if (bytes > max_bytes)
     throw std::runtime_error("the CSV would have " + shortestText(rows) + " rows (duration " + shortestText(gait.duration()) +

@@ -28,13 +28,13 @@ ResolvedParameters resolveRunParameters(const Scenario& scenario, const Controll
 std::vector<TimeseriesColumn> timeseriesColumns(int n, bool toe_moment);
 
 // The settings of the run, with max_records from max_timeseries_bytes: rows of the widest kind
-// (every column a 10-digit number, at most 17 characters and a separator). A run whose rows by its
+// (every column kMaxCsvNumberBytes). A run whose rows by its
 // planned end (every record_every-th sample, the first of every step and the last) would exceed
 // them is refused before it starts.
 SimulationSettings limitTimeseries(const PreparedScenario& p, SimulationSettings sim) {
   if (!sim.keep_samples || sim.max_timeseries_bytes <= 0) return sim;
   const double columns = static_cast<double>(timeseriesColumns(p.robot.dof(), true).size());
-  const double max_rows = std::floor(sim.max_timeseries_bytes / (18.0 * columns));
+  const double max_rows = std::floor(sim.max_timeseries_bytes / (kMaxCsvNumberBytes * columns));
   const double end_time = runEnd(*p.gait, sim).planned_s;
   const double samples = std::floor(end_time / sim.sample_period_s) + 1.0;
   const double rows = std::ceil(samples / sim.record_every) + p.gait->stepCount() + 1.0;
@@ -42,7 +42,7 @@ SimulationSettings limitTimeseries(const PreparedScenario& p, SimulationSettings
     throw ScenarioError("the time series could have " + shortestText(rows) + " rows of " + shortestText(columns) +
                         " columns (the run's end " + shortestText(end_time) + " s / sample_period " +
                         shortestText(sim.sample_period_s) + " s / record_every " + std::to_string(sim.record_every) +
-                        "), up to " + shortestText(std::ceil(rows * columns * 18.0 / 1e6)) +
+                        "), up to " + shortestText(std::ceil(rows * columns * kMaxCsvNumberBytes / 1e6)) +
                         " MB, above scenario key 'max_timeseries_bytes' = " + shortestText(sim.max_timeseries_bytes) +
                         "; raise record_every, shorten duration or the gait, or raise max_timeseries_bytes (0: no limit)");
   sim.max_records = static_cast<long>(std::max(1.0, max_rows));

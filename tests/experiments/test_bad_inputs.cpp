@@ -319,7 +319,8 @@ TEST_CASE("bad inputs: a run whose time series could exceed max_timeseries_bytes
   // 1e10 samples of the paper's robot: some 14 TB of CSV and as much memory, refused at once.
   const auto start = std::chrono::steady_clock::now();
   refused("simulate --set duration=10000 --set sample_period=1e-6 --out " + (dir / "huge"),
-          {"rows of 79 columns (the run's end 10000 s / sample_period 1e-06 s / record_every 1)", "above scenario key 'max_timeseries_bytes' = 2e+09", "raise record_every"});
+          {"rows of 79 columns (the run's end 10000 s / sample_period 1e-06 s / record_every 1)",
+           "above scenario key 'max_timeseries_bytes' = 2e+09", "raise record_every"});
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
   CHECK_FALSE(fs::exists(fs::path(dir / "huge") / "timeseries.csv"));
   refused("simulate --set max_timeseries_bytes=nan --out " + (dir / "nan"), {"max_timeseries_bytes", "'nan' is not a number"});
