@@ -5,6 +5,7 @@
 add_library(biped_model
   support/data_directory.cpp
   support/text_file.cpp
+  support/writable_path.cpp
   support/parameters.cpp
   support/time_expression.cpp
   model/types.cpp
@@ -12,6 +13,7 @@ add_library(biped_model
   model/chain_geometry.cpp
   model/robot_export.cpp
   dynamics/planar_dynamics.cpp
+  dynamics/robot_model.cpp
   dynamics/biped_dynamics.cpp
   dynamics/impact_map.cpp
   plants/simbody_biped.cpp

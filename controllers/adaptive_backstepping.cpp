@@ -8,9 +8,7 @@
 namespace biped {
 
 SrwnnInputScaling srwnnInputScalingFromString(const std::string& text) {
-  if (text == "none") return SrwnnInputScaling::None;
-  if (text == "joint_range") return SrwnnInputScaling::JointRange;
-  throw std::invalid_argument("SRWNN input scaling '" + text + "' is not valid; valid: none, joint_range");
+  return parseEnum(kSrwnnInputScalingNames, text, "SRWNN input scaling");
 }
 
 AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBacksteppingSettings& settings)
@@ -34,11 +32,7 @@ AdaptiveBacksteppingController::AdaptiveBacksteppingController(const AdaptiveBac
     adaptation_[i] = settings_.adaptation;
     adaptation_[i].lambda = settings_.observer ? settings_.lambda[i] : 0.0;
   }
-  for (int l = 1; l <= actuated_; ++l) diagnostic_names_.push_back("Gamma_hat" + std::to_string(l));
-  if (settings_.observer)
-    for (int l = 1; l <= actuated_; ++l) diagnostic_names_.push_back("W_norm" + std::to_string(l));
   diagnostic_names_.push_back("U0");
-  diagnostic_names_.push_back("toe_moment_required");
   initializeNetworks();
 }
 
@@ -69,14 +63,10 @@ void AdaptiveBacksteppingController::reset(const NominalModel& model, bool first
   }
   if (first_run || settings_.reinitialize_on_exchange) initializeNetworks();
   toe_command_ = 0.0;
-  toe_moment_required_ = 0.0;
 }
 
-VectorN AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
+void AdaptiveBacksteppingController::computeControl(const ControlInput& in, ControlOutput& out) {
   checkSample(model_, in, settings_.observer ? "controller 'iabc'" : "controller 'backstepping'");
-  DynamicsTerms terms(model_->dof());
-  model_->terms(in.q, in.qdot, terms);
-
   const JointReference& r = in.reference;
   const ActuatedVector Z1 = actuatedPart(in.q) - actuatedPart(r.q);
   const ActuatedVector Z1_dot = actuatedPart(in.qdot) - actuatedPart(r.qdot);
@@ -100,21 +90,21 @@ VectorN AdaptiveBacksteppingController::computeTorque(const ControlInput& in) {
 
   const ActuatedVector u = -gamma_hat_ - settings_.K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) -
                            settings_.K2.cwiseProduct(Z2) - Z1;
-  const UnderactuatedTorque out = torqueWithStanceToe(terms, model_->stanceToe(), settings_.toe, in, u);
-  toe_command_ = out.U[0];
-  toe_moment_required_ = out.toe_moment_required;
-  return out.tau;
+  const UnderactuatedTorque torque = torqueWithStanceToe(in.nominal, model_->stanceToe(), settings_.toe, in, u);
+  toe_command_ = torque.U[0];
+  out.tau = torque.tau;
+  out.toe_moment_required = torque.toe_moment_required;
+  const int n = actuated_ + 1;
+  out.gamma_hat.resize(n);
+  out.gamma_hat[0] = 0.0;
+  out.gamma_hat.tail(actuated_) = gamma_hat_;
+  if (!settings_.observer) return;
+  out.weight_norm.resize(n);
+  out.weight_norm[0] = 0.0;
+  for (int i = 0; i < actuated_; ++i) out.weight_norm[i + 1] = networks_[i].weights().norm();
 }
 
-void AdaptiveBacksteppingController::diagnostics(std::vector<double>& values) const {
-  values.resize(diagnostic_names_.size());
-  std::size_t n = 0;
-  for (int i = 0; i < actuated_; ++i) values[n++] = gamma_hat_[i];
-  if (settings_.observer)
-    for (int i = 0; i < actuated_; ++i) values[n++] = networks_[i].weights().norm();
-  values[n++] = toe_command_;
-  values[n] = toe_moment_required_;
-}
+void AdaptiveBacksteppingController::diagnostics(std::vector<double>& values) const { values.assign({toe_command_}); }
 
 const Srwnn& AdaptiveBacksteppingController::network(int joint) const {
   if (!settings_.observer) throw std::logic_error("controller 'backstepping' has no SRWNN (Gamma_hat = 0)");

@@ -37,6 +37,8 @@
 namespace biped {
 
 enum class SrwnnInputScaling { None, JointRange };
+inline constexpr std::array<EnumName<SrwnnInputScaling>, 2> kSrwnnInputScalingNames{
+    {{SrwnnInputScaling::None, "none"}, {SrwnnInputScaling::JointRange, "joint_range"}}};
 // "none" | "joint_range"; throws std::invalid_argument naming the valid ones.
 SrwnnInputScaling srwnnInputScalingFromString(const std::string& text);
 
@@ -64,9 +66,11 @@ class AdaptiveBacksteppingController : public Controller {
   // Otherwise the networks keep weights, memory and the pending adaptation step: network l
   // stays with chain joint l, whose role (stance ball, ..., swing ball) is the same in every step.
   void reset(const NominalModel& model, bool first_run) override;
-  VectorN computeTorque(const ControlInput& in) override;
-  // Gamma_hat1..n-1 (rad/s^2), then with the observer W_norm1..n-1 (||W_hat_l||, L2), then U0 and
-  // toe_moment_required (N m).
+  // Reports Gamma_hat_l (rad/s^2; 0 in the ablation, whose law uses exactly that) and, with the
+  // observer, ||W_hat_l|| (L2).
+  void computeControl(const ControlInput& in, ControlOutput& out) override;
+  ControlOutputs outputs() const override { return {true, true, settings_.observer}; }
+  // U0 (rad/s^2).
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
   void diagnostics(std::vector<double>& values) const override;
 
@@ -85,8 +89,7 @@ class AdaptiveBacksteppingController : public Controller {
   ActuatedVector output_scale_;                 // s_l (1: the paper)
   ActuatedVector input_center_, input_half_range_;  // c_l, h_l of input_scaling = joint_range (0, 1: raw)
   ActuatedVector gamma_hat_;
-  double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
-  double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)
+  double toe_command_ = 0.0;  // U[0] of the last sample, rad/s^2
   std::vector<std::string> diagnostic_names_;
 };
 

@@ -1,8 +1,8 @@
 // Computed-torque control (CTC), the paper's baseline in Section 4:
 //   u_l = q_d,l'' + Kd_l (q_d,l' - q_l') + Kp_l (q_d,l - q_l),  l = 1..8,
 // with joint 0's command from eq. (37) (or the actuated-toe law, stance_toe.hpp) and
-// tau = M U + C + G + F (eq. 36), nominal terms only. Diagnostics: U0 (rad/s^2) and
-// toe_moment_required (N m, underactuation.hpp).
+// tau = M U + C + G + F (eq. 36), nominal terms only. Reports the toe moment (underactuation.hpp);
+// diagnostic U0 (rad/s^2).
 #pragma once
 
 #include "controllers/controller.hpp"
@@ -33,7 +33,8 @@ class ComputedTorqueController : public Controller {
   ComputedTorqueController(const ComputedTorqueGains& gains, std::string name);
 
   void reset(const NominalModel& model, bool first_run) override;
-  VectorN computeTorque(const ControlInput& in) override;
+  void computeControl(const ControlInput& in, ControlOutput& out) override;
+  ControlOutputs outputs() const override { return {true, false, false}; }
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }
   void diagnostics(std::vector<double>& values) const override;
 
@@ -41,8 +42,7 @@ class ComputedTorqueController : public Controller {
   ComputedTorqueGains gains_;
   std::string owner_;  // "controller '<name>'"
   std::optional<NominalModel> model_;
-  double toe_command_ = 0.0;          // U[0] of the last sample, rad/s^2
-  double toe_moment_required_ = 0.0;  // N m (underactuation.hpp)
+  double toe_command_ = 0.0;  // U[0] of the last sample, rad/s^2
   std::vector<std::string> diagnostic_names_;
 };
 

@@ -10,13 +10,17 @@
 
 namespace biped {
 
-// Throws std::logic_error before the first reset and std::invalid_argument for a negative or
-// non-finite dt. `law` names the controller in the message.
+// Throws std::logic_error before the first reset and std::invalid_argument for a sample of the
+// wrong size (state, reference or nominal terms) or a negative or non-finite dt. `law` names the controller in the message.
 inline void checkSample(const std::optional<NominalModel>& model, const ControlInput& in, const char* law) {
-  if (!model) throw std::logic_error(std::string(law) + ": computeTorque called before reset");
+  if (!model) throw std::logic_error(std::string(law) + ": computeControl called before reset");
   if (in.q.size() != model->dof() || in.qdot.size() != model->dof() || in.reference.q.size() != model->dof())
     throw std::invalid_argument(std::string(law) + ": the sample has " + std::to_string(in.q.size()) +
                                 " joint values for a robot with " + std::to_string(model->dof()) + " joints");
+  if (in.nominal.M.rows() != model->dof())
+    throw std::invalid_argument(std::string(law) + ": the sample's nominal terms are for " +
+                                std::to_string(in.nominal.M.rows()) + " joints, not " + std::to_string(model->dof()) +
+                                " (fill ControlInput::nominal with NominalModel::terms)");
   if (!(in.dt >= 0.0) || !std::isfinite(in.dt))
     throw std::invalid_argument(std::string(law) + ": control period dt = " + std::to_string(in.dt) +
                                 " s at t = " + std::to_string(in.t) + " s; it must be finite and >= 0");

@@ -68,7 +68,7 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
                     "leakage gain: sigma of eq. (23) (sigma-modification), or of |Z2| sigma (e-modification); unused "
                     "with projection",
                     0.0),
-      textParameter("robust_modification", "sigma", {"sigma", "e-modification", "projection"},
+      textParameter("robust_modification", "sigma", enumChoices(kRobustModificationNames),
                     "robust term of the adaptation law (Remark 1): sigma: -sigma lambda W; e-modification: "
                     "-sigma lambda |Z2| W; projection: no leakage, W kept in ||W|| <= weight_bound"),
       realParameter("weight_bound", a.weight_bound, "",
@@ -77,7 +77,7 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
       realParameter("d_floor", a.d_floor, "",
                     "lower bound (> 0) of every dilation d_jk, applied at initialization and after each adaptation step",
                     0.0),
-      textParameter("derivative", "truncated", {"truncated", "recursive"},
+      textParameter("derivative", "truncated", enumChoices(kSrwnnDerivativeNames),
                     "dGamma_hat/dW: truncated holds the memory phi_jk(N-1) fixed (paper-notes.md table); recursive "
                     "carries the exact sensitivities through the recurrence"),
       integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all the networks in joint order)",
@@ -91,10 +91,10 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
       textParameter("on_exchange", "keep", {"keep", "reinitialize"},
                     "at a stance exchange: keep what the networks learned (network l stays with chain joint l), or "
                     "go back to the seeded initial weights"),
-      textParameter("adaptation_normalization", "none", {"none", "normalized"},
+      textParameter("adaptation_normalization", "none", enumChoices(kAdaptationNormalizationNames),
                     "not the paper's: none: eq. (23) as printed; normalized: the gradient term divided by "
                     "1 + |Theta|^2, W' = lambda Theta Z2 / (1 + |Theta|^2) - leakage"),
-      textParameter("input_scaling", "none", {"none", "joint_range"},
+      textParameter("input_scaling", "none", enumChoices(kSrwnnInputScalingNames),
                     "not the paper's: none: network inputs (q_l, q_l') raw; joint_range: ((q_l - c_l) / h_l, "
                     "q_l' / h_l) with c_l, h_l the centre and half-width of joint l's limits in the robot file "
                     "(a joint without two finite limits keeps its raw inputs)"),

@@ -15,7 +15,7 @@
 // registry.hpp, parameters.hpp or this file change in a way that breaks built plugins.
 //
 // A plugin is not linked against the project's libraries: the functions it uses from them
-// (ParameterSet accessors, the parameter helpers, BipedDynamics::nominal through NominalModel,
+// (ParameterSet accessors, the parameter helpers, RobotModel::nominalTerms through NominalModel,
 // the stance-toe helpers of controllers/underactuation.hpp)
 // resolve against the program, which exports its symbols for that (biped_controllers carries
 // -rdynamic to every executable linking it).
@@ -30,7 +30,10 @@ namespace biped {
 //    only with a passive toe); controllers/underactuation.hpp is part of the API.
 // 3: sizes are the robot's (n joints at run time): computeTorque returns a VectorN, ControlInput,
 //    JointReference and ActuatedVector are VectorN, NominalModel has dof() and robot().
-inline constexpr int kControllerPluginAbiVersion = 3;
+// 4: Controller::computeControl fills a typed ControlOutput (torque, toe moment, observer estimate)
+//    and declares outputs(); ControlInput carries the nominal terms at the measured state;
+//    NominalModel lives in biped/dynamics/nominal_model.hpp over a shared RobotModel.
+inline constexpr int kControllerPluginAbiVersion = 4;
 inline constexpr const char* kControllerPluginAbiSymbol = "biped_controller_plugin_abi_version";
 inline constexpr const char* kControllerPluginRegisterSymbol = "biped_register_controllers";
 

@@ -6,9 +6,7 @@
 namespace biped {
 
 SrwnnDerivative srwnnDerivativeFromString(const std::string& text) {
-  if (text == "truncated") return SrwnnDerivative::Truncated;
-  if (text == "recursive") return SrwnnDerivative::Recursive;
-  throw std::invalid_argument("SRWNN derivative '" + text + "' is not valid; valid: truncated, recursive");
+  return parseEnum(kSrwnnDerivativeNames, text, "SRWNN derivative");
 }
 
 double Srwnn::motherWavelet(double z) { return -z * std::exp(-0.5 * z * z); }

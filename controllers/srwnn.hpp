@@ -23,6 +23,8 @@
 // Everything is fixed-size: a sample costs no allocation.
 #pragma once
 
+#include "biped/support/enum_names.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -31,6 +33,8 @@
 namespace biped {
 
 enum class SrwnnDerivative { Truncated, Recursive };
+inline constexpr std::array<EnumName<SrwnnDerivative>, 2> kSrwnnDerivativeNames{
+    {{SrwnnDerivative::Truncated, "truncated"}, {SrwnnDerivative::Recursive, "recursive"}}};
 // "truncated" | "recursive"; throws std::invalid_argument naming the valid values.
 SrwnnDerivative srwnnDerivativeFromString(const std::string& text);
 

@@ -7,17 +7,11 @@
 namespace biped {
 
 RobustModification robustModificationFromString(const std::string& text) {
-  if (text == "sigma") return RobustModification::Sigma;
-  if (text == "e-modification") return RobustModification::EModification;
-  if (text == "projection") return RobustModification::Projection;
-  throw std::invalid_argument("robust modification '" + text +
-                              "' is not valid; valid: sigma, e-modification, projection");
+  return parseEnum(kRobustModificationNames, text, "robust modification");
 }
 
 AdaptationNormalization adaptationNormalizationFromString(const std::string& text) {
-  if (text == "none") return AdaptationNormalization::None;
-  if (text == "normalized") return AdaptationNormalization::Normalized;
-  throw std::invalid_argument("adaptation normalization '" + text + "' is not valid; valid: none, normalized");
+  return parseEnum(kAdaptationNormalizationNames, text, "adaptation normalization");
 }
 
 Srwnn::Weights adaptationRate(const Srwnn::Weights& W, const Srwnn::Weights& Theta, double z2,

@@ -35,10 +35,15 @@
 namespace biped {
 
 enum class RobustModification { Sigma, EModification, Projection };
+inline constexpr std::array<EnumName<RobustModification>, 3> kRobustModificationNames{
+    {{RobustModification::Sigma, "sigma"}, {RobustModification::EModification, "e-modification"},
+     {RobustModification::Projection, "projection"}}};
 // "sigma" | "e-modification" | "projection"; throws std::invalid_argument naming the valid ones.
 RobustModification robustModificationFromString(const std::string& text);
 
 enum class AdaptationNormalization { None, Normalized };
+inline constexpr std::array<EnumName<AdaptationNormalization>, 2> kAdaptationNormalizationNames{
+    {{AdaptationNormalization::None, "none"}, {AdaptationNormalization::Normalized, "normalized"}}};
 // "none" | "normalized"; throws std::invalid_argument naming the valid ones.
 AdaptationNormalization adaptationNormalizationFromString(const std::string& text);
 

@@ -35,14 +35,6 @@ VectorN jointTorque(const DynamicsTerms& terms, const VectorN& U) {
 
 }  // namespace
 
-std::string toString(StanceToe s) { return s == StanceToe::Passive ? "passive" : "actuated"; }
-
-StanceToe stanceToeFromString(const std::string& text) {
-  if (text == "passive") return StanceToe::Passive;
-  if (text == "actuated") return StanceToe::Actuated;
-  throw std::invalid_argument("stance_toe '" + text + "' is not valid; valid: passive, actuated");
-}
-
 UnderactuatedTorque torqueWithPassiveToe(const DynamicsTerms& terms, const ActuatedVector& u_actuated) {
   const int n = static_cast<int>(terms.M.rows());
   const int na = n - 1;

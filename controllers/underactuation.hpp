@@ -12,6 +12,7 @@
 #include "biped/dynamics/planar_dynamics.hpp"
 #include "biped/model/types.hpp"
 #include "controllers/controller.hpp"
+#include "controllers/stance_toe.hpp"
 
 namespace biped {
 

@@ -4,23 +4,41 @@
 find_package(Threads REQUIRED)
 add_library(biped_engine
   engine/closed_loop.cpp
+  engine/monitors.cpp
   engine/json_values.cpp
   engine/scenario.cpp
-  engine/scenario_runner.cpp
+  engine/session.cpp
+  engine/run_outputs.cpp
 )
 target_include_directories(biped_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 target_link_libraries(biped_engine
   PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus)
 
+# batch/ (sweeps) and report/ (the reproduction, reports, figures, animations) over the engine:
+# what every front end shares. No command-line parsing: the Python module links this.
 add_library(biped_experiments
   batch/sweep_common.cpp
   batch/sweep_file.cpp
   batch/sweep_results.cpp
   batch/sweep_workers.cpp
+  report/animation_output.cpp
+  report/reproduction.cpp
   report/reproduction_report.cpp
+  report/shell_command.cpp
   report/svg_canvas.cpp
   report/walk_animation.cpp
+)
+target_include_directories(biped_experiments PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
+target_compile_definitions(biped_experiments PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
+target_link_libraries(biped_experiments
+  PUBLIC biped_engine nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+
+# The `biped` command line (cli/): one subcommand per file, each a thin face over the session,
+# the sweeps and the reports; the only code that knows CLI11. A library for the program and for
+# the tests that run commands in process.
+add_library(biped_cli STATIC
   cli/cli_common.cpp
   cli/cli_model.cpp
   cli/cli_gait.cpp
@@ -29,17 +47,14 @@ add_library(biped_experiments
   cli/cli_reproduce.cpp
   cli/cli_sweep.cpp
   cli/cli_animate.cpp
-  cli/shell_command.cpp
   cli/cli_export.cpp
 )
-target_include_directories(biped_experiments PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
-target_compile_definitions(biped_experiments PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
-target_link_libraries(biped_experiments
-  PUBLIC biped_engine CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_link_libraries(biped_cli
+  PUBLIC biped_experiments CLI11::CLI11
+  PRIVATE tomlplusplus::tomlplusplus)
 
 add_executable(biped cli/main.cpp)
-target_link_libraries(biped PRIVATE biped_experiments)
+target_link_libraries(biped PRIVATE biped_cli)
 target_compile_definitions(biped PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 

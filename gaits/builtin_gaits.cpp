@@ -65,7 +65,7 @@ std::vector<ParameterSpec> commonGaitParameters() {
       realListParameter("initial_posture", kPaperInitialPosture, "rad",
                         "q0..q8 at t = 0, at rest (default: the paper's upright vector); both toe tips on the ground",
                         9, -3.15, 3.15),
-      textParameter("first_stance", "right", {"right", "left"}, "leg in stance during step 0"),
+      textParameter("first_stance", "right", enumChoices(kStanceNames), "leg in stance during step 0"),
   };
 }
 
@@ -116,25 +116,29 @@ std::unique_ptr<PlannedGait> makeGatherGait(const RobotDescription& robot, const
 }
 
 void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot) {
-  // The factories keep their own copy of the robot: a registry may outlive the caller's.
-  const auto shared_robot = std::make_shared<const RobotDescription>(robot);
+  registerBuiltinGaits(registry, RobotModel::make(robot));
+}
+
+void registerBuiltinGaits(GaitRegistry& registry, std::shared_ptr<const RobotModel> model) {
+  // The factories share the constant model: a registry may outlive the caller's reference.
+  const RobotDescription& robot = model->description();
   registry.add({"steady",
                 "Fig. 3(b): a first half step, then the swing leg passes the stance leg every step; a last half step "
                 "brings the legs together (robots with the nine-link robot's structure)",
                 commonGaitParameters(),
-                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
-                  return makeSteadyGait(*shared_robot, gaitSettingsFrom(p));
+                [model](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  return makeSteadyGait(model->description(), gaitSettingsFrom(p));
                 }});
   registry.add({"gather",
                 "Fig. 3(a): one leg steps forward, the other joins it (legs together after every second step; robots with the "
                 "nine-link robot's structure)",
                 commonGaitParameters(),
-                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
-                  return makeGatherGait(*shared_robot, gaitSettingsFrom(p));
+                [model](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  return makeGatherGait(model->description(), gaitSettingsFrom(p));
                 }});
   // hold: any robot; its default posture is the robot file's standing_posture (zeros without one).
-  std::vector<double> standing = shared_robot->standing_posture_rad;
-  if (standing.empty()) standing.assign(std::max(1, shared_robot->dof()), 0.0);
+  std::vector<double> standing = robot.standing_posture_rad;
+  if (standing.empty()) standing.assign(std::max(1, robot.dof()), 0.0);
   registry.add({"hold", "one single-support step holding a constant posture (any robot): the actuated joints stay, "
                         "the passive stance contact moves by its own dynamics",
                 {realListParameter("posture", postureText(standing), "rad",
@@ -142,23 +146,24 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
                                    "standing_posture)",
                                    -1, -7.0, 7.0),
                  realParameter("duration", 1.0, "s", "how long the posture is held", 1e-3, 1e4),
-                 textParameter("stance", "right", {"right", "left"}, "leg in stance")},
-                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                 textParameter("stance", "right", enumChoices(kStanceNames), "leg in stance")},
+                [model](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                  const RobotDescription& robot = model->description();
                   const std::vector<double>& q = p.realList("posture");
                   // Refused here, before a VectorN (capacity kMaxDof) holds it: the list is any length.
-                  if (static_cast<int>(q.size()) != shared_robot->dof())
+                  if (static_cast<int>(q.size()) != robot.dof())
                     throw ParameterError("gait 'hold': posture has " + std::to_string(q.size()) + " angles; robot '" +
-                                         shared_robot->name + "' (" + shared_robot->source + ") has " +
-                                         std::to_string(shared_robot->dof()) + " joints");
+                                         robot.name + "' (" + robot.source + ") has " + std::to_string(robot.dof()) +
+                                         " joints");
                   return std::make_unique<PostureHold>(
-                      *shared_robot, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())),
+                      robot, Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())),
                       p.real("duration"), stanceFromString(p.text("stance")));
                 }});
   // hzd: a periodic gait for the zero dynamics from its gait file (any robot it was designed for).
   registry.add({"hzd",
                 "a periodic gait designed for the zero dynamics (`biped gait optimize`): virtual constraints on the "
                 "phase theta(q), the reference follows the measured state, the stance contact stays passive",
-                {textParameter("file", "gaits/periodic/" + shared_robot->name + ".toml", {},
+                {textParameter("file", "gaits/periodic/" + robot.name + ".toml", {},
                                "gait file written by `biped gait optimize` (relative paths: from the working directory, "
                                "else from the source tree; default: the robot's shipped gait)"),
                  integerParameter("steps", 10, "number of steps to walk", 1, 100000),
@@ -166,12 +171,12 @@ void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot)
                                "orbit: start on the periodic orbit just after an impact, at the fixed point's velocity; "
                                "rest: released at rest on the step's surface where the centre of mass has just passed "
                                "the contact, reaching the orbit by the multiplier per step (docs/gaits.md)")},
-                [shared_robot](const ParameterSet& p) -> std::unique_ptr<Gait> {
+                [model](const ParameterSet& p) -> std::unique_ptr<Gait> {
                   const std::string path = gaitFilePath(p.text("file"));
                   if (path.empty()) throw ParameterError("gait 'hzd': file is required (a gait file of `biped gait optimize`)");
                   try {
                     return std::make_unique<ZeroDynamicsGait>(
-                        *shared_robot, readGaitFile(path, *shared_robot), static_cast<int>(p.integer("steps")), path,
+                        model, readGaitFile(path, model->description()), static_cast<int>(p.integer("steps")), path,
                         p.text("start") == "rest" ? ZeroDynamicsGait::Start::Rest : ZeroDynamicsGait::Start::Orbit);
                   } catch (const ParameterError&) {
                     throw;

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "biped/support/registry.hpp"
-#include "biped/model/robot_description.hpp"
+#include "biped/dynamics/robot_model.hpp"
 #include "gaits/gait.hpp"
 #include "gaits/planned_gait.hpp"
 #include "gaits/posture_hold.hpp"
@@ -20,6 +20,7 @@ using GaitRegistry = Registry<Gait>;
 
 // Adds `steady` and `gather`, planned for `robot` (link lengths from its description; they refuse
 // a robot without the nine-link robot's structure when made), and `hold` (any robot).
+void registerBuiltinGaits(GaitRegistry& registry, std::shared_ptr<const RobotModel> robot);
 void registerBuiltinGaits(GaitRegistry& registry, const RobotDescription& robot);
 // The same for the shipped robot (biped/robots/nine_link.toml).
 void registerBuiltinGaits(GaitRegistry& registry);

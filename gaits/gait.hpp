@@ -9,14 +9,16 @@
 // at the next step's pivot and the reference continues in the new stance's coordinates, related
 // to the old ones by biped::exchangeStance.
 //
-// Sampling is allocation-free: the closed loop calls it at the controller rate (5-10 kHz).
+// Sampling is allocation-free: the closed loop calls it at the controller rate (5-10 kHz). A gait
+// is immutable once made: sampling is const and keeps no scratch, so one gait may serve several
+// runs and threads at once.
 //
 // A gait may instead depend on the measured state (virtual constraints, zero_dynamics_gait.hpp):
 // then stateDependent() is true and the loop asks sampleAtState(), whose phase (not the time)
 // says how far the step has come. The time-based gaits keep sample() and need nothing else.
 #pragma once
 
-#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/dynamics/planar_dynamics.hpp"
 #include "biped/model/types.hpp"
 
 #include <string>
@@ -64,11 +66,12 @@ class Gait {
   virtual GaitSample sample(int step, double s) const = 0;
   virtual CartesianSample cartesian(int step, double s) const = 0;
 
-  // A reference that follows the measured state (q, qdot in the stance's coordinates; `model`:
-  // the plant's dynamics, of which a gait may use the nominal part only). Default: sample(step, s).
+  // A reference that follows the measured state: q, qdot in the stance's coordinates and
+  // `nominal`, the nominal M, C, G, F at that state (what the controller gets too: the closed loop
+  // evaluates them once per sample). Default: sample(step, s).
   virtual bool stateDependent() const { return false; }
   virtual GaitSample sampleAtState(int step, double s, const VectorN& /*q*/, const VectorN& /*qdot*/,
-                                   const BipedDynamics& /*model*/) const {
+                                   const DynamicsTerms& /*nominal*/) const {
     return sample(step, s);
   }
 

@@ -10,7 +10,7 @@
 //     zeta+_{k+1} = delta^2 (zeta+_k - V_Z(theta-)): its fixed point and multiplier delta^2.
 #pragma once
 
-#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/dynamics/nominal_model.hpp"
 #include "gaits/virtual_constraints.hpp"
 
 namespace biped::gaits {
@@ -18,8 +18,8 @@ namespace biped::gaits {
 // Sets columns 0 and 1 of `alpha` from columns M-1 and M and returns theta+, so that the
 // surface maps into itself at impact: alpha_0 = H0 q+, alpha_1 = alpha_0 + (theta- - theta+) / M
 // H0 qdot+ / (c qdot+), with q+ = Delta_q(q(theta-)), qdot+ = Delta_qdot Lambda(theta-).
-// `dynamics` gives the nominal model of the stance the step ends in.
-double makeImpactInvariant(const BipedDynamics& dynamics, const RowN& phase, double theta_minus_rad,
+// `model` is the nominal model of the stance the step ends in.
+double makeImpactInvariant(const NominalModel& model, const RowN& phase, double theta_minus_rad,
                            BezierCoefficients& alpha);
 
 // The state just after the impact and the stance exchange, in the new stance's coordinates, for
@@ -27,7 +27,7 @@ double makeImpactInvariant(const BipedDynamics& dynamics, const RowN& phase, dou
 struct ImpactOnSurface {
   VectorN q_plus, qdot_plus;
 };
-ImpactOnSurface impactFromSurface(const BipedDynamics& dynamics, const VirtualConstraints& constraints);
+ImpactOnSurface impactFromSurface(const NominalModel& model, const VirtualConstraints& constraints);
 
 struct ZeroDynamics {
   double delta = 0.0;          // sigma+ = delta sigma- at the impact
@@ -39,11 +39,11 @@ struct ZeroDynamics {
 };
 
 // kappa(theta) = (M(q(theta)) Lambda(theta))_0 and G_0(q(theta)) (nominal).
-double zeroDynamicsKappa(const BipedDynamics& dynamics, const VirtualConstraints& constraints, double theta);
+double zeroDynamicsKappa(const NominalModel& model, const VirtualConstraints& constraints, double theta);
 // V_Z from theta+ to theta by Simpson's rule on `intervals` (even) sub-intervals.
-double zeroDynamicsPotential(const BipedDynamics& dynamics, const VirtualConstraints& constraints, double theta,
+double zeroDynamicsPotential(const NominalModel& model, const VirtualConstraints& constraints, double theta,
                              int intervals = 200);
-ZeroDynamics analyzeZeroDynamics(const BipedDynamics& dynamics, const VirtualConstraints& constraints,
+ZeroDynamics analyzeZeroDynamics(const NominalModel& model, const VirtualConstraints& constraints,
                                  int intervals = 200);
 
 }  // namespace biped::gaits

@@ -1,5 +1,6 @@
 #include "gaits/zero_dynamics_gait.hpp"
 
+#include "biped/dynamics/nominal_model.hpp"
 #include "gaits/hybrid_zero_dynamics.hpp"
 
 #include <algorithm>
@@ -24,14 +25,11 @@ double phaseAcceleration(const DynamicsTerms& terms, const VirtualConstraints::S
 
 }  // namespace
 
-ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const PeriodicGaitDesign& design, int steps,
+ZeroDynamicsGait::ZeroDynamicsGait(std::shared_ptr<const RobotModel> model, const PeriodicGaitDesign& design, int steps,
                                    std::string source, Start start)
-    : constraints_(constraintsOf(design)),
-      right_(buildChainModel(robot, Stance::Right)),
-      left_(buildChainModel(robot, Stance::Left)),
-      steps_(steps),
-      terms_(robot.dof()) {
-  const BipedDynamics nominal(robot, robot.reference_stance, UncertaintyLevels{0.0, 0.0});
+    : constraints_(constraintsOf(design)), robot_(std::move(model)), steps_(steps) {
+  const RobotDescription& robot = robot_->description();
+  const NominalModel nominal(robot_, robot.reference_stance);
   const ZeroDynamics z = analyzeZeroDynamics(nominal, constraints_);
   if (!z.exists)
     throw std::invalid_argument(source + ": the gait has no periodic orbit on robot '" + robot.name + "' (multiplier " +
@@ -48,7 +46,7 @@ ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const Periodic
   DynamicsTerms terms(robot.dof());
   const auto kappaG0 = [&](double theta, double& kappa) {
     const auto p = constraints_.surface(theta);
-    nominal.nominal(p.q, VectorN::Zero(robot.dof()), terms);
+    nominal.terms(p.q, VectorN::Zero(robot.dof()), terms);
     kappa = terms.M.row(0).dot(p.lambda);
     return kappa * terms.G[0];
   };
@@ -66,7 +64,7 @@ ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const Periodic
       const double theta = a + i * h, zeta = zeta_from - (v[i] - v[from]);
       const auto p = constraints_.surface(theta);
       const double thetadot = sign * std::sqrt(2.0 * std::max(zeta, 0.0)) / kappa[i];
-      nominal.nominal(p.q, p.lambda * thetadot, terms);
+      nominal.terms(p.q, p.lambda * thetadot, terms);
       t.theta.push_back(theta);
       t.thetadot.push_back(thetadot);
       t.thetaddot.push_back(phaseAcceleration(terms, p, thetadot));
@@ -101,7 +99,7 @@ ZeroDynamicsGait::ZeroDynamicsGait(const RobotDescription& robot, const Periodic
                                   "fall forward through its end (V_Z does not fall to theta-)");
     first_ = tabulate(from, 0.0);
   }
-  const Posture end = forwardKinematics(right_, constraints_.surface(b).q);
+  const Posture end = forwardKinematics(robot_->chain(Stance::Right), constraints_.surface(b).q);
   step_length_m_ = end.swing_contact.x();
 }
 
@@ -148,16 +146,15 @@ GaitSample ZeroDynamicsGait::sample(int step, double s) const {
 }
 
 GaitSample ZeroDynamicsGait::sampleAtState(int step, double, const VectorN& q, const VectorN& qdot,
-                                           const BipedDynamics& model) const {
+                                           const DynamicsTerms& nominal) const {
   const double theta = constraints_.phase(q), thetadot = constraints_.phaseRate(qdot);
-  model.nominal(q, qdot, terms_);
   // The phase is left unclamped: beyond 1 the step is late.
-  return onSurface(step, theta, thetadot, phaseAcceleration(terms_, constraints_.surface(theta), thetadot));
+  return onSurface(step, theta, thetadot, phaseAcceleration(nominal, constraints_.surface(theta), thetadot));
 }
 
 CartesianSample ZeroDynamicsGait::cartesian(int step, double s) const {
   const GaitSample g = sample(step, s);
-  const ChainModel& chain = g.stance == Stance::Right ? right_ : left_;
+  const ChainModel& chain = robot_->chain(g.stance);
   const Posture p = forwardKinematics(chain, g.q_d);
   const int hip = hipLink(chain);
   const Point2 origin = pivot(step);

@@ -24,7 +24,7 @@
 // remainder of the periodic step, from theta_0.
 #pragma once
 
-#include "biped/model/chain_geometry.hpp"
+#include "biped/dynamics/robot_model.hpp"
 #include "gaits/gait.hpp"
 #include "gaits/periodic_gait_design.hpp"
 #include "gaits/virtual_constraints.hpp"
@@ -38,8 +38,8 @@ class ZeroDynamicsGait : public Gait {
   // Throws std::invalid_argument (naming the gait file) when the design has no periodic orbit
   // (multiplier >= 1, or thetadot reaching zero).
   enum class Start { Orbit, Rest };
-  ZeroDynamicsGait(const RobotDescription& robot, const PeriodicGaitDesign& design, int steps, std::string source,
-                   Start start = Start::Orbit);
+  ZeroDynamicsGait(std::shared_ptr<const RobotModel> robot, const PeriodicGaitDesign& design, int steps,
+                   std::string source, Start start = Start::Orbit);
 
   int stepCount() const override { return steps_; }
   double stepDuration(int step) const override { return table(step).t.back(); }
@@ -49,7 +49,7 @@ class ZeroDynamicsGait : public Gait {
   CartesianSample cartesian(int step, double s) const override;
   bool stateDependent() const override { return true; }
   GaitSample sampleAtState(int step, double s, const VectorN& q, const VectorN& qdot,
-                           const BipedDynamics& model) const override;
+                           const DynamicsTerms& nominal) const override;
 
   const VirtualConstraints& constraints() const { return constraints_; }
   // The orbit: zeta+ at the fixed point, the multiplier, the phase rate just after an impact.
@@ -71,12 +71,11 @@ class ZeroDynamicsGait : public Gait {
   static void phaseAt(const PhaseTable& table, double s, double& theta, double& thetadot, double& thetaddot);
 
   VirtualConstraints constraints_;
-  ChainModel right_, left_;
+  std::shared_ptr<const RobotModel> robot_;
   Stance first_stance_ = Stance::Right;
   int steps_ = 1;
   double step_length_m_ = 0.0, zeta_fixed_ = 0.0, multiplier_ = 0.0;
   PhaseTable orbit_, first_;
-  mutable DynamicsTerms terms_;  // scratch of sampleAtState (a gait serves one simulation)
 };
 
 }  // namespace biped::gaits

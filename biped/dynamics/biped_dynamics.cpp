@@ -34,48 +34,42 @@ VectorN times(const MatrixN& m, const VectorN& v) {
 
 }  // namespace
 
-BipedDynamics::BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels)
-    : robot_(std::move(robot)), chain_(buildChainModel(robot_, stance)), levels_(levels) {
-  cacheFriction();
-  cacheMassDistributions();
+BipedDynamics::BipedDynamics(std::shared_ptr<const RobotModel> model, Stance stance, UncertaintyLevels levels)
+    : model_(std::move(model)), stance_(stance), stance_model_(&model_->stance(stance)), levels_(levels) {
+  const RobotDescription& robot = model_->description();
+  for (int p = 0; p < chain().n; ++p) actual_mass_kg_.push_back(robot.links[chain().physical_link[p]].mass_actual_kg);
+  for (const JointData& joint : robot.joints) disturbance_Nm_.push_back(joint.disturbance_Nm);
+  cacheActualFriction();
+  cacheBaseDistribution();
 }
 
-void BipedDynamics::setStance(Stance stance) {
-  if (stance == chain_.stance) return;
-  chain_ = buildChainModel(robot_, stance);
-  cacheFriction();
-  cacheMassDistributions();
-}
+BipedDynamics::BipedDynamics(const RobotDescription& robot, Stance stance, UncertaintyLevels levels)
+    : BipedDynamics(RobotModel::make(robot), stance, levels) {}
 
-void BipedDynamics::cacheMassDistributions() {
-  nominal_distribution_ = massDistribution(chain_, chain_.mass_nominal_kg);
-  base_masses_kg_ = VectorN::Zero(chain_.n);
-  for (int p = 0; p < chain_.n; ++p) {
-    const LinkData& l = robot_.links[chain_.physical_link[p]];
+void BipedDynamics::cacheBaseDistribution() {
+  const ChainModel& chain = this->chain();
+  const RobotDescription& robot = this->robot();
+  base_masses_kg_ = VectorN::Zero(chain.n);
+  for (int p = 0; p < chain.n; ++p) {
+    const LinkData& l = robot.links[chain.physical_link[p]];
     double v = l.mass_nominal_kg;
     if (l.mass_actual_kg.isConstant()) {
       v = l.mass_nominal_kg + levels_.alpha * (l.mass_actual_kg(0.0) - l.mass_nominal_kg);
-      if (robot_.mass_policy == MassPolicy::Clamp && v < robot_.mass_floor_kg) v = robot_.mass_floor_kg;
+      if (robot.mass_policy == MassPolicy::Clamp && v < robot.mass_floor_kg) v = robot.mass_floor_kg;
       if (!std::isfinite(v) || v < 0.0) v = l.mass_nominal_kg;  // actualMasses throws for it
     }
     base_masses_kg_[p] = v;
-    VectorN unit = VectorN::Zero(chain_.n);
-    unit[p] = 1.0;
-    link_unit_[p] = massDistribution(chain_, unit);
   }
-  base_distribution_ = massDistribution(chain_, base_masses_kg_);
+  base_distribution_ = massDistribution(chain, base_masses_kg_);
 }
 
-void BipedDynamics::cacheFriction() {
-  const int n = chain_.n;
-  for (JointFriction* f : {&friction_nominal_, &friction_actual_}) {
-    f->viscous_Nms = VectorN::Zero(n);
-    f->coulomb_Nm = VectorN::Zero(n);
-  }
+void BipedDynamics::cacheActualFriction() {
+  const ChainModel& chain = this->chain();
+  const int n = chain.n;
+  friction_actual_.viscous_Nms = VectorN::Zero(n);
+  friction_actual_.coulomb_Nm = VectorN::Zero(n);
   for (int j = 0; j < n; ++j) {
-    const JointData& joint = robot_.joints[chain_.physical_joint[j]];
-    friction_nominal_.viscous_Nms[j] = joint.viscous_nominal_Nms;
-    friction_nominal_.coulomb_Nm[j] = joint.coulomb_nominal_Nm;
+    const JointData& joint = robot().joints[chain.physical_joint[j]];
     friction_actual_.viscous_Nms[j] =
         joint.viscous_nominal_Nms + levels_.alpha * (joint.viscous_actual_Nms - joint.viscous_nominal_Nms);
     friction_actual_.coulomb_Nm[j] =
@@ -83,52 +77,36 @@ void BipedDynamics::cacheFriction() {
   }
 }
 
-VectorN BipedDynamics::friction(const JointFriction& fc, const VectorN& qdot) const {
-  VectorN f(chain_.n);
-  for (int j = 0; j < chain_.n; ++j) {
-    // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant
-    // evaluation's transcendental functions.
-    const double coulomb = fc.coulomb_Nm[j] == 0.0 ? 0.0 : fc.coulomb_Nm[j] * std::tanh(qdot[j] / robot_.coulomb_velocity_radps);
-    f[j] = fc.viscous_Nms[j] * qdot[j] + coulomb;
-  }
-  return f;
-}
-
-void BipedDynamics::nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
-  computeChainDynamics(chain_, nominal_distribution_, robot_.gravity_mps2, q, qdot, out);
-  out.F = friction(friction_nominal_, qdot);
-}
-
 ActualMasses BipedDynamics::actualMasses(double t) const {
   ActualMasses m;
-  m.kg = VectorN::Zero(chain_.n);
-  for (int p = 0; p < chain_.n; ++p) {
-    const int link = chain_.physical_link[p];
-    const LinkData& l = robot_.links[link];
-    const double actual = l.mass_actual_kg(t);
+  m.kg = VectorN::Zero(chain().n);
+  for (int p = 0; p < chain().n; ++p) {
+    const int link = chain().physical_link[p];
+    const LinkData& l = robot().links[link];
+    const double actual = actual_mass_kg_[p](t);
     double v = l.mass_nominal_kg + levels_.alpha * (actual - l.mass_nominal_kg);
     if (!std::isfinite(v) || v < 0.0) {
       if (!std::isfinite(v)) {  // no policy applies: clamping a NaN or an infinity would hide the model's error
         std::ostringstream os;
         os.precision(6);
-        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot_.name << ") is " << v
+        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot().name << ") is " << v
            << " kg at t = " << t << " s (alpha = " << levels_.alpha << ", mass_actual = \"" << l.mass_actual_kg.text()
            << "\" is " << actual << "): not a finite number; mass_actual must be finite at every time of the run "
-              "(mass_policy \"" << toString(robot_.mass_policy) << "\" applies to negative masses only)";
+              "(mass_policy \"" << toString(robot().mass_policy) << "\" applies to negative masses only)";
         throw UnphysicalModelError(os.str());
       }
-      if (robot_.mass_policy == MassPolicy::Error) {
+      if (robot().mass_policy == MassPolicy::Error) {
         std::ostringstream os;
         os.precision(6);
-        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot_.name << ") is " << v << " kg at t = " << t
+        os << "actual mass of link " << l.name << " (link " << link + 1 << " of " << robot().name << ") is " << v << " kg at t = " << t
            << " s (alpha = " << levels_.alpha << ", mass_actual = \"" << l.mass_actual_kg.text()
            << "\"): a negative mass is unphysical; set actual_model.mass_policy = \"clamp\" to clamp masses to "
               "actual_model.mass_floor";
         throw UnphysicalModelError(os.str());
       }
     }
-    if (robot_.mass_policy == MassPolicy::Clamp && v < robot_.mass_floor_kg) {
-      v = robot_.mass_floor_kg;
+    if (robot().mass_policy == MassPolicy::Clamp && v < robot().mass_floor_kg) {
+      v = robot().mass_floor_kg;
       m.clamped_mask |= static_cast<std::uint16_t>(1u << p);
     }
     m.kg[p] = v;
@@ -138,20 +116,20 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
 
 void BipedDynamics::actual(double t, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
   const ActualMasses masses = actualMasses(t);
-  computeChainDynamics(chain_, masses.kg, robot_.gravity_mps2, q, qdot, out);
-  if (robot_.mass_rate_term) out.C += chainMassRateTerm(chain_, actualMassRates(t, masses), q, qdot);
+  computeChainDynamics(chain(), masses.kg, robot().gravity_mps2, q, qdot, out);
+  if (robot().mass_rate_term) out.C += chainMassRateTerm(chain(), actualMassRates(t, masses), q, qdot);
   out.F = friction(friction_actual_, qdot);
 }
 
 VectorN BipedDynamics::actualMassRates(double t, const ActualMasses& masses) const {
-  VectorN rates = VectorN::Zero(chain_.n);
-  for (int p = 0; p < chain_.n; ++p) {
-    const LinkData& l = robot_.links[chain_.physical_link[p]];
+  VectorN rates = VectorN::Zero(chain().n);
+  for (int p = 0; p < chain().n; ++p) {
+    const LinkData& l = robot().links[chain().physical_link[p]];
     if (l.mass_actual_kg.isConstant() || (masses.clamped_mask >> p) & 1u) continue;
-    rates[p] = levels_.alpha * l.mass_actual_kg.derivative(t);
+    rates[p] = levels_.alpha * actual_mass_kg_[p].derivative(t);
     if (!std::isfinite(rates[p])) {
       std::ostringstream os;
-      os << "actual mass rate of link " << l.name << " (link " << chain_.physical_link[p] + 1 << " of " << robot_.name << ") is " << rates[p]
+      os << "actual mass rate of link " << l.name << " (link " << chain().physical_link[p] + 1 << " of " << robot().name << ") is " << rates[p]
          << " kg/s at t = " << t << " s (mass_actual = \"" << l.mass_actual_kg.text()
          << "\"): the mass-rate term needs an expression differentiable there";
       throw UnphysicalModelError(os.str());
@@ -161,13 +139,13 @@ VectorN BipedDynamics::actualMassRates(double t, const ActualMasses& masses) con
 }
 
 VectorN BipedDynamics::massRateTerm(double t, const VectorN& q, const VectorN& qdot) const {
-  if (!robot_.mass_rate_term) return VectorN::Zero(chain_.n);
-  return chainMassRateTerm(chain_, actualMassRates(t, actualMasses(t)), q, qdot);
+  if (!robot().mass_rate_term) return VectorN::Zero(chain().n);
+  return chainMassRateTerm(chain(), actualMassRates(t, actualMasses(t)), q, qdot);
 }
 
 VectorN BipedDynamics::disturbance(double t) const {
-  VectorN d(chain_.n);
-  for (int j = 0; j < chain_.n; ++j) d[j] = levels_.beta * robot_.joints[j].disturbance_Nm(t);
+  VectorN d(chain().n);
+  for (int j = 0; j < chain().n; ++j) d[j] = levels_.beta * disturbance_Nm_[j](t);
   return d;
 }
 
@@ -183,22 +161,22 @@ void BipedDynamics::actualInstant(double t, ActualInstant& a) const {
   // K and h are linear in the masses: the base plus a term per link off the base, i.e. the
   // time-varying ones (81 multiplications each instead of K's 729).
   a.distribution = base_distribution_;
-  for (int p = 0; p < chain_.n; ++p) {
+  for (int p = 0; p < chain().n; ++p) {
     const double delta = a.masses.kg[p] - base_masses_kg_[p];
     if (delta == 0.0) continue;
-    const MassDistribution& unit = link_unit_[p];
-    dispatchSize(chain_.n, [&](auto size) {
+    const MassDistribution& unit = stance_model_->link_unit[p];
+    dispatchSize(chain().n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       fixedView<N>(a.distribution.K) += delta * fixedView<N>(unit.K);
     });
     a.distribution.h += delta * unit.h;
-    if (chain_.has_across) {
+    if (chain().has_across) {
       a.distribution.S += delta * unit.S;
       a.distribution.h_across += delta * unit.h_across;
     }
   }
   a.disturbance_Nm = disturbance(t);
-  a.mass_rate_kgps = robot_.mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain_.n);
+  a.mass_rate_kgps = robot().mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain().n);
 }
 
 void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
@@ -211,16 +189,16 @@ void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
 
 void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot,
                                        const VectorN& tau, VectorN& qdd) const {
-  DynamicsTerms act(chain_.n);
-  computeChainDynamics(chain_, at.distribution, robot_.gravity_mps2, q, qdot, act);
-  if (robot_.mass_rate_term) act.C += chainMassRateTerm(chain_, at.mass_rate_kgps, q, qdot);
+  DynamicsTerms act(chain().n);
+  computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, q, qdot, act);
+  if (robot().mass_rate_term) act.C += chainMassRateTerm(chain(), at.mass_rate_kgps, q, qdot);
   const VectorN rhs = tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm;
   if (!solvePositiveDefinite(act.M, rhs, qdd)) throwIndefinite(at.t, act.M);
 }
 
 void BipedDynamics::uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                 UncertaintyTerms& out) const {
-  DynamicsTerms nom(chain_.n), act(chain_.n);
+  DynamicsTerms nom(chain().n), act(chain().n);
   nominal(q, qdot, nom);
   actual(t, q, qdot, act);
   // Written as differences so that alpha = beta = 0 gives Pi = 0 exactly, not up to round-off.
@@ -237,8 +215,13 @@ void BipedDynamics::uncertainty(double t, const VectorN& q, const VectorN& qdot,
 
 void BipedDynamics::uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                                 const VectorN& qdd_actual, UncertaintyTerms& out) const {
-  DynamicsTerms nom(chain_.n);
+  DynamicsTerms nom(chain().n);
   nominal(q, qdot, nom);
+  uncertaintyFromAcceleration(nom, tau, qdd_actual, out);
+}
+
+void BipedDynamics::uncertaintyFromAcceleration(const DynamicsTerms& nom, const VectorN& tau, const VectorN& qdd_actual,
+                                                UncertaintyTerms& out) const {
   // As a difference of accelerations: with the nominal plant (alpha = beta = 0) both come from
   // the same factorization of the same right-hand side, so Gamma = 0 exactly.
   out.qdd_actual = qdd_actual;
@@ -249,11 +232,11 @@ void BipedDynamics::uncertaintyFromAcceleration(const VectorN& q, const VectorN&
 }
 
 double BipedDynamics::kineticEnergy(const VectorN& q, const VectorN& qdot) const {
-  return chainKineticEnergy(chain_, chain_.mass_nominal_kg, q, qdot);
+  return chainKineticEnergy(chain(), chain().mass_nominal_kg, q, qdot);
 }
 
 double BipedDynamics::potentialEnergy(const VectorN& q) const {
-  return chainPotentialEnergy(chain_, chain_.mass_nominal_kg, robot_.gravity_mps2, q);
+  return chainPotentialEnergy(chain(), chain().mass_nominal_kg, robot().gravity_mps2, q);
 }
 
 }  // namespace biped

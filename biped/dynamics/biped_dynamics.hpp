@@ -1,21 +1,29 @@
-// The one dynamics interface the rest of the project uses: the nominal model M, C, G, F that a
-// controller is allowed to know, the actual plant Mbar, Cbar, Gbar, Fbar and disturbance tau_d
-// at time t, the lumped uncertainty Pi and Gamma = -M^{-1} Pi of eq. (1) and (11) of the paper,
-// forward kinematics and energies. Constant model data (robot, chain) and no Simbody: a
-// controller sees the robot only through this class.
+// The one dynamics interface the rest of the project uses for one stance at one uncertainty
+// level: the nominal model M, C, G, F that a controller is allowed to know, the actual plant
+// Mbar, Cbar, Gbar, Fbar and disturbance tau_d at time t, the lumped uncertainty Pi and
+// Gamma = -M^{-1} Pi of eq. (1) and (11) of the paper, forward kinematics and energies. No
+// Simbody.
+//
+// It is per-run data over a constant model: the robot, both stances' trees and the nominal
+// distributions are the shared RobotModel (robot_model.hpp); what this object adds is the stance
+// it reads, the level, the actual plant's caches for that level and its own copies of the actual
+// model's functions of time (a muParser evaluation writes its variable and stack, so the shared
+// description's expressions are never evaluated: runs on several threads share one model). A plant
+// holds one per stance; constructing one costs a few mass distributions and the parsing of the
+// time-varying expressions, not a robot.
 //
 // The uncertainty level alpha scales every deviation of the actual model from the nominal one
 // (link masses, friction); beta scales the disturbance. alpha = beta = 0 is the nominal plant,
 // alpha = beta = 1 the paper's.
 #pragma once
 
-#include "biped/model/chain_geometry.hpp"
-#include "biped/dynamics/planar_dynamics.hpp"
-#include "biped/model/robot_description.hpp"
+#include "biped/dynamics/nominal_model.hpp"
+#include "biped/dynamics/robot_model.hpp"
 
 #include <array>
 #include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 namespace biped {
 
@@ -54,27 +62,28 @@ struct UncertaintyTerms {
   VectorN qdd_actual;
 };
 
-// Joint friction in tree order: F_j = viscous_j qdot_j + coulomb_j tanh(qdot_j / coulomb_velocity).
-struct JointFriction {
-  VectorN viscous_Nms;
-  VectorN coulomb_Nm;
-};
-
 class BipedDynamics {
  public:
-  BipedDynamics(RobotDescription robot, Stance stance, UncertaintyLevels levels);
+  BipedDynamics(std::shared_ptr<const RobotModel> model, Stance stance, UncertaintyLevels levels);
+  // The same over a model of its own (tests, one-off evaluations).
+  BipedDynamics(const RobotDescription& robot, Stance stance, UncertaintyLevels levels);
 
-  void setStance(Stance stance);
-  Stance stance() const { return chain_.stance; }
-  int dof() const { return chain_.n; }
-  const ChainModel& chain() const { return chain_; }
-  const RobotDescription& robot() const { return robot_; }
+  Stance stance() const { return stance_; }
+  int dof() const { return chain().n; }
+  const ChainModel& chain() const { return stance_model_->chain; }
+  const RobotDescription& robot() const { return model_->description(); }
+  const std::shared_ptr<const RobotModel>& model() const { return model_; }
   const UncertaintyLevels& levels() const { return levels_; }
 
-  // Nominal model (what a controller may use).
-  void nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
+  // Nominal model (what a controller may use), and the interface a controller and a gait get of it.
+  void nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
+    model_->nominalTerms(stance_, q, qdot, out);
+  }
+  NominalModel nominalModel(StanceToe stance_toe = StanceToe::Passive) const {
+    return NominalModel(model_, stance_, stance_toe);
+  }
 
-  VectorN nominalFriction(const VectorN& qdot) const { return friction(friction_nominal_, qdot); }
+  VectorN nominalFriction(const VectorN& qdot) const { return friction(stance_model_->nominal_friction, qdot); }
 
   // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy.
   ActualMasses actualMasses(double t) const;
@@ -100,40 +109,43 @@ class BipedDynamics {
   void uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau, UncertaintyTerms& out) const;
   // The same terms given the actual acceleration qdd_actual at (q, qdot) with torque tau (from
   // the plant, which computes it anyway): by the nominal equation with Pi,
-  // Gamma = qdd_actual - M^{-1} (tau - C - G - F) and Pi = -M Gamma; nominal terms only.
+  // Gamma = qdd_actual - M^{-1} (tau - C - G - F) and Pi = -M Gamma; nominal terms only, given
+  // (`nominal`, at the same state: the closed loop evaluates them once per sample) or evaluated.
+  void uncertaintyFromAcceleration(const DynamicsTerms& nominal, const VectorN& tau, const VectorN& qdd_actual,
+                                   UncertaintyTerms& out) const;
   void uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                    const VectorN& qdd_actual, UncertaintyTerms& out) const;
 
   Posture posture(const VectorN& q, PostureParts parts = PostureParts::All) const {
-    return forwardKinematics(chain_, q, parts);
+    return forwardKinematics(chain(), q, parts);
   }
   double kineticEnergy(const VectorN& q, const VectorN& qdot) const;
   double potentialEnergy(const VectorN& q) const;  // zero at y = 0
 
  private:
-  VectorN friction(const JointFriction& fc, const VectorN& qdot) const;
-  // The physical joints' friction in this stance's tree order; actual at level alpha.
-  void cacheFriction();
+  VectorN friction(const JointFriction& fc, const VectorN& qdot) const {
+    return jointFrictionTorque(fc, robot().coulomb_velocity_radps, qdot);
+  }
+  // The physical joints' actual friction in this stance's tree order, at level alpha.
+  void cacheActualFriction();
+  // The base of the actual mass distribution, which actualInstant updates by one rank-one term
+  // (StanceModel::link_unit) per link whose mass differs from the base's.
+  void cacheBaseDistribution();
   // Throws UnphysicalModelError naming t and Mbar's smallest eigenvalue.
   [[noreturn]] void throwIndefinite(double t, const MatrixN& m_bar) const;
 
-  RobotDescription robot_;
-  ChainModel chain_;
+  std::shared_ptr<const RobotModel> model_;
+  Stance stance_;
+  const StanceModel* stance_model_;  // inside *model_
   UncertaintyLevels levels_;
-  JointFriction friction_nominal_;
+  // This object's copies of the actual masses (tree order) and the disturbance (joint order).
+  std::vector<TimeExpression> actual_mass_kg_;
+  std::vector<TimeExpression> disturbance_Nm_;
   JointFriction friction_actual_;
-  // What depends on chain_: the nominal distribution, and the base of the actual one, which
-  // actualInstant updates by one rank-one term per link whose mass differs from the base's.
-  void cacheMassDistributions();
-
-  MassDistribution nominal_distribution_;  // of chain_'s nominal masses
   // Base: the actual masses of the links with a constant mass expression (when physical), the
   // nominal ones of the others, so that only the time-varying links need a term.
   VectorN base_masses_kg_;
   MassDistribution base_distribution_;
-  // The distribution of a unit mass on link p alone: K, S, h, h~ are linear in the masses, so an
-  // instant adds delta_p times it for every link off the base.
-  std::array<MassDistribution, kMaxDof> link_unit_{};
 };
 
 }  // namespace biped

@@ -124,11 +124,7 @@ double thinAxisInertia(double izz) { return 1e-6 * izz; }
 
 }  // namespace
 
-ExportFormat exportFormatFromString(const std::string& text) {
-  if (text == "urdf") return ExportFormat::Urdf;
-  if (text == "mjcf") return ExportFormat::Mjcf;
-  throw std::invalid_argument("unknown export format '" + text + "'; valid: urdf, mjcf");
-}
+ExportFormat exportFormatFromString(const std::string& text) { return parseEnum(kExportFormatNames, text, "export format"); }
 
 std::string exportUrdf(const RobotDescription& robot, Stance stance) {
   const ExportTree tree = exportTree(robot, stance);

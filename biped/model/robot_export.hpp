@@ -24,6 +24,7 @@
 namespace biped {
 
 enum class ExportFormat { Urdf, Mjcf };
+inline constexpr std::array<EnumName<ExportFormat>, 2> kExportFormatNames{{{ExportFormat::Urdf, "urdf"}, {ExportFormat::Mjcf, "mjcf"}}};
 
 // "urdf" or "mjcf"; throws std::invalid_argument naming the valid values otherwise.
 ExportFormat exportFormatFromString(const std::string& text);

@@ -5,6 +5,8 @@
 // every robot.
 #pragma once
 
+#include "biped/support/enum_names.hpp"
+
 #include <Eigen/Core>
 
 #include <string>
@@ -21,6 +23,7 @@ using Point2 = Eigen::Vector2d;
 
 // Which leg carries the robot. The chain is always read from the stance leg's contact point.
 enum class Stance { Right, Left };
+inline constexpr std::array<EnumName<Stance>, 2> kStanceNames{{{Stance::Right, "right"}, {Stance::Left, "left"}}};
 
 Stance otherStance(Stance s);
 std::string toString(Stance s);

@@ -4,7 +4,8 @@
 
 namespace biped {
 
-ClosedFormRk4Plant::ClosedFormRk4Plant(const RobotDescription& robot, UncertaintyLevels levels, int substeps)
+ClosedFormRk4Plant::ClosedFormRk4Plant(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
+                                       int substeps)
     : right_(robot, Stance::Right, levels), left_(robot, Stance::Left, levels), current_(&right_), substeps_(substeps) {
   if (substeps < 1)
     throw std::invalid_argument("closed-form plant: substeps = " + std::to_string(substeps) + " is not valid; valid: >= 1");

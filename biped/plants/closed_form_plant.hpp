@@ -14,7 +14,7 @@ namespace biped {
 class ClosedFormRk4Plant final : public PlantBackend {
  public:
   // substeps >= 1: RK4 steps per advance (throws std::invalid_argument otherwise).
-  ClosedFormRk4Plant(const RobotDescription& robot, UncertaintyLevels levels, int substeps);
+  ClosedFormRk4Plant(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels, int substeps);
 
   void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) override;
   double time() const override { return t_; }

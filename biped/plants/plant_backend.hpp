@@ -43,7 +43,8 @@ class PlantBackend {
   virtual double time() const = 0;
   virtual const VectorN& q() const = 0;
   virtual const VectorN& qdot() const = 0;
-  // The current stance's model; the reference stays valid for the backend's lifetime.
+  // The current stance's dynamics (over the shared model the plant was made with); the reference
+  // stays valid for the backend's lifetime.
   virtual const BipedDynamics& dynamics() const = 0;
   // Integrates from time() to t_next > time() with tau held. Throws UnphysicalModelError (the
   // actual model cannot be integrated there) or PlantStopped.
@@ -56,6 +57,8 @@ class PlantBackend {
 };
 
 enum class PlantKind { Simbody, ClosedForm };
+inline constexpr std::array<EnumName<PlantKind>, 2> kPlantKindNames{
+    {{PlantKind::Simbody, "simbody"}, {PlantKind::ClosedForm, "closed-form"}}};
 std::string toString(PlantKind k);                       // "simbody" | "closed-form"
 PlantKind plantKindFromString(const std::string& text);  // throws std::invalid_argument naming the valid values
 
@@ -64,7 +67,7 @@ struct PlantOptions {
   int closed_form_substeps = 1;    // RK4 steps per advance
 };
 
-std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const RobotDescription& robot, UncertaintyLevels levels,
+std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
                                         const PlantOptions& options);
 
 }  // namespace biped

@@ -40,16 +40,20 @@ SimTK::Body::Rigid linkBody(const ChainModel& chain, int p) {
 
 SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels,
                            PlantForce plant_force)
-    : matter_(system_), forces_(system_), dynamics_(std::make_unique<BipedDynamics>(robot, stance, levels)) {
+    : SimbodyBiped(RobotModel::make(robot), stance, levels, plant_force) {}
+
+SimbodyBiped::SimbodyBiped(std::shared_ptr<const RobotModel> model, Stance stance, UncertaintyLevels levels,
+                           PlantForce plant_force)
+    : matter_(system_), forces_(system_), dynamics_(std::make_unique<BipedDynamics>(std::move(model), stance, levels)) {
   const ChainModel& chain = dynamics_->chain();
-  gravity_ = std::make_unique<SimTK::Force::Gravity>(forces_, matter_, -SimTK::YAxis, robot.gravity_mps2);
+  const RobotDescription& description = dynamics_->robot();
+  gravity_ = std::make_unique<SimTK::Force::Gravity>(forces_, matter_, -SimTK::YAxis, description.gravity_mps2);
   // Ground pin at the stance contact, with joint 0's angle convention like every other joint's
   // (phi_0 = sign_0 q0 + offset_0; the shipped robots have sign 1, offset 0: q0 is the absolute
   // direction of the stance toe link).
   SimTK::MobilizedBody::Pin first(matter_.updGround(), Transform(parentFrameRotation(chain, 0)), linkBody(chain, 0),
                                   Transform(childFrameRotation(chain, 0)));
   bodies_[0] = first.getMobilizedBodyIndex();
-  const RobotDescription& description = dynamics_->robot();
   for (int p = 1; p < chain.n; ++p) {
     // Each link hangs on its parent at the joint's attachment point (the parent's frame).
     const int parent = chain.parent[p];

@@ -30,6 +30,9 @@ class SimbodyBiped {
   // Actual: the plant force follows `levels` (alpha = beta = 0: the nominal robot with torque
   // input). None: the nominal robot under gravity alone, for reference measurements.
   enum class PlantForce { Actual, None };
+  SimbodyBiped(std::shared_ptr<const RobotModel> model, Stance stance, UncertaintyLevels levels,
+               PlantForce plant_force = PlantForce::Actual);
+  // The same over a model of its own (tests, reference measurements).
   SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels,
                PlantForce plant_force = PlantForce::Actual);
   SimbodyBiped(const SimbodyBiped&) = delete;

@@ -4,12 +4,13 @@
 
 namespace biped {
 
-SimbodyPlant::Tree::Tree(const RobotDescription& robot, Stance stance, UncertaintyLevels levels, double accuracy)
+SimbodyPlant::Tree::Tree(const std::shared_ptr<const RobotModel>& robot, Stance stance, UncertaintyLevels levels,
+                         double accuracy)
     : model(robot, stance, levels), integrator(model.system()) {
   integrator.setAccuracy(accuracy);
 }
 
-SimbodyPlant::SimbodyPlant(const RobotDescription& robot, UncertaintyLevels levels, double accuracy)
+SimbodyPlant::SimbodyPlant(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels, double accuracy)
     : right_(robot, Stance::Right, levels, accuracy), left_(robot, Stance::Left, levels, accuracy), current_(&right_) {}
 
 void SimbodyPlant::readState() {

@@ -10,7 +10,7 @@ namespace biped {
 
 class SimbodyPlant final : public PlantBackend {
  public:
-  SimbodyPlant(const RobotDescription& robot, UncertaintyLevels levels, double accuracy);
+  SimbodyPlant(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels, double accuracy);
 
   void setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) override;
   double time() const override { return current_->integrator.getTime(); }
@@ -22,7 +22,7 @@ class SimbodyPlant final : public PlantBackend {
 
  private:
   struct Tree {
-    Tree(const RobotDescription& robot, Stance stance, UncertaintyLevels levels, double accuracy);
+    Tree(const std::shared_ptr<const RobotModel>& robot, Stance stance, UncertaintyLevels levels, double accuracy);
     SimbodyBiped model;
     SimTK::RungeKuttaMersonIntegrator integrator;
   };

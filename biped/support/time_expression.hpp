@@ -4,7 +4,8 @@
 // Robot files state uncertain masses and disturbances as expressions so that a user changes the
 // robot without recompiling. Constant expressions are folded once at parse time, so a constant
 // costs nothing per step; a time-dependent one is a bytecode evaluation (tens of ns).
-// Not thread-safe: one instance per simulation (copies are independent).
+// Not thread-safe, even const: an evaluation writes the parser's variable and stack. Evaluate a copy
+// of your own (copies are independent; BipedDynamics holds its own copies of a shared robot's).
 #pragma once
 
 #include <memory>

@@ -8,12 +8,6 @@ namespace biped::sweep_detail {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 
-gaits::GaitRegistry gaitRegistryFor(const Scenario& s) {
-  gaits::GaitRegistry registry("gait");
-  gaits::registerBuiltinGaits(registry, loadScenarioRobot(s));
-  return registry;
-}
-
 void writeFileAtomically(const fs::path& path, const std::string& content) {
   const fs::path temp = path.string() + ".tmp";
   {

@@ -5,7 +5,6 @@
 #pragma once
 
 #include "experiments/engine/scenario.hpp"
-#include "gaits/builtin_gaits.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,10 +20,6 @@ class SweepError : public std::invalid_argument {
 };
 
 namespace sweep_detail {
-
-// The gaits planned for the scenario's robot: loading a sweep validates every run against it, and
-// each run is simulated with its own.
-gaits::GaitRegistry gaitRegistryFor(const Scenario& s);
 
 // Writes to path.tmp and renames it over path, so a reader (or a resumed sweep) never sees half a
 // sweep.json or merged results file.

@@ -7,7 +7,6 @@
 #include "biped/support/text_file.hpp"
 
 #include "biped/support/toml_keys.hpp"
-#include "experiments/engine/scenario_runner.hpp"
 
 #include <toml++/toml.h>
 
@@ -26,7 +25,6 @@ namespace biped {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
-using sweep_detail::gaitRegistryFor;
 
 namespace {
 
@@ -296,9 +294,7 @@ SweepSource readSweepSource(const std::string& path) {
 
 }  // namespace
 
-Scenario loadSweepBase(const std::string& path) { return readSweepSource(path).base; }
-
-Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) {
+Sweep loadSweep(const std::string& path, Session& session) {
   SweepSource source = readSweepSource(path);
   Sweep sweep;
   sweep.path = path;
@@ -307,7 +303,7 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
   sweep.base = std::move(source.base);
   sweep.base.simulation.keep_samples = false;
   try {
-    sweep.base_configuration = resolveScenario(sweep.base, controllers, gaitRegistryFor(sweep.base));
+    sweep.base_configuration = session.configuration(sweep.base);
   } catch (const std::exception& e) {
     throw SweepError(path + ": base scenario: " + e.what());
   }
@@ -340,15 +336,6 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     sweep.axes.push_back(a.axis);
   }
 
-  // The gaits are planned for the robot; runs sharing a robot file and mass settings share one.
-  std::map<std::string, gaits::GaitRegistry> gait_registries;
-  auto gaitsFor = [&](const Scenario& s) -> const gaits::GaitRegistry& {
-    const std::string key = s.robot_path + "|" + (s.mass_policy ? toString(*s.mass_policy) : "") + "|" +
-                            (s.mass_floor_kg ? shortestText(*s.mass_floor_kg) : "");
-    auto it = gait_registries.find(key);
-    if (it == gait_registries.end()) it = gait_registries.emplace(key, gaitRegistryFor(s)).first;
-    return it->second;
-  };
   // The Cartesian product, the last axis varying fastest (nested loops in file order).
   std::string all_ids;
   std::vector<std::size_t> at(axes.size(), 0);
@@ -372,7 +359,7 @@ Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers) 
     for (const auto& [k, v] : run.settings) described += (described.empty() ? "" : ", ") + k + "=" + v;
     try {
       for (const auto& [k, v] : run.settings) applyScenarioSetting(run.scenario, k, v);
-      run.configuration = resolveScenario(run.scenario, controllers, gaitsFor(run.scenario));
+      run.configuration = session.configuration(run.scenario);
     } catch (const std::exception& e) {
       throw SweepError(path + ": run " + std::to_string(index) + " (" + described + "): " + e.what());
     }

@@ -4,9 +4,9 @@
 // Also the --shard I/N selection of runs. File format and examples: docs/experiments.md.
 #pragma once
 
-#include "controllers/controller_registry.hpp"
 #include "experiments/batch/sweep_common.hpp"
 #include "experiments/engine/scenario.hpp"
+#include "experiments/engine/session.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -45,12 +45,9 @@ struct Sweep {
 };
 
 // Reads, expands and validates a sweep file: every run's scenario is built and its controller
-// and gait parameters resolved, so a bad value in any run is a SweepError (naming the file, the
-// key and what is valid) before the first run starts.
-Sweep loadSweep(const std::string& path, const ControllerRegistry& controllers);
-// The base scenario of a sweep file (its base.scenario with base.set applied): which robot the
-// sweep's controllers must be registered for. Throws SweepError like loadSweep.
-Scenario loadSweepBase(const std::string& path);
+// and gait parameters resolved through the session (its robot loaded once), so a bad value in any
+// run is a SweepError (naming the file, the key and what is valid) before the first run starts.
+Sweep loadSweep(const std::string& path, Session& session);
 
 // "I/N", 1-based (I in 1..N, as Slurm array task ids); shard I holds the runs whose index
 // satisfies index % N == I - 1. Throws SweepError for malformed text.

@@ -1,12 +1,13 @@
 // The worker pool of `biped sweep` and the row of one run (sweep_workers.hpp).
 //
-// Workers are threads: each run builds its own robot, gait, controller and Simbody system, and
-// the only process-wide state they touch is read-only (the controller registry, muParser's
-// locale); the determinism test checks 1 and 2 workers give bit-identical metrics.
+// Workers are threads sharing one session: each run builds its own controller and plant (and
+// Simbody system) over the session's constant robot model and shared, immutable gaits; the rest
+// they touch is read-only (the registries, muParser's locale); the determinism test checks 1 and 2
+// workers give bit-identical metrics.
 #include "experiments/batch/sweep_workers.hpp"
 #include "experiments/batch/sweep_results.hpp"
 
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -34,18 +35,17 @@ namespace biped {
 
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
-using sweep_detail::gaitRegistryFor;
 using sweep_detail::readJsonFile;
 using sweep_detail::writeFileAtomically;
 
-nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry& controllers) {
+nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session) {
   const auto start = std::chrono::steady_clock::now();
   json row;
   row["id"] = run.id;
   row["index"] = run.index;
   row["parameters"] = run.parameters;
   try {
-    const ScenarioRun result = runScenario(run.scenario, controllers, gaitRegistryFor(run.scenario));
+    const ScenarioRun result = session.run(run.scenario);
     json summary = summaryJson(result);
     row["status"] = summary["status"];
     row["error"] = summary["error"];
@@ -219,7 +219,7 @@ class DirectoryLock {
 
 }  // namespace
 
-SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers, const SweepOptions& options) {
+SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& options) {
   const fs::path dir(options.out_dir);
   fs::create_directories(dir);
   const DirectoryLock lock(dir);  // held until the sweep returns
@@ -295,7 +295,7 @@ SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers,
     while (!g_stop_signal) {
       const std::size_t i = next++;
       if (i >= pending.size()) return;
-      const json row = runSweepRun(*pending[i], controllers);
+      const json row = runSweepRun(*pending[i], session);
       const std::lock_guard<std::mutex> lock(mutex);
       try {
         // An error message with invalid UTF-8 must not cost the row.

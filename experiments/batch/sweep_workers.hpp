@@ -4,7 +4,6 @@
 // SIGINT/SIGTERM letting the running runs finish and starting no new one. Docs: docs/experiments.md.
 #pragma once
 
-#include "controllers/controller_registry.hpp"
 #include "experiments/batch/sweep_file.hpp"
 
 #include <nlohmann/json.hpp>
@@ -17,7 +16,7 @@ namespace biped {
 
 // The row of one finished run (results.jsonl): id, index, parameters, status, error, metrics,
 // wall_time. An exception from the run is a row with status "error" and its message.
-nlohmann::ordered_json runSweepRun(const SweepRun& run, const ControllerRegistry& controllers);
+nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session);
 
 // `biped sweep`: runs the sweep's runs of `shard` into `out_dir` with `jobs` threads, skipping the
 // runs already in out_dir/results.jsonl. Returns false when stopped by SIGINT/SIGTERM.
@@ -32,6 +31,6 @@ struct SweepOutcome {
   bool interrupted = false;
   int stop_signal = 0;  // SIGINT or SIGTERM when interrupted
 };
-SweepOutcome runSweep(const Sweep& sweep, const ControllerRegistry& controllers, const SweepOptions& options);
+SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& options);
 
 }  // namespace biped

@@ -1,9 +1,6 @@
 #include "experiments/cli/cli_common.hpp"
 
-#include <unistd.h>
-
-#include <filesystem>
-#include <fstream>
+#include "biped/support/parameters.hpp"
 
 namespace biped {
 
@@ -41,51 +38,6 @@ CLI::Validator integerIn(double lo, double hi) {
       "INTEGER in " + rangeText(lo, hi));
 }
 
-namespace {
-
-// Writes and removes a probe file in `dir`; "" or the reason it cannot.
-std::string probeWritable(const std::filesystem::path& dir) {
-  const std::filesystem::path probe = dir / (".biped-write-probe-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
-    if (!out || !(out << "probe") || !out.flush()) return "cannot write a file in " + dir.string();
-  }
-  std::error_code ec;
-  std::filesystem::remove(probe, ec);
-  return "";
-}
-
-}  // namespace
-
-void requireWritableDirectory(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
-  // The directory itself, or the nearest ancestor that exists (the run creates the rest): a
-  // directory, and a file can be written in it. Nothing is created here.
-  fs::path at = fs::path(path).lexically_normal();
-  if (at.empty()) at = ".";
-  std::error_code ec;
-  while (!fs::exists(at, ec)) {
-    if (ec && ec != std::errc::no_such_file_or_directory)
-      throw CLI::ValidationError(option, "cannot write in '" + path + "': " + ec.message());
-    if (!at.has_parent_path() || at.parent_path() == at) {
-      at = ".";
-      break;
-    }
-    at = at.parent_path();
-  }
-  if (!fs::is_directory(at, ec))
-    throw CLI::ValidationError(option, "cannot write in '" + path + "': '" + at.string() + "' is not a directory");
-  if (const std::string why = probeWritable(at); !why.empty())
-    throw CLI::ValidationError(option, "cannot write in '" + path + "': " + why);
-}
-
-void requireWritableFile(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) throw CLI::ValidationError(option, "'" + path + "' is a directory; give a file name");
-  requireWritableDirectory(fs::path(path).has_parent_path() ? fs::path(path).parent_path().string() : ".", option);
-}
-
 VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& option) {
   if (v.size() != static_cast<std::size_t>(dof))
     throw CLI::ValidationError(option + ": expected " + std::to_string(dof) + " values (joints 0.." +
@@ -93,6 +45,33 @@ VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& 
   VectorN out(dof);
   for (int i = 0; i < dof; ++i) out[i] = v[i];
   return out;
+}
+
+}  // namespace biped
+
+namespace biped {
+
+void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
+  cmd.add_option("--config", o.config, "scenario file (TOML); default experiments/scenarios/paper.toml")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--set", o.sets,
+                 "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
+                 "(controller.K1=..., gait.steps=6); repeatable");
+  cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
+  cmd.add_option("--robot", o.robot, "robot file (TOML), the scenario key robot; default: the scenario's")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(integerIn(0, 4294967295.0));
+}
+
+ScenarioRequest scenarioRequest(const ScenarioOptions& o) {
+  ScenarioRequest r;
+  r.scenario_file = o.config;
+  r.robot = o.robot;
+  r.controller = o.controller;
+  r.gait = o.gait;
+  for (const auto& s : o.sets) r.settings.push_back(parseAssignment(s));
+  if (o.seed >= 0) r.seed = static_cast<unsigned long>(o.seed);
+  return r;
 }
 
 }  // namespace biped

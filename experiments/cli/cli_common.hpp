@@ -1,17 +1,33 @@
-// Pieces shared by the `biped` subcommands: options taking vectors of joint values.
+// Pieces shared by the `biped` subcommands: the scenario options every command that runs
+// scenarios takes (as the session's ScenarioRequest), options taking vectors of joint values, and
+// the numeric checks as CLI11 validators.
 #pragma once
 
 #include "biped/model/types.hpp"
 #include "biped/support/numeric_check.hpp"
-#include "experiments/engine/json_values.hpp"
+#include "biped/support/writable_path.hpp"
+#include "experiments/engine/session.hpp"
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 
 #include <string>
 #include <vector>
 
 namespace biped {
+
+// --config, --set, --plugin, --robot, --seed; `controller` and `gait` are set by commands that offer them.
+struct ScenarioOptions {
+  std::string config;  // empty: experiments/scenarios/paper.toml
+  std::string robot;   // empty: the scenario's
+  std::string controller, gait;
+  std::vector<std::string> sets, plugins;
+  long seed = -1;  // < 0: the scenario's
+};
+
+void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o);
+// The request of the options (each --set parsed as key=value): the file, then robot, controller
+// and gait, then every --set in order, then --seed.
+ScenarioRequest scenarioRequest(const ScenarioOptions& o);
 
 // Adds an option taking one comma-separated number per joint (e.g. --q 1.92,1.92,...), each a
 // finite number in [lo, hi].
@@ -25,15 +41,8 @@ CLI::Validator numberIn(double lo, double hi, LowerBound lower = LowerBound::Inc
 // The same for a whole number (integer options: CLI11 alone would read 0x10 as 16).
 CLI::Validator integerIn(double lo, double hi);
 
-// Throws CLI::ValidationError naming `option` unless `path` is a directory a file can be written
-// in, or its nearest existing ancestor is (the run creates the rest): checked before a run spends
-// its time (`--out` of simulate, reproduce and sweep). Creates nothing.
-void requireWritableDirectory(const std::string& path, const std::string& option);
-// The same for an output file: its directory must exist (or be creatable) and be writable.
-void requireWritableFile(const std::string& path, const std::string& option);
 // Throws CLI::ValidationError naming `option` unless `v` has one value per joint of a robot with
 // `dof` joints.
 VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& option);
-
 
 }  // namespace biped

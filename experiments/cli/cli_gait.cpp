@@ -168,10 +168,11 @@ void runGait(const GaitOptions& o) {
   }
 }
 
+// Built when the help is printed: the defaults are the shipped nine-link robot's (--robot changes
+// only the hold gait's posture and the hzd gait's file).
 std::string parameterHelp() {
-  // Parameter specs do not depend on the robot: describe them from a registry with an empty one.
   gaits::GaitRegistry registry("gait");
-  gaits::registerBuiltinGaits(registry, RobotDescription{});
+  gaits::registerBuiltinGaits(registry);
   std::string text = "\nPatterns (--pattern) and their parameters (--set key=value):\n";
   for (const auto& entry : registry.entries())
     text += "  " + entry.name + ": " + entry.summary + "\n" + describeParameters(entry.parameters, "    ");
@@ -200,7 +201,7 @@ void addGaitCommand(CLI::App& app) {
                   "refuse a CSV larger than this many bytes, before writing it (0: no limit)")
       ->check(numberIn(0.0, 1e15))
       ->capture_default_str();
-  cmd->footer(parameterHelp());
+  cmd->footer(parameterHelp);
   addGaitOptimizeCommand(*cmd);
   cmd->require_subcommand(0, 1);
   cmd->callback([options, cmd] {

@@ -2,6 +2,7 @@
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "experiments/cli/cli_common.hpp"
+#include "experiments/engine/json_values.hpp"
 #include "experiments/report/svg_canvas.hpp"
 
 #include <iostream>
@@ -111,7 +112,7 @@ void addModelCommand(CLI::App& app) {
   cmd->add_option("--t", o->t, "time in s at which the actual masses and disturbance are evaluated")
       ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
-  cmd->add_option("--stance", o->stance, "stance leg")->check(CLI::IsMember({"right", "left"}))->capture_default_str();
+  cmd->add_option("--stance", o->stance, "stance leg")->check(CLI::IsMember(enumChoices(kStanceNames)))->capture_default_str();
   cmd->add_option("--robot", o->robot, "robot description (TOML)")->check(CLI::ExistingFile)->capture_default_str();
   cmd->add_option("--alpha", o->alpha, "uncertainty level: scales actual minus nominal model (0 nominal, 1 paper)")
       ->check(numberIn(0.0, 1e3))

@@ -38,13 +38,6 @@ struct PlotOptions {
   bool linear_y = false, log_x = false;
 };
 
-// The built-in controllers for the robot of the sweep's base scenario (gains are per robot).
-ControllerRegistry builtinControllers(const std::string& sweep_file) {
-  ControllerRegistry registry("controller");
-  registerBuiltinControllers(registry, loadScenarioRobot(loadSweepBase(sweep_file)));
-  return registry;
-}
-
 void runSweepCommand(const SweepCommandOptions& o) {
   if (o.file.empty()) throw SweepError("sweep: give a sweep file (biped sweep FILE --out DIR), or a subcommand: merge, plot");
   if (o.out.empty() && !o.check) throw SweepError("sweep: --out DIR is required");
@@ -53,15 +46,15 @@ void runSweepCommand(const SweepCommandOptions& o) {
   options.jobs = o.jobs;
   if (!o.shard.empty()) options.shard = parseShard(o.shard);
   options.progress = !o.quiet && ::isatty(STDERR_FILENO);
-  const ControllerRegistry controllers = builtinControllers(o.file);
-  const Sweep sweep = loadSweep(o.file, controllers);
+  Session session;
+  const Sweep sweep = loadSweep(o.file, session);
   if (!o.check) requireWritableDirectory(o.out, "--out");  // before the first run
   if (o.check) {
     std::cout << o.file << ": valid, " << sweep.runs.size() << " runs, fingerprint " << sweep.fingerprint << "\n";
     for (const auto& r : sweep.runs) std::cout << r.id << " " << r.parameters.dump() << "\n";
     return;
   }
-  const SweepOutcome r = runSweep(sweep, controllers, options);
+  const SweepOutcome r = runSweep(sweep, session, options);
   std::cerr << "sweep: " << r.selected << " runs" << (options.shard ? " in shard " + o.shard : std::string())
             << " of " << sweep.runs.size() << ": " << r.finished << " finished now, " << r.skipped << " already done, "
             << r.failed << " failed (status error); rows in " << o.out << "/results.jsonl\n";

@@ -98,7 +98,7 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
       throw ScenarioError("scenario key 'mass_rate_term' = '" + value + "' is not valid; valid: true, false");
     s.mass_rate_term = value == "true";
   } else if (key == "mode") {
-    sim.mode = choice(key, value, simulationModeFromString);
+    sim.mode = choice(key, value, [](const std::string& v) { return parseEnum(kSimulationModeNames, v, "mode"); });
   } else if (key == "sample_period") {
     sim.sample_period_s = number(key, value, 1e-6, 0.05);
   } else if (key == "plant") {
@@ -120,15 +120,16 @@ void applyScenarioSetting(Scenario& s, const std::string& key, const std::string
   } else if (key == "stance_toe") {
     sim.stance_toe = choice(key, value, stanceToeFromString);
   } else if (key == "friction_coefficient") {
-    sim.friction_coefficient = number(key, value, 1e-9, 1e6);
+    sim.ground.friction_coefficient = number(key, value, 1e-9, 1e6);
   } else if (key == "min_normal_force") {
-    sim.min_normal_force_N = number(key, value, 0, 1e7);
+    sim.ground.min_normal_force_N = number(key, value, 0, 1e7);
   } else if (key == "max_wall_time") {
     sim.max_wall_time_s = number(key, value, 0, 1e7);
   } else if (key == "max_timeseries_bytes") {
     sim.max_timeseries_bytes = number(key, value, 0, 1e15);
   } else if (key == "contact_limits") {
-    sim.contact_limits = choice(key, value, contactLimitsFromString);
+    sim.contact_limits =
+        choice(key, value, [](const std::string& v) { return parseEnum(kContactLimitsNames, v, "contact_limits"); });
   } else if (key == "seed") {
     s.seed = static_cast<unsigned long>(integer(key, value, 0, 4294967295.0));
   } else {
@@ -196,18 +197,23 @@ Scenario loadScenario(const std::string& path) {
   return s;
 }
 
-RobotDescription loadScenarioRobot(const Scenario& s) {
-  RobotDescription r = loadRobotDescription(s.robot_path);
+RobotDescription withScenarioActualModel(RobotDescription r, const Scenario& s) {
   if (s.mass_policy) r.mass_policy = *s.mass_policy;
   if (s.mass_floor_kg) r.mass_floor_kg = *s.mass_floor_kg;
   if (s.mass_rate_term) r.mass_rate_term = *s.mass_rate_term;
   return r;
 }
 
-nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::string, std::string>& controller_resolved,
+std::string scenarioRobotKey(const Scenario& s) {
+  return s.robot_path + "|" + (s.mass_policy ? toString(*s.mass_policy) : "") + "|" +
+         (s.mass_floor_kg ? shortestText(*s.mass_floor_kg) : "") + "|" +
+         (s.mass_rate_term ? (*s.mass_rate_term ? "1" : "0") : "");
+}
+
+nlohmann::ordered_json scenarioToJson(const Scenario& s, const RobotDescription& robot,
+                                      const std::map<std::string, std::string>& controller_resolved,
                                       const std::map<std::string, std::string>& gait_resolved) {
   nlohmann::ordered_json j;
-  const RobotDescription robot = loadScenarioRobot(s);
   j["robot"] = dataRelativePath(s.robot_path);
   j["alpha"] = s.levels.alpha;
   j["beta"] = s.levels.beta;
@@ -229,8 +235,8 @@ nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::str
   j["touchdown_grace"] = s.simulation.touchdown_grace_s;
   j["fall_tolerance"] = s.simulation.fall_tolerance_m;
   j["stance_toe"] = toString(s.simulation.stance_toe);
-  j["friction_coefficient"] = s.simulation.friction_coefficient;
-  j["min_normal_force"] = s.simulation.min_normal_force_N;
+  j["friction_coefficient"] = s.simulation.ground.friction_coefficient;
+  j["min_normal_force"] = s.simulation.ground.min_normal_force_N;
   j["contact_limits"] = toString(s.simulation.contact_limits);
   j["max_wall_time"] = s.simulation.max_wall_time_s;
   j["max_timeseries_bytes"] = s.simulation.max_timeseries_bytes;

@@ -7,7 +7,7 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_description.hpp"
 #include "biped/support/data_directory.hpp"
-#include "experiments/engine/closed_loop.hpp"
+#include "experiments/engine/simulation_settings.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -45,11 +45,15 @@ Scenario loadScenario(const std::string& path);
 // (a parameter of the chosen controller or gait, checked when the run is built).
 void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value);
 
-// The robot with the scenario's mass policy, floor and mass-rate term applied.
-RobotDescription loadScenarioRobot(const Scenario& s);
+// The robot file's description with the scenario's mass policy, floor and mass-rate term applied,
+// and the text that tells two such robots apart (the session loads each once).
+RobotDescription withScenarioActualModel(RobotDescription robot, const Scenario& s);
+std::string scenarioRobotKey(const Scenario& s);
 
-// Everything, for summary.json (parameters as resolved by the registries when given).
-nlohmann::ordered_json scenarioToJson(const Scenario& s, const std::map<std::string, std::string>& controller_resolved,
+// Everything, for summary.json: `robot` is the scenario's (withScenarioActualModel), the
+// parameters as resolved by the registries when given.
+nlohmann::ordered_json scenarioToJson(const Scenario& s, const RobotDescription& robot,
+                                      const std::map<std::string, std::string>& controller_resolved,
                                       const std::map<std::string, std::string>& gait_resolved);
 
 // The shipped Section 4 scenario, and the same with the actuated-toe extension that walks.

@@ -1,8 +1,7 @@
 // The Python module `biped` (docs/python.md): the robot and its nominal and actual dynamics, the
 // gaits, scenario runs and sweep results of the `biped` command line, with numpy arrays in and
-// out. A front end like experiments/cli/: it calls the same library functions the subcommands
-// call (scenarioFromOptions, controllersWithPlugins, runScenario, summaryJson, writeRunOutputs,
-// readResults), so a result from Python is the result of the command line, and errors carry the
+// out. A front end like experiments/cli/, over the same session (experiments/engine/session.hpp)
+// and run outputs, so a result from Python is the result of the command line, and errors carry the
 // command line's messages (translated to biped.Error subclasses at the bottom of this file).
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
@@ -18,10 +17,10 @@
 #include "controllers/plugin_loader.hpp"
 #include "experiments/batch/sweep_common.hpp"
 #include "experiments/batch/sweep_results.hpp"
-#include "experiments/cli/cli_common.hpp"
-#include "experiments/cli/cli_simulate.hpp"
+#include "biped/support/writable_path.hpp"
+#include "experiments/engine/run_outputs.hpp"
 #include "experiments/engine/scenario.hpp"
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/session.hpp"
 #include "gaits/builtin_gaits.hpp"
 #include "gaits/periodic_gait_file.hpp"
 
@@ -198,31 +197,32 @@ std::string robotPath(const std::string& robot) {
   return robot;
 }
 
+// A robot: its constant model, built once; each evaluation is a cheap view of a stance and level.
 struct PyRobot {
-  RobotDescription robot;
+  std::shared_ptr<const RobotModel> model;
+  const RobotDescription& robot() const { return model->description(); }
 
   BipedDynamics dynamics(const std::string& stance, double alpha, double beta) const {
-    return BipedDynamics(robot, stanceFromString(stance),
+    return BipedDynamics(model, stanceFromString(stance),
                          {requireFinite(alpha, "", "alpha", 0.0, 1e3), requireFinite(beta, "", "beta", 0.0, 1e3)});
   }
-  int dof() const { return robot.dof(); }
+  int dof() const { return model->dof(); }
 };
 
 PyRobot makeRobot(const py::object& robot, const std::optional<std::string>& mass_policy, const std::optional<double>& mass_floor,
                   const std::optional<bool>& mass_rate_term) {
-  PyRobot r;
-  r.robot = loadRobotDescription(robotPath(robot.is_none() ? std::string() : pathText(robot)));
-  if (mass_policy) r.robot.mass_policy = massPolicyFromString(*mass_policy);
-  if (mass_floor) r.robot.mass_floor_kg = requireFinite(*mass_floor, "", "mass_floor", 0.0, 1e5, LowerBound::Exclusive);
-  if (mass_rate_term) r.robot.mass_rate_term = *mass_rate_term;
-  return r;
+  RobotDescription description = loadRobotDescription(robotPath(robot.is_none() ? std::string() : pathText(robot)));
+  if (mass_policy) description.mass_policy = massPolicyFromString(*mass_policy);
+  if (mass_floor) description.mass_floor_kg = requireFinite(*mass_floor, "", "mass_floor", 0.0, 1e5, LowerBound::Exclusive);
+  if (mass_rate_term) description.mass_rate_term = *mass_rate_term;
+  return {RobotModel::make(std::move(description))};
 }
 
 // A robot argument: a Robot, a name or path, or None (the nine-link robot).
-RobotDescription robotArgument(const py::object& robot) {
-  if (robot.is_none()) return loadRobotDescription(defaultRobotPath());
-  if (py::isinstance<PyRobot>(robot)) return robot.cast<const PyRobot&>().robot;
-  return loadRobotDescription(robotPath(pathText(robot)));
+std::shared_ptr<const RobotModel> robotArgument(const py::object& robot) {
+  if (robot.is_none()) return RobotModel::make(loadRobotDescription(defaultRobotPath()));
+  if (py::isinstance<PyRobot>(robot)) return robot.cast<const PyRobot&>().model;
+  return RobotModel::make(loadRobotDescription(robotPath(pathText(robot))));
 }
 
 py::dict termsDict(const DynamicsTerms& t) {
@@ -236,7 +236,7 @@ py::dict termsDict(const DynamicsTerms& t) {
 
 std::vector<std::string> treeLinkNames(const PyRobot& r, const BipedDynamics& dyn) {
   std::vector<std::string> names;
-  for (int p = 0; p < r.dof(); ++p) names.push_back(r.robot.links[dyn.chain().physical_link[p]].name);
+  for (int p = 0; p < r.dof(); ++p) names.push_back(r.robot().links[dyn.chain().physical_link[p]].name);
   return names;
 }
 
@@ -294,7 +294,6 @@ py::dict registryDict(const Registry& registry) {
 
 struct PyGait {
   std::string name;
-  RobotDescription robot;
   std::map<std::string, std::string> resolved;
   std::shared_ptr<const gaits::Gait> gait;
 };
@@ -302,9 +301,8 @@ struct PyGait {
 PyGait makeGait(const std::string& name, const py::object& parameters, const py::object& robot) {
   PyGait g;
   g.name = name;
-  g.robot = robotArgument(robot);
   gaits::GaitRegistry registry("gait");
-  gaits::registerBuiltinGaits(registry, g.robot);
+  gaits::registerBuiltinGaits(registry, robotArgument(robot));
   const std::map<std::string, std::string> overrides = parameterMap(parameters);
   g.resolved = registry.resolve(name, overrides).asText();
   g.gait = registry.create(name, overrides);
@@ -410,90 +408,27 @@ struct PyRun {
   py::object summary, timeseries, columns, diagnostics;
 };
 
-// Column name -> its value in a sample, the values writeRunOutputs writes into timeseries.csv (an
-// empty cell there is NaN here). Throws for a column this module does not know, so that a column
-// added to the CSV is noticed by the tests (tests/python/test_simulate.py) rather than left out.
-struct ColumnSource {
-  enum class What { Time, Step, PivotX, Q, QD, Error, Qdot, Tau, Gamma, Diagnostic, Missing, ContactX, ContactY } what;
-  int joint = 0;
-  int diagnostic = -1;
-};
-
-ColumnSource columnSource(const std::string& name, const SimulationResult& r) {
-  auto diagnostic = [&](const std::string& d) {
-    for (std::size_t i = 0; i < r.diagnostic_names.size(); ++i)
-      if (r.diagnostic_names[i] == d) return static_cast<int>(i);
-    return -1;
-  };
-  using W = ColumnSource::What;
-  if (name == "time") return {W::Time};
-  if (name == "step") return {W::Step};
-  if (name == "pivot_x") return {W::PivotX};
-  if (name == "contact_fx_N") return {W::ContactX};
-  if (name == "contact_fy_N") return {W::ContactY};
-  if (name == "toe_moment_required") {
-    const int d = diagnostic(name);
-    return d >= 0 ? ColumnSource{W::Diagnostic, 0, d} : ColumnSource{W::Missing};
-  }
-  // Prefix + joint index; the longest prefixes first (q_d before q, Gamma_hat before Gamma).
-  static const std::vector<std::pair<std::string, W>> prefixes = {
-      {"Gamma_hat", W::Diagnostic}, {"W_norm", W::Diagnostic}, {"Gamma", W::Gamma}, {"error", W::Error},
-      {"qdot", W::Qdot},           {"q_d", W::QD},            {"tau", W::Tau},     {"q", W::Q}};
-  for (const auto& [prefix, what] : prefixes) {
-    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) continue;
-    const std::string rest = name.substr(prefix.size());
-    if (!std::all_of(rest.begin(), rest.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
-    const int j = std::stoi(rest);
-    if (what == W::Diagnostic) {
-      const int d = diagnostic(name);
-      return d >= 0 ? ColumnSource{W::Diagnostic, j, d} : ColumnSource{W::Missing, j};
-    }
-    return {what, j};
-  }
-  throw std::logic_error("time-series column '" + name + "' has no value in the Python module (experiments/python/biped_module.cpp)");
-}
-
-double columnValue(const ColumnSource& c, const SampleRecord& s) {
-  using W = ColumnSource::What;
-  switch (c.what) {
-    case W::Time: return s.t;
-    case W::Step: return s.step;
-    case W::PivotX: return s.pivot_world.x();
-    case W::Q: return s.q[c.joint];
-    case W::QD: return s.q_d[c.joint];
-    case W::Error: return s.q[c.joint] - s.q_d[c.joint];
-    case W::Qdot: return s.qdot[c.joint];
-    case W::Tau: return s.tau[c.joint];
-    case W::Gamma: return s.gamma[c.joint];
-    case W::Diagnostic: return s.diagnostics[c.diagnostic];
-    case W::Missing: return kNaN;
-    case W::ContactX: return s.contact_force_N.x();
-    case W::ContactY: return s.contact_force_N.y();
-  }
-  return kNaN;
-}
-
+// The columns of timeseries.csv as arrays, from the one column table (run_outputs.hpp): an empty
+// cell there is NaN here, the step an integer array, the stance a string array.
 py::object timeseriesDict(const SimulationResult& r) {
   py::dict d;
   const std::size_t m = r.records.size();
   for (const TimeseriesColumn& column : timeseriesColumns(r)) {
-    if (column.name == "stance") {
+    const TimeseriesField& f = *column.field;
+    if (f.kind == TimeseriesField::Kind::Stance) {
       py::list stance;
       for (const SampleRecord& s : r.records) stance.append(toString(s.stance));
-      d["stance"] = py::module_::import("numpy").attr("array")(stance, "dtype"_a = "<U5");
-      continue;
-    }
-    const ColumnSource source = columnSource(column.name, r);
-    if (source.what == ColumnSource::What::Step) {
+      d[py::str(column.name)] = py::module_::import("numpy").attr("array")(stance, "dtype"_a = "<U5");
+    } else if (f.kind == TimeseriesField::Kind::Integer) {
       py::array_t<long> a(static_cast<py::ssize_t>(m));
-      for (std::size_t i = 0; i < m; ++i) a.mutable_at(i) = r.records[i].step;
+      for (std::size_t i = 0; i < m; ++i) a.mutable_at(i) = static_cast<long>(f.get(r.records[i], column.joint));
       d[py::str(column.name)] = a;
-      continue;
+    } else {
+      py::array_t<double> a(static_cast<py::ssize_t>(m));
+      double* w = a.mutable_data();
+      for (std::size_t i = 0; i < m; ++i) w[i] = column.has_values ? f.get(r.records[i], column.joint) : kNaN;
+      d[py::str(column.name)] = a;
     }
-    py::array_t<double> a(static_cast<py::ssize_t>(m));
-    double* w = a.mutable_data();
-    for (std::size_t i = 0; i < m; ++i) w[i] = columnValue(source, r.records[i]);
-    d[py::str(column.name)] = a;
   }
   return std::move(d);
 }
@@ -524,31 +459,26 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
                                 const py::object& gait, const py::object& robot, const py::object& seed,
                                 const py::object& plugins, const py::object& out, bool check) {
   // Everything from Python first (with the GIL), then the run without it.
-  ScenarioOptions o;
-  if (!scenario.is_none()) o.config = pathText(scenario);
-  if (!controller.is_none()) o.controller = controller.cast<std::string>();
-  if (!gait.is_none()) o.gait = gait.cast<std::string>();
-  if (!robot.is_none()) o.robot = robotPath(pathText(robot));
-  if (!seed.is_none()) {
-    const std::string text = settingText(seed, "seed");
-    o.seed = static_cast<long>(requireInteger(text, "", "seed", 0, 4294967295.0));
-  }
-  for (const auto& [k, v] : settings(overrides)) o.sets.push_back(k + "=" + v);
-  o.plugins = stringList(plugins, "plugins");
+  ScenarioRequest request;
+  if (!scenario.is_none()) request.scenario_file = pathText(scenario);
+  if (!controller.is_none()) request.controller = controller.cast<std::string>();
+  if (!gait.is_none()) request.gait = gait.cast<std::string>();
+  if (!robot.is_none()) request.robot = robotPath(pathText(robot));
+  if (!seed.is_none())
+    request.seed = static_cast<unsigned long>(requireInteger(settingText(seed, "seed"), "", "seed", 0, 4294967295.0));
+  request.settings = settings(overrides);
+  const std::vector<std::string> plugin_paths = stringList(plugins, "plugins");
   const std::string out_dir = out.is_none() ? std::string() : pathText(out);
-  if (!o.plugins.empty()) exposeSymbolsForPlugins();
+  if (!plugin_paths.empty()) exposeSymbolsForPlugins();
 
   auto result = std::make_shared<PyRun>();
   {
     py::gil_scoped_release release;
-    // biped simulate (experiments/cli/cli_simulate.cpp, runSimulate), step by step.
-    const Scenario s = scenarioFromOptions(o);
-    const RobotDescription r = loadScenarioRobot(s);
-    const ControllerRegistry controllers = controllersWithPlugins(r, o.plugins);
-    gaits::GaitRegistry gait_registry("gait");
-    gaits::registerBuiltinGaits(gait_registry, r);
+    // biped simulate (experiments/cli/cli_simulate.cpp), step by step.
+    Session session(plugin_paths);
+    const Scenario s = session.scenario(request);
     if (!out_dir.empty()) requireWritableDirectory(out_dir, "out");
-    result->run = runScenario(s, controllers, gait_registry);
+    result->run = session.run(s);
     result->controller = s.controller;
     result->gait = s.gait;
     if (!out_dir.empty()) writeRunOutputs(result->run, out_dir);
@@ -756,8 +686,6 @@ PYBIND11_MODULE(biped, m) {
       PyErr_SetString(b::g_input_error, e.what());
     } catch (const b::TextFileError& e) {
       PyErr_SetString(b::g_input_error, e.what());
-    } catch (const CLI::Error& e) {  // the checks shared with the command line (out directory)
-      PyErr_SetString(b::g_input_error, e.what());
     } catch (const std::invalid_argument& e) {  // ParameterError, ScenarioError, SweepError, NumericInputError
       PyErr_SetString(b::g_input_error, e.what());
     } catch (const std::runtime_error& e) {
@@ -774,72 +702,72 @@ PYBIND11_MODULE(biped, m) {
                       "the file's actual_model settings (as biped model --mass-policy/--mass-floor).")
       .def(py::init(&b::makeRobot), "robot"_a = "nine_link", py::kw_only(), "mass_policy"_a = py::none(),
            "mass_floor"_a = py::none(), "mass_rate_term"_a = py::none())
-      .def_property_readonly("name", [](const PyRobot& r) { return r.robot.name; })
-      .def_property_readonly("source", [](const PyRobot& r) { return r.robot.source; }, "the robot file")
+      .def_property_readonly("name", [](const PyRobot& r) { return r.robot().name; })
+      .def_property_readonly("source", [](const PyRobot& r) { return r.robot().source; }, "the robot file")
       .def_property_readonly("dof", &PyRobot::dof, "number of joints = coordinates n")
       .def_property_readonly("joint_names", [](const PyRobot& r) {
         std::vector<std::string> v;
-        for (const auto& j : r.robot.joints) v.push_back(j.name);
+        for (const auto& j : r.robot().joints) v.push_back(j.name);
         return v;
       }, "coordinate names q0..q(n-1), in the robot file's reference stance")
       .def_property_readonly("actuated", [](const PyRobot& r) {
         py::array_t<bool> a(r.dof());
-        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot.joints[i].actuated;
+        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot().joints[i].actuated;
         return a;
       }, "bool per joint")
       .def_property_readonly("actuated_joints", [](const PyRobot& r) {
         std::vector<std::string> v;
-        for (const auto& j : r.robot.joints)
+        for (const auto& j : r.robot().joints)
           if (j.actuated) v.push_back(j.name);
         return v;
       })
       .def_property_readonly("link_names", [](const PyRobot& r) {
         std::vector<std::string> v;
-        for (const auto& l : r.robot.links) v.push_back(l.name);
+        for (const auto& l : r.robot().links) v.push_back(l.name);
         return v;
       }, "link i is the child of joint i (reference stance)")
-      .def_property_readonly("gravity", [](const PyRobot& r) { return r.robot.gravity_mps2; }, "m/s^2")
+      .def_property_readonly("gravity", [](const PyRobot& r) { return r.robot().gravity_mps2; }, "m/s^2")
       .def_property_readonly("nominal_masses", [](const PyRobot& r) {
         py::array_t<double> a(r.dof());
-        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot.links[i].mass_nominal_kg;
+        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot().links[i].mass_nominal_kg;
         return a;
       }, "kg, per link (link order)")
       .def_property_readonly("actual_mass_expressions", [](const PyRobot& r) {
         std::vector<std::string> v;
-        for (const auto& l : r.robot.links) v.push_back(l.mass_actual_kg.text());
+        for (const auto& l : r.robot().links) v.push_back(l.mass_actual_kg.text());
         return v;
       }, "the actual masses as written in the file (functions of t), per link")
       .def_property_readonly("link_lengths", [](const PyRobot& r) {
         py::array_t<double> a(r.dof());
-        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot.links[i].length_m;
+        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot().links[i].length_m;
         return a;
       }, "m, per link")
       .def_property_readonly("inertias", [](const PyRobot& r) {
         py::array_t<double> a(r.dof());
-        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot.links[i].inertia_kgm2;
+        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot().links[i].inertia_kgm2;
         return a;
       }, "kg m^2 about the centre of mass, per link")
       .def_property_readonly("torque_limits", [](const PyRobot& r) {
         py::array_t<double> a(r.dof());
-        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot.joints[i].torque_limit_Nm;
+        for (int i = 0; i < r.dof(); ++i) a.mutable_at(i) = r.robot().joints[i].torque_limit_Nm;
         return a;
       }, "N m per joint (inf: none)")
       .def_property_readonly("joint_limits", [](const PyRobot& r) {
         py::array_t<double> a({r.dof(), 2});
         for (int i = 0; i < r.dof(); ++i) {
-          a.mutable_at(i, 0) = r.robot.joints[i].lower_rad;
-          a.mutable_at(i, 1) = r.robot.joints[i].upper_rad;
+          a.mutable_at(i, 0) = r.robot().joints[i].lower_rad;
+          a.mutable_at(i, 1) = r.robot().joints[i].upper_rad;
         }
         return a;
       }, "rad, (n, 2): lower, upper per joint (+-inf: none)")
       .def_property_readonly("standing_posture", [](const PyRobot& r) -> py::object {
-        if (r.robot.standing_posture_rad.empty()) return py::none();
-        return py::array_t<double>(static_cast<py::ssize_t>(r.robot.standing_posture_rad.size()), r.robot.standing_posture_rad.data());
+        if (r.robot().standing_posture_rad.empty()) return py::none();
+        return py::array_t<double>(static_cast<py::ssize_t>(r.robot().standing_posture_rad.size()), r.robot().standing_posture_rad.data());
       }, "q at rest standing (the hold gait's default), or None")
-      .def_property_readonly("reference_stance", [](const PyRobot& r) { return b::toString(r.robot.reference_stance); })
-      .def_property_readonly("mass_policy", [](const PyRobot& r) { return b::toString(r.robot.mass_policy); })
-      .def_property_readonly("mass_floor", [](const PyRobot& r) { return r.robot.mass_floor_kg; }, "kg")
-      .def_property_readonly("mass_rate_term", [](const PyRobot& r) { return r.robot.mass_rate_term; })
+      .def_property_readonly("reference_stance", [](const PyRobot& r) { return b::toString(r.robot().reference_stance); })
+      .def_property_readonly("mass_policy", [](const PyRobot& r) { return b::toString(r.robot().mass_policy); })
+      .def_property_readonly("mass_floor", [](const PyRobot& r) { return r.robot().mass_floor_kg; }, "kg")
+      .def_property_readonly("mass_rate_term", [](const PyRobot& r) { return r.robot().mass_rate_term; })
       .def("tree_link_names", [](const PyRobot& r, const std::string& stance) {
         const b::BipedDynamics dyn = r.dynamics(stance, 0.0, 0.0);
         return b::treeLinkNames(r, dyn);
@@ -868,7 +796,7 @@ PYBIND11_MODULE(biped, m) {
         d["disturbance"] = b::vectorArray(dyn.disturbance(t));
         std::vector<std::string> clamped;
         for (int p = 0; p < r.dof(); ++p)
-          if (masses.clamped_mask & (1u << p)) clamped.push_back(r.robot.links[dyn.chain().physical_link[p]].name);
+          if (masses.clamped_mask & (1u << p)) clamped.push_back(r.robot().links[dyn.chain().physical_link[p]].name);
         d["clamped_links"] = clamped;
         return d;
       }, "q"_a, "qdot"_a = py::none(), "t"_a = 0.0, "alpha"_a = 1.0, "beta"_a = 1.0, "stance"_a = "right",
@@ -916,20 +844,20 @@ PYBIND11_MODULE(biped, m) {
         return dyn.potentialEnergy(b::jointVector(q, r.dof(), "q", -100, 100));
       }, "q"_a, "stance"_a = "right", "J, nominal masses, zero at y = 0")
       .def("export", [](const PyRobot& r, const std::string& format, const std::string& stance) {
-        return b::exportRobot(r.robot, b::stanceFromString(stance), b::exportFormatFromString(format));
+        return b::exportRobot(r.robot(), b::stanceFromString(stance), b::exportFormatFromString(format));
       }, "format"_a, "stance"_a = "right",
            "The nominal single-support tree as the text of a URDF ('urdf') or MJCF ('mjcf', MuJoCo) model, as "
            "biped export writes it: its joint angles are the robot's coordinates q, so the same q gives the same "
            "inertia matrix (docs/robot-file.md, \"Exporting a robot\").")
       .def("__repr__", [](const PyRobot& r) {
-        return "biped.Robot('" + r.robot.name + "', dof=" + std::to_string(r.dof()) + ", source='" + r.robot.source + "')";
+        return "biped.Robot('" + r.robot().name + "', dof=" + std::to_string(r.dof()) + ", source='" + r.robot().source + "')";
       });
 
   // --- registries --------------------------------------------------------------------------
   m.def("controllers", [](const py::object& robot, const py::object& plugins) {
         const std::vector<std::string> paths = b::stringList(plugins, "plugins");
         if (!paths.empty()) b::exposeSymbolsForPlugins();
-        return b::registryDict(b::controllersWithPlugins(b::robotArgument(robot), paths));
+        return b::registryDict(b::makeRobotContext(b::robotArgument(robot), paths)->controllers);
       }, "robot"_a = py::none(), "plugins"_a = py::none(),
         "The controllers (as biped list): {name: {summary, parameters: {name: {kind, default, unit, doc, min, max, ...}}}}; "
         "defaults from the robot's gains file.");
@@ -988,7 +916,7 @@ PYBIND11_MODULE(biped, m) {
 
   // --- runs --------------------------------------------------------------------------------
   py::class_<PyRun, std::shared_ptr<PyRun>>(m, "Run", "The result of simulate(): time series, summary, configuration.")
-      .def_property_readonly("status", [](const PyRun& r) { return r.run.result.status; },
+      .def_property_readonly("status", [](const PyRun& r) { return b::toString(r.run.result.status); },
                              "ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | "
                              "timeseries-limit | error")
       .def_property_readonly("error", [](const PyRun& r) { return r.run.result.error; })
@@ -1019,7 +947,7 @@ PYBIND11_MODULE(biped, m) {
       }, "directory"_a, "Write timeseries.csv, timeseries.columns.json and summary.json (as biped simulate --out).")
       .def("__repr__", [](const PyRun& r) {
         const auto& s = r.run.result;
-        return "biped.Run(controller='" + r.controller + "', gait='" + r.gait + "', status='" + s.status +
+        return "biped.Run(controller='" + r.controller + "', gait='" + r.gait + "', status='" + b::toString(s.status) +
                "', samples=" + std::to_string(s.samples) + ", end_time=" + b::shortestText(s.end_time) + ")";
       });
 

@@ -382,8 +382,7 @@ ReproducedRun reproducedRun(const std::string& controller, const nlohmann::order
   ReproducedRun r;
   r.controller = controller;
   r.summary = summary;
-  r.has_network = std::find(result.diagnostic_names.begin(), result.diagnostic_names.end(), "W_norm1") !=
-                  result.diagnostic_names.end();
+  r.has_network = result.control_outputs.weight_norms;
   if (!result.records.empty()) {
     r.q0_planned_start = result.records.front().q_d[0];
     r.q0_start = result.records.front().q[0];

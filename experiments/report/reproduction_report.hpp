@@ -4,7 +4,7 @@
 #pragma once
 
 #include "biped/model/robot_description.hpp"
-#include "experiments/engine/closed_loop.hpp"
+#include "experiments/engine/run_result.hpp"
 
 #include <nlohmann/json.hpp>
 

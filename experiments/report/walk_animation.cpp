@@ -32,19 +32,6 @@ std::string fixed(double v, int decimals) {
   return s;
 }
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  if (!out.empty() && !out.back().empty() && out.back().back() == '\r') out.back().pop_back();
-  return out;
-}
-
 // Every point of a posture moved by `offset`.
 Posture shifted(Posture p, const Point2& offset) {
   for (int i = 0; i < p.n; ++i) {
@@ -373,68 +360,6 @@ WalkAnimation walkAnimation(const std::vector<SampleRecord>& records, const Robo
     a.frames.push_back(f);
   }
   return a;
-}
-
-std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {
-  const std::optional<std::string> text = readTextFile(path);
-  if (!text) throw std::runtime_error(path + ": cannot read");
-  std::istringstream in(*text);
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty (no header line)");
-  const std::vector<std::string> header = splitCsvLine(line);
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) column.emplace(header[i], i);
-  auto need = [&](const std::string& name) {
-    const auto it = column.find(name);
-    if (it == column.end())
-      throw std::runtime_error(path + ": no column '" + name +
-                               "' (a timeseries.csv of biped simulate or biped reproduce has time, stance, step, pivot_x, "
-                               "q<j> and q_d<j>)");
-    return it->second;
-  };
-  const std::size_t c_time = need("time"), c_stance = need("stance"), c_step = need("step"), c_pivot = need("pivot_x");
-  std::vector<std::size_t> c_q, c_qd;
-  for (int j = 0; column.count("q" + std::to_string(j)); ++j) {
-    c_q.push_back(column["q" + std::to_string(j)]);
-    c_qd.push_back(need("q_d" + std::to_string(j)));
-  }
-  if (c_q.empty()) need("q0");
-  if (static_cast<int>(c_q.size()) > kMaxDof)
-    throw std::runtime_error(path + ": " + std::to_string(c_q.size()) + " joints, more than " + std::to_string(kMaxDof));
-  std::vector<SampleRecord> records;
-  for (long line_number = 2; std::getline(in, line); ++line_number) {
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> cells = splitCsvLine(line);
-    if (cells.size() < header.size())
-      throw std::runtime_error(path + ":" + std::to_string(line_number) + ": " + std::to_string(cells.size()) + " values, the header has " +
-                               std::to_string(header.size()));
-    auto number = [&](std::size_t c) {
-      const char* begin = cells[c].c_str();
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(begin, &end);
-      if (end == begin || *end != '\0' || errno == ERANGE)
-        throw std::runtime_error(path + ":" + std::to_string(line_number) + ": column " + header[c] + ": '" + cells[c] +
-                                 "' is not a number");
-      return v;
-    };
-    SampleRecord s;
-    s.t = number(c_time);
-    s.step = static_cast<int>(number(c_step));
-    try {
-      s.stance = stanceFromString(cells[c_stance]);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(path + ":" + std::to_string(line_number) + ": " + e.what());
-    }
-    s.pivot_world = Point2(number(c_pivot), 0.0);
-    const int n = static_cast<int>(c_q.size());
-    s.q.resize(n);
-    s.q_d.resize(n);
-    for (int j = 0; j < n; ++j) s.q[j] = number(c_q[j]), s.q_d[j] = number(c_qd[j]);
-    records.push_back(std::move(s));
-  }
-  if (records.empty()) throw std::runtime_error(path + ": no samples (only the header)");
-  return records;
 }
 
 std::string walkPositionsCsv(const WalkAnimation& a) {

@@ -9,7 +9,7 @@
 
 #include "biped/model/chain_geometry.hpp"
 #include "biped/model/robot_description.hpp"
-#include "experiments/engine/closed_loop.hpp"
+#include "experiments/engine/run_result.hpp"
 
 #include <string>
 #include <vector>
@@ -45,12 +45,6 @@ std::vector<std::size_t> animationSamples(const std::vector<SampleRecord>& recor
 // has not one coordinate per joint of `robot`.
 WalkAnimation walkAnimation(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
                             double max_fps);
-
-// The samples of a run directory's timeseries.csv (as writeRunOutputs writes it): time, stance,
-// step, pivot (x; y is the ground, 0), q and q_d; the other fields stay empty. Throws
-// std::runtime_error naming the path when the file cannot be read, a column is missing or a value
-// is not a number.
-std::vector<SampleRecord> readTimeseriesCsv(const std::string& path);
 
 // The world positions per frame as CSV (units in the column names): time_s, step, stance,
 // pivot_x_m, pivot_y_m, then for each tree link i = 0..n-1 joint<i>_x_m, joint<i>_y_m (its

@@ -1,7 +1,7 @@
 // The closed loop on the paper's scenario (experiments/scenarios/paper.toml, single support: one
 // 0.8 s step) with each plant backend and controller, as a real-time factor: simulated seconds
 // per second of CPU time on one core (issue 4's target: 30 for IABC). Run: scripts/bench.sh
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/session.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -9,22 +9,19 @@ using namespace biped;
 
 namespace {
 
-// Everything but the run itself is built once (prepareScenario, as `biped simulate` builds it).
+// Everything but the run itself is built once (Session::prepare, as `biped simulate` builds it).
 void closedLoop(benchmark::State& st, const char* controller_name, PlantKind plant, bool keep_samples) {
-  ControllerRegistry controllers("controller");
-  registerBuiltinControllers(controllers);
-  gaits::GaitRegistry gaits("gait");
-  gaits::registerBuiltinGaits(gaits);
+  Session session;
   Scenario s = loadScenario(paperScenarioPath());
   applyScenarioSetting(s, "controller", controller_name);
   applyScenarioSetting(s, "mode", "single-support");
   s.simulation.plant = plant;
   s.simulation.keep_samples = keep_samples;
-  const PreparedScenario p = prepareScenario(s, controllers, gaits);
+  const PreparedRun p = session.prepare(s);
   double simulated_s = 0.0;
   for (auto _ : st) {
     const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
-    if (r.status != "ok") st.SkipWithError(("run ended with status " + r.status + ": " + r.error).c_str());
+    if (r.status != RunStatus::Ok) st.SkipWithError(("run ended with status " + toString(r.status) + ": " + r.error).c_str());
     simulated_s += r.end_time;
     benchmark::DoNotOptimize(r.metrics);
   }

@@ -76,8 +76,8 @@ RunDifference difference(const std::vector<Sample>& a, const std::vector<Sample>
 void checkPlantsAgree(const RobotDescription& robot) {
   for (Stance stance : {Stance::Right, Stance::Left}) {
     INFO(toString(stance));
-    SimbodyPlant reference(robot, {1.0, 1.0}, 1e-10);
-    ClosedFormRk4Plant closed_form(robot, {1.0, 1.0}, 1);
+    SimbodyPlant reference(RobotModel::make(robot), {1.0, 1.0}, 1e-10);
+    ClosedFormRk4Plant closed_form(RobotModel::make(robot), {1.0, 1.0}, 1);
     const auto a = drive(reference, stance, 0.3, 0.2);
     const auto b = drive(closed_form, stance, 0.3, 0.2);
     const RunDifference e = difference(a, b);
@@ -100,7 +100,7 @@ TEST_CASE("with the mass-rate term both plants still agree, and the term changes
   RobotDescription robot = clampedRobot();
   robot.mass_rate_term = true;
   checkPlantsAgree(robot);
-  ClosedFormRk4Plant with(robot, {1.0, 1.0}, 1), without(clampedRobot(), {1.0, 1.0}, 1);
+  ClosedFormRk4Plant with(RobotModel::make(robot), {1.0, 1.0}, 1), without(RobotModel::make(clampedRobot()), {1.0, 1.0}, 1);
   const RunDifference effect = difference(drive(with, Stance::Right, 0.3, 0.2), drive(without, Stance::Right, 0.3, 0.2));
   INFO("effect of the term: " << effect.q << " rad, " << effect.qdot << " rad/s");
   CHECK(effect.q > 1e-6);  // far above the backends' agreement, so both really apply it
@@ -112,7 +112,7 @@ TEST_CASE("the closed-form plant converges at fourth order in its substeps") {
   tau[0] = 0.0;
   // One interval of 2 ms (away from the clamp), long enough that the error is far above round-off.
   auto endState = [&](int substeps) {
-    ClosedFormRk4Plant plant(robot, {1.0, 1.0}, substeps);
+    ClosedFormRk4Plant plant(RobotModel::make(robot), {1.0, 1.0}, substeps);
     plant.setState(Stance::Left, test::paperInitialQ(), VectorN::Constant(9, -0.5), 0.1);
     plant.advance(tau, 0.102);
     VectorN x = plant.q();
@@ -135,8 +135,8 @@ TEST_CASE("the closed-form plant converges at fourth order in its substeps") {
 TEST_CASE("both plants stop with the same unphysical-model error") {
   RobotDescription robot = loadRobotDescription(defaultRobotPath());
   robot.mass_policy = MassPolicy::Error;  // m1 = 1.6 cos t < 0 from pi/2 s on
-  SimbodyPlant simbody(robot, {1.0, 1.0}, 1e-7);
-  ClosedFormRk4Plant closed_form(robot, {1.0, 1.0}, 1);
+  SimbodyPlant simbody(RobotModel::make(robot), {1.0, 1.0}, 1e-7);
+  ClosedFormRk4Plant closed_form(RobotModel::make(robot), {1.0, 1.0}, 1);
   std::string messages[2];
   int i = 0;
   for (PlantBackend* plant : {static_cast<PlantBackend*>(&simbody), static_cast<PlantBackend*>(&closed_form)}) {
@@ -150,7 +150,7 @@ TEST_CASE("both plants stop with the same unphysical-model error") {
   }
   CHECK_THAT(messages[0], Catch::Contains("right_toe") && Catch::Contains("negative"));
   CHECK_THAT(messages[1], Catch::Contains("right_toe") && Catch::Contains("negative"));
-  CHECK_THROWS_WITH(ClosedFormRk4Plant(robot, {1.0, 1.0}, 0), Catch::Contains("substeps") && Catch::Contains(">= 1"));
+  CHECK_THROWS_WITH(ClosedFormRk4Plant(RobotModel::make(robot), {1.0, 1.0}, 0), Catch::Contains("substeps") && Catch::Contains(">= 1"));
   CHECK_THROWS_WITH(plantKindFromString("ode45"), Catch::Contains("simbody") && Catch::Contains("closed-form"));
 }
 
@@ -159,7 +159,7 @@ TEST_CASE("the closed-form plant allocates nothing per advance or stance exchang
   RobotDescription robot = clampedRobot(path);
   robot.mass_rate_term = GENERATE(false, true);
   INFO(robot.name << ", mass_rate_term " << robot.mass_rate_term);
-  ClosedFormRk4Plant plant(robot, {1.0, 1.0}, 2);
+  ClosedFormRk4Plant plant(RobotModel::make(robot), {1.0, 1.0}, 2);
   const int n = robot.dof();
   const VectorN q0 = test::referencePosture(robot);
   VectorN tau = VectorN::Constant(n, 3.0);
@@ -182,8 +182,8 @@ TEST_CASE("the closed-form plant allocates nothing per advance or stance exchang
 
 TEST_CASE("the closed-form plant's start acceleration is the plant equation's and changes no advance") {
   const RobotDescription robot = clampedRobot();
-  ClosedFormRk4Plant asked(robot, {1.0, 1.0}, 1), plain(robot, {1.0, 1.0}, 1);
-  SimbodyPlant simbody(robot, {1.0, 1.0}, 1e-7);
+  ClosedFormRk4Plant asked(RobotModel::make(robot), {1.0, 1.0}, 1), plain(RobotModel::make(robot), {1.0, 1.0}, 1);
+  SimbodyPlant simbody(RobotModel::make(robot), {1.0, 1.0}, 1e-7);
   const VectorN tau = VectorN::Constant(9, 4.0), other = VectorN::Constant(9, -2.0);
   for (const Stance stance : {Stance::Right, Stance::Left}) {
     asked.setState(stance, test::paperInitialQ(), VectorN::Constant(9, 0.3), 0.1);

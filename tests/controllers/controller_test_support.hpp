@@ -73,6 +73,19 @@ inline ControlInput randomInput(std::mt19937& rng, double t, double dt, const Ro
   return in;
 }
 
+// One sample of `controller`, reset with `model`: the input's nominal terms filled from the model as
+// the closed loop fills them (left empty for an input of another robot's size, which the law must
+// refuse), and the output; torqueAt: its torque.
+inline ControlOutput outputAt(Controller& controller, const NominalModel& model, ControlInput in) {
+  if (in.q.size() == model.dof()) model.terms(in.q, in.qdot, in.nominal);
+  ControlOutput out;
+  controller.computeControl(in, out);
+  return out;
+}
+inline VectorN torqueAt(Controller& controller, const NominalModel& model, const ControlInput& in) {
+  return outputAt(controller, model, in).tau;
+}
+
 // The built-in controllers registered for `robot` with its own gains files.
 inline ControllerRegistry builtinRegistry(const RobotDescription& robot) {
   ControllerRegistry registry("controller");

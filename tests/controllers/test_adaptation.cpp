@@ -86,26 +86,19 @@ TEST_CASE("IABC with Z2 = 0: ||W_hat_l|| decays as (1 - sigma lambda dt)^n at ev
     const ControllerRegistry registry = test::builtinRegistry(*robot);
     auto controller = registry.create("iabc", {{"sigma", "0.5"}, {"lambda", lambda}, {"d_floor", "1e-9"}});
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
-    controller->reset(NominalModel(dynamics), true);
-    const auto& names = controller->diagnosticNames();
-    const auto index = [&](const std::string& name) {
-      const auto it = std::find(names.begin(), names.end(), name);
-      REQUIRE(it != names.end());
-      return it - names.begin();
-    };
+    controller->reset(dynamics.nominalModel(), true);
 
     std::mt19937 rng(5);
     const double dt = 1e-3;
-    std::vector<double> values, initial_norm(actuated + 1);
+    std::vector<double> initial_norm(actuated + 1);
     for (int n = 0; n <= 500; ++n) {
       ControlInput in = test::randomInput(rng, n * dt, n == 0 ? 0.0 : dt, *robot);
       // Exactly on the reference: Z1 = 0 and Z2 = Z1' + K1 Z1 = 0, so only the leakage acts.
       in.reference.q = in.q;
       in.reference.qdot = in.qdot;
-      controller->computeTorque(in);
-      controller->diagnostics(values);
+      const ControlOutput out = test::outputAt(*controller, dynamics.nominalModel(), in);
       for (int l = 1; l <= actuated; ++l) {
-        const double norm = values[index("W_norm" + std::to_string(l))];
+        const double norm = out.weight_norm[l];
         if (n == 0) {
           initial_norm[l] = norm;
           continue;
@@ -173,10 +166,10 @@ TEST_CASE("The seed parameter makes IABC runs reproducible") {
   const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
   const auto run = [&](const std::string& seed) {
     auto controller = registry.create("iabc", {{"seed", seed}});
-    controller->reset(NominalModel(dynamics), true);
+    controller->reset(dynamics.nominalModel(), true);
     std::mt19937 rng(11);
     VectorN tau = VectorN::Zero(9);
-    for (int n = 0; n < 20; ++n) tau += controller->computeTorque(test::randomInput(rng, n * 1e-4, 1e-4));
+    for (int n = 0; n < 20; ++n) tau += test::torqueAt(*controller, dynamics.nominalModel(), test::randomInput(rng, n * 1e-4, 1e-4));
     return tau;
   };
   CHECK((run("3") - run("3")).norm() == 0.0);
@@ -229,7 +222,7 @@ void checkTwoSamplesByHand(const RobotDescription& robot, const std::map<std::st
   auto* iabc = dynamic_cast<AdaptiveBacksteppingController*>(controller.get());
   REQUIRE(iabc != nullptr);
   const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, robot);
-  controller->reset(NominalModel(dynamics), true);
+  controller->reset(dynamics.nominalModel(), true);
 
   const ParameterSet p = registry.resolve("iabc", overrides);
   AdaptationSettings s;
@@ -250,11 +243,9 @@ void checkTwoSamplesByHand(const RobotDescription& robot, const std::map<std::st
 
   std::mt19937 rng(21);
   const double dt = 2.5e-4;
-  std::vector<double> values;
   for (int n = 0; n < 2; ++n) {
     const ControlInput in = test::randomInput(rng, n * dt, n == 0 ? 0.0 : dt, robot);
-    controller->computeTorque(in);
-    controller->diagnostics(values);
+    const ControlOutput out = test::outputAt(*controller, dynamics.nominalModel(), in);
     for (int i = 0; i < actuated; ++i) {
       const int l = i + 1;
       s.lambda = lambda[i];
@@ -264,13 +255,12 @@ void checkTwoSamplesByHand(const RobotDescription& robot, const std::map<std::st
       const double z2 = (in.qdot[l] - in.reference.qdot[l]) + K1[i] * (in.q[l] - in.reference.q[l]);
       rate[i] = adaptationRate(nets[i].weights(), scale[i] * nets[i].gradient(), z2, s);
       INFO(robot.name << ", sample " << n << ", joint " << l);
-      CHECK(values[i] == Approx(scale[i] * y).epsilon(1e-13));
+      CHECK(out.gamma_hat[l] == Approx(scale[i] * y).epsilon(1e-13));
       CHECK((iabc->network(l).weights() - nets[i].weights()).norm() <= 1e-13 * nets[i].weights().norm());
     }
   }
   // A third sample: the weights advanced with the rate of sample 1 (where the options act).
-  const ControlInput in = test::randomInput(rng, 2 * dt, dt, robot);
-  controller->computeTorque(in);
+  test::torqueAt(*controller, dynamics.nominalModel(), test::randomInput(rng, 2 * dt, dt, robot));
   for (int i = 0; i < actuated; ++i) {
     s.lambda = lambda[i];
     const Srwnn::Weights expected = advanceWeights(nets[i].weights(), rate[i], dt, s);
@@ -331,10 +321,10 @@ TEST_CASE("Each IABC option changes the torques; the defaults are the options of
   const auto run = [&](std::map<std::string, std::string> overrides) {
     overrides["lambda"] = "100,100,100,100,100,100,100,100";
     auto controller = registry.create("iabc", overrides);
-    controller->reset(NominalModel(dynamics), true);
+    controller->reset(dynamics.nominalModel(), true);
     std::mt19937 rng(3);
     VectorN tau = VectorN::Zero(9);
-    for (int n = 0; n < 20; ++n) tau += controller->computeTorque(test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0));
+    for (int n = 0; n < 20; ++n) tau += test::torqueAt(*controller, dynamics.nominalModel(), test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0));
     return tau;
   };
   const VectorN base = run({});
@@ -344,12 +334,13 @@ TEST_CASE("Each IABC option changes the torques; the defaults are the options of
   // One lambda for every network is the list of eight equal gains.
   auto one = registry.create("iabc", {{"lambda", "100"}});
   auto eight = registry.create("iabc", {{"lambda", "100,100,100,100,100,100,100,100"}});
-  one->reset(NominalModel(dynamics), true);
-  eight->reset(NominalModel(dynamics), true);
+  one->reset(dynamics.nominalModel(), true);
+  eight->reset(dynamics.nominalModel(), true);
   std::mt19937 rng(3);
   for (int n = 0; n < 20; ++n) {
     const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0);
-    REQUIRE((one->computeTorque(in) - eight->computeTorque(in)).norm() == 0.0);
+    REQUIRE((test::torqueAt(*one, dynamics.nominalModel(), in) - test::torqueAt(*eight, dynamics.nominalModel(), in)).norm() ==
+            0.0);
   }
   CHECK((run({{"adaptation_normalization", "normalized"}}) - base).norm() > 1e-6);
   CHECK((run({{"input_scaling", "joint_range"}}) - base).norm() > 1e-6);

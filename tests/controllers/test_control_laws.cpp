@@ -98,18 +98,19 @@ TEST_CASE("tau_0 = 0 at every sample for every controller, in both stances") {
     REQUIRE(registry.entries().size() >= 4);
     std::mt19937 rng(2);
     for (const auto& entry : registry.entries()) {
-      // The stance set on one model object (as at an exchange), and a model built for it.
-      BipedDynamics exchanged = test::nominalDynamics(Stance::Right, *robot);
-      const BipedDynamics left = test::nominalDynamics(Stance::Left, *robot);
+      // An exchange to the other stance of one shared model, then a model built for that stance.
+      const NominalModel right = test::nominalDynamics(Stance::Right, *robot).nominalModel();
+      const NominalModel left = test::nominalDynamics(Stance::Left, *robot).nominalModel();
+      NominalModel model = right;
       auto controller = registry.create(entry.name, {});
-      controller->reset(NominalModel(exchanged), true);
+      controller->reset(model, true);
       for (int n = 0; n < 300; ++n) {
         if (n == 100) {
-          exchanged.setStance(Stance::Left);
-          controller->reset(NominalModel(exchanged), false);
+          model = NominalModel(right.model(), Stance::Left);
+          controller->reset(model, false);
         }
-        if (n == 200) controller->reset(NominalModel(left), false);
-        const VectorN tau = controller->computeTorque(test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0, *robot));
+        if (n == 200) controller->reset(model = left, false);
+        const VectorN tau = test::torqueAt(*controller, model, test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0, *robot));
         INFO(robot->name << ", " << entry.name << ", sample " << n);
         REQUIRE(tau.size() == robot->dof());
         REQUIRE(tau.allFinite());
@@ -133,11 +134,11 @@ TEST_CASE("CTC drives the nominal plant exactly: qdd_l = q_d'' + Kd e' + Kp e on
       }
       const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
       auto ctc = registry.create(name, {});
-      ctc->reset(NominalModel(dynamics), true);
+      ctc->reset(dynamics.nominalModel(), true);
       std::vector<double> diagnostics;
       for (int n = 0; n < 50; ++n) {
         const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
-        const VectorN qdd = nominalAcceleration(dynamics, in, ctc->computeTorque(in));
+        const VectorN qdd = nominalAcceleration(dynamics, in, test::torqueAt(*ctc, dynamics.nominalModel(), in));
         const JointReference& r = in.reference;
         const ActuatedVector u = actuatedPart(r.qddot) +
                                  g.Kd.cwiseProduct(actuatedPart(r.qdot) - actuatedPart(in.qdot)) +
@@ -167,11 +168,12 @@ TEST_CASE("ctc_matched is the backstepping ablation's law: the same torque at ev
       const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
       auto matched = registry.create("ctc_matched", overrides);
       auto ablation = registry.create("backstepping", overrides);
-      matched->reset(NominalModel(dynamics), true);
-      ablation->reset(NominalModel(dynamics), true);
+      matched->reset(dynamics.nominalModel(), true);
+      ablation->reset(dynamics.nominalModel(), true);
       for (int n = 0; n < 50; ++n) {
         const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
-        const VectorN a = matched->computeTorque(in), b = ablation->computeTorque(in);
+        const VectorN a = test::torqueAt(*matched, dynamics.nominalModel(), in);
+        const VectorN b = test::torqueAt(*ablation, dynamics.nominalModel(), in);
         INFO(robot->name << ", overrides " << overrides.size() << ", sample " << n);
         REQUIRE((a - b).cwiseAbs().maxCoeff() <= 1e-9 * (1.0 + b.cwiseAbs().maxCoeff()));
       }
@@ -190,22 +192,22 @@ TEST_CASE("IABC and the ablation drive the nominal plant exactly: qdd_l = u_l of
         const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
         auto controller =
             name == "iabc" ? registry.create(name, {{"derivative", "recursive"}}) : registry.create(name, {});
-        controller->reset(NominalModel(dynamics), true);
+        controller->reset(dynamics.nominalModel(), true);
         const auto& names = controller->diagnosticNames();
         std::vector<double> diagnostics;
         double largest_gamma_hat = 0;
         for (int n = 0; n < 50; ++n) {
           const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
-          const VectorN qdd = nominalAcceleration(dynamics, in, controller->computeTorque(in));
+          const ControlOutput out = test::outputAt(*controller, dynamics.nominalModel(), in);
+          const VectorN qdd = nominalAcceleration(dynamics, in, out.tau);
           controller->diagnostics(diagnostics);
           REQUIRE(diagnostics.size() == names.size());
           const JointReference& r = in.reference;
           const ActuatedVector Z1 = actuatedPart(in.q) - actuatedPart(r.q);
           const ActuatedVector Z1_dot = actuatedPart(in.qdot) - actuatedPart(r.qdot);
           const ActuatedVector Z2 = Z1_dot + g.K1.cwiseProduct(Z1);
-          ActuatedVector gamma_hat(actuated);
-          for (int l = 1; l <= actuated; ++l)
-            gamma_hat[l - 1] = diagnostics[index(names, "Gamma_hat" + std::to_string(l))];
+          REQUIRE(out.gamma_hat.size() == actuated + 1);  // both report it (the ablation's is 0)
+          const ActuatedVector gamma_hat = actuatedPart(out.gamma_hat);
           const ActuatedVector u =
               -gamma_hat - g.K1.cwiseProduct(Z1_dot) + actuatedPart(r.qddot) - g.K2.cwiseProduct(Z2) - Z1;
           INFO(robot->name << ", " << name << ", sample " << n);
@@ -233,12 +235,13 @@ TEST_CASE("IABC's Gamma_hat is its networks' output for inputs (q_l, q_l'), and 
     s.seed = 9;
     AdaptiveBacksteppingController controller(s);
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
-    controller.reset(NominalModel(dynamics), true);
-    REQUIRE(controller.diagnosticNames().size() == static_cast<std::size_t>(2 * actuated + 2));
+    controller.reset(dynamics.nominalModel(), true);
+    REQUIRE(controller.diagnosticNames() == std::vector<std::string>{"U0"});
+    const ControlOutputs outputs = controller.outputs();
+    CHECK((outputs.toe_moment && outputs.uncertainty_estimate && outputs.weight_norms));
     CHECK_THROWS_WITH(controller.network(actuated + 1),
                       Catch::Contains("valid: 1.." + std::to_string(actuated)));
     std::mt19937 rng(6);
-    std::vector<double> diagnostics;
     for (int n = 0; n < 10; ++n) {
       INFO(robot->name << ", sample " << n);
       const ControlInput in = test::randomInput(rng, n * 1e-3, 1e-3, *robot);
@@ -249,14 +252,13 @@ TEST_CASE("IABC's Gamma_hat is its networks' output for inputs (q_l, q_l'), and 
           Srwnn fresh = controller.network(l);
           first_output[l - 1] = fresh.step(Srwnn::Input(in.q[l], in.qdot[l]));
         }
-      controller.computeTorque(in);
-      controller.diagnostics(diagnostics);
-      REQUIRE(controller.diagnosticNames()[0] == "Gamma_hat1");
-      REQUIRE(controller.diagnosticNames()[actuated] == "W_norm1");
+      const ControlOutput out = test::outputAt(controller, dynamics.nominalModel(), in);
+      REQUIRE(out.gamma_hat.size() == actuated + 1);
+      REQUIRE(out.weight_norm.size() == actuated + 1);
       for (int l = 1; l <= actuated; ++l) {
         const Srwnn& net = controller.network(l);
-        CHECK(diagnostics[l - 1] == net.output());
-        CHECK(diagnostics[actuated + l - 1] == net.weights().norm());
+        CHECK(out.gamma_hat[l] == net.output());
+        CHECK(out.weight_norm[l] == net.weights().norm());
         if (n == 0) CHECK(net.output() == first_output[l - 1]);
       }
     }
@@ -271,16 +273,19 @@ TEST_CASE("A control sample allocates nothing, for every controller on every shi
     for (const auto& entry : registry.entries()) {
       for (const StanceToe toe : {StanceToe::Passive, StanceToe::Actuated}) {
         auto controller = registry.create(entry.name, {});
-        controller->reset(NominalModel(dynamics, toe), true);
+        const NominalModel model = dynamics.nominalModel(toe);
+        controller->reset(model, true);
         std::vector<double> diagnostics;
         ControlInput in = test::randomInput(rng, 0, 0, *robot);
-        controller->computeTorque(in);
+        model.terms(in.q, in.qdot, in.nominal);
+        ControlOutput out;
+        controller->computeControl(in, out);
         controller->diagnostics(diagnostics);  // sizes the vector once
         const long before = test::heapAllocations();
         for (int n = 1; n <= 100; ++n) {
           in.t = n * 1e-4;
           in.dt = 1e-4;
-          controller->computeTorque(in);
+          controller->computeControl(in, out);
           controller->diagnostics(diagnostics);
         }
         const long allocations = test::heapAllocations() - before;
@@ -296,7 +301,7 @@ TEST_CASE("reset: a first run starts from the seeded weights, an exchange keeps 
     const int actuated = robot->dof() - 1;
     const ControllerRegistry registry = test::builtinRegistry(*robot);
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right, *robot);
-    const NominalModel model(dynamics);
+    const NominalModel model = dynamics.nominalModel();
     const auto weights = [actuated](const Controller& c) {
       const auto& iabc = dynamic_cast<const AdaptiveBacksteppingController&>(c);
       std::vector<Srwnn::Weights> W;
@@ -307,9 +312,9 @@ TEST_CASE("reset: a first run starts from the seeded weights, an exchange keeps 
       }
       return std::make_pair(W, memory);
     };
-    const auto drive = [robot](Controller& c) {
+    const auto drive = [robot, &model](Controller& c) {
       std::mt19937 rng(8);
-      for (int n = 0; n < 50; ++n) c.computeTorque(test::randomInput(rng, n * 1e-3, 1e-3, *robot));
+      for (int n = 0; n < 50; ++n) test::torqueAt(c, model, test::randomInput(rng, n * 1e-3, 1e-3, *robot));
     };
     for (const std::string on_exchange : {"keep", "reinitialize"}) {
       INFO(robot->name << ", on_exchange = " << on_exchange);
@@ -335,15 +340,23 @@ TEST_CASE("A sample before reset, with a bad period or of another size is refuse
   std::mt19937 rng(9);
   for (const std::string name : {"ctc", "ctc_matched", "iabc", "backstepping"}) {
     auto controller = registry.create(name, {});
-    CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, 0)), Catch::Contains("before reset"));
     const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
-    controller->reset(NominalModel(dynamics), true);
-    CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, -1e-4)),
+    const NominalModel model = dynamics.nominalModel();
+    CHECK_THROWS_WITH(test::torqueAt(*controller, model, test::randomInput(rng, 0, 0)), Catch::Contains("before reset"));
+    controller->reset(model, true);
+    CHECK_THROWS_WITH(test::torqueAt(*controller, model, test::randomInput(rng, 0, -1e-4)),
                       Catch::Contains("'" + name + "'") && Catch::Contains("finite and >= 0"));
     // A state of RABBIT's five joints for the nine-link robot's model.
-    CHECK_THROWS_WITH(controller->computeTorque(test::randomInput(rng, 0, 1e-4, test::rabbitRobot())),
+    CHECK_THROWS_WITH(test::torqueAt(*controller, model, test::randomInput(rng, 0, 1e-4, test::rabbitRobot())),
                       Catch::Contains("'" + name + "'") && Catch::Contains("5 joint values") &&
                           Catch::Contains("robot with 9 joints"));
+    // A sample whose nominal terms were not filled (ControlInput::nominal).
+    CHECK_THROWS_WITH(
+        [&] {
+          ControlOutput out;
+          controller->computeControl(test::randomInput(rng, 0, 1e-4), out);
+        }(),
+        Catch::Contains("'" + name + "'") && Catch::Contains("nominal terms"));
   }
 }
 
@@ -359,12 +372,13 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   const auto refused = [&](Controller& c, const BipedDynamics& model, const std::string& law, int gains,
                            const RobotDescription& robot) {
     INFO(law << " with " << gains << " gains on " << robot.name);
-    CHECK_THROWS_AS(c.reset(NominalModel(model), true), std::invalid_argument);
-    CHECK_THROWS_WITH(c.reset(NominalModel(model), true),
+    CHECK_THROWS_AS(c.reset(model.nominalModel(), true), std::invalid_argument);
+    CHECK_THROWS_WITH(c.reset(model.nominalModel(), true),
                       Catch::Contains("controller '" + law + "'") && Catch::Contains(std::to_string(gains)) &&
                           Catch::Contains("robot '" + robot.name + "' has " + std::to_string(robot.dof() - 1)));
     // Nothing was reset: a sample is still refused as before any reset.
-    CHECK_THROWS_WITH(c.computeTorque(test::randomInput(rng, 0, 0, robot)), Catch::Contains("before reset"));
+    CHECK_THROWS_WITH(test::torqueAt(c, model.nominalModel(), test::randomInput(rng, 0, 0, robot)),
+                      Catch::Contains("before reset"));
   };
   const ControllerRegistry for_nine_link = test::builtinRegistry(nine_link);
   const ControllerRegistry for_rabbit = test::builtinRegistry(rabbit);
@@ -374,8 +388,8 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
     auto four = for_rabbit.create(name, {});
     refused(*four, nine_link_model, name, 4, nine_link);
     // Once reset on its own robot, a later reset with the other robot is refused too.
-    eight->reset(NominalModel(nine_link_model), true);
-    CHECK_THROWS_WITH(eight->reset(NominalModel(rabbit_model), false), Catch::Contains("robot 'rabbit' has 4"));
+    eight->reset(nine_link_model.nominalModel(), true);
+    CHECK_THROWS_WITH(eight->reset(rabbit_model.nominalModel(), false), Catch::Contains("robot 'rabbit' has 4"));
   }
 
   // Built directly: CTC checks both lists.
@@ -383,7 +397,7 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   ctc_gains.Kp = ActuatedVector::Constant(4, 1e4);
   ctc_gains.Kd = ActuatedVector::Constant(8, 200);
   ComputedTorqueController mixed(ctc_gains, "ctc");
-  CHECK_THROWS_WITH(mixed.reset(NominalModel(rabbit_model), true),
+  CHECK_THROWS_WITH(mixed.reset(rabbit_model.nominalModel(), true),
                     Catch::Contains("controller 'ctc'") && Catch::Contains("gains are for 8") &&
                         Catch::Contains("robot 'rabbit' has 4"));
   // IABC's lists must agree with each other when it is built.
@@ -397,9 +411,10 @@ TEST_CASE("A controller whose gains do not fit the robot's joint count is refuse
   ControllerRegistry with_plugin = test::builtinRegistry(rabbit);
   loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, with_plugin);
   auto pd = with_plugin.create("pd_limited", {{"omega", "50,50,50,50,50,50,50,50"}});
-  CHECK_THROWS_WITH(pd->reset(NominalModel(rabbit_model), true),
+  CHECK_THROWS_WITH(pd->reset(rabbit_model.nominalModel(), true),
                     Catch::Contains("controller 'pd_limited'") && Catch::Contains("4 for robot 'rabbit'"));
-  CHECK_THROWS_WITH(pd->computeTorque(test::randomInput(rng, 0, 0, rabbit)), Catch::Contains("before reset"));
+  CHECK_THROWS_WITH(test::torqueAt(*pd, rabbit_model.nominalModel(), test::randomInput(rng, 0, 0, rabbit)),
+                    Catch::Contains("before reset"));
 }
 
 TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 by the shared joint-0 law") {
@@ -413,34 +428,30 @@ TEST_CASE("Actuated stance toe: every controller drives the nominal plant's q0 b
         const std::map<std::string, std::string> overrides = {{"toe_kp", "20000"}, {"toe_kd", "300"}};
         auto controller = registry.create(entry.name, overrides);
         auto passive = registry.create(entry.name, overrides);
-        controller->reset(NominalModel(dynamics, StanceToe::Actuated), true);
-        passive->reset(NominalModel(dynamics), true);
-        std::vector<double> diagnostics;
+        controller->reset(dynamics.nominalModel(StanceToe::Actuated), true);
+        passive->reset(dynamics.nominalModel(), true);
         for (int n = 0; n < 30; ++n) {
           const ControlInput in = test::randomInput(rng, n * 1e-4, n ? 1e-4 : 0.0, *robot);
           INFO(robot->name << ", " << entry.name << ", sample " << n);
-          const VectorN tau = controller->computeTorque(in);
+          const ControlOutput out = test::outputAt(*controller, dynamics.nominalModel(), in);
+          const VectorN& tau = out.tau;
           const VectorN qdd = nominalAcceleration(dynamics, in, tau);
           const JointReference& r = in.reference;
           const double u0 = r.qddot[0] + toe.kd * (r.qdot[0] - in.qdot[0]) + toe.kp * (r.q[0] - in.q[0]);
           REQUIRE(tau[0] != 0.0);
           REQUIRE(qdd[0] == Approx(u0).epsilon(1e-8).margin(1e-8 * std::abs(u0)));
-          const VectorN tau_passive = passive->computeTorque(in);
+          const ControlOutput passive_out = test::outputAt(*passive, dynamics.nominalModel(), in);
+          const VectorN& tau_passive = passive_out.tau;
           REQUIRE(tau_passive[0] == 0.0);
           // An acceleration-level law keeps its command on the actuated joints (eq. 36 with all rows).
           const VectorN qdd_passive = nominalAcceleration(dynamics, in, tau_passive);
           REQUIRE((actuatedPart(qdd) - actuatedPart(qdd_passive)).cwiseAbs().maxCoeff() <=
                   1e-8 * actuatedPart(qdd).cwiseAbs().maxCoeff());
-          // toe_moment_required (the built-ins report it): tau_0 when actuated; what the passive toe
-          // would have needed, the same number, since both see the same state and command.
-          const auto& names = controller->diagnosticNames();
-          if (std::find(names.begin(), names.end(), "toe_moment_required") == names.end()) continue;
-          controller->diagnostics(diagnostics);
-          const double actuated_moment = diagnostics.at(index(controller->diagnosticNames(), "toe_moment_required"));
-          REQUIRE(actuated_moment == tau[0]);
-          passive->diagnostics(diagnostics);
-          const double passive_moment = diagnostics.at(index(passive->diagnosticNames(), "toe_moment_required"));
-          REQUIRE(passive_moment == Approx(tau[0]).epsilon(1e-9));
+          // The toe moment (the built-ins report it): tau_0 when actuated; what the passive toe would
+          // have needed, the same number, since both see the same state and command.
+          if (!controller->outputs().toe_moment) continue;
+          REQUIRE(out.toe_moment_required == tau[0]);
+          REQUIRE(passive_out.toe_moment_required == Approx(tau[0]).epsilon(1e-9));
         }
       }
     }
@@ -483,11 +494,13 @@ TEST_CASE("RABBIT: ctc, ctc_matched, iabc and backstepping hold its standing pos
   const int samples = 2000;
   for (const std::string name : {"ctc", "ctc_matched", "iabc", "backstepping"}) {
     INFO(name);
-    ClosedFormRk4Plant plant(robot, {0.0, 0.0}, 1);
+    ClosedFormRk4Plant plant(RobotModel::make(robot), {0.0, 0.0}, 1);
     plant.setState(Stance::Right, posture, VectorN::Zero(n), 0.0);
     auto controller = registry.create(name, {});
-    controller->reset(NominalModel(plant.dynamics()), true);
+    const NominalModel model = plant.dynamics().nominalModel();
+    controller->reset(model, true);
     ControlInput in;
+    ControlOutput out;
     in.reference.q = posture;
     in.reference.qdot = VectorN::Zero(n);
     in.reference.qddot = VectorN::Zero(n);
@@ -500,7 +513,9 @@ TEST_CASE("RABBIT: ctc, ctc_matched, iabc and backstepping hold its standing pos
       in.dt = k ? h : 0.0;
       in.q = plant.q();
       in.qdot = plant.qdot();
-      const VectorN tau = controller->computeTorque(in);
+      model.terms(in.q, in.qdot, in.nominal);
+      controller->computeControl(in, out);
+      const VectorN& tau = out.tau;
       plant.advance(tau, (k + 1) * h);
       if (k > 0) allocations += test::heapAllocations() - before;  // the first sample may size things
       REQUIRE(tau.size() == n);

@@ -288,31 +288,25 @@ TEST_CASE("A bad parameter says which and why") {
                     Catch::Contains("'init_weight_range'") && Catch::Contains("min <= max"));
 }
 
-TEST_CASE("Diagnostics are named per law") {
+TEST_CASE("Each law declares what it reports besides the torque; further diagnostics are named") {
   for (const RobotDescription* robot : test::shippedRobots()) {
     INFO(robot->name);
-    const int actuated = robot->dof() - 1;
     const ControllerRegistry registry = test::builtinRegistry(*robot);
-    const std::vector<std::string> ctc = registry.create("ctc", {})->diagnosticNames();
-    CHECK(ctc == std::vector<std::string>{"U0", "toe_moment_required"});
-    const std::vector<std::string> iabc = registry.create("iabc", {})->diagnosticNames();
-    REQUIRE(iabc.size() == static_cast<std::size_t>(2 * actuated + 2));
-    CHECK(iabc.front() == "Gamma_hat1");
-    CHECK(iabc[actuated - 1] == "Gamma_hat" + std::to_string(actuated));
-    CHECK(iabc[actuated] == "W_norm1");
-    CHECK(iabc[2 * actuated - 1] == "W_norm" + std::to_string(actuated));
-    CHECK(iabc[2 * actuated] == "U0");
-    CHECK(iabc.back() == "toe_moment_required");
-    const std::vector<std::string> ablation = registry.create("backstepping", {})->diagnosticNames();
-    CHECK(ablation.size() == static_cast<std::size_t>(actuated + 2));
-    CHECK(ablation.front() == "Gamma_hat1");
-    CHECK(ablation.back() == "toe_moment_required");
+    for (const std::string name : {"ctc", "ctc_matched"}) {
+      const auto c = registry.create(name, {});
+      CHECK(c->diagnosticNames() == std::vector<std::string>{"U0"});
+      CHECK(c->outputs().toe_moment);
+      CHECK_FALSE(c->outputs().uncertainty_estimate);
+      CHECK_FALSE(c->outputs().weight_norms);
+    }
+    const auto iabc = registry.create("iabc", {});
+    CHECK(iabc->diagnosticNames() == std::vector<std::string>{"U0"});
+    CHECK((iabc->outputs().toe_moment && iabc->outputs().uncertainty_estimate && iabc->outputs().weight_norms));
+    // The ablation's estimate is its law's Gamma_hat = 0; it has no networks.
+    const auto ablation = registry.create("backstepping", {});
+    CHECK((ablation->outputs().toe_moment && ablation->outputs().uncertainty_estimate));
+    CHECK_FALSE(ablation->outputs().weight_norms);
   }
-  // The nine-link robot's, as the paper numbers them.
-  const std::vector<std::string> iabc = test::builtinRegistry(nineLink()).create("iabc", {})->diagnosticNames();
-  REQUIRE(iabc.size() == 18);
-  CHECK(iabc[7] == "Gamma_hat8");
-  CHECK(iabc[15] == "W_norm8");
 }
 
 TEST_CASE("The observer study's options: named iabc parameters, the paper's behaviour by default, bad values refused") {

@@ -70,12 +70,12 @@ TEST_CASE("The example plugin loads, registers pd_limited and computes its docum
       const BipedDynamics dynamics = test::nominalDynamics(stance, *robot);
       for (const double limit : {0.0, 50.0}) {
         auto controller = registry.create("pd_limited", {{"omega", per_joint}, {"zeta", "0.7"}, {"max_torque", std::to_string(limit)}});
-        controller->reset(NominalModel(dynamics), true);
+        controller->reset(dynamics.nominalModel(), true);
         std::vector<double> diagnostics;
         int clipped_somewhere = 0;
         for (int n = 0; n < 20; ++n) {
           const ControlInput in = test::randomInput(rng, n * 1e-4, 1e-4, *robot);
-          const VectorN tau = controller->computeTorque(in);
+          const VectorN tau = test::torqueAt(*controller, dynamics.nominalModel(), in);
           const VectorN expected = examplePdTorque(dynamics, in, omega, ActuatedVector::Constant(na, 0.7), limit);
           INFO(robot->name << ", limit " << limit << ", sample " << n);
           REQUIRE(tau.size() == robot->dof());
@@ -95,7 +95,7 @@ TEST_CASE("The example plugin loads, registers pd_limited and computes its docum
     // Parameters are checked like a built-in's; list lengths against the robot at reset.
     CHECK_THROWS_WITH(registry.create("pd_limited", {{"zeta", "-1"}}), Catch::Contains("'zeta'") && Catch::Contains("out of range"));
     auto wrong = registry.create("pd_limited", {{"omega", "1,2"}});
-    CHECK_THROWS_WITH(wrong->reset(NominalModel(test::nominalDynamics(Stance::Right, *robot)), true),
+    CHECK_THROWS_WITH(wrong->reset(test::nominalDynamics(Stance::Right, *robot).nominalModel(), true),
                       Catch::Contains("'pd_limited'") &&
                           Catch::Contains("one value or one per actuated joint (" + std::to_string(na) + " for robot '" +
                                           robot->name + "')"));

@@ -1,11 +1,11 @@
 biped_test(test_experiments test_closed_loop.cpp test_reproduce.cpp test_contact.cpp test_zero_dynamics_walk.cpp
   test_run_outputs.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
-target_link_libraries(test_experiments PRIVATE biped_experiments)
+target_link_libraries(test_experiments PRIVATE biped_cli)
 
 # Sweeps (issue 5): the engine as a library, and the `biped sweep` executable as a child process.
 biped_test(test_sweep test_sweep.cpp test_sweep_cli.cpp test_gait_optimize_cli.cpp)
-target_link_libraries(test_sweep PRIVATE biped_experiments)
+target_link_libraries(test_sweep PRIVATE biped_cli)
 target_compile_definitions(test_sweep PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_sweep biped)
 
@@ -26,7 +26,7 @@ set_tests_properties(slurm:gnu_parallel PROPERTIES LABELS "slurm;cluster" TIMEOU
 # `biped simulate --animate` as a child process (pages, GIFs, errors); and the page in a real
 # headless browser (chromium from scripts/install-deps.sh; skipped, exit 77, only without it).
 biped_test(test_animate test_animate.cpp)
-target_link_libraries(test_animate PRIVATE biped_experiments)
+target_link_libraries(test_animate PRIVATE biped_cli)
 target_compile_definitions(test_animate PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_animate biped)
 add_test(NAME browser:animated_walk
@@ -36,13 +36,13 @@ set_tests_properties(browser:animated_walk PROPERTIES LABELS "browser;animation"
 # Figures fit for a paper (issue 11): the style table, the plot scripts' PNG/PDF/SVG output,
 # `biped sweep plot` as a child process (default series, one-line errors), the walk picture.
 biped_test(test_figures test_figures.cpp)
-target_link_libraries(test_figures PRIVATE biped_experiments)
+target_link_libraries(test_figures PRIVATE biped_cli)
 target_compile_definitions(test_figures PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_figures biped)
 
 # The command line where a new user trips (issue 11, item 7), and the example plugin walking.
 biped_test(test_cli test_cli_friction.cpp)
-target_link_libraries(test_cli PRIVATE biped_experiments)
+target_link_libraries(test_cli PRIVATE biped_cli)
 target_compile_definitions(test_cli PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>" BIPED_VERSION="${PROJECT_VERSION}"
   EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>")
 add_dependencies(test_cli biped example_pd)
@@ -59,7 +59,7 @@ find_library(BIPED_URDFDOM_MODEL_LIBRARY urdfdom_model)
 if(BIPED_MUJOCO_INCLUDE_DIR AND BIPED_MUJOCO_LIBRARY AND BIPED_URDFDOM_INCLUDE_DIR AND BIPED_URDFDOM_MODEL_LIBRARY)
   biped_test(test_export test_export.cpp)
   target_include_directories(test_export SYSTEM PRIVATE ${BIPED_MUJOCO_INCLUDE_DIR} ${BIPED_URDFDOM_INCLUDE_DIR})
-  target_link_libraries(test_export PRIVATE biped_experiments ${BIPED_MUJOCO_LIBRARY} ${BIPED_URDFDOM_MODEL_LIBRARY})
+  target_link_libraries(test_export PRIVATE biped_cli ${BIPED_MUJOCO_LIBRARY} ${BIPED_URDFDOM_MODEL_LIBRARY})
   target_compile_definitions(test_export PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
   add_dependencies(test_export biped)
 else()
@@ -71,6 +71,6 @@ endif()
 # message; special and oversized configuration files; --out and the gait CSV size checked before
 # writing; integer sweep ranges; the wall-time limit. Loaders as a library and `biped` as a child process.
 biped_test(test_bad_inputs test_bad_inputs.cpp)
-target_link_libraries(test_bad_inputs PRIVATE biped_experiments)
+target_link_libraries(test_bad_inputs PRIVATE biped_cli)
 target_compile_definitions(test_bad_inputs PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_bad_inputs biped)

@@ -1,12 +1,20 @@
-// Helpers shared by the experiment tests: the registries a user gets for the shipped nine-link
-// robot, and the heap allocations of one closed-loop run of a given length (for the tests that
-// a sample allocates nothing: a longer run must allocate exactly as much).
+// Helpers shared by the experiment tests: the session a user gets (the shipped robots, their
+// registries), the registries of the shipped nine-link robot, and the heap allocations of one
+// closed-loop run of a given length (for the tests that a sample allocates nothing: a longer run
+// must allocate exactly as much).
 #pragma once
 
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
+#include "experiments/engine/session.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace experiment_test {
+
+// One session for the whole test binary (robots loaded once, as in a sweep).
+inline biped::Session& session() {
+  static biped::Session s;
+  return s;
+}
 
 struct Registries {
   biped::ControllerRegistry controllers{"controller"};
@@ -22,14 +30,13 @@ inline const Registries& registries() {
   return r;
 }
 
-// Heap allocations of a run of `duration_s` of the prepared scenario (its settings otherwise),
-// and the run's result through `result`.
-inline long runAllocations(const biped::PreparedScenario& p, const biped::Scenario& s, double duration_s,
-                           biped::SimulationResult& result) {
-  biped::SimulationSettings settings = s.simulation;
+// Heap allocations of a run of `duration_s` of the prepared run (its settings otherwise), and the
+// run's result through `result`.
+inline long runAllocations(const biped::PreparedRun& p, double duration_s, biped::SimulationResult& result) {
+  biped::SimulationSettings settings = p.simulation;
   settings.duration_s = duration_s;
   const long before = biped::test::heapAllocations();
-  result = biped::simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, settings);
+  result = biped::simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, settings);
   return biped::test::heapAllocations() - before;
 }
 

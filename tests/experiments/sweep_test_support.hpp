@@ -1,5 +1,5 @@
 // Shared by the sweep tests: a scratch directory per test, sweep files written from text, the
-// built-in controllers, and rows compared by id without their wall time.
+// session, and rows compared by id without their wall time.
 #pragma once
 
 #include "experiments/batch/sweep.hpp"
@@ -33,13 +33,10 @@ class ScratchDir {
   std::filesystem::path path_;
 };
 
-inline const ControllerRegistry& builtinControllers() {
-  static const ControllerRegistry registry = [] {
-    ControllerRegistry r("controller");
-    registerBuiltinControllers(r);
-    return r;
-  }();
-  return registry;
+// One session for the sweep tests (the shipped robots, built-in controllers), as `biped sweep` has.
+inline Session& sweepSession() {
+  static Session session;
+  return session;
 }
 
 // A short, cheap sweep: single support for `duration` seconds, controllers x alpha.

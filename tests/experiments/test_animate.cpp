@@ -4,8 +4,8 @@
 // and `biped animate` / `biped simulate --animate` as a user runs them (a child process): pages,
 // GIFs, and clear errors naming the path and the valid choices. The page in a real browser:
 // tests/experiments/browser_animation_test.sh.
-#include "experiments/cli/cli_animate.hpp"
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/report/animation_output.hpp"
+#include "experiments/engine/run_outputs.hpp"
 #include "experiments/report/walk_animation.hpp"
 #include "biped/support/text_file.hpp"
 #include "experiment_test_support.hpp"
@@ -43,7 +43,7 @@ const ScenarioRun& rabbitWalk() {
     applyScenarioSetting(s, "controller", "ctc");
     applyScenarioSetting(s, "gait.steps", "2");
     applyScenarioSetting(s, "plant", "closed-form");
-    return runScenario(s, controllers, gaits);
+    return experiment_test::session().run(s);
   }();
   return run;
 }
@@ -63,7 +63,7 @@ std::string simulatePaper(const ScratchDir& dir, const std::string& extra = "") 
 TEST_CASE("walk animation frames are the kinematics at the stance pivot, across stance exchanges") {
   const ScenarioRun& run = rabbitWalk();
   const SimulationResult& r = run.result;
-  REQUIRE(r.status == "ok");
+  REQUIRE(r.status == RunStatus::Ok);
   REQUIRE(r.steps_completed == 2);
   const RobotDescription robot = loadRobotDescription(rabbitRobotPath());
   const ChainModel right = buildChainModel(robot, Stance::Right), left = buildChainModel(robot, Stance::Left);

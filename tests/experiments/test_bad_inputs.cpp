@@ -16,7 +16,8 @@
 #include "biped/support/text_file.hpp"
 #include "controllers/controller_gains.hpp"
 #include "experiments/engine/scenario.hpp"
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiment_test_support.hpp"
+#include "experiments/engine/run_outputs.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -333,33 +334,29 @@ TEST_CASE("bad inputs: a run whose time series could exceed max_timeseries_bytes
            {"mode", "single-support"}, {"plant", "closed-form"}, {"duration", "0.05"}, {"record_every", "3"},
            {"max_timeseries_bytes", "0"}})
     applyScenarioSetting(s, k, v);
-  const RobotDescription robot = loadScenarioRobot(s);
-  ControllerRegistry controllers("controller");
-  registerBuiltinControllers(controllers, robot);
-  gaits::GaitRegistry gaits("gait");
-  gaits::registerBuiltinGaits(gaits, robot);
-  const ScenarioRun unlimited = runScenario(s, controllers, gaits);
-  REQUIRE(unlimited.result.status == "ok");
+  const ScenarioRun unlimited = experiment_test::session().run(s);
+  REQUIRE(unlimited.result.status == RunStatus::Ok);
   writeRunOutputs(unlimited, dir / "unlimited");
   const auto written = static_cast<double>(fs::file_size(fs::path(dir / "unlimited") / "timeseries.csv"));
   applyScenarioSetting(s, "max_timeseries_bytes", shortestText(written - 1));
-  CHECK(contains(messageOf([&] { runScenario(s, controllers, gaits); }), "above scenario key 'max_timeseries_bytes'"));
+  CHECK(contains(messageOf([&] { experiment_test::session().run(s); }), "above scenario key 'max_timeseries_bytes'"));
   applyScenarioSetting(s, "max_timeseries_bytes", shortestText(3 * written));
-  CHECK(runScenario(s, controllers, gaits).result.status == "ok");
+  CHECK(experiment_test::session().run(s).result.status == RunStatus::Ok);
   // Sweeps keep no samples, so the limit does not apply to them.
   applyScenarioSetting(s, "max_timeseries_bytes", "1");
   s.simulation.keep_samples = false;
-  CHECK(runScenario(s, controllers, gaits).result.status == "ok");
+  CHECK(experiment_test::session().run(s).result.status == RunStatus::Ok);
 
   // A run that reaches its rows anyway (a gait that follows the state, past its plan) ends with its
   // own status and the rows so far: the loop's limit, set directly.
   ++bad_inputs;
   s.simulation.keep_samples = true;
-  SimulationSettings limited = s.simulation;
+  applyScenarioSetting(s, "max_timeseries_bytes", "0");  // prepare() would refuse the run with 1
+  const PreparedRun p = experiment_test::session().prepare(s);
+  SimulationSettings limited = p.simulation;
   limited.max_records = 10;
-  const PreparedScenario p = prepareScenario(s, controllers, gaits);
-  const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, limited);
-  CHECK(r.status == "timeseries-limit");
+  const SimulationResult r = simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, limited);
+  CHECK(r.status == RunStatus::TimeseriesLimit);
   CHECK(stoppedShortOfResult(r));
   CHECK(contains(r.error, "the time series reached its limit of 10 rows (max_timeseries_bytes) at t = "));
   CHECK(r.records.size() == 10);
@@ -370,18 +367,18 @@ TEST_CASE("bad inputs: a run whose time series could exceed max_timeseries_bytes
 TEST_CASE("bad inputs: a sweep's integer range holds integers") {
   ScratchDir dir("bad_sweep");
   const std::string none = dir.write("none.toml", "[[axis]]\nkey = \"seed\"\nrange = { min = 0.5, max = 0.7, count = 3, seed = 1, integer = true }\n");
-  CHECK(contains(messageOf([&] { loadSweep(none, biped::test::builtinControllers()); }),
+  CHECK(contains(messageOf([&] { loadSweep(none, biped::test::sweepSession()); }),
                  "integer = true but [min, max] = [0.5, 0.7] contains no integer"));
   const std::string one = dir.write("one.toml", "[[axis]]\nkey = \"seed\"\nrange = { min = 0.5, max = 1.7, count = 3, seed = 1, integer = true }\n");
-  CHECK(contains(messageOf([&] { loadSweep(one, biped::test::builtinControllers()); }),
+  CHECK(contains(messageOf([&] { loadSweep(one, biped::test::sweepSession()); }),
                  "contains the one integer 1: all 3 runs would be identical"));
   refused("sweep " + none + " --check", {none, "contains no integer"});
   const std::string nan_values = dir.write("nan.toml", "[[axis]]\nkey = \"alpha\"\nvalues = [nan]\n");
-  CHECK(contains(messageOf([&] { loadSweep(nan_values, biped::test::builtinControllers()); }), "'nan' is not a number"));
+  CHECK(contains(messageOf([&] { loadSweep(nan_values, biped::test::sweepSession()); }), "'nan' is not a number"));
   // Draws rounded near the bounds stay inside them.
   const std::string edge = dir.write("edge.toml", "[base]\nset = { mode = \"single-support\", duration = 0.001 }\n"
                                                   "[[axis]]\nkey = \"seed\"\nrange = { min = 0.6, max = 2.4, count = 40, seed = 3, integer = true }\n");
-  const Sweep s = loadSweep(edge, biped::test::builtinControllers());
+  const Sweep s = loadSweep(edge, biped::test::sweepSession());
   for (const auto& run : s.runs) {
     CHECK(run.parameters["seed"].get<long long>() >= 1);
     CHECK(run.parameters["seed"].get<long long>() <= 2);
@@ -397,23 +394,18 @@ TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial 
   Scenario s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/nine_link_walk.toml");
   applyScenarioSetting(s, "plant", "closed-form");
   applyScenarioSetting(s, "gait.steps", "50");
-  const RobotDescription robot = loadScenarioRobot(s);
-  ControllerRegistry controllers("controller");
-  registerBuiltinControllers(controllers, robot);
-  gaits::GaitRegistry gaits("gait");
-  gaits::registerBuiltinGaits(gaits, robot);
   double limit = 0.2;
   ScenarioRun run;
   for (int attempt = 0; attempt < 8; ++attempt, limit *= 2) {
     applyScenarioSetting(s, "max_wall_time", shortestText(limit));
     const auto start = std::chrono::steady_clock::now();
-    run = runScenario(s, controllers, gaits);
+    run = experiment_test::session().run(s);
     CHECK(std::chrono::steady_clock::now() - start < std::chrono::duration<double>(limit + 20.0));
-    REQUIRE(run.result.status == "wall-time-limit");  // never the whole walk
+    REQUIRE(run.result.status == RunStatus::WallTimeLimit);  // never the whole walk
     if (run.result.samples > 0) break;
   }
   INFO("limit " << limit << " s");
-  CHECK(run.result.status == "wall-time-limit");
+  CHECK(run.result.status == RunStatus::WallTimeLimit);
   CHECK(contains(run.result.error, "max_wall_time = " + shortestText(limit) + " s"));
   CHECK(run.result.samples > 0);
   CHECK(!run.result.records.empty());
@@ -431,10 +423,10 @@ TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial 
            {"fall_tolerance", "1"}, {"max_wall_time", "1"}})
     applyScenarioSetting(d, k, v);
   const auto d_start = std::chrono::steady_clock::now();
-  const ScenarioRun diverging = runScenario(d, controllers, gaits);
+  const ScenarioRun diverging = experiment_test::session().run(d);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - d_start).count();
   INFO(diverging.result.status << ": " << diverging.result.error);
-  CHECK(diverging.result.status == "wall-time-limit");
+  CHECK(diverging.result.status == RunStatus::WallTimeLimit);
   CHECK(diverging.result.samples > 0);
   CHECK(wall < 15.0);
 }

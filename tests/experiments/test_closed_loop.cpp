@@ -1,7 +1,7 @@
 // The closed loop: sampled-data convergence on the nominal plant, tau_0 = 0 at every sample,
 // bounded signals on the paper's scenario, partial results and clear errors, touchdown
 // detection and the stance exchange; the actuated-toe extension (walking.toml) walks every step.
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
 
 #include "experiment_test_support.hpp"
 
@@ -19,7 +19,7 @@ ScenarioRun run(const std::vector<std::pair<std::string, std::string>>& settings
                 const std::string& file = paperScenarioPath()) {
   Scenario s = loadScenario(file);
   for (const auto& [k, v] : settings) applyScenarioSetting(s, k, v);
-  return runScenario(s, registries().controllers, registries().gaits);
+  return experiment_test::session().run(s);
 }
 
 double worstRms(const SimulationResult& r) { return r.metrics.rms_error.tail<8>().maxCoeff(); }
@@ -35,8 +35,8 @@ TEST_CASE("nominal plant, single support: tracking error is first order in the s
                              {"sample_period", "0.0005"}});
     const auto fine = run({{"controller", controller}, {"alpha", "0"}, {"beta", "0"}, {"mode", "single-support"},
                            {"sample_period", "0.00025"}});
-    REQUIRE(coarse.result.status == "ok");
-    REQUIRE(fine.result.status == "ok");
+    REQUIRE(coarse.result.status == RunStatus::Ok);
+    REQUIRE(fine.result.status == RunStatus::Ok);
     const double ratio = worstRms(coarse.result) / worstRms(fine.result);
     INFO("RMS at 0.5 ms " << worstRms(coarse.result) << ", at 0.25 ms " << worstRms(fine.result));
     CHECK(ratio > 1.7);  // zero-order hold: halving the period halves the error
@@ -52,7 +52,7 @@ TEST_CASE("nominal plant, single support: CTC reaches the 1e-5 rad level at a 1/
                          {"plant", "closed-form"}, {"sample_period", "0.00003125"}});
   const auto at_default = run({{"controller", "ctc"}, {"alpha", "0"}, {"beta", "0"}, {"mode", "single-support"},
                                {"plant", "closed-form"}});
-  REQUIRE(fine.result.status == "ok");
+  REQUIRE(fine.result.status == RunStatus::Ok);
   INFO("ctc RMS at 1/32 ms " << worstRms(fine.result) << ", at the default " << worstRms(at_default.result));
   CHECK(worstRms(fine.result) < 1e-5);
   CHECK(worstRms(at_default.result) > 1e-5);
@@ -76,7 +76,7 @@ TEST_CASE("tau_0 = 0 at every sample, and every signal of the paper's scenario s
   for (const char* controller : {"ctc", "iabc", "backstepping"}) {
     INFO(controller);
     const auto r = run({{"controller", controller}, {"mode", "single-support"}}).result;
-    REQUIRE(r.status == "ok");
+    REQUIRE(r.status == RunStatus::Ok);
     REQUIRE(r.records.size() > 3000);
     for (const auto& s : r.records) {
       REQUIRE(s.tau[0] == 0.0);
@@ -95,7 +95,7 @@ TEST_CASE("an unphysical model stops the run with what and when, keeping what wa
   const auto r = run({{"controller", "ctc"}, {"mode", "single-support"}, {"mass_policy", "error"}, {"duration", "1.7"},
                       {"gait.step_time", "2"}, {"fall_tolerance", "1"}})
                      .result;
-  CHECK(r.status == "error");
+  CHECK(r.status == RunStatus::Error);
   CHECK_THAT(r.error, Catch::Contains("right_toe") && Catch::Contains("negative"));
   CHECK(r.end_time == Approx(3.14159265 / 2).margin(1e-3));
   CHECK(r.records.size() > 6000);  // everything up to pi/2 s is there
@@ -106,7 +106,7 @@ TEST_CASE("walking on the paper's setup: the free stance-toe joint tips the robo
   // pendulum on the toe tip: the robot rotates backwards and the swing toe never reaches the
   // ground. This documents the finding; see docs/controllers.md.
   const auto r = run({{"controller", "ctc"}, {"alpha", "0"}, {"beta", "0"}}).result;
-  CHECK(r.status == "no-touchdown");
+  CHECK(r.status == RunStatus::NoTouchdown);
   CHECK(r.steps_completed == 0);
   CHECK(r.records.back().q[0] - r.records.back().q_d[0] > 0.2);  // rotated backwards by > 0.2 rad
 }
@@ -124,7 +124,7 @@ TEST_CASE("walking.toml with the paper's passive toe: tau_0 = 0 at every sample,
     INFO(controller);
     const ScenarioRun r = run({{"controller", controller}, {"stance_toe", "passive"}, {"sample_period", "0.00025"}},
                               walkingScenarioPath());
-    CHECK(r.result.status == "no-touchdown");
+    CHECK(r.result.status == RunStatus::NoTouchdown);
     REQUIRE(r.result.records.size() > 3000);
     for (const auto& s : r.result.records) REQUIRE(s.tau[0] == 0.0);
     const nlohmann::ordered_json summary = summaryJson(r);
@@ -145,14 +145,12 @@ TEST_CASE("actuated stance toe: q0 follows its reference, where the passive toe 
     const auto r = run({{"controller", controller}, {"mode", "single-support"}, {"duration", "0.7"}},
                        walkingScenarioPath())
                        .result;
-    REQUIRE(r.status == "ok");
+    REQUIRE(r.status == RunStatus::Ok);
     CHECK(r.metrics.max_error[0] < 0.01);  // rad; passive: > 0.2
-    const std::size_t moment =
-        std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), "toe_moment_required") - r.diagnostic_names.begin();
-    REQUIRE(moment < r.diagnostic_names.size());
+    REQUIRE(r.control_outputs.toe_moment);
     int nonzero = 0;
     for (const auto& s : r.records) {
-      REQUIRE(s.tau[0] == s.diagnostics[moment]);
+      REQUIRE(s.tau[0] == s.toe_moment_required);
       nonzero += s.tau[0] != 0.0;
     }
     CHECK(nonzero == static_cast<int>(r.records.size()));
@@ -172,7 +170,7 @@ static void checkWalk(const char* gait, int steps) {
                                walkingScenarioPath());
     const SimulationResult& r = sr.result;
     INFO(r.error);
-    REQUIRE(r.status == "ok");
+    REQUIRE(r.status == RunStatus::Ok);
     CHECK_FALSE(r.fell);
     CHECK(r.steps_completed == steps);
     REQUIRE(r.touchdowns.size() == static_cast<std::size_t>(steps));
@@ -216,34 +214,35 @@ TEST_CASE("bad scenario settings are rejected before anything runs") {
                     Catch::Contains("'stance_toe'") && Catch::Contains("'flat'") && Catch::Contains("passive, actuated"));
   CHECK_THROWS_WITH(applyScenarioSetting(s, "mass_rate_term", "1"),
                     Catch::Contains("'mass_rate_term'") && Catch::Contains("'1'") && Catch::Contains("true, false"));
-  CHECK_FALSE(loadScenarioRobot(s).mass_rate_term);  // the robot file's default: the paper's form
-  CHECK(scenarioToJson(s, {}, {}).at("mass_rate_term") == false);
+  Session& session = experiment_test::session();
+  CHECK_FALSE(session.robot(s).model->description().mass_rate_term);  // the robot file's default: the paper's form
+  CHECK(session.configuration(s).at("mass_rate_term") == false);
   Scenario with_rate = s;
   applyScenarioSetting(with_rate, "mass_rate_term", "true");
-  CHECK(loadScenarioRobot(with_rate).mass_rate_term);
-  CHECK(scenarioToJson(with_rate, {}, {}).at("mass_rate_term") == true);
+  CHECK(session.robot(with_rate).model->description().mass_rate_term);
+  CHECK(session.configuration(with_rate).at("mass_rate_term") == true);
   applyScenarioSetting(s, "controller", "pid");
-  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
+  CHECK_THROWS_WITH(experiment_test::session().run(s),
                     Catch::Contains("unknown controller 'pid'") && Catch::Contains("iabc"));
   applyScenarioSetting(s, "controller", "ctc");
   applyScenarioSetting(s, "controller.Kp", "1,2,3");
-  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("Kp"));
+  CHECK_THROWS_WITH(experiment_test::session().run(s), Catch::Contains("Kp"));
   applyScenarioSetting(s, "controller.Kp", "10000,10000,10000,10000,10000,10000,10000,10000");
   applyScenarioSetting(s, "controller.toe_kd", "-5");
-  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("toe_kd"));
+  CHECK_THROWS_WITH(experiment_test::session().run(s), Catch::Contains("toe_kd"));
   applyScenarioSetting(s, "controller", "iabc");
   applyScenarioSetting(s, "gait.landing_speed", "-0.05");
-  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits), Catch::Contains("landing_speed"));
+  CHECK_THROWS_WITH(experiment_test::session().run(s), Catch::Contains("landing_speed"));
   applyScenarioSetting(s, "gait", "hop");
-  CHECK_THROWS_WITH(runScenario(s, registries().controllers, registries().gaits),
+  CHECK_THROWS_WITH(experiment_test::session().run(s),
                     Catch::Contains("unknown gait 'hop'") && Catch::Contains("steady"));
 }
 
 TEST_CASE("the closed-form plant gives the Simbody plant's metrics on the paper's scenario, IABC") {
   const auto simbody = run({{"mode", "single-support"}});
   const auto closed_form = run({{"mode", "single-support"}, {"plant", "closed-form"}});
-  REQUIRE(simbody.result.status == "ok");
-  REQUIRE(closed_form.result.status == "ok");
+  REQUIRE(simbody.result.status == RunStatus::Ok);
+  REQUIRE(closed_form.result.status == RunStatus::Ok);
   CHECK(closed_form.configuration["plant"] == "closed-form");
   CHECK(simbody.configuration["plant"] == "simbody");
   CHECK(closed_form.result.samples == simbody.result.samples);
@@ -270,14 +269,14 @@ TEST_CASE("plant settings are checked and echoed") {
   CHECK_THROWS_WITH(applyScenarioSetting(s, "plant_substeps", "1.5"), Catch::Contains("not an integer"));
   applyScenarioSetting(s, "plant_substeps", "3");
   CHECK(s.simulation.plant_substeps == 3);
-  CHECK(scenarioToJson(s, {}, {})["plant_substeps"] == 3);
+  CHECK(experiment_test::session().configuration(s)["plant_substeps"] == 3);
 }
 
 TEST_CASE("configurations echo the robot file relative to the data folder, and load again as echoed") {
   Scenario s = loadScenario(paperScenarioPath());
-  const nlohmann::ordered_json echoed = resolveScenario(s, registries().controllers, registries().gaits);
+  const nlohmann::ordered_json echoed = experiment_test::session().configuration(s);
   REQUIRE(echoed.at("robot") == "biped/robots/nine_link.toml");
   applyScenarioSetting(s, "robot", echoed.at("robot").get<std::string>());
-  CHECK(resolveScenario(s, registries().controllers, registries().gaits) == echoed);
+  CHECK(experiment_test::session().configuration(s) == echoed);
   CHECK(dataRelativePath("/elsewhere/robot.toml") == "/elsewhere/robot.toml");
 }

@@ -4,7 +4,7 @@
 // (friction_coefficient, min_normal_force) stop a run with status slip, lift-off, impact-slip or
 // no-lift-off and a message naming the values, or are only recorded; the keys are checked; the
 // per-sample work with the contact checks allocates nothing.
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
 #include "support/allocation_counter.hpp"
 
 #include "experiment_test_support.hpp"
@@ -32,19 +32,15 @@ Scenario scenario(const std::string& file, const std::vector<std::pair<std::stri
   return s;
 }
 
-// RABBIT's registries know its gaits (hold) and gains.
+// The scenario's robot as the session loads it.
+const RobotDescription& robotOf(const Scenario& s) { return experiment_test::session().robot(s).model->description(); }
+
 ScenarioRun runRabbit(const std::vector<std::pair<std::string, std::string>>& settings) {
-  const Scenario s = scenario("rabbit_hold.toml", settings);
-  const RobotDescription robot = loadScenarioRobot(s);
-  ControllerRegistry controllers("controller");
-  registerBuiltinControllers(controllers, robot);
-  gaits::GaitRegistry gaits("gait");
-  gaits::registerBuiltinGaits(gaits, robot);
-  return runScenario(s, controllers, gaits);
+  return experiment_test::session().run(scenario("rabbit_hold.toml", settings));
 }
 
 ScenarioRun runNineLink(const std::string& file, const std::vector<std::pair<std::string, std::string>>& settings) {
-  return runScenario(scenario(file, settings), registries().controllers, registries().gaits);
+  return experiment_test::session().run(scenario(file, settings));
 }
 
 double totalNominalMass(const RobotDescription& robot) {
@@ -102,9 +98,9 @@ TEST_CASE("contact force: a robot standing still is carried by its weight, F = (
     const ScenarioRun run = runRabbit({{"alpha", "0"}, {"beta", "0"}, {"controller", "ctc"}, {"plant", "closed-form"},
                                        {"gait.duration", "0.05"}});
     const SimulationResult& r = run.result;
-    REQUIRE(r.status == "ok");
+    REQUIRE(r.status == RunStatus::Ok);
     REQUIRE(!r.records.empty());
-    const RobotDescription robot = loadScenarioRobot(scenario("rabbit_hold.toml", {}));
+    const RobotDescription& robot = robotOf(scenario("rabbit_hold.toml", {}));
     const double weight = totalNominalMass(robot) * robot.gravity_mps2;
     // At rest on the reference with the exact model: qdd = 0 but for rounding and the standing
     // posture's 1e-8 m centre-of-mass offset.
@@ -115,11 +111,11 @@ TEST_CASE("contact force: a robot standing still is carried by its weight, F = (
     }
     CHECK(r.contact.min_normal_force_N == Approx(weight).epsilon(1e-9));
     CHECK(r.contact.peak_friction_ratio < 1e-6);
-    CHECK(r.contact.first_violation.empty());
+    CHECK_FALSE(r.contact.first_violation);
   }
   SECTION("RABBIT with its 2 kg payload (alpha = 1): the actual weight at the start, before it leans") {
     const ScenarioRun run = runRabbit({{"controller", "ctc"}, {"plant", "closed-form"}, {"gait.duration", "0.05"}});
-    const RobotDescription robot = loadScenarioRobot(scenario("rabbit_hold.toml", {}));
+    const RobotDescription& robot = robotOf(scenario("rabbit_hold.toml", {}));
     const BipedDynamics dyn(robot, Stance::Right, {1.0, 1.0});
     const double weight = dyn.actualMasses(0.0).kg.sum() * robot.gravity_mps2;
     REQUIRE(weight > totalNominalMass(robot) * robot.gravity_mps2 + 1.0);
@@ -131,7 +127,7 @@ TEST_CASE("contact force: a robot standing still is carried by its weight, F = (
   SECTION("the nine-link robot at the start of walking.toml (at rest, actuated toe), nominal plant") {
     const ScenarioRun run = runNineLink("walking.toml", {{"alpha", "0"}, {"beta", "0"}, {"controller", "ctc"},
                                                          {"plant", "closed-form"}, {"duration", "0.002"}});
-    const RobotDescription robot = loadScenarioRobot(scenario("walking.toml", {}));
+    const RobotDescription& robot = robotOf(scenario("walking.toml", {}));
     const double weight = totalNominalMass(robot) * robot.gravity_mps2;
     const Point2 f = run.result.records.front().contact_force_N;
     INFO("F = (" << f.x() << ", " << f.y() << ") N, m g = " << weight);
@@ -148,7 +144,7 @@ TEST_CASE("contact force: the recorded force is the rate of the total linear mom
     const SimulationResult& r = run.result;
     INFO(r.status << ": " << r.error);
     REQUIRE(r.touchdowns.size() == 2u);
-    const MomentumCheck c = checkMomentumRate(r, loadScenarioRobot(scenario("walking.toml", {})), {1.0, 1.0}, h);
+    const MomentumCheck c = checkMomentumRate(r, robotOf(scenario("walking.toml", {})), {1.0, 1.0}, h);
     INFO(c.pairs << " pairs: worst |dP/dt + m g - F| " << c.worst_difference_N << " N (forces up to " << c.largest_force_N
                  << " N), worst ratio to (h/2)|dF/dt| " << c.worst_ratio);
     CHECK(c.pairs > 14000);
@@ -158,8 +154,8 @@ TEST_CASE("contact force: the recorded force is the rate of the total linear mom
   SECTION("RABBIT leaning with its payload (alpha = 1), IABC, Simbody plant") {
     const double h = 2.5e-4;
     const ScenarioRun run = runRabbit({{"controller", "iabc"}, {"gait.duration", "1.5"}, {"integrator_accuracy", "1e-10"}});
-    REQUIRE(run.result.status == "ok");
-    const MomentumCheck c = checkMomentumRate(run.result, loadScenarioRobot(scenario("rabbit_hold.toml", {})), {1.0, 1.0}, h);
+    REQUIRE(run.result.status == RunStatus::Ok);
+    const MomentumCheck c = checkMomentumRate(run.result, robotOf(scenario("rabbit_hold.toml", {})), {1.0, 1.0}, h);
     INFO(c.pairs << " pairs: worst |dP/dt + m g - F| " << c.worst_difference_N << " N (forces up to " << c.largest_force_N
                  << " N), worst ratio " << c.worst_ratio);
     CHECK(c.pairs > 5000);
@@ -171,7 +167,7 @@ TEST_CASE("contact force: the recorded force is the rate of the total linear mom
 TEST_CASE("contact limits: a tiny friction coefficient stops the run with slip, naming the values") {
   const ScenarioRun run = runRabbit({{"controller", "ctc"}, {"plant", "closed-form"}, {"friction_coefficient", "1e-4"}});
   const SimulationResult& r = run.result;
-  CHECK(r.status == "slip");
+  CHECK(r.status == RunStatus::Slip);
   INFO(r.error);
   CHECK_THAT(r.error, Catch::Contains("stance contact would slip") && Catch::Contains("friction_coefficient 0.0001") &&
                           Catch::Contains("|F_x|/F_y = ") && Catch::Contains("F_x = ") && Catch::Contains("F_y = ") &&
@@ -182,7 +178,7 @@ TEST_CASE("contact limits: a tiny friction coefficient stops the run with slip, 
   CHECK(r.records.back().t == r.end_time);
   const Point2 f = r.records.back().contact_force_N;
   CHECK(std::abs(f.x()) > 1e-4 * f.y());
-  CHECK(r.contact.first_violation == "slip");
+  CHECK(r.contact.first_violation == RunStatus::Slip);
   CHECK(r.contact.first_violation_time == r.end_time);
   CHECK(r.contact.violating_samples == 1);
   const nlohmann::ordered_json summary = summaryJson(run);
@@ -196,7 +192,7 @@ TEST_CASE("contact limits: a tiny friction coefficient stops the run with slip, 
 TEST_CASE("contact limits: a huge min_normal_force stops the run with lift-off, naming the values") {
   const ScenarioRun run = runRabbit({{"controller", "ctc"}, {"plant", "closed-form"}, {"min_normal_force", "10000"}});
   const SimulationResult& r = run.result;
-  CHECK(r.status == "lift-off");
+  CHECK(r.status == RunStatus::LiftOff);
   INFO(r.error);
   CHECK_THAT(r.error, Catch::Contains("stance contact would lift off") && Catch::Contains("F_y = 333.5") &&
                           Catch::Contains("below min_normal_force 10000 N") && Catch::Contains(" at t = 0 s"));
@@ -209,10 +205,10 @@ TEST_CASE("contact limits: record reports the violations and does not stop") {
   const ScenarioRun run = runRabbit({{"controller", "ctc"}, {"plant", "closed-form"}, {"friction_coefficient", "1e-4"},
                                      {"contact_limits", "record"}, {"gait.duration", "0.5"}});
   const SimulationResult& r = run.result;
-  CHECK(r.status == "ok");
+  CHECK(r.status == RunStatus::Ok);
   CHECK(r.error.empty());
   CHECK(r.end_time == Approx(0.5));
-  CHECK(r.contact.first_violation == "slip");
+  CHECK(r.contact.first_violation == RunStatus::Slip);
   CHECK(r.contact.first_violation_time == 0.0);
   CHECK_THAT(r.contact.first_violation_text, Catch::Contains("friction_coefficient 0.0001"));
   CHECK(r.contact.violating_samples == r.samples);  // F_x is never exactly zero
@@ -223,7 +219,7 @@ TEST_CASE("contact limits: record reports the violations and does not stop") {
   CHECK(summary["contact"]["peak_friction_ratio"].get<double>() == r.contact.peak_friction_ratio);
   // The same run with the default limits has no violation: the metrics only report.
   const ScenarioRun clean = runRabbit({{"controller", "ctc"}, {"plant", "closed-form"}, {"gait.duration", "0.5"}});
-  CHECK(clean.result.status == "ok");
+  CHECK(clean.result.status == RunStatus::Ok);
   CHECK(clean.result.contact.violating_samples == 0);
   CHECK(summaryJson(clean)["contact"]["first_violation"].is_null());
   CHECK(clean.result.contact.min_normal_force_N == Approx(r.contact.min_normal_force_N).epsilon(1e-12));
@@ -235,7 +231,7 @@ TEST_CASE("contact limits: a touchdown impulse outside the friction cone stops w
   const ScenarioRun run = runNineLink("walking.toml", {{"controller", "ctc"}, {"plant", "closed-form"}, {"gait.steps", "2"},
                                                        {"contact_limits", "stop"}, {"friction_coefficient", "0.25"}});
   const SimulationResult& r = run.result;
-  CHECK(r.status == "impact-slip");
+  CHECK(r.status == RunStatus::ImpactSlip);
   INFO(r.error);
   CHECK_THAT(r.error, Catch::Contains("touchdown of step 0") && Catch::Contains("outside the friction cone") &&
                           Catch::Contains("exceeds friction_coefficient 0.25") && Catch::Contains(" at t = "));
@@ -257,7 +253,7 @@ TEST_CASE("contact limits: a touchdown that leaves the old stance contact on the
   const ScenarioRun run = runNineLink("walking.toml", {{"controller", "ctc"}, {"plant", "closed-form"}, {"gait.steps", "2"},
                                                        {"contact_limits", "stop"}, {"friction_coefficient", "100"}});
   const SimulationResult& r = run.result;
-  CHECK(r.status == "no-lift-off");
+  CHECK(r.status == RunStatus::NoLiftOff);
   INFO(r.error);
   CHECK_THAT(r.error, Catch::Contains("touchdown of step 1") && Catch::Contains("does not leave the ground") &&
                           Catch::Contains("m/s (must be > 0)") && Catch::Contains(" at t = "));
@@ -285,13 +281,13 @@ TEST_CASE("contact settings: bad values are refused naming the key and what is v
 
   // The defaults, and values as set, in the configuration echo.
   Scenario fresh;
-  CHECK(fresh.simulation.friction_coefficient == 0.6);
-  CHECK(fresh.simulation.min_normal_force_N == 0.0);
+  CHECK(fresh.simulation.ground.friction_coefficient == 0.6);
+  CHECK(fresh.simulation.ground.min_normal_force_N == 0.0);
   CHECK(fresh.simulation.contact_limits == SimulationSettings::ContactLimits::Stop);
   applyScenarioSetting(s, "friction_coefficient", "0.8");
   applyScenarioSetting(s, "min_normal_force", "5");
   applyScenarioSetting(s, "contact_limits", "stop");
-  const nlohmann::ordered_json echo = scenarioToJson(s, {}, {});
+  const nlohmann::ordered_json echo = experiment_test::session().configuration(s);
   CHECK(echo["friction_coefficient"] == 0.8);
   CHECK(echo["min_normal_force"] == 5.0);
   CHECK(echo["contact_limits"] == "stop");
@@ -331,11 +327,11 @@ TEST_CASE("the closed loop with its contact checks allocates nothing per sample"
     Scenario s = scenario("paper.toml", {{"controller", "ctc"}, {"mode", "single-support"}, {"plant", "closed-form"},
                                          {"friction_coefficient", mu}, {"contact_limits", "record"}});
     s.simulation.keep_samples = false;
-    const PreparedScenario p = prepareScenario(s, registries().controllers, registries().gaits);
+    const PreparedRun p = experiment_test::session().prepare(s);
     auto allocations = [&](double duration) {
       SimulationResult r;
-      const long used = experiment_test::runAllocations(p, s, duration, r);
-      REQUIRE(r.status == "ok");
+      const long used = experiment_test::runAllocations(p, duration, r);
+      REQUIRE(r.status == RunStatus::Ok);
       CHECK((r.contact.violating_samples > 0) == (std::string(mu) == "1e-4"));
       return used;
     };

@@ -362,7 +362,7 @@ TEST_CASE("biped export writes both formats and names the option of a bad input"
 TEST_CASE("exportFormatFromString names the valid formats", "[export]") {
   CHECK(exportFormatFromString("urdf") == ExportFormat::Urdf);
   CHECK(exportFormatFromString("mjcf") == ExportFormat::Mjcf);
-  CHECK_THROWS_WITH(exportFormatFromString("URDF"), "unknown export format 'URDF'; valid: urdf, mjcf");
+  CHECK_THROWS_WITH(exportFormatFromString("URDF"), "export format 'URDF' is not valid; valid: urdf, mjcf");
 }
 
 }  // namespace

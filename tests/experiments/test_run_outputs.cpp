@@ -2,7 +2,7 @@
 // the sidecar timeseries.columns.json's column list, every column has a unit entry and a meaning,
 // and a quantity the controller does not have (Gamma_hat, W_norm without an SRWNN) is an empty
 // cell, not 0, while IABC fills them.
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
 #include "biped/support/text_file.hpp"
 #include "experiment_test_support.hpp"
 #include "sweep_test_support.hpp"
@@ -36,7 +36,7 @@ TEST_CASE("run outputs: the sidecar documents every column; observer columns are
     for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
              {"controller", controller}, {"mode", "single-support"}, {"plant", "closed-form"}, {"duration", "0.002"}})
       applyScenarioSetting(s, k, v);
-    const ScenarioRun run = runScenario(s, experiment_test::registries().controllers, experiment_test::registries().gaits);
+    const ScenarioRun run = experiment_test::session().run(s);
     writeRunOutputs(run, dir / controller);
     std::stringstream csv(readTextFile(dir / (controller + "/timeseries.csv")).value());
     std::string header_line, first_row;

@@ -13,7 +13,7 @@ using biped::test::ScratchDir;
 namespace {
 
 Sweep load(const ScratchDir& dir, const std::string& text, const std::string& name = "sweep.toml") {
-  return loadSweep(dir.write(name, text), test::builtinControllers());
+  return loadSweep(dir.write(name, text), test::sweepSession());
 }
 
 std::string errorOf(const ScratchDir& dir, const std::string& text) {
@@ -182,7 +182,7 @@ TEST_CASE("sweep: a run that throws is a row with status error and the message")
   Sweep s = load(dir, test::shortSweepText());
   SweepRun broken = s.runs.front();
   broken.scenario.robot_path = dir / "vanished_robot.toml";  // e.g. removed after validation
-  const nlohmann::ordered_json row = runSweepRun(broken, test::builtinControllers());
+  const nlohmann::ordered_json row = runSweepRun(broken, test::sweepSession());
   CHECK(row["status"] == "error");
   CHECK_THAT(row["error"].get<std::string>(), Catch::Contains("vanished_robot.toml"));
   CHECK(row["metrics"].is_null());
@@ -192,7 +192,7 @@ TEST_CASE("sweep: a run that throws is a row with status error and the message")
 TEST_CASE("sweep: metrics are bit-identical with 1 or 2 workers and in shards") {
   const ScratchDir dir("sweep_determinism");
   const Sweep s = load(dir, test::shortSweepText());
-  const ControllerRegistry& c = test::builtinControllers();
+  Session& c = test::sweepSession();
   SweepOptions one{dir / "one", 1, std::nullopt, false};
   SweepOptions two{dir / "two", 2, std::nullopt, false};
   CHECK(runSweep(s, c, one).finished == 9);
@@ -214,7 +214,7 @@ TEST_CASE("sweep: metrics are bit-identical with 1 or 2 workers and in shards") 
 TEST_CASE("sweep: rerunning skips finished runs and another sweep in the same directory is refused") {
   const ScratchDir dir("sweep_resume");
   const Sweep s = load(dir, test::shortSweepText());
-  const ControllerRegistry& c = test::builtinControllers();
+  Session& c = test::sweepSession();
   const SweepOptions o{dir / "out", 2, std::nullopt, false};
   CHECK(runSweep(s, c, o).finished == 9);
   const SweepOutcome again = runSweep(s, c, o);
@@ -228,7 +228,7 @@ TEST_CASE("sweep: rerunning skips finished runs and another sweep in the same di
 TEST_CASE("sweep merge: reports identical and conflicting duplicates and missing runs") {
   const ScratchDir dir("sweep_merge");
   const Sweep s = load(dir, test::shortSweepText());
-  const ControllerRegistry& c = test::builtinControllers();
+  Session& c = test::sweepSession();
   for (std::size_t i = 1; i <= 3; ++i)
     runSweep(s, c, SweepOptions{dir / ("s" + std::to_string(i)), 1, Shard{i, 3}, false});
   MergeReport full = mergeSweepResults({dir / "s1", dir / "s2", dir / "s3"}, dir / "all.jsonl");
@@ -281,19 +281,10 @@ std::set<std::string> valuesOf(const Sweep& s, const std::string& parameter) {
   return out;
 }
 
-const ControllerRegistry& rabbitControllers() {
-  static const ControllerRegistry registry = [] {
-    ControllerRegistry r("controller");
-    registerBuiltinControllers(r, loadRobotDescription(rabbitRobotPath()));
-    return r;
-  }();
-  return registry;
-}
-
 }  // namespace
 
 TEST_CASE("sweep: the observer study's files expand to the documented runs") {
-  const Sweep lambda = loadSweep(shippedSweep("observer_lambda.toml"), test::builtinControllers());
+  const Sweep lambda = loadSweep(shippedSweep("observer_lambda.toml"), test::sweepSession());
   CHECK(lambda.runs.size() == 11 * 2 * 3 * 2);
   CHECK(valuesOf(lambda, "controller.lambda").size() == 11);
   CHECK(valuesOf(lambda, "controller.derivative") == std::set<std::string>{"\"recursive\"", "\"truncated\""});
@@ -313,13 +304,13 @@ TEST_CASE("sweep: the observer study's files expand to the documented runs") {
   CHECK(first["output_scale"] == "1");
   CHECK(lambda.runs.back().configuration["controller"]["parameters"]["lambda"] == "1e+08");
 
-  const Sweep options = loadSweep(shippedSweep("observer_options.toml"), test::builtinControllers());
+  const Sweep options = loadSweep(shippedSweep("observer_options.toml"), test::sweepSession());
   CHECK(options.runs.size() == 5 * 2 * 3 * 2);
   CHECK(valuesOf(options, "controller.input_scaling") == std::set<std::string>{"\"joint_range\"", "\"none\""});
   CHECK(valuesOf(options, "controller.output_scale").size() == 3);
   CHECK(options.runs[2].configuration["controller"]["parameters"]["output_scale"] == "10");
 
-  const Sweep rabbit = loadSweep(shippedSweep("observer_rabbit_walk.toml"), rabbitControllers());
+  const Sweep rabbit = loadSweep(shippedSweep("observer_rabbit_walk.toml"), test::sweepSession());
   CHECK(rabbit.runs.size() == 9 * 3 * 2);
   for (const auto& r : rabbit.runs) {
     REQUIRE(r.scenario.controller == "iabc");
@@ -328,7 +319,7 @@ TEST_CASE("sweep: the observer study's files expand to the documented runs") {
     REQUIRE(r.scenario.simulation.mode == SimulationSettings::Mode::Walk);
     REQUIRE(r.configuration["gait"]["parameters"]["steps"] == "50");
   }
-  const Sweep nine_link = loadSweep(shippedSweep("observer_nine_link_walk.toml"), test::builtinControllers());
+  const Sweep nine_link = loadSweep(shippedSweep("observer_nine_link_walk.toml"), test::sweepSession());
   CHECK(nine_link.runs.size() == 7 * 3 * 2);
   for (const auto& r : nine_link.runs) {
     REQUIRE(r.scenario.controller == "iabc");
@@ -350,7 +341,7 @@ TEST_CASE("sweep: an observer study point: lambda = 1000 removes uncertainty tha
   REQUIRE(s.runs.size() == 4);
   std::vector<nlohmann::ordered_json> m;
   for (const auto& run : s.runs) {
-    const nlohmann::ordered_json row = runSweepRun(run, test::builtinControllers());
+    const nlohmann::ordered_json row = runSweepRun(run, test::sweepSession());
     INFO(row.dump());
     REQUIRE(row["status"] == "ok");
     m.push_back(row["metrics"]);

@@ -3,7 +3,7 @@
 // stays at the orbit's fixed point, a walk released at rest converges to it step by step, the
 // stance contact stays inside the friction cone; the per-sample work allocates nothing; the `hzd`
 // gait's parameters are checked by name.
-#include "experiments/engine/scenario_runner.hpp"
+#include "experiments/engine/run_outputs.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 #include "experiment_test_support.hpp"
 
@@ -67,11 +67,11 @@ TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the
     for (const char* controller : {"ctc", "iabc", "backstepping"}) {
       INFO(c.file << ", " << controller);
       const Scenario s = walk(c.file, {{"controller", controller}, {"gait.steps", "8"}});
-      const PreparedScenario p = prepareScenario(s, c.reg->controllers, c.reg->gaits);
+      const PreparedRun p = experiment_test::session().prepare(s);
       const auto& gait = dynamic_cast<const gaits::ZeroDynamicsGait&>(*p.gait);
       const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
       INFO(r.status << ": " << r.error);
-      REQUIRE(r.status == "ok");
+      REQUIRE(r.status == RunStatus::Ok);
       CHECK(r.steps_completed == 8);
       CHECK(r.contact.violating_samples == 0);
       CHECK(r.contact.peak_friction_ratio < 0.6);
@@ -92,11 +92,11 @@ TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the
 
 TEST_CASE("released at rest, the closed loop converges to the orbit by about the multiplier per step") {
   const Scenario s = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "8"}, {"gait.start", "rest"}});
-  const PreparedScenario p = prepareScenario(s, rabbit().controllers, rabbit().gaits);
+  const PreparedRun p = experiment_test::session().prepare(s);
   const auto& gait = dynamic_cast<const gaits::ZeroDynamicsGait&>(*p.gait);
   const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
   INFO(r.status << ": " << r.error);
-  REQUIRE(r.status == "ok");
+  REQUIRE(r.status == RunStatus::Ok);
   CHECK(r.records.front().qdot.cwiseAbs().maxCoeff() == 0.0);
   const double fixed = gait.constraints().phaseRate(gait.sample(1, 0.0).qdot_d);
   const std::vector<double> rates = postImpactPhaseRates(r, gait);
@@ -118,11 +118,11 @@ TEST_CASE("released at rest, the closed loop converges to the orbit by about the
 TEST_CASE("the hzd gait's per-sample work allocates nothing") {
   Scenario s = walk("rabbit_walk.toml", {{"controller", "iabc"}, {"gait.steps", "4"}});
   s.simulation.keep_samples = false;
-  const PreparedScenario p = prepareScenario(s, rabbit().controllers, rabbit().gaits);
+  const PreparedRun p = experiment_test::session().prepare(s);
   auto allocations = [&](double duration) {
     SimulationResult r;
-    const long used = experiment_test::runAllocations(p, s, duration, r);
-    REQUIRE(r.status == "ok");
+    const long used = experiment_test::runAllocations(p, duration, r);
+    REQUIRE(r.status == RunStatus::Ok);
     return used;
   };
   CHECK(allocations(0.3) == allocations(0.6));  // within the first step: no touchdown in either
@@ -144,12 +144,12 @@ TEST_CASE("record_every thins the time series and keeps each step's first sample
   Scenario full = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "3"}});
   Scenario thin = full;
   applyScenarioSetting(thin, "record_every", "7");
-  const PreparedScenario p = prepareScenario(full, rabbit().controllers, rabbit().gaits);
-  const PreparedScenario q = prepareScenario(thin, rabbit().controllers, rabbit().gaits);
+  const PreparedRun p = experiment_test::session().prepare(full);
+  const PreparedRun q = experiment_test::session().prepare(thin);
   const SimulationResult a = simulateClosedLoop(p.robot, full.levels, *p.gait, *p.controller, full.simulation);
   const SimulationResult b = simulateClosedLoop(q.robot, thin.levels, *q.gait, *q.controller, thin.simulation);
-  REQUIRE(a.status == "ok");
-  REQUIRE(b.status == "ok");
+  REQUIRE(a.status == RunStatus::Ok);
+  REQUIRE(b.status == RunStatus::Ok);
   CHECK(b.samples == a.samples);
   CHECK(b.metrics.rms_error == a.metrics.rms_error);
   CHECK(b.metrics.peak_torque == a.metrics.peak_torque);

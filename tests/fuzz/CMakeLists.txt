@@ -12,7 +12,7 @@ set(fuzz_libraries_robot biped_model)
 set(fuzz_libraries_scenario biped_engine)
 set(fuzz_libraries_sweep biped_experiments)
 set(fuzz_libraries_gains biped_controllers)
-set(fuzz_libraries_cli_values biped_experiments)
+set(fuzz_libraries_cli_values biped_cli)
 
 foreach(target ${fuzz_targets})
   add_executable(fuzz_${target}_replay fuzz_${target}.cpp replay_main.cpp)

@@ -13,8 +13,7 @@
 #include "biped/support/time_expression.hpp"
 #include "controllers/controller_registry.hpp"
 #include "experiments/batch/sweep_file.hpp"
-#include "experiments/engine/closed_loop.hpp"
-#include "experiments/engine/scenario.hpp"
+#include "experiments/engine/session.hpp"
 
 #include <sstream>
 
@@ -25,11 +24,8 @@ namespace {
 void values(const std::string& line) {
   using fuzz::refusalOrSuccess;
   static const Scenario paper = loadScenario(paperScenarioPath());
-  static const ControllerRegistry controllers = [] {
-    ControllerRegistry r("controller");
-    registerBuiltinControllers(r, loadScenarioRobot(paper));
-    return r;
-  }();
+  static Session session;
+  static const ControllerRegistry& controllers = session.robot(paper).controllers;
   double number = 0;
   parseDecimal(line, number);
   refusalOrSuccess([&] { requireNumber(line, "fuzz", "--alpha", 0.0, 1e6); });
@@ -37,8 +33,8 @@ void values(const std::string& line) {
   refusalOrSuccess([&] { parseShard(line); });
   refusalOrSuccess([&] { massPolicyFromString(line); });
   refusalOrSuccess([&] { stanceFromString(line); });
-  refusalOrSuccess([&] { simulationModeFromString(line); });
-  refusalOrSuccess([&] { contactLimitsFromString(line); });
+  refusalOrSuccess([&] { parseEnum(kSimulationModeNames, line, "mode"); });
+  refusalOrSuccess([&] { parseEnum(kContactLimitsNames, line, "contact_limits"); });
   refusalOrSuccess([&] {
     const TimeExpression e(line);
     (void)e(0.5);

@@ -30,7 +30,7 @@ const std::vector<Case>& cases() {
   return c;
 }
 
-VirtualConstraints invariantConstraints(const BipedDynamics& dyn, const Case& k, int degree, std::mt19937& rng) {
+VirtualConstraints invariantConstraints(const NominalModel& dyn, const Case& k, int degree, std::mt19937& rng) {
   const int n = dyn.dof();
   RowN c = RowN::Zero(n);
   c[0] = 1.0;  // theta = q0, the stance link's absolute angle
@@ -48,8 +48,7 @@ TEST_CASE("hybrid zero dynamics: the impact maps the constraint surface into its
   std::mt19937 rng(5);
   for (const Case& k : cases()) {
     INFO(k.file);
-    const BipedDynamics dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right,
-                            {0.0, 0.0});
+    const NominalModel dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right);
     for (int degree : {4, 5, 6}) {
       INFO("degree " << degree);
       const VirtualConstraints vc = invariantConstraints(dyn, k, degree, rng);
@@ -71,8 +70,7 @@ TEST_CASE("hybrid zero dynamics: zeta = zeta+ - V_Z(theta) along the reduced dyn
   std::mt19937 rng(9);
   for (const Case& k : cases()) {
     INFO(k.file);
-    const BipedDynamics dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right,
-                            {0.0, 0.0});
+    const NominalModel dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right);
     const VirtualConstraints vc = invariantConstraints(dyn, k, 5, rng);
     // Reduced dynamics in theta as the independent variable: d sigma / d theta = -G_0 kappa / sigma,
     // integrated by RK4 from theta+ with a sigma+ large enough to cross the step.
@@ -83,7 +81,7 @@ TEST_CASE("hybrid zero dynamics: zeta = zeta+ - V_Z(theta) along the reduced dyn
     const auto rate = [&](double theta, double s) {
       const auto p = vc.surface(theta);
       DynamicsTerms t(dyn.dof());
-      dyn.nominal(p.q, VectorN::Zero(dyn.dof()), t);
+      dyn.terms(p.q, VectorN::Zero(dyn.dof()), t);
       return -t.G[0] * t.M.row(0).dot(p.lambda) / s;
     };
     const int steps = 400;
@@ -111,8 +109,7 @@ TEST_CASE("hybrid zero dynamics: with tau_0 = 0 the angular momentum about the c
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const Case& k : cases()) {
     INFO(k.file);
-    const BipedDynamics dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right,
-                            {0.0, 0.0});
+    const NominalModel dyn(loadRobotDescription(std::string(BIPED_SOURCE_DIR) + "/" + k.file), Stance::Right);
     const int n = dyn.dof();
     for (int trial = 0; trial < 5; ++trial) {
       VectorN q(n), qdot(n), tau(n);
@@ -121,13 +118,13 @@ TEST_CASE("hybrid zero dynamics: with tau_0 = 0 the angular momentum about the c
       for (int i = 0; i < n; ++i) qdot[i] = u(rng), tau[i] = 20.0 * u(rng);
       tau[0] = 0.0;
       DynamicsTerms t(n);
-      dyn.nominal(q, qdot, t);
+      dyn.terms(q, qdot, t);
       const VectorN qdd = t.M.llt().solve(tau - t.C - t.G - t.F);
       // d/dt (M qdot)_0 = (Mdot qdot)_0 + (M qdd)_0, Mdot by a central difference along qdot.
       const double h = 1e-6;
       DynamicsTerms plus(n), minus(n);
-      dyn.nominal(q + h * qdot, qdot, plus);
-      dyn.nominal(q - h * qdot, qdot, minus);
+      dyn.terms(q + h * qdot, qdot, plus);
+      dyn.terms(q - h * qdot, qdot, minus);
       const double mdot_qdot = ((plus.M - minus.M) / (2 * h)).row(0).dot(qdot);
       CHECK(mdot_qdot + t.M.row(0).dot(qdd) == Approx(-t.G[0]).epsilon(1e-6).margin(1e-6));
     }

@@ -36,14 +36,14 @@ std::vector<Shipped> shipped() {
 TEST_CASE("the hzd gait's orbit has the torques and period of its design") {
   for (const Shipped& s : shipped()) {
     const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
-    const ZeroDynamicsGait gait(*s.robot, design, 4, s.file);
-    const BipedDynamics nominal(*s.robot, Stance::Right, UncertaintyLevels{0.0, 0.0});
+    const ZeroDynamicsGait gait(RobotModel::make(*s.robot), design, 4, s.file);
+    const NominalModel nominal(*s.robot, Stance::Right);
     const int n = s.robot->dof();
     std::vector<double> peak(n, 0.0);
     DynamicsTerms terms(n);
     for (int i = 0; i <= 400; ++i) {
       const GaitSample g = gait.sample(0, gait.stepDuration(0) * i / 400.0);
-      nominal.nominal(g.q_d, g.qdot_d, terms);
+      nominal.terms(g.q_d, g.qdot_d, terms);
       const VectorN tau = terms.M * g.qddot_d + terms.C + terms.G;
       for (int j = 0; j < n; ++j) peak[j] = std::max(peak[j], std::abs(tau[j]));
     }
@@ -73,12 +73,12 @@ struct StepEnd {
   double duration = 0.0;
 };
 
-StepEnd simulateOneStep(const ZeroDynamicsGait& gait, const BipedDynamics& dyn, VectorN q, VectorN qdot) {
+StepEnd simulateOneStep(const ZeroDynamicsGait& gait, const NominalModel& dyn, VectorN q, VectorN qdot) {
   const int n = dyn.dof();
   DynamicsTerms terms(n);
   const auto accel = [&](const VectorN& qq, const VectorN& qd) {
-    const GaitSample ref = gait.sampleAtState(0, 0.0, qq, qd, dyn);
-    dyn.nominal(qq, qd, terms);
+    dyn.terms(qq, qd, terms);
+    const GaitSample ref = gait.sampleAtState(0, 0.0, qq, qd, terms);
     VectorN qdd(n);
     for (int j = 1; j < n; ++j)
       qdd[j] = ref.qddot_d[j] + 40.0 * (ref.qdot_d[j] - qd[j]) + 400.0 * (ref.q_d[j] - qq[j]);
@@ -126,9 +126,9 @@ StepEnd simulateOneStep(const ZeroDynamicsGait& gait, const BipedDynamics& dyn, 
   return end;
 }
 
-double zetaOf(const BipedDynamics& dyn, const VectorN& q, const VectorN& qdot) {
+double zetaOf(const NominalModel& dyn, const VectorN& q, const VectorN& qdot) {
   DynamicsTerms terms(dyn.dof());
-  dyn.nominal(q, qdot, terms);
+  dyn.terms(q, qdot, terms);
   const double sigma = terms.M.row(0).dot(qdot);
   return 0.5 * sigma * sigma;
 }
@@ -138,8 +138,8 @@ double zetaOf(const BipedDynamics& dyn, const VectorN& q, const VectorN& qdot) {
 TEST_CASE("one simulated step from the fixed point returns to it; the multiplier matches the return map's slope") {
   for (const Shipped& s : shipped()) {
     const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
-    const ZeroDynamicsGait gait(*s.robot, design, 2, s.file);
-    const BipedDynamics dyn(*s.robot, Stance::Right, UncertaintyLevels{0.0, 0.0});
+    const ZeroDynamicsGait gait(RobotModel::make(*s.robot), design, 2, s.file);
+    const NominalModel dyn(*s.robot, Stance::Right);
     const GaitSample start = gait.sample(0, 0.0);
     const double zeta_star = gait.zetaFixed();
     REQUIRE(zetaOf(dyn, start.q_d, start.qdot_d) == Approx(zeta_star).epsilon(1e-9));
@@ -261,8 +261,8 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
 TEST_CASE("released at rest, the walk's first impact lands where the Poincare map says, then converges") {
   const Shipped s = shipped().front();  // RABBIT
   const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
-  const ZeroDynamicsGait gait(*s.robot, design, 4, s.file, ZeroDynamicsGait::Start::Rest);
-  const BipedDynamics dyn(*s.robot, Stance::Right, UncertaintyLevels{0.0, 0.0});
+  const ZeroDynamicsGait gait(RobotModel::make(*s.robot), design, 4, s.file, ZeroDynamicsGait::Start::Rest);
+  const NominalModel dyn(*s.robot, Stance::Right);
   const GaitSample start = gait.sample(0, 0.0);
   CHECK(start.qdot_d.cwiseAbs().maxCoeff() == 0.0);
   // The release point is past the top of V_Z: gravity turns the robot forward from rest.

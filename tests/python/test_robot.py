@@ -159,7 +159,7 @@ def test_export_is_the_cli_file(tmp_path, name, stance, fmt):
 
 def test_export_refuses_unknown_format_and_stance():
     robot = biped.Robot("rabbit")
-    with pytest.raises(biped.InputError, match="unknown export format 'sdf'; valid: urdf, mjcf"):
+    with pytest.raises(biped.InputError, match="export format 'sdf' is not valid; valid: urdf, mjcf"):
         robot.export("sdf")
     with pytest.raises(biped.InputError, match="stance 'middle' is not valid; valid: right, left"):
         robot.export("urdf", stance="middle")

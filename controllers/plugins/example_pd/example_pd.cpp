@@ -4,8 +4,8 @@
 // (biped::torqueWithStanceToe of controllers/underactuation.hpp: eq. (37) keeps tau_0 = 0 with the
 // paper's passive toe, the joint-0 law drives an actuated one; tau = M U + C + G + F, nominal
 // terms), then each actuated torque clipped to +-max_torque (0: no limit). It shows what a plugin
-// needs: parameters with units and ranges, the nominal model through NominalModel, the stance
-// toe honoured, named diagnostics. Why not PD plus gravity alone: with a passive toe a law must
+// needs: parameters with units and ranges, the nominal terms the closed loop hands it in
+// ControlInput::nominal, the stance toe honoured, named diagnostics. Why not PD plus gravity alone: with a passive toe a law must
 // choose tau_1..n-1 so that the toe row needs no torque; torques chosen joint by joint (the
 // previous example, tau = G + Kp e + Kd e') spin the nine-link robot's light toe link within a
 // millisecond. One omega suits every joint because the law works in accelerations; omega dt << 1
@@ -41,20 +41,17 @@ class PdLimitedController : public biped::Controller {
     clipped_ = 0;
   }
 
-  biped::VectorN computeTorque(const biped::ControlInput& in) override {
-    if (!model_) throw std::logic_error("controller 'pd_limited': computeTorque called before reset");
+  void computeControl(const biped::ControlInput& in, biped::ControlOutput& out) override {
+    if (!model_) throw std::logic_error("controller 'pd_limited': computeControl called before reset");
     const int na = model_->dof() - 1;
-    biped::DynamicsTerms terms(model_->dof());
-    model_->terms(in.q, in.qdot, terms);
     const biped::JointReference& r = in.reference;
     const ActuatedVector u = r.qddot.tail(na) + omega_.cwiseAbs2().cwiseProduct(r.q.tail(na) - in.q.tail(na)) +
                              (2.0 * zeta_.cwiseProduct(omega_)).cwiseProduct(r.qdot.tail(na) - in.qdot.tail(na));
-    biped::VectorN tau = biped::torqueWithStanceToe(terms, model_->stanceToe(), toe_, in, u).tau;
+    out.tau = biped::torqueWithStanceToe(in.nominal, model_->stanceToe(), toe_, in, u).tau;
     clipped_ = 0;
     if (max_torque_ > 0.0)
       for (int l = 1; l <= na; ++l)
-        if (std::abs(tau[l]) > max_torque_) tau[l] = std::clamp(tau[l], -max_torque_, max_torque_), ++clipped_;
-    return tau;
+        if (std::abs(out.tau[l]) > max_torque_) out.tau[l] = std::clamp(out.tau[l], -max_torque_, max_torque_), ++clipped_;
   }
 
   const std::vector<std::string>& diagnosticNames() const override { return diagnostic_names_; }

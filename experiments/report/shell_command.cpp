@@ -1,4 +1,4 @@
-#include "experiments/cli/shell_command.hpp"
+#include "experiments/report/shell_command.hpp"
 
 #include <sys/wait.h>
 

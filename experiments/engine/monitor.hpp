@@ -1,0 +1,94 @@
+// The conditions the core loop watches, as objects (Drake's monitors and witness functions, in
+// this project's terms). The loop (closed_loop.cpp) only measures, asks the gait and the
+// controller, and integrates; every condition that can end a run, every event and every record
+// is a Monitor: wall time, the joint state, touchdown and its lateness, a fall, the stance
+// contact's limits, the tracking metrics, the time series (monitors.hpp). A new stop condition is
+// a new Monitor, not an edit of the loop.
+//
+// Per control sample the loop calls every monitor, in their order, at three points:
+//   measured    the measured state, before anything is computed from it;
+//   referenced  with the nominal terms, the posture and the gait's reference;
+//   controlled  after the controller, with its output and the actual plant's response to it.
+// The first verdict that is not Proceed decides (later monitors of that point are not asked),
+// except StopAfterThisSample: the sample is completed (later monitors see sample.last and keep
+// it) and the run ends after it, unless a later monitor stops it at once.
+//
+// Events. A monitor's `referenced` may answer Touchdown: the loop applies the impact at the
+// event's instant and tells every monitor (touchedDown), which may end the run there. Today the
+// instant is the control sample at which the guard (the swing contact's height) is first
+// crossed; the event carries its own time and pre-impact state, so a monitor that locates its
+// guard inside the control interval (root finding on the plant's step) hands the loop a state
+// between two samples without any monitor changing.
+//
+// Per-sample work allocates nothing: a verdict's text is composed only when it stops the run.
+#pragma once
+
+#include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/dynamics/impact_map.hpp"
+#include "controllers/controller.hpp"
+#include "experiments/engine/run_result.hpp"
+
+#include <string>
+
+namespace biped {
+
+// One control sample, as the loop fills it; monitors read it.
+struct ClosedLoopSample {
+  double t = 0.0;  // s
+  int step = 0;
+  double step_start = 0.0;  // s, when this step began (its last touchdown)
+  Stance stance = Stance::Right;
+  Point2 pivot_world = Point2::Zero();  // the stance contact, world frame
+  const ChainModel* chain = nullptr;   // the stance's tree (nominal geometry)
+  // t, dt, the measured q, qdot, the reference (from `referenced` on) and the nominal terms at
+  // the measured state (from `referenced` on).
+  ControlInput input;
+  Posture posture;  // the joints and the swing contact (PostureParts::JointsAndContact), stance frame
+  double phase = 0.0;  // how far the step has come: time over duration, or the gait's own phase
+  // From `controlled` on:
+  ControlOutput output;
+  VectorN qdd_actual;            // the actual plant's acceleration with output.tau held
+  UncertaintyTerms uncertainty;  // the true Pi, Gamma at the sample
+  ActualMasses masses;           // the actual masses at t
+  Point2 contact_force_N = Point2::Zero();  // the ground's force on the stance contact
+  bool last = false;  // the run ends with this sample: it reached its end, or a stop keeps it
+};
+
+// A monitor's answer.
+struct Verdict {
+  enum class Action {
+    Proceed,              // nothing to do
+    Touchdown,            // a touchdown event at this sample (referenced only)
+    Stop,                 // the run ends now, with `status` and `reason`
+    StopAfterThisSample,  // the sample is completed and kept, then the run ends
+  };
+  Action action = Action::Proceed;
+  RunStatus status = RunStatus::Ok;
+  std::string reason;  // what and when: SimulationResult::error
+
+  static Verdict proceed() { return {}; }
+  static Verdict touchdown() { return {Action::Touchdown, RunStatus::Ok, {}}; }
+  static Verdict stop(RunStatus status, std::string reason) { return {Action::Stop, status, std::move(reason)}; }
+  static Verdict stopAfterThisSample(RunStatus status, std::string reason) {
+    return {Action::StopAfterThisSample, status, std::move(reason)};
+  }
+  bool proceeds() const { return action == Action::Proceed; }
+};
+
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  virtual Verdict measured(const ClosedLoopSample&) { return Verdict::proceed(); }
+  virtual Verdict referenced(const ClosedLoopSample&) { return Verdict::proceed(); }
+  virtual Verdict controlled(const ClosedLoopSample&) { return Verdict::proceed(); }
+  // A touchdown at its instant (record.t): the step that ended, where and how it landed, and the
+  // impact's result (old labelling). Every monitor is told, then the first stop decides.
+  virtual Verdict touchedDown(const TouchdownRecord&, const ImpactResult&) { return Verdict::proceed(); }
+  // What the monitor watched, into the result, when the run ends (however it ends).
+  virtual void report(SimulationResult&) {}
+};
+
+// " at t = 0.1234 s": how every stop reason names its time (6 significant digits).
+std::string atTime(double t);
+
+}  // namespace biped

@@ -1,0 +1,280 @@
+#include "experiments/engine/monitors.hpp"
+
+#include "biped/support/number_text.hpp"
+#include "gaits/gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace biped {
+
+std::string atTime(double t) {
+  std::ostringstream os;
+  os.precision(6);
+  os << " at t = " << t << " s";
+  return os.str();
+}
+
+Verdict WallTimeMonitor::measured(const ClosedLoopSample& s) {
+  if (deadline_ == std::chrono::steady_clock::time_point::max() || std::chrono::steady_clock::now() <= deadline_)
+    return Verdict::proceed();
+  std::ostringstream os;
+  os << "the run took more than max_wall_time = " << limit_s_ << " s of wall-clock time" << atTime(s.t);
+  return Verdict::stop(RunStatus::WallTimeLimit, os.str());
+}
+
+Verdict JointStateMonitor::measured(const ClosedLoopSample& s) {
+  const ControlInput& in = s.input;
+  if (!in.q.allFinite() || !in.qdot.allFinite()) return Verdict::stop(RunStatus::Error, "state is not finite" + atTime(s.t));
+  int fastest = 0;
+  if (in.qdot.cwiseAbs().maxCoeff(&fastest) <= max_speed_) return Verdict::proceed();
+  std::ostringstream os;
+  os << "joint " << fastest << " speed " << in.qdot[fastest] << " rad/s exceeds max_joint_speed " << max_speed_ << " rad/s"
+     << atTime(s.t);
+  return Verdict::stop(RunStatus::Error, os.str());
+}
+
+TouchdownMonitor::TouchdownMonitor(const gaits::Gait& gait, double touchdown_grace_s, std::string swing_point)
+    : gait_(gait), grace_s_(touchdown_grace_s), swing_point_(std::move(swing_point)) {
+  touchdowns_.reserve(static_cast<std::size_t>(gait.stepCount()));
+}
+
+Verdict TouchdownMonitor::referenced(const ClosedLoopSample& s) {
+  // The guard: the swing contact at or below the ground past mid-step, moving down.
+  const Point2& tip = s.posture.swing_contact;
+  if (s.phase > 0.5 && tip.y() <= 0.0) {
+    const Point2 tip_velocity = pointJacobian(*s.chain, s.chain->swing_contact, s.input.q) * s.input.qdot;
+    if (tip_velocity.y() < 0.0) return Verdict::touchdown();
+  }
+  // Late: past the planned end by touchdown_grace (a time-based gait), or touchdown_grace after
+  // the phase reached the step's end (a state-following gait, whose steps have no planned time).
+  const bool state_gait = gait_.stateDependent();
+  if (state_gait && s.phase >= 1.0 && phase_end_time_ < 0.0) phase_end_time_ = s.t;
+  const bool late = state_gait ? phase_end_time_ >= 0.0 && s.t - phase_end_time_ > grace_s_
+                               : s.t - s.step_start > gait_.stepDuration(s.step) + grace_s_;
+  if (!late) return Verdict::proceed();
+  std::ostringstream os;
+  os << "step " << s.step << " did not touch down within touchdown_grace " << grace_s_ << " s of "
+     << (state_gait ? "its phase reaching the step's end" : "its planned end") << " (" << swing_point_ << " " << tip.y()
+     << " m above ground)" << atTime(s.t);
+  return Verdict::stop(RunStatus::NoTouchdown, os.str());
+}
+
+Verdict TouchdownMonitor::touchedDown(const TouchdownRecord& record, const ImpactResult&) {
+  touchdowns_.push_back(record);  // the toe did land: the touchdown counts even if the impact stops the run
+  phase_end_time_ = -1.0;
+  return Verdict::proceed();
+}
+
+void TouchdownMonitor::report(SimulationResult& result) {
+  result.steps_completed = static_cast<int>(touchdowns_.size());
+  result.touchdowns = std::move(touchdowns_);
+}
+
+Verdict FallMonitor::referenced(const ClosedLoopSample& s) {
+  // Every joint but the pivot, then the swing contact point.
+  const int n = s.posture.n;
+  for (int j = 1; j <= n; ++j) {
+    const Point2& point = j < n ? s.posture.joint[j] : s.posture.swing_contact;
+    if (!(point.y() < -tolerance_m_)) continue;
+    fell_ = true;
+    fall_time_ = s.t;
+    fall_point_ = j == n ? swing_point_ : "joint " + std::to_string(j);
+    return Verdict::stop(RunStatus::Fell, fall_point_ + " below the ground" + atTime(s.t));
+  }
+  return Verdict::proceed();
+}
+
+void FallMonitor::report(SimulationResult& result) {
+  result.fell = fell_;
+  result.fall_time = fall_time_;
+  result.fall_point = fall_point_;
+}
+
+template <class Describe>
+Verdict ContactMonitor::violation(RunStatus kind, double t, bool keep_sample, Describe describe) {
+  if (!m_.first_violation) {
+    std::ostringstream os;
+    describe(os);
+    os << atTime(t);
+    m_.first_violation = kind;
+    m_.first_violation_time = t;
+    m_.first_violation_text = os.str();
+  }
+  if (limits_ != SimulationSettings::ContactLimits::Stop) return Verdict::proceed();
+  return keep_sample ? Verdict::stopAfterThisSample(kind, m_.first_violation_text)
+                     : Verdict::stop(kind, m_.first_violation_text);
+}
+
+Verdict ContactMonitor::controlled(const ClosedLoopSample& s) {
+  const Point2& f = s.contact_force_N;
+  if (!sampled_ || f.y() < m_.min_normal_force_N) {
+    m_.min_normal_force_N = f.y();
+    m_.min_normal_force_time = s.t;
+  }
+  sampled_ = true;
+  if (f.y() > 0.0 && std::abs(f.x()) / f.y() > m_.peak_friction_ratio) {
+    m_.peak_friction_ratio = std::abs(f.x()) / f.y();
+    m_.peak_friction_ratio_time = s.t;
+  }
+  const double mu = ground_.friction_coefficient, floor = ground_.min_normal_force_N;
+  if (f.y() < floor) {
+    ++m_.violating_samples;
+    return violation(RunStatus::LiftOff, s.t, true, [&](std::ostream& os) {
+      os << "stance contact would lift off in step " << s.step << ": normal force F_y = " << f.y()
+         << " N is below min_normal_force " << floor << " N (F_x = " << f.x() << " N)";
+    });
+  }
+  if (std::abs(f.x()) > mu * f.y()) {
+    ++m_.violating_samples;
+    return violation(RunStatus::Slip, s.t, true, [&](std::ostream& os) {
+      os << "stance contact would slip in step " << s.step << ": friction ratio |F_x|/F_y = " << std::abs(f.x()) / f.y()
+         << " exceeds friction_coefficient " << mu << " (F_x = " << f.x() << " N, F_y = " << f.y() << " N)";
+    });
+  }
+  return Verdict::proceed();
+}
+
+Verdict ContactMonitor::touchedDown(const TouchdownRecord& td, const ImpactResult&) {
+  const Point2& p = td.impulse_Ns;
+  const double mu = ground_.friction_coefficient;
+  if (!td.impulse_in_friction_cone) {
+    ++m_.violating_touchdowns;
+    return violation(RunStatus::ImpactSlip, td.t, false, [&](std::ostream& os) {
+      os << "touchdown of step " << td.step << ": the impulse on the new contact (" << p.x() << ", " << p.y()
+         << ") N s is outside the friction cone: ";
+      if (p.y() > 0.0)
+        os << "|L_x|/L_y = " << std::abs(p.x()) / p.y() << " exceeds friction_coefficient " << mu;
+      else
+        os << "its normal part L_y = " << p.y() << " N s is not positive";
+    });
+  }
+  if (td.old_contact_velocity_y <= 0.0) {
+    ++m_.violating_touchdowns;
+    return violation(RunStatus::NoLiftOff, td.t, false, [&](std::ostream& os) {
+      os << "touchdown of step " << td.step << ": the old stance contact does not leave the ground: its vertical "
+         << "velocity after the impact is " << td.old_contact_velocity_y << " m/s (must be > 0)";
+    });
+  }
+  return Verdict::proceed();
+}
+
+TrackingMonitor::TrackingMonitor(int dof, const ControlOutputs& outputs, bool clamp_policy)
+    : outputs_(outputs),
+      clamp_policy_(clamp_policy),
+      sum_sq_error_(VectorN::Zero(dof)),
+      max_error_(VectorN::Zero(dof)),
+      peak_torque_(VectorN::Zero(dof)),
+      sum_sq_gamma_(VectorN::Zero(dof)),
+      sum_sq_gamma_error_(VectorN::Zero(dof)),
+      max_weight_norm_(VectorN::Zero(dof)) {}
+
+Verdict TrackingMonitor::controlled(const ClosedLoopSample& s) {
+  const int n = static_cast<int>(s.input.q.size());
+  if (clamp_policy_)
+    for (int p = 0; p < n; ++p)
+      if (s.masses.clamped_mask & (1u << p)) clamped_links_mask_ |= static_cast<std::uint16_t>(1u << s.chain->physical_link[p]);
+  const VectorN error = s.input.q - s.input.reference.q;
+  VectorN gamma_hat = VectorN::Zero(n);
+  if (outputs_.uncertainty_estimate) gamma_hat.tail(n - 1) = s.output.gamma_hat.tail(n - 1);
+  VectorN gamma = s.uncertainty.Gamma;
+  gamma[0] = 0.0;  // joint 0 has no observer
+  sum_sq_error_ += error.cwiseAbs2();
+  max_error_ = max_error_.cwiseMax(error.cwiseAbs());
+  peak_torque_ = peak_torque_.cwiseMax(s.output.tau.cwiseAbs());
+  sum_sq_gamma_ += gamma.cwiseAbs2();
+  sum_sq_gamma_error_ += (gamma - gamma_hat).cwiseAbs2();
+  if (outputs_.weight_norms)
+    for (int j = 1; j < n; ++j) {
+      // NaN propagates: a diverged network shows as NaN, not as a bound.
+      const double norm = s.output.weight_norm[j];
+      if (!(norm <= max_weight_norm_[j])) max_weight_norm_[j] = norm;
+    }
+  ++samples_;
+  return Verdict::proceed();
+}
+
+void TrackingMonitor::report(SimulationResult& result) {
+  JointMetrics& m = result.metrics;
+  result.samples = static_cast<int>(samples_);
+  result.clamped_links_mask = clamped_links_mask_;
+  m.max_weight_norm = max_weight_norm_;
+  if (samples_ == 0) {
+    m.rms_error = m.max_error = m.peak_torque = m.rms_gamma = m.rms_gamma_error = VectorN::Zero(sum_sq_error_.size());
+    return;
+  }
+  const double count = static_cast<double>(samples_);
+  m.rms_error = (sum_sq_error_ / count).cwiseSqrt();
+  m.max_error = max_error_;
+  m.peak_torque = peak_torque_;
+  m.rms_gamma = (sum_sq_gamma_ / count).cwiseSqrt();
+  m.rms_gamma_error = (sum_sq_gamma_error_ / count).cwiseSqrt();
+}
+
+TimeseriesRecorder::TimeseriesRecorder(const SimulationSettings& settings, double planned_end_s,
+                                       std::size_t reserve_records)
+    : record_every_(std::max(1, settings.record_every)),
+      max_records_(settings.keep_samples ? settings.max_records : 0),
+      planned_end_s_(planned_end_s) {
+  records_.reserve(reserve_records);
+}
+
+Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
+  // Every record_every-th sample, the first of each step (the post-impact state, for the Poincare
+  // iterates), the last when the run reaches its duration, and a sample that ends it at a limit.
+  if (samples_in_step_++ % record_every_ != 0 && !s.last) return Verdict::proceed();
+  if (max_records_ > 0 && static_cast<long>(records_.size()) >= max_records_)
+    return Verdict::stop(RunStatus::TimeseriesLimit,
+                         "the time series reached its limit of " + std::to_string(max_records_) +
+                             " rows (max_timeseries_bytes)" + atTime(s.t) + ", past the planned end " +
+                             shortestText(planned_end_s_) + " s; raise record_every or max_timeseries_bytes");
+  SampleRecord r;
+  r.t = s.t;
+  r.step = s.step;
+  r.stance = s.stance;
+  r.q = s.input.q;
+  r.q_d = s.input.reference.q;
+  r.qdot = s.input.qdot;
+  r.qdot_d = s.input.reference.qdot;
+  r.tau = s.output.tau;
+  r.gamma = s.uncertainty.Gamma;
+  r.toe_moment_required = s.output.toe_moment_required;
+  r.gamma_hat = s.output.gamma_hat;
+  r.weight_norm = s.output.weight_norm;
+  if (diagnostics_) r.diagnostics = *diagnostics_;
+  r.pivot_world = s.pivot_world;
+  r.contact_force_N = s.contact_force_N;
+  records_.push_back(std::move(r));
+  return Verdict::proceed();
+}
+
+Verdict TimeseriesRecorder::touchedDown(const TouchdownRecord&, const ImpactResult&) {
+  samples_in_step_ = 0;
+  return Verdict::proceed();
+}
+
+RunMonitors standardMonitors(const SimulationSettings& settings, const gaits::Gait& gait, const RobotDescription& robot,
+                             const ControlOutputs& outputs, std::chrono::steady_clock::time_point wall_deadline,
+                             double planned_end_s, double latest_end_s) {
+  RunMonitors m;
+  const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
+  m.all.push_back(std::make_unique<WallTimeMonitor>(wall_deadline, settings.max_wall_time_s));
+  m.all.push_back(std::make_unique<JointStateMonitor>(settings.max_joint_speed_radps));
+  if (settings.mode == SimulationSettings::Mode::Walk)
+    m.all.push_back(std::make_unique<TouchdownMonitor>(gait, settings.touchdown_grace_s, swing_point));
+  m.all.push_back(std::make_unique<FallMonitor>(settings.fall_tolerance_m, swing_point));
+  m.all.push_back(std::make_unique<ContactMonitor>(settings.ground, settings.contact_limits));
+  m.all.push_back(std::make_unique<TrackingMonitor>(robot.dof(), outputs, robot.mass_policy == MassPolicy::Clamp));
+  if (settings.keep_samples) {
+    // One allocation up front rather than a growing vector copied and paged in during the run.
+    const double samples = latest_end_s / settings.sample_period_s / std::max(1, settings.record_every);
+    auto recorder = std::make_unique<TimeseriesRecorder>(settings, planned_end_s,
+                                                         static_cast<std::size_t>(std::min(1e6, samples)) + 2);
+    m.recorder = recorder.get();
+    m.all.push_back(std::move(recorder));
+  }
+  return m;
+}
+
+}  // namespace biped

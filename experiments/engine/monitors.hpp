@@ -1,0 +1,139 @@
+// The monitors of every run (monitor.hpp), in the order the core loop asks them:
+//   WallTimeMonitor     measured    past max_wall_time: status wall-time-limit
+//   JointStateMonitor   measured    a state that is not finite, a joint faster than max_joint_speed: error
+//   TouchdownMonitor    referenced  walk: the swing contact reaching the ground moving down past
+//                                   mid-step (a Touchdown event; it records every touchdown), or a
+//                                   step later than touchdown_grace: no-touchdown
+//   FallMonitor         referenced  a joint or the swing contact below the ground by fall_tolerance: fell
+//   ContactMonitor      controlled  the stance contact against the ground (every sample's force,
+//                       touchedDown every touchdown's impulse and lift-off): lift-off, slip,
+//                                   impact-slip, no-lift-off with contact_limits "stop"; ContactMetrics
+//   TrackingMonitor     controlled  the run's JointMetrics, the clamped links, the sample count
+//   TimeseriesRecorder  controlled  keep_samples: the records (every record_every-th sample, the
+//                                   first of every step, the last); max_records: timeseries-limit
+#pragma once
+
+#include "experiments/engine/monitor.hpp"
+#include "experiments/engine/simulation_settings.hpp"
+
+#include <chrono>
+#include <memory>
+#include <vector>
+
+namespace biped {
+
+namespace gaits {
+class Gait;
+}
+
+class WallTimeMonitor final : public Monitor {
+ public:
+  // deadline: time_point::max() for no limit.
+  WallTimeMonitor(std::chrono::steady_clock::time_point deadline, double limit_s) : deadline_(deadline), limit_s_(limit_s) {}
+  Verdict measured(const ClosedLoopSample& s) override;
+
+ private:
+  std::chrono::steady_clock::time_point deadline_;
+  double limit_s_;
+};
+
+class JointStateMonitor final : public Monitor {
+ public:
+  explicit JointStateMonitor(double max_joint_speed_radps) : max_speed_(max_joint_speed_radps) {}
+  Verdict measured(const ClosedLoopSample& s) override;
+
+ private:
+  double max_speed_;
+};
+
+class TouchdownMonitor final : public Monitor {
+ public:
+  TouchdownMonitor(const gaits::Gait& gait, double touchdown_grace_s, std::string swing_point);
+  Verdict referenced(const ClosedLoopSample& s) override;
+  Verdict touchedDown(const TouchdownRecord& record, const ImpactResult& impact) override;
+  void report(SimulationResult& result) override;
+
+ private:
+  const gaits::Gait& gait_;
+  double grace_s_;
+  std::string swing_point_;       // "swing toe tip", for messages
+  double phase_end_time_ = -1.0;  // a state-following gait: when this step's phase reached 1
+  std::vector<TouchdownRecord> touchdowns_;
+};
+
+class FallMonitor final : public Monitor {
+ public:
+  FallMonitor(double fall_tolerance_m, std::string swing_point)
+      : tolerance_m_(fall_tolerance_m), swing_point_(std::move(swing_point)) {}
+  Verdict referenced(const ClosedLoopSample& s) override;
+  void report(SimulationResult& result) override;
+
+ private:
+  double tolerance_m_;
+  std::string swing_point_;
+  bool fell_ = false;
+  double fall_time_ = -1.0;
+  std::string fall_point_;
+};
+
+class ContactMonitor final : public Monitor {
+ public:
+  ContactMonitor(const Ground& ground, SimulationSettings::ContactLimits limits) : ground_(ground), limits_(limits) {}
+  Verdict controlled(const ClosedLoopSample& s) override;
+  Verdict touchedDown(const TouchdownRecord& record, const ImpactResult& impact) override;
+  void report(SimulationResult& result) override { result.contact = m_; }
+
+ private:
+  // The verdict of a violation of `kind`: composes its text at the first violation only.
+  template <class Describe>
+  Verdict violation(RunStatus kind, double t, bool keep_sample, Describe describe);
+
+  Ground ground_;
+  SimulationSettings::ContactLimits limits_;
+  ContactMetrics m_;
+  bool sampled_ = false;
+};
+
+class TrackingMonitor final : public Monitor {
+ public:
+  TrackingMonitor(int dof, const ControlOutputs& outputs, bool clamp_policy);
+  Verdict controlled(const ClosedLoopSample& s) override;
+  void report(SimulationResult& result) override;
+
+ private:
+  ControlOutputs outputs_;
+  bool clamp_policy_;  // the robot's mass policy can clamp (only then is the mask read)
+  VectorN sum_sq_error_, max_error_, peak_torque_, sum_sq_gamma_, sum_sq_gamma_error_, max_weight_norm_;
+  long samples_ = 0;
+  std::uint16_t clamped_links_mask_ = 0;
+};
+
+class TimeseriesRecorder final : public Monitor {
+ public:
+  // planned_end_s: for the message of timeseries-limit; reserve_records: allocated up front.
+  TimeseriesRecorder(const SimulationSettings& settings, double planned_end_s, std::size_t reserve_records);
+  Verdict controlled(const ClosedLoopSample& s) override;
+  Verdict touchedDown(const TouchdownRecord&, const ImpactResult&) override;
+  void report(SimulationResult& result) override { result.records = std::move(records_); }
+  // Set before the run: the controller's further diagnostics, copied into every record.
+  void setDiagnostics(const std::vector<double>* values) { diagnostics_ = values; }
+
+ private:
+  int record_every_;
+  long max_records_;
+  double planned_end_s_;
+  long samples_in_step_ = 0;  // since this step's first sample: record_every keeps that one always
+  const std::vector<double>* diagnostics_ = nullptr;
+  std::vector<SampleRecord> records_;
+};
+
+// The monitors of a run with `settings`, in the order above (TouchdownMonitor only when walking).
+struct RunMonitors {
+  std::vector<std::unique_ptr<Monitor>> all;
+  TimeseriesRecorder* recorder = nullptr;  // among `all`
+};
+RunMonitors standardMonitors(const SimulationSettings& settings, const gaits::Gait& gait, const RobotDescription& robot,
+                             const ControlOutputs& outputs, std::chrono::steady_clock::time_point wall_deadline,
+                             double planned_end_s, double latest_end_s);
+
+}  // namespace biped

@@ -1,0 +1,351 @@
+#include "experiments/engine/run_outputs.hpp"
+
+#include "biped/support/text_file.hpp"
+#include "experiments/engine/json_values.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace biped {
+
+namespace {
+
+using json = nlohmann::ordered_json;
+using Field = TimeseriesField;
+using Kind = TimeseriesField::Kind;
+using Presence = TimeseriesField::Presence;
+
+}  // namespace
+
+// The columns of timeseries.csv in order: four of the sample, a block of eight per joint, then
+// the toe moment (when reported) and the ground's force (docs/experiments.md, "The time series").
+const std::vector<TimeseriesField>& timeseriesFields() {
+  static const std::vector<Field> fields = {
+      {"time", false, Kind::Number, Presence::Always, "s", "time of the control sample",
+       [](const SampleRecord& r, int) { return r.t; }, [](SampleRecord& r, int, double v) { r.t = v; }},
+      {"stance", false, Kind::Stance, Presence::Always, "", "stance leg: right or left",
+       [](const SampleRecord& r, int) { return r.stance == Stance::Right ? 0.0 : 1.0; },
+       [](SampleRecord& r, int, double v) { r.stance = v == 0.0 ? Stance::Right : Stance::Left; }},
+      {"step", false, Kind::Integer, Presence::Always, "", "step index, 0 first (a touchdown starts the next)",
+       [](const SampleRecord& r, int) { return static_cast<double>(r.step); },
+       [](SampleRecord& r, int, double v) { r.step = static_cast<int>(v); }},
+      {"pivot_x", false, Kind::Number, Presence::Always, "m", "world x of the stance contact point (y = 0, the ground)",
+       [](const SampleRecord& r, int) { return r.pivot_world.x(); },
+       [](SampleRecord& r, int, double v) { r.pivot_world = Point2(v, 0.0); }},
+      {"q", true, Kind::Number, Presence::Always, "rad",
+       "joint {j} angle, the robot's coordinates (docs/model.md); joint 0 the stance contact",
+       [](const SampleRecord& r, int j) { return r.q[j]; }, [](SampleRecord& r, int j, double v) { r.q[j] = v; }},
+      {"q_d", true, Kind::Number, Presence::Always, "rad", "joint {j} reference of the gait",
+       [](const SampleRecord& r, int j) { return r.q_d[j]; }, [](SampleRecord& r, int j, double v) { r.q_d[j] = v; }},
+      {"error", true, Kind::Number, Presence::Always, "rad", "q{j} - q_d{j}",
+       [](const SampleRecord& r, int j) { return r.q[j] - r.q_d[j]; }, nullptr},
+      {"qdot", true, Kind::Number, Presence::Always, "rad/s", "joint {j} rate",
+       [](const SampleRecord& r, int j) { return r.qdot[j]; }, nullptr},
+      {"tau", true, Kind::Number, Presence::Always, "N m",
+       "joint {j} torque commanded (held over the sample); tau0 = 0 with a passive toe",
+       [](const SampleRecord& r, int j) { return r.tau[j]; }, nullptr},
+      {"Gamma", true, Kind::Number, Presence::Always, "rad/s^2",
+       "true lumped uncertainty of joint {j}, eq. (1): the actual plant's acceleration minus the nominal model's for the "
+       "same torque",
+       [](const SampleRecord& r, int j) { return r.gamma[j]; }, nullptr},
+      {"Gamma_hat", true, Kind::Number, Presence::UncertaintyEstimate, "rad/s^2",
+       "the controller's estimate of Gamma{j} (SRWNN output); empty without an observer",
+       [](const SampleRecord& r, int j) { return r.gamma_hat[j]; }, nullptr},
+      {"W_norm", true, Kind::Number, Presence::WeightNorms, "",
+       "Euclidean norm of the SRWNN weights of joint {j}; empty without an observer",
+       [](const SampleRecord& r, int j) { return r.weight_norm[j]; }, nullptr},
+      {"toe_moment_required", false, Kind::Number, Presence::ToeMoment, "N m",
+       "moment the stance toe would need for the commanded accelerations (0 when the toe law is met)",
+       [](const SampleRecord& r, int) { return r.toe_moment_required; }, nullptr},
+      {"contact_fx_N", false, Kind::Number, Presence::Always, "N", "ground force on the stance contact, x (walking direction)",
+       [](const SampleRecord& r, int) { return r.contact_force_N.x(); }, nullptr},
+      {"contact_fy_N", false, Kind::Number, Presence::Always, "N", "ground force on the stance contact, y (up)",
+       [](const SampleRecord& r, int) { return r.contact_force_N.y(); }, nullptr},
+  };
+  return fields;
+}
+
+namespace {
+
+std::string withJoint(const char* text, int joint) {
+  std::string out = text;
+  for (std::size_t at; (at = out.find("{j}")) != std::string::npos;) out.replace(at, 3, std::to_string(joint));
+  return out;
+}
+
+bool hasValues(const Field& f, int joint, const ControlOutputs& outputs) {
+  switch (f.presence) {
+    case Presence::Always: return true;
+    case Presence::UncertaintyEstimate: return outputs.uncertainty_estimate && joint > 0;
+    case Presence::WeightNorms: return outputs.weight_norms && joint > 0;
+    case Presence::ToeMoment: return outputs.toe_moment;
+  }
+  return false;
+}
+
+// The per-joint fields form one block per joint, between the single fields before and after them.
+std::vector<TimeseriesColumn> columnsOf(int dof, const ControlOutputs* outputs) {
+  const std::vector<Field>& fields = timeseriesFields();
+  std::vector<TimeseriesColumn> out;
+  auto add = [&](const Field& f, int j) {
+    const bool values = !outputs || hasValues(f, j, *outputs);
+    if (f.presence == Presence::ToeMoment && !values) return;  // the column exists only with the value
+    out.push_back({f.per_joint ? f.name + std::to_string(j) : f.name, f.unit, withJoint(f.description, j), &f, j, values});
+  };
+  const auto first_joint_field =
+      std::find_if(fields.begin(), fields.end(), [](const Field& f) { return f.per_joint; });
+  const auto after_joint_fields = std::find_if(first_joint_field, fields.end(), [](const Field& f) { return !f.per_joint; });
+  for (auto f = fields.begin(); f != first_joint_field; ++f) add(*f, 0);
+  for (int j = 0; j < dof; ++j)
+    for (auto f = first_joint_field; f != after_joint_fields; ++f) add(*f, j);
+  for (auto f = after_joint_fields; f != fields.end(); ++f) add(*f, 0);
+  return out;
+}
+
+json timeOrNull(double t) { return t >= 0 ? json(t) : json(nullptr); }
+
+json actuated(const VectorN& v) {
+  json a = json::array();
+  for (int i = 1; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+// The toe moment the ground must supply for q0 to follow its plan (underactuation.hpp): with a
+// passive toe what the paper's scenario lacks, with an actuated one tau_0. From the kept samples.
+json toeMomentSummary(const SimulationResult& r) {
+  if (!r.control_outputs.toe_moment || r.records.empty()) return nullptr;
+  double sum_sq = 0.0, peak = 0.0;
+  for (const SampleRecord& s : r.records) {
+    sum_sq += s.toe_moment_required * s.toe_moment_required;
+    peak = std::max(peak, std::abs(s.toe_moment_required));
+  }
+  return {{"initial", r.records.front().toe_moment_required},
+          {"rms", std::sqrt(sum_sq / r.records.size())},
+          {"peak_abs", peak}};
+}
+
+json touchdownsJson(const std::vector<TouchdownRecord>& touchdowns) {
+  json list = json::array();
+  for (const auto& td : touchdowns)
+    list.push_back({{"step", td.step},
+                    {"t", td.t},
+                    {"planned_t", td.planned_t},
+                    {"early_by", td.planned_t - td.t},
+                    {"x", td.x_world},
+                    {"planned_x", td.planned_x},
+                    {"impulse", toJson(td.impulse_Ns)},
+                    {"old_contact_velocity_y", td.old_contact_velocity_y},
+                    {"impulse_in_friction_cone", td.impulse_in_friction_cone}});
+  return list;
+}
+
+// The stance contact against the ground's limits (configuration: friction_coefficient,
+// min_normal_force, contact_limits), over every sample and touchdown of the run.
+json contactJson(const SimulationResult& r) {
+  const ContactMetrics& c = r.contact;
+  return {{"min_normal_force", r.samples > 0 ? json(c.min_normal_force_N) : json(nullptr)},
+          {"min_normal_force_time", timeOrNull(c.min_normal_force_time)},
+          {"peak_friction_ratio", c.peak_friction_ratio >= 0 ? json(c.peak_friction_ratio) : json(nullptr)},
+          {"peak_friction_ratio_time", timeOrNull(c.peak_friction_ratio_time)},
+          {"violating_samples", c.violating_samples},
+          {"violating_touchdowns", c.violating_touchdowns},
+          {"first_violation", c.first_violation ? json(toString(*c.first_violation)) : json(nullptr)},
+          {"first_violation_time", timeOrNull(c.first_violation_time)},
+          {"first_violation_text", c.first_violation_text}};
+}
+
+void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesColumn>& columns, const std::string& path) {
+  std::ofstream csv(path);
+  if (!csv) throw std::runtime_error(path + ": cannot write");
+  for (std::size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].name;
+  csv << "\n";
+  // Ten significant digits: a fixed precision for a data file (the summary's metrics, computed
+  // from every sample at full precision, are the numbers to compare).
+  csv.precision(10);
+  for (const SampleRecord& s : r.records) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const TimeseriesColumn& c = columns[i];
+      if (i) csv << ",";
+      if (!c.has_values) continue;
+      if (c.field->kind == Kind::Stance)
+        csv << toString(s.stance);
+      else if (c.field->kind == Kind::Integer)
+        csv << static_cast<long long>(c.field->get(s, c.joint));
+      else
+        csv << c.field->get(s, c.joint);
+    }
+    csv << "\n";
+  }
+  if (!csv) throw std::runtime_error(path + ": write failed");
+}
+
+void writeSidecar(const std::vector<TimeseriesColumn>& columns, const std::string& path) {
+  json sidecar;
+  sidecar["file"] = "timeseries.csv";
+  sidecar["rows"] = "one per recorded control sample (record_every: every N-th, the first of every step and the last)";
+  sidecar["empty_cell"] = "the controller has no such quantity (Gamma_hat, W_norm without an SRWNN observer)";
+  sidecar["positions"] = "world positions of every joint point per sample: biped animate RUN_DIR --positions FILE.csv";
+  json list = json::array();
+  for (const TimeseriesColumn& c : columns) list.push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
+  sidecar["columns"] = list;
+  std::ofstream side(path);
+  side << sidecar.dump(1) << "\n";
+  if (!side) throw std::runtime_error(path + ": cannot write");
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    out.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!out.empty() && !out.back().empty() && out.back().back() == '\r') out.back().pop_back();
+  return out;
+}
+
+// The columns of a header that the schema reads back, with the joints they cover.
+struct ReadColumn {
+  std::size_t index;
+  const Field* field;
+  int joint;
+};
+
+std::vector<ReadColumn> readColumns(const std::vector<std::string>& header, const std::string& path, int& dof) {
+  std::map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < header.size(); ++i) at.emplace(header[i], i);
+  dof = 0;
+  while (at.count("q" + std::to_string(dof))) ++dof;
+  if (dof > kMaxDof)
+    throw std::runtime_error(path + ": " + std::to_string(dof) + " joints, more than " + std::to_string(kMaxDof));
+  std::string needed;
+  for (const Field& f : timeseriesFields())
+    if (f.set) needed += (needed.empty() ? "" : ", ") + std::string(f.name) + (f.per_joint ? "<j>" : "");
+  std::vector<ReadColumn> out;
+  for (const Field& f : timeseriesFields()) {
+    if (!f.set) continue;
+    for (int j = 0; j < (f.per_joint ? std::max(dof, 1) : 1); ++j) {
+      const std::string name = f.per_joint ? f.name + std::to_string(j) : f.name;
+      const auto it = at.find(name);
+      if (it == at.end())
+        throw std::runtime_error(path + ": no column '" + name +
+                                 "' (a timeseries.csv of biped simulate or biped reproduce has " + needed + ")");
+      out.push_back({it->second, &f, j});
+    }
+  }
+  return out;
+}
+
+double cellValue(const Field& f, const std::string& cell, const std::string& where) {
+  if (f.kind == Kind::Stance) {
+    try {
+      return stanceFromString(cell) == Stance::Right ? 0.0 : 1.0;
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(where + ": " + e.what());
+    }
+  }
+  const char* begin = cell.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || *end != '\0' || errno == ERANGE) throw std::runtime_error(where + ": '" + cell + "' is not a number");
+  return v;
+}
+
+}  // namespace
+
+std::vector<TimeseriesColumn> timeseriesColumns(int dof, const ControlOutputs& outputs) { return columnsOf(dof, &outputs); }
+
+std::vector<TimeseriesColumn> timeseriesColumns(const SimulationResult& r) {
+  return timeseriesColumns(static_cast<int>(r.metrics.rms_error.size()), r.control_outputs);
+}
+
+std::size_t maxTimeseriesColumns(int dof) { return columnsOf(dof, nullptr).size(); }
+
+json summaryJson(const ScenarioRun& run) {
+  const SimulationResult& r = run.result;
+  json j;
+  j["configuration"] = run.configuration;
+  j["status"] = toString(r.status);
+  j["error"] = r.error;
+  j["fell"] = r.fell;
+  j["fall_time"] = r.fell ? json(r.fall_time) : json(nullptr);
+  j["end_time"] = r.end_time;
+  j["samples"] = r.samples;
+  j["steps_completed"] = r.steps_completed;
+  j["rms_error"] = actuated(r.metrics.rms_error);
+  j["max_abs_error"] = actuated(r.metrics.max_error);
+  j["peak_abs_torque"] = toJson(r.metrics.peak_torque);
+  j["rms_gamma"] = actuated(r.metrics.rms_gamma);
+  j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
+  // The observer study (docs/experiments.md): RMS(Gamma - Gamma_hat) / RMS(Gamma) per joint (null
+  // where Gamma is 0) and the largest ||W_hat_l|| of the run (null without SRWNNs).
+  j["gamma_ratio"] = json::array();
+  for (int i = 1; i < r.metrics.rms_gamma.size(); ++i)
+    j["gamma_ratio"].push_back(r.metrics.rms_gamma[i] > 0.0 ? json(r.metrics.rms_gamma_error[i] / r.metrics.rms_gamma[i])
+                                                            : json(nullptr));
+  j["max_weight_norm"] = r.control_outputs.weight_norms && r.metrics.max_weight_norm.size() > 0
+                             ? actuated(r.metrics.max_weight_norm)
+                             : json(nullptr);
+  j["stance_toe_angle"] = {{"rms_actual_minus_planned", r.metrics.rms_error[0]},
+                           {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
+  j["toe_moment_required"] = toeMomentSummary(r);
+  j["touchdowns"] = touchdownsJson(r.touchdowns);
+  j["contact"] = contactJson(r);
+  j["clamped_links"] = json::array();
+  for (std::size_t i = 0; i < r.link_names.size(); ++i)
+    if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(r.link_names[i]);
+  j["wall_time"] = r.wall_time_s;
+  j["real_time_factor"] = r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0;
+  return j;
+}
+
+void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
+  namespace fs = std::filesystem;
+  fs::create_directories(directory);
+  const std::vector<TimeseriesColumn> columns = timeseriesColumns(run.result);
+  writeTimeseriesCsv(run.result, columns, (fs::path(directory) / "timeseries.csv").string());
+  writeSidecar(columns, (fs::path(directory) / "timeseries.columns.json").string());
+  const std::string json_path = (fs::path(directory) / "summary.json").string();
+  std::ofstream js(json_path);
+  if (!js) throw std::runtime_error(json_path + ": cannot write");
+  js << summaryJson(run).dump(1) << "\n";
+}
+
+std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {
+  const std::optional<std::string> text = readTextFile(path);
+  if (!text) throw std::runtime_error(path + ": cannot read");
+  std::istringstream in(*text);
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty (no header line)");
+  const std::vector<std::string> header = splitCsvLine(line);
+  int dof = 0;
+  const std::vector<ReadColumn> columns = readColumns(header, path, dof);
+  std::vector<SampleRecord> records;
+  for (long line_number = 2; std::getline(in, line); ++line_number) {
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> cells = splitCsvLine(line);
+    const std::string where = path + ":" + std::to_string(line_number);
+    if (cells.size() < header.size())
+      throw std::runtime_error(where + ": " + std::to_string(cells.size()) + " values, the header has " +
+                               std::to_string(header.size()));
+    SampleRecord s;
+    s.q.resize(dof);
+    s.q_d.resize(dof);
+    for (const ReadColumn& c : columns)
+      c.field->set(s, c.joint, cellValue(*c.field, cells[c.index], where + ": column " + header[c.index]));
+    records.push_back(std::move(s));
+  }
+  if (records.empty()) throw std::runtime_error(path + ": no samples (only the header)");
+  return records;
+}
+
+}  // namespace biped

@@ -1,0 +1,117 @@
+// What one closed-loop run produces (closed_loop.hpp): how it ended, its records (per sample and
+// per touchdown) and its metrics. The monitors of the core loop (monitors.hpp) fill it; the run
+// outputs (run_outputs.hpp), the reports, the sweeps and the Python module read it.
+#pragma once
+
+#include "biped/model/types.hpp"
+#include "biped/support/enum_names.hpp"
+#include "controllers/controller.hpp"
+
+#include <cstdint>
+#include <ostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace biped {
+
+// How a run ended. Ok: it reached its end (the last touchdown of a walk, or its duration).
+// Fell .. NoLiftOff: the robot did something the model cannot continue from (a point below the
+// ground, a late touchdown, a stance contact beyond the ground's limits). WallTimeLimit,
+// TimeseriesLimit, Error: the run stopped short of a result for a reason of the software or the
+// numbers, not of the robot (stoppedShortOfResult).
+enum class RunStatus { Ok, Fell, NoTouchdown, LiftOff, Slip, ImpactSlip, NoLiftOff, WallTimeLimit, TimeseriesLimit, Error };
+inline constexpr std::array<EnumName<RunStatus>, 10> kRunStatusNames{{{RunStatus::Ok, "ok"},
+                                                                     {RunStatus::Fell, "fell"},
+                                                                     {RunStatus::NoTouchdown, "no-touchdown"},
+                                                                     {RunStatus::LiftOff, "lift-off"},
+                                                                     {RunStatus::Slip, "slip"},
+                                                                     {RunStatus::ImpactSlip, "impact-slip"},
+                                                                     {RunStatus::NoLiftOff, "no-lift-off"},
+                                                                     {RunStatus::WallTimeLimit, "wall-time-limit"},
+                                                                     {RunStatus::TimeseriesLimit, "timeseries-limit"},
+                                                                     {RunStatus::Error, "error"}}};
+inline std::string toString(RunStatus s) { return enumName(kRunStatusNames, s); }
+inline std::ostream& operator<<(std::ostream& os, RunStatus s) { return os << enumName(kRunStatusNames, s); }
+
+struct SampleRecord {
+  double t = 0.0;
+  int step = 0;
+  Stance stance = Stance::Right;
+  VectorN q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
+  // The controller's reported outputs (ControlOutput): empty vectors when it reports none.
+  double toe_moment_required = 0.0;          // N m
+  VectorN gamma_hat, weight_norm;
+  std::vector<double> diagnostics;  // the controller's further diagnostics, named by diagnostic_names
+  Point2 pivot_world = Point2::Zero();
+  // The ground's force on the stance contact at the sample (N, world frame: x forward, y up), from
+  // the actual plant with tau held: F = sum_i m_i a_com_i + m g y^.
+  Point2 contact_force_N = Point2::Zero();
+};
+
+struct TouchdownRecord {
+  int step = 0;            // the step that ended
+  double t = 0.0;          // s, actual
+  double planned_t = 0.0;  // s, when the plan (started at the step's actual start) lands
+  double x_world = 0.0;    // m, where the toe tip landed
+  double planned_x = 0.0;  // m
+  Point2 impulse_Ns = Point2::Zero();  // on the new contact, world frame
+  // The old stance contact's vertical velocity right after the impact (m/s; > 0: it leaves the
+  // ground, as the impact map assumes), and whether the impulse lies in the friction cone
+  // (impulse_Ns.y() > 0 and |impulse_Ns.x()| <= mu impulse_Ns.y()).
+  double old_contact_velocity_y = 0.0;
+  bool impulse_in_friction_cone = true;
+};
+
+// The stance contact over a run (every sample, every touchdown; in "stop" and "record" alike).
+struct ContactMetrics {
+  double min_normal_force_N = 0.0;       // smallest F_y over the samples (N); 0 when no sample
+  double min_normal_force_time = -1.0;   // s
+  // Largest |F_x| / F_y over the samples with F_y > 0 (-); -1 when there is none.
+  double peak_friction_ratio = -1.0;
+  double peak_friction_ratio_time = -1.0;  // s
+  long violating_samples = 0;              // samples with F_y < min_normal_force or |F_x| > mu F_y
+  int violating_touchdowns = 0;            // impulse outside the cone or old contact not lifting
+  // The first violation (LiftOff, Slip, ImpactSlip or NoLiftOff; none: nothing violated), its
+  // time and what it was (the text of the stop status's error).
+  std::optional<RunStatus> first_violation;
+  double first_violation_time = -1.0;
+  std::string first_violation_text;
+};
+
+struct JointMetrics {
+  VectorN rms_error;        // rad (entry 0: stance-contact angle, actual - planned)
+  VectorN max_error;        // rad
+  VectorN peak_torque;      // N m
+  VectorN rms_gamma_error;  // RMS(Gamma - Gamma_hat) (with an uncertainty estimate; else RMS Gamma)
+  VectorN rms_gamma;
+  VectorN max_weight_norm;  // max over the samples of ||W_hat_l|| (0 without weight norms)
+};
+
+struct SimulationResult {
+  RunStatus status = RunStatus::Ok;
+  std::string error;  // what and when, for every status but ok
+  bool fell = false;
+  double fall_time = -1.0;
+  std::string fall_point;
+  double end_time = 0.0;
+  int samples = 0;
+  int steps_completed = 0;
+  std::vector<TouchdownRecord> touchdowns;
+  std::uint16_t clamped_links_mask = 0;  // physical links that were ever clamped
+  std::vector<std::string> link_names;   // the robot's links, by physical index (for the mask)
+  JointMetrics metrics;
+  ContactMetrics contact;
+  double wall_time_s = 0.0;
+  ControlOutputs control_outputs;             // what the controller reported besides tau
+  std::vector<std::string> diagnostic_names;  // its further diagnostics
+  std::vector<SampleRecord> records;          // when keep_samples
+};
+
+// The run stopped short of a result, for a reason of the software, not of the robot: status error,
+// wall-time-limit or timeseries-limit. `biped simulate` exits 2 for it, Python's check= raises.
+inline bool stoppedShortOfResult(const SimulationResult& r) {
+  return r.status == RunStatus::Error || r.status == RunStatus::WallTimeLimit || r.status == RunStatus::TimeseriesLimit;
+}
+
+}  // namespace biped

@@ -1,0 +1,58 @@
+// How one closed-loop run is simulated (closed_loop.hpp): the mode, the controller's sample
+// period, the plant and its integrator, when the run ends, the ground, and the limits the
+// monitors watch (monitors.hpp). A scenario's keys set them (scenario_keys.hpp).
+#pragma once
+
+#include "biped/dynamics/nominal_model.hpp"
+#include "biped/model/ground.hpp"
+#include "biped/plants/plant_backend.hpp"
+#include "biped/support/enum_names.hpp"
+
+#include <string>
+
+namespace biped {
+
+struct SimulationSettings {
+  // Walk: the whole gait with touchdowns, impacts and stance exchanges. SingleSupport: the first
+  // step only, no touchdown (the paper's literal scope).
+  enum class Mode { Walk, SingleSupport };
+  Mode mode = Mode::Walk;
+  double sample_period_s = 2.5e-4;     // controller period (zero-order hold)
+  PlantKind plant = PlantKind::Simbody;
+  double integrator_accuracy = 1e-7;   // plant simbody: RK-Merson, relative, within each sample
+  int plant_substeps = 1;              // plant closed-form: RK4 steps per sample
+  double duration_s = -1.0;            // < 0: the gait's duration plus touchdown grace
+  double max_joint_speed_radps = 50.0; // beyond: the run stops with an error
+  double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan
+  double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
+  bool keep_samples = true;            // false: metrics only (sweeps)
+  int record_every = 1;                // keep_samples: every N-th sample and the first of each step
+  // keep_samples: the largest time series (bytes of timeseries.csv, bounded from above) a run may
+  // record; a run that could record more by its planned end is refused before it starts
+  // (the session's limitTimeseries). 0: no limit.
+  double max_timeseries_bytes = 2e9;
+  // keep_samples: the records a run may keep (0: no limit), derived from max_timeseries_bytes; a
+  // run that reaches it (a gait that follows the state, past its plan) ends with status
+  // timeseries-limit and the records so far.
+  long max_records = 0;
+  StanceToe stance_toe = StanceToe::Passive;  // told to the controller by NominalModel
+  // The stance contact against the ground: every sample the ground's force on it must have
+  // F_y >= min_normal_force and |F_x| <= mu F_y; at a touchdown the impulse on the new contact
+  // must lie in the friction cone and the old contact must leave the ground. Stop: the first
+  // violation ends the run with its status; record: violations are only reported.
+  enum class ContactLimits { Stop, Record };
+  Ground ground;
+  ContactLimits contact_limits = ContactLimits::Stop;
+  // s of wall-clock time a run may take (0: no limit); past it the run ends with status
+  // wall-time-limit and what was recorded up to then (also inside one slow Simbody sample).
+  double max_wall_time_s = 3600.0;
+};
+
+inline constexpr std::array<EnumName<SimulationSettings::Mode>, 2> kSimulationModeNames{
+    {{SimulationSettings::Mode::Walk, "walk"}, {SimulationSettings::Mode::SingleSupport, "single-support"}}};
+inline constexpr std::array<EnumName<SimulationSettings::ContactLimits>, 2> kContactLimitsNames{
+    {{SimulationSettings::ContactLimits::Stop, "stop"}, {SimulationSettings::ContactLimits::Record, "record"}}};
+inline std::string toString(SimulationSettings::Mode m) { return enumName(kSimulationModeNames, m); }
+inline std::string toString(SimulationSettings::ContactLimits c) { return enumName(kContactLimitsNames, c); }
+
+}  // namespace biped
