@@ -1,28 +1,28 @@
-// The strict-key rule every TOML file of the project follows: a key the format does not know is
-// an error (a typo must never fall back silently to a default), and the message lists the valid
-// keys. Shared by the robot, gains and scenario readers, which add the file name and key path.
+// The strict-key rule on a raw toml::table, for the sweep reader (experiments/batch/sweep_file.cpp)
+// until it moves onto the reading layer (biped/support/toml_reader.hpp, TomlTable::allowOnly);
+// then this header goes. The message is the layer's (unknownKeyMessage), so both read alike.
 #pragma once
+
+#include "biped/support/toml_reader.hpp"
 
 #include <toml++/toml.h>
 
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace biped {
 
 struct UnknownKey {
   std::string key;
-  std::string message;  // "unknown key; valid keys here: a, b, c"
+  std::string message;  // "unknown key; valid keys here: a, b, c[; did you mean 'b'?]"
 };
 
 inline std::optional<UnknownKey> findUnknownKey(const toml::table& table, const std::set<std::string>& allowed) {
   for (const auto& [k, v] : table) {
     const std::string key(k.str());
-    if (allowed.count(key)) continue;
-    std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-    return UnknownKey{key, "unknown key; valid keys here: " + list};
+    if (!allowed.count(key)) return UnknownKey{key, unknownKeyMessage(key, std::vector<std::string>(allowed.begin(), allowed.end()))};
   }
   return std::nullopt;
 }
