@@ -4,18 +4,11 @@
 #include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
-#include "biped/support/text_file.hpp"
+#include "biped/support/toml_reader.hpp"
 
-#include "biped/support/toml_keys.hpp"
-
-#include <toml++/toml.h>
-
-#include <algorithm>
 #include <cmath>
 #include <map>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 namespace biped {
 
@@ -59,337 +52,290 @@ constexpr double kMaxLinkLength = 100.0;   // m
 constexpr double kMaxInertia = 1e5;        // kg m^2
 constexpr double kMaxTorque = 1e9;         // N m
 constexpr double kMaxFriction = 1e6;       // N m s/rad, N m, rad/s
+constexpr double kMaxLength = 100.0;       // m, also the bound of angles in rad
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw RobotFileError(source_ + ": key '" + key + "': " + what);
-  }
-
-  // Rejects keys that the format does not know, so a typo never silently falls back to a default.
-  void onlyKeys(const toml::table& t, const std::string& prefix, const std::set<std::string>& allowed) const {
-    if (const auto unknown = findUnknownKey(t, allowed)) fail(prefix + unknown->key, unknown->message);
-  }
-
-  const toml::table& table(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) fail(prefix + key, "missing table");
-    if (!n->is_table()) fail(prefix + key, "must be a table");
-    return *n->as_table();
-  }
-
-  // A number, or a string holding an expression. `allow_t`: whether it may depend on time.
-  TimeExpression expression(const toml::node* n, const std::string& key, bool allow_t) const {
-    if (!n) fail(key, "missing");
-    if (n->is_integer()) return TimeExpression(static_cast<double>(n->as_integer()->get()));
-    if (n->is_floating_point()) return TimeExpression(n->as_floating_point()->get());
-    if (!n->is_string())
-      fail(key, std::string("must be a number or an expression string") + (allow_t ? " of t" : " (constant)"));
-    const std::string text = n->as_string()->get();
-    try {
-      TimeExpression e(text);
-      if (!allow_t && !e.isConstant()) fail(key, "'" + text + "' depends on t; this value must be a constant");
-      return e;
-    } catch (const std::invalid_argument& e) {
-      fail(key, e.what());
-    }
-  }
-
-  TimeExpression expression(const toml::table& t, const std::string& prefix, const std::string& key,
-                            bool allow_t) const {
-    return expression(t.get(key), prefix + key, allow_t);
-  }
-
-  double constant(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    return constant(t.get(key), prefix + key);
-  }
-
-  // The one numeric check (biped/support/numeric_check.hpp): finite and within [lo, hi] (or (lo, hi]).
-  double ranged(double v, const std::string& key, double lo, double hi, LowerBound lower = LowerBound::Inclusive) const {
-    try {
-      return requireFinite(v, source_, "key '" + key + "'", lo, hi, lower);
-    } catch (const NumericInputError& e) {
-      throw RobotFileError(e.what());
-    }
-  }
-
-  // Positive and at most `hi` (the physically sensible ranges: docs/robot-file.md, "Numbers").
-  double positive(const toml::table& t, const std::string& prefix, const std::string& key, double hi) const {
-    const double v = constant(t.get(key), prefix + key, 0.0, hi, LowerBound::Exclusive);
-    if (!(v > 0.0)) fail(prefix + key, "must be positive, got " + shortestText(v) + "; valid: " + rangeText(0.0, hi, LowerBound::Exclusive));
-    return v;
-  }
-
-  double constant(const toml::table& t, const std::string& prefix, const std::string& key, double lo, double hi) const {
-    return constant(t.get(key), prefix + key, lo, hi);
-  }
-
-  double constant(const toml::node* n, const std::string& key, double lo = -kMaxLength, double hi = kMaxLength,
-                  LowerBound lower = LowerBound::Inclusive) const {
-    const double v = expression(n, key, false)(0.0);
-    // positive() and nonNegative() say "must be positive" / "must not be negative" themselves.
-    if (std::isfinite(v) && lo == 0.0 && v <= 0.0) return v;
-    return ranged(v, key, lo, hi, lower);
-  }
-
-  double nonNegative(const toml::table& t, const std::string& prefix, const std::string& key, double hi) const {
-    if (!t.get(key)) return 0.0;
-    const double v = constant(t, prefix, key, 0.0, hi);
-    if (v < 0.0) fail(prefix + key, "must not be negative, got " + shortestText(v) + "; valid: " + rangeText(0.0, hi));
-    return v;
-  }
-
-  // A time expression, finite at t = 0 (a constant "1/0" is refused here, not as a state that is
-  // not finite in the middle of a run).
-  TimeExpression finiteExpression(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    TimeExpression e = expression(t, prefix, key, true);
-    const double v0 = e(0.0);
-    if (!std::isfinite(v0)) fail(prefix + key, "'" + e.text() + "' is " + shortestText(v0) + " at t = 0; it must be finite");
-    return e;
-  }
-
-  static constexpr double kMaxLength = 100.0;  // m, also the bound of angles in rad
-
-  Point2 point(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) return Point2::Zero();
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != 2) fail(prefix + key, "must be a point [x, y] in metres (numbers or constant expressions)");
-    return Point2(constant(a->get(0), prefix + key + "[0]"), constant(a->get(1), prefix + key + "[1]"));
-  }
-
-  std::string text(const toml::table& t, const std::string& prefix, const std::string& key) const {
-    const toml::node* n = t.get(key);
-    if (!n) fail(prefix + key, "missing");
-    const auto v = n->value<std::string>();
-    if (!v || v->empty()) fail(prefix + key, "must be a non-empty string");
-    return *v;
-  }
-
-  bool boolean(const toml::table& t, const std::string& prefix, const std::string& key, bool fallback) const {
-    const toml::node* n = t.get(key);
-    if (!n) return fallback;
-    if (!n->is_boolean()) fail(prefix + key, "must be a boolean: true or false");
-    return n->as_boolean()->get();
-  }
-
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
-
-}  // namespace
-
-RobotDescription parseRobotDescription(const std::string& toml_text, const std::string& source) {
-  toml::table root;
+// A number, or a string holding an expression. `allow_t`: whether it may depend on time.
+TimeExpression expression(const TomlValue& v, bool allow_t) {
+  if (v.isNumber()) return TimeExpression(v.number());
+  if (v.kind() != TomlValue::Kind::String)
+    v.fail(std::string("must be a number or an expression string") + (allow_t ? " of t" : " (constant)"));
+  const std::string text = v.string();
   try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": not valid TOML: " << e.description();
-    throw RobotFileError(os.str());
+    TimeExpression e(text);
+    if (!allow_t && !e.isConstant()) v.fail("'" + text + "' depends on t; this value must be a constant");
+    return e;
+  } catch (const std::invalid_argument& e) {
+    v.fail(e.what());
   }
-  const Reader r(source);
-  RobotDescription d;
-  d.source = source;
+}
 
-  r.onlyKeys(root, "", {"name", "gravity", "standing_posture", "links", "joints", "contacts", "mirror", "friction",
-                        "actual_model"});
-  // The name picks the robot's gains files (controllers/gains/<name>.toml): required.
-  d.name = r.text(root, "", "name");
-  d.gravity_mps2 = root.get("gravity") ? r.positive(root, "", "gravity", kMaxGravity) : 9.81;
+// A number or constant expression within [lo, hi] ((lo, hi] with LowerBound::Exclusive).
+double constant(const TomlValue& v, double lo = -kMaxLength, double hi = kMaxLength,
+                LowerBound lower = LowerBound::Inclusive) {
+  if (v.isNumber()) return v.number(lo, hi, lower);
+  return v.inRange(expression(v, false)(0.0), lo, hi, lower);
+}
 
-  // Links, by name; stored below in the order of the joints that carry them.
-  const toml::table& links = r.table(root, "", "links");
-  if (links.empty()) r.fail("links", "must name at least one link");
+double positive(const TomlValue& v, double hi) { return constant(v, 0.0, hi, LowerBound::Exclusive); }
+
+// Friction: optional, 0 when absent.
+double nonNegative(const TomlTable& t, const std::string& key, double hi) {
+  const std::optional<TomlValue> v = t.find(key);
+  return v ? constant(*v, 0.0, hi) : 0.0;
+}
+
+// A time expression, finite at t = 0 (a constant "1/0" is refused here, not as a state that is
+// not finite in the middle of a run).
+TimeExpression finiteExpression(const TomlValue& v) {
+  TimeExpression e = expression(v, true);
+  const double v0 = e(0.0);
+  if (!std::isfinite(v0)) v.fail("'" + e.text() + "' is " + shortestText(v0) + " at t = 0; it must be finite");
+  return e;
+}
+
+Point2 point(const TomlValue& v) {
+  const char* const shape = "must be a point [x, y] in metres (numbers or constant expressions)";
+  if (v.kind() != TomlValue::Kind::Array) v.fail(shape);
+  const std::vector<TomlValue> xy = v.array();
+  if (xy.size() != 2) v.fail(shape);
+  return Point2(constant(xy[0]), constant(xy[1]));
+}
+
+// Optional points are the origin when absent.
+Point2 pointOrOrigin(const TomlTable& t, const std::string& key) {
+  const std::optional<TomlValue> v = t.find(key);
+  return v ? point(*v) : Point2::Zero();
+}
+
+std::string name(const TomlValue& v) {
+  const std::string text = v.string();
+  if (text.empty()) v.fail("must be a non-empty string");
+  return text;
+}
+
+bool booleanOr(const TomlTable& t, const std::string& key, bool fallback) {
+  const std::optional<TomlValue> v = t.find(key);
+  return v ? v->boolean() : fallback;
+}
+
+LinkData readLink(const std::string& link_name, const TomlTable& lt) {
+  lt.allowOnly({"mass_nominal", "mass_actual", "length", "com", "inertia"});
+  LinkData l;
+  l.name = link_name;
+  l.mass_nominal_kg = positive(lt.value("mass_nominal"), kMaxMass);
+  l.mass_actual_kg = finiteExpression(lt.value("mass_actual"));
+  l.length_m = positive(lt.value("length"), kMaxLinkLength);
+  if (!lt.has("com")) lt.failAt("com", "missing: the centre of mass [x, y] in the link frame, m");
+  l.com_m = point(lt.value("com"));
+  l.inertia_kgm2 = positive(lt.value("inertia"), kMaxInertia);
+  return l;
+}
+
+// Links by name; the description stores them in the order of the joints that carry them.
+std::map<std::string, LinkData> readLinks(const TomlTable& root) {
+  const TomlTable links = root.table("links");
+  if (links.empty()) links.fail("must name at least one link");
   std::map<std::string, LinkData> by_name;
-  for (const auto& [key, node] : links) {
-    const std::string name(key.str());
-    const std::string prefix = "links." + name + ".";
-    if (!node.is_table()) r.fail("links." + name, "must be a table");
-    const toml::table& lt = *node.as_table();
-    r.onlyKeys(lt, prefix, {"mass_nominal", "mass_actual", "length", "com", "inertia"});
-    LinkData l;
-    l.name = name;
-    l.mass_nominal_kg = r.positive(lt, prefix, "mass_nominal", kMaxMass);
-    l.mass_actual_kg = r.finiteExpression(lt, prefix, "mass_actual");
-    l.length_m = r.positive(lt, prefix, "length", kMaxLinkLength);
-    if (!lt.get("com")) r.fail(prefix + "com", "missing: the centre of mass [x, y] in the link frame, m");
-    l.com_m = r.point(lt, prefix, "com");
-    l.inertia_kgm2 = r.positive(lt, prefix, "inertia", kMaxInertia);
-    by_name.emplace(name, std::move(l));
-  }
+  for (const auto& [link_name, value] : links.entries()) by_name.emplace(link_name, readLink(link_name, value.table()));
   if (by_name.size() > static_cast<std::size_t>(kMaxDof))
-    r.fail("links", "has " + std::to_string(by_name.size()) + " links; at most " + std::to_string(kMaxDof) +
-                        " are supported (kMaxDof, biped/model/types.hpp)");
+    links.fail("has " + std::to_string(by_name.size()) + " links; at most " + std::to_string(kMaxDof) +
+               " are supported (kMaxDof, biped/model/types.hpp)");
+  return by_name;
+}
 
-  // Joints in coordinate order, each carrying its child link.
-  const toml::node* jn = root.get("joints");
-  const toml::array* joints = jn ? jn->as_array() : nullptr;
-  if (!joints || joints->empty() || !joints->is_array_of_tables())
-    r.fail("joints", "missing: an array of tables [[joints]], one per link, from the stance contact outwards");
-  if (joints->size() != by_name.size())
-    r.fail("joints", "has " + std::to_string(joints->size()) + " joints for " + std::to_string(by_name.size()) +
-                         " links; every link has exactly one joint (its proximal one)");
+// Joint i's place in the tree: its name, its child link (returned), its parent link (joint 0: the
+// ground, at its origin) and where it sits on it. `link_position`: the joint of each link so far.
+std::string readJointPlace(const TomlTable& jt, std::size_t i, const std::map<std::string, LinkData>& by_name,
+                           const std::map<std::string, int>& link_position, const RobotDescription& d, JointData& j) {
+  j.name = name(jt.value("name"));
+  if (d.jointIndex(j.name) >= 0) jt.failAt("name", "'" + j.name + "' names two joints; joint names are unique");
+  const std::string child = name(jt.value("child"));
+  if (!by_name.count(child)) jt.failAt("child", "'" + child + "' is not a link of [links]");
+  if (link_position.count(child)) jt.failAt("child", "link '" + child + "' is already the child of another joint");
+  const std::string parent = name(jt.value("parent"));
+  if (i == 0) {
+    if (parent != "ground") jt.failAt("parent", "the first joint is the stance contact: its parent must be \"ground\"");
+    if (pointOrOrigin(jt, "at").norm() != 0.0)
+      jt.failAt("at", "the contact joint is at the ground origin: [0, 0] or omitted");
+    return child;
+  }
+  const auto p = link_position.find(parent);
+  if (p == link_position.end())
+    jt.failAt("parent", "'" + parent + "' must be the child of an earlier joint (joints are listed from the stance "
+                        "contact outwards, parents first)");
+  j.parent = p->second;
+  j.attach_m = pointOrOrigin(jt, "at");
+  return child;
+}
+
+// Joint i's numbers: angle convention, actuation, limits, friction and disturbance.
+void readJointNumbers(const TomlTable& jt, std::size_t i, JointData& j) {
+  if (const std::optional<TomlValue> sign = jt.find("sign")) {
+    j.sign = constant(*sign);
+    if (j.sign != 1.0 && j.sign != -1.0) sign->fail("must be 1 or -1");
+  }
+  if (const std::optional<TomlValue> offset = jt.find("offset")) j.offset_rad = constant(*offset);
+  j.actuated = booleanOr(jt, "actuated", i != 0);
+  if (i == 0 && j.actuated)
+    jt.failAt("actuated", "the stance contact is a passive pin (false); an actuated stance toe is the scenario key "
+                          "stance_toe = \"actuated\"");
+  if (i != 0 && !j.actuated)
+    jt.failAt("actuated", "only the stance contact (the first joint) may be passive; the control laws need every "
+                          "other joint actuated");
+  if (const std::optional<TomlValue> limits = jt.find("limits")) {
+    const std::vector<TomlValue> bounds = limits->kind() == TomlValue::Kind::Array ? limits->array() : std::vector<TomlValue>{};
+    if (bounds.size() != 2) limits->fail("must be [lower, upper] in rad");
+    j.lower_rad = constant(bounds[0]);
+    j.upper_rad = constant(bounds[1]);
+    if (!(j.lower_rad < j.upper_rad)) limits->fail("lower must be below upper");
+  }
+  if (const std::optional<TomlValue> torque = jt.find("torque_limit")) j.torque_limit_Nm = positive(*torque, kMaxTorque);
+  j.viscous_nominal_Nms = nonNegative(jt, "viscous_nominal", kMaxFriction);
+  j.coulomb_nominal_Nm = nonNegative(jt, "coulomb_nominal", kMaxFriction);
+  j.viscous_actual_Nms = nonNegative(jt, "viscous_actual", kMaxFriction);
+  j.coulomb_actual_Nm = nonNegative(jt, "coulomb_actual", kMaxFriction);
+  if (const std::optional<TomlValue> disturbance = jt.find("disturbance")) j.disturbance_Nm = finiteExpression(*disturbance);
+}
+
+// Joints in coordinate order, each carrying its child link (stored in the same order).
+void readJoints(const TomlTable& root, const std::map<std::string, LinkData>& by_name, RobotDescription& d) {
+  const std::vector<TomlTable> joints = root.has("joints") ? root.tables("joints") : std::vector<TomlTable>{};
+  if (joints.empty())
+    root.failAt("joints", "missing: an array of tables [[joints]], one per link, from the stance contact outwards");
+  if (joints.size() != by_name.size())
+    root.failAt("joints", "has " + std::to_string(joints.size()) + " joints for " + std::to_string(by_name.size()) +
+                              " links; every link has exactly one joint (its proximal one)");
   std::map<std::string, int> link_position;
-  for (std::size_t i = 0; i < joints->size(); ++i) {
-    const std::string where = "joints[" + std::to_string(i) + "]";
-    const std::string prefix = where + ".";
-    const toml::table& jt = *joints->get(i)->as_table();
-    r.onlyKeys(jt, prefix, {"name", "parent", "child", "at", "sign", "offset", "actuated", "limits", "torque_limit",
-                            "viscous_nominal", "coulomb_nominal", "viscous_actual", "coulomb_actual", "disturbance"});
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const TomlTable& jt = joints[i];
+    jt.allowOnly({"name", "parent", "child", "at", "sign", "offset", "actuated", "limits", "torque_limit",
+                  "viscous_nominal", "coulomb_nominal", "viscous_actual", "coulomb_actual", "disturbance"});
     JointData j;
-    j.name = r.text(jt, prefix, "name");
-    if (d.jointIndex(j.name) >= 0) r.fail(prefix + "name", "'" + j.name + "' names two joints; joint names are unique");
-    const std::string child = r.text(jt, prefix, "child");
-    const auto link = by_name.find(child);
-    if (link == by_name.end()) r.fail(prefix + "child", "'" + child + "' is not a link of [links]");
-    if (link_position.count(child)) r.fail(prefix + "child", "link '" + child + "' is already the child of another joint");
-    const std::string parent = r.text(jt, prefix, "parent");
-    if (i == 0) {
-      if (parent != "ground")
-        r.fail(prefix + "parent", "the first joint is the stance contact: its parent must be \"ground\"");
-      if (jt.get("at") && r.point(jt, prefix, "at").norm() != 0.0)
-        r.fail(prefix + "at", "the contact joint is at the ground origin: [0, 0] or omitted");
-    } else {
-      const auto p = link_position.find(parent);
-      if (p == link_position.end())
-        r.fail(prefix + "parent", "'" + parent + "' must be the child of an earlier joint (joints are listed from the "
-                                  "stance contact outwards, parents first)");
-      j.parent = p->second;
-      j.attach_m = r.point(jt, prefix, "at");
-    }
-    if (jt.get("sign")) {
-      const double sign = r.constant(jt, prefix, "sign");
-      if (sign != 1.0 && sign != -1.0) r.fail(prefix + "sign", "must be 1 or -1");
-      j.sign = sign;
-    }
-    if (jt.get("offset")) j.offset_rad = r.constant(jt, prefix, "offset");
-    j.actuated = r.boolean(jt, prefix, "actuated", i != 0);
-    if (i == 0 && j.actuated)
-      r.fail(prefix + "actuated", "the stance contact is a passive pin (false); an actuated stance toe is the scenario "
-                                  "key stance_toe = \"actuated\"");
-    if (i != 0 && !j.actuated)
-      r.fail(prefix + "actuated", "only the stance contact (the first joint) may be passive; the control laws "
-                                  "need every other joint actuated");
-    if (const toml::node* ln = jt.get("limits")) {
-      const toml::array* a = ln->as_array();
-      if (!a || a->size() != 2) r.fail(prefix + "limits", "must be [lower, upper] in rad");
-      j.lower_rad = r.constant(a->get(0), prefix + "limits[0]");
-      j.upper_rad = r.constant(a->get(1), prefix + "limits[1]");
-      if (!(j.lower_rad < j.upper_rad)) r.fail(prefix + "limits", "lower must be below upper");
-    }
-    if (jt.get("torque_limit")) j.torque_limit_Nm = r.positive(jt, prefix, "torque_limit", kMaxTorque);
-    j.viscous_nominal_Nms = r.nonNegative(jt, prefix, "viscous_nominal", kMaxFriction);
-    j.coulomb_nominal_Nm = r.nonNegative(jt, prefix, "coulomb_nominal", kMaxFriction);
-    j.viscous_actual_Nms = r.nonNegative(jt, prefix, "viscous_actual", kMaxFriction);
-    j.coulomb_actual_Nm = r.nonNegative(jt, prefix, "coulomb_actual", kMaxFriction);
-    if (jt.get("disturbance")) j.disturbance_Nm = r.finiteExpression(jt, prefix, "disturbance");
+    const std::string child = readJointPlace(jt, i, by_name, link_position, d, j);
+    readJointNumbers(jt, i, j);
     link_position[child] = static_cast<int>(i);
-    d.links.push_back(link->second);
+    d.links.push_back(by_name.at(child));
     d.joints.push_back(std::move(j));
   }
-  const auto linkAt = [&](const std::string& key, const std::string& name) {
-    const int index = d.linkIndex(name);
-    if (index < 0) r.fail(key, "'" + name + "' is not a link of [links]");
-    return index;
-  };
+}
 
-  // Contact points, one per leg; the reference stance is the leg whose contact carries joint 0.
-  const toml::table& contacts = r.table(root, "", "contacts");
-  r.onlyKeys(contacts, "contacts.", {"right", "left"});
+int linkNamed(const TomlValue& v, const std::string& link_name, const RobotDescription& d) {
+  const int index = d.linkIndex(link_name);
+  if (index < 0) v.fail("'" + link_name + "' is not a link of [links]");
+  return index;
+}
+
+// Contact points, one per leg; the reference stance is the leg whose contact carries joint 0.
+void readContacts(const TomlTable& root, RobotDescription& d) {
+  const TomlTable contacts = root.table("contacts");
+  contacts.allowOnly({"right", "left"});
   bool reference_found = false;
   for (const Stance leg : {Stance::Right, Stance::Left}) {
     const std::string key = toString(leg);
-    const std::string prefix = "contacts." + key + ".";
-    if (!contacts.get(key)) r.fail("contacts." + key, "missing: the " + key + " leg's contact point {link, at}");
-    const toml::table& ct = r.table(contacts, "contacts.", key);
+    if (!contacts.has(key)) contacts.failAt(key, "missing: the " + key + " leg's contact point {link, at}");
+    const TomlTable ct = contacts.table(key);
+    ct.allowOnly({"link", "at", "point"});
     ContactData& c = d.contacts[leg == Stance::Right ? 0 : 1];
-    r.onlyKeys(ct, prefix, {"link", "at", "point"});
-    if (ct.get("point")) c.point = r.text(ct, prefix, "point");
-    c.link = linkAt(prefix + "link", r.text(ct, prefix, "link"));
-    c.at_m = r.point(ct, prefix, "at");
+    if (const std::optional<TomlValue> what = ct.find("point")) c.point = name(*what);
+    const TomlValue link = ct.value("link");
+    c.link = linkNamed(link, name(link), d);
+    c.at_m = pointOrOrigin(ct, "at");
     if (c.link == 0 && c.at_m.norm() == 0.0) {
       d.reference_stance = leg;
       reference_found = true;
     }
   }
   if (!reference_found)
-    r.fail("contacts", "one leg's contact must be the root of the tree: the origin [0, 0] of the first joint's child "
-                       "link '" + d.links[0].name + "'");
+    contacts.fail("one leg's contact must be the root of the tree: the origin [0, 0] of the first joint's child link '" +
+                  d.links[0].name + "'");
+}
 
-  // Left/right pairs; unpaired links are their own mirror images.
+// Left/right pairs; unpaired links are their own mirror images.
+void readMirror(const TomlTable& root, RobotDescription& d) {
   d.mirror.resize(d.links.size());
   for (std::size_t i = 0; i < d.mirror.size(); ++i) d.mirror[i] = static_cast<int>(i);
-  if (const toml::node* mn = root.get("mirror")) {
-    if (!mn->is_table()) r.fail("mirror", "must be a table");
-    const toml::table& mt = *mn->as_table();
-    r.onlyKeys(mt, "mirror.", {"links"});
-    const toml::array* pairs = mt.get("links") ? mt.get("links")->as_array() : nullptr;
-    if (!pairs) r.fail("mirror.links", "must be an array of [right, left] link-name pairs");
-    std::set<int> seen;
-    for (std::size_t k = 0; k < pairs->size(); ++k) {
-      const std::string key = "mirror.links[" + std::to_string(k) + "]";
-      const toml::array* pair = pairs->get(k)->as_array();
-      if (!pair || pair->size() != 2 || !pair->get(0)->is_string() || !pair->get(1)->is_string())
-        r.fail(key, "must be a pair of link names [\"right_...\", \"left_...\"]");
-      const int a = linkAt(key, pair->get(0)->as_string()->get());
-      const int b = linkAt(key, pair->get(1)->as_string()->get());
-      if (a == b || seen.count(a) || seen.count(b)) r.fail(key, "each link may appear in one pair only");
-      seen.insert(a);
-      seen.insert(b);
-      d.mirror[a] = b;
-      d.mirror[b] = a;
+  const std::optional<TomlTable> mt = root.findTable("mirror");
+  if (!mt) return;
+  mt->allowOnly({"links"});
+  const TomlValue pairs = mt->value("links");
+  if (pairs.kind() != TomlValue::Kind::Array) pairs.fail("must be an array of [right, left] link-name pairs");
+  std::set<int> seen;
+  for (const TomlValue& pair : pairs.array()) {
+    const std::vector<TomlValue> names = pair.kind() == TomlValue::Kind::Array ? pair.array() : std::vector<TomlValue>{};
+    if (names.size() != 2 || names[0].kind() != TomlValue::Kind::String || names[1].kind() != TomlValue::Kind::String)
+      pair.fail("must be a pair of link names [\"right_...\", \"left_...\"]");
+    const int a = linkNamed(pair, names[0].string(), d);
+    const int b = linkNamed(pair, names[1].string(), d);
+    if (a == b || seen.count(a) || seen.count(b)) pair.fail("each link may appear in one pair only");
+    seen.insert(a);
+    seen.insert(b);
+    d.mirror[a] = b;
+    d.mirror[b] = a;
+  }
+}
+
+void readFriction(const TomlTable& root, RobotDescription& d) {
+  const std::optional<TomlTable> ft = root.findTable("friction");
+  if (!ft) return;
+  ft->allowOnly({"coulomb_velocity"});
+  if (const std::optional<TomlValue> v = ft->find("coulomb_velocity")) d.coulomb_velocity_radps = positive(*v, kMaxFriction);
+}
+
+void readActualModel(const TomlTable& root, RobotDescription& d) {
+  const std::optional<TomlTable> at = root.findTable("actual_model");
+  if (!at) return;
+  at->allowOnly({"mass_policy", "mass_floor", "mass_rate_term"});
+  if (const std::optional<TomlValue> policy = at->find("mass_policy")) {
+    if (policy->kind() != TomlValue::Kind::String) policy->fail("must be a string: \"error\", \"clamp\" or \"allow\"");
+    try {
+      d.mass_policy = massPolicyFromString(policy->string());
+    } catch (const std::invalid_argument& e) {
+      policy->fail(e.what());
     }
   }
+  if (const std::optional<TomlValue> floor = at->find("mass_floor")) d.mass_floor_kg = positive(*floor, kMaxMass);
+  d.mass_rate_term = booleanOr(*at, "mass_rate_term", false);
+}
 
-  if (const toml::node* fn = root.get("friction")) {
-    if (!fn->is_table()) r.fail("friction", "must be a table");
-    const toml::table& ft = *fn->as_table();
-    r.onlyKeys(ft, "friction.", {"coulomb_velocity"});
-    if (ft.get("coulomb_velocity")) d.coulomb_velocity_radps = r.positive(ft, "friction.", "coulomb_velocity", kMaxFriction);
-  }
+void readStandingPosture(const TomlTable& root, RobotDescription& d) {
+  const std::optional<TomlValue> posture = root.find("standing_posture");
+  if (!posture) return;
+  const std::vector<TomlValue> angles = posture->kind() == TomlValue::Kind::Array ? posture->array() : std::vector<TomlValue>{};
+  if (static_cast<int>(angles.size()) != d.dof())
+    posture->fail("must be a list of " + std::to_string(d.dof()) + " angles (rad), one per joint");
+  for (const TomlValue& angle : angles) d.standing_posture_rad.push_back(constant(angle));
+}
 
-  if (const toml::node* an = root.get("actual_model")) {
-    if (!an->is_table()) r.fail("actual_model", "must be a table");
-    const toml::table& at = *an->as_table();
-    r.onlyKeys(at, "actual_model.", {"mass_policy", "mass_floor", "mass_rate_term"});
-    if (const toml::node* pn = at.get("mass_policy")) {
-      const auto p = pn->value<std::string>();
-      if (!p) r.fail("actual_model.mass_policy", "must be a string: \"error\", \"clamp\" or \"allow\"");
-      try {
-        d.mass_policy = massPolicyFromString(*p);
-      } catch (const std::invalid_argument& e) {
-        r.fail("actual_model.mass_policy", e.what());
-      }
-    }
-    if (at.get("mass_floor")) d.mass_floor_kg = r.positive(at, "actual_model.", "mass_floor", kMaxMass);
-    d.mass_rate_term = r.boolean(at, "actual_model.", "mass_rate_term", false);
-  }
-  if (const toml::node* sn = root.get("standing_posture")) {
-    const toml::array* a = sn->as_array();
-    if (!a || static_cast<int>(a->size()) != d.dof())
-      r.fail("standing_posture", "must be a list of " + std::to_string(d.dof()) + " angles (rad), one per joint");
-    for (std::size_t i = 0; i < a->size(); ++i)
-      d.standing_posture_rad.push_back(r.constant(a->get(i), "standing_posture[" + std::to_string(i) + "]"));
-  }
+RobotDescription readRobot(const TomlTable& root) {
+  root.allowOnly({"name", "gravity", "standing_posture", "links", "joints", "contacts", "mirror", "friction",
+                  "actual_model"});
+  RobotDescription d;
+  d.source = root.source();
+  // The name picks the robot's gains files (controllers/gains/<name>.toml): required.
+  d.name = name(root.value("name"));
+  if (const std::optional<TomlValue> gravity = root.find("gravity")) d.gravity_mps2 = positive(*gravity, kMaxGravity);
+  readJoints(root, readLinks(root), d);
+  readContacts(root, d);
+  readMirror(root, d);
+  readFriction(root, d);
+  readActualModel(root, d);
+  readStandingPosture(root, d);
   checkMirrorImage(d);
   return d;
 }
 
+}  // namespace
+
+RobotDescription parseRobotDescription(const std::string& toml_text, const std::string& source) {
+  return withTomlErrorsAs<RobotFileError>([&] { return readRobot(parseToml(toml_text, source)); });
+}
+
 RobotDescription loadRobotDescription(const std::string& path) {
-  std::optional<std::string> text;
-  try {
-    text = readConfigurationFile(path);
-  } catch (const TextFileError& e) {
-    throw RobotFileError(std::string(e.what()) + " (robot file)");
-  }
-  if (!text) throw RobotFileError(path + ": cannot open robot file");
-  return parseRobotDescription(*text, path);
+  return withTomlErrorsAs<RobotFileError>([&] {
+    const std::optional<TomlTable> root = readTomlFile(path);
+    if (!root) throw TomlInputError(path + ": cannot open robot file");
+    return readRobot(*root);
+  });
 }
 
 }  // namespace biped

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
@@ -41,6 +42,13 @@ std::string editBlock(const std::string& text, const std::string& header, const 
   const std::string block = text.substr(begin, end - begin);
   const std::string changed = pattern.empty() ? std::string() : edited(block, pattern, replacement);
   return text.substr(0, begin) + changed + text.substr(end);
+}
+
+// The line number (from 1) of the first occurrence of `pattern` in `text`, as text.
+std::string lineOf(const std::string& text, const std::string& pattern) {
+  const std::size_t at = text.find(pattern);
+  REQUIRE(at != std::string::npos);
+  return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
 }
 
 // Every occurrence of `from` replaced by `to`.
@@ -205,10 +213,16 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
   REQUIRE_NOTHROW(parse(rabbitText()));
 
   SECTION("unknown key") {
+    // The line of the offending key, its full path, the valid keys and the near one.
+    const std::string typo = edited("length = 0.431", "lenght = 0.431");
+    CHECK_THROWS_WITH(parse(typo), "bad.toml:" + lineOf(typo, "lenght") +
+                                       ": links.right_thigh.lenght: unknown key; valid keys here: mass_nominal, "
+                                       "mass_actual, length, com, inertia; did you mean 'length'?");
     CHECK_THROWS_WITH(parse(edited("length = 0.431", "lenght = 0.431")),
                       Catch::Contains("bad.toml") && Catch::Contains("links.right_thigh.lenght") &&
                           Catch::Contains("unknown key") && Catch::Contains("length"));
-    CHECK_THROWS_WITH(parse("foo = 1\n" + shippedText()), Catch::Contains("'foo'") && Catch::Contains("gravity"));
+    CHECK_THROWS_WITH(parse("foo = 1\n" + shippedText()),
+                      Catch::StartsWith("bad.toml:1: foo: unknown key; valid keys here: name, gravity,"));
     CHECK_THROWS_WITH(parse(edited("disturbance = \"0\\.2\\*sin\\(t\\)\"", "disturbence = \"0.2*sin(t)\"")),
                       Catch::Contains("bad.toml") && Catch::Contains("joints[0].disturbence") &&
                           Catch::Contains("unknown key") && Catch::Contains("disturbance"));
@@ -227,12 +241,11 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                           Catch::Contains("'left_foot' is not a link"));
     // A link's table removed altogether: one joint too many for the links.
     CHECK_THROWS_WITH(parse(editBlock(shippedText(), "[links.left_foot]")),
-                      Catch::Contains("bad.toml") && Catch::Contains("'joints'") && Catch::Contains("9 joints") &&
-                          Catch::Contains("8 links"));
+                      Catch::Contains("bad.toml:") && Catch::Contains(": joints: has 9 joints for 8 links"));
     // A link without a joint carrying it.
     CHECK_THROWS_WITH(parse(edited("\\[links\\.torso\\]", "[links.arm]\nmass_nominal = 1\nmass_actual = 1\n"
                                                           "length = 0.3\ncom = [0.1, 0]\ninertia = 0.01\n[links.torso]")),
-                      Catch::Contains("'joints'") && Catch::Contains("10 links"));
+                      Catch::Contains(": joints: has 9 joints for 10 links"));
     CHECK_THROWS_WITH(parse(edited("link = \"left_toe\"", "link = \"left_heel\"")),
                       Catch::Contains("contacts.left.link") && Catch::Contains("'left_heel' is not a link"));
     CHECK_THROWS_WITH(parse(edited("\\[\"right_foot\", \"left_foot\"\\]", "[\"right_foot\", \"left_fot\"]")),
@@ -254,11 +267,11 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
   }
   SECTION("length or inertia not positive") {
     CHECK_THROWS_WITH(parse(edited("length = 0.827", "length = -0.827")),
-                      Catch::Contains("links.torso.length") && Catch::Contains("must be positive"));
+                      Catch::Contains("links.torso.length = -0.827 is out of range; valid: (0, 100]"));
     CHECK_THROWS_WITH(parse(edited("inertia = 2.350", "inertia = 0")),
-                      Catch::Contains("links.torso.inertia") && Catch::Contains("must be positive"));
+                      Catch::Contains("links.torso.inertia = 0 is out of range; valid: (0, 1e+05]"));
     CHECK_THROWS_WITH(parse(edited("mass_nominal = 49", "mass_nominal = 0")),
-                      Catch::Contains("links.torso.mass_nominal") && Catch::Contains("must be positive"));
+                      Catch::Contains("links.torso.mass_nominal = 0 is out of range"));
   }
   SECTION("expression that does not parse") {
     CHECK_THROWS_WITH(parse(edited("mass_actual = \"1\\.6\\*cos\\(t\\)\"", "mass_actual = \"1.6*cos(t\"")),
@@ -271,7 +284,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("links.right_leg.com[0]") && Catch::Contains("must be a constant"));
   }
   SECTION("not TOML at all") {
-    CHECK_THROWS_WITH(parse("name = \n"), Catch::Contains("bad.toml:1") && Catch::Contains("not valid TOML"));
+    CHECK_THROWS_WITH(parse("name = \n"), Catch::StartsWith("bad.toml:1:8: not valid TOML: "));
   }
   SECTION("wrong shapes and choices") {
     CHECK_THROWS_WITH(parse(edited("com = \\[0\\.0828, 0\\]", "com = [0.0828]")),
@@ -280,7 +293,9 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("joints[1].at") && Catch::Contains("[x, y]"));
     CHECK_THROWS_WITH(parse(edited("\\[links\\.torso\\]", "links.torso = 3\n[links.tor]")), Catch::Contains("bad.toml"));
     CHECK_THROWS_WITH(parse(edited("\\[\\[joints\\]\\]\nname = \"contact\"", "[[joints]]\nname = 3")),
-                      Catch::Contains("joints[0].name") && Catch::Contains("non-empty string"));
+                      Catch::Contains("joints[0].name: must be a string, not an integer"));
+    CHECK_THROWS_WITH(parse(edited("name = \"contact\"", "name = \"\"")),
+                      Catch::Contains("joints[0].name: must be a non-empty string"));
     CHECK_THROWS_WITH(parse(edited("actuated = false", "actuated = 0")),
                       Catch::Contains("joints[0].actuated") && Catch::Contains("true or false"));
     CHECK_THROWS_WITH(parse(edited("limits = \\[0, 2\\.2\\]", "limits = [1]")),
@@ -288,16 +303,16 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
     CHECK_THROWS_WITH(parse(edited("limits = \\[0, 2\\.2\\]", "limits = [1, -1]")),
                       Catch::Contains("joints[3].limits") && Catch::Contains("lower must be below upper"));
     CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ntorque_limit = -5")),
-                      Catch::Contains("joints[3].torque_limit") && Catch::Contains("must be positive"));
+                      Catch::Contains("joints[3].torque_limit = -5 is out of range; valid: (0, 1e+09]"));
     CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nviscous_actual = -0.1")),
-                      Catch::Contains("joints[3].viscous_actual") && Catch::Contains("must not be negative"));
+                      Catch::Contains("joints[3].viscous_actual = -0.1 is out of range; valid: [0, 1e+06]"));
     CHECK_THROWS_WITH(parse(edited("mass_policy = \"error\"", "mass_policy = \"ignore\"")),
                       Catch::Contains("actual_model.mass_policy") && Catch::Contains("clamp"));
     CHECK_THROWS_WITH(parse(edited("mass_rate_term = false", "mass_rate_term = \"yes\"")),
                       Catch::Contains("actual_model.mass_rate_term") && Catch::Contains("true or false"));
     CHECK(parse(edited("mass_rate_term = false", "mass_rate_term = true")).mass_rate_term);
     CHECK_THROWS_WITH(parse(edited("coulomb_velocity = 0.01", "coulomb_velocity = 0")),
-                      Catch::Contains("friction.coulomb_velocity") && Catch::Contains("must be positive"));
+                      Catch::Contains("friction.coulomb_velocity = 0 is out of range"));
     // Limits, torque limits and friction, when given, are read.
     const RobotDescription r = parse(edited("limits = \\[0, 2\\.2\\]", "limits = [-0.1, 2.5]\n"
                                                                       "torque_limit = 150\nviscous_nominal = 0.3\n"
@@ -346,7 +361,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
     CHECK_THROWS_WITH(parse(edited("name = \"swing_knee\"", "name = \"stance_knee\"")),
                       Catch::Contains("joints[6].name") && Catch::Contains("'stance_knee' names two joints"));
     CHECK_THROWS_WITH(parse(editBlock(shippedText(), "[[joints]]\nname = \"swing_ball\"")),
-                      Catch::Contains("'joints'") && Catch::Contains("8 joints for 9 links"));
+                      Catch::Contains(": joints: has 8 joints for 9 links"));
     CHECK_THROWS_WITH(parse(edited("\\[\\[joints\\]\\]", "joints = 1\n[[joint]]")), Catch::Contains("bad.toml"));
   }
   SECTION("sign not +-1") {
@@ -366,10 +381,10 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
   }
   SECTION("one contact must be the root of the tree") {
     CHECK_THROWS_WITH(parse(edited("link = \"right_toe\"\nat = \\[0, 0\\]", "link = \"right_toe\"\nat = [0.01, 0]")),
-                      Catch::Contains("bad.toml") && Catch::Contains("'contacts'") && Catch::Contains("root") &&
+                      Catch::Contains("bad.toml:") && Catch::Contains(": contacts: one leg's contact must be the root") &&
                           Catch::Contains("right_toe"));
     CHECK_THROWS_WITH(parse(edited("link = \"right_toe\"", "link = \"right_foot\"")),
-                      Catch::Contains("'contacts'") && Catch::Contains("root"));
+                      Catch::Contains(": contacts: ") && Catch::Contains("root"));
     CHECK_THROWS_WITH(parse(editBlock(shippedText(), "[contacts.left]")),
                       Catch::Contains("contacts.left") && Catch::Contains("missing"));
     CHECK_THROWS_WITH(parse(edited("\\[contacts\\.right\\]", "[contacts.rite]")),
@@ -437,7 +452,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
     CHECK(r.links[8].name == "head");
     CHECK(r.mirror[8] == 8);
     CHECK_THROWS_WITH(parse(test::generatedBipedText(8, false)),
-                      Catch::Contains("bad.toml") && Catch::Contains("'links'") && Catch::Contains("17 links") &&
+                      Catch::Contains("bad.toml:") && Catch::Contains(": links: has 17 links") &&
                           Catch::Contains("at most 16"));
     CHECK_THROWS_WITH(parse(test::generatedBipedText(8, true)), Catch::Contains("18 links"));
   }

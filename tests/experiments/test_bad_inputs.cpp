@@ -24,6 +24,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -176,21 +177,25 @@ TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, na
   for (const Case& c : cases) {
     const std::string m = messageOf([&] { parseRobotDescription(edited(text, c.pattern, c.replacement), "edited.toml"); });
     INFO(m);
-    CHECK(contains(m, "edited.toml: key '" + c.key + "' = " + c.value));
+    CHECK(std::regex_search(m, std::regex("^edited\\.toml:[0-9]+: ")));  // the line of the value
+    CHECK(contains(m, ": " + c.key + " = " + c.value));
     CHECK(contains(m, "valid: " + c.range));
   }
   // Time expressions must be finite at t = 0 (a constant 1/0 would only show as a state that is not finite).
   const std::string m = messageOf([&] {
     parseRobotDescription(edited(text, "mass_actual = 55", "mass_actual = \"1/0\""), "edited.toml");
   });
-  CHECK(contains(m, "edited.toml: key 'links.torso.mass_actual': '1/0' is inf at t = 0; it must be finite"));
+  CHECK(contains(m, ": links.torso.mass_actual: '1/0' is inf at t = 0; it must be finite"));
   const std::string d = messageOf([&] {
     parseRobotDescription(edited(text, "disturbance = \"0.2\\*sin\\(t\\)\"", "disturbance = \"0/0\""), "edited.toml");
   });
   CHECK(contains(d, "joints[0].disturbance"));
-  // Negative stays "must be positive", now with the range.
-  CHECK(contains(messageOf([&] { parseRobotDescription(edited(text, "mass_nominal = 49", "mass_nominal = -1"), "e.toml"); }),
-                 "must be positive, got -1; valid: (0, 1e+05]"));
+  // Negative: the numeric check's own message, at the value's line.
+  const std::string negative = edited(text, "mass_nominal = 49", "mass_nominal = -1");
+  const std::size_t at = negative.find("mass_nominal = -1");
+  const std::string line = std::to_string(1 + std::count(negative.begin(), negative.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  CHECK(messageOf([&] { parseRobotDescription(negative, "e.toml"); }) ==
+        "e.toml:" + line + ": links.torso.mass_nominal = -1 is out of range; valid: (0, 1e+05]");
 }
 
 TEST_CASE("bad inputs: a mass that is not finite is not a negative mass, and clamp does not apply to it") {
