@@ -169,16 +169,16 @@ TEST_CASE("A defective stance-toe gains file is refused, naming the file and the
     CHECK(registry.entries().empty());
     removeEdited(path);
   };
-  refused("kd = 900 ", "kd = -900 ", "iabc.kd': must be >= 0");
-  refused("kd = 500 ", "kdd = 500 ", "ctc.kdd': unknown key");
-  refused("kp = 140001 ", "kp = \"stiff\" ", "iabc.kp': must be a number");
-  refused("\\[iabc\\]", "[iabcc]", "iabcc': unknown key");
-  refused("robot = \"nine_link\"", "robot = \"rabbit\"", "'robot': these gains are for robot 'rabbit', not for 'nine_link'");
-  refused("robot = \"nine_link\"\n", "", "'robot': missing");
+  refused("kd = 900 ", "kd = -900 ", ":21: iabc.kd = -900 is out of range; valid: [0, 1e+09]");
+  refused("kd = 500 ", "kdd = 500 ", ":15: ctc.kdd: unknown key; valid keys here: kp, kd; did you mean 'kd'?");
+  refused("kp = 140001 ", "kp = \"stiff\" ", ":20: iabc.kp: must be a number, not a string");
+  refused("\\[iabc\\]", "[iabcc]", ":19: iabcc: unknown key");
+  refused("robot = \"nine_link\"", "robot = \"rabbit\"", ": robot: these gains are for robot 'rabbit', not for 'nine_link'");
+  refused("robot = \"nine_link\"\n", "", ":1: robot: missing");
   // RABBIT's own stance-toe file, for the nine-link robot.
   ControllerRegistry registry("controller");
   CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "", defaultStanceToeGainsPath(rabbit())),
-                    Catch::Contains(defaultStanceToeGainsPath(rabbit())) && Catch::Contains("'robot'") &&
+                    Catch::Contains(defaultStanceToeGainsPath(rabbit()) + ":4: robot: ") &&
                         Catch::Contains("for robot 'rabbit', not for 'nine_link'"));
   CHECK(registry.entries().empty());
 }
@@ -217,37 +217,38 @@ TEST_CASE("A defective gains file is refused, naming the file and the key") {
     removeEdited(path);
   };
   // A joint missing from a per-joint table: the key names the table and the joint.
-  refused("stance_ankle = 500, ", "", "key 'ctc.Kd.stance_ankle': missing; every actuated joint needs a gain");
-  refused(", swing_knee = 200 \\}", " }", "key 'ctc.Kd.swing_knee': missing", rabbit());
+  refused("stance_ankle = 500, ", "", ":12: ctc.Kd.stance_ankle: missing; every actuated joint needs a gain");
+  refused(", swing_knee = 200 \\}", " }", ": ctc.Kd.swing_knee: missing", rabbit());
   // A joint name the robot does not have, or its unactuated contact joint: the valid names listed.
   refused("stance_hip = 10000,", "stance_hipp = 10000,",
-          "key 'ctc.Kp.stance_hipp': not an actuated joint of robot 'nine_link' (" + nineLink().source +
-              "); valid: stance_ball, stance_ankle, stance_knee, stance_hip, swing_hip, swing_knee, swing_ankle, "
-              "swing_ball");
-  refused("lambda = \\{ ", "lambda = { contact = 0.01, ", "key 'iabc.lambda.contact': not an actuated joint");
+          ":11: ctc.Kp.stance_hipp: unknown key; valid keys here: stance_ball, stance_ankle, stance_knee, stance_hip, "
+          "swing_hip, swing_knee, swing_ankle, swing_ball; did you mean 'stance_hip'?");
+  refused("lambda = \\{ ", "lambda = { contact = 0.01, ", ": iabc.lambda.contact: unknown key; valid keys here: stance_ball,");
   // The nine-link robot's joint names in RABBIT's file.
-  refused("Kp = \\{ stance_knee", "Kp = { stance_ankle = 10000, stance_knee", "key 'ctc.Kp.stance_ankle': not an actuated "
-          "joint of robot 'rabbit'", rabbit());
+  refused("Kp = \\{ stance_knee", "Kp = { stance_ankle = 10000, stance_knee",
+          ": ctc.Kp.stance_ankle: unknown key; valid keys here: stance_knee, stance_hip, swing_hip, swing_knee", rabbit());
   // The old format, a list in joint order, is no longer a gains file.
   refused("Kd = \\{[^}]*\\}", "Kd = [500, 500, 500, 500, 500, 500, 500, 500]",
-          "key 'ctc.Kd': must be a table of one number per actuated joint of robot 'nine_link': { stance_ball, ");
-  refused("stance_knee = 300,", "stance_knee = \"soft\",", "key 'iabc.K1.stance_knee': must be a number");
+          ": ctc.Kd: must be a table of one number per actuated joint of robot 'nine_link': { stance_ball, ");
+  refused("stance_knee = 300,", "stance_knee = \"soft\",", ": iabc.K1.stance_knee: must be a number, not a string");
   // A file for another robot, or for no robot.
   refused("robot = \"nine_link\"", "robot = \"rabbit\"",
-          "key 'robot': these gains are for robot 'rabbit', not for 'nine_link' (" + nineLink().source + ")");
+          ": robot: these gains are for robot 'rabbit', not for 'nine_link' (" + nineLink().source + ")");
   refused("robot = \"rabbit\"", "robot = \"nine_link\"", "these gains are for robot 'nine_link', not for 'rabbit'", rabbit());
-  refused("robot = \"nine_link\"\n", "", "key 'robot': missing");
+  refused("robot = \"nine_link\"\n", "", ":1: robot: missing");
   // The other checks of the format.
-  refused("sigma = 0\\.001", "sigma = 0.001\nsigmaa = 1", "iabc.sigmaa': unknown key");
+  refused("sigma = 0\\.001", "sigma = 0.001\nsigmaa = 1", ": iabc.sigmaa: unknown key; valid keys here: K1, K2, lambda, sigma; did you mean 'sigma'?");
   refused("K2 = \\{ stance_ball = 200", "K2 = { stance_ball = -200", "parameter 'K2'");
-  refused("theta = 0\\.0", "", "srwnn_init.theta': missing");
+  refused("theta = 0\\.0", "", ": srwnn_init.theta: missing");
+  refused("d_max = [^\n]*", "d_max = 0", ": srwnn_init.d_max = 0 is out of range; valid: (0, 1e+09]");
+  refused("weight_range = [^\n]*", "weight_range = 0.5", ": srwnn_init.weight_range: must be a list of 2 numbers, not a floating-point number");
 
   // Another robot's file (RABBIT's gains for the nine-link robot, and the other way round).
   for (const auto& [robot, other] : {std::pair{&nineLink(), &rabbit()}, std::pair{&rabbit(), &nineLink()}}) {
     ControllerRegistry registry("controller");
     const std::string path = defaultControllerGainsPath(*other);
     CHECK_THROWS_WITH(registerBuiltinControllers(registry, *robot, path),
-                      Catch::Contains(path) && Catch::Contains("key 'robot'") &&
+                      Catch::Contains(path + ":") && Catch::Contains(": robot: ") &&
                           Catch::Contains("for robot '" + other->name + "', not for '" + robot->name + "'"));
     CHECK(registry.entries().empty());
   }

@@ -218,10 +218,10 @@ TEST_CASE("bad inputs: gains-file numbers are finite and bounded") {
   const std::string gains = readTextFile(defaultControllerGainsPath(robot)).value();
   const std::string toe = defaultStanceToeGainsPath(robot);
   const std::string bad = dir.write("g.toml", edited(gains, "sigma = 0.001", "sigma = nan"));
-  CHECK(contains(messageOf([&] { loadControllerGains(robot, bad, toe); }), bad + ": key 'iabc.sigma' = nan is not finite"));
+  CHECK(contains(messageOf([&] { loadControllerGains(robot, bad, toe); }), bad + ":19: iabc.sigma = nan is not finite"));
   const std::string big = dir.write("b.toml", edited(gains, "stance_ball = 10000", "stance_ball = 1e300"));
   const std::string m = messageOf([&] { loadControllerGains(robot, big, toe); });
-  CHECK(contains(m, "key 'ctc.Kp.stance_ball' = 1e+300 is out of range; valid: [-1e+09, 1e+09]"));
+  CHECK(contains(m, big + ":11: ctc.Kp.stance_ball = 1e+300 is out of range; valid: [-1e+09, 1e+09]"));
 }
 
 TEST_CASE("bad inputs: the command line refuses non-finite and absurd numbers with option, value and range") {
