@@ -1,13 +1,11 @@
 #include "gaits/periodic_gait_file.hpp"
 
 #include "biped/support/number_text.hpp"
-#include "biped/support/text_file.hpp"
-#include "biped/support/toml_keys.hpp"
 
-#include <cmath>
 #include <fstream>
-#include <set>
+#include <limits>
 #include <sstream>
+#include <vector>
 
 namespace biped::gaits {
 
@@ -100,118 +98,128 @@ void writeGaitFile(const PeriodicGaitDesign& design, const RobotDescription& rob
   if (!out) throw GaitFileError(path + ": write failed");
 }
 
-PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription& robot) {
-  const std::optional<std::string> text = readConfigurationFile(path);
-  if (!text) throw GaitFileError(path + ": cannot open the gait file");
-  toml::table root;
-  try {
-    root = toml::parse(*text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ": not valid TOML: " << e.description() << " (line " << e.source().begin.line << ")";
-    throw GaitFileError(os.str());
-  }
-  const auto fail = [&](const std::string& key, const std::string& what) -> GaitFileError {
-    return GaitFileError(path + ": " + key + ": " + what);
-  };
-  if (auto unknown = findUnknownKey(root, {"kind", "robot", "robot_file", "constraints", "request", "orbit", "solver"}))
-    throw fail(unknown->key, unknown->message);
-  if (root["kind"].value<std::string>() != std::optional<std::string>("hybrid-zero-dynamics"))
-    throw fail("kind", "must be \"hybrid-zero-dynamics\"");
-  PeriodicGaitDesign d;
-  d.robot_name = root["robot"].value_or(std::string());
-  d.robot_path = root["robot_file"].value_or(std::string());
+namespace {
+
+// A field of a record table, read when present (an absent one keeps its value).
+struct NumberField {
+  const char* key;
+  double* target;
+  double lo = -kNoBound, hi = kNoBound;
+};
+struct IntegerField {
+  const char* key;
+  int* target;
+  int lo, hi;
+};
+struct StringField {
+  const char* key;
+  std::string* target;
+};
+
+// The fields given, and `other_keys` (which the caller reads), are the only keys of `t`.
+void readFields(const TomlTable& t, const std::vector<NumberField>& numbers, const std::vector<IntegerField>& integers,
+                const std::vector<StringField>& strings, const std::vector<std::string>& other_keys = {}) {
+  std::vector<std::string> keys;
+  for (const IntegerField& f : integers) keys.push_back(f.key);
+  for (const NumberField& f : numbers) keys.push_back(f.key);
+  for (const StringField& f : strings) keys.push_back(f.key);
+  keys.insert(keys.end(), other_keys.begin(), other_keys.end());
+  t.allowOnly(keys);
+  for (const NumberField& f : numbers)
+    if (const std::optional<TomlValue> v = t.find(f.key)) *f.target = v->number(f.lo, f.hi);
+  for (const IntegerField& f : integers)
+    if (const std::optional<TomlValue> v = t.find(f.key)) *f.target = static_cast<int>(v->integer(f.lo, f.hi));
+  for (const StringField& f : strings)
+    if (const std::optional<TomlValue> v = t.find(f.key)) *f.target = v->string();
+}
+
+// Which gait, for which robot: only the robot's name must match (the path is the record's).
+void readGaitHeader(const TomlTable& root, const RobotDescription& robot, PeriodicGaitDesign& d) {
+  if (root.string("kind") != "hybrid-zero-dynamics") root.failAt("kind", "must be \"hybrid-zero-dynamics\"");
+  d.robot_name = root.string("robot");
   if (d.robot_name != robot.name)
-    throw fail("robot", "the gait is for robot '" + d.robot_name + "', not '" + robot.name + "' (" + robot.source + ")");
-  const toml::table* c = root["constraints"].as_table();
-  if (!c) throw fail("constraints", "missing table");
-  if (auto unknown = findUnknownKey(*c, {"phase", "theta_plus", "theta_minus", "degree", "alpha"}))
-    throw fail("constraints." + unknown->key, unknown->message);
-  const auto number = [&](auto node, const std::string& key) {
-    const std::optional<double> v = node.template value<double>();
-    if (!v || !std::isfinite(*v)) throw fail(key, "must be a finite number");
-    return *v;
-  };
-  const auto numbers = [&](auto node, const std::string& key, std::size_t size) {
-    const toml::array* a = node.as_array();
-    if (!a || a->size() != size) throw fail(key, "must be a list of " + std::to_string(size) + " numbers");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      const std::optional<double> v = (*a)[i].value<double>();
-      if (!v || !std::isfinite(*v)) throw fail(key, "entry " + std::to_string(i) + " must be a finite number");
-      out.push_back(*v);
-    }
-    return out;
-  };
-  const toml::table& ct = *c;
+    root.failAt("robot", "the gait is for robot '" + d.robot_name + "', not '" + robot.name + "' (" + robot.source + ")");
+  if (const std::optional<TomlValue> file = root.find("robot_file")) d.robot_path = file->string();
+}
+
+// The gait itself: the phase variable, its range over a step, and the Bezier coefficients.
+void readConstraints(const TomlTable& c, const RobotDescription& robot, PeriodicGaitDesign& d) {
+  c.allowOnly({"phase", "theta_plus", "theta_minus", "degree", "alpha"});
   const int n = robot.dof();
-  d.phase = numbers(ct["phase"], "constraints.phase", n);
-  if (d.phase[0] == 0.0) throw fail("constraints.phase", "entry 0 must not be 0 (the phase must depend on q0)");
-  d.theta_plus_rad = number(ct["theta_plus"], "constraints.theta_plus");
-  d.theta_minus_rad = number(ct["theta_minus"], "constraints.theta_minus");
-  if (d.theta_plus_rad == d.theta_minus_rad) throw fail("constraints.theta_minus", "must differ from theta_plus");
-  const std::optional<int64_t> degree = ct["degree"].value<int64_t>();
-  if (!degree || *degree < 2 || *degree > kMaxBezierDegree)
-    throw fail("constraints.degree", "must be an integer in 2.." + std::to_string(kMaxBezierDegree));
-  const toml::table* alpha = ct["alpha"].as_table();
-  if (!alpha) throw fail("constraints.alpha", "missing table (one list per actuated joint)");
-  std::set<std::string> joint_names;
-  for (int j = 1; j < n; ++j) joint_names.insert(robot.joints[j].name);
-  if (auto unknown = findUnknownKey(*alpha, joint_names)) throw fail("constraints.alpha." + unknown->key, unknown->message);
-  d.alpha.resize(n - 1, *degree + 1);
+  d.phase = c.numbers("phase", n);
+  if (d.phase[0] == 0.0) c.failAt("phase", "entry 0 must not be 0 (the phase must depend on q0)");
+  d.theta_plus_rad = c.number("theta_plus");
+  d.theta_minus_rad = c.number("theta_minus");
+  if (d.theta_plus_rad == d.theta_minus_rad) c.failAt("theta_minus", "must differ from theta_plus");
+  const int degree = static_cast<int>(c.integer("degree", 2, kMaxBezierDegree));
+  if (!c.has("alpha")) c.failAt("alpha", "missing table (one list per actuated joint)");
+  const TomlTable alpha = c.table("alpha");
+  std::vector<std::string> joint_names;
+  for (int j = 1; j < n; ++j) joint_names.push_back(robot.joints[j].name);
+  alpha.allowOnly(joint_names);
+  d.alpha.resize(n - 1, degree + 1);
   for (int j = 1; j < n; ++j) {
-    const std::string key = "constraints.alpha." + robot.joints[j].name;
-    const auto row = numbers((*alpha)[robot.joints[j].name], key, *degree + 1);
-    for (int k = 0; k <= *degree; ++k) d.alpha(j - 1, k) = row[k];
+    const std::vector<double> row = alpha.numbers(joint_names[j - 1], degree + 1);
+    for (int k = 0; k <= degree; ++k) d.alpha(j - 1, k) = row[k];
   }
-  // The record: read what is there, for reports (not needed to run the gait).
-  if (const toml::table* r = root["request"].as_table()) {
-    GaitDesignRequest& q = d.request;
-    q.degree = static_cast<int>((*r)["degree"].value_or<int64_t>(q.degree));
-    q.grid_intervals = static_cast<int>((*r)["grid_intervals"].value_or<int64_t>(q.grid_intervals));
-    q.step_length_m = (*r)["step_length"].value_or(q.step_length_m);
-    q.speed_mps = (*r)["speed"].value_or(q.speed_mps);
-    q.multiplier_bound = (*r)["multiplier_bound"].value_or(q.multiplier_bound);
-    q.friction_coefficient = (*r)["friction_coefficient"].value_or(q.friction_coefficient);
-    q.min_normal_force_fraction = (*r)["min_normal_force_fraction"].value_or(q.min_normal_force_fraction);
-    q.swing_clearance_m = (*r)["swing_clearance"].value_or(q.swing_clearance_m);
-    q.min_phase_rate_fraction = (*r)["min_phase_rate_fraction"].value_or(q.min_phase_rate_fraction);
-    q.max_joint_speed_radps = (*r)["max_joint_speed"].value_or(q.max_joint_speed_radps);
-    q.max_torso_lean_rad = (*r)["max_torso_lean"].value_or(q.max_torso_lean_rad);
-    q.max_torque_Nm = (*r)["max_torque"].value_or(q.max_torque_Nm);
-    q.max_evaluations = static_cast<int>((*r)["max_evaluations"].value_or<int64_t>(q.max_evaluations));
-    q.tolerance = (*r)["tolerance"].value_or(q.tolerance);
-    q.constraint_tolerance = (*r)["constraint_tolerance"].value_or(q.constraint_tolerance);
-  }
-  if (const toml::table* o = root["orbit"].as_table()) {
-    OrbitSummary& s = d.orbit;
-    s.multiplier = (*o)["multiplier"].value_or(0.0);
-    s.delta = (*o)["delta"].value_or(0.0);
-    s.zeta_plus = (*o)["zeta_plus"].value_or(0.0);
-    s.thetadot_plus_radps = (*o)["thetadot_plus"].value_or(0.0);
-    s.step_period_s = (*o)["step_period"].value_or(0.0);
-    s.step_length_m = (*o)["step_length"].value_or(0.0);
-    s.speed_mps = (*o)["speed"].value_or(0.0);
-    s.min_normal_force_N = (*o)["min_normal_force"].value_or(0.0);
-    s.peak_friction_ratio = (*o)["peak_friction_ratio"].value_or(0.0);
-    s.impulse_friction_ratio = (*o)["impulse_friction_ratio"].value_or(0.0);
-    s.old_contact_lift_mps = (*o)["old_contact_lift"].value_or(0.0);
-    s.min_swing_clearance_m = (*o)["min_swing_clearance"].value_or(0.0);
-    s.cost = (*o)["cost"].value_or(0.0);
-    s.between_grid_excess = (*o)["between_grid_excess"].value_or(std::string());
-    if (const toml::array* a = (*o)["peak_torque"].as_array())
-      for (const auto& v : *a) s.peak_torque_Nm.push_back(v.value_or(0.0));
-  }
-  if (const toml::table* s = root["solver"].as_table()) {
-    d.solver.name = (*s)["name"].value_or(std::string());
-    d.solver.status = (*s)["status"].value_or(std::string());
-    d.solver.evaluations = static_cast<int>((*s)["evaluations"].value_or<int64_t>(0));
-    d.solver.starts = static_cast<int>((*s)["starts"].value_or<int64_t>(1));
-    d.solver.time_s = (*s)["time"].value_or(0.0);
-    d.solver.max_violation = (*s)["max_violation"].value_or(0.0);
-    d.solver.active_constraint = (*s)["active_constraints"].value_or(std::string());
-  }
-  return d;
+}
+
+void readOrbit(const TomlTable& t, OrbitSummary& o) {
+  readFields(t,
+             {{"multiplier", &o.multiplier}, {"delta", &o.delta}, {"zeta_plus", &o.zeta_plus},
+              {"thetadot_plus", &o.thetadot_plus_radps}, {"step_period", &o.step_period_s},
+              {"step_length", &o.step_length_m}, {"speed", &o.speed_mps}, {"min_normal_force", &o.min_normal_force_N},
+              {"peak_friction_ratio", &o.peak_friction_ratio}, {"impulse_friction_ratio", &o.impulse_friction_ratio},
+              {"old_contact_lift", &o.old_contact_lift_mps}, {"min_swing_clearance", &o.min_swing_clearance_m},
+              {"cost", &o.cost}},
+             {}, {{"between_grid_excess", &o.between_grid_excess}}, {"peak_torque"});
+  if (t.has("peak_torque")) o.peak_torque_Nm = t.numbers("peak_torque");
+}
+
+void readSolver(const TomlTable& t, SolverRecord& s) {
+  constexpr int kMaxCount = std::numeric_limits<int>::max();
+  readFields(t, {{"time", &s.time_s, 0.0}, {"max_violation", &s.max_violation}},
+             {{"evaluations", &s.evaluations, 0, kMaxCount}, {"starts", &s.starts, 1, kMaxCount}},
+             {{"name", &s.name}, {"status", &s.status}, {"active_constraints", &s.active_constraint}});
+}
+
+}  // namespace
+
+void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
+  readFields(t,
+             {{"step_length", &r.step_length_m, 1e-3, 5.0},
+              {"speed", &r.speed_mps, 0.0, 10.0},
+              {"multiplier_bound", &r.multiplier_bound, 1e-3, 0.999},
+              {"friction_coefficient", &r.friction_coefficient, 1e-3, 5.0},
+              {"min_normal_force_fraction", &r.min_normal_force_fraction, 0.0, 1.0},
+              {"swing_clearance", &r.swing_clearance_m, 0.0, 1.0},
+              {"min_phase_rate_fraction", &r.min_phase_rate_fraction, 0.0, 0.99},
+              {"max_joint_speed", &r.max_joint_speed_radps, 0.1, 1000.0},
+              {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
+              {"max_torque", &r.max_torque_Nm, 0.0, 1e6},
+              {"tolerance", &r.tolerance, 1e-14, 1e-2},
+              {"constraint_tolerance", &r.constraint_tolerance, 1e-12, 1e-2}},
+             {{"degree", &r.degree, 3, 12}, {"grid_intervals", &r.grid_intervals, 4, 400},
+              {"max_evaluations", &r.max_evaluations, 1, 1000000}},
+             {});
+  if (r.grid_intervals % 2)
+    t.failAt("grid_intervals", "must be even (Simpson's rule), not " + std::to_string(r.grid_intervals));
+}
+
+PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription& robot) {
+  return withTomlErrorsAs<GaitFileError>([&] {
+    const std::optional<TomlTable> root = readTomlFile(path);
+    if (!root) throw TomlInputError(path + ": cannot open the gait file");
+    root->allowOnly({"kind", "robot", "robot_file", "constraints", "request", "orbit", "solver"});
+    PeriodicGaitDesign d;
+    readGaitHeader(*root, robot, d);
+    readConstraints(root->table("constraints"), robot, d);
+    // The record: read what is there, for reports (not needed to run the gait).
+    if (const std::optional<TomlTable> request = root->findTable("request")) readDesignRequest(*request, d.request);
+    if (const std::optional<TomlTable> orbit = root->findTable("orbit")) readOrbit(*orbit, d.orbit);
+    if (const std::optional<TomlTable> solver = root->findTable("solver")) readSolver(*solver, d.solver);
+    return d;
+  });
 }
 
 }  // namespace biped::gaits

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "biped/model/robot_description.hpp"
+#include "biped/support/toml_reader.hpp"
 #include "gaits/periodic_gait_design.hpp"
 
 #include <string>
@@ -24,8 +25,12 @@ class GaitFileError : public std::runtime_error {
 
 void writeGaitFile(const PeriodicGaitDesign& design, const RobotDescription& robot, const std::string& path);
 std::string gaitFileText(const PeriodicGaitDesign& design, const RobotDescription& robot);
-// Throws GaitFileError naming the file and the key. `robot` must be the robot the gait was designed
-// for (its name and joint names are checked).
+// Throws GaitFileError, "FILE:LINE: KEY.PATH: message" (biped/support/toml_reader.hpp). `robot`
+// must be the robot the gait was designed for (its name and joint names are checked). Every
+// table is strict and every value typed, the record's ([request], [orbit], [solver]) too.
 PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription& robot);
+// The keys of GaitDesignRequest in `t`, each optional (absent: left as it is) and within its
+// range: a gait file's [request] and the [design] of `biped gait optimize --config`.
+void readDesignRequest(const TomlTable& t, GaitDesignRequest& request);
 
 }  // namespace biped::gaits

@@ -13,6 +13,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -246,14 +247,31 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
   const auto write = [&](const std::string& t) {
     std::ofstream(path) << t;
   };
-  std::string broken = text;
-  broken.replace(broken.find("swing_knee = ["), 10, "swing_knne");
-  write(broken);
-  CHECK_THROWS_WITH(readGaitFile(path, robot), Catch::Contains("constraints.alpha.swing_knne"));
-  broken = text;
-  broken.replace(broken.find("theta_minus = "), 14, "theta_minus = \"x\" #");
-  write(broken);
-  CHECK_THROWS_WITH(readGaitFile(path, robot), Catch::Contains("constraints.theta_minus"));
+  // Each refusal at the line of the offending value: FILE:LINE: KEY.PATH: message.
+  const auto refusedAt = [&](const std::string& from, const std::string& to, const std::string& message) {
+    std::string broken = text;
+    const std::size_t at = broken.find(from);
+    REQUIRE(at != std::string::npos);
+    broken.replace(at, from.size(), to);
+    write(broken);
+    const std::size_t value_at = broken.find_first_not_of('\n', at);  // `from` may start on the line before
+    const std::string line = std::to_string(1 + std::count(broken.begin(), broken.begin() + static_cast<std::ptrdiff_t>(value_at), '\n'));
+    CHECK_THROWS_AS(readGaitFile(path, robot), GaitFileError);
+    CHECK_THROWS_WITH(readGaitFile(path, robot), path + ":" + line + ": " + message);
+  };
+  refusedAt("swing_knee = [", "swing_knne = [",
+            "constraints.alpha.swing_knne: unknown key; valid keys here: stance_knee, stance_hip, swing_hip, swing_knee; "
+            "did you mean 'swing_knee'?");
+  refusedAt("theta_minus = 1", "theta_minus = \"x\" #", "constraints.theta_minus: must be a number, not a string");
+  refusedAt("degree = 5\ngrid", "degree = \"five\"\ngrid", "request.degree: must be an integer, not a string");
+  refusedAt("degree = 5\ngrid", "degree = 5.5\ngrid", "request.degree = 5.5 is not an integer; valid: integer in [3, 12]");
+  refusedAt("delta = ", "dleta = ", "orbit.dleta: unknown key; valid keys here: multiplier, delta, zeta_plus, thetadot_plus, "
+            "step_period, step_length, speed, min_normal_force, peak_friction_ratio, impulse_friction_ratio, "
+            "old_contact_lift, min_swing_clearance, cost, between_grid_excess, peak_torque; did you mean 'delta'?");
+  refusedAt("peak_torque = [", "peak_torque = [\"high\", ", "orbit.peak_torque[0]: must be a number, not a string");
+  refusedAt("starts = 1", "restarts = 1", "solver.restarts: unknown key; valid keys here: evaluations, starts, time, "
+            "max_violation, name, status, active_constraints; did you mean 'starts'?");
+  refusedAt("\nevaluations = ", "\nevaluations = [2] # ", "solver.evaluations: must be an integer, not an array");
   CHECK_THROWS_WITH(readGaitFile("/nonexistent/gait.toml", robot), Catch::Contains("cannot open"));
   std::remove(path.c_str());
 }
