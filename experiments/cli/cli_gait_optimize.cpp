@@ -2,16 +2,14 @@
 #include "experiments/cli/cli_common.hpp"
 
 #include "biped/model/robot_description.hpp"
-#include "biped/support/text_file.hpp"
-#include "biped/support/toml_keys.hpp"
+#include "biped/support/toml_reader.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/periodic_gait_file.hpp"
 
-#include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <memory>
-#include <sstream>
+#include <optional>
+#include <stdexcept>
 
 namespace biped {
 
@@ -27,71 +25,13 @@ struct OptimizeOptions {
   bool quiet = false;
 };
 
-// The [design] table of a --config file: the keys of GaitDesignRequest.
+// The [design] table of a --config file: the keys of GaitDesignRequest. Its refusals (TomlInputError,
+// a std::runtime_error) name the file, line and key.
 void applyConfig(const std::string& path, gaits::GaitDesignRequest& r) {
-  const std::optional<std::string> text = readConfigurationFile(path);
-  if (!text) throw std::runtime_error(path + ": cannot open the design configuration");
-  toml::table root;
-  try {
-    root = toml::parse(*text, path);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path + ": not valid TOML: " + std::string(e.description()));
-  }
-  if (auto unknown = findUnknownKey(root, {"design"})) throw std::runtime_error(path + ": " + unknown->key + ": " + unknown->message);
-  const toml::table* design = root["design"].as_table();
-  if (!design) throw std::runtime_error(path + ": design: missing table [design]");
-  struct RealKey {
-    const char* key;
-    double* target;
-    double lower, upper;
-  };
-  const RealKey reals[] = {
-      {"step_length", &r.step_length_m, 1e-3, 5.0},
-      {"speed", &r.speed_mps, 0.0, 10.0},
-      {"multiplier_bound", &r.multiplier_bound, 1e-3, 0.999},
-      {"friction_coefficient", &r.friction_coefficient, 1e-3, 5.0},
-      {"min_normal_force_fraction", &r.min_normal_force_fraction, 0.0, 1.0},
-      {"swing_clearance", &r.swing_clearance_m, 0.0, 1.0},
-      {"min_phase_rate_fraction", &r.min_phase_rate_fraction, 0.0, 0.99},
-      {"max_joint_speed", &r.max_joint_speed_radps, 0.1, 1000.0},
-      {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
-      {"max_torque", &r.max_torque_Nm, 0.0, 1e6},
-      {"tolerance", &r.tolerance, 1e-14, 1e-2},
-      {"constraint_tolerance", &r.constraint_tolerance, 1e-12, 1e-2},
-  };
-  struct IntKey {
-    const char* key;
-    int* target;
-    int lower, upper;
-  };
-  const IntKey ints[] = {{"degree", &r.degree, 3, 12}, {"grid_intervals", &r.grid_intervals, 4, 400},
-                         {"max_evaluations", &r.max_evaluations, 1, 1000000}};
-  std::set<std::string> allowed;
-  for (const RealKey& k : reals) allowed.insert(k.key);
-  for (const IntKey& k : ints) allowed.insert(k.key);
-  if (auto unknown = findUnknownKey(*design, allowed))
-    throw std::runtime_error(path + ": design." + unknown->key + ": " + unknown->message);
-  for (const RealKey& k : reals) {
-    if (!design->contains(k.key)) continue;
-    const std::optional<double> v = (*design)[k.key].value<double>();
-    if (!v || !std::isfinite(*v) || *v < k.lower || *v > k.upper) {
-      std::ostringstream os;
-      os << path << ": design." << k.key << ": must be a number in [" << k.lower << ", " << k.upper << "]";
-      throw std::runtime_error(os.str());
-    }
-    *k.target = *v;
-  }
-  for (const IntKey& k : ints) {
-    if (!design->contains(k.key)) continue;
-    const std::optional<int64_t> v = (*design)[k.key].value<int64_t>();
-    if (!v || *v < k.lower || *v > k.upper)
-      throw std::runtime_error(path + ": design." + k.key + ": must be an integer in [" + std::to_string(k.lower) + ", " +
-                               std::to_string(k.upper) + "]");
-    *k.target = static_cast<int>(*v);
-  }
-  if (r.grid_intervals % 2)
-    throw std::runtime_error(path + ": design.grid_intervals: must be even (Simpson's rule), not " +
-                             std::to_string(r.grid_intervals));
+  const std::optional<TomlTable> root = readTomlFile(path);
+  if (!root) throw std::runtime_error(path + ": cannot open the design configuration");
+  root->allowOnly({"design"});
+  gaits::readDesignRequest(root->table("design"), r);
 }
 
 void runOptimize(const OptimizeOptions& o) {

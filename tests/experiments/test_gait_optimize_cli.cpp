@@ -53,12 +53,22 @@ TEST_CASE("biped gait optimize refuses bad options and design files by name") {
   std::string config = dir.write("design.toml", "[design]\nfriction_coefficent = 0.5\n");
   o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
   CHECK(o.status != 0);
-  CHECK(o.output.find("design.friction_coefficent") != std::string::npos);
-  CHECK(o.output.find("friction_coefficient") != std::string::npos);  // the valid keys are listed
+  CHECK(o.output.find(config + ":2: design.friction_coefficent: unknown key; valid keys here: ") != std::string::npos);
+  CHECK(o.output.find("did you mean 'friction_coefficient'?") != std::string::npos);
   config = dir.write("design.toml", "[design]\ngrid_intervals = 25\n");
   o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
   CHECK(o.status != 0);
-  CHECK(o.output.find("grid_intervals") != std::string::npos);
+  CHECK(o.output.find(config + ":2: design.grid_intervals: must be even (Simpson's rule), not 25") != std::string::npos);
+  config = dir.write("design.toml", "[design]\ndegree = 4.5\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find(config + ":2: design.degree = 4.5 is not an integer; valid: integer in [3, 12]") != std::string::npos);
+  config = dir.write("design.toml", "[design]\nspeed = [0.5]\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.output.find(config + ":2: design.speed: must be a number, not an array") != std::string::npos);
+  config = dir.write("design.toml", "\n[design]\nspeed = 11\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.output.find(config + ":3: design.speed = 11 is out of range; valid: [0, 10]") != std::string::npos);
   // A robot whose contact joint is actuated has no zero dynamics to plan for (the robot loader
   // refuses it, naming the key).
   std::string robot = biped::readTextFile(kRabbit).value_or("");
