@@ -3,7 +3,7 @@
 // values) and controllers/gains/<robot>_stance_toe.toml (the actuated-toe extension's).
 // Per-joint gains are keyed by the robot's joint names. The loader is strict: a missing or unknown
 // key, a file for another robot, a joint missing or not of the robot, or a value of the wrong type
-// is an error naming the file and the key.
+// is a GainsFileError "FILE:LINE: KEY.PATH: message" (biped/support/toml_reader.hpp).
 #pragma once
 
 #include "controllers/srwnn_adaptation.hpp"

@@ -12,7 +12,8 @@
 //
 // The loader is strict: an unknown key, a missing link, a value of the wrong type, a length or
 // inertia that is not positive, a tree that is not a tree, legs that are not mirror images, or an
-// expression that does not parse is an error naming the file, the key and what is valid.
+// expression that does not parse is a RobotFileError "FILE:LINE: KEY.PATH: message" saying what
+// is valid (the reading layer's form, biped/support/toml_reader.hpp).
 #pragma once
 
 #include "biped/model/types.hpp"
