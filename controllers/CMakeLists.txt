@@ -11,9 +11,7 @@ add_library(biped_controllers
   plugin_loader.cpp
 )
 target_include_directories(biped_controllers PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
-target_link_libraries(biped_controllers
-  PUBLIC biped_model ${CMAKE_DL_LIBS}
-  PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(biped_controllers PUBLIC biped_model ${CMAKE_DL_LIBS})
 # Plugins are not linked against the project's libraries; they resolve those symbols against the
 # program that loads them, so every executable linking this library exports its symbols.
 target_link_options(biped_controllers INTERFACE -rdynamic)

@@ -14,4 +14,4 @@ add_library(biped_gaits
 )
 target_include_directories(biped_gaits PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 find_package(NLopt REQUIRED)
-target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt tomlplusplus::tomlplusplus)
+target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt)
