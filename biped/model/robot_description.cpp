@@ -93,11 +93,15 @@ TimeExpression finiteExpression(const TomlValue& v) {
   return e;
 }
 
+// The elements of an array; none for another value, which the caller's check of the shape
+// refuses in the file format's words ("[x, y]", "[lower, upper]").
+std::vector<TomlValue> elementsOf(const TomlValue& v) {
+  return v.kind() == TomlValue::Kind::Array ? v.array() : std::vector<TomlValue>{};
+}
+
 Point2 point(const TomlValue& v) {
-  const char* const shape = "must be a point [x, y] in metres (numbers or constant expressions)";
-  if (v.kind() != TomlValue::Kind::Array) v.fail(shape);
-  const std::vector<TomlValue> xy = v.array();
-  if (xy.size() != 2) v.fail(shape);
+  const std::vector<TomlValue> xy = elementsOf(v);
+  if (xy.size() != 2) v.fail("must be a point [x, y] in metres (numbers or constant expressions)");
   return Point2(constant(xy[0]), constant(xy[1]));
 }
 
@@ -183,7 +187,7 @@ void readJointNumbers(const TomlTable& jt, std::size_t i, JointData& j) {
     jt.failAt("actuated", "only the stance contact (the first joint) may be passive; the control laws need every "
                           "other joint actuated");
   if (const std::optional<TomlValue> limits = jt.find("limits")) {
-    const std::vector<TomlValue> bounds = limits->kind() == TomlValue::Kind::Array ? limits->array() : std::vector<TomlValue>{};
+    const std::vector<TomlValue> bounds = elementsOf(*limits);
     if (bounds.size() != 2) limits->fail("must be [lower, upper] in rad");
     j.lower_rad = constant(bounds[0]);
     j.upper_rad = constant(bounds[1]);
@@ -261,7 +265,7 @@ void readMirror(const TomlTable& root, RobotDescription& d) {
   if (pairs.kind() != TomlValue::Kind::Array) pairs.fail("must be an array of [right, left] link-name pairs");
   std::set<int> seen;
   for (const TomlValue& pair : pairs.array()) {
-    const std::vector<TomlValue> names = pair.kind() == TomlValue::Kind::Array ? pair.array() : std::vector<TomlValue>{};
+    const std::vector<TomlValue> names = elementsOf(pair);
     if (names.size() != 2 || names[0].kind() != TomlValue::Kind::String || names[1].kind() != TomlValue::Kind::String)
       pair.fail("must be a pair of link names [\"right_...\", \"left_...\"]");
     const int a = linkNamed(pair, names[0].string(), d);
@@ -300,7 +304,7 @@ void readActualModel(const TomlTable& root, RobotDescription& d) {
 void readStandingPosture(const TomlTable& root, RobotDescription& d) {
   const std::optional<TomlValue> posture = root.find("standing_posture");
   if (!posture) return;
-  const std::vector<TomlValue> angles = posture->kind() == TomlValue::Kind::Array ? posture->array() : std::vector<TomlValue>{};
+  const std::vector<TomlValue> angles = elementsOf(*posture);
   if (static_cast<int>(angles.size()) != d.dof())
     posture->fail("must be a list of " + std::to_string(d.dof()) + " angles (rad), one per joint");
   for (const TomlValue& angle : angles) d.standing_posture_rad.push_back(constant(angle));

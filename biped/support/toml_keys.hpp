@@ -22,7 +22,8 @@ struct UnknownKey {
 inline std::optional<UnknownKey> findUnknownKey(const toml::table& table, const std::set<std::string>& allowed) {
   for (const auto& [k, v] : table) {
     const std::string key(k.str());
-    if (!allowed.count(key)) return UnknownKey{key, unknownKeyMessage(key, std::vector<std::string>(allowed.begin(), allowed.end()))};
+    if (!allowed.count(key))
+      return UnknownKey{key, unknownKeyMessage(key, std::vector<std::string>(allowed.begin(), allowed.end()))};
   }
   return std::nullopt;
 }

@@ -131,7 +131,8 @@ std::int64_t TomlValue::integer(std::int64_t lo, std::int64_t hi) const {
   const toml::node& n = nodeOf(node_);
   if (!n.is_number()) fail("must be an integer, not " + kindText(kind()));
   // The numeric check's own integer rule and message, on the value as text.
-  const std::string text = n.is_integer() ? std::to_string(n.as_integer()->get()) : shortestText(n.as_floating_point()->get());
+  const std::string text =
+      n.is_integer() ? std::to_string(n.as_integer()->get()) : shortestText(n.as_floating_point()->get());
   try {
     return static_cast<std::int64_t>(
         requireInteger(text, location(source(), line()), path_, static_cast<double>(lo), static_cast<double>(hi)));

@@ -4,10 +4,10 @@
 #include "biped/model/robot_description.hpp"
 #include "biped/support/text_file.hpp"
 #include "robot_test_support.hpp"
+#include "support/text_lines.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
@@ -42,13 +42,6 @@ std::string editBlock(const std::string& text, const std::string& header, const 
   const std::string block = text.substr(begin, end - begin);
   const std::string changed = pattern.empty() ? std::string() : edited(block, pattern, replacement);
   return text.substr(0, begin) + changed + text.substr(end);
-}
-
-// The line number (from 1) of the first occurrence of `pattern` in `text`, as text.
-std::string lineOf(const std::string& text, const std::string& pattern) {
-  const std::size_t at = text.find(pattern);
-  REQUIRE(at != std::string::npos);
-  return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
 }
 
 // Every occurrence of `from` replaced by `to`.
@@ -215,7 +208,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
   SECTION("unknown key") {
     // The line of the offending key, its full path, the valid keys and the near one.
     const std::string typo = edited("length = 0.431", "lenght = 0.431");
-    CHECK_THROWS_WITH(parse(typo), "bad.toml:" + lineOf(typo, "lenght") +
+    CHECK_THROWS_WITH(parse(typo), "bad.toml:" + test::lineOf(typo, "lenght") +
                                        ": links.right_thigh.lenght: unknown key; valid keys here: mass_nominal, "
                                        "mass_actual, length, com, inertia; did you mean 'length'?");
     CHECK_THROWS_WITH(parse(edited("length = 0.431", "lenght = 0.431")),

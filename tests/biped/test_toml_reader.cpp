@@ -62,7 +62,8 @@ TEST_CASE("toml reader: a missing key is refused at the line of the table that s
   CHECK(messageOf([&] { root.tables("joints")[1].string("parent"); }) == "walker.toml:12: joints[1].parent: missing");
   CHECK(messageOf([&] { root.table("contacts"); }) == "walker.toml:1: contacts: missing table");
   CHECK(messageOf([&] { root.tables("feet"); }) == "walker.toml:1: feet: missing: an array of tables [[feet]]");
-  CHECK(messageOf([&] { root.table("links").failAt("torso", "is not enough"); }) == "walker.toml:4: links.torso: is not enough");
+  CHECK(messageOf([&] { root.table("links").failAt("torso", "is not enough"); }) ==
+        "walker.toml:4: links.torso: is not enough");
 }
 
 TEST_CASE("toml reader: arrays of tables and lists name each element by index") {
@@ -71,12 +72,15 @@ TEST_CASE("toml reader: arrays of tables and lists name each element by index") 
   REQUIRE(joints.size() == 2);
   CHECK(joints[0].path() == "joints[0]");
   CHECK(joints[0].numbers("limits", 2) == std::vector<double>{0.0, 2.0});
-  CHECK(messageOf([&] { joints[1].numbers("limits", 2); }) == "walker.toml:14: joints[1].limits[1]: must be a number, not a string");
-  CHECK(messageOf([&] { joints[0].numbers("limits", 3); }) == "walker.toml:10: joints[0].limits: must be a list of 3 numbers, not of 2");
+  CHECK(messageOf([&] { joints[1].numbers("limits", 2); }) ==
+        "walker.toml:14: joints[1].limits[1]: must be a number, not a string");
+  CHECK(messageOf([&] { joints[0].numbers("limits", 3); }) ==
+        "walker.toml:10: joints[0].limits: must be a list of 3 numbers, not of 2");
   CHECK(messageOf([&] { joints[0].numbers("limits", std::nullopt, 1.0, 5.0); }) ==
         "walker.toml:10: joints[0].limits[0] = 0 is out of range; valid: [1, 5]");
   CHECK(messageOf([&] { root.tables("name"); }) == "walker.toml:1: name: must be an array of tables [[name]], not a string");
-  CHECK(messageOf([&] { root.value("gravity").array(); }) == "walker.toml:2: gravity: must be an array, not a floating-point number");
+  CHECK(messageOf([&] { root.value("gravity").array(); }) ==
+        "walker.toml:2: gravity: must be an array, not a floating-point number");
 }
 
 TEST_CASE("toml reader: an integer is a whole number in range; 2.5 is not one") {

@@ -237,11 +237,13 @@ TEST_CASE("A defective gains file is refused, naming the file and the key") {
   refused("robot = \"rabbit\"", "robot = \"nine_link\"", "these gains are for robot 'nine_link', not for 'rabbit'", rabbit());
   refused("robot = \"nine_link\"\n", "", ":1: robot: missing");
   // The other checks of the format.
-  refused("sigma = 0\\.001", "sigma = 0.001\nsigmaa = 1", ": iabc.sigmaa: unknown key; valid keys here: K1, K2, lambda, sigma; did you mean 'sigma'?");
+  refused("sigma = 0\\.001", "sigma = 0.001\nsigmaa = 1",
+          ": iabc.sigmaa: unknown key; valid keys here: K1, K2, lambda, sigma; did you mean 'sigma'?");
   refused("K2 = \\{ stance_ball = 200", "K2 = { stance_ball = -200", "parameter 'K2'");
   refused("theta = 0\\.0", "", ": srwnn_init.theta: missing");
   refused("d_max = [^\n]*", "d_max = 0", ": srwnn_init.d_max = 0 is out of range; valid: (0, 1e+09]");
-  refused("weight_range = [^\n]*", "weight_range = 0.5", ": srwnn_init.weight_range: must be a list of 2 numbers, not a floating-point number");
+  refused("weight_range = [^\n]*", "weight_range = 0.5",
+          ": srwnn_init.weight_range: must be a list of 2 numbers, not a floating-point number");
 
   // Another robot's file (RABBIT's gains for the nine-link robot, and the other way round).
   for (const auto& [robot, other] : {std::pair{&nineLink(), &rabbit()}, std::pair{&rabbit(), &nineLink()}}) {

@@ -8,6 +8,7 @@
 #define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
+#include "support/text_lines.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_description.hpp"
@@ -24,7 +25,6 @@
 
 #include <sys/stat.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -192,10 +192,9 @@ TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, na
   CHECK(contains(d, "joints[0].disturbance"));
   // Negative: the numeric check's own message, at the value's line.
   const std::string negative = edited(text, "mass_nominal = 49", "mass_nominal = -1");
-  const std::size_t at = negative.find("mass_nominal = -1");
-  const std::string line = std::to_string(1 + std::count(negative.begin(), negative.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
   CHECK(messageOf([&] { parseRobotDescription(negative, "e.toml"); }) ==
-        "e.toml:" + line + ": links.torso.mass_nominal = -1 is out of range; valid: (0, 1e+05]");
+        "e.toml:" + test::lineOf(negative, "mass_nominal = -1") + ": links.torso.mass_nominal = -1 is out of range; "
+        "valid: (0, 1e+05]");
 }
 
 TEST_CASE("bad inputs: a mass that is not finite is not a negative mass, and clamp does not apply to it") {

@@ -10,10 +10,10 @@
 #include "gaits/periodic_gait_file.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 #include "gait_test_support.hpp"
+#include "support/text_lines.hpp"
 
 #include <catch2/catch.hpp>
 
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -254,10 +254,8 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
     REQUIRE(at != std::string::npos);
     broken.replace(at, from.size(), to);
     write(broken);
-    const std::size_t value_at = broken.find_first_not_of('\n', at);  // `from` may start on the line before
-    const std::string line = std::to_string(1 + std::count(broken.begin(), broken.begin() + static_cast<std::ptrdiff_t>(value_at), '\n'));
     CHECK_THROWS_AS(readGaitFile(path, robot), GaitFileError);
-    CHECK_THROWS_WITH(readGaitFile(path, robot), path + ":" + line + ": " + message);
+    CHECK_THROWS_WITH(readGaitFile(path, robot), path + ":" + biped::test::lineOf(broken, to) + ": " + message);
   };
   refusedAt("swing_knee = [", "swing_knne = [",
             "constraints.alpha.swing_knne: unknown key; valid keys here: stance_knee, stance_hip, swing_hip, swing_knee; "
