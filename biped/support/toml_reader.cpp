@@ -167,7 +167,7 @@ std::vector<double> TomlValue::numbers(std::optional<std::size_t> length, double
   if (kind() != Kind::Array) fail("must be " + expected + ", not " + kindText(kind()));
   const std::vector<TomlValue> elements = array();
   if (length && elements.size() != *length)
-    fail("must be " + expected + ", not of " + std::to_string(elements.size()));
+    fail("must be " + expected + "; it has " + std::to_string(elements.size()));
   std::vector<double> out;
   for (const TomlValue& e : elements) out.push_back(e.number(lo, hi));
   return out;

@@ -136,7 +136,7 @@ class TomlTable {
 
   bool has(const std::string& key) const;
   bool empty() const;
-  // Key and value of every entry, in key order.
+  // Key and value of every entry, sorted by key.
   std::vector<std::pair<std::string, TomlValue>> entries() const;
 
   TomlValue value(const std::string& key) const;

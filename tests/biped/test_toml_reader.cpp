@@ -75,7 +75,7 @@ TEST_CASE("toml reader: arrays of tables and lists name each element by index") 
   CHECK(messageOf([&] { joints[1].numbers("limits", 2); }) ==
         "walker.toml:14: joints[1].limits[1]: must be a number, not a string");
   CHECK(messageOf([&] { joints[0].numbers("limits", 3); }) ==
-        "walker.toml:10: joints[0].limits: must be a list of 3 numbers, not of 2");
+        "walker.toml:10: joints[0].limits: must be a list of 3 numbers; it has 2");
   CHECK(messageOf([&] { joints[0].numbers("limits", std::nullopt, 1.0, 5.0); }) ==
         "walker.toml:10: joints[0].limits[0] = 0 is out of range; valid: [1, 5]");
   CHECK(messageOf([&] { root.tables("name"); }) == "walker.toml:1: name: must be an array of tables [[name]], not a string");
