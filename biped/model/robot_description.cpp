@@ -76,6 +76,7 @@ double constant(const TomlValue& v, double lo = -kMaxLength, double hi = kMaxLen
   return v.inRange(expression(v, false)(0.0), lo, hi, lower);
 }
 
+// Masses, lengths, inertias, gravity, limits of torque and friction velocity: (0, hi].
 double positive(const TomlValue& v, double hi) { return constant(v, 0.0, hi, LowerBound::Exclusive); }
 
 // Friction: optional, 0 when absent.

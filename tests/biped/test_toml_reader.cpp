@@ -83,7 +83,7 @@ TEST_CASE("toml reader: arrays of tables and lists name each element by index") 
         "walker.toml:2: gravity: must be an array, not a floating-point number");
 }
 
-TEST_CASE("toml reader: an integer is a whole number in range; 2.5 is not one") {
+TEST_CASE("toml reader: an integer is a whole number in range, which 2.5 is not") {
   const TomlTable root = parseToml("degree = 5\nwhole = 6.0\ncount = 2.5\nbig = 99\nlist = [5]\n", "d.toml");
   CHECK(root.integer("degree", 3, 12) == 5);
   CHECK(root.integer("whole", 3, 12) == 6);
