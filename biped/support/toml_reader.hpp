@@ -31,7 +31,9 @@
 //       return readRobot(*root);
 //     });
 //   }
-// Tests parse text instead: readRobot(parseToml(text, "bad.toml")).
+// Tests parse text instead: readRobot(parseToml(text, "bad.toml")). Values of any type (a
+// scenario's settings, a sweep's cases): for (const auto& [key, value] : table.entries()), then
+// value.kind() and the getter of that kind; value.fail(...) refuses one at its line.
 //
 // toml++ stays out of this header: biped_model links it PRIVATE, and it is a compiled library
 // here (TOML_HEADER_ONLY=0) whose compile definitions would otherwise spread to every target
