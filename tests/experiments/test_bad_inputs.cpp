@@ -8,6 +8,7 @@
 #define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
+#include "support/text_lines.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_description.hpp"
@@ -177,21 +178,24 @@ TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, na
   for (const Case& c : cases) {
     const std::string m = messageOf([&] { parseRobotDescription(edited(text, c.pattern, c.replacement), "edited.toml"); });
     INFO(m);
-    CHECK(contains(m, "edited.toml: key '" + c.key + "' = " + c.value));
+    CHECK(std::regex_search(m, std::regex("^edited\\.toml:[0-9]+: ")));  // the line of the value
+    CHECK(contains(m, ": " + c.key + " = " + c.value));
     CHECK(contains(m, "valid: " + c.range));
   }
   // Time expressions must be finite at t = 0 (a constant 1/0 would only show as a state that is not finite).
   const std::string m = messageOf([&] {
     parseRobotDescription(edited(text, "mass_actual = 55", "mass_actual = \"1/0\""), "edited.toml");
   });
-  CHECK(contains(m, "edited.toml: key 'links.torso.mass_actual': '1/0' is inf at t = 0; it must be finite"));
+  CHECK(contains(m, ": links.torso.mass_actual: '1/0' is inf at t = 0; it must be finite"));
   const std::string d = messageOf([&] {
     parseRobotDescription(edited(text, "disturbance = \"0.2\\*sin\\(t\\)\"", "disturbance = \"0/0\""), "edited.toml");
   });
   CHECK(contains(d, "joints[0].disturbance"));
-  // Negative stays "must be positive", now with the range.
-  CHECK(contains(messageOf([&] { parseRobotDescription(edited(text, "mass_nominal = 49", "mass_nominal = -1"), "e.toml"); }),
-                 "must be positive, got -1; valid: (0, 1e+05]"));
+  // Negative: the numeric check's own message, at the value's line.
+  const std::string negative = edited(text, "mass_nominal = 49", "mass_nominal = -1");
+  CHECK(messageOf([&] { parseRobotDescription(negative, "e.toml"); }) ==
+        "e.toml:" + test::lineOf(negative, "mass_nominal = -1") + ": links.torso.mass_nominal = -1 is out of range; "
+        "valid: (0, 1e+05]");
 }
 
 TEST_CASE("bad inputs: a mass that is not finite is not a negative mass, and clamp does not apply to it") {
@@ -214,10 +218,10 @@ TEST_CASE("bad inputs: gains-file numbers are finite and bounded") {
   const std::string gains = readTextFile(defaultControllerGainsPath(robot)).value();
   const std::string toe = defaultStanceToeGainsPath(robot);
   const std::string bad = dir.write("g.toml", edited(gains, "sigma = 0.001", "sigma = nan"));
-  CHECK(contains(messageOf([&] { loadControllerGains(robot, bad, toe); }), bad + ": key 'iabc.sigma' = nan is not finite"));
+  CHECK(contains(messageOf([&] { loadControllerGains(robot, bad, toe); }), bad + ":19: iabc.sigma = nan is not finite"));
   const std::string big = dir.write("b.toml", edited(gains, "stance_ball = 10000", "stance_ball = 1e300"));
   const std::string m = messageOf([&] { loadControllerGains(robot, big, toe); });
-  CHECK(contains(m, "key 'ctc.Kp.stance_ball' = 1e+300 is out of range; valid: [-1e+09, 1e+09]"));
+  CHECK(contains(m, big + ":11: ctc.Kp.stance_ball = 1e+300 is out of range; valid: [-1e+09, 1e+09]"));
 }
 
 TEST_CASE("bad inputs: the command line refuses non-finite and absurd numbers with option, value and range") {
