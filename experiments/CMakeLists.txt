@@ -12,8 +12,7 @@ add_library(biped_engine
 )
 target_include_directories(biped_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 target_link_libraries(biped_engine
-  PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus)
+  PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json)
 
 # batch/ (sweeps) and report/ (the reproduction, reports, figures, animations) over the engine:
 # what every front end shares. No command-line parsing: the Python module links this.
@@ -33,7 +32,7 @@ target_include_directories(biped_experiments PUBLIC $<BUILD_INTERFACE:${PROJECT_
 target_compile_definitions(biped_experiments PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 target_link_libraries(biped_experiments
   PUBLIC biped_engine nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+  PRIVATE Threads::Threads)
 
 # The `biped` command line (cli/): one subcommand per file, each a thin face over the session,
 # the sweeps and the reports; the only code that knows CLI11. A library for the program and for
@@ -49,9 +48,7 @@ add_library(biped_cli STATIC
   cli/cli_animate.cpp
   cli/cli_export.cpp
 )
-target_link_libraries(biped_cli
-  PUBLIC biped_experiments CLI11::CLI11
-  PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(biped_cli PUBLIC biped_experiments CLI11::CLI11)
 
 add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_cli)

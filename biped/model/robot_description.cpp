@@ -12,21 +12,9 @@
 
 namespace biped {
 
-std::string toString(MassPolicy p) {
-  switch (p) {
-    case MassPolicy::Error: return "error";
-    case MassPolicy::Clamp: return "clamp";
-    case MassPolicy::Allow: return "allow";
-  }
-  return "?";
-}
+std::string toString(MassPolicy p) { return enumName(kMassPolicyNames, p); }
 
-MassPolicy massPolicyFromString(const std::string& text) {
-  if (text == "error") return MassPolicy::Error;
-  if (text == "clamp") return MassPolicy::Clamp;
-  if (text == "allow") return MassPolicy::Allow;
-  throw std::invalid_argument("mass policy '" + text + "' is not valid; valid: error, clamp, allow");
-}
+MassPolicy massPolicyFromString(const std::string& text) { return parseEnum(kMassPolicyNames, text, "mass policy"); }
 
 std::string defaultRobotPath() { return dataPath("biped/robots/nine_link.toml"); }
 std::string rabbitRobotPath() { return dataPath("biped/robots/rabbit.toml"); }

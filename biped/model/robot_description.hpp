@@ -68,6 +68,8 @@ struct ContactData {
 // max(m, mass_floor). Allow: integrate the negative mass as printed (the paper's literal model)
 // as long as Mbar stays positive definite.
 enum class MassPolicy { Error, Clamp, Allow };
+inline constexpr std::array<EnumName<MassPolicy>, 3> kMassPolicyNames{
+    {{MassPolicy::Error, "error"}, {MassPolicy::Clamp, "clamp"}, {MassPolicy::Allow, "allow"}}};
 MassPolicy massPolicyFromString(const std::string& text);  // throws std::invalid_argument
 std::string toString(MassPolicy p);
 

@@ -76,16 +76,22 @@ std::string tomlErrorText(const std::string& source, int line, const std::string
   return (where.empty() ? "" : where + ": ") + (key_path.empty() ? "" : key_path + ": ") + message;
 }
 
+std::optional<std::string> nearestName(const std::string& name, const std::vector<std::string>& valid_names) {
+  const std::string* nearest = nullptr;
+  std::size_t nearest_distance = kMaxSuggestionDistance + 1;
+  for (const std::string& valid : valid_names) {
+    const std::size_t d = editDistance(lowercase(name), lowercase(valid));
+    if (d < nearest_distance) nearest = &valid, nearest_distance = d;
+  }
+  if (!nearest) return std::nullopt;
+  return *nearest;
+}
+
 std::string unknownKeyMessage(const std::string& key, const std::vector<std::string>& valid_keys) {
   if (valid_keys.empty()) return "unknown key; no keys are valid here";
   std::string list;
-  const std::string* nearest = nullptr;
-  std::size_t nearest_distance = kMaxSuggestionDistance + 1;
-  for (const std::string& valid : valid_keys) {
-    list += (list.empty() ? "" : ", ") + valid;
-    const std::size_t d = editDistance(lowercase(key), lowercase(valid));
-    if (d < nearest_distance) nearest = &valid, nearest_distance = d;
-  }
+  for (const std::string& valid : valid_keys) list += (list.empty() ? "" : ", ") + valid;
+  const std::optional<std::string> nearest = nearestName(key, valid_keys);
   return "unknown key; valid keys here: " + list + (nearest ? "; did you mean '" + *nearest + "'?" : "");
 }
 

@@ -23,7 +23,7 @@ struct SweepRun {
   std::size_t index = 0;                                    // position in the expansion, 0-based
   std::string id;                                           // "<index>-<hash of the configuration>"
   nlohmann::ordered_json parameters;                        // axis values, by axis key or name
-  std::vector<std::pair<std::string, std::string>> settings;  // key, value as --set text
+  std::vector<std::pair<std::string, nlohmann::ordered_json>> settings;  // key, typed value
   Scenario scenario;
   nlohmann::ordered_json configuration;                     // resolved, as in summary.json
 };

@@ -119,7 +119,7 @@ void addModelCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--beta", o->beta, "disturbance scale (0 none, 1 paper)")->check(numberIn(0.0, 1e3))->capture_default_str();
   cmd->add_option("--mass-policy", o->mass_policy, "override the robot file's actual_model.mass_policy")
-      ->check(CLI::IsMember({"error", "clamp", "allow"}));
+      ->check(CLI::IsMember(enumChoices(kMassPolicyNames)));
   cmd->add_option("--mass-floor", o->mass_floor, "override actual_model.mass_floor in kg (used by clamp)")
       ->check(numberIn(0.0, 1e5, LowerBound::Exclusive));
   cmd->add_option("--svg", o->svg, "also draw the posture (links, joints, centres of mass, ground) to this SVG file");

@@ -32,40 +32,43 @@ const std::vector<TimeseriesField>& timeseriesFields() {
       {"stance", false, Kind::Stance, Presence::Always, "", "stance leg: right or left",
        [](const SampleRecord& r, int) { return r.stance == Stance::Right ? 0.0 : 1.0; },
        [](SampleRecord& r, int, double v) { r.stance = v == 0.0 ? Stance::Right : Stance::Left; }},
-      {"step", false, Kind::Integer, Presence::Always, "", "step index, 0 first (a touchdown starts the next)",
+      {"step", false, Kind::Integer, Presence::Always, "", "step index, 0 first; a touchdown starts the next",
        [](const SampleRecord& r, int) { return static_cast<double>(r.step); },
        [](SampleRecord& r, int, double v) { r.step = static_cast<int>(v); }},
-      {"pivot_x", false, Kind::Number, Presence::Always, "m", "world x of the stance contact point (y = 0, the ground)",
+      {"pivot_x", false, Kind::Number, Presence::Always, "m", "world x of the stance contact point (on the ground, y = 0)",
        [](const SampleRecord& r, int) { return r.pivot_world.x(); },
        [](SampleRecord& r, int, double v) { r.pivot_world = Point2(v, 0.0); }},
       {"q", true, Kind::Number, Presence::Always, "rad",
-       "joint {j} angle, the robot's coordinates (docs/model.md); joint 0 the stance contact",
+       "joint {j} angle in the robot's coordinates (docs/model.md); q0 is the stance contact's angle",
        [](const SampleRecord& r, int j) { return r.q[j]; }, [](SampleRecord& r, int j, double v) { r.q[j] = v; }},
-      {"q_d", true, Kind::Number, Presence::Always, "rad", "joint {j} reference of the gait",
+      {"q_d", true, Kind::Number, Presence::Always, "rad", "the gait's reference of joint {j}",
        [](const SampleRecord& r, int j) { return r.q_d[j]; }, [](SampleRecord& r, int j, double v) { r.q_d[j] = v; }},
       {"error", true, Kind::Number, Presence::Always, "rad", "q{j} - q_d{j}",
        [](const SampleRecord& r, int j) { return r.q[j] - r.q_d[j]; }, nullptr},
       {"qdot", true, Kind::Number, Presence::Always, "rad/s", "joint {j} rate",
        [](const SampleRecord& r, int j) { return r.qdot[j]; }, nullptr},
       {"tau", true, Kind::Number, Presence::Always, "N m",
-       "joint {j} torque commanded (held over the sample); tau0 = 0 with a passive toe",
+       "torque commanded at joint {j}, held over the sample (tau0 = 0 with a passive toe)",
        [](const SampleRecord& r, int j) { return r.tau[j]; }, nullptr},
       {"Gamma", true, Kind::Number, Presence::Always, "rad/s^2",
-       "true lumped uncertainty of joint {j}, eq. (1): the actual plant's acceleration minus the nominal model's for the "
-       "same torque",
+       "the true lumped uncertainty of joint {j}, eq. (1): the actual plant's acceleration minus the nominal model's for "
+       "the same torque",
        [](const SampleRecord& r, int j) { return r.gamma[j]; }, nullptr},
       {"Gamma_hat", true, Kind::Number, Presence::UncertaintyEstimate, "rad/s^2",
-       "the controller's estimate of Gamma{j} (SRWNN output); empty without an observer",
+       "the controller's estimate of Gamma{j} (its observer's output; 0 for backstepping, whose law uses 0); empty, not "
+       "0, for a controller that reports none (ctc, ctc_matched, most plugins) and for joint 0",
        [](const SampleRecord& r, int j) { return r.gamma_hat[j]; }, nullptr},
       {"W_norm", true, Kind::Number, Presence::WeightNorms, "",
-       "Euclidean norm of the SRWNN weights of joint {j}; empty without an observer",
+       "Euclidean norm of the SRWNN weights of joint {j}; empty without networks (every built-in law but iabc) and for "
+       "joint 0",
        [](const SampleRecord& r, int j) { return r.weight_norm[j]; }, nullptr},
       {"toe_moment_required", false, Kind::Number, Presence::ToeMoment, "N m",
-       "moment the stance toe would need for the commanded accelerations (0 when the toe law is met)",
+       "only when the controller reports it: the moment the stance toe would need for the commanded accelerations (0 "
+       "when the toe law is met)",
        [](const SampleRecord& r, int) { return r.toe_moment_required; }, nullptr},
-      {"contact_fx_N", false, Kind::Number, Presence::Always, "N", "ground force on the stance contact, x (walking direction)",
+      {"contact_fx_N", false, Kind::Number, Presence::Always, "N", "the ground's force on the stance contact, world x (walking direction)",
        [](const SampleRecord& r, int) { return r.contact_force_N.x(); }, nullptr},
-      {"contact_fy_N", false, Kind::Number, Presence::Always, "N", "ground force on the stance contact, y (up)",
+      {"contact_fy_N", false, Kind::Number, Presence::Always, "N", "the ground's force on the stance contact, world y (up)",
        [](const SampleRecord& r, int) { return r.contact_force_N.y(); }, nullptr},
   };
   return fields;
@@ -73,9 +76,10 @@ const std::vector<TimeseriesField>& timeseriesFields() {
 
 namespace {
 
-std::string withJoint(const char* text, int joint) {
+// A description with "{j}" replaced by the joint: its index, or "<j>" in the docs.
+std::string withJoint(const char* text, const std::string& joint) {
   std::string out = text;
-  for (std::size_t at; (at = out.find("{j}")) != std::string::npos;) out.replace(at, 3, std::to_string(joint));
+  for (std::size_t at; (at = out.find("{j}")) != std::string::npos;) out.replace(at, 3, joint);
   return out;
 }
 
@@ -96,7 +100,7 @@ std::vector<TimeseriesColumn> columnsOf(int dof, const ControlOutputs* outputs) 
   auto add = [&](const Field& f, int j) {
     const bool values = !outputs || hasValues(f, j, *outputs);
     if (f.presence == Presence::ToeMoment && !values) return;  // the column exists only with the value
-    out.push_back({f.per_joint ? f.name + std::to_string(j) : f.name, f.unit, withJoint(f.description, j), &f, j, values});
+    out.push_back({f.per_joint ? f.name + std::to_string(j) : f.name, f.unit, withJoint(f.description, std::to_string(j)), &f, j, values});
   };
   const auto first_joint_field =
       std::find_if(fields.begin(), fields.end(), [](const Field& f) { return f.per_joint; });
@@ -269,6 +273,15 @@ std::vector<TimeseriesColumn> timeseriesColumns(const SimulationResult& r) {
 }
 
 std::size_t maxTimeseriesColumns(int dof) { return columnsOf(dof, nullptr).size(); }
+
+std::string timeseriesColumnsMarkdown() {
+  std::string md = "| column | unit | meaning |\n|---|---|---|\n";
+  for (const Field& f : timeseriesFields()) {
+    md += std::string("| `") + f.name + (f.per_joint ? "<j>" : "") + "` | " + (*f.unit ? f.unit : "-") + " | " +
+          withJoint(f.description, "<j>") + " |\n";
+  }
+  return md;
+}
 
 json summaryJson(const ScenarioRun& run) {
   const SimulationResult& r = run.result;

@@ -46,6 +46,9 @@ std::vector<TimeseriesColumn> timeseriesColumns(int dof, const ControlOutputs& o
 std::vector<TimeseriesColumn> timeseriesColumns(const SimulationResult& result);
 // The widest a run's time series can be (every optional column present): for the size guard.
 std::size_t maxTimeseriesColumns(int dof);
+// The column table of docs/experiments.md ("The time series"): | column | unit | meaning |, a
+// per-joint column as name<j>.
+std::string timeseriesColumnsMarkdown();
 
 // summary.json content: configuration, metrics, touchdowns, status.
 nlohmann::ordered_json summaryJson(const ScenarioRun& run);

@@ -1,192 +1,489 @@
 #include "experiments/engine/scenario.hpp"
 
+#include <cmath>
+#include <filesystem>
+
 #include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
-#include "biped/support/numeric_check.hpp"
-#include "biped/support/text_file.hpp"
-
-#include <toml++/toml.h>
-
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-#include <filesystem>
-#include <sstream>
+#include "biped/support/toml_reader.hpp"
 
 namespace biped {
 
 namespace {
 
-// The one numeric check (biped/support/numeric_check.hpp), as a ScenarioError.
-double number(const std::string& key, const std::string& value, double min, double max) {
-  try {
-    return requireNumber(value, "", "scenario key '" + key + "'", min, max);
-  } catch (const NumericInputError& e) {
-    throw ScenarioError(e.what());
+using json = nlohmann::ordered_json;
+using Type = ScenarioKey::Type;
+
+double real(const ScenarioValue& v) { return std::get<double>(v); }
+std::int64_t integer(const ScenarioValue& v) { return std::get<std::int64_t>(v); }
+const std::string& text(const ScenarioValue& v) { return std::get<std::string>(v); }
+
+// One row of the table: the key, its type and unit, how it is set and echoed; then its range,
+// choices and notes.
+struct KeyRow {
+  ScenarioKey key;
+  KeyRow(std::string name, Type type, std::string unit, void (*set)(Scenario&, const ScenarioValue&),
+         void (*echo)(json&, const Scenario&, const RobotDescription&), std::string description) {
+    key.name = std::move(name);
+    key.type = type;
+    key.unit = std::move(unit);
+    key.set = set;
+    key.echo = echo;
+    key.description = std::move(description);
   }
+  KeyRow& range(double lo, double hi, LowerBound lower = LowerBound::Inclusive) {
+    key.min = lo, key.max = hi, key.lower = lower;
+    return *this;
+  }
+  KeyRow& choices(std::vector<std::string> names) {
+    key.choices = std::move(names);
+    return *this;
+  }
+  KeyRow& notes(std::string default_note, std::string valid_note = "") {
+    key.default_note = std::move(default_note), key.valid_note = std::move(valid_note);
+    return *this;
+  }
+  operator ScenarioKey() const { return key; }
+};
+
+// The keys of the robot and its actual model.
+void addModelKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(
+      KeyRow(
+          "robot", Type::Path, "path",
+          // A shipped robot when the data folder has the file (what configurations echo), else as given.
+          [](Scenario& s, const ScenarioValue& v) { s.robot_path = shippedFileOr(text(v)); },
+          [](json& j, const Scenario& s, const RobotDescription&) { j["robot"] = dataRelativePath(s.robot_path); },
+          "the robot: structure, geometry, nominal and actual parameters, friction, disturbance, mass policy; "
+          "the controllers' default gains come from its gains files (controllers/gains/<name>.toml). A "
+          "relative path is relative to the data folder (the repository root in a checkout, "
+          "`<prefix>/share/biped` installed: docs/installing.md) when it exists there, else to the scenario "
+          "file's directory (in a file) or the current directory (`--set`, `--robot`)")
+          .notes("", "a robot file (docs/robot-file.md): `nine_link.toml`, `rabbit.toml` or your own"));
+  t.push_back(KeyRow(
+                  "alpha", Type::Real, "", [](Scenario& s, const ScenarioValue& v) { s.levels.alpha = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) { j["alpha"] = s.levels.alpha; },
+                  "model uncertainty level: 0 the nominal plant, 1 Table 1's actual parameters, 2 twice the deviation")
+                  .range(0, 1e3));
+  t.push_back(KeyRow(
+                  "beta", Type::Real, "", [](Scenario& s, const ScenarioValue& v) { s.levels.beta = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) { j["beta"] = s.levels.beta; },
+                  "disturbance scale: 0 none, 1 Section 4's `tau_d`")
+                  .range(0, 1e3));
+  t.push_back(KeyRow(
+                  "mass_policy", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.mass_policy = massPolicyFromString(text(v)); },
+                  [](json& j, const Scenario&, const RobotDescription& robot) {
+                    j["mass_policy"] = toString(robot.mass_policy);
+                  },
+                  "a negative actual mass (Table 1's `m1 = 1.6 cos t` from t = pi/2 s): stop with an error, clamp "
+                  "to `mass_floor`, or run the literal model")
+                  .choices(enumChoices(kMassPolicyNames))
+                  .notes("the robot file's"));
+  t.push_back(
+      KeyRow(
+          "mass_floor", Type::Real, "kg", [](Scenario& s, const ScenarioValue& v) { s.mass_floor_kg = real(v); },
+          [](json& j, const Scenario&, const RobotDescription& robot) { j["mass_floor"] = robot.mass_floor_kg; },
+          "the floor of `clamp`")
+          .range(1e-9, 1e3)
+          .notes("the robot file's"));
+  t.push_back(
+      KeyRow(
+          "mass_rate_term", Type::Boolean, "",
+          [](Scenario& s, const ScenarioValue& v) { s.mass_rate_term = std::get<bool>(v); },
+          [](json& j, const Scenario&, const RobotDescription& robot) { j["mass_rate_term"] = robot.mass_rate_term; },
+          "add the mass-rate term `(dMbar/dt) qd` to the actual plant (docs/model.md, \"Option: the "
+          "mass-rate term\"); `false` is the paper's algebraic form")
+          .notes("the robot file's"));
 }
 
-// A named choice (mode, plant, ...): the parser's message, which lists the valid names, with the key.
-template <class Parse>
-auto choice(const std::string& key, const std::string& value, Parse parse) {
+// The keys of how the run is simulated.
+void addSimulationKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(KeyRow(
+                  "mode", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.mode = parseEnum(kSimulationModeNames, text(v), "mode");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) { j["mode"] = toString(s.simulation.mode); },
+                  "the whole gait with touchdowns, impacts and stance exchanges, or the first step only with no "
+                  "touchdown (the paper's literal scope)")
+                  .choices(enumChoices(kSimulationModeNames)));
+  t.push_back(KeyRow(
+                  "sample_period", Type::Real, "s",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.sample_period_s = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["sample_period"] = s.simulation.sample_period_s;
+                  },
+                  "controller period (zero-order hold)")
+                  .range(1e-6, 0.05));
+  t.push_back(KeyRow(
+                  "plant", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.plant = plantKindFromString(text(v)); },
+                  // Both backends' settings are echoed; "integrator" says which one applied.
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["plant"] = toString(s.simulation.plant);
+                    j["integrator"] =
+                        s.simulation.plant == PlantKind::Simbody
+                            ? "Simbody RungeKuttaMerson, error-controlled within each sample (integrator_accuracy)"
+                            : "classic RK4 of the closed-form actual dynamics, plant_substeps fixed steps per sample";
+                  },
+                  "the actual plant: Simbody's multibody system, or classic RK4 of the closed-form actual dynamics "
+                  "(validated against Simbody to a relative 1e-11 on the metrics, about 13 times faster: "
+                  "docs/performance.md)")
+                  .choices(enumChoices(kPlantKindNames)));
+  t.push_back(KeyRow(
+                  "integrator_accuracy", Type::Real, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.integrator_accuracy = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["integrator_accuracy"] = s.simulation.integrator_accuracy;
+                  },
+                  "plant `simbody`: RK-Merson's relative accuracy, error-controlled within each sample; ignored by `closed-form`")
+                  .range(1e-14, 1e-2));
+  t.push_back(
+      KeyRow(
+          "plant_substeps", Type::Integer, "",
+          [](Scenario& s, const ScenarioValue& v) { s.simulation.plant_substeps = static_cast<int>(integer(v)); },
+          [](json& j, const Scenario& s, const RobotDescription&) {
+            j["plant_substeps"] = s.simulation.plant_substeps;
+          },
+          "plant `closed-form`: equal RK4 steps per sample; ignored by `simbody`")
+          .range(1, 1e4));
+  t.push_back(
+      KeyRow(
+          "record_every", Type::Integer, "",
+          [](Scenario& s, const ScenarioValue& v) { s.simulation.record_every = static_cast<int>(integer(v)); },
+          [](json& j, const Scenario& s, const RobotDescription&) { j["record_every"] = s.simulation.record_every; },
+          "the time series (`timeseries.csv`, the report's figures) keeps every N-th control sample, the "
+          "first of every step (the post-impact state), the last when the run reaches its duration and a "
+          "sample that stops it at a contact limit; the summary's metrics use every sample")
+          .range(1, 1e6));
+  t.push_back(KeyRow(
+                  "duration", Type::Real, "s",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.duration_s = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) { j["duration"] = s.simulation.duration_s; },
+                  "simulated time; <= 0: the gait's duration plus `touchdown_grace` (walk) or the first step's "
+                  "duration (single support). A walk may end earlier (status `ok` at the last touchdown, `fell`, "
+                  "`no-touchdown`, a stance-contact status `lift-off`, `slip`, `impact-slip`, `no-lift-off` (\"The "
+                  "stance contact\" below), `error`)")
+                  .range(-1, 1e4));
+}
+
+// The keys of the limits the monitors watch, the ground among them.
+void addLimitKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(KeyRow(
+                  "max_joint_speed", Type::Real, "rad/s",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.max_joint_speed_radps = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["max_joint_speed"] = s.simulation.max_joint_speed_radps;
+                  },
+                  "a joint faster than this stops the run with status `error` (a divergence)")
+                  .range(1e-3, 1e6));
+  t.push_back(KeyRow(
+                  "touchdown_grace", Type::Real, "s",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.touchdown_grace_s = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["touchdown_grace"] = s.simulation.touchdown_grace_s;
+                  },
+                  "walk: a step may touch down this long after its planned end, else status `no-touchdown`")
+                  .range(0, 10));
+  t.push_back(KeyRow(
+                  "fall_tolerance", Type::Real, "m",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.fall_tolerance_m = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["fall_tolerance"] = s.simulation.fall_tolerance_m;
+                  },
+                  "a joint or the swing toe tip this far below the ground is a fall (status `fell`)")
+                  .range(0, 1));
+  t.push_back(KeyRow(
+                  "stance_toe", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.stance_toe = stanceToeFromString(text(v)); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["stance_toe"] = toString(s.simulation.stance_toe);
+                  },
+                  "passive: `tau0 = 0`, the paper; actuated: the extension's toe moment (docs/controllers.md, \"The "
+                  "actuated stance toe\")")
+                  .choices(enumChoices(kStanceToeNames)));
+  t.push_back(KeyRow(
+                  "friction_coefficient", Type::Real, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.ground.friction_coefficient = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["friction_coefficient"] = s.simulation.ground.friction_coefficient;
+                  },
+                  "mu, Coulomb friction of the ground at the stance contact: a sample whose ground force has "
+                  "`abs(F_x) > mu F_y` would slip (status `slip`), a touchdown impulse outside the cone "
+                  "`abs(L_x) <= mu L_y`, `L_y > 0` would slip at the impact (`impact-slip`) (\"The stance contact\" "
+                  "below)")
+                  .range(1e-9, 1e6));
+  t.push_back(KeyRow(
+                  "min_normal_force", Type::Real, "N",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.ground.min_normal_force_N = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["min_normal_force"] = s.simulation.ground.min_normal_force_N;
+                  },
+                  "the ground's normal-force floor: a sample whose normal force `F_y` is below this would lift the "
+                  "stance contact off the ground (status `lift-off`)")
+                  .range(0, 1e7));
+  t.push_back(KeyRow(
+                  "contact_limits", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.contact_limits = parseEnum(kContactLimitsNames, text(v), "contact_limits");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["contact_limits"] = toString(s.simulation.contact_limits);
+                  },
+                  "`stop`: the first violation of the contact limits (lift-off, slip, impact-slip, or a touchdown "
+                  "after which the old stance contact does not leave the ground, `no-lift-off`) ends the run with "
+                  "that status; `record`: nothing stops, the summary still reports every violation")
+                  .choices(enumChoices(kContactLimitsNames)));
+  t.push_back(KeyRow(
+                  "max_wall_time", Type::Real, "s",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.max_wall_time_s = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["max_wall_time"] = s.simulation.max_wall_time_s;
+                  },
+                  "wall-clock time a run may take; past it the run ends with status `wall-time-limit` and what was "
+                  "recorded up to then (summary, time series; the check runs every sample and inside a Simbody "
+                  "sample whose error control shrinks its steps); 0: no limit. Not a result: a run near the limit "
+                  "can end at different times on different machines")
+                  .range(0, 1e7));
+  t.push_back(KeyRow(
+                  "max_timeseries_bytes", Type::Real, "bytes",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.max_timeseries_bytes = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["max_timeseries_bytes"] = s.simulation.max_timeseries_bytes;
+                  },
+                  "the largest time series a run may record (`simulate`, `reproduce`, the Python module; sweeps keep "
+                  "none): a run whose `timeseries.csv` could exceed it by its planned end (rows: every "
+                  "`record_every`-th sample, the first of every step and the last; each column counted at 18 bytes, "
+                  "an upper bound) is refused before it starts, naming the rows, columns and keys; the samples in "
+                  "memory are of the same order. A gait that follows the state (`hzd`, docs/gaits.md) can run past "
+                  "its plan, up to ten times its duration, since its run ends at its last touchdown: when its rows "
+                  "reach the limit the run ends with status `timeseries-limit` and what was recorded. 0: no limit. "
+                  "Not a result, like `wall-time-limit`")
+                  .range(0, 1e15));
+}
+
+// The keys of the seed, and the controller and gait by name with their parameters.
+void addControlKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(KeyRow(
+                  "seed", Type::Integer, "",
+                  [](Scenario& s, const ScenarioValue& v) { s.seed = static_cast<unsigned long>(integer(v)); },
+                  [](json& j, const Scenario& s, const RobotDescription&) { j["seed"] = s.seed; },
+                  "the controller's `seed` parameter (SRWNN initial weights) unless that is given itself")
+                  .range(0, 4294967295.0));
+  // The names and parameters of the controller and the gait: checked by their registries when the
+  // run is built, echoed with the resolved parameters (scenarioToJson).
+  t.push_back(KeyRow(
+                  "controller", Type::Name, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    if (text(v) != s.controller) s.controller_parameters.clear();
+                    s.controller = text(v);
+                  },
+                  nullptr, "the control law")
+                  .notes("", "a registered controller (`biped list`)"));
+  t.push_back(KeyRow("controller.<parameter>", Type::Parameter, "per parameter (`biped list`)", nullptr, nullptr,
+                     "a parameter of the chosen controller; an unknown name lists the valid ones")
+                  .notes("`controllers/gains/*.toml` and the code", "per parameter"));
+  t.push_back(
+      KeyRow(
+          "gait", Type::Name, "",
+          [](Scenario& s, const ScenarioValue& v) {
+            if (text(v) != s.gait) s.gait_parameters.clear();
+            s.gait = text(v);
+          },
+          nullptr, "the reference pattern (docs/gaits.md)")
+          .notes("",
+                 "`steady`, `gather` (nine-link structure), `hold` (any robot), `hzd` (a gait file) (`biped list`)"));
+  t.push_back(KeyRow("gait.<parameter>", Type::Parameter, "per parameter", nullptr, nullptr,
+                     "a parameter of the chosen gait (`steps`, `step_time`, `landing_speed`, ...)")
+                  .notes("the gait's defaults", "per parameter"));
+}
+
+std::vector<ScenarioKey> keyTable() {
+  std::vector<ScenarioKey> t;
+  addModelKeys(t);
+  addSimulationKeys(t);
+  addLimitKeys(t);
+  addControlKeys(t);
+  return t;
+}
+
+// The row of `key` and, for a parameter, the parameter's name; nullptr when there is none.
+const ScenarioKey* findKey(const std::string& key, std::string& parameter) {
+  for (const char* owner : {"controller.", "gait."})
+    if (key.rfind(owner, 0) == 0) {
+      parameter = key.substr(std::string(owner).size());
+      for (const ScenarioKey& k : scenarioKeyTable())
+        if (k.name == std::string(owner) + "<parameter>") return &k;
+    }
+  for (const ScenarioKey& k : scenarioKeyTable())
+    if (k.name == key) return &k;
+  return nullptr;
+}
+
+// Every key a setting may name, for messages: the plain keys, then the names and parameter patterns.
+std::vector<std::string> settingNames() {
+  std::vector<std::string> names;
+  for (const ScenarioKey& k : scenarioKeyTable()) names.push_back(k.name);
+  return names;
+}
+
+[[noreturn]] void unknownKey(const std::string& key) {
+  std::vector<std::string> names = settingNames();
+  std::string valid;
+  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+  const std::optional<std::string> nearest = nearestName(key, names);
+  throw ScenarioError("unknown scenario key '" + key + "'; valid: " + valid +
+                      (nearest ? "; did you mean '" + *nearest + "'?" : ""));
+}
+
+// Applies a value read for `k`: a parameter is stored as text for its registry; a choice's own
+// parser names the valid ones.
+void apply(Scenario& s, const ScenarioKey& k, const std::string& key, const std::string& parameter,
+           ScenarioValue value) {
+  if (k.type == Type::Parameter) {
+    (key.rfind("controller.", 0) == 0 ? s.controller_parameters : s.gait_parameters)[parameter] = text(value);
+    return;
+  }
   try {
-    return parse(value);
+    k.set(s, value);
   } catch (const std::invalid_argument& e) {
-    throw ScenarioError("scenario key '" + key + "': " + std::string(e.what()));
+    throw ScenarioError("scenario key '" + key + "': " + e.what());
   }
 }
 
-double integer(const std::string& key, const std::string& value, double min, double max) {
+ScenarioValue fromText(const ScenarioKey& k, const std::string& text) {
+  const std::string what = "scenario key '" + k.name + "'";
   try {
-    return requireInteger(value, "", "scenario key '" + key + "'", min, max);
+    switch (k.type) {
+      case Type::Real:
+        return requireNumber(text, "", what, k.min, k.max, k.lower);
+      case Type::Integer:
+        return static_cast<std::int64_t>(requireInteger(text, "", what, k.min, k.max));
+      case Type::Boolean:
+        if (text != "true" && text != "false")
+          throw ScenarioError(what + " = '" + text + "' is not valid; valid: true, false");
+        return text == "true";
+      default:
+        return text;
+    }
   } catch (const NumericInputError& e) {
     throw ScenarioError(e.what());
   }
 }
 
-std::string tomlValueAsText(const toml::node& n, const std::string& where) {
-  if (auto s = n.value<std::string>(); s && n.is_string()) return *s;
-  if (n.is_integer()) return std::to_string(n.as_integer()->get());
-  if (n.is_floating_point()) return shortestText(n.as_floating_point()->get());
-  if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
-  if (const toml::array* a = n.as_array()) {
+// A parameter's text as its registry takes it: numbers in shortest form, lists comma-separated.
+std::string parameterText(const json& v, const std::string& what) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return shortestText(v.get<double>());
+  if (v.is_array() && !v.empty()) {
     std::string out;
-    for (const auto& e : *a) out += (out.empty() ? "" : ",") + tomlValueAsText(e, where);
+    for (const auto& e : v) {
+      if (!e.is_number()) throw ScenarioError(what + " = " + v.dump() + ": a list holds numbers only");
+      out += (out.empty() ? "" : ",") + parameterText(e, what);
+    }
     return out;
   }
-  throw ScenarioError(where + ": must be a number, string, boolean or array of numbers");
+  throw ScenarioError(what + " = " + v.dump() + " must be a number, string, boolean or non-empty list of numbers");
 }
 
-}  // namespace
-
-const std::vector<std::string>& scenarioKeys() {
-  static const std::vector<std::string> keys = {
-      "robot", "alpha", "beta", "mass_policy", "mass_floor", "mass_rate_term", "mode", "sample_period", "plant", "integrator_accuracy",
-      "plant_substeps", "record_every", "duration", "max_joint_speed", "touchdown_grace", "fall_tolerance", "stance_toe",
-      "friction_coefficient", "min_normal_force", "contact_limits", "max_wall_time", "max_timeseries_bytes", "seed"};
-  return keys;
-}
-
-std::string paperScenarioPath() { return dataPath("experiments/scenarios/paper.toml"); }
-std::string walkingScenarioPath() { return dataPath("experiments/scenarios/walking.toml"); }
-
-void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& value) {
-  auto& sim = s.simulation;
-  if (key.rfind("controller.", 0) == 0) {
-    s.controller_parameters[key.substr(11)] = value;
-  } else if (key.rfind("gait.", 0) == 0) {
-    s.gait_parameters[key.substr(5)] = value;
-  } else if (key == "controller") {
-    if (value != s.controller) s.controller_parameters.clear();
-    s.controller = value;
-  } else if (key == "gait") {
-    if (value != s.gait) s.gait_parameters.clear();
-    s.gait = value;
-  } else if (key == "robot") {
-    // A shipped robot when the data folder has the file (what configurations echo), else as given.
-    s.robot_path = shippedFileOr(value);
-  } else if (key == "alpha") {
-    s.levels.alpha = number(key, value, 0.0, 1e3);
-  } else if (key == "beta") {
-    s.levels.beta = number(key, value, 0.0, 1e3);
-  } else if (key == "mass_policy") {
-    s.mass_policy = choice(key, value, massPolicyFromString);
-  } else if (key == "mass_floor") {
-    s.mass_floor_kg = number(key, value, 1e-9, 1e3);
-  } else if (key == "mass_rate_term") {
-    if (value != "true" && value != "false")
-      throw ScenarioError("scenario key 'mass_rate_term' = '" + value + "' is not valid; valid: true, false");
-    s.mass_rate_term = value == "true";
-  } else if (key == "mode") {
-    sim.mode = choice(key, value, [](const std::string& v) { return parseEnum(kSimulationModeNames, v, "mode"); });
-  } else if (key == "sample_period") {
-    sim.sample_period_s = number(key, value, 1e-6, 0.05);
-  } else if (key == "plant") {
-    sim.plant = choice(key, value, plantKindFromString);
-  } else if (key == "plant_substeps") {
-    sim.plant_substeps = static_cast<int>(integer(key, value, 1, 1e4));
-  } else if (key == "record_every") {
-    sim.record_every = static_cast<int>(integer(key, value, 1, 1e6));
-  } else if (key == "integrator_accuracy") {
-    sim.integrator_accuracy = number(key, value, 1e-14, 1e-2);
-  } else if (key == "duration") {
-    sim.duration_s = number(key, value, -1, 1e4);
-  } else if (key == "max_joint_speed") {
-    sim.max_joint_speed_radps = number(key, value, 1e-3, 1e6);
-  } else if (key == "touchdown_grace") {
-    sim.touchdown_grace_s = number(key, value, 0, 10);
-  } else if (key == "fall_tolerance") {
-    sim.fall_tolerance_m = number(key, value, 0, 1);
-  } else if (key == "stance_toe") {
-    sim.stance_toe = choice(key, value, stanceToeFromString);
-  } else if (key == "friction_coefficient") {
-    sim.ground.friction_coefficient = number(key, value, 1e-9, 1e6);
-  } else if (key == "min_normal_force") {
-    sim.ground.min_normal_force_N = number(key, value, 0, 1e7);
-  } else if (key == "max_wall_time") {
-    sim.max_wall_time_s = number(key, value, 0, 1e7);
-  } else if (key == "max_timeseries_bytes") {
-    sim.max_timeseries_bytes = number(key, value, 0, 1e15);
-  } else if (key == "contact_limits") {
-    sim.contact_limits =
-        choice(key, value, [](const std::string& v) { return parseEnum(kContactLimitsNames, v, "contact_limits"); });
-  } else if (key == "seed") {
-    s.seed = static_cast<unsigned long>(integer(key, value, 0, 4294967295.0));
-  } else {
-    std::string valid;
-    for (const auto& k : scenarioKeys()) valid += k + ", ";
-    throw ScenarioError("unknown scenario key '" + key + "'; valid: " + valid +
-                        "controller, gait, controller.<parameter>, gait.<parameter>");
-  }
-}
-
-Scenario loadScenario(const std::string& path) {
-  toml::table root;
+ScenarioValue fromJson(const ScenarioKey& k, const json& v) {
+  const std::string what = "scenario key '" + k.name + "'";
+  const auto wrong = [&](const char* expected) {
+    return ScenarioError(what + " = " + v.dump() + " must be " + expected);
+  };
   try {
-    std::optional<std::string> text;
-    try {
-      text = readConfigurationFile(path);
-    } catch (const TextFileError& e) {
-      throw ScenarioError(std::string(e.what()) + " (scenario file)");
+    switch (k.type) {
+      case Type::Real:
+        if (!v.is_number()) throw wrong("a number");
+        return requireFinite(v.get<double>(), "", what, k.min, k.max, k.lower);
+      case Type::Integer:
+        if (!v.is_number_integer()) throw wrong("an integer");
+        return static_cast<std::int64_t>(requireInteger(std::to_string(v.get<long long>()), "", what, k.min, k.max));
+      case Type::Boolean:
+        if (!v.is_boolean()) throw wrong("true or false");
+        return v.get<bool>();
+      case Type::Parameter:
+        return parameterText(v, what);
+      default:
+        if (!v.is_string()) throw wrong("a string");
+        return v.get<std::string>();
     }
-    if (!text) throw ScenarioError(path + ": cannot open the scenario file");
-    root = toml::parse(*text, path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ": not valid TOML: " << e.description();
-    throw ScenarioError(os.str());
+  } catch (const NumericInputError& e) {
+    throw ScenarioError(e.what());
   }
-  Scenario s;
-  auto fail = [&](const std::string& key, const std::string& what) { throw ScenarioError(path + ": key '" + key + "': " + what); };
-  for (const auto& [k, v] : root)
-    if (k.str() != "scenario" && k.str() != "controller" && k.str() != "gait")
-      fail(std::string(k.str()), "unknown table; valid: scenario, controller, gait");
-  try {
-    if (const toml::table* t = root["scenario"].as_table())
-      for (const auto& [k, v] : *t) applyScenarioSetting(s, std::string(k.str()), tomlValueAsText(v, path + ": scenario." + std::string(k.str())));
-    for (const char* part : {"controller", "gait"}) {
-      const toml::table* t = root[part].as_table();
-      if (!t) continue;
-      for (const auto& [k, v] : *t) {
-        const std::string key(k.str());
-        if (key == "name") {
-          applyScenarioSetting(s, part, tomlValueAsText(v, path));
-        } else if (key == "parameters") {
-          const toml::table* p = v.as_table();
-          if (!p) fail(std::string(part) + ".parameters", "must be a table");
-          for (const auto& [pk, pv] : *p)
-            applyScenarioSetting(s, std::string(part) + "." + std::string(pk.str()),
-                                 tomlValueAsText(pv, path + ": " + part + ".parameters." + std::string(pk.str())));
-        } else {
-          fail(std::string(part) + "." + key, "unknown key; valid: name, parameters");
-        }
+}
+
+json jsonOf(const TomlValue& v) {
+  switch (v.kind()) {
+    case TomlValue::Kind::String:
+      return v.string();
+    case TomlValue::Kind::Integer:
+      return v.integer(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+    case TomlValue::Kind::Float:
+      return v.number();
+    case TomlValue::Kind::Boolean:
+      return v.boolean();
+    case TomlValue::Kind::Array: {
+      json a = json::array();
+      for (const TomlValue& e : v.array()) a.push_back(jsonOf(e));
+      return a;
+    }
+    default:
+      v.fail("must be a number, string, boolean or list of numbers");
+  }
+}
+
+// A setting of a scenario file, at its line: the value of the key's type, then applied.
+void applyTomlSetting(Scenario& s, const std::string& key, const TomlValue& value) {
+  std::string parameter;
+  const ScenarioKey* k = findKey(key, parameter);
+  if (!k) value.fail(unknownKeyMessage(key, settingNames()));
+  ScenarioValue typed;
+  switch (k->type) {
+    case Type::Real:
+      typed = value.number(k->min, k->max, k->lower);
+      break;
+    case Type::Integer:
+      typed = value.integer(static_cast<std::int64_t>(k->min), static_cast<std::int64_t>(k->max));
+      break;
+    case Type::Boolean:
+      typed = value.boolean();
+      break;
+    case Type::Parameter:
+      try {
+        typed = parameterText(jsonOf(value), "parameter '" + parameter + "'");
+      } catch (const ScenarioError& e) {
+        value.fail(e.what());
       }
-    }
-  } catch (const ScenarioError& e) {
-    const std::string what = e.what();
-    if (what.rfind(path, 0) == 0) throw;
-    throw ScenarioError(path + ": " + what);
+      break;
+    default:
+      typed = value.string();
   }
+  try {
+    apply(s, *k, key, parameter, std::move(typed));
+  } catch (const ScenarioError& e) {
+    value.fail(e.what());
+  }
+}
+
+// [controller] or [gait]: name = "...", [*.parameters] KEY = VALUE.
+void readChoice(Scenario& s, const TomlTable& table, const std::string& part) {
+  table.allowOnly({"name", "parameters"});
+  if (const std::optional<TomlValue> name = table.find("name")) applyTomlSetting(s, part, *name);
+  if (const std::optional<TomlTable> parameters = table.findTable("parameters"))
+    for (const auto& [key, value] : parameters->entries()) applyTomlSetting(s, part + "." + key, value);
+}
+
+Scenario readScenario(const TomlTable& root, const std::string& path) {
+  root.allowOnly({"scenario", "controller", "gait"});
+  Scenario s;
+  if (const std::optional<TomlTable> t = root.findTable("scenario"))
+    for (const auto& [key, value] : t->entries()) applyTomlSetting(s, key, value);
+  for (const char* part : {"controller", "gait"})
+    if (const std::optional<TomlTable> t = root.findTable(part)) readChoice(s, *t, part);
   // A relative robot path names a shipped robot when the data folder has it, else is relative to the file.
   namespace fs = std::filesystem;
   const fs::path robot(s.robot_path);
@@ -195,6 +492,76 @@ Scenario loadScenario(const std::string& path) {
     s.robot_path = shipped != s.robot_path ? shipped : (fs::path(path).parent_path() / robot).string();
   }
   return s;
+}
+
+std::string cellText(const json& v) {
+  if (v.is_string()) return "`" + v.get<std::string>() + "`";
+  if (v.is_boolean()) return v.get<bool>() ? "`true`" : "`false`";
+  if (v.is_number_float()) return shortestText(v.get<double>());
+  return v.dump();
+}
+
+// The docs' default and valid columns of a key: its notes, else from a default scenario on the
+// shipped nine-link robot and its range or choices.
+std::pair<std::string, std::string> defaultAndValid(const ScenarioKey& k, const json& defaults) {
+  std::string value;
+  if (k.type == Type::Name)
+    value = cellText(k.name == "controller" ? json(Scenario{}.controller) : json(Scenario{}.gait));
+  else if (defaults.contains(k.name))
+    value = cellText(defaults.at(k.name));
+  std::string default_text = k.default_note.empty() ? value
+                             : value.empty()        ? k.default_note
+                                                    : k.default_note + " (" + value + " in `nine_link.toml`)";
+  std::string valid = k.valid_note;
+  if (valid.empty()) {
+    if (k.type == Type::Real) valid = rangeText(k.min, k.max, k.lower);
+    if (k.type == Type::Integer) valid = "integer in " + rangeText(k.min, k.max);
+    if (k.type == Type::Boolean) valid = "`true`, `false`";
+    for (const std::string& c : k.choices) valid += (valid.empty() ? "`" : ", `") + c + "`";
+  }
+  return {default_text, valid};
+}
+
+}  // namespace
+
+const std::vector<ScenarioKey>& scenarioKeyTable() {
+  static const std::vector<ScenarioKey> table = keyTable();
+  return table;
+}
+
+const std::vector<std::string>& scenarioKeys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    for (const ScenarioKey& k : scenarioKeyTable())
+      if (k.type != Type::Name && k.type != Type::Parameter) out.push_back(k.name);
+    return out;
+  }();
+  return keys;
+}
+
+std::string paperScenarioPath() { return dataPath("experiments/scenarios/paper.toml"); }
+std::string walkingScenarioPath() { return dataPath("experiments/scenarios/walking.toml"); }
+
+void applyScenarioSetting(Scenario& s, const std::string& key, const std::string& text) {
+  std::string parameter;
+  const ScenarioKey* k = findKey(key, parameter);
+  if (!k) unknownKey(key);
+  apply(s, *k, key, parameter, k->type == Type::Parameter ? ScenarioValue(text) : fromText(*k, text));
+}
+
+void applyScenarioValue(Scenario& s, const std::string& key, const json& value) {
+  std::string parameter;
+  const ScenarioKey* k = findKey(key, parameter);
+  if (!k) unknownKey(key);
+  apply(s, *k, key, parameter, fromJson(*k, value));
+}
+
+Scenario loadScenario(const std::string& path) {
+  return withTomlErrorsAs<ScenarioError>([&] {
+    const std::optional<TomlTable> root = readTomlFile(path);
+    if (!root) throw TomlInputError(path + ": cannot open the scenario file");
+    return readScenario(*root, path);
+  });
 }
 
 RobotDescription withScenarioActualModel(RobotDescription r, const Scenario& s) {
@@ -210,40 +577,32 @@ std::string scenarioRobotKey(const Scenario& s) {
          (s.mass_rate_term ? (*s.mass_rate_term ? "1" : "0") : "");
 }
 
-nlohmann::ordered_json scenarioToJson(const Scenario& s, const RobotDescription& robot,
-                                      const std::map<std::string, std::string>& controller_resolved,
-                                      const std::map<std::string, std::string>& gait_resolved) {
-  nlohmann::ordered_json j;
-  j["robot"] = dataRelativePath(s.robot_path);
-  j["alpha"] = s.levels.alpha;
-  j["beta"] = s.levels.beta;
-  j["mass_policy"] = toString(robot.mass_policy);
-  j["mass_floor"] = robot.mass_floor_kg;
-  j["mass_rate_term"] = robot.mass_rate_term;
-  j["mode"] = toString(s.simulation.mode);
-  j["sample_period"] = s.simulation.sample_period_s;
-  j["plant"] = toString(s.simulation.plant);
-  // Both backends' settings are echoed; "integrator" says which one applied.
-  j["integrator"] = s.simulation.plant == PlantKind::Simbody
-                        ? "Simbody RungeKuttaMerson, error-controlled within each sample (integrator_accuracy)"
-                        : "classic RK4 of the closed-form actual dynamics, plant_substeps fixed steps per sample";
-  j["integrator_accuracy"] = s.simulation.integrator_accuracy;
-  j["plant_substeps"] = s.simulation.plant_substeps;
-  j["record_every"] = s.simulation.record_every;
-  j["duration"] = s.simulation.duration_s;
-  j["max_joint_speed"] = s.simulation.max_joint_speed_radps;
-  j["touchdown_grace"] = s.simulation.touchdown_grace_s;
-  j["fall_tolerance"] = s.simulation.fall_tolerance_m;
-  j["stance_toe"] = toString(s.simulation.stance_toe);
-  j["friction_coefficient"] = s.simulation.ground.friction_coefficient;
-  j["min_normal_force"] = s.simulation.ground.min_normal_force_N;
-  j["contact_limits"] = toString(s.simulation.contact_limits);
-  j["max_wall_time"] = s.simulation.max_wall_time_s;
-  j["max_timeseries_bytes"] = s.simulation.max_timeseries_bytes;
-  j["seed"] = s.seed;
-  j["controller"] = {{"name", s.controller}, {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
+json scenarioToJson(const Scenario& s, const RobotDescription& robot,
+                    const std::map<std::string, std::string>& controller_resolved,
+                    const std::map<std::string, std::string>& gait_resolved) {
+  json j;
+  for (const ScenarioKey& k : scenarioKeyTable())
+    if (k.echo) k.echo(j, s, robot);
+  j["controller"] = {{"name", s.controller},
+                     {"parameters", controller_resolved.empty() ? s.controller_parameters : controller_resolved}};
   j["gait"] = {{"name", s.gait}, {"parameters", gait_resolved.empty() ? s.gait_parameters : gait_resolved}};
   return j;
+}
+
+std::string scenarioKeysMarkdown() {
+  const json defaults = scenarioToJson(Scenario{}, loadRobotDescription(defaultRobotPath()), {}, {});
+  std::string md = "| key | unit | default | valid | meaning |\n|---|---|---|---|---|\n";
+  for (const ScenarioKey& k : scenarioKeyTable()) {
+    const auto [default_text, valid] = defaultAndValid(k, defaults);
+    std::string name = "`" + k.name + "`";
+    if (k.type == Type::Name) name += " (`[" + k.name + "] name`)";
+    if (k.type == Type::Parameter)
+      name =
+          "`" + k.name.substr(0, k.name.find('.')) + ".P` (`[" + k.name.substr(0, k.name.find('.')) + ".parameters]`)";
+    md += "| " + name + " | " + (k.unit.empty() ? "-" : k.unit) + " | " + default_text + " | " + valid + " | " +
+          k.description + " |\n";
+  }
+  return md;
 }
 
 }  // namespace biped

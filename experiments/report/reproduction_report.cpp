@@ -349,13 +349,11 @@ void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, con
     for (const auto& [k, v] : gait.at("parameters").items()) md << " " << k << " = `" << text(v) << "`;";
     md << "\n";
   }
-  // Keys this report does not name (added by newer scenario versions) still get echoed.
-  static const std::set<std::string> named = {"robot",     "alpha",    "beta",           "mass_policy",     "mass_floor",
-                                              "mode",      "duration", "touchdown_grace", "fall_tolerance", "max_joint_speed",
-                                              "sample_period", "integrator", "integrator_accuracy", "seed", "controller",
-                                              "gait", "friction_coefficient", "min_normal_force", "contact_limits"};
-  for (const auto& [k, v] : configuration(runs.front()).items())
-    if (!named.count(k)) md << "- " << k << " " << scenarioValue(runs, k) << ".\n";
+  // Every scenario key as the runs resolved it, from the one key table (those named above too).
+  md << "- Every scenario key (docs/experiments.md):";
+  for (const ScenarioKey& k : scenarioKeyTable())
+    if (k.echo) md << " " << k.name << " " << scenarioValue(runs, k.name, k.type == ScenarioKey::Type::Real ? k.unit : "") << ";";
+  md << "\n";
   for (const auto& r : runs) {
     if (!r.has_network) continue;
     const Json& p = configuration(r).at("controller").at("parameters");

@@ -150,9 +150,14 @@ TEST_CASE("bad inputs: scenario keys (--set and the scenario file) name the key,
   const std::string file = dir.write("s.toml", "[scenario]\nalpha = nan\n");
   const std::string m = messageOf([&] { loadScenario(file); });
   CHECK(contains(m, file));
-  CHECK(contains(m, "scenario key 'alpha' = 'nan' is not a number; valid: [0, 1000]"));
+  CHECK(contains(m, file + ":2: scenario.alpha = nan is not finite; valid: [0, 1000]"));
   const std::string inf_file = dir.write("i.toml", "[scenario]\nfriction_coefficient = inf\n");
-  CHECK(contains(messageOf([&] { loadScenario(inf_file); }), "'friction_coefficient' = 'inf' is not a number"));
+  CHECK(contains(messageOf([&] { loadScenario(inf_file); }), "scenario.friction_coefficient = inf is not finite"));
+  // A value of the wrong type is refused, not read as text (an array where a number is expected).
+  const std::string array_file = dir.write("a.toml", "[scenario]\nalpha = [0.5]\n");
+  CHECK(contains(messageOf([&] { loadScenario(array_file); }), array_file + ":2: scenario.alpha"));
+  const std::string name_file = dir.write("n.toml", "[controller]\nname = [\"ctc\"]\n");
+  CHECK(contains(messageOf([&] { loadScenario(name_file); }), name_file + ":2: controller.name"));
 }
 
 TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, named by file and key") {
@@ -372,13 +377,13 @@ TEST_CASE("bad inputs: a sweep's integer range holds integers") {
   ScratchDir dir("bad_sweep");
   const std::string none = dir.write("none.toml", "[[axis]]\nkey = \"seed\"\nrange = { min = 0.5, max = 0.7, count = 3, seed = 1, integer = true }\n");
   CHECK(contains(messageOf([&] { loadSweep(none, biped::test::sweepSession()); }),
-                 "integer = true but [min, max] = [0.5, 0.7] contains no integer"));
+                 "range.integer: true but [min, max] = [0.5, 0.7] contains no integer"));
   const std::string one = dir.write("one.toml", "[[axis]]\nkey = \"seed\"\nrange = { min = 0.5, max = 1.7, count = 3, seed = 1, integer = true }\n");
   CHECK(contains(messageOf([&] { loadSweep(one, biped::test::sweepSession()); }),
                  "contains the one integer 1: all 3 runs would be identical"));
   refused("sweep " + none + " --check", {none, "contains no integer"});
   const std::string nan_values = dir.write("nan.toml", "[[axis]]\nkey = \"alpha\"\nvalues = [nan]\n");
-  CHECK(contains(messageOf([&] { loadSweep(nan_values, biped::test::sweepSession()); }), "'nan' is not a number"));
+  CHECK(contains(messageOf([&] { loadSweep(nan_values, biped::test::sweepSession()); }), "values[0] = nan is not finite"));
   // Draws rounded near the bounds stay inside them.
   const std::string edge = dir.write("edge.toml", "[base]\nset = { mode = \"single-support\", duration = 0.001 }\n"
                                                   "[[axis]]\nkey = \"seed\"\nrange = { min = 0.6, max = 2.4, count = 40, seed = 3, integer = true }\n");

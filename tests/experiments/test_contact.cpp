@@ -299,7 +299,8 @@ TEST_CASE("contact settings: bad values are refused naming the key and what is v
     std::ofstream out(file);
     out << "[scenario]\nfriction_coefficient = -0.1\n";
   }
-  CHECK_THROWS_WITH(loadScenario(file.string()), Catch::Contains(file.string()) && Catch::Contains("'friction_coefficient'") &&
+  CHECK_THROWS_WITH(loadScenario(file.string()), Catch::Contains(file.string() + ":2:") &&
+                                                     Catch::Contains("scenario.friction_coefficient") &&
                                                      Catch::Contains("out of range"));
   {
     std::ofstream out(file);
