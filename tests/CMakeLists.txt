@@ -25,6 +25,7 @@ biped_test(test_biped
   biped/test_random_tree.cpp
   biped/test_generic_scalar_dynamics.cpp
   biped/test_number_text.cpp
+  biped/test_elf_check.cpp
   support/allocation_counter.cpp
 )
 

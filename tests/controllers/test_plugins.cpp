@@ -141,7 +141,8 @@ TEST_CASE("docs/controllers.md shows the example plugin's source as it is") {
 }
 
 // dlopen dies of SIGBUS on a truncated library instead of failing (issue 13): such files are
-// refused by their size and ELF headers before dlopen, with a message saying what is wrong.
+// refused by their size and ELF headers before dlopen, with a message saying what is wrong. Each
+// defect of the headers the check finds: tests/biped/test_elf_check.cpp.
 TEST_CASE("Truncated copies, text, empty files and directories named .so are refused before dlopen") {
   char pattern[] = "/tmp/biped_test_plugins_XXXXXX";
   REQUIRE(mkdtemp(pattern));
@@ -164,18 +165,6 @@ TEST_CASE("Truncated copies, text, empty files and directories named .so are ref
   }
   refused(write("empty.so", ""), "the file is empty (0 bytes)");
   refused(write("text.so", "This is not a library.\n"), "not an ELF file");
-  refused(write("elf_magic_only.so", "\x7f" "ELF"), "truncated");
-  std::string executable = library;  // e_type patched to ET_EXEC
-  executable[16] = 2;
-  executable[17] = 0;
-  refused(write("executable.so", executable), "not a shared object");
-  std::string other_machine = library;  // e_machine patched to EM_AARCH64 (183) / EM_X86_64 (62)
-  other_machine[18] = static_cast<char>(other_machine[18] == 62 ? 183 : 62);
-  other_machine[19] = 0;
-  refused(write("other_machine.so", other_machine), "built for another machine");
-  std::string thirty_two = library;
-  thirty_two[4] = 1;  // ELFCLASS32
-  refused(write("class32.so", thirty_two), "32-bit ELF file");
   std::filesystem::create_directory(dir / "directory.so");
   refused((dir / "directory.so").string(), "not a regular file (a directory)");
   // The whole file still loads.
