@@ -7,7 +7,9 @@
 #include <dlfcn.h>
 
 #include <filesystem>
+#include <sstream>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace biped {
@@ -41,7 +43,67 @@ void* findSymbol(void* handle, const char* name, const std::string& where, const
   return symbol;
 }
 
+// The tag of this program's compilation, to which a plugin's must be equal field by field.
+constexpr ControllerPluginAbiTag kProgramAbiTag = controllerPluginAbiTag();
+
+// What plugins exported before the ABI tag: `int biped_controller_plugin_abi_version()`, the
+// project's interface version alone.
+constexpr const char* kVersionNumberAbiSymbol = "biped_controller_plugin_abi_version";
+
+using AbiTagFields = std::vector<std::pair<std::string, std::string>>;  // (field, value) in the tag's order
+
+AbiTagFields abiTagFields(const std::string& tag) {
+  AbiTagFields fields;
+  std::istringstream in(tag);
+  for (std::string item; std::getline(in, item, ';');) {
+    const std::size_t equals = item.find('=');
+    fields.emplace_back(item.substr(0, equals), equals == std::string::npos ? std::string() : item.substr(equals + 1));
+  }
+  return fields;
+}
+
+const std::string* fieldValue(const AbiTagFields& fields, const std::string& field) {
+  for (const auto& [name, value] : fields)
+    if (name == field) return &value;
+  return nullptr;
+}
+
+// Refuses a plugin of the kind that exported a version number, and one whose ABI tag differs
+// from this program's, naming what differs.
+void checkAbiTag(void* library, const std::string& where) {
+  const auto version_number = reinterpret_cast<int (*)()>(dlsym(library, kVersionNumberAbiSymbol));
+  if (version_number && !dlsym(library, kControllerPluginAbiSymbol))
+    throw PluginError(where + ": built for an older biped: it exports its plugin ABI version as a number (" +
+                      std::to_string(version_number()) + ", '" + kVersionNumberAbiSymbol +
+                      "'), this program expects an ABI tag ('" + kControllerPluginAbiSymbol +
+                      "'); rebuild the plugin against this installation's headers");
+  const auto plugin_tag = reinterpret_cast<ControllerPluginAbiFunction>(findSymbol(
+      library, kControllerPluginAbiSymbol, where,
+      "is it a biped controller plugin? Its source must expand BIPED_CONTROLLER_PLUGIN_ABI (controllers/plugin_api.hpp)"));
+  const char* tag = plugin_tag();
+  const std::string mismatch = controllerPluginAbiMismatch(tag ? tag : "", kProgramAbiTag.text);
+  if (!mismatch.empty()) throw PluginError(where + ": " + mismatch + "; rebuild the plugin against this installation's headers");
+}
+
 }  // namespace
+
+std::string controllerPluginAbiMismatch(const std::string& plugin_tag, const std::string& program_tag) {
+  const AbiTagFields plugin = abiTagFields(plugin_tag), program = abiTagFields(program_tag);
+  std::string differences;
+  const auto add = [&differences](const std::string& difference) {
+    differences += (differences.empty() ? "" : "; ") + difference;
+  };
+  for (const auto& [field, value] : program) {
+    const std::string* plugin_value = fieldValue(plugin, field);
+    if (!plugin_value)
+      add("its ABI tag has no field '" + field + "' (this program's: " + value + ")");
+    else if (*plugin_value != value)
+      add("built with " + field + " " + *plugin_value + ", this program with " + value);
+  }
+  for (const auto& [field, value] : plugin)
+    if (!fieldValue(program, field)) add("its ABI tag has a field this program does not know ('" + field + "' = " + value + ")");
+  return differences;
+}
 
 std::vector<std::string> loadControllerPlugin(const std::string& path, ControllerRegistry& registry) {
   const std::string where = "controller plugin '" + path + "'";
@@ -63,14 +125,7 @@ std::vector<std::string> loadControllerPlugin(const std::string& path, Controlle
     throw PluginError(where + ": cannot be loaded as a shared library: " + (error ? error : "unknown dlopen error"));
   }
 
-  const auto abi = reinterpret_cast<ControllerPluginAbiFunction>(findSymbol(
-      library.get(), kControllerPluginAbiSymbol, where,
-      "is it a biped controller plugin? Its source must expand BIPED_CONTROLLER_PLUGIN_ABI (controllers/plugin_api.hpp)"));
-  const int version = abi();
-  if (version != kControllerPluginAbiVersion)
-    throw PluginError(where + ": built for controller plugin ABI version " + std::to_string(version) +
-                      ", this program has version " + std::to_string(kControllerPluginAbiVersion) +
-                      "; rebuild the plugin against this program's headers");
+  checkAbiTag(library.get(), where);
 
   const auto register_controllers = reinterpret_cast<ControllerPluginRegisterFunction>(
       findSymbol(library.get(), kControllerPluginRegisterSymbol, where,

@@ -15,12 +15,16 @@ class PluginError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Loads the shared library at `path`, checks its ABI version, calls its registration function
-// and adds what it registered to `registry`; returns the names added. All or nothing: if the
-// file is missing or not a shared library, a symbol is missing, the version differs, the
-// registration throws or registers nothing, or a name is already in `registry`, nothing is
-// added and PluginError says which. A loaded library stays loaded for the life of the process
-// (the registered factories are its code).
+// Loads the shared library at `path`, checks its ABI tag (plugin_api.hpp), calls its registration
+// function and adds what it registered to `registry`; returns the names added. All or nothing: if
+// the file is missing or not a shared library, a symbol is missing, the plugin was built for an
+// older biped or its ABI tag differs from the program's, the registration throws or registers
+// nothing, or a name is already in `registry`, nothing is added and PluginError says which. A
+// loaded library stays loaded for the life of the process (the registered factories are its code).
 std::vector<std::string> loadControllerPlugin(const std::string& path, ControllerRegistry& registry);
+
+// How a plugin's ABI tag differs from the program's, field by field ("built with Eigen 3.4.1, this
+// program with 3.4.0; ..."; a field only one of them has is named too); "" when they agree.
+std::string controllerPluginAbiMismatch(const std::string& plugin_tag, const std::string& program_tag);
 
 }  // namespace biped

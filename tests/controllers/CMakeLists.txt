@@ -10,7 +10,7 @@ biped_test(test_controllers
 target_link_libraries(test_controllers PRIVATE biped_controllers)
 
 # Defective plugins, one per way a load can fail; each is a module like a real plugin.
-set(broken_plugins missing_abi missing_register wrong_abi throws duplicate registers_twice registers_nothing)
+set(broken_plugins missing_abi missing_register wrong_abi older_abi throws duplicate registers_twice registers_nothing)
 foreach(broken ${broken_plugins})
   add_library(plugin_${broken} MODULE plugins/${broken}.cpp)
   set_target_properties(plugin_${broken} PROPERTIES PREFIX "")
@@ -20,6 +20,8 @@ foreach(broken ${broken_plugins})
   target_compile_definitions(test_controllers PRIVATE PLUGIN_${upper}_PATH="$<TARGET_FILE:plugin_${broken}>")
   add_dependencies(test_controllers plugin_${broken})
 endforeach()
+# Another layout of Eigen's fixed-size storage than the program's: a real ABI mismatch.
+target_compile_definitions(plugin_wrong_abi PRIVATE EIGEN_MAX_STATIC_ALIGN_BYTES=32)
 target_compile_definitions(test_controllers PRIVATE
   EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>"
   NOT_A_LIBRARY_PATH="${CMAKE_CURRENT_SOURCE_DIR}/plugins/not_a_library.so")

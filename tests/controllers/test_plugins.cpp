@@ -113,13 +113,49 @@ TEST_CASE("Plugin load errors say why, naming the file") {
   refused(NOT_A_LIBRARY_PATH, "cannot be loaded as a shared library");
   refused(PLUGIN_MISSING_ABI_PATH, std::string("does not export '") + kControllerPluginAbiSymbol + "'");
   refused(PLUGIN_MISSING_REGISTER_PATH, std::string("does not export '") + kControllerPluginRegisterSymbol + "'");
-  refused(PLUGIN_WRONG_ABI_PATH, "built for controller plugin ABI version " +
-                                     std::to_string(kControllerPluginAbiVersion + 1) + ", this program has version " +
-                                     std::to_string(kControllerPluginAbiVersion));
+  // Built with Eigen's static alignment at 32 bytes; this program has the default (16 without AVX).
+  refused(PLUGIN_WRONG_ABI_PATH, "built with Eigen static alignment 32 bytes, this program with " +
+                                     std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES) +
+                                     " bytes; rebuild the plugin against this installation's headers");
+  refused(PLUGIN_OLDER_ABI_PATH, "built for an older biped: it exports its plugin ABI version as a number (3, "
+                                 "'biped_controller_plugin_abi_version'), this program expects an ABI tag "
+                                 "('biped_controller_plugin_abi_tag'); rebuild the plugin against this installation's headers");
   refused(PLUGIN_THROWS_PATH, "registration failed: gains table not found");
   refused(PLUGIN_DUPLICATE_PATH, "registers controller 'ctc', which is already registered");
   refused(PLUGIN_REGISTERS_TWICE_PATH, "registration failed: controller 'twin' is registered twice");
   refused(PLUGIN_REGISTERS_NOTHING_PATH, "registered no controller");
+}
+
+TEST_CASE("The ABI tag names the project's interface version, the compiler, the standard library, its ABI, the C++ "
+          "standard and Eigen") {
+  constexpr ControllerPluginAbiTag tag = controllerPluginAbiTag();
+  const std::string text = tag.text;
+  CHECK(text.size() == tag.length);
+  std::vector<std::string> fields;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ';');) fields.push_back(item.substr(0, item.find('=')));
+  CHECK(fields == std::vector<std::string>{"biped plugin ABI", "compiler", "C++ standard library", "C++ standard library ABI",
+                                           "C++ standard", "Eigen", "Eigen static alignment"});
+  CHECK_THAT(text, Catch::StartsWith("biped plugin ABI=" + std::to_string(kControllerPluginAbiVersion) + ";compiler=GCC ") ||
+                       Catch::StartsWith("biped plugin ABI=" + std::to_string(kControllerPluginAbiVersion) + ";compiler=Clang "));
+  CHECK_THAT(text, Catch::Contains(";C++ standard=" + std::to_string(__cplusplus) + ";"));
+  CHECK_THAT(text, Catch::Contains(";Eigen=" + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                                   "." + std::to_string(EIGEN_MINOR_VERSION) + ";"));
+}
+
+TEST_CASE("ABI tags are compared field by field, each difference named with both values") {
+  const std::string program = "biped plugin ABI=3;compiler=GCC 12.2;Eigen=3.4.0";
+  CHECK(controllerPluginAbiMismatch(program, program).empty());
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=3;compiler=GCC 12.2;Eigen=3.4.1", program) ==
+        "built with Eigen 3.4.1, this program with 3.4.0");
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=4;compiler=Clang 16.0;Eigen=3.4.0", program) ==
+        "built with biped plugin ABI 4, this program with 3; built with compiler Clang 16.0, this program with GCC 12.2");
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=3;Eigen=3.4.0;C++ standard=202002", program) ==
+        "its ABI tag has no field 'compiler' (this program's: GCC 12.2); its ABI tag has a field this program does not "
+        "know ('C++ standard' = 202002)");
+  CHECK(controllerPluginAbiMismatch("", program) ==
+        "its ABI tag has no field 'biped plugin ABI' (this program's: 3); its ABI tag has no field 'compiler' (this "
+        "program's: GCC 12.2); its ABI tag has no field 'Eigen' (this program's: 3.4.0)");
 }
 
 TEST_CASE("A plugin's names are checked against the registry it loads into, all or nothing") {
