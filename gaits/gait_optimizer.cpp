@@ -52,10 +52,71 @@ struct DesignContext {
   int variables() const { return na * (m - 1) + 2; }
 };
 
-// Every constraint's kind, so that a report can say which is active ("normal force at s = 0.5").
-struct ConstraintNames {
-  std::vector<std::string> inequality, equality;
+// What a constraint is, so that a report can say which is active or violated ("the torque limit
+// of stance_knee"). An evaluation records only the kind and the joint, and only when a report
+// asks; constraintName makes the words, for the constraints the report shows.
+enum class ConstraintKind {
+  PoincareFixedPoint,
+  MultiplierBound,
+  NormalForce,
+  FrictionForward,
+  FrictionBackward,
+  PhaseRateMargin,
+  KappaPositive,
+  TorsoLean,
+  SwingClearance,
+  JointAboveGround,
+  UpperLimit,
+  LowerLimit,
+  TorqueLimit,
+  SpeedLimit,
+  SwingOnGround,
+  StepLength,
+  SwingMovingDown,
+  ImpulseUp,
+  ImpulseFrictionForward,
+  ImpulseFrictionBackward,
+  OldContactLifting,
+  Speed,
 };
+
+struct ConstraintLabel {
+  ConstraintKind kind;
+  int joint;  // the joint of the per-joint kinds, else -1
+};
+
+struct ConstraintLabels {
+  std::vector<ConstraintLabel> inequality, equality;
+};
+
+std::string constraintName(const DesignContext& ctx, const ConstraintLabel& label) {
+  const auto joint = [&]() { return ctx.robot->joints[label.joint].name; };
+  switch (label.kind) {
+    case ConstraintKind::PoincareFixedPoint: return "the Poincare fixed point";
+    case ConstraintKind::MultiplierBound: return "the multiplier bound";
+    case ConstraintKind::NormalForce: return "the normal force";
+    case ConstraintKind::FrictionForward: return "the friction cone (forward)";
+    case ConstraintKind::FrictionBackward: return "the friction cone (backward)";
+    case ConstraintKind::PhaseRateMargin: return "the phase rate margin";
+    case ConstraintKind::KappaPositive: return "kappa > 0";
+    case ConstraintKind::TorsoLean: return "the torso lean";
+    case ConstraintKind::SwingClearance: return "the swing clearance";
+    case ConstraintKind::JointAboveGround: return "joint " + joint() + " above the ground";
+    case ConstraintKind::UpperLimit: return "the upper limit of " + joint();
+    case ConstraintKind::LowerLimit: return "the lower limit of " + joint();
+    case ConstraintKind::TorqueLimit: return "the torque limit of " + joint();
+    case ConstraintKind::SpeedLimit: return "the speed limit of " + joint();
+    case ConstraintKind::SwingOnGround: return "the swing contact on the ground at the impact";
+    case ConstraintKind::StepLength: return "the step length";
+    case ConstraintKind::SwingMovingDown: return "the swing contact moving down at the impact";
+    case ConstraintKind::ImpulseUp: return "the impact impulse pointing up";
+    case ConstraintKind::ImpulseFrictionForward: return "the impulse in the friction cone (forward)";
+    case ConstraintKind::ImpulseFrictionBackward: return "the impulse in the friction cone (backward)";
+    case ConstraintKind::OldContactLifting: return "the old stance contact lifting at the impact";
+    case ConstraintKind::Speed: return "the speed";
+  }
+  return "an unnamed constraint";  // every kind is named above
+}
 
 template <class S>
 struct Evaluation {
@@ -69,11 +130,86 @@ struct Evaluation {
   OrbitSummary orbit;
 };
 
+// Where an evaluation puts its constraints' values and, when `labels` is given, what each is.
+template <class S>
+class ConstraintSink {
+ public:
+  ConstraintSink(Evaluation<S>& out, ConstraintLabels* labels) : out_(out), labels_(labels) {
+    out_.inequality.clear();
+    out_.equality.clear();
+    if (labels_) *labels_ = {};
+  }
+  void inequality(const S& value, ConstraintKind kind, int joint = -1) {
+    out_.inequality.push_back(value);
+    if (labels_) labels_->inequality.push_back({kind, joint});
+  }
+  void equality(const S& value, ConstraintKind kind) {
+    out_.equality.push_back(value);
+    if (labels_) labels_->equality.push_back({kind, -1});
+  }
+
+ private:
+  Evaluation<S>& out_;
+  ConstraintLabels* labels_;  // null on the solver's path
+};
+
 template <class S>
 S dotPhase(const RowN& c, const SVec<S>& v) {
   S sum = S(0.0);
   for (int i = 0; i < c.size(); ++i) sum += c[i] * v[i];
   return sum;
+}
+
+// The variables (alpha_2..alpha_M, theta-, zeta+ scaled) and what impact invariance
+// (hybrid_zero_dynamics.hpp) makes of them: q- from alpha_M and theta-, the impact, alpha_0 and
+// alpha_1.
+template <class S>
+struct ImpactInvariance {
+  std::vector<SVec<S>> alpha;         // alpha_0..alpha_M, one entry per actuated joint
+  S theta_minus, theta_plus, span;    // rad; span = theta- - theta+
+  S zeta_plus;                        // kg^2 m^4 / s^2
+  SVec<S> lam_minus;                  // Lambda = dq/dtheta just before the impact
+  generic::Trig<S> trig_minus;        // of q-
+  generic::Impact<S> impact;          // for thetadot- = 1
+  SVec<S> qdot_plus;                  // for thetadot- = 1, in the new stance's labels
+  S thetadot_plus_unit;               // thetadot+ for thetadot- = 1
+};
+
+template <class S>
+ImpactInvariance<S> impactInvariance(const DesignContext& ctx, const std::vector<S>& x) {
+  const int na = ctx.na, m = ctx.m;
+  ImpactInvariance<S> d;
+  d.alpha.assign(m + 1, SVec<S>(na));
+  for (int k = 2; k <= m; ++k)
+    for (int r = 0; r < na; ++r) d.alpha[k][r] = x[(k - 2) * na + r];
+  d.theta_minus = x[na * (m - 1)];
+  d.zeta_plus = x[na * (m - 1) + 1] * ctx.zeta_scale;
+  SVec<S> q_minus(ctx.n);
+  S ca = S(0.0);
+  for (int r = 0; r < na; ++r) {
+    q_minus[r + 1] = d.alpha[m][r];
+    ca += ctx.phase[r + 1] * d.alpha[m][r];
+  }
+  q_minus[0] = (d.theta_minus - ca) / ctx.phase[0];
+  const SVec<S> q_plus = generic::exchangeConfiguration<S>(ctx.chain, q_minus);
+  d.theta_plus = dotPhase<S>(ctx.phase, q_plus);
+  d.span = d.theta_minus - d.theta_plus;
+  d.lam_minus.resize(ctx.n);
+  S cl = S(0.0);
+  for (int r = 0; r < na; ++r) {
+    d.lam_minus[r + 1] = double(m) * (d.alpha[m][r] - d.alpha[m - 1][r]) / d.span;
+    cl += ctx.phase[r + 1] * d.lam_minus[r + 1];
+  }
+  d.lam_minus[0] = (1.0 - cl) / ctx.phase[0];
+  d.trig_minus = generic::trig<S>(ctx.chain, q_minus);
+  d.impact = generic::touchdown<S>(ctx.chain, ctx.md, ctx.total_mass_kg, d.trig_minus, d.lam_minus);
+  d.qdot_plus = generic::exchangeVelocity<S>(ctx.chain, d.impact.qdot_plus);
+  d.thetadot_plus_unit = dotPhase<S>(ctx.phase, d.qdot_plus);
+  for (int r = 0; r < na; ++r) {
+    d.alpha[0][r] = q_plus[r + 1];
+    d.alpha[1][r] = d.alpha[0][r] + (d.span / double(m)) * d.qdot_plus[r + 1] / d.thetadot_plus_unit;
+  }
+  return d;
 }
 
 // q, Lambda = dq/dtheta and dLambda/dtheta on the surface at grid point i (virtual_constraints.hpp).
@@ -106,11 +242,72 @@ void surfaceAt(const DesignContext& ctx, const std::vector<SVec<S>>& alpha, int 
   dlam[0] = -cdl / ctx.phase[0];
 }
 
-// Simpson's rule weights on the grid (even number of intervals), times the interval.
-double simpsonWeight(int i, int grid) {
+// V_Z(s), the integral of dV_Z/ds from s = 0 on the grid, by a third-order cumulative rule (the
+// parabola through three neighbours on each interval).
+template <class S>
+std::vector<S> cumulativeIntegral(const std::vector<S>& integrand, int grid) {
   const double h = 1.0 / grid;
-  if (i == 0 || i == grid) return h / 3.0;
-  return (i % 2 ? 4.0 : 2.0) * h / 3.0;
+  std::vector<S> integral(grid + 1);
+  integral[0] = S(0.0);
+  integral[1] = (h / 12.0) * (5.0 * integrand[0] + 8.0 * integrand[1] - integrand[2]);
+  for (int i = 1; i < grid; ++i)
+    integral[i + 1] = integral[i] + (h / 12.0) * (-integrand[i - 1] + 8.0 * integrand[i] + 5.0 * integrand[i + 1]);
+  return integral;
+}
+
+// The surface at the grid points of the step, and what the zero dynamics take from it.
+template <class S>
+struct StepSurface {
+  std::vector<SVec<S>> q, lam, dlam;     // q, Lambda = dq/dtheta, dLambda/dtheta
+  std::vector<generic::Trig<S>> trig;
+  std::vector<generic::Terms<S>> terms;  // M, C(q, Lambda), G
+  std::vector<S> kappa;                  // row 0 of M times Lambda, kg m^2
+  std::vector<S> v_z;                    // V_Z, the zero dynamics' potential, kg^2 m^4 / s^2
+};
+
+template <class S>
+StepSurface<S> surfaceOnGrid(const DesignContext& ctx, const ImpactInvariance<S>& d) {
+  const int g = ctx.grid;
+  StepSurface<S> surface;
+  surface.q.resize(g + 1);
+  surface.lam.resize(g + 1);
+  surface.dlam.resize(g + 1);
+  surface.trig.resize(g + 1);
+  surface.terms.resize(g + 1);
+  surface.kappa.resize(g + 1);
+  std::vector<S> integrand(g + 1);  // dV_Z / ds
+  for (int i = 0; i <= g; ++i) {
+    const S theta = d.theta_plus + ctx.s[i] * d.span;
+    surfaceAt<S>(ctx, d.alpha, i, theta, d.span, surface.q[i], surface.lam[i], surface.dlam[i]);
+    surface.trig[i] = generic::trig<S>(ctx.chain, surface.q[i]);
+    surface.terms[i] = generic::dynamicsTerms<S>(ctx.chain, ctx.md, ctx.gravity, surface.trig[i], surface.lam[i]);
+    surface.kappa[i] = S(0.0);
+    for (int k = 0; k < ctx.n; ++k) surface.kappa[i] += surface.terms[i].M(0, k) * surface.lam[i][k];
+    integrand[i] = surface.kappa[i] * surface.terms[i].G[0] * d.span;
+  }
+  surface.v_z = cumulativeIntegral(integrand, g);
+  return surface;
+}
+
+template <class S>
+struct PoincareMap {
+  S delta;       // sigma+ / sigma- across the impact
+  S multiplier;  // delta^2, the map's slope
+};
+
+// The impact on the surface and the Poincare map: zeta+ its fixed point, the multiplier bounded.
+template <class S>
+PoincareMap<S> poincareConstraints(const DesignContext& ctx, const ImpactInvariance<S>& d, const StepSurface<S>& surface,
+                                   ConstraintSink<S>& sink) {
+  S sigma_plus = S(0.0);
+  for (int k = 0; k < ctx.n; ++k) sigma_plus += surface.terms[0].M(0, k) * d.qdot_plus[k];
+  PoincareMap<S> map;
+  map.delta = sigma_plus / surface.kappa[ctx.grid];
+  map.multiplier = map.delta * map.delta;
+  sink.equality((d.zeta_plus * (1.0 - map.multiplier) + map.multiplier * surface.v_z[ctx.grid]) / ctx.zeta_scale,
+                ConstraintKind::PoincareFixedPoint);
+  sink.inequality(map.multiplier - ctx.request.multiplier_bound, ConstraintKind::MultiplierBound);
+  return map;
 }
 
 template <class S>
@@ -119,227 +316,233 @@ S floorPositive(const S& x, double floor) {
   return generic::valueOf(x) > floor ? x : S(x * 0.0 + floor);
 }
 
-// The whole nonlinear program at one point. `names` (when given) receives what each constraint is.
+// The periodic motion at one grid point.
 template <class S>
-void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& out, ConstraintNames* names) {
+struct OrbitPoint {
+  S zeta;                  // sigma^2 / 2, kg^2 m^4 / s^2
+  S thd2;                  // thetadot^2, rad^2/s^2
+  S thetadot;              // rad/s, floored above zero
+  SVec<S> tau;             // joint torques, N m
+  S fx, fy;                // the contact force, N
+  generic::Vec2<S> swing;  // the swing contact's position, m
+};
+
+// Along the orbit thetadot^2 = 2 zeta / kappa^2 and thetaddot comes from row 0 of the dynamics
+// with tau_0 = 0; the torques and the contact force follow.
+template <class S>
+OrbitPoint<S> orbitAt(const DesignContext& ctx, const StepSurface<S>& surface, const S& zeta_plus, int i) {
+  const int n = ctx.n;
+  const generic::Terms<S>& terms = surface.terms[i];
+  const SVec<S>& lam = surface.lam[i];
+  const SVec<S>& dlam = surface.dlam[i];
+  OrbitPoint<S> p;
+  p.zeta = zeta_plus - surface.v_z[i];
+  p.thd2 = 2.0 * p.zeta / (surface.kappa[i] * surface.kappa[i]);
+  S m0_dlam = S(0.0);
+  for (int k = 0; k < n; ++k) m0_dlam += terms.M(0, k) * dlam[k];
+  const S thdd = -((m0_dlam + terms.C[0]) * p.thd2 + terms.G[0]) / surface.kappa[i];
+  SVec<S> qdd(n);
+  for (int k = 0; k < n; ++k) qdd[k] = lam[k] * thdd + dlam[k] * p.thd2;
+  p.tau.resize(n);
+  for (int j = 0; j < n; ++j) {
+    S sum = terms.C[j] * p.thd2 + terms.G[j];
+    for (int k = 0; k < n; ++k) sum += terms.M(j, k) * qdd[k];
+    p.tau[j] = sum;
+  }
+  // The contact force: the velocity part scales with thetadot^2 (no square root needed).
+  const SVec<S> w_unit = generic::angleMapApply<S>(ctx.chain, lam);
+  const SVec<S> wdot = generic::angleMapApply<S>(ctx.chain, qdd);
+  const RowN h_row = ctx.md.h.transpose();
+  const RowN h_across = ctx.chain.has_across ? RowN(ctx.md.h_across.transpose()) : RowN::Zero(n);
+  const SVec<S> zero = SVec<S>::Zero(n);
+  const generic::Vec2<S> f_velocity = generic::pointAcceleration<S>(surface.trig[i], h_row, h_across, w_unit, zero);
+  const generic::Vec2<S> f_accel = generic::pointAcceleration<S>(surface.trig[i], h_row, h_across, zero, wdot);
+  p.fx = f_velocity[0] * p.thd2 + f_accel[0];
+  p.fy = f_velocity[1] * p.thd2 + f_accel[1] + ctx.weight;
+  p.swing = generic::point<S>(surface.trig[i], ctx.chain.swing_contact.along, ctx.chain.swing_contact.across);
+  p.thetadot = sqrt(floorPositive<S>(p.thd2, 1e-8));
+  return p;
+}
+
+// The stance at grid point i: the contact force above its margin and in the friction cone,
+// thetadot away from zero, kappa > 0, the torso upright, the swing contact above the clearance.
+template <class S>
+void stanceConstraints(const DesignContext& ctx, const StepSurface<S>& surface, const OrbitPoint<S>& p, const S& zeta_plus,
+                       int i, ConstraintSink<S>& sink) {
+  const GaitDesignRequest& rq = ctx.request;
+  const double min_force = rq.min_normal_force_fraction * ctx.weight;
+  sink.inequality((min_force - p.fy) / ctx.weight, ConstraintKind::NormalForce);
+  sink.inequality((p.fx - rq.friction_coefficient * p.fy) / ctx.weight, ConstraintKind::FrictionForward);
+  sink.inequality((-p.fx - rq.friction_coefficient * p.fy) / ctx.weight, ConstraintKind::FrictionBackward);
+  sink.inequality((rq.min_phase_rate_fraction * rq.min_phase_rate_fraction * zeta_plus - p.zeta) / ctx.zeta_scale,
+                  ConstraintKind::PhaseRateMargin);
+  sink.inequality((0.05 * ctx.kappa_scale - surface.kappa[i]) / ctx.kappa_scale, ConstraintKind::KappaPositive);
+  // The torso upright within the lean bound: its direction's vertical part at least cos(bound).
+  sink.inequality(std::cos(rq.max_torso_lean_rad) - surface.trig[i].s[ctx.torso], ConstraintKind::TorsoLean);
+  if (i > 0 && i < ctx.grid)
+    sink.inequality((rq.swing_clearance_m * 4.0 * ctx.s[i] * (1.0 - ctx.s[i]) - p.swing[1]) / ctx.ell,
+                    ConstraintKind::SwingClearance);
+}
+
+// The joints at grid point i: above the ground, within their angle limits, and their torques and
+// speeds within the robot file's and the request's limits.
+template <class S>
+void jointConstraints(const DesignContext& ctx, const StepSurface<S>& surface, const OrbitPoint<S>& p, int i,
+                      ConstraintSink<S>& sink) {
   const GaitDesignRequest& rq = ctx.request;
   const ChainModel& chain = ctx.chain;
-  const int n = ctx.n, na = ctx.na, m = ctx.m;
-  out.inequality.clear();
-  out.equality.clear();
-  const auto ineq = [&](const S& value, const std::string& what) {
-    out.inequality.push_back(value);
-    if (names) names->inequality.push_back(what);
-  };
-  const auto eq = [&](const S& value, const std::string& what) {
-    out.equality.push_back(value);
-    if (names) names->equality.push_back(what);
-  };
-  const auto at = [&](int i) {
-    std::ostringstream os;
-    os.precision(3);
-    os << " at s = " << ctx.s[i];
-    return os.str();
-  };
+  for (int j = 1; j < ctx.n; ++j) {
+    const generic::Vec2<S> joint = generic::point<S>(surface.trig[i], chain.joint_along.row(j), chain.joint_across.row(j));
+    sink.inequality(-joint[1] / ctx.ell, ConstraintKind::JointAboveGround, j);
+    const JointData& jd = ctx.robot->joints[j];
+    // Joint limits at the grid points (alpha_2..alpha_M are also bounded by them; bounding
+    // alpha_0, alpha_1 too, which would hold the limits everywhere by the convex hull property,
+    // is too strict: alpha_1 carries the post-impact velocity and leaves the range when a joint
+    // is fast after the impact).
+    if (std::isfinite(jd.upper_rad)) sink.inequality(surface.q[i][j] - jd.upper_rad, ConstraintKind::UpperLimit, j);
+    if (std::isfinite(jd.lower_rad)) sink.inequality(jd.lower_rad - surface.q[i][j], ConstraintKind::LowerLimit, j);
+    const double torque_limit = rq.max_torque_Nm > 0 ? std::min(rq.max_torque_Nm, jd.torque_limit_Nm) : jd.torque_limit_Nm;
+    if (std::isfinite(torque_limit)) {
+      sink.inequality((p.tau[j] - torque_limit) / torque_limit, ConstraintKind::TorqueLimit, j);
+      sink.inequality((-p.tau[j] - torque_limit) / torque_limit, ConstraintKind::TorqueLimit, j);
+    }
+  }
+  for (int j = 0; j < ctx.n; ++j) {  // the passive contact too: a flipping toe is no walk
+    const S speed = surface.lam[i][j] * p.thetadot;
+    sink.inequality((speed - rq.max_joint_speed_radps) / rq.max_joint_speed_radps, ConstraintKind::SpeedLimit, j);
+    sink.inequality((-speed - rq.max_joint_speed_radps) / rq.max_joint_speed_radps, ConstraintKind::SpeedLimit, j);
+  }
+}
 
-  std::vector<SVec<S>> alpha(m + 1, SVec<S>(na));
-  for (int k = 2; k <= m; ++k)
-    for (int r = 0; r < na; ++r) alpha[k][r] = x[(k - 2) * na + r];
-  const S theta_minus = x[na * (m - 1)];
-  const S zeta_plus = x[na * (m - 1) + 1] * ctx.zeta_scale;
+// Simpson's rule weights on the grid (even number of intervals), times the interval.
+double simpsonWeight(int i, int grid) {
+  const double h = 1.0 / grid;
+  if (i == 0 || i == grid) return h / 3.0;
+  return (i % 2 ? 4.0 : 2.0) * h / 3.0;
+}
 
-  // Impact invariance (hybrid_zero_dynamics.hpp): q- from alpha_M and theta-, then alpha_0, alpha_1.
-  SVec<S> q_minus(n), lam_minus(n);
-  {
-    S ca = S(0.0);
-    for (int r = 0; r < na; ++r) {
-      q_minus[r + 1] = alpha[m][r];
-      ca += ctx.phase[r + 1] * alpha[m][r];
-    }
-    q_minus[0] = (theta_minus - ca) / ctx.phase[0];
-  }
-  const SVec<S> q_plus = generic::exchangeConfiguration<S>(chain, q_minus);
-  const S theta_plus = dotPhase<S>(ctx.phase, q_plus);
-  const S span = theta_minus - theta_plus;
-  {
-    S cl = S(0.0);
-    for (int r = 0; r < na; ++r) {
-      lam_minus[r + 1] = double(m) * (alpha[m][r] - alpha[m - 1][r]) / span;
-      cl += ctx.phase[r + 1] * lam_minus[r + 1];
-    }
-    lam_minus[0] = (1.0 - cl) / ctx.phase[0];
-  }
-  const generic::Trig<S> trig_minus = generic::trig<S>(chain, q_minus);
-  const generic::Impact<S> impact = generic::touchdown<S>(chain, ctx.md, ctx.total_mass_kg, trig_minus, lam_minus);
-  const SVec<S> qdot_plus = generic::exchangeVelocity<S>(chain, impact.qdot_plus);  // for thetadot- = 1
-  const S thetadot_plus_unit = dotPhase<S>(ctx.phase, qdot_plus);
-  for (int r = 0; r < na; ++r) {
-    alpha[0][r] = q_plus[r + 1];
-    alpha[1][r] = alpha[0][r] + (span / double(m)) * qdot_plus[r + 1] / thetadot_plus_unit;
-  }
+// The step's integrals over the grid points (Simpson's rule) and the orbit's extremes in plain numbers.
+template <class S>
+struct StepTotals {
+  S period = S(0.0);  // s
+  S cost = S(0.0);    // integral of |tau|^2 dt, N^2 m^2 s
+  double min_fy = std::numeric_limits<double>::infinity();         // N
+  double peak_friction_ratio = 0.0;                                // |F_x| / F_y
+  double min_clearance = std::numeric_limits<double>::infinity();  // m, s in [0.1, 0.9]
+  std::vector<double> peak_torque;                                 // N m, per joint
 
-  // Along the step.
-  const int g = ctx.grid;
-  std::vector<S> kappa(g + 1), v_z(g + 1), integrand(g + 1);
-  std::vector<generic::Terms<S>> terms(g + 1);
-  std::vector<generic::Trig<S>> trig(g + 1);
-  std::vector<SVec<S>> q(g + 1), lam(g + 1), dlam(g + 1);
-  for (int i = 0; i <= g; ++i) {
-    const S theta = theta_plus + ctx.s[i] * span;
-    surfaceAt<S>(ctx, alpha, i, theta, span, q[i], lam[i], dlam[i]);
-    trig[i] = generic::trig<S>(chain, q[i]);
-    terms[i] = generic::dynamicsTerms<S>(chain, ctx.md, ctx.gravity, trig[i], lam[i]);  // C(q, Lambda)
-    kappa[i] = S(0.0);
-    for (int k = 0; k < n; ++k) kappa[i] += terms[i].M(0, k) * lam[i][k];
-    integrand[i] = kappa[i] * terms[i].G[0] * span;  // dV_Z / ds
-  }
-  // V_Z(s) by a third-order cumulative rule (the parabola through three neighbours on each interval).
-  const double h = 1.0 / g;
-  v_z[0] = S(0.0);
-  for (int i = 0; i < g; ++i) {
-    const int a = i == 0 ? 0 : i - 1;  // left-most of the three points
-    if (i == 0)
-      v_z[1] = (h / 12.0) * (5.0 * integrand[0] + 8.0 * integrand[1] - integrand[2]);
-    else
-      v_z[i + 1] = v_z[i] + (h / 12.0) * (-integrand[a] + 8.0 * integrand[i] + 5.0 * integrand[i + 1]);
-  }
-  // The impact on the surface and the Poincare map.
-  S sigma_plus = S(0.0);
-  for (int k = 0; k < n; ++k) sigma_plus += terms[0].M(0, k) * qdot_plus[k];
-  const S delta = sigma_plus / kappa[g];
-  const S multiplier = delta * delta;
-  eq((zeta_plus * (1.0 - multiplier) + multiplier * v_z[g]) / ctx.zeta_scale, "the Poincare fixed point");
-  ineq(multiplier - rq.multiplier_bound, "the multiplier bound");
+  explicit StepTotals(int n) : peak_torque(n, 0.0) {}
 
-  S period = S(0.0), cost = S(0.0);
-  double min_fy = std::numeric_limits<double>::infinity(), peak_ratio = 0.0, min_clearance = std::numeric_limits<double>::infinity();
-  std::vector<double> peak_torque(n, 0.0);
-  const double span_sign = generic::valueOf(span) > 0 ? 1.0 : -1.0;
-  for (int i = 0; i <= g; ++i) {
-    const S zeta = zeta_plus - v_z[i];
-    const S thd2 = 2.0 * zeta / (kappa[i] * kappa[i]);
-    S m0_dlam = S(0.0);
-    for (int k = 0; k < n; ++k) m0_dlam += terms[i].M(0, k) * dlam[i][k];
-    const S thdd = -((m0_dlam + terms[i].C[0]) * thd2 + terms[i].G[0]) / kappa[i];
-    SVec<S> qdd(n), tau(n);
-    for (int k = 0; k < n; ++k) qdd[k] = lam[i][k] * thdd + dlam[i][k] * thd2;
-    for (int j = 0; j < n; ++j) {
-      S sum = terms[i].C[j] * thd2 + terms[i].G[j];
-      for (int k = 0; k < n; ++k) sum += terms[i].M(j, k) * qdd[k];
-      tau[j] = sum;
-    }
-    // The contact force: the velocity part scales with thetadot^2 (no square root needed).
-    const SVec<S> w_unit = generic::angleMapApply<S>(chain, lam[i]);
-    const SVec<S> wdot = generic::angleMapApply<S>(chain, qdd);
-    const RowN h_row = ctx.md.h.transpose();
-    const RowN h_across = chain.has_across ? RowN(ctx.md.h_across.transpose()) : RowN::Zero(n);
-    const SVec<S> zero = SVec<S>::Zero(n);
-    const generic::Vec2<S> f_velocity = generic::pointAcceleration<S>(trig[i], h_row, h_across, w_unit, zero);
-    const generic::Vec2<S> f_accel = generic::pointAcceleration<S>(trig[i], h_row, h_across, zero, wdot);
-    const S fx = f_velocity[0] * thd2 + f_accel[0];
-    const S fy = f_velocity[1] * thd2 + f_accel[1] + ctx.weight;
-    const double min_force = rq.min_normal_force_fraction * ctx.weight;
-    ineq((min_force - fy) / ctx.weight, "the normal force" + (names ? at(i) : ""));
-    ineq((fx - rq.friction_coefficient * fy) / ctx.weight, "the friction cone (forward)" + (names ? at(i) : ""));
-    ineq((-fx - rq.friction_coefficient * fy) / ctx.weight, "the friction cone (backward)" + (names ? at(i) : ""));
-    ineq((rq.min_phase_rate_fraction * rq.min_phase_rate_fraction * zeta_plus - zeta) / ctx.zeta_scale,
-         "the phase rate margin" + (names ? at(i) : ""));
-    ineq((0.05 * ctx.kappa_scale - kappa[i]) / ctx.kappa_scale, "kappa > 0" + (names ? at(i) : ""));
-    // The torso upright within the lean bound: its direction's vertical part at least cos(bound).
-    ineq((std::cos(rq.max_torso_lean_rad) - trig[i].s[ctx.torso]) / 1.0, "the torso lean" + (names ? at(i) : ""));
-    const generic::Vec2<S> swing = generic::point<S>(trig[i], chain.swing_contact.along, chain.swing_contact.across);
-    if (i > 0 && i < g)
-      ineq((rq.swing_clearance_m * 4.0 * ctx.s[i] * (1.0 - ctx.s[i]) - swing[1]) / ctx.ell,
-           "the swing clearance" + (names ? at(i) : ""));
-    for (int j = 1; j < n; ++j) {
-      const generic::Vec2<S> joint = generic::point<S>(trig[i], chain.joint_along.row(j), chain.joint_across.row(j));
-      ineq(-joint[1] / ctx.ell, "joint " + ctx.robot->joints[j].name + " above the ground" + (names ? at(i) : ""));
-      const JointData& jd = ctx.robot->joints[j];
-      // Joint limits at the grid points (alpha_2..alpha_M are also bounded by them; bounding
-      // alpha_0, alpha_1 too, which would hold the limits everywhere by the convex hull property,
-      // is too strict: alpha_1 carries the post-impact velocity and leaves the range when a joint
-      // is fast after the impact).
-      if (std::isfinite(jd.upper_rad)) ineq(q[i][j] - jd.upper_rad, "the upper limit of " + jd.name + (names ? at(i) : ""));
-      if (std::isfinite(jd.lower_rad)) ineq(jd.lower_rad - q[i][j], "the lower limit of " + jd.name + (names ? at(i) : ""));
-      const double torque_limit =
-          rq.max_torque_Nm > 0 ? std::min(rq.max_torque_Nm, jd.torque_limit_Nm) : jd.torque_limit_Nm;
-      if (std::isfinite(torque_limit)) {
-        ineq((tau[j] - torque_limit) / torque_limit, "the torque limit of " + jd.name + (names ? at(i) : ""));
-        ineq((-tau[j] - torque_limit) / torque_limit, "the torque limit of " + jd.name + (names ? at(i) : ""));
-      }
-    }
-    const S thetadot = sqrt(floorPositive<S>(thd2, 1e-8));
-    for (int j = 0; j < n; ++j) {  // the passive contact too: a flipping toe is no walk
-      const S speed = lam[i][j] * thetadot;
-      ineq((speed - rq.max_joint_speed_radps) / rq.max_joint_speed_radps,
-           "the speed limit of " + ctx.robot->joints[j].name + (names ? at(i) : ""));
-      ineq((-speed - rq.max_joint_speed_radps) / rq.max_joint_speed_radps,
-           "the speed limit of " + ctx.robot->joints[j].name + (names ? at(i) : ""));
-    }
-    const double w = simpsonWeight(i, g);
-    period += w * abs(span) / thetadot;
+  void add(const DesignContext& ctx, const S& span, const OrbitPoint<S>& p, int i) {
+    const double w = simpsonWeight(i, ctx.grid);
+    period += w * abs(span) / p.thetadot;
     S tau_sq = S(0.0);
-    for (int j = 1; j < n; ++j) tau_sq += tau[j] * tau[j];
-    cost += w * tau_sq * abs(span) / thetadot;
-    // Plain numbers for the summary.
-    const double fyv = generic::valueOf(fy);
-    min_fy = std::min(min_fy, fyv);
-    if (fyv > 0) peak_ratio = std::max(peak_ratio, std::abs(generic::valueOf(fx)) / fyv);
-    if (ctx.s[i] >= 0.1 - 1e-12 && ctx.s[i] <= 0.9 + 1e-12) min_clearance = std::min(min_clearance, generic::valueOf(swing[1]));
-    for (int j = 0; j < n; ++j) peak_torque[j] = std::max(peak_torque[j], std::abs(generic::valueOf(tau[j])));
+    for (int j = 1; j < ctx.n; ++j) tau_sq += p.tau[j] * p.tau[j];
+    cost += w * tau_sq * abs(span) / p.thetadot;
+    const double fy = generic::valueOf(p.fy);
+    min_fy = std::min(min_fy, fy);
+    if (fy > 0) peak_friction_ratio = std::max(peak_friction_ratio, std::abs(generic::valueOf(p.fx)) / fy);
+    if (ctx.s[i] >= 0.1 - 1e-12 && ctx.s[i] <= 0.9 + 1e-12)
+      min_clearance = std::min(min_clearance, generic::valueOf(p.swing[1]));
+    for (int j = 0; j < ctx.n; ++j) peak_torque[j] = std::max(peak_torque[j], std::abs(generic::valueOf(p.tau[j])));
   }
+};
 
-  // The landing: on the ground at the step length, moving down; the old contact lifts; the
-  // impulse in the friction cone. Velocities at the impact scale with thetadot-.
-  const generic::Vec2<S> swing_minus = generic::point<S>(trig_minus, chain.swing_contact.along, chain.swing_contact.across);
-  eq(swing_minus[1] / ctx.ell, "the swing contact on the ground at the impact");
-  eq((swing_minus[0] - rq.step_length_m) / ctx.ell, "the step length");
-  const auto j_swing = generic::pointJacobian<S>(chain, trig_minus, chain.swing_contact.along, chain.swing_contact.across);
+// The landing. Velocities at the impact scale with thetadot-.
+template <class S>
+struct Landing {
+  generic::Vec2<S> swing_minus;  // the swing contact at the impact, m
+  S thetadot_minus;              // rad/s
+  S px, py;                      // the impulse on the new contact, N s
+  S lift;                        // the old stance contact's upward speed after the impact, m/s
+};
+
+// The landing: on the ground at the step length, moving down; the old contact lifts; the
+// impulse in the friction cone and pointing up.
+template <class S>
+Landing<S> landingConstraints(const DesignContext& ctx, const ImpactInvariance<S>& d, const StepSurface<S>& surface,
+                              ConstraintSink<S>& sink) {
+  const GaitDesignRequest& rq = ctx.request;
+  const ChainModel& chain = ctx.chain;
+  Landing<S> l;
+  l.swing_minus = generic::point<S>(d.trig_minus, chain.swing_contact.along, chain.swing_contact.across);
+  sink.equality(l.swing_minus[1] / ctx.ell, ConstraintKind::SwingOnGround);
+  sink.equality((l.swing_minus[0] - rq.step_length_m) / ctx.ell, ConstraintKind::StepLength);
+  const auto j_swing = generic::pointJacobian<S>(chain, d.trig_minus, chain.swing_contact.along, chain.swing_contact.across);
   S dy_ds = S(0.0);
-  for (int k = 0; k < n; ++k) dy_ds += j_swing(1, k) * lam_minus[k] * span;
-  ineq((dy_ds + 0.02 * ctx.ell) / ctx.ell, "the swing contact moving down at the impact");
-  const S zeta_minus = zeta_plus - v_z[g];
-  const S thetadot_minus = span_sign * sqrt(floorPositive<S>(2.0 * zeta_minus, 1e-8)) / kappa[g];
-  const S px = impact.impulse[0] * thetadot_minus, py = impact.impulse[1] * thetadot_minus;
+  for (int k = 0; k < ctx.n; ++k) dy_ds += j_swing(1, k) * d.lam_minus[k] * d.span;
+  sink.inequality((dy_ds + 0.02 * ctx.ell) / ctx.ell, ConstraintKind::SwingMovingDown);
+  const S zeta_minus = d.zeta_plus - surface.v_z[ctx.grid];
+  const double span_sign = generic::valueOf(d.span) > 0 ? 1.0 : -1.0;
+  l.thetadot_minus = span_sign * sqrt(floorPositive<S>(2.0 * zeta_minus, 1e-8)) / surface.kappa[ctx.grid];
+  l.px = d.impact.impulse[0] * l.thetadot_minus;
+  l.py = d.impact.impulse[1] * l.thetadot_minus;
   const double impulse_scale = ctx.total_mass_kg * ctx.velocity_scale;
-  ineq(-py / impulse_scale, "the impact impulse pointing up");
-  ineq((px - rq.friction_coefficient * py) / impulse_scale, "the impulse in the friction cone (forward)");
-  ineq((-px - rq.friction_coefficient * py) / impulse_scale, "the impulse in the friction cone (backward)");
-  const S lift = impact.base_velocity[1] * thetadot_minus;
-  ineq((0.02 * ctx.velocity_scale - lift) / ctx.velocity_scale, "the old stance contact lifting at the impact");
-  if (rq.speed_mps > 0) eq((rq.step_length_m / period - rq.speed_mps) / ctx.velocity_scale, "the speed");
-  out.cost = cost / (rq.step_length_m * ctx.cost_scale);
+  sink.inequality(-l.py / impulse_scale, ConstraintKind::ImpulseUp);
+  sink.inequality((l.px - rq.friction_coefficient * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionForward);
+  sink.inequality((-l.px - rq.friction_coefficient * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionBackward);
+  l.lift = d.impact.base_velocity[1] * l.thetadot_minus;
+  sink.inequality((0.02 * ctx.velocity_scale - l.lift) / ctx.velocity_scale, ConstraintKind::OldContactLifting);
+  return l;
+}
 
-  // The plain numbers.
-  out.alpha.assign(m + 1, VectorN(na));
-  for (int k = 0; k <= m; ++k)
-    for (int r = 0; r < na; ++r) out.alpha[k][r] = generic::valueOf(alpha[k][r]);
-  out.theta_plus = generic::valueOf(theta_plus);
-  out.theta_minus = generic::valueOf(theta_minus);
-  out.zeta_plus = generic::valueOf(zeta_plus);
+// The design and its orbit in plain numbers, into `out`.
+template <class S>
+void recordDesign(const DesignContext& ctx, const ImpactInvariance<S>& d, const StepSurface<S>& surface,
+                  const PoincareMap<S>& map, const StepTotals<S>& totals, const Landing<S>& landing, Evaluation<S>& out) {
+  out.alpha.assign(ctx.m + 1, VectorN(ctx.na));
+  for (int k = 0; k <= ctx.m; ++k)
+    for (int r = 0; r < ctx.na; ++r) out.alpha[k][r] = generic::valueOf(d.alpha[k][r]);
+  out.theta_plus = generic::valueOf(d.theta_plus);
+  out.theta_minus = generic::valueOf(d.theta_minus);
+  out.zeta_plus = generic::valueOf(d.zeta_plus);
   out.v_z_max = 0.0;
   out.kappa_mean = 0.0;
-  for (int i = 0; i <= g; ++i) {
-    out.v_z_max = std::max(out.v_z_max, generic::valueOf(v_z[i]));
-    out.kappa_mean += generic::valueOf(kappa[i]) / (g + 1);
+  for (int i = 0; i <= ctx.grid; ++i) {
+    out.v_z_max = std::max(out.v_z_max, generic::valueOf(surface.v_z[i]));
+    out.kappa_mean += generic::valueOf(surface.kappa[i]) / (ctx.grid + 1);
   }
-  out.v_z_minus = generic::valueOf(v_z[g]);
+  out.v_z_minus = generic::valueOf(surface.v_z[ctx.grid]);
   OrbitSummary& o = out.orbit;
-  o.delta = generic::valueOf(delta);
-  o.multiplier = generic::valueOf(multiplier);
+  o.delta = generic::valueOf(map.delta);
+  o.multiplier = generic::valueOf(map.multiplier);
   o.zeta_plus = out.zeta_plus;
-  o.thetadot_plus_radps = generic::valueOf(thetadot_plus_unit * thetadot_minus);
-  o.step_period_s = generic::valueOf(period);
-  o.step_length_m = generic::valueOf(swing_minus[0]);
+  o.thetadot_plus_radps = generic::valueOf(d.thetadot_plus_unit * landing.thetadot_minus);
+  o.step_period_s = generic::valueOf(totals.period);
+  o.step_length_m = generic::valueOf(landing.swing_minus[0]);
   o.speed_mps = o.step_length_m / o.step_period_s;
-  o.min_normal_force_N = min_fy;
-  o.peak_friction_ratio = peak_ratio;
-  const double pyv = generic::valueOf(py);
-  o.impulse_friction_ratio = pyv > 0 ? std::abs(generic::valueOf(px)) / pyv : std::numeric_limits<double>::infinity();
-  o.old_contact_lift_mps = generic::valueOf(lift);
-  o.min_swing_clearance_m = min_clearance;
-  o.cost = generic::valueOf(cost) / rq.step_length_m;
-  o.peak_torque_Nm = peak_torque;
+  o.min_normal_force_N = totals.min_fy;
+  o.peak_friction_ratio = totals.peak_friction_ratio;
+  const double py = generic::valueOf(landing.py);
+  o.impulse_friction_ratio = py > 0 ? std::abs(generic::valueOf(landing.px)) / py : std::numeric_limits<double>::infinity();
+  o.old_contact_lift_mps = generic::valueOf(landing.lift);
+  o.min_swing_clearance_m = totals.min_clearance;
+  o.cost = generic::valueOf(totals.cost) / ctx.request.step_length_m;
+  o.peak_torque_Nm = totals.peak_torque;
+}
+
+// The whole nonlinear program at one point: the cost and every constraint's value into `out`,
+// and what each constraint is into `labels` when a report asks (null on the solver's path, where
+// the evaluation runs with AD for every SLSQP iterate).
+template <class S>
+void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& out, ConstraintLabels* labels) {
+  ConstraintSink<S> sink(out, labels);
+  const ImpactInvariance<S> d = impactInvariance(ctx, x);
+  const StepSurface<S> surface = surfaceOnGrid(ctx, d);
+  const PoincareMap<S> map = poincareConstraints(ctx, d, surface, sink);
+  StepTotals<S> totals(ctx.n);
+  for (int i = 0; i <= ctx.grid; ++i) {
+    const OrbitPoint<S> point = orbitAt(ctx, surface, d.zeta_plus, i);
+    stanceConstraints(ctx, surface, point, d.zeta_plus, i, sink);
+    jointConstraints(ctx, surface, point, i, sink);
+    totals.add(ctx, d.span, point, i);
+  }
+  const Landing<S> landing = landingConstraints(ctx, d, surface, sink);
+  const GaitDesignRequest& rq = ctx.request;
+  if (rq.speed_mps > 0)
+    sink.equality((rq.step_length_m / totals.period - rq.speed_mps) / ctx.velocity_scale, ConstraintKind::Speed);
+  out.cost = totals.cost / (rq.step_length_m * ctx.cost_scale);
+  recordDesign(ctx, d, surface, map, totals, landing, out);
 }
 
 int hipTreeIndex(const ChainModel& chain) {
@@ -407,19 +610,20 @@ DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest
 }
 
 
-std::string violatedConstraints(const std::vector<double>& ineq, const std::vector<double>& eq,
-                                const ConstraintNames& names, double tol, double& worst) {
-  // Grouped by kind (the text before " at s ="), with the largest value of each.
+// The constraints whose value exceeds `tol`, grouped by kind with the largest value of each
+// ("the normal force (0.0272); the step length (0.00586)"); `worst` receives the largest value.
+std::string violatedConstraints(const DesignContext& ctx, const std::vector<double>& ineq, const std::vector<double>& eq,
+                                const ConstraintLabels& labels, double tol, double& worst) {
   std::map<std::string, double> kinds;
   worst = 0.0;
-  const auto add = [&](const std::string& name, double v) {
+  const auto add = [&](const ConstraintLabel& label, double v) {
     worst = std::max(worst, v);
     if (v <= tol) return;
-    const std::string kind = name.substr(0, name.find(" at s ="));
+    const std::string kind = constraintName(ctx, label);
     kinds[kind] = std::max(kinds[kind], v);
   };
-  for (std::size_t i = 0; i < ineq.size(); ++i) add(names.inequality[i], ineq[i]);
-  for (std::size_t i = 0; i < eq.size(); ++i) add(names.equality[i], std::abs(eq[i]));
+  for (std::size_t i = 0; i < ineq.size(); ++i) add(labels.inequality[i], ineq[i]);
+  for (std::size_t i = 0; i < eq.size(); ++i) add(labels.equality[i], std::abs(eq[i]));
   std::string text;
   for (const auto& [kind, v] : kinds) {
     std::ostringstream os;
@@ -431,10 +635,11 @@ std::string violatedConstraints(const std::vector<double>& ineq, const std::vect
 }
 
 // The inequality constraints within `band` of being active at a solution, by kind.
-std::string activeConstraints(const std::vector<double>& ineq, const ConstraintNames& names, double band) {
+std::string activeConstraints(const DesignContext& ctx, const std::vector<double>& ineq, const ConstraintLabels& labels,
+                              double band) {
   std::map<std::string, int> kinds;
   for (std::size_t i = 0; i < ineq.size(); ++i)
-    if (ineq[i] > -band) ++kinds[names.inequality[i].substr(0, names.inequality[i].find(" at s ="))];
+    if (ineq[i] > -band) ++kinds[constraintName(ctx, labels.inequality[i])];
   std::string text;
   for (const auto& [kind, count] : kinds)
     text += (text.empty() ? "" : "; ") + kind + (count > 1 ? " (" + std::to_string(count) + " points)" : "");
@@ -676,11 +881,11 @@ OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign&
   evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, ctx.zeta_scale), first, nullptr);
   const double mult = first.orbit.multiplier;
   const double zeta_star = mult < 1.0 ? -mult * first.v_z_minus / (1.0 - mult) : 0.0;
-  ConstraintNames names;
-  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, zeta_star), second, &names);
+  ConstraintLabels labels;
+  evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, zeta_star), second, &labels);
   if (violations) {
     double worst = 0.0;
-    const std::string text = violatedConstraints(second.inequality, second.equality, names, tolerance, worst);
+    const std::string text = violatedConstraints(ctx, second.inequality, second.equality, labels, tolerance, worst);
     violations->clear();
     if (mult >= 1.0) violations->push_back("the multiplier is " + std::to_string(mult) + " (no stable fixed point)");
     if (!text.empty()) violations->push_back(text);
@@ -770,16 +975,16 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
   x = best_x;
   design.solver.starts = starts_tried;
   problem.ctx = &ctx;
-  // The design at the solver's point, with names for the report.
+  // The design at the solver's point, with the constraints' labels for the report.
   Evaluation<double> final_eval;
-  ConstraintNames names;
-  evaluate<double>(ctx, x, final_eval, &names);
+  ConstraintLabels labels;
+  evaluate<double>(ctx, x, final_eval, &labels);
   double worst = 0.0;
   const std::string violated =
-      violatedConstraints(final_eval.inequality, final_eval.equality, names, 10 * request.constraint_tolerance, worst);
+      violatedConstraints(ctx, final_eval.inequality, final_eval.equality, labels, 10 * request.constraint_tolerance, worst);
   design.solver.max_violation = worst;
   design.solver.active_constraint =
-      violated.empty() ? activeConstraints(final_eval.inequality, names, 1e-5) : "violated: " + violated;
+      violated.empty() ? activeConstraints(ctx, final_eval.inequality, labels, 1e-5) : "violated: " + violated;
   design.solver.evaluations = problem.evaluations;
   design.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   design.robot_name = robot.name;
