@@ -3,6 +3,7 @@
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +14,73 @@ namespace biped {
 namespace {
 
 std::string rangeText(const ParameterSpec& s) { return biped::rangeText(s.min, s.max); }
+
+std::string commaSeparated(const std::vector<std::string>& items) {
+  std::string text;
+  for (const auto& item : items) text += (text.empty() ? "" : ", ") + item;
+  return text;
+}
+
+void refuseUndeclared(const std::vector<ParameterSpec>& specs, const std::map<std::string, std::string>& overrides,
+                      const std::string& owner) {
+  std::vector<std::string> declared;
+  for (const auto& s : specs) declared.push_back(s.name);
+  for (const auto& [key, value] : overrides)
+    if (std::find(declared.begin(), declared.end(), key) == declared.end())
+      throw ParameterError(owner + ": unknown parameter '" + key +
+                           "'; valid: " + (declared.empty() ? "(none)" : commaSeparated(declared)));
+}
+
+// `text` as the value of a Real or Integer parameter; `where` names the parameter and the text.
+double parsedNumber(const ParameterSpec& s, const std::string& text, const std::string& where) {
+  double v = 0;
+  if (const std::string why = parseDecimal(text, v); !why.empty())
+    throw ParameterError(where + " " + why + "; valid: " + rangeText(s));
+  if (s.kind == ParameterSpec::Kind::Integer && v != std::floor(v)) throw ParameterError(where + " must be a whole number");
+  if (v < s.min || v > s.max) throw ParameterError(where + " is out of range; valid: " + rangeText(s));
+  return v;
+}
+
+bool parsedBoolean(const std::string& text, const std::string& where) {
+  if (text != "true" && text != "false") throw ParameterError(where + " must be true or false");
+  return text == "true";
+}
+
+void refuseUnlistedChoice(const ParameterSpec& s, const std::string& text, const std::string& where) {
+  if (s.choices.empty() || std::find(s.choices.begin(), s.choices.end(), text) != s.choices.end()) return;
+  throw ParameterError(where + " is not valid; valid: " + commaSeparated(s.choices));
+}
+
+// Comma-separated numbers, optionally in brackets: "700,300" or "[700, 300]".
+std::vector<double> parsedRealList(const ParameterSpec& s, const std::string& text, const std::string& where) {
+  std::string body = text;
+  if (!body.empty() && body.front() == '[') body.erase(0, 1);
+  if (!body.empty() && body.back() == ']') body.pop_back();
+  std::vector<double> values;
+  std::stringstream ss(body);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto a = item.find_first_not_of(' '), b = item.find_last_not_of(' ');
+    const std::string trimmed = a == std::string::npos ? "" : item.substr(a, b - a + 1);
+    double v = 0;
+    if (const std::string why = parseDecimal(trimmed, v); !why.empty())
+      throw ParameterError(where + ": '" + trimmed + "' " + why + "; valid: " + rangeText(s));
+    if (v < s.min || v > s.max) throw ParameterError(where + ": " + trimmed + " is out of range; valid: " + rangeText(s));
+    values.push_back(v);
+  }
+  if (values.empty() || (s.list_size >= 0 && static_cast<int>(values.size()) != s.list_size))
+    throw ParameterError(where + " must be a list of " +
+                         (s.list_size >= 0 ? std::to_string(s.list_size) : std::string("one or more")) +
+                         " comma-separated numbers");
+  return values;
+}
+
+// The canonical text of a list: the shortest text of each number, comma-separated without spaces.
+std::string listText(const std::vector<double>& values) {
+  std::string text;
+  for (double v : values) text += (text.empty() ? "" : ",") + shortestText(v);
+  return text;
+}
 
 }  // namespace
 
@@ -93,15 +161,7 @@ const std::vector<double>& ParameterSet::realList(const std::string& name) const
 
 ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const std::map<std::string, std::string>& overrides,
                                const std::string& owner) {
-  for (const auto& [key, value] : overrides) {
-    bool known = false;
-    for (const auto& s : specs) known = known || s.name == key;
-    if (!known) {
-      std::string valid;
-      for (const auto& s : specs) valid += (valid.empty() ? "" : ", ") + s.name;
-      throw ParameterError(owner + ": unknown parameter '" + key + "'; valid: " + (valid.empty() ? "(none)" : valid));
-    }
-  }
+  refuseUndeclared(specs, overrides, owner);
   ParameterSet set;
   set.specs_ = specs;
   for (const auto& s : specs) {
@@ -111,60 +171,23 @@ ParameterSet resolveParameters(const std::vector<ParameterSpec>& specs, const st
     switch (s.kind) {
       case ParameterSpec::Kind::Real:
       case ParameterSpec::Kind::Integer: {
-        double v = 0;
-        if (const std::string why = parseDecimal(text, v); !why.empty())
-          throw ParameterError(where + " " + why + "; valid: " + rangeText(s));
-        if (s.kind == ParameterSpec::Kind::Integer && v != std::floor(v))
-          throw ParameterError(where + " must be a whole number");
-        if (v < s.min || v > s.max) throw ParameterError(where + " is out of range; valid: " + rangeText(s));
+        const double v = parsedNumber(s, text, where);
         set.reals_[s.name] = v;
         set.text_[s.name] = s.kind == ParameterSpec::Kind::Integer ? std::to_string(static_cast<long>(v)) : shortestText(v);
         break;
       }
-      case ParameterSpec::Kind::Boolean: {
-        if (text != "true" && text != "false") throw ParameterError(where + " must be true or false");
-        set.reals_[s.name] = text == "true" ? 1.0 : 0.0;
+      case ParameterSpec::Kind::Boolean:
+        set.reals_[s.name] = parsedBoolean(text, where) ? 1.0 : 0.0;
         set.text_[s.name] = text;
         break;
-      }
-      case ParameterSpec::Kind::Text: {
-        bool ok = s.choices.empty();
-        for (const auto& c : s.choices) ok = ok || c == text;
-        if (!ok) {
-          std::string valid;
-          for (const auto& c : s.choices) valid += (valid.empty() ? "" : ", ") + c;
-          throw ParameterError(where + " is not valid; valid: " + valid);
-        }
+      case ParameterSpec::Kind::Text:
+        refuseUnlistedChoice(s, text, where);
         set.text_[s.name] = text;
         break;
-      }
-      case ParameterSpec::Kind::RealList: {
-        // Comma-separated numbers, optionally in brackets: "700,300" or "[700, 300]".
-        std::string body = text;
-        if (!body.empty() && body.front() == '[') body.erase(0, 1);
-        if (!body.empty() && body.back() == ']') body.pop_back();
-        std::vector<double> values;
-        std::stringstream ss(body);
-        std::string item;
-        while (std::getline(ss, item, ',')) {
-          const auto a = item.find_first_not_of(' '), b = item.find_last_not_of(' ');
-          const std::string trimmed = a == std::string::npos ? "" : item.substr(a, b - a + 1);
-          double v = 0;
-          if (const std::string why = parseDecimal(trimmed, v); !why.empty())
-            throw ParameterError(where + ": '" + trimmed + "' " + why + "; valid: " + rangeText(s));
-          if (v < s.min || v > s.max) throw ParameterError(where + ": " + trimmed + " is out of range; valid: " + rangeText(s));
-          values.push_back(v);
-        }
-        if (values.empty() || (s.list_size >= 0 && static_cast<int>(values.size()) != s.list_size))
-          throw ParameterError(where + " must be a list of " +
-                               (s.list_size >= 0 ? std::to_string(s.list_size) : std::string("one or more")) +
-                               " comma-separated numbers");
-        std::string canon;
-        for (double v : values) canon += (canon.empty() ? "" : ",") + shortestText(v);
-        set.lists_[s.name] = values;
-        set.text_[s.name] = canon;
+      case ParameterSpec::Kind::RealList:
+        set.lists_[s.name] = parsedRealList(s, text, where);
+        set.text_[s.name] = listText(set.lists_[s.name]);
         break;
-      }
     }
   }
   return set;
