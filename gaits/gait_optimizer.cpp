@@ -272,15 +272,18 @@ StepSurface<S> surfaceOnGrid(const DesignContext& ctx, const ImpactInvariance<S>
   surface.q.resize(g + 1);
   surface.lam.resize(g + 1);
   surface.dlam.resize(g + 1);
-  surface.trig.resize(g + 1);
-  surface.terms.resize(g + 1);
   surface.kappa.resize(g + 1);
+  // Appended, not resized: a value-initialized Terms or Trig (plain structs of Eigen storage) is
+  // zero-filled whole, some 190 kB per Terms of AD scalars, which took a third of the optimizer's
+  // instructions.
+  surface.trig.reserve(g + 1);
+  surface.terms.reserve(g + 1);
   std::vector<S> integrand(g + 1);  // dV_Z / ds
   for (int i = 0; i <= g; ++i) {
     const S theta = d.theta_plus + ctx.s[i] * d.span;
     surfaceAt<S>(ctx, d.alpha, i, theta, d.span, surface.q[i], surface.lam[i], surface.dlam[i]);
-    surface.trig[i] = generic::trig<S>(ctx.chain, surface.q[i]);
-    surface.terms[i] = generic::dynamicsTerms<S>(ctx.chain, ctx.md, ctx.gravity, surface.trig[i], surface.lam[i]);
+    surface.trig.push_back(generic::trig<S>(ctx.chain, surface.q[i]));
+    surface.terms.push_back(generic::dynamicsTerms<S>(ctx.chain, ctx.md, ctx.gravity, surface.trig[i], surface.lam[i]));
     surface.kappa[i] = S(0.0);
     for (int k = 0; k < ctx.n; ++k) surface.kappa[i] += surface.terms[i].M(0, k) * surface.lam[i][k];
     integrand[i] = surface.kappa[i] * surface.terms[i].G[0] * d.span;
