@@ -1,7 +1,7 @@
-# The robot, one room per sub-folder: support/ (parameters, TOML keys, time expressions, files,
-# the ELF check run before dlopen), model/ (the robot description and its chain geometry),
-# dynamics/ (closed-form dynamics, the nominal and actual terms, the impact map), plants/ (the
-# Simbody tree with the actual plant as a custom force, and the closed-form RK4 plant).
+# The robot, one room per sub-folder: support/ (parameters, TOML keys, time expressions, files),
+# model/ (the robot description and its chain geometry), dynamics/ (closed-form dynamics, the
+# nominal and actual terms, the impact map), plants/ (the Simbody tree with the actual plant as a
+# custom force, and the closed-form RK4 plant).
 add_library(biped_model
   support/data_directory.cpp
   support/elf_check.cpp
