@@ -6,11 +6,12 @@
 // reads the file with pread, never through a mapping, and refuses what would make dlopen do so.
 //
 // What it checks, in this order: a regular file, not empty; the ELF magic; a whole ELF header;
-// the header of this program's class (32/64-bit), byte order, ELF version and machine; a shared
-// object (ET_DYN), not an executable or an object file; program headers present and of the
-// expected entry size; the program header table, every segment's file range, the section header
-// table and every section's file range inside the file; no loadable segment with more bytes in
-// the file than in memory; a dynamic segment.
+// the header of this program's class (32/64-bit), byte order and ELF version; a shared object
+// (ET_DYN), not an executable or an object file; this program's machine; a sane header size;
+// program headers present, of the expected entry size, their table inside the file; the section
+// header table inside the file; every segment's file range inside the file, no loadable segment
+// with more bytes in the file than in memory, and a dynamic segment; every section's file range
+// inside the file.
 //
 // What it cannot catch: anything dlopen itself reports as an error (an undefined symbol, a
 // missing dependency); bytes corrupted inside the file's bounds (a dynamic section pointing at
