@@ -4,6 +4,7 @@
 # custom force, and the closed-form RK4 plant).
 add_library(biped_model
   support/data_directory.cpp
+  support/elf_check.cpp
   support/text_file.cpp
   support/writable_path.cpp
   support/toml_reader.cpp

@@ -113,13 +113,49 @@ TEST_CASE("Plugin load errors say why, naming the file") {
   refused(NOT_A_LIBRARY_PATH, "cannot be loaded as a shared library");
   refused(PLUGIN_MISSING_ABI_PATH, std::string("does not export '") + kControllerPluginAbiSymbol + "'");
   refused(PLUGIN_MISSING_REGISTER_PATH, std::string("does not export '") + kControllerPluginRegisterSymbol + "'");
-  refused(PLUGIN_WRONG_ABI_PATH, "built for controller plugin ABI version " +
-                                     std::to_string(kControllerPluginAbiVersion + 1) + ", this program has version " +
-                                     std::to_string(kControllerPluginAbiVersion));
+  // Built with Eigen's static alignment at 32 bytes; this program has the default (16 without AVX).
+  refused(PLUGIN_WRONG_ABI_PATH, "built with Eigen static alignment 32 bytes, this program with " +
+                                     std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES) +
+                                     " bytes; rebuild the plugin against this installation's headers");
+  refused(PLUGIN_OLDER_ABI_PATH, "built for an older biped: it exports its plugin ABI version as a number (3, "
+                                 "'biped_controller_plugin_abi_version'), this program expects an ABI tag "
+                                 "('biped_controller_plugin_abi_tag'); rebuild the plugin against this installation's headers");
   refused(PLUGIN_THROWS_PATH, "registration failed: gains table not found");
   refused(PLUGIN_DUPLICATE_PATH, "registers controller 'ctc', which is already registered");
   refused(PLUGIN_REGISTERS_TWICE_PATH, "registration failed: controller 'twin' is registered twice");
   refused(PLUGIN_REGISTERS_NOTHING_PATH, "registered no controller");
+}
+
+TEST_CASE("The ABI tag names the project's interface version, the compiler, the standard library, its ABI, the C++ "
+          "standard and Eigen") {
+  constexpr ControllerPluginAbiTag tag = controllerPluginAbiTag();
+  const std::string text = tag.text;
+  CHECK(text.size() == tag.length);
+  std::vector<std::string> fields;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ';');) fields.push_back(item.substr(0, item.find('=')));
+  CHECK(fields == std::vector<std::string>{"biped plugin ABI", "compiler", "C++ standard library", "C++ standard library ABI",
+                                           "C++ standard", "Eigen", "Eigen static alignment"});
+  CHECK_THAT(text, Catch::StartsWith("biped plugin ABI=" + std::to_string(kControllerPluginAbiVersion) + ";compiler=GCC ") ||
+                       Catch::StartsWith("biped plugin ABI=" + std::to_string(kControllerPluginAbiVersion) + ";compiler=Clang "));
+  CHECK_THAT(text, Catch::Contains(";C++ standard=" + std::to_string(__cplusplus) + ";"));
+  CHECK_THAT(text, Catch::Contains(";Eigen=" + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                                   "." + std::to_string(EIGEN_MINOR_VERSION) + ";"));
+}
+
+TEST_CASE("ABI tags are compared field by field, each difference named with both values") {
+  const std::string program = "biped plugin ABI=3;compiler=GCC 12.2;Eigen=3.4.0";
+  CHECK(controllerPluginAbiMismatch(program, program).empty());
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=3;compiler=GCC 12.2;Eigen=3.4.1", program) ==
+        "built with Eigen 3.4.1, this program with 3.4.0");
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=4;compiler=Clang 16.0;Eigen=3.4.0", program) ==
+        "built with biped plugin ABI 4, this program with 3; built with compiler Clang 16.0, this program with GCC 12.2");
+  CHECK(controllerPluginAbiMismatch("biped plugin ABI=3;Eigen=3.4.0;C++ standard=202002", program) ==
+        "its ABI tag has no field 'compiler' (this program's: GCC 12.2); its ABI tag has a field this program does not "
+        "know ('C++ standard' = 202002)");
+  CHECK(controllerPluginAbiMismatch("", program) ==
+        "its ABI tag has no field 'biped plugin ABI' (this program's: 3); its ABI tag has no field 'compiler' (this "
+        "program's: GCC 12.2); its ABI tag has no field 'Eigen' (this program's: 3.4.0)");
 }
 
 TEST_CASE("A plugin's names are checked against the registry it loads into, all or nothing") {
@@ -141,7 +177,8 @@ TEST_CASE("docs/controllers.md shows the example plugin's source as it is") {
 }
 
 // dlopen dies of SIGBUS on a truncated library instead of failing (issue 13): such files are
-// refused by their size and ELF headers before dlopen, with a message saying what is wrong.
+// refused by their size and ELF headers before dlopen, with a message saying what is wrong. Each
+// defect of the headers the check finds: tests/biped/test_elf_check.cpp.
 TEST_CASE("Truncated copies, text, empty files and directories named .so are refused before dlopen") {
   char pattern[] = "/tmp/biped_test_plugins_XXXXXX";
   REQUIRE(mkdtemp(pattern));
@@ -164,18 +201,6 @@ TEST_CASE("Truncated copies, text, empty files and directories named .so are ref
   }
   refused(write("empty.so", ""), "the file is empty (0 bytes)");
   refused(write("text.so", "This is not a library.\n"), "not an ELF file");
-  refused(write("elf_magic_only.so", "\x7f" "ELF"), "truncated");
-  std::string executable = library;  // e_type patched to ET_EXEC
-  executable[16] = 2;
-  executable[17] = 0;
-  refused(write("executable.so", executable), "not a shared object");
-  std::string other_machine = library;  // e_machine patched to EM_AARCH64 (183) / EM_X86_64 (62)
-  other_machine[18] = static_cast<char>(other_machine[18] == 62 ? 183 : 62);
-  other_machine[19] = 0;
-  refused(write("other_machine.so", other_machine), "built for another machine");
-  std::string thirty_two = library;
-  thirty_two[4] = 1;  // ELFCLASS32
-  refused(write("class32.so", thirty_two), "32-bit ELF file");
   std::filesystem::create_directory(dir / "directory.so");
   refused((dir / "directory.so").string(), "not a regular file (a directory)");
   // The whole file still loads.
