@@ -58,3 +58,21 @@ add_test(NAME baseline:nine_link_results_unchanged
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/baseline/compare_baseline.py --biped $<TARGET_FILE:biped>
           --source-dir ${PROJECT_SOURCE_DIR} --fixtures ${PROJECT_SOURCE_DIR}/tests/fixtures/baseline)
 set_tests_properties(baseline:nine_link_results_unchanged PROPERTIES LABELS "baseline" TIMEOUT 600)
+
+# The house rules of docs/architecture.md, on the sources (tests/architecture/check_architecture.py):
+# no function over 120 lines in biped/, gaits/, controllers/, experiments/engine/; the command line
+# a front end like the Python module (no experiments/cli/ header and no CLI:: outside it); and the
+# checker itself refusing a fixture that breaks each rule.
+set(architecture_check /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_architecture.py)
+add_test(NAME architecture:function_length COMMAND ${architecture_check} ${PROJECT_SOURCE_DIR} function-length)
+add_test(NAME architecture:front_ends_independent COMMAND ${architecture_check} ${PROJECT_SOURCE_DIR} front-ends)
+add_test(NAME architecture:checker_refuses_long_function
+  COMMAND ${architecture_check} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/fixtures function-length)
+add_test(NAME architecture:checker_refuses_cli_include
+  COMMAND ${architecture_check} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/fixtures front-ends)
+set_tests_properties(architecture:checker_refuses_long_function PROPERTIES
+  PASS_REGULAR_EXPRESSION "long_function.cpp:2: longFunction is 133 lines, more than 120")
+set_tests_properties(architecture:checker_refuses_cli_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "uses_cli.cpp:2: includes a command-line header")
+set_tests_properties(architecture:function_length architecture:front_ends_independent
+  architecture:checker_refuses_long_function architecture:checker_refuses_cli_include PROPERTIES LABELS "architecture")

@@ -4,7 +4,7 @@
 # from there) and installed to <prefix>/lib/python3/dist-packages (component python, below).
 #
 # Debian's /usr/bin/python3 (with python3-numpy, python3-pytest) is the interpreter; a `python3`
-# earlier on the PATH (pyenv) is another one without them (shared/reference/toolchain-notes.md).
+# earlier on the PATH (pyenv) is another one without them.
 set(BIPED_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 the module is built for and its tests run with")
 if(DEFINED BIPED_PYTHON AND NOT BIPED_PYTHON)
   message(STATUS "Python module not built (BIPED_PYTHON is OFF)")
@@ -44,7 +44,8 @@ endforeach()
 # Target biped_python (the executable is `biped`), file biped.cpython-*.so: `import biped`.
 # NO_EXTRAS: no link-time optimization of the one file (slow to link, nothing to gain against the
 # static libraries) and no stripping.
-pybind11_add_module(biped_python NO_EXTRAS biped_module.cpp)
+pybind11_add_module(biped_python NO_EXTRAS biped_module.cpp python_conversions.cpp python_robot.cpp python_gaits.cpp
+  python_runs.cpp python_sweeps.cpp)
 target_link_libraries(biped_python PRIVATE biped_experiments)
 target_compile_definitions(biped_python PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
 set_target_properties(biped_python PROPERTIES
