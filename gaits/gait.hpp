@@ -19,8 +19,10 @@
 #pragma once
 
 #include "biped/dynamics/planar_dynamics.hpp"
+#include "biped/model/ground.hpp"
 #include "biped/model/types.hpp"
 
+#include <optional>
 #include <string>
 
 namespace biped::gaits {
@@ -74,6 +76,10 @@ class Gait {
                                    const DynamicsTerms& /*nominal*/) const {
     return sample(step, s);
   }
+
+  // The floor the gait was designed for (a gait for the zero dynamics: its gait file's [ground]);
+  // none for a gait planned for no particular floor. A run compares it with its own ground.
+  virtual std::optional<Ground> designedGround() const { return std::nullopt; }
 
   // Sum of the step durations, s.
   double duration() const;

@@ -4,6 +4,8 @@
 #define EIGEN_STACK_ALLOCATION_LIMIT 0
 #include "gaits/gait_optimizer.hpp"
 
+#include "biped/support/number_text.hpp"
+
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 
@@ -373,10 +375,10 @@ template <class S>
 void stanceConstraints(const DesignContext& ctx, const StepSurface<S>& surface, const OrbitPoint<S>& p, const S& zeta_plus,
                        int i, ConstraintSink<S>& sink) {
   const GaitDesignRequest& rq = ctx.request;
-  const double min_force = rq.min_normal_force_fraction * ctx.weight;
+  const double min_force = std::max(rq.min_normal_force_fraction * ctx.weight, rq.ground.min_normal_force_N);
   sink.inequality((min_force - p.fy) / ctx.weight, ConstraintKind::NormalForce);
-  sink.inequality((p.fx - rq.friction_coefficient * p.fy) / ctx.weight, ConstraintKind::FrictionForward);
-  sink.inequality((-p.fx - rq.friction_coefficient * p.fy) / ctx.weight, ConstraintKind::FrictionBackward);
+  sink.inequality((p.fx - rq.max_friction_ratio * p.fy) / ctx.weight, ConstraintKind::FrictionForward);
+  sink.inequality((-p.fx - rq.max_friction_ratio * p.fy) / ctx.weight, ConstraintKind::FrictionBackward);
   sink.inequality((rq.min_phase_rate_fraction * rq.min_phase_rate_fraction * zeta_plus - p.zeta) / ctx.zeta_scale,
                   ConstraintKind::PhaseRateMargin);
   sink.inequality((0.05 * ctx.kappa_scale - surface.kappa[i]) / ctx.kappa_scale, ConstraintKind::KappaPositive);
@@ -482,8 +484,8 @@ Landing<S> landingConstraints(const DesignContext& ctx, const ImpactInvariance<S
   l.py = d.impact.impulse[1] * l.thetadot_minus;
   const double impulse_scale = ctx.total_mass_kg * ctx.velocity_scale;
   sink.inequality(-l.py / impulse_scale, ConstraintKind::ImpulseUp);
-  sink.inequality((l.px - rq.friction_coefficient * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionForward);
-  sink.inequality((-l.px - rq.friction_coefficient * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionBackward);
+  sink.inequality((l.px - rq.max_friction_ratio * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionForward);
+  sink.inequality((-l.px - rq.max_friction_ratio * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionBackward);
   l.lift = d.impact.base_velocity[1] * l.thetadot_minus;
   sink.inequality((0.02 * ctx.velocity_scale - l.lift) / ctx.velocity_scale, ConstraintKind::OldContactLifting);
   return l;
@@ -902,6 +904,11 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
   if (!(request.step_length_m > 0))
     throw GaitDesignError("gait design: step_length " + std::to_string(request.step_length_m) +
                           " m is not valid; valid: > 0");
+  if (request.max_friction_ratio > request.ground.friction_coefficient)
+    throw GaitDesignError("gait design: max_friction_ratio " + shortestText(request.max_friction_ratio) +
+                          " exceeds the ground's friction_coefficient " +
+                          shortestText(request.ground.friction_coefficient) +
+                          "; a design may use at most the friction the floor has");
   const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
   const int nv = ctx.variables();
   if (nv > kMaxVariables)
@@ -937,7 +944,7 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
     for (int j = 0; j < nv; ++j) x[j] = std::clamp(x[j], lower[j], upper[j]);
     // A continuation (deterministic). SLSQP can stop on its cost tolerance at a point that is not
     // yet feasible, so each stage has rounds: the first stage's first round solves a relaxed problem
-    // (friction coefficient x1.5, half the normal-force margin, three times the joint speed limit),
+    // (friction ratio x1.5, half the normal-force margin, three times the joint speed limit),
     // the next round the true constraints, both with the cost weighed by 1e-3 (feasibility first),
     // the rest the true problem, each from where the last stopped, until one ends feasible. A fine
     // grid is reached through the default one (24 intervals): the coarse solution is a near-feasible
@@ -955,7 +962,7 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
     for (std::size_t stage = 0; stage < grids.size(); ++stage) {
       const DesignContext staged = grids[stage] == ctx.grid ? ctx : makeContext(robot, request, grids[stage]);
       DesignContext relaxed = staged;
-      relaxed.request.friction_coefficient *= 1.5;
+      relaxed.request.max_friction_ratio *= 1.5;
       relaxed.request.min_normal_force_fraction *= 0.5;
       relaxed.request.max_joint_speed_radps *= 3.0;
       const int first_true_round = stage == 0 ? 2 : 0;

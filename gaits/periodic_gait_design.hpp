@@ -5,6 +5,7 @@
 // format is a TOML file of the same sections (gaits/periodic_gait_file.cpp).
 #pragma once
 
+#include "biped/model/ground.hpp"
 #include "gaits/bezier.hpp"
 
 #include <string>
@@ -20,7 +21,12 @@ struct GaitDesignRequest {
   double step_length_m = 0.3;        // swing contact lands this far ahead of the stance contact
   double speed_mps = 0.0;            // > 0: the average speed is constrained to it; 0: free
   double multiplier_bound = 0.8;     // the Poincare map's multiplier delta^2 at most this
-  double friction_coefficient = 0.6; // mu: |F_x| <= mu F_y at the stance contact, and the impulse
+  // The floor the gait is for (biped/model/ground.hpp: the simulation's ground), recorded in the gait
+  // file's [ground]; a run on another floor says so in its summary.
+  Ground ground;
+  // The design's bound on |F_x| / F_y at the stance contact and on the impulse's ratio: at most the
+  // ground's friction coefficient (a margin below it for the controllers' transients).
+  double max_friction_ratio = 0.6;
   double min_normal_force_fraction = 0.2;  // F_y >= this times the weight, all along the step
   double swing_clearance_m = 0.04;   // swing contact above 4 s (1 - s) times this (peak mid-step)
   double min_phase_rate_fraction = 0.2;    // zeta(theta) >= this^2 zeta+: thetadot never near zero

@@ -53,7 +53,7 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "step_length = " << shortestText(r.step_length_m) << "\n"
      << "speed = " << shortestText(r.speed_mps) << "\n"
      << "multiplier_bound = " << shortestText(r.multiplier_bound) << "\n"
-     << "friction_coefficient = " << shortestText(r.friction_coefficient) << "\n"
+     << "max_friction_ratio = " << shortestText(r.max_friction_ratio) << "\n"
      << "min_normal_force_fraction = " << shortestText(r.min_normal_force_fraction) << "\n"
      << "swing_clearance = " << shortestText(r.swing_clearance_m) << "\n"
      << "min_phase_rate_fraction = " << shortestText(r.min_phase_rate_fraction) << "\n"
@@ -63,6 +63,10 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "max_evaluations = " << r.max_evaluations << "\n"
      << "tolerance = " << shortestText(r.tolerance) << "\n"
      << "constraint_tolerance = " << shortestText(r.constraint_tolerance) << "\n"
+     << "\n[ground]\n"
+     << "# the floor the gait is for: a run on another one says so in its summary\n"
+     << "friction_coefficient = " << shortestText(r.ground.friction_coefficient) << "\n"
+     << "min_normal_force = " << shortestText(r.ground.min_normal_force_N) << "   # N\n"
      << "\n[orbit]\n"
      << "multiplier = " << shortestText(o.multiplier) << "\n"
      << "delta = " << shortestText(o.delta) << "\n"
@@ -186,11 +190,15 @@ void readSolver(const TomlTable& t, SolverRecord& s) {
 }  // namespace
 
 void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
+  if (t.has("friction_coefficient"))
+    t.failAt("friction_coefficient",
+             "is two keys now: the floor's, [ground] friction_coefficient, and the design's bound on |F_x| / F_y, "
+             "max_friction_ratio (at most the floor's); move it, or write the gait again with biped gait optimize");
   readFields(t,
              {{"step_length", &r.step_length_m, 1e-3, 5.0},
               {"speed", &r.speed_mps, 0.0, 10.0},
               {"multiplier_bound", &r.multiplier_bound, 1e-3, 0.999},
-              {"friction_coefficient", &r.friction_coefficient, 1e-3, 5.0},
+              {"max_friction_ratio", &r.max_friction_ratio, 1e-3, 5.0},
               {"min_normal_force_fraction", &r.min_normal_force_fraction, 0.0, 1.0},
               {"swing_clearance", &r.swing_clearance_m, 0.0, 1.0},
               {"min_phase_rate_fraction", &r.min_phase_rate_fraction, 0.0, 0.99},
@@ -206,16 +214,22 @@ void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
     t.failAt("grid_intervals", "must be even (Simpson's rule), not " + std::to_string(r.grid_intervals));
 }
 
+void readGround(const TomlTable& t, Ground& ground) {
+  readFields(t, {{"friction_coefficient", &ground.friction_coefficient, 1e-9, 1e6}, {"min_normal_force", &ground.min_normal_force_N, 0.0, 1e7}},
+             {}, {});
+}
+
 PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription& robot) {
   return withTomlErrorsAs<GaitFileError>([&] {
     const std::optional<TomlTable> root = readTomlFile(path);
     if (!root) throw TomlInputError(path + ": cannot open the gait file");
-    root->allowOnly({"kind", "robot", "robot_file", "constraints", "request", "orbit", "solver"});
+    root->allowOnly({"kind", "robot", "robot_file", "constraints", "request", "ground", "orbit", "solver"});
     PeriodicGaitDesign d;
     readGaitHeader(*root, robot, d);
     readConstraints(root->table("constraints"), robot, d);
     // The record: read what is there, for reports (not needed to run the gait).
     if (const std::optional<TomlTable> request = root->findTable("request")) readDesignRequest(*request, d.request);
+    if (const std::optional<TomlTable> ground = root->findTable("ground")) readGround(*ground, d.request.ground);
     if (const std::optional<TomlTable> orbit = root->findTable("orbit")) readOrbit(*orbit, d.orbit);
     if (const std::optional<TomlTable> solver = root->findTable("solver")) readSolver(*solver, d.solver);
     return d;

@@ -3,6 +3,7 @@
 //   [constraints]  phase (c), theta_plus, theta_minus, degree, alpha (one row per actuated
 //                  joint, named by joint_names, columns alpha_0..alpha_M)
 //   [request]      what the design had to satisfy (GaitDesignRequest)
+//   [ground]       the floor it was designed for (friction_coefficient, min_normal_force)
 //   [orbit]        the orbit on the nominal model (OrbitSummary), for the record
 //   [solver]       solver, status, evaluations, time, violation, active constraints
 // Numbers are written as the shortest text that reads back as the same double, so a file read
@@ -32,5 +33,8 @@ PeriodicGaitDesign readGaitFile(const std::string& path, const RobotDescription&
 // The keys of GaitDesignRequest in `t`, each optional (absent: left as it is) and within its
 // range: a gait file's [request] and the [design] of `biped gait optimize --config`.
 void readDesignRequest(const TomlTable& t, GaitDesignRequest& request);
+// A [ground] table (biped/model/ground.hpp): friction_coefficient, min_normal_force (N), each
+// optional: a gait file's, and the floor of `biped gait optimize --config`.
+void readGround(const TomlTable& t, Ground& ground);
 
 }  // namespace biped::gaits

@@ -27,7 +27,7 @@ double phaseAcceleration(const DynamicsTerms& terms, const VirtualConstraints::S
 
 ZeroDynamicsGait::ZeroDynamicsGait(std::shared_ptr<const RobotModel> model, const PeriodicGaitDesign& design, int steps,
                                    std::string source, Start start)
-    : constraints_(constraintsOf(design)), robot_(std::move(model)), steps_(steps) {
+    : constraints_(constraintsOf(design)), robot_(std::move(model)), ground_(design.request.ground), steps_(steps) {
   const RobotDescription& robot = robot_->description();
   const NominalModel nominal(robot_, robot.reference_stance);
   const ZeroDynamics z = analyzeZeroDynamics(nominal, constraints_);

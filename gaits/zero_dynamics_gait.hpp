@@ -48,6 +48,7 @@ class ZeroDynamicsGait : public Gait {
   GaitSample sample(int step, double s) const override;
   CartesianSample cartesian(int step, double s) const override;
   bool stateDependent() const override { return true; }
+  std::optional<Ground> designedGround() const override { return ground_; }
   GaitSample sampleAtState(int step, double s, const VectorN& q, const VectorN& qdot,
                            const DynamicsTerms& nominal) const override;
 
@@ -72,6 +73,7 @@ class ZeroDynamicsGait : public Gait {
 
   VirtualConstraints constraints_;
   std::shared_ptr<const RobotModel> robot_;
+  Ground ground_;  // designed for
   Stance first_stance_ = Stance::Right;
   int steps_ = 1;
   double step_length_m_ = 0.0, zeta_fixed_ = 0.0, multiplier_ = 0.0;

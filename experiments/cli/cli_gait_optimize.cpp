@@ -25,13 +25,14 @@ struct OptimizeOptions {
   bool quiet = false;
 };
 
-// The [design] table of a --config file: the keys of GaitDesignRequest. Its refusals (TomlInputError,
-// a std::runtime_error) name the file, line and key.
+// The [design] table of a --config file (the keys of GaitDesignRequest) and its [ground] (the
+// floor designed for). Its refusals (TomlInputError, a std::runtime_error) name the file, line and key.
 void applyConfig(const std::string& path, gaits::GaitDesignRequest& r) {
   const std::optional<TomlTable> root = readTomlFile(path);
   if (!root) throw std::runtime_error(path + ": cannot open the design configuration");
-  root->allowOnly({"design"});
+  root->allowOnly({"design", "ground"});
   gaits::readDesignRequest(root->table("design"), r);
+  if (const std::optional<TomlTable> ground = root->findTable("ground")) gaits::readGround(*ground, r.ground);
 }
 
 void runOptimize(const OptimizeOptions& o) {

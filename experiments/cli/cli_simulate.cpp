@@ -27,6 +27,11 @@ void runSimulate(const SimulateOptions& o) {
   requireWritableDirectory(o.out, "--out");  // before the run spends its time
   const ScenarioRun run = session.run(scenario);
   writeRunOutputs(run, o.out);
+  if (run.gait_ground && *run.gait_ground != run.ground)
+    std::cerr << "simulate: note: gait " << scenario.gait << " was designed for a ground of friction_coefficient "
+              << run.gait_ground->friction_coefficient << " and min_normal_force " << run.gait_ground->min_normal_force_N
+              << " N; this run's is " << run.ground.friction_coefficient << " and " << run.ground.min_normal_force_N
+              << " N (summary.json: ground)\n";
   const SimulationResult& r = run.result;
   std::cerr << "simulate: " << scenario.controller << " on " << scenario.gait << ": status " << toString(r.status)
             << (r.error.empty() ? "" : " (" + r.error + ")") << ", " << r.steps_completed << " steps, t_end "

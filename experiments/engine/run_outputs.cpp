@@ -134,6 +134,17 @@ json toeMomentSummary(const SimulationResult& r) {
           {"peak_abs", peak}};
 }
 
+// The floor of the run, and whether it is the one its gait was designed for.
+json groundJson(const ScenarioRun& run) {
+  const auto of = [](const Ground& g) {
+    return json{{"friction_coefficient", g.friction_coefficient}, {"min_normal_force", g.min_normal_force_N}};
+  };
+  json j = of(run.ground);
+  j["gait_designed_for"] = run.gait_ground ? of(*run.gait_ground) : json(nullptr);
+  j["same_as_gait"] = run.gait_ground ? json(*run.gait_ground == run.ground) : json(nullptr);
+  return j;
+}
+
 json touchdownsJson(const std::vector<TouchdownRecord>& touchdowns) {
   json list = json::array();
   for (const auto& td : touchdowns)
@@ -313,6 +324,7 @@ json summaryJson(const ScenarioRun& run) {
   j["toe_moment_required"] = toeMomentSummary(r);
   j["touchdowns"] = touchdownsJson(r.touchdowns);
   j["contact"] = contactJson(r);
+  j["ground"] = groundJson(run);
   j["clamped_links"] = json::array();
   for (std::size_t i = 0; i < r.link_names.size(); ++i)
     if (r.clamped_links_mask & (1u << i)) j["clamped_links"].push_back(r.link_names[i]);

@@ -142,6 +142,8 @@ ScenarioRun Session::run(const Scenario& scenario) {
   const PreparedRun p = prepare(scenario);
   ScenarioRun run;
   run.configuration = p.configuration;
+  run.ground = p.simulation.ground;
+  run.gait_ground = p.gait->designedGround();
   run.result = simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
   return run;
 }

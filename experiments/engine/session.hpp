@@ -65,6 +65,8 @@ struct PreparedRun {
 struct ScenarioRun {
   SimulationResult result;
   nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
+  Ground ground;                         // the floor the run was on
+  std::optional<Ground> gait_ground;     // the floor its gait was designed for, if any
 };
 
 class Session {

@@ -50,11 +50,20 @@ TEST_CASE("biped gait optimize refuses bad options and design files by name") {
   o = runBiped("gait optimize --robot " + kRabbit);
   CHECK(o.status != 0);
   CHECK(o.output.find("--out") != std::string::npos);
-  std::string config = dir.write("design.toml", "[design]\nfriction_coefficent = 0.5\n");
+  std::string config = dir.write("design.toml", "[design]\nmax_fricton_ratio = 0.5\n");
   o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
   CHECK(o.status != 0);
-  CHECK(o.output.find(config + ":2: design.friction_coefficent: unknown key; valid keys here: ") != std::string::npos);
-  CHECK(o.output.find("did you mean 'friction_coefficient'?") != std::string::npos);
+  CHECK(o.output.find(config + ":2: design.max_fricton_ratio: unknown key; valid keys here: ") != std::string::npos);
+  CHECK(o.output.find("did you mean 'max_friction_ratio'?") != std::string::npos);
+  // The floor is the [ground] table's, shared with the simulation; the old single key says so.
+  config = dir.write("design.toml", "[design]\nfriction_coefficient = 0.5\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find(config + ":2: design.friction_coefficient: is two keys now") != std::string::npos);
+  config = dir.write("design.toml", "[design]\nmax_friction_ratio = 0.7\n[ground]\nfriction_coefficient = 0.5\n");
+  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("max_friction_ratio 0.7 exceeds the ground's friction_coefficient 0.5") != std::string::npos);
   config = dir.write("design.toml", "[design]\ngrid_intervals = 25\n");
   o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
   CHECK(o.status != 0);

@@ -172,3 +172,22 @@ TEST_CASE("record_every thins the time series and keeps each step's first sample
   CHECK(j == b.records.size());
   CHECK_THROWS_WITH(applyScenarioSetting(thin, "record_every", "0"), Catch::Contains("record_every"));
 }
+
+TEST_CASE("a run of the hzd gait says whether it is on the ground its gait was designed for") {
+  // rabbit.toml is designed for the scenarios' default floor (mu 0.6, no normal-force floor).
+  const ScenarioRun same = experiment_test::session().run(walk("rabbit_walk.toml", {{"duration", "0.01"}}));
+  REQUIRE(same.gait_ground);
+  CHECK(same.gait_ground->friction_coefficient == 0.6);
+  const nlohmann::ordered_json ground = summaryJson(same)["ground"];
+  CHECK(ground["friction_coefficient"] == 0.6);
+  CHECK(ground["gait_designed_for"]["friction_coefficient"] == 0.6);
+  CHECK(ground["same_as_gait"] == true);
+  const ScenarioRun other =
+      experiment_test::session().run(walk("rabbit_walk.toml", {{"duration", "0.01"}, {"friction_coefficient", "0.5"}}));
+  CHECK(summaryJson(other)["ground"]["friction_coefficient"] == 0.5);
+  CHECK(summaryJson(other)["ground"]["same_as_gait"] == false);
+  // A gait planned for no particular floor has none to compare.
+  const ScenarioRun planned = experiment_test::session().run(walk("walking.toml", {{"duration", "0.01"}}));
+  CHECK_FALSE(planned.gait_ground);
+  CHECK(summaryJson(planned)["ground"]["same_as_gait"].is_null());
+}

@@ -189,7 +189,7 @@ TEST_CASE("the shipped gaits satisfy their design on a fine grid, and their reco
     CHECK(fine.multiplier < design.request.multiplier_bound + 1e-9);
     CHECK(fine.peak_friction_ratio <= floor_mu);
     CHECK(fine.min_normal_force_N > 0.0);
-    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.friction_coefficient) + 1e-6);
+    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.max_friction_ratio) + 1e-6);
     CHECK(fine.old_contact_lift_mps > 0.0);
     // The [orbit] record equals the recomputation (it was made with 200 intervals).
     CHECK(design.orbit.multiplier == Approx(fine.multiplier).epsilon(1e-6));
