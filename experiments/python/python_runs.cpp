@@ -147,7 +147,7 @@ void defineRuns(py::module_& m) {
       .def_property_readonly("diagnostics", [](PyRun& r) {
         if (!r.diagnostics) r.diagnostics = diagnosticsDict(r.run.result);
         return r.diagnostics;
-      }, "dict: every diagnostic the controller reports, per recorded sample")
+      }, "dict: the controller's further diagnostics (diagnosticNames(), e.g. U0), per recorded sample; its declared outputs (Gamma_hat, W_norm, toe moment) are time-series columns")
       .def("write", [](const PyRun& r, const py::object& directory) {
         const std::string dir = pathText(directory);
         requireWritableDirectory(dir, "directory");
