@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 using biped::test::ScratchDir;
 using biped::test::Outcome;
@@ -50,34 +51,30 @@ TEST_CASE("biped gait optimize refuses bad options and design files by name") {
   o = runBiped("gait optimize --robot " + kRabbit);
   CHECK(o.status != 0);
   CHECK(o.output.find("--out") != std::string::npos);
-  std::string config = dir.write("design.toml", "[design]\nmax_fricton_ratio = 0.5\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.status != 0);
-  CHECK(o.output.find(config + ":2: design.max_fricton_ratio: unknown key; valid keys here: ") != std::string::npos);
-  CHECK(o.output.find("did you mean 'max_friction_ratio'?") != std::string::npos);
-  // The floor is the [ground] table's, shared with the simulation; the old single key says so.
-  config = dir.write("design.toml", "[design]\nfriction_coefficient = 0.5\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.status != 0);
-  CHECK(o.output.find(config + ":2: design.friction_coefficient: is two keys now") != std::string::npos);
-  config = dir.write("design.toml", "[design]\nmax_friction_ratio = 0.7\n[ground]\nfriction_coefficient = 0.5\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.status != 0);
-  CHECK(o.output.find("max_friction_ratio 0.7 exceeds the ground's friction_coefficient 0.5") != std::string::npos);
-  config = dir.write("design.toml", "[design]\ngrid_intervals = 25\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.status != 0);
-  CHECK(o.output.find(config + ":2: design.grid_intervals: must be even (Simpson's rule), not 25") != std::string::npos);
-  config = dir.write("design.toml", "[design]\ndegree = 4.5\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.status != 0);
-  CHECK(o.output.find(config + ":2: design.degree = 4.5 is not an integer; valid: integer in [3, 12]") != std::string::npos);
-  config = dir.write("design.toml", "[design]\nspeed = [0.5]\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.output.find(config + ":2: design.speed: must be a number, not an array") != std::string::npos);
-  config = dir.write("design.toml", "\n[design]\nspeed = 11\n");
-  o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
-  CHECK(o.output.find(config + ":3: design.speed = 11 is out of range; valid: [0, 10]") != std::string::npos);
+  // Each design file is refused with FILE:LINE: KEY and what is valid (the line is where the key
+  // stands); the old single friction key says what it became.
+  struct Refused {
+    std::string text, expected;  // expected: after "FILE:" unless it starts with '!'
+  };
+  const std::vector<Refused> refused = {
+      {"[design]\nmax_fricton_ratio = 0.5\n", "2: design.max_fricton_ratio: unknown key; valid keys here: "},
+      {"[design]\nmax_fricton_ratio = 0.5\n", "!did you mean 'max_friction_ratio'?"},
+      {"[design]\nfriction_coefficient = 0.5\n", "2: design.friction_coefficient: is two keys now"},
+      {"[design]\nmax_friction_ratio = 0.7\n[ground]\nfriction_coefficient = 0.5\n",
+       "!max_friction_ratio 0.7 exceeds the ground's friction_coefficient 0.5"},
+      {"[design]\ngrid_intervals = 25\n", "2: design.grid_intervals: must be even (Simpson's rule), not 25"},
+      {"[design]\ndegree = 4.5\n", "2: design.degree = 4.5 is not an integer; valid: integer in [3, 12]"},
+      {"[design]\nspeed = [0.5]\n", "2: design.speed: must be a number, not an array"},
+      {"\n[design]\nspeed = 11\n", "3: design.speed = 11 is out of range; valid: [0, 10]"},
+  };
+  for (const Refused& r : refused) {
+    const std::string config = dir.write("design.toml", r.text);
+    o = runBiped("gait optimize --robot " + kRabbit + " --config " + config + out);
+    INFO(r.text << "\n" << o.output);
+    CHECK(o.status != 0);
+    const std::string expected = r.expected[0] == '!' ? r.expected.substr(1) : config + ":" + r.expected;
+    CHECK(o.output.find(expected) != std::string::npos);
+  }
   // A robot whose contact joint is actuated has no zero dynamics to plan for (the robot loader
   // refuses it, naming the key).
   std::string robot = biped::readTextFile(kRabbit).value_or("");
