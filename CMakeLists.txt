@@ -10,8 +10,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 # Debian's Simbody 3.7 has State members that exist only without NDEBUG: any file including
-# Simbody compiled with -DNDEBUG corrupts memory (shared/reference/toolchain-notes.md). CMake's
-# optimized build types add -DNDEBUG, so set their flags ourselves.
+# Simbody compiled with -DNDEBUG corrupts memory (docs/installing.md, "A C++ program against the
+# libraries"). CMake's optimized build types add -DNDEBUG, so set their flags ourselves.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no -DNDEBUG: Simbody 3.7)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no -DNDEBUG: Simbody 3.7)" FORCE)
 

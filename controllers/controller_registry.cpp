@@ -78,8 +78,8 @@ std::vector<ParameterSpec> observerParameters(const ControllerGainDefaults& g, c
                     "lower bound (> 0) of every dilation d_jk, applied at initialization and after each adaptation step",
                     0.0),
       textParameter("derivative", "truncated", enumChoices(kSrwnnDerivativeNames),
-                    "dGamma_hat/dW: truncated holds the memory phi_jk(N-1) fixed (paper-notes.md table); recursive "
-                    "carries the exact sensitivities through the recurrence"),
+                    "dGamma_hat/dW: truncated holds the memory phi_jk(N-1) fixed (docs/controllers.md, \"The SRWNN, "
+                    "eqs. (2)-(4)\"); recursive carries the exact sensitivities through the recurrence"),
       integerParameter("seed", 1, "seed of the initial SRWNN weights (std::mt19937_64, all the networks in joint order)",
                        0, 9007199254740992L),
       realListParameter("init_weight_range", shortestText(g.initialization.weight_min) + "," +

@@ -46,7 +46,7 @@ void Srwnn::compute(const Input& x, Sample& out) const {
       out.phi(j, k) = motherWavelet(z(j, k));
       dphi(j, k) = motherWaveletDerivative(z(j, k));
       // dz/dp through this sample and, in the recursive form, through the memory; the carried
-      // sensitivities are zero in the truncated form, which leaves the notes' table.
+      // sensitivities are zero in the truncated form, which leaves the table of docs/controllers.md.
       const double dz_dm = (theta_jk * sensitivity_m_(j, k) - 1.0) / d_jk;
       const double dz_dd = (theta_jk * sensitivity_d_(j, k) - z(j, k)) / d_jk;
       const double dz_dtheta = (previous_phi_(j, k) + theta_jk * sensitivity_theta_(j, k)) / d_jk;

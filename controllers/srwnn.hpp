@@ -10,14 +10,13 @@
 // with the weights ordered as eq. (4): [a_1 a_2 m_11 m_12 d_11 d_12 theta_11 theta_12 w_1].
 //
 // The gradient dy/dW (Theta_w of eq. 18, needed by the adaptation law 23) follows
-// shared/reference/paper-notes.md. P_jk = prod_{l != k} phi(z_jl) is formed as a product,
-// never as Phi_j / phi(z_jk), so a wavelet node at exactly zero is harmless. Two forms:
-//   Truncated (default): the memory phi_jk(N-1) is a constant of sample N (the table of
-//     paper-notes.md);
+// docs/controllers.md, "The SRWNN, eqs. (2)-(4)". P_jk = prod_{l != k} phi(z_jl) is formed as a
+// product, never as Phi_j / phi(z_jk), so a wavelet node at exactly zero is harmless. Two forms:
+//   Truncated (default): the memory phi_jk(N-1) is a constant of sample N (the table there);
 //   Recursive: the exact sensitivity of y(N) to m, d and theta through the whole history
 //     (real-time recurrent learning), s(N) = dphi_jk(N)/dp carried from sample to sample.
-//     For theta it is the notes' s_jk(N) = phi'(z)(phi_jk(N-1) + theta s_jk(N-1)) / d; the same
-//     reasoning gives the terms for m and d, which the truncated form also drops.
+//     For theta it is s_jk(N) = phi'(z)(phi_jk(N-1) + theta s_jk(N-1)) / d; the same reasoning
+//     gives the terms for m and d, which the truncated form also drops.
 // Both are exact derivatives of what they claim (tests/controllers/test_srwnn.cpp).
 //
 // Everything is fixed-size: a sample costs no allocation.

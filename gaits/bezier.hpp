@@ -1,6 +1,6 @@
 // A Bezier polynomial b(s) = sum_k alpha_k C(M,k) s^k (1-s)^(M-k), s in [0, 1], with vector
 // coefficients alpha_k (one entry per output): the shape of the virtual constraints of a gait
-// planned for the zero dynamics (shared/reference/hzd-notes.md; Westervelt, Grizzle and
+// planned for the zero dynamics (docs/gaits.md, "Method and choices"; Westervelt, Grizzle and
 // Koditschek 2003). b(0) = alpha_0, b(1) = alpha_M, b'(0) = M (alpha_1 - alpha_0),
 // b'(1) = M (alpha_M - alpha_{M-1}). Evaluation allocates nothing (de Casteljau on bounded sizes).
 #pragma once

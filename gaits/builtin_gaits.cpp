@@ -18,7 +18,7 @@ namespace biped::gaits {
 
 namespace {
 
-// The paper's initial vector (Section 4): the upright stance of conventions.md.
+// The paper's initial vector (Section 4): the upright stance of docs/model.md, "Conventions".
 constexpr const char* kPaperInitialPosture = "1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92";
 
 // Shortest text that reads back as the same doubles, comma-separated.

@@ -1,13 +1,13 @@
 // The gait interface: a walking pattern as joint references for the controllers.
 //
 // A gait is a sequence of steps. During step k one leg is in stance (its toe tip is the pivot,
-// joint 0) and the chain coordinates q0..q8 are read from that toe tip (conventions.md). The
-// gait answers, for a time t or for a step k and the time s since that step's start, the planned
-// joint vector q_d (entry 0 is the *planned* stance-toe angle: joint 0 is unactuated and not
-// tracked, but it is reported), its exact first and second time derivatives, the stance leg, the
-// step index and the phase s / T_k. At the end of each step the swing toe tip is on the ground
-// at the next step's pivot and the reference continues in the new stance's coordinates, related
-// to the old ones by biped::exchangeStance.
+// joint 0) and the chain coordinates q0..q8 are read from that toe tip (docs/model.md,
+// "Conventions"). The gait answers, for a time t or for a step k and the time s since that step's
+// start, the planned joint vector q_d (entry 0 is the *planned* stance-toe angle: joint 0 is
+// unactuated and not tracked, but it is reported), its exact first and second time derivatives,
+// the stance leg, the step index and the phase s / T_k. At the end of each step the swing toe tip
+// is on the ground at the next step's pivot and the reference continues in the new stance's
+// coordinates, related to the old ones by biped::exchangeStance.
 //
 // Sampling is allocation-free: the closed loop calls it at the controller rate (5-10 kHz). A gait
 // is immutable once made: sampling is const and keeps no scratch, so one gait may serve several

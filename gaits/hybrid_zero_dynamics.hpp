@@ -1,6 +1,6 @@
-// The hybrid zero dynamics of virtual constraints (shared/reference/hzd-notes.md; Westervelt,
-// Grizzle and Koditschek 2003), from the nominal model of a robot whose joint 0 is the passive
-// absolute angle of the stance link:
+// The hybrid zero dynamics of virtual constraints (docs/gaits.md, "Method and choices";
+// Westervelt, Grizzle and Koditschek 2003), from the nominal model of a robot whose joint 0 is
+// the passive absolute angle of the stance link:
 //   - impact invariance: alpha_0, alpha_1 and theta+ follow from alpha_{M-1}, alpha_M and theta-
 //     so that the state after the impact and the stance exchange lies on the constraint surface;
 //   - the two-dimensional zero dynamics: sigma = (M qdot)_0, the angular momentum about the

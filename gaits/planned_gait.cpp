@@ -42,8 +42,9 @@ double legReach(double shank, double thigh, double flexion) {
 }  // namespace
 
 void requireNineLinkStructure(const RobotDescription& robot, const std::string& gait) {
-  // The tree of conventions.md: a chain from the stance toe tip, the swing thigh on the hip (the
-  // torso's proximal end), every other joint at the distal end of its parent, points on the axes.
+  // The tree of docs/model.md, "Conventions": a chain from the stance toe tip, the swing thigh on
+  // the hip (the torso's proximal end), every other joint at the distal end of its parent, points
+  // on the axes.
   constexpr std::array<double, kPlannedDof> sign = {1, -1, -1, 1, 1, 1, 1, 1, 1};
   constexpr std::array<double, kPlannedDof> offset = {0, kPi, 0, 0, 0, -kPi, 0, 0, -kPi};
   const auto refuse = [&](const std::string& what) {
@@ -343,7 +344,7 @@ PlannedGait::Evaluation PlannedGait::evaluate(const StepPlan& p, double tau, dou
   const Jet phi6 = atan2(w.y, w.x) + hip_angle;
   const Jet phi7 = phi6 - swing_knee;
 
-  // Relative angles (conventions.md), inverting phi = A q + b.
+  // Relative angles (docs/model.md, "Conventions"), inverting phi = A q + b.
   e.q[0] = wrapped(phi1);
   e.q[1] = wrapped(phi1 - phi2 + kPi);
   e.q[2] = wrapped(phi2 - phi3);

@@ -30,7 +30,7 @@
 namespace biped::gaits {
 
 // The planner is written for the toe-ball-ankle leg of the nine-link robot: nine coordinates in
-// the tree and angle conventions of conventions.md.
+// the tree and angle conventions of docs/model.md, "Conventions".
 inline constexpr int kPlannedDof = 9;
 using PlannedVector = Eigen::Matrix<double, kPlannedDof, 1>;
 

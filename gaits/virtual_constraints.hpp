@@ -1,6 +1,6 @@
-// Virtual constraints on a phase variable (shared/reference/hzd-notes.md): the actuated joints
-// q_1..q_{n-1} as Bezier polynomials of s = (theta - theta+) / (theta- - theta+), with the phase
-// variable theta = c q linear in the coordinates (an absolute link angle is one). On the
+// Virtual constraints on a phase variable (docs/gaits.md, "Method and choices"): the actuated
+// joints q_1..q_{n-1} as Bezier polynomials of s = (theta - theta+) / (theta- - theta+), with the
+// phase variable theta = c q linear in the coordinates (an absolute link angle is one). On the
 // constraint surface the whole configuration is a function of theta:
 //   q_a(theta) = b(s(theta)),  q_0(theta) = (theta - c_a q_a(theta)) / c_0,
 // i.e. q(theta) = [H0; c]^-1 [b(s); theta] with H0 picking the actuated coordinates, which needs

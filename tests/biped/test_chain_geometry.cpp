@@ -1,8 +1,8 @@
-// Conventions: the paper's initial vector is the upright posture of conventions.md, RABBIT stands
-// straight at q0 = pi/2; the relabelling at a stance exchange (the mirror map's, against the old
-// nine-link formula, and physically: no point moves); Simbody's mobilizer angles are the robot
-// file's q; the angle map's structured products and the point Jacobians, for every shipped robot
-// and for random trees.
+// Conventions: the paper's initial vector is the upright posture of docs/model.md's conventions,
+// RABBIT stands straight at q0 = pi/2; the relabelling at a stance exchange (the mirror map's,
+// against the old nine-link formula, and physically: no point moves); Simbody's mobilizer angles
+// are the robot file's q; the angle map's structured products and the point Jacobians, for every
+// shipped robot and for random trees.
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 #include "biped/plants/simbody_biped.hpp"
@@ -45,9 +45,9 @@ std::array<int, kMaxDof> positionOf(const ChainModel& chain) {
 
 }  // namespace
 
-TEST_CASE("the paper's initial vector is the upright posture of conventions.md") {
-  // conventions.md, "The paper's initial vector is the upright stance": joints 0..8 (4 and 5 are
-  // both the hip), then the swing toe tip.
+TEST_CASE("the paper's initial vector is the upright posture of docs/model.md's conventions") {
+  // docs/model.md, "Conventions", the table of the upright stance: joints 0..8 (4 and 5 are both
+  // the hip), then the swing toe tip.
   const double table[10][2] = {{0.0000, 0.0000},   {-0.0368, 0.1012}, {-0.0868, 0.1012}, {-0.0872, 0.6032},
                                {-0.0876, 1.0342},  {-0.0876, 1.0342}, {-0.0872, 0.6032}, {-0.0868, 0.1012},
                                {-0.0368, 0.1012},  {0.0000, 0.0000}};
@@ -187,8 +187,8 @@ TEST_CASE("stance exchange: twice is the identity, and no physical point moves")
 }
 
 TEST_CASE("the mirror map's stance exchange is the old nine-link relabelling") {
-  // Before robots were data the exchange was hard-coded (conventions.md): with phi_9 the
-  // direction of the swing toe link,
+  // Before robots were data the exchange was hard-coded (docs/model.md, "Conventions"): with phi_9
+  // the direction of the swing toe link,
   //   q' = (wrap(phi_9 + pi), q8, q7, -q6, -q5, -q4, -q3, q2, q1),
   //   qdot' = (phidot_9, qdot8, qdot7, -qdot6, -qdot5, -qdot4, -qdot3, qdot2, qdot1).
   // The joint angles are relabelled, so exactly; q'_0 and qdot'_0 are sums of nine terms, equal

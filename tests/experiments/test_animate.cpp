@@ -104,7 +104,7 @@ TEST_CASE("walk animation frames are the kinematics at the stance pivot, across 
   CHECK(exchanged);
 }
 
-TEST_CASE("walk animation of the conventions' upright posture puts the hip where conventions.md does") {
+TEST_CASE("walk animation of the upright posture puts the hip where docs/model.md's conventions do") {
   const RobotDescription robot = loadRobotDescription(defaultRobotPath());
   SampleRecord s;
   s.q.resize(9);

@@ -70,7 +70,7 @@ REFERENCE_POSTURE = {
 # not from the file: joint points (coordinate order) then the swing contact, and the whole robot's
 # centre of mass, to 1e-3 m.
 ANCHORS = {
-    # docs/model.md (conventions.md): the upright table of the paper's initial vector.
+    # docs/model.md, "Conventions": the upright table of the paper's initial vector.
     "nine_link": {
         "q": [1.92, 1.92, 1.57, 0.0, 0.0, 0.0, 0.0, 1.57, 1.92],
         "points": [(0.0, 0.0), (-0.0368, 0.1012), (-0.0868, 0.1012), (-0.0872, 0.6032), (-0.0876, 1.0342),
