@@ -4,6 +4,7 @@
 find_package(Threads REQUIRED)
 add_library(biped_engine
   engine/closed_loop.cpp
+  engine/event_location.cpp
   engine/monitors.cpp
   engine/json_values.cpp
   engine/scenario.cpp

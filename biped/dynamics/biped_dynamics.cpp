@@ -1,5 +1,6 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 
+#include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/model/fixed_size.hpp"
 
 #include <Eigen/Cholesky>
@@ -229,6 +230,17 @@ void BipedDynamics::uncertaintyFromAcceleration(const DynamicsTerms& nom, const 
   solvePositiveDefinite(nom.M, VectorN(tau - nom.C - nom.G - nom.F), qdd_nominal);
   out.Gamma = qdd_actual - qdd_nominal;
   out.Pi = -times(nom.M, out.Gamma);
+}
+
+Point2 BipedDynamics::contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
+                                  MassDistribution& scratch) const {
+  const ChainModel& c = chain();
+  scratch.h.noalias() = c.com_along.transpose() * masses.kg;
+  if (c.has_across) scratch.h_across.noalias() = c.com_across.transpose() * masses.kg;
+  const generic::Trig<double> trig = generic::trig<double>(c, q);
+  const generic::Vec2<double> f =
+      generic::contactForce<double>(c, scratch, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
+  return Point2(f[0], f[1]);
 }
 
 double BipedDynamics::kineticEnergy(const VectorN& q, const VectorN& qdot) const {

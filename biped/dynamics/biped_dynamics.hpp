@@ -116,6 +116,16 @@ class BipedDynamics {
   void uncertaintyFromAcceleration(const VectorN& q, const VectorN& qdot, const VectorN& tau,
                                    const VectorN& qdd_actual, UncertaintyTerms& out) const;
 
+  // The ground's force on the stance contact (N, world x forward, y up) of the actual plant at
+  // (q, qdot) accelerating at qdd with the actual masses `masses`: the rate of the total linear
+  // momentum plus the weight, F = sum_i m_i a_com_i + m g y^. The masses are taken as constant over
+  // the instant: with time-varying masses the momentum's rate would also carry
+  // sum_i (dm_i/dt) v_com_i, which is not included (nor is it in the paper's plant equation unless
+  // robot().mass_rate_term). `scratch` receives the centre-of-mass part of the masses'
+  // distribution (h = A^T m, h~ = B^T m: all the force needs), so nothing is allocated.
+  Point2 contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
+                      MassDistribution& scratch) const;
+
   Posture posture(const VectorN& q, PostureParts parts = PostureParts::All) const {
     return forwardKinematics(chain(), q, parts);
   }

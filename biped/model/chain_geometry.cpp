@@ -3,6 +3,8 @@
 #include "biped/model/angle_map_kernels.hpp"
 #include "biped/model/fixed_size.hpp"
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <sstream>
 
@@ -300,6 +302,15 @@ void exchangeStance(const ChainModel& chain, const VectorN& q, const VectorN& qd
   });
   q_new = qn;
   qdot_new = qdn;
+}
+
+void exchangeStanceTorque(const ChainModel& chain, const VectorN& tau, VectorN& tau_new) {
+  MatrixN velocity_map = chain.exchange_map;  // qdot' = V qdot (exchangeStance's rates)
+  velocity_map.row(0) *= chain.angle_sign[0];
+  VectorN actuators = tau;
+  actuators[0] = 0.0;
+  tau_new = velocity_map.transpose().partialPivLu().solve(actuators);
+  tau_new[0] = 0.0;  // exactly: the solve leaves round-off where the algebra has a zero
 }
 
 void checkMirrorImage(const RobotDescription& robot) {

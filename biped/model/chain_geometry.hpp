@@ -110,6 +110,14 @@ Point2 pointBiasAcceleration(const ChainModel& chain, const PointCoefficients& p
 void exchangeStance(const ChainModel& chain, const VectorN& q, const VectorN& qdot, VectorN& q_new,
                     VectorN& qdot_new);
 
+// The joint torques held through a stance exchange, in the other stance's labels. Generalized
+// forces map with the inverse transpose of the velocity map (the power tau . qdot is the same in
+// both labellings): tau' = P^-T tau. The ground's moment on the old pivot (tau_0) ends with its
+// contact and the new pivot carries none until a controller sets it, so tau_0 is taken as 0 and
+// tau'_0 is 0 (rotating the whole robot about the pivot changes q_0 alone in either labelling,
+// so no actuator torque maps onto it).
+void exchangeStanceTorque(const ChainModel& chain, const VectorN& tau, VectorN& tau_new);
+
 // Wraps an angle to (-pi, pi].
 double wrapAngle(double a);
 

@@ -1,8 +1,8 @@
 #include "experiments/engine/closed_loop.hpp"
 
-#include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/dynamics/impact_map.hpp"
 #include "biped/support/number_text.hpp"
+#include "experiments/engine/event_location.hpp"
 #include "experiments/engine/monitors.hpp"
 
 #include <chrono>
@@ -17,26 +17,6 @@ struct RunStopped : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The ground's force on the stance contact (N, world x forward, y up) from the actual plant at one
-// sample: the rate of the total linear momentum plus the weight, F = sum_i m_i a_com_i + m g y^,
-// with the actual masses at t and the actual acceleration qdd with tau held. The masses are
-// taken as constant over the instant: with time-varying masses (Table 1's m1, m3) the
-// momentum's rate would also carry sum_i (dm_i/dt) v_com_i, which is not included (the paper's
-// plant equation has no such term either unless robot.mass_rate_term).
-//
-// `md` needs only what generic::contactForce reads, the mass-weighted centre of mass h = A^T m,
-// h~ = B^T m of the distribution (planar_dynamics.cpp; A, B: the centre-of-mass coefficient rows):
-// filled here from the masses, K and S left empty.
-Point2 contactForce(const ChainModel& chain, const ActualMasses& masses, MassDistribution& md, double gravity_mps2,
-                    const VectorN& q, const VectorN& qdot, const VectorN& qdd) {
-  md.h.noalias() = chain.com_along.transpose() * masses.kg;
-  if (chain.has_across) md.h_across.noalias() = chain.com_across.transpose() * masses.kg;
-  const generic::Trig<double> trig = generic::trig<double>(chain, q);
-  const generic::Vec2<double> f =
-      generic::contactForce<double>(chain, md, masses.kg.sum(), gravity_mps2, trig, qdot, qdd);
-  return Point2(f[0], f[1]);
-}
-
 std::chrono::steady_clock::time_point wallDeadline(std::chrono::steady_clock::time_point start, double limit_s) {
   if (!(limit_s > 0.0)) return std::chrono::steady_clock::time_point::max();
   return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(limit_s));
@@ -50,10 +30,13 @@ class CoreLoop {
 
   Verdict measure();    // the sample's time and measured state
   Verdict reference();  // the nominal terms, the posture and the gait's reference
+  // Acts on a Locate verdict (monitor.hpp): moves the sample to the located instant and returns
+  // the asking monitor's verdict there; any other verdict is returned as it is.
+  Verdict locate(Verdict v, Verdict (Monitor::*point)(const ClosedLoopSample&));
   bool touchDown();     // applies a touchdown at the sample; false when the run ends there
-  Verdict control();    // the controller and the actual plant's response to its torque
+  Verdict control();    // the controller (at a Control sample) and the actual plant's response to the torque
   bool atEnd() const { return at_end_; }
-  void advance();       // zero-order hold: tau over [t, t + h]
+  void advance();       // zero-order hold: tau to the next control sample
   // Records a verdict that ends the run; false when it proceeds.
   bool ends(const Verdict& v);
   void stopOnCurrentException();
@@ -61,8 +44,10 @@ class CoreLoop {
 
  private:
   // Asks every monitor at one point of the sample (monitor.hpp: the first verdict that is not
-  // Proceed decides; StopAfterThisSample completes the sample first).
-  Verdict ask(Verdict (Monitor::*point)(const ClosedLoopSample&));
+  // Proceed decides; StopAfterThisSample completes the sample first), from the one after `after`.
+  Verdict ask(Verdict (Monitor::*point)(const ClosedLoopSample&), const Monitor* after = nullptr);
+  void computeReference();
+  void computeResponse();  // the plant's acceleration with output.tau held, the uncertainty, the contact force
 
   std::chrono::steady_clock::time_point wall_start_;
   std::shared_ptr<const RobotModel> robot_;
@@ -74,11 +59,15 @@ class CoreLoop {
   std::unique_ptr<PlantBackend> plant_;
   RunMonitors monitors_;
   ClosedLoopSample sample_;
+  IntervalStart interval_;  // the interval that ends at the sample (invalid before the first)
   std::vector<double> diagnostics_;
   MassDistribution contact_distribution_;  // its centre-of-mass part, for the contact force
   SimulationResult result_;
-  long k_ = 0;                  // the sample's index: t = k h
+  long k_ = 0;                  // the control sample's index: t = k h
   long controlled_samples_ = 0;
+  double last_control_t_ = 0.0;       // s, the controller's previous sample
+  bool last_control_on_grid_ = true;  // it was a sample of the grid (not a touchdown's instant)
+  bool after_impact_ = false;   // the next sample is the post-impact state of a touchdown inside an interval
   bool at_end_ = false;
 };
 
@@ -109,14 +98,20 @@ CoreLoop::CoreLoop(const std::shared_ptr<const RobotModel>& robot, UncertaintyLe
   if (monitors_.recorder) monitors_.recorder->setDiagnostics(&diagnostics_);
 }
 
-Verdict CoreLoop::ask(Verdict (Monitor::*point)(const ClosedLoopSample&)) {
+Verdict CoreLoop::ask(Verdict (Monitor::*point)(const ClosedLoopSample&), const Monitor* after) {
   Verdict pending;
+  bool asking = after == nullptr;
   for (const auto& monitor : monitors_.all) {
+    if (!asking) {
+      asking = monitor.get() == after;
+      continue;
+    }
     Verdict v = ((*monitor).*point)(sample_);
     if (v.action == Verdict::Action::StopAfterThisSample) {
       if (pending.proceeds()) pending = std::move(v);
       sample_.last = true;
     } else if (!v.proceeds()) {
+      v.from = monitor.get();
       return v;
     }
   }
@@ -125,16 +120,22 @@ Verdict CoreLoop::ask(Verdict (Monitor::*point)(const ClosedLoopSample&)) {
 
 Verdict CoreLoop::measure() {
   ControlInput& in = sample_.input;
-  sample_.t = in.t = k_ * h_;
-  in.dt = controlled_samples_ == 0 ? 0.0 : h_;  // time since the controller's previous sample
+  // A post-impact state inside an interval: the controller is asked there only with
+  // touchdown_control = sample.
+  const bool held = after_impact_ && settings_.touchdown_control == SimulationSettings::TouchdownControl::Hold;
+  sample_.kind = held ? ClosedLoopSample::Kind::AfterImpact : ClosedLoopSample::Kind::Control;
+  sample_.t = in.t = after_impact_ ? plant_->time() : k_ * h_;
+  // The time since the controller's previous sample: h on the grid (exactly, not a difference).
+  const bool on_grid = !after_impact_;
+  in.dt = controlled_samples_ == 0 ? 0.0 : on_grid && last_control_on_grid_ ? h_ : sample_.t - last_control_t_;
   in.q = plant_->q();
   in.qdot = plant_->qdot();
-  at_end_ = sample_.t + 0.5 * h_ >= end_.latest_s;
+  at_end_ = !after_impact_ && sample_.t + 0.5 * h_ >= end_.latest_s;
   sample_.last = at_end_;
   return ask(&Monitor::measured);
 }
 
-Verdict CoreLoop::reference() {
+void CoreLoop::computeReference() {
   const BipedDynamics& dyn = plant_->dynamics();
   ControlInput& in = sample_.input;
   sample_.chain = &dyn.chain();
@@ -150,7 +151,46 @@ Verdict CoreLoop::reference() {
   in.reference.q = ref.q_d;
   in.reference.qdot = ref.qdot_d;
   in.reference.qddot = ref.qddot_d;
+}
+
+Verdict CoreLoop::reference() {
+  computeReference();
   return ask(&Monitor::referenced);
+}
+
+Verdict CoreLoop::locate(Verdict v, Verdict (Monitor::*point)(const ClosedLoopSample&)) {
+  if (v.action != Verdict::Action::Locate) return v;
+  Monitor& from = *v.from;
+  EventWitness& witness = *v.witness;
+  const BipedDynamics& dyn = plant_->dynamics();
+  ControlInput& in = sample_.input;
+  // The witness at both ends of the interval with the torque held over it: a root inside needs it
+  // > 0 at the start and <= 0 at the end (else the event is at the sample: a new torque there, or
+  // a guard armed only there, made it).
+  bool inside = interval_.valid && interval_.stance == sample_.stance && sample_.kind == ClosedLoopSample::Kind::Control;
+  const double value_end = inside ? witness.value({sample_.t, in.q, in.qdot, interval_.output.tau, dyn}) : 0.0;
+  inside = inside && value_end <= 0.0;
+  const double value_start =
+      inside ? witness.value({interval_.t, interval_.q, interval_.qdot, interval_.output.tau, dyn}) : 0.0;
+  inside = inside && value_start > 0.0;
+  if (inside) {
+    const LocatedEvent event = locateEvent(*plant_, interval_, sample_.t, value_start, value_end, witness);
+    sample_.kind = ClosedLoopSample::Kind::Event;
+    sample_.t = in.t = event.t;
+    in.q = plant_->q();
+    in.qdot = plant_->qdot();
+    sample_.last = false;
+    at_end_ = false;
+    computeReference();
+    sample_.output = interval_.output;
+    computeResponse();
+  }
+  Verdict at = from.located(sample_);
+  if (at.action != Verdict::Action::StopAfterThisSample) return at;
+  // The sample is completed by the monitors after the one that asked (those before it proceeded).
+  sample_.last = true;
+  Verdict later = ask(point, &from);
+  return later.action == Verdict::Action::Stop ? later : at;
 }
 
 bool CoreLoop::touchDown() {
@@ -158,12 +198,15 @@ bool CoreLoop::touchDown() {
   const ChainModel& chain = dyn.chain();
   const ControlInput& in = sample_.input;
   const int step = sample_.step;
+  // A touchdown located inside the interval: its pre-impact state is the step's last record.
+  if (sample_.kind == ClosedLoopSample::Kind::Event && ends(ask(&Monitor::controlled))) return false;
   TouchdownRecord td;
   td.step = step;
   td.t = sample_.t;
   td.planned_t = sample_.step_start + gait_.stepDuration(step);
   td.x_world = sample_.pivot_world.x() + sample_.posture.swing_contact.x();
   td.planned_x = gait_.pivot(step + 1).x();
+  td.penetration_m = std::max(0.0, -sample_.posture.swing_contact.y());
   const ImpactResult impact = touchdownImpact(chain, dyn.actualMasses(sample_.t).kg, in.q, in.qdot);
   td.impulse_Ns = impact.impulse_Ns;
   td.old_contact_velocity_y = impact.base_velocity.y();
@@ -176,39 +219,61 @@ bool CoreLoop::touchDown() {
   if (ends(first) || step + 1 == gait_.stepCount()) return false;  // a stop, or the walk is over
   VectorN q_new, qdot_new;
   exchangeStance(chain, in.q, impact.qdot_plus, q_new, qdot_new);
-  // The new pivot is on the ground: the toe tip's height at detection (under one sample's
-  // travel) is dropped.
+  // The new pivot is on the ground: the toe tip's height at the impact (within the located
+  // event's tolerance, or under one sample's travel when it was found at a sample) is dropped.
   sample_.pivot_world = Point2(td.x_world, 0.0);
   sample_.step = step + 1;
   sample_.step_start = sample_.t;
   sample_.stance = gait_.stance(sample_.step);
   plant_->setState(sample_.stance, q_new, qdot_new, sample_.t);
   controller_.reset(NominalModel(robot_, sample_.stance, settings_.stance_toe), false);
+  // Inside an interval the torques stay held to its end, on the joints they drive (new labels).
+  after_impact_ = sample_.kind == ClosedLoopSample::Kind::Event;
+  if (after_impact_) exchangeStanceTorque(chain, sample_.output.tau, interval_.output.tau);
   return true;
 }
 
-Verdict CoreLoop::control() {
+void CoreLoop::computeResponse() {
   const BipedDynamics& dyn = plant_->dynamics();
   const ControlInput& in = sample_.input;
-  ControlOutput& out = sample_.output;
-  controller_.computeControl(in, out);
-  if (out.tau.size() != in.q.size())
-    throw RunStopped("the controller returned " + std::to_string(out.tau.size()) + " torques for " +
-                     std::to_string(in.q.size()) + " joints" + atTime(sample_.t));
-  controller_.diagnostics(diagnostics_);
-  ++controlled_samples_;
   // The actual acceleration at the sample with tau held: the first stage of the advance, computed once.
-  plant_->startAcceleration(out.tau, sample_.qdd_actual);
-  dyn.uncertaintyFromAcceleration(in.nominal, out.tau, sample_.qdd_actual, sample_.uncertainty);
+  plant_->startAcceleration(sample_.output.tau, sample_.qdd_actual);
+  dyn.uncertaintyFromAcceleration(in.nominal, sample_.output.tau, sample_.qdd_actual, sample_.uncertainty);
   sample_.masses = dyn.actualMasses(sample_.t);
-  sample_.contact_force_N = contactForce(dyn.chain(), sample_.masses, contact_distribution_,
-                                         robot_->description().gravity_mps2, in.q, in.qdot, sample_.qdd_actual);
+  sample_.contact_force_N = dyn.contactForce(sample_.masses, in.q, in.qdot, sample_.qdd_actual, contact_distribution_);
+}
+
+Verdict CoreLoop::control() {
+  const ControlInput& in = sample_.input;
+  ControlOutput& out = sample_.output;
+  if (sample_.kind == ClosedLoopSample::Kind::Control) {
+    controller_.computeControl(in, out);
+    if (out.tau.size() != in.q.size())
+      throw RunStopped("the controller returned " + std::to_string(out.tau.size()) + " torques for " +
+                       std::to_string(in.q.size()) + " joints" + atTime(sample_.t));
+    controller_.diagnostics(diagnostics_);
+    ++controlled_samples_;
+    last_control_t_ = sample_.t;
+    last_control_on_grid_ = sample_.t == k_ * h_;
+  } else {
+    out = interval_.output;  // held (relabelled after an impact)
+  }
+  computeResponse();
   return ask(&Monitor::controlled);
 }
 
 void CoreLoop::advance() {
-  plant_->advance(sample_.output.tau, (k_ + 1) * h_);
-  ++k_;
+  // A post-impact state inside an interval goes to that interval's end: the grid does not move.
+  const bool on_grid = sample_.kind == ClosedLoopSample::Kind::Control && sample_.t == k_ * h_;
+  interval_.valid = true;
+  interval_.t = sample_.t;
+  interval_.stance = sample_.stance;
+  interval_.q = sample_.input.q;
+  interval_.qdot = sample_.input.qdot;
+  interval_.output = sample_.output;
+  after_impact_ = false;
+  if (on_grid) ++k_;
+  plant_->advance(sample_.output.tau, k_ * h_);
 }
 
 bool CoreLoop::ends(const Verdict& v) {
@@ -262,12 +327,18 @@ SimulationResult simulateClosedLoop(const std::shared_ptr<const RobotModel>& rob
   try {
     for (;;) {
       if (loop.ends(loop.measure())) break;
-      const Verdict referenced = loop.reference();
+      const Verdict referenced = loop.locate(loop.reference(), &Monitor::referenced);
       if (referenced.action == Verdict::Action::Touchdown) {
-        if (loop.touchDown()) continue;  // the same instant again, on the new stance
+        if (loop.touchDown()) continue;  // the post-impact state at the same instant, on the new stance
         break;
       }
-      if (loop.ends(referenced) || loop.ends(loop.control()) || loop.atEnd()) break;
+      if (referenced.action == Verdict::Action::Stop) {
+        loop.ends(referenced);
+        break;
+      }
+      // StopAfterThisSample (a located fall): the sample is completed, and recorded, first.
+      const Verdict controlled = loop.locate(loop.control(), &Monitor::controlled);
+      if (loop.ends(controlled.proceeds() ? referenced : controlled) || loop.atEnd()) break;
       loop.advance();
     }
   } catch (...) {

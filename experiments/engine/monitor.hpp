@@ -13,12 +13,22 @@
 // except StopAfterThisSample: the sample is completed (later monitors see sample.last and keep
 // it) and the run ends after it, unless a later monitor stops it at once.
 //
-// Events. A monitor's `referenced` may answer Touchdown: the loop applies the impact at the
-// event's instant and tells every monitor (touchedDown), which may end the run there. Today the
-// instant is the control sample at which the guard (the swing contact's height) is first
-// crossed; the event carries its own time and pre-impact state, so a monitor that locates its
-// guard inside the control interval (root finding on the plant's step) hands the loop a state
-// between two samples without any monitor changing.
+// Events. A monitor that sees at a sample that something has happened since the previous one (the
+// swing contact below the ground, a point through it, the contact's force past a limit) answers
+// Locate with an EventWitness (event_location.hpp): the loop finds the instant inside the interval
+// where the witness went through zero, by integrating the plant again from the interval's start
+// with the torque held over it, moves the sample there (kind Event: the plant's state at that
+// instant, the torque held, no controller call) and asks that monitor's `located`, whose verdict
+// then stands for the one it gave: Touchdown (referenced only), a stop, or StopAfterThisSample
+// (the monitors after it complete the event sample). When nothing went through zero inside the
+// interval (the witness was already <= 0 at its start, or still > 0 at its end with the old torque:
+// the new torque at the sample did it), `located` is asked with the sample itself.
+//
+// A touchdown: the loop records the pre-impact event sample (the last of the step), applies the
+// impact at its instant and tells every monitor (touchedDown), which may end the run there; the
+// post-impact state at that instant is a sample of kind AfterImpact (the first of the new step;
+// the held torques relabelled, no controller call), and the plant continues to the next control
+// sample, whose grid does not move.
 //
 // Per-sample work allocates nothing: a verdict's text is composed only when it stops the run.
 #pragma once
@@ -32,8 +42,15 @@
 
 namespace biped {
 
+class EventWitness;
+
 // One control sample, as the loop fills it; monitors read it.
 struct ClosedLoopSample {
+  // Control: a sample of the controller's grid. Event: a located instant inside an interval (the
+  // torque held). AfterImpact: the state right after a touchdown inside an interval (the held
+  // torques in the new labels). The controller is called at Control samples only.
+  enum class Kind { Control, Event, AfterImpact };
+  Kind kind = Kind::Control;
   double t = 0.0;  // s
   int step = 0;
   double step_start = 0.0;  // s, when this step began (its last touchdown)
@@ -59,15 +76,19 @@ struct Verdict {
   enum class Action {
     Proceed,              // nothing to do
     Touchdown,            // a touchdown event at this sample (referenced only)
+    Locate,               // something happened since the previous sample: locate `witness`
     Stop,                 // the run ends now, with `status` and `reason`
     StopAfterThisSample,  // the sample is completed and kept, then the run ends
   };
   Action action = Action::Proceed;
   RunStatus status = RunStatus::Ok;
   std::string reason;  // what and when: SimulationResult::error
+  EventWitness* witness = nullptr;  // Locate: owned by the monitor
+  class Monitor* from = nullptr;    // Locate: who asked (the loop fills it)
 
   static Verdict proceed() { return {}; }
   static Verdict touchdown() { return {Action::Touchdown, RunStatus::Ok, {}}; }
+  static Verdict locate(EventWitness& witness) { return {Action::Locate, RunStatus::Ok, {}, &witness}; }
   static Verdict stop(RunStatus status, std::string reason) { return {Action::Stop, status, std::move(reason)}; }
   static Verdict stopAfterThisSample(RunStatus status, std::string reason) {
     return {Action::StopAfterThisSample, status, std::move(reason)};
@@ -81,6 +102,9 @@ class Monitor {
   virtual Verdict measured(const ClosedLoopSample&) { return Verdict::proceed(); }
   virtual Verdict referenced(const ClosedLoopSample&) { return Verdict::proceed(); }
   virtual Verdict controlled(const ClosedLoopSample&) { return Verdict::proceed(); }
+  // The verdict at the instant located for this monitor's Locate (the sample moved there, or the
+  // sample itself when the interval holds no root).
+  virtual Verdict located(const ClosedLoopSample&) { return Verdict::proceed(); }
   // A touchdown at its instant (record.t): the step that ended, where and how it landed, and the
   // impact's result (old labelling). Every monitor is told, then the first stop decides.
   virtual Verdict touchedDown(const TouchdownRecord&, const ImpactResult&) { return Verdict::proceed(); }

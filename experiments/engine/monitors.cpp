@@ -35,6 +35,25 @@ Verdict JointStateMonitor::measured(const ClosedLoopSample& s) {
   return Verdict::stop(RunStatus::Error, os.str());
 }
 
+double SwingContactHeight::value(const IntervalState& s) {
+  const ChainModel& chain = s.dynamics.chain();
+  return pointPosition(chain, chain.swing_contact, s.q).y();
+}
+
+double LowestPointHeight::value(const IntervalState& s) {
+  const Posture p = s.dynamics.posture(s.q, PostureParts::JointsAndContact);
+  double lowest = p.swing_contact.y();
+  for (int j = 1; j < p.n; ++j) lowest = std::min(lowest, p.joint[j].y());
+  return lowest + tolerance_m_;
+}
+
+double ContactForceMargin::value(const IntervalState& s) {
+  s.dynamics.actualInstant(s.t, instant_);
+  s.dynamics.actualAcceleration(instant_, s.q, s.qdot, s.tau, qdd_);
+  const Point2 f = s.dynamics.contactForce(instant_.masses, s.q, s.qdot, qdd_, distribution_);
+  return std::min(f.y() - ground_.min_normal_force_N, ground_.friction_coefficient * f.y() - std::abs(f.x()));
+}
+
 TouchdownMonitor::TouchdownMonitor(const gaits::Gait& gait, double touchdown_grace_s, std::string swing_point)
     : gait_(gait), grace_s_(touchdown_grace_s), swing_point_(std::move(swing_point)) {
   touchdowns_.reserve(static_cast<std::size_t>(gait.stepCount()));
@@ -45,7 +64,7 @@ Verdict TouchdownMonitor::referenced(const ClosedLoopSample& s) {
   const Point2& tip = s.posture.swing_contact;
   if (s.phase > 0.5 && tip.y() <= 0.0) {
     const Point2 tip_velocity = pointJacobian(*s.chain, s.chain->swing_contact, s.input.q) * s.input.qdot;
-    if (tip_velocity.y() < 0.0) return Verdict::touchdown();
+    if (tip_velocity.y() < 0.0) return Verdict::locate(height_);
   }
   // Late: past the planned end by touchdown_grace (a time-based gait), or touchdown_grace after
   // the phase reached the step's end (a state-following gait, whose steps have no planned time).
@@ -77,13 +96,22 @@ Verdict FallMonitor::referenced(const ClosedLoopSample& s) {
   const int n = s.posture.n;
   for (int j = 1; j <= n; ++j) {
     const Point2& point = j < n ? s.posture.joint[j] : s.posture.swing_contact;
-    if (!(point.y() < -tolerance_m_)) continue;
-    fell_ = true;
-    fall_time_ = s.t;
-    fall_point_ = j == n ? swing_point_ : "joint " + std::to_string(j);
-    return Verdict::stop(RunStatus::Fell, fall_point_ + " below the ground" + atTime(s.t));
+    if (point.y() < -tolerance_m_) return Verdict::locate(lowest_);
   }
   return Verdict::proceed();
+}
+
+Verdict FallMonitor::located(const ClosedLoopSample& s) {
+  // The lowest point fell: at the located instant it is at -fall_tolerance (within 1e-10 m).
+  const int n = s.posture.n;
+  int lowest = n;
+  for (int j = 1; j < n; ++j)
+    if (s.posture.joint[j].y() < (lowest == n ? s.posture.swing_contact : s.posture.joint[lowest]).y()) lowest = j;
+  fell_ = true;
+  fall_time_ = s.t;
+  fall_point_ = lowest == n ? swing_point_ : "joint " + std::to_string(lowest);
+  // Kept: the last record is the instant of the fall.
+  return Verdict::stopAfterThisSample(RunStatus::Fell, fall_point_ + " below the ground" + atTime(s.t));
 }
 
 void FallMonitor::report(SimulationResult& result) {
@@ -107,7 +135,7 @@ Verdict ContactMonitor::violation(RunStatus kind, double t, bool keep_sample, De
                      : Verdict::stop(kind, m_.first_violation_text);
 }
 
-Verdict ContactMonitor::controlled(const ClosedLoopSample& s) {
+void ContactMonitor::observe(const ClosedLoopSample& s) {
   const Point2& f = s.contact_force_N;
   if (!sampled_ || f.y() < m_.min_normal_force_N) {
     m_.min_normal_force_N = f.y();
@@ -118,15 +146,39 @@ Verdict ContactMonitor::controlled(const ClosedLoopSample& s) {
     m_.peak_friction_ratio = std::abs(f.x()) / f.y();
     m_.peak_friction_ratio_time = s.t;
   }
+}
+
+Verdict ContactMonitor::controlled(const ClosedLoopSample& s) {
+  observe(s);
+  const Point2& f = s.contact_force_N;
+  const bool violated = f.y() < ground_.min_normal_force_N || std::abs(f.x()) > ground_.friction_coefficient * f.y();
+  // Where the violation decides the run's status, its instant is located inside the interval.
+  if (violated && limits_ == SimulationSettings::ContactLimits::Stop && s.kind == ClosedLoopSample::Kind::Control)
+    return Verdict::locate(margin_);
+  return check(s, false);
+}
+
+Verdict ContactMonitor::located(const ClosedLoopSample& s) {
+  observe(s);
+  return check(s, s.kind == ClosedLoopSample::Kind::Event);
+}
+
+Verdict ContactMonitor::check(const ClosedLoopSample& s, bool at_located_limit) {
+  const Point2& f = s.contact_force_N;
   const double mu = ground_.friction_coefficient, floor = ground_.min_normal_force_N;
-  if (f.y() < floor) {
+  // At a located instant the force is on a limit (within the witness's tolerance, on the far side
+  // or on it): the nearer limit is the one crossed.
+  const double lift_margin = f.y() - floor, slip_margin = mu * f.y() - std::abs(f.x());
+  const bool lifts = at_located_limit ? lift_margin <= slip_margin : lift_margin < 0.0;
+  const bool slips = at_located_limit ? !lifts : slip_margin < 0.0;
+  if (lifts) {
     ++m_.violating_samples;
     return violation(RunStatus::LiftOff, s.t, true, [&](std::ostream& os) {
       os << "stance contact would lift off in step " << s.step << ": normal force F_y = " << f.y()
          << " N is below min_normal_force " << floor << " N (F_x = " << f.x() << " N)";
     });
   }
-  if (std::abs(f.x()) > mu * f.y()) {
+  if (slips) {
     ++m_.violating_samples;
     return violation(RunStatus::Slip, s.t, true, [&](std::ostream& os) {
       os << "stance contact would slip in step " << s.step << ": friction ratio |F_x|/F_y = " << std::abs(f.x()) / f.y()
@@ -171,6 +223,8 @@ TrackingMonitor::TrackingMonitor(int dof, const ControlOutputs& outputs, bool cl
       max_weight_norm_(VectorN::Zero(dof)) {}
 
 Verdict TrackingMonitor::controlled(const ClosedLoopSample& s) {
+  // The metrics are over the controller's grid: an event's instant is not a sample of it.
+  if (s.kind != ClosedLoopSample::Kind::Control) return Verdict::proceed();
   const int n = static_cast<int>(s.input.q.size());
   if (clamp_policy_)
     for (int p = 0; p < n; ++p)
@@ -221,9 +275,11 @@ TimeseriesRecorder::TimeseriesRecorder(const SimulationSettings& settings, doubl
 }
 
 Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
-  // Every record_every-th sample, the first of each step (the post-impact state, for the Poincare
-  // iterates), the last when the run reaches its duration, and a sample that ends it at a limit.
-  if (samples_in_step_++ % record_every_ != 0 && !s.last) return Verdict::proceed();
+  // Every record_every-th control sample, the first of each step (the post-impact state, for the
+  // Poincare iterates), the last when the run reaches its duration, a sample that ends it at a
+  // limit, and every event (the instants before and after a located impact, a located stop).
+  if (s.kind == ClosedLoopSample::Kind::Control && samples_in_step_++ % record_every_ != 0 && !s.last)
+    return Verdict::proceed();
   if (max_records_ > 0 && static_cast<long>(records_.size()) >= max_records_)
     return Verdict::stop(RunStatus::TimeseriesLimit,
                          "the time series reached its limit of " + std::to_string(max_records_) +

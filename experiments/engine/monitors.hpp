@@ -2,17 +2,25 @@
 //   WallTimeMonitor     measured    past max_wall_time: status wall-time-limit
 //   JointStateMonitor   measured    a state that is not finite, a joint faster than max_joint_speed: error
 //   TouchdownMonitor    referenced  walk: the swing contact reaching the ground moving down past
-//                                   mid-step (a Touchdown event; it records every touchdown), or a
-//                                   step later than touchdown_grace: no-touchdown
-//   FallMonitor         referenced  a joint or the swing contact below the ground by fall_tolerance: fell
+//                                   mid-step (a Touchdown event, located where the contact's height
+//                                   is 0; it records every touchdown), or a step later than
+//                                   touchdown_grace: no-touchdown
+//   FallMonitor         referenced  a joint or the swing contact below the ground by fall_tolerance
+//                                   (located where the lowest reaches it, the last record): fell
 //   ContactMonitor      controlled  the stance contact against the ground (every sample's force,
 //                       touchedDown every touchdown's impulse and lift-off): lift-off, slip,
-//                                   impact-slip, no-lift-off with contact_limits "stop"; ContactMetrics
+//                                   impact-slip, no-lift-off with contact_limits "stop" (lift-off
+//                                   and slip located where the force leaves the limits);
+//                                   ContactMetrics. "record" reports them at the samples.
 //   TrackingMonitor     controlled  the run's JointMetrics, the clamped links, the sample count
+//                                   (over the control samples)
 //   TimeseriesRecorder  controlled  keep_samples: the records (every record_every-th sample, the
-//                                   first of every step, the last); max_records: timeseries-limit
+//                                   first of every step, the last, every event sample: the instant
+//                                   before and after a located impact, a located stop);
+//                                   max_records: timeseries-limit
 #pragma once
 
+#include "experiments/engine/event_location.hpp"
 #include "experiments/engine/monitor.hpp"
 #include "experiments/engine/simulation_settings.hpp"
 
@@ -46,16 +54,51 @@ class JointStateMonitor final : public Monitor {
   double max_speed_;
 };
 
+// The swing contact's height above the ground (m): the touchdown's witness.
+class SwingContactHeight final : public EventWitness {
+ public:
+  double value(const IntervalState& s) override;
+  double tolerance() const override { return 1e-10; }  // m
+};
+
+// The lowest joint or swing contact's height above -fall_tolerance (m): a fall's witness.
+class LowestPointHeight final : public EventWitness {
+ public:
+  explicit LowestPointHeight(double fall_tolerance_m) : tolerance_m_(fall_tolerance_m) {}
+  double value(const IntervalState& s) override;
+  double tolerance() const override { return 1e-10; }  // m
+
+ private:
+  double tolerance_m_;
+};
+
+// How far the stance contact's force is inside the ground's limits (N): the smaller of
+// F_y - min_normal_force and mu F_y - |F_x|, with the actual plant's acceleration at the held torque.
+class ContactForceMargin final : public EventWitness {
+ public:
+  explicit ContactForceMargin(const Ground& ground) : ground_(ground) {}
+  double value(const IntervalState& s) override;
+  double tolerance() const override { return 1e-6; }  // N: 1e-9 of a weight of the order of 1 kN
+
+ private:
+  Ground ground_;
+  ActualInstant instant_;  // scratch: the actual model at the witness's instant
+  VectorN qdd_;
+  MassDistribution distribution_;
+};
+
 class TouchdownMonitor final : public Monitor {
  public:
   TouchdownMonitor(const gaits::Gait& gait, double touchdown_grace_s, std::string swing_point);
   Verdict referenced(const ClosedLoopSample& s) override;
+  Verdict located(const ClosedLoopSample&) override { return Verdict::touchdown(); }
   Verdict touchedDown(const TouchdownRecord& record, const ImpactResult& impact) override;
   void report(SimulationResult& result) override;
 
  private:
   const gaits::Gait& gait_;
   double grace_s_;
+  SwingContactHeight height_;
   std::string swing_point_;       // "swing toe tip", for messages
   double phase_end_time_ = -1.0;  // a state-following gait: when this step's phase reached 1
   std::vector<TouchdownRecord> touchdowns_;
@@ -64,12 +107,14 @@ class TouchdownMonitor final : public Monitor {
 class FallMonitor final : public Monitor {
  public:
   FallMonitor(double fall_tolerance_m, std::string swing_point)
-      : tolerance_m_(fall_tolerance_m), swing_point_(std::move(swing_point)) {}
+      : tolerance_m_(fall_tolerance_m), lowest_(fall_tolerance_m), swing_point_(std::move(swing_point)) {}
   Verdict referenced(const ClosedLoopSample& s) override;
+  Verdict located(const ClosedLoopSample& s) override;
   void report(SimulationResult& result) override;
 
  private:
   double tolerance_m_;
+  LowestPointHeight lowest_;
   std::string swing_point_;
   bool fell_ = false;
   double fall_time_ = -1.0;
@@ -78,8 +123,10 @@ class FallMonitor final : public Monitor {
 
 class ContactMonitor final : public Monitor {
  public:
-  ContactMonitor(const Ground& ground, SimulationSettings::ContactLimits limits) : ground_(ground), limits_(limits) {}
+  ContactMonitor(const Ground& ground, SimulationSettings::ContactLimits limits)
+      : ground_(ground), limits_(limits), margin_(ground) {}
   Verdict controlled(const ClosedLoopSample& s) override;
+  Verdict located(const ClosedLoopSample& s) override;
   Verdict touchedDown(const TouchdownRecord& record, const ImpactResult& impact) override;
   void report(SimulationResult& result) override { result.contact = m_; }
 
@@ -87,9 +134,14 @@ class ContactMonitor final : public Monitor {
   // The verdict of a violation of `kind`: composes its text at the first violation only.
   template <class Describe>
   Verdict violation(RunStatus kind, double t, bool keep_sample, Describe describe);
+  void observe(const ClosedLoopSample& s);  // the metrics' extremes
+  // The sample's force against the limits: the violation's verdict, or Proceed. At a located
+  // limit the force is on it, and the nearer limit is the one violated.
+  Verdict check(const ClosedLoopSample& s, bool at_located_limit);
 
   Ground ground_;
   SimulationSettings::ContactLimits limits_;
+  ContactForceMargin margin_;
   ContactMetrics m_;
   bool sampled_ = false;
 };

@@ -154,6 +154,7 @@ json touchdownsJson(const std::vector<TouchdownRecord>& touchdowns) {
                     {"early_by", td.planned_t - td.t},
                     {"x", td.x_world},
                     {"planned_x", td.planned_x},
+                    {"penetration", td.penetration_m},
                     {"impulse", toJson(td.impulse_Ns)},
                     {"old_contact_velocity_y", td.old_contact_velocity_y},
                     {"impulse_in_friction_cone", td.impulse_in_friction_cone}});
@@ -323,6 +324,11 @@ json summaryJson(const ScenarioRun& run) {
                            {"max_abs_actual_minus_planned", r.metrics.max_error[0]}};
   j["toe_moment_required"] = toeMomentSummary(r);
   j["touchdowns"] = touchdownsJson(r.touchdowns);
+  // m: the deepest the swing contact was below the ground at an impact (null: no touchdown).
+  json deepest = nullptr;
+  for (const TouchdownRecord& td : r.touchdowns)
+    if (deepest.is_null() || td.penetration_m > deepest.get<double>()) deepest = td.penetration_m;
+  j["max_touchdown_penetration"] = deepest;
   j["contact"] = contactJson(r);
   j["ground"] = groundJson(run);
   j["clamped_links"] = json::array();

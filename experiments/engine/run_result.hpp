@@ -55,6 +55,9 @@ struct TouchdownRecord {
   double planned_t = 0.0;  // s, when the plan (started at the step's actual start) lands
   double x_world = 0.0;    // m, where the toe tip landed
   double planned_x = 0.0;  // m
+  // m, how far the swing contact was below the ground when the impact was applied (0 above it):
+  // within the located event's tolerance (1e-10 m), or one sample's travel when found at a sample.
+  double penetration_m = 0.0;
   Point2 impulse_Ns = Point2::Zero();  // on the new contact, world frame
   // The old stance contact's vertical velocity right after the impact (m/s; > 0: it leaves the
   // ground, as the impact map assumes), and whether the impulse lies in the friction cone

@@ -187,6 +187,18 @@ void addLimitKeys(std::vector<ScenarioKey>& t) {
                   "walk: a step may touch down this long after its planned end, else status `no-touchdown`")
                   .range(0, 10));
   t.push_back(KeyRow(
+                  "touchdown_control", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.touchdown_control = parseEnum(kTouchdownControlNames, text(v), "touchdown_control");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["touchdown_control"] = toString(s.simulation.touchdown_control);
+                  },
+                  "walk: at a touchdown between two control samples, `sample`: the controller is also asked at the "
+                  "touchdown's instant (woken by a contact switch) and the grid of samples continues; `hold`: the "
+                  "torques stay as they were, on the joints they drive, until the next sample of the grid")
+                  .choices(enumChoices(kTouchdownControlNames)));
+  t.push_back(KeyRow(
                   "fall_tolerance", Type::Real, "m",
                   [](Scenario& s, const ScenarioValue& v) { s.simulation.fall_tolerance_m = real(v); },
                   [](json& j, const Scenario& s, const RobotDescription&) {

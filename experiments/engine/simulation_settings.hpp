@@ -24,6 +24,11 @@ struct SimulationSettings {
   double duration_s = -1.0;            // < 0: the gait's duration plus touchdown grace
   double max_joint_speed_radps = 50.0; // beyond: the run stops with an error
   double touchdown_grace_s = 0.1;      // a late touchdown may come this long after the plan
+  // A touchdown located between two control samples: Sample asks the controller at the
+  // touchdown's instant too (a contact switch wakes it); Hold keeps the torques (relabelled for
+  // the new stance) to the next sample of the grid.
+  enum class TouchdownControl { Sample, Hold };
+  TouchdownControl touchdown_control = TouchdownControl::Sample;
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
   int record_every = 1;                // keep_samples: every N-th sample and the first of each step
@@ -52,6 +57,9 @@ inline constexpr std::array<EnumName<SimulationSettings::Mode>, 2> kSimulationMo
     {{SimulationSettings::Mode::Walk, "walk"}, {SimulationSettings::Mode::SingleSupport, "single-support"}}};
 inline constexpr std::array<EnumName<SimulationSettings::ContactLimits>, 2> kContactLimitsNames{
     {{SimulationSettings::ContactLimits::Stop, "stop"}, {SimulationSettings::ContactLimits::Record, "record"}}};
+inline constexpr std::array<EnumName<SimulationSettings::TouchdownControl>, 2> kTouchdownControlNames{
+    {{SimulationSettings::TouchdownControl::Sample, "sample"}, {SimulationSettings::TouchdownControl::Hold, "hold"}}};
+inline std::string toString(SimulationSettings::TouchdownControl c) { return enumName(kTouchdownControlNames, c); }
 inline std::string toString(SimulationSettings::Mode m) { return enumName(kSimulationModeNames, m); }
 inline std::string toString(SimulationSettings::ContactLimits c) { return enumName(kContactLimitsNames, c); }
 

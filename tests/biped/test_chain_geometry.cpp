@@ -12,6 +12,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <regex>
@@ -121,6 +122,41 @@ TEST_CASE("Simbody's bodies sit where the closed-form kinematics puts them") {
           CHECK(std::abs(body.getBodyAngularVelocity(s)[2] - w[i]) < 1e-12);
         }
       }
+    }
+  }
+}
+
+TEST_CASE("stance exchange of held torques: the same power in both labellings, each joint keeps its torque") {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-100.0, 100.0);
+  for (const RobotDescription& robot : mirrorImageRobots()) {
+    const ChainModel chains[2] = {buildChainModel(robot, Stance::Right), buildChainModel(robot, Stance::Left)};
+    for (int trial = 0; trial < 20; ++trial) {
+      INFO(robot.name << ", trial " << trial);
+      const test::RobotState x = test::randomState(robot, rng, 0.6, 3.0);
+      const ChainModel& before = chains[trial % 2];
+      const ChainModel& after = chains[1 - trial % 2];
+      VectorN tau(robot.dof());
+      for (int j = 0; j < robot.dof(); ++j) tau[j] = u(rng);
+      VectorN q1, qd1, tau1, tau2;
+      exchangeStance(before, x.q, x.qdot, q1, qd1);
+      exchangeStanceTorque(before, tau, tau1);
+      exchangeStanceTorque(after, tau1, tau2);
+      CHECK(tau1[0] == 0.0);  // the new pivot carries no moment
+      // The actuators' power: the old pivot's moment (tau_0) ends with its contact.
+      const double power = tau.tail(robot.dof() - 1).dot(x.qdot.tail(robot.dof() - 1));
+      CHECK(tau1.dot(qd1) == Approx(power).epsilon(1e-12).margin(1e-9));
+      CHECK((tau2.tail(robot.dof() - 1) - tau.tail(robot.dof() - 1)).cwiseAbs().maxCoeff() < 1e-11);
+      // Relative joint angles (every shipped robot): the same torques on other labels, up to sign.
+      std::vector<double> magnitudes_before, magnitudes_after;
+      for (int j = 1; j < robot.dof(); ++j) {
+        magnitudes_before.push_back(std::abs(tau[j]));
+        magnitudes_after.push_back(std::abs(tau1[j]));
+      }
+      std::sort(magnitudes_before.begin(), magnitudes_before.end());
+      std::sort(magnitudes_after.begin(), magnitudes_after.end());
+      for (std::size_t j = 0; j < magnitudes_before.size(); ++j)
+        CHECK(magnitudes_after[j] == Approx(magnitudes_before[j]).epsilon(1e-12));
     }
   }
 }

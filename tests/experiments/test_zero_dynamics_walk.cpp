@@ -55,15 +55,16 @@ std::vector<double> postImpactPhaseRates(const SimulationResult& r, const gaits:
 }  // namespace
 
 TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the orbit, inside the friction cone") {
-  // How close the post-impact phase rate stays to the fixed point: touchdown is detected at the
-  // first sample past the ground (4 kHz), so each impact comes up to a sample late; the nine-link
-  // robot's toe rolls fast at the end of its step, which makes that 1% of thetadot+.
+  // How close the post-impact phase rate stays to the fixed point: touchdowns are located, so what
+  // is left is the sampled controllers' O(h) tracking error (measured, relative: RABBIT 6.8e-5 with
+  // CTC and backstepping, 2.5e-4 with IABC; nine-link 2.1e-3 to 2.8e-3, its toe rolling fast at
+  // the end of its step).
   struct Case {
     const RobotRegistries* reg;
     const char* file;
     double rate_tolerance;
   };
-  for (const Case& c : {Case{&rabbit(), "rabbit_walk.toml", 2e-3}, Case{&nineLink(), "nine_link_walk.toml", 2e-2}}) {
+  for (const Case& c : {Case{&rabbit(), "rabbit_walk.toml", 5e-4}, Case{&nineLink(), "nine_link_walk.toml", 5e-3}}) {
     for (const char* controller : {"ctc", "iabc", "backstepping"}) {
       INFO(c.file << ", " << controller);
       const Scenario s = walk(c.file, {{"controller", controller}, {"gait.steps", "8"}});
@@ -77,11 +78,11 @@ TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the
       CHECK(r.contact.peak_friction_ratio < 0.6);
       CHECK(r.contact.min_normal_force_N > 0.0);
       for (const SampleRecord& rec : r.records) REQUIRE(rec.tau[0] == 0.0);  // the passive toe, exactly
-      // Every step is the design's length (within the swing contact's travel in a sample, which
-      // touchdown detection overshoots) and the phase rate after every impact the fixed point's.
+      // Every step is the design's length (within the tracking error: 1.5e-4 m measured, IABC on
+      // RABBIT) and the phase rate after every impact the fixed point's.
       double previous_x = 0.0;
       for (const TouchdownRecord& td : r.touchdowns) {
-        CHECK(td.x_world - previous_x == Approx(gait.stepLength()).margin(1e-3));
+        CHECK(td.x_world - previous_x == Approx(gait.stepLength()).margin(3e-4));
         previous_x = td.x_world;
       }
       const double fixed = gait.constraints().phaseRate(gait.sample(1, 0.0).qdot_d);
@@ -90,29 +91,68 @@ TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the
   }
 }
 
-TEST_CASE("released at rest, the closed loop converges to the orbit by about the multiplier per step") {
-  const Scenario s = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "8"}, {"gait.start", "rest"}});
-  const PreparedRun p = experiment_test::session().prepare(s);
-  const auto& gait = dynamic_cast<const gaits::ZeroDynamicsGait&>(*p.gait);
-  const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
+// RABBIT's walk released at rest, with CTC, at a sample period: its post-impact phase rates.
+struct WalkFromRest {
+  PreparedRun prepared;
+  std::vector<double> rates;
+  const gaits::ZeroDynamicsGait& gait() const { return dynamic_cast<const gaits::ZeroDynamicsGait&>(*prepared.gait); }
+};
+
+WalkFromRest walkFromRest(const std::string& sample_period, int steps) {
+  const Scenario s = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", std::to_string(steps)},
+                                               {"gait.start", "rest"}, {"sample_period", sample_period}});
+  WalkFromRest w{experiment_test::session().prepare(s), {}};
+  const PreparedRun& p = w.prepared;
+  const SimulationResult r = simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
   INFO(r.status << ": " << r.error);
   REQUIRE(r.status == RunStatus::Ok);
   CHECK(r.records.front().qdot.cwiseAbs().maxCoeff() == 0.0);
+  w.rates = postImpactPhaseRates(r, w.gait());
+  return w;
+}
+
+// The largest step-to-step change of the post-impact phase rate over the last `count` steps.
+double lastChanges(const std::vector<double>& rates, std::size_t count) {
+  double largest = 0.0;
+  for (std::size_t k = rates.size() - count; k < rates.size(); ++k)
+    largest = std::max(largest, std::abs(rates[k] - rates[k - 1]));
+  return largest;
+}
+
+TEST_CASE("released at rest, the closed loop converges to the orbit at the rate of its multiplier") {
+  // zeta = (kappa thetadot)^2 / 2 shrinks by delta^2 per step near the orbit, so the distance in
+  // thetadot+ shrinks by the multiplier delta, and so do the steps' changes. Touchdowns are located:
+  // what is left is the sampled controller's. Its zero-order hold leaves the outputs O(h) off their
+  // constraints, which puts the closed loop's fixed point O(h) from the designed one (7e-5 rad/s
+  // at h = 0.25 ms, measured); and where the impact falls between two samples changes from step to
+  // step, which dithers thetadot+ by about 1e-6 rad/s (2e-7 at h / 2). Both shrink with h.
+  const WalkFromRest w = walkFromRest("0.00025", 32);
+  const std::vector<double>& rates = w.rates;
+  const gaits::ZeroDynamicsGait& gait = w.gait();
+  REQUIRE(rates.size() == 32);
   const double fixed = gait.constraints().phaseRate(gait.sample(1, 0.0).qdot_d);
-  const std::vector<double> rates = postImpactPhaseRates(r, gait);
-  REQUIRE(rates.size() == 8);
-  // zeta = (kappa thetadot)^2 / 2: near the orbit the distance in thetadot shrinks by delta^2 too,
-  // down to the floor that touchdown detection at the sample rate leaves (a few 1e-3 rad/s: each
-  // impact comes up to one sample late), so the ratio is checked while the distance is above it.
   std::string text;
   for (double rate : rates) text += std::to_string(rate - fixed) + " ";
   INFO("thetadot+ - fixed point, per step: " << text << "; multiplier " << gait.multiplier());
-  for (std::size_t k = 1; k + 1 < rates.size(); ++k) {
-    if (std::abs(rates[k + 1] - fixed) < 1e-2) break;
-    const double ratio = std::abs(rates[k + 1] - fixed) / std::abs(rates[k] - fixed);
-    CHECK(ratio == Approx(gait.multiplier()).margin(0.05));
+  int checked = 0;
+  for (std::size_t k = 1; k + 2 < rates.size(); ++k) {
+    const double change = rates[k + 1] - rates[k], next = rates[k + 2] - rates[k + 1];
+    if (std::abs(next) < 1e-5) break;  // ten times the dither
+    INFO("step " << k << ": thetadot+ changes by " << change << " then " << next << " rad/s");
+    CHECK(next / change == Approx(gait.multiplier()).margin(0.03));  // measured 0.520-0.567
+    ++checked;
   }
-  CHECK(std::abs(rates.back() - fixed) < 0.05 * std::abs(rates[1] - fixed));
+  CHECK(checked >= 12);  // from 0.06 down to 2e-5 rad/s (before: to the 1e-2 floor of detection at samples)
+  const WalkFromRest finer = walkFromRest("0.000125", 32);
+  const double distance = std::abs(rates.back() - fixed), finer_distance = std::abs(finer.rates.back() - fixed);
+  const double dither = lastChanges(rates, 8), finer_dither = lastChanges(finer.rates, 8);
+  INFO("after 32 steps, at h = 0.25 ms and 0.125 ms: distance to the designed fixed point "
+       << distance << ", " << finer_distance << " rad/s; changes over the last 8 steps up to " << dither << ", "
+       << finer_dither << " rad/s");
+  CHECK(distance < 1e-4);
+  CHECK(finer_distance / distance == Approx(0.5).margin(0.05));
+  CHECK(dither < 5e-6);
+  CHECK(finer_dither < 0.35 * dither);
 }
 
 TEST_CASE("the hzd gait's per-sample work allocates nothing") {
