@@ -38,6 +38,9 @@ class NominalModel {
   void terms(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const { model_->nominalTerms(stance_, q, qdot, out); }
   int dof() const { return model_->dof(); }                                  // n: joints 0..n-1
   const RobotDescription& robot() const { return model_->description(); }  // names, limits (no actual model)
+  // N m, what actuator `joint` can apply (the robot file's torque_limit; infinite without one).
+  // The closed loop clamps commands to it with actuator_limits = "saturate" (the default).
+  double torqueLimit(int joint) const { return robot().joints[static_cast<std::size_t>(joint)].torque_limit_Nm; }
   const ChainModel& chain() const { return model_->chain(stance_); }      // the stance's tree, nominal masses
   const std::shared_ptr<const RobotModel>& model() const { return model_; }
   Stance stance() const { return stance_; }

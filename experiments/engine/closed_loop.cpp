@@ -62,6 +62,7 @@ class CoreLoop {
   IntervalStart interval_;  // the interval that ends at the sample (invalid before the first)
   std::vector<double> diagnostics_;
   MassDistribution contact_distribution_;  // its centre-of-mass part, for the contact force
+  VectorN torque_limit_;                   // N m per joint, the robot file's (infinite: none)
   SimulationResult result_;
   long k_ = 0;                  // the control sample's index: t = k h
   long controlled_samples_ = 0;
@@ -82,6 +83,11 @@ CoreLoop::CoreLoop(const std::shared_ptr<const RobotModel>& robot, UncertaintyLe
       end_(runEnd(gait, settings)) {
   const RobotDescription& description = robot->description();
   for (const LinkData& link : description.links) result_.link_names.push_back(link.name);
+  torque_limit_.resize(description.dof());
+  for (int j = 0; j < description.dof(); ++j) {
+    torque_limit_[j] = description.joints[j].torque_limit_Nm;
+    result_.joint_names.push_back(description.joints[j].name);
+  }
   const auto deadline = wallDeadline(wall_start_, settings.max_wall_time_s);
   plant_ = makePlant(settings.plant, robot, levels, {settings.integrator_accuracy, settings.plant_substeps});
   plant_->setWallDeadline(deadline);
@@ -229,7 +235,10 @@ bool CoreLoop::touchDown() {
   controller_.reset(NominalModel(robot_, sample_.stance, settings_.stance_toe), false);
   // Inside an interval the torques stay held to its end, on the joints they drive (new labels).
   after_impact_ = sample_.kind == ClosedLoopSample::Kind::Event;
-  if (after_impact_) exchangeStanceTorque(chain, sample_.output.tau, interval_.output.tau);
+  if (after_impact_) {
+    exchangeStanceTorque(chain, sample_.output.tau, interval_.output.tau);
+    exchangeStanceTorque(chain, sample_.tau_commanded, interval_.tau_commanded);
+  }
   return true;
 }
 
@@ -251,12 +260,17 @@ Verdict CoreLoop::control() {
     if (out.tau.size() != in.q.size())
       throw RunStopped("the controller returned " + std::to_string(out.tau.size()) + " torques for " +
                        std::to_string(in.q.size()) + " joints" + atTime(sample_.t));
+    // The actuators apply what they can: the plant gets the command within torque_limit.
+    sample_.tau_commanded = out.tau;
+    if (settings_.actuator_limits != SimulationSettings::ActuatorLimits::None)
+      out.tau = out.tau.cwiseMax(-torque_limit_).cwiseMin(torque_limit_);
     controller_.diagnostics(diagnostics_);
     ++controlled_samples_;
     last_control_t_ = sample_.t;
     last_control_on_grid_ = sample_.t == k_ * h_;
   } else {
     out = interval_.output;  // held (relabelled after an impact)
+    sample_.tau_commanded = interval_.tau_commanded;
   }
   computeResponse();
   return ask(&Monitor::controlled);
@@ -271,6 +285,7 @@ void CoreLoop::advance() {
   interval_.q = sample_.input.q;
   interval_.qdot = sample_.input.qdot;
   interval_.output = sample_.output;
+  interval_.tau_commanded = sample_.tau_commanded;
   after_impact_ = false;
   if (on_grid) ++k_;
   plant_->advance(sample_.output.tau, k_ * h_);

@@ -22,7 +22,9 @@
 // new contact must lie in the friction cone and the old contact must leave the ground (its
 // vertical velocity after the impact > 0). contact_limits "stop" ends the run at the first
 // violation with status lift-off, slip, impact-slip or no-lift-off; "record" only reports them
-// (ContactMetrics).
+// (ContactMetrics). The actuators' torque_limit clamps the command before the plant
+// (actuator_limits), a joint past its range ends the run (joint_limits); events between samples
+// are located (experiments/engine/event_location.hpp).
 #pragma once
 
 #include "biped/dynamics/robot_model.hpp"

@@ -46,7 +46,8 @@ struct IntervalStart {
   double t = 0.0;      // s
   Stance stance = Stance::Right;
   VectorN q, qdot;
-  ControlOutput output;  // output.tau is held over the interval
+  ControlOutput output;   // output.tau is held over the interval
+  VectorN tau_commanded;  // N m, the command output.tau came from
 };
 
 struct LocatedEvent {

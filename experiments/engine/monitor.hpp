@@ -62,8 +62,10 @@ struct ClosedLoopSample {
   ControlInput input;
   Posture posture;  // the joints and the swing contact (PostureParts::JointsAndContact), stance frame
   double phase = 0.0;  // how far the step has come: time over duration, or the gait's own phase
-  // From `controlled` on:
+  // From `controlled` on: the torque applied (output.tau: the command within the actuator
+  // limits, held over the interval) and the controller's command.
   ControlOutput output;
+  VectorN tau_commanded;  // N m
   VectorN qdd_actual;            // the actual plant's acceleration with output.tau held
   UncertaintyTerms uncertainty;  // the true Pi, Gamma at the sample
   ActualMasses masses;           // the actual masses at t

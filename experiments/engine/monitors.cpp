@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace biped {
@@ -118,6 +119,98 @@ void FallMonitor::report(SimulationResult& result) {
   result.fell = fell_;
   result.fall_time = fall_time_;
   result.fall_point = fall_point_;
+}
+
+namespace {
+
+// rad: the smallest of q_j - lower_j and upper_j - q_j over the joints (infinite: no limits), and
+// the joint it belongs to.
+double rangeMargin(const RobotDescription& robot, const VectorN& q, int* joint = nullptr) {
+  double margin = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < robot.dof(); ++j) {
+    const double m = std::min(q[j] - robot.joints[j].lower_rad, robot.joints[j].upper_rad - q[j]);
+    if (m < margin) {
+      margin = m;
+      if (joint) *joint = j;
+    }
+  }
+  return margin;
+}
+
+}  // namespace
+
+double JointRangeMargin::value(const IntervalState& s) { return rangeMargin(robot_, s.q) + tolerance_rad_; }
+
+JointLimitMonitor::JointLimitMonitor(const RobotDescription& robot, SimulationSettings::JointLimits mode,
+                                     double tolerance_rad)
+    : robot_(robot), mode_(mode), tolerance_rad_(tolerance_rad), margin_(robot, tolerance_rad) {
+  m_.max_excursion_rad = VectorN::Zero(robot.dof());
+  m_.max_excursion_time_s = VectorN::Constant(robot.dof(), -1.0);
+}
+
+void JointLimitMonitor::observe(const ClosedLoopSample& s) {
+  for (int j = 0; j < robot_.dof(); ++j) {
+    const JointData& joint = robot_.joints[j];
+    const double q = s.input.q[j];
+    const double excursion = std::max(joint.lower_rad - q, q - joint.upper_rad);
+    if (!(excursion > 0.0)) continue;
+    if (excursion > m_.max_excursion_rad[j]) {
+      m_.max_excursion_rad[j] = excursion;
+      m_.max_excursion_time_s[j] = s.t;
+    }
+    if (m_.first_exit_joint < 0) {
+      m_.first_exit_joint = j;
+      m_.first_exit_time_s = s.t;
+      m_.first_exit_value_rad = q;
+    }
+  }
+}
+
+Verdict JointLimitMonitor::referenced(const ClosedLoopSample& s) {
+  if (mode_ != SimulationSettings::JointLimits::Stop || !(rangeMargin(robot_, s.input.q) < -tolerance_rad_)) {
+    observe(s);
+    return Verdict::proceed();
+  }
+  // Where a joint went past the tolerance decides the status: that instant is located inside the
+  // interval (this sample, past it, is not kept).
+  return s.kind == ClosedLoopSample::Kind::Control ? Verdict::locate(margin_) : located(s);
+}
+
+Verdict JointLimitMonitor::located(const ClosedLoopSample& s) {
+  observe(s);
+  int joint = 0;  // the furthest past its range (at the located instant: by the tolerance, within 1e-10 rad)
+  rangeMargin(robot_, s.input.q, &joint);
+  const JointData& j = robot_.joints[joint];
+  std::ostringstream os;
+  os << "joint " << j.name << " left its range [" << j.lower_rad << ", " << j.upper_rad << "] rad by joint_limit_tolerance "
+     << tolerance_rad_ << " rad: q = " << s.input.q[joint] << " rad in step " << s.step << atTime(s.t);
+  return Verdict::stopAfterThisSample(RunStatus::JointLimit, os.str());
+}
+
+ActuatorLimitMonitor::ActuatorLimitMonitor(const RobotDescription& robot, SimulationSettings::ActuatorLimits mode)
+    : robot_(robot), mode_(mode) {
+  m_.torque_limit_Nm.resize(robot.dof());
+  for (int j = 0; j < robot.dof(); ++j) m_.torque_limit_Nm[j] = robot.joints[j].torque_limit_Nm;
+  m_.saturated_samples = Eigen::VectorXi::Zero(robot.dof());
+  m_.peak_abs_commanded_Nm = VectorN::Zero(robot.dof());
+}
+
+Verdict ActuatorLimitMonitor::controlled(const ClosedLoopSample& s) {
+  if (s.kind != ClosedLoopSample::Kind::Control) return Verdict::proceed();  // held, counted at its sample
+  int first_beyond = -1;
+  for (int j = 0; j < robot_.dof(); ++j) {
+    const double command = std::abs(s.tau_commanded[j]);
+    m_.peak_abs_commanded_Nm[j] = std::max(m_.peak_abs_commanded_Nm[j], command);
+    if (!(command > m_.torque_limit_Nm[j])) continue;
+    ++m_.saturated_samples[j];
+    if (first_beyond < 0) first_beyond = j;
+  }
+  if (first_beyond < 0 || mode_ != SimulationSettings::ActuatorLimits::Stop) return Verdict::proceed();
+  std::ostringstream os;
+  os << "joint " << robot_.joints[first_beyond].name << " was commanded " << s.tau_commanded[first_beyond]
+     << " N m, beyond its torque_limit " << m_.torque_limit_Nm[first_beyond] << " N m, in step " << s.step
+     << atTime(s.t);
+  return Verdict::stopAfterThisSample(RunStatus::ActuatorLimit, os.str());
 }
 
 template <class Describe>
@@ -294,6 +387,7 @@ Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
   r.qdot = s.input.qdot;
   r.qdot_d = s.input.reference.qdot;
   r.tau = s.output.tau;
+  r.tau_commanded = s.tau_commanded;
   r.gamma = s.uncertainty.Gamma;
   r.toe_moment_required = s.output.toe_moment_required;
   r.gamma_hat = s.output.gamma_hat;
@@ -320,7 +414,11 @@ RunMonitors standardMonitors(const SimulationSettings& settings, const gaits::Ga
   if (settings.mode == SimulationSettings::Mode::Walk)
     m.all.push_back(std::make_unique<TouchdownMonitor>(gait, settings.touchdown_grace_s, swing_point));
   m.all.push_back(std::make_unique<FallMonitor>(settings.fall_tolerance_m, swing_point));
+  if (settings.joint_limits != SimulationSettings::JointLimits::None)
+    m.all.push_back(
+        std::make_unique<JointLimitMonitor>(robot, settings.joint_limits, settings.joint_limit_tolerance_rad));
   m.all.push_back(std::make_unique<ContactMonitor>(settings.ground, settings.contact_limits));
+  m.all.push_back(std::make_unique<ActuatorLimitMonitor>(robot, settings.actuator_limits));
   m.all.push_back(std::make_unique<TrackingMonitor>(robot.dof(), outputs, robot.mass_policy == MassPolicy::Clamp));
   if (settings.keep_samples) {
     // One allocation up front rather than a growing vector copied and paged in during the run.

@@ -12,6 +12,10 @@
 //                                   impact-slip, no-lift-off with contact_limits "stop" (lift-off
 //                                   and slip located where the force leaves the limits);
 //                                   ContactMetrics. "record" reports them at the samples.
+//   JointLimitMonitor   referenced  a joint outside its range: joint-limit with joint_limits "stop"
+//                                   (located where it leaves it, the last record); JointLimitMetrics
+//   ActuatorLimitMonitor controlled the commands beyond torque_limit per joint (ActuatorMetrics):
+//                                   actuator-limit with actuator_limits "stop"
 //   TrackingMonitor     controlled  the run's JointMetrics, the clamped links, the sample count
 //                                   (over the control samples)
 //   TimeseriesRecorder  controlled  keep_samples: the records (every record_every-th sample, the
@@ -119,6 +123,53 @@ class FallMonitor final : public Monitor {
   bool fell_ = false;
   double fall_time_ = -1.0;
   std::string fall_point_;
+};
+
+// How far the joints are inside their ranges (rad), plus joint_limit_tolerance: the smallest of
+// q_j - lower_j and upper_j - q_j over the joints with limits. A joint limit's witness.
+class JointRangeMargin final : public EventWitness {
+ public:
+  JointRangeMargin(const RobotDescription& robot, double tolerance_rad) : robot_(robot), tolerance_rad_(tolerance_rad) {}
+  double value(const IntervalState& s) override;
+  double tolerance() const override { return 1e-10; }  // rad
+
+ private:
+  const RobotDescription& robot_;
+  double tolerance_rad_;
+};
+
+// The joints against their ranges: every sample's excursions past them (JointLimitMetrics); with
+// "stop", a joint past its range by joint_limit_tolerance ends the run with joint-limit, located
+// and kept as the last record.
+class JointLimitMonitor final : public Monitor {
+ public:
+  JointLimitMonitor(const RobotDescription& robot, SimulationSettings::JointLimits mode, double tolerance_rad);
+  Verdict referenced(const ClosedLoopSample& s) override;
+  Verdict located(const ClosedLoopSample& s) override;
+  void report(SimulationResult& result) override { result.joint_limits = m_; }
+
+ private:
+  void observe(const ClosedLoopSample& s);  // the metrics
+
+  const RobotDescription& robot_;
+  SimulationSettings::JointLimits mode_;
+  double tolerance_rad_;
+  JointRangeMargin margin_;
+  JointLimitMetrics m_;
+};
+
+// The commands against the actuators' torque_limit (ActuatorMetrics, over the control samples);
+// with "stop", the first command beyond a limit ends the run with actuator-limit after its sample.
+class ActuatorLimitMonitor final : public Monitor {
+ public:
+  ActuatorLimitMonitor(const RobotDescription& robot, SimulationSettings::ActuatorLimits mode);
+  Verdict controlled(const ClosedLoopSample& s) override;
+  void report(SimulationResult& result) override { result.actuators = m_; }
+
+ private:
+  const RobotDescription& robot_;
+  SimulationSettings::ActuatorLimits mode_;
+  ActuatorMetrics m_;
 };
 
 class ContactMonitor final : public Monitor {

@@ -48,8 +48,12 @@ const std::vector<TimeseriesField>& timeseriesFields() {
       {"qdot", true, Kind::Number, Presence::Always, "rad/s", "joint {j} rate",
        [](const SampleRecord& r, int j) { return r.qdot[j]; }, nullptr},
       {"tau", true, Kind::Number, Presence::Always, "N m",
-       "torque commanded at joint {j}, held over the sample (tau0 = 0 with a passive toe)",
+       "torque applied at joint {j}, held over the sample: the command within the joint's torque_limit "
+       "(actuator_limits; tau0 = 0 with a passive toe)",
        [](const SampleRecord& r, int j) { return r.tau[j]; }, nullptr},
+      {"tau_commanded", true, Kind::Number, Presence::Always, "N m",
+       "the controller's command at joint {j} (tau{j} differs where the actuator saturated it)",
+       [](const SampleRecord& r, int j) { return r.tau_commanded[j]; }, nullptr},
       {"Gamma", true, Kind::Number, Presence::Always, "rad/s^2",
        "the true lumped uncertainty of joint {j}, eq. (1): the actual plant's acceleration minus the nominal model's for "
        "the same torque",
@@ -174,6 +178,41 @@ json contactJson(const SimulationResult& r) {
           {"first_violation", c.first_violation ? json(toString(*c.first_violation)) : json(nullptr)},
           {"first_violation_time", timeOrNull(c.first_violation_time)},
           {"first_violation_text", c.first_violation_text}};
+}
+
+json limitOrNull(double limit) { return std::isfinite(limit) ? json(limit) : json(nullptr); }
+
+// Per joint (index = coordinate, names in "joints"), over the control samples.
+json actuatorsJson(const ScenarioRun& run) {
+  const ActuatorMetrics& a = run.result.actuators;
+  json limits = json::array(), saturated = json::array(), peak = json::array();
+  for (int j = 0; j < a.torque_limit_Nm.size(); ++j) {
+    limits.push_back(limitOrNull(a.torque_limit_Nm[j]));
+    saturated.push_back(a.saturated_samples[j]);
+    peak.push_back(a.peak_abs_commanded_Nm[j]);
+  }
+  return {{"limits", run.configuration.value("actuator_limits", "")},
+          {"torque_limit", limits},
+          {"saturated_samples", saturated},
+          {"peak_abs_commanded", peak}};
+}
+
+json jointLimitsJson(const ScenarioRun& run) {
+  const JointLimitMetrics& m = run.result.joint_limits;
+  json excursion = json::array(), excursion_time = json::array();
+  for (int j = 0; j < m.max_excursion_rad.size(); ++j) {
+    excursion.push_back(m.max_excursion_rad[j]);
+    excursion_time.push_back(timeOrNull(m.max_excursion_time_s[j]));
+  }
+  json first_exit = nullptr;
+  if (m.first_exit_joint >= 0)
+    first_exit = {{"joint", run.result.joint_names[static_cast<std::size_t>(m.first_exit_joint)]},
+                  {"t", m.first_exit_time_s},
+                  {"q", m.first_exit_value_rad}};
+  return {{"limits", run.configuration.value("joint_limits", "")},
+          {"max_excursion", excursion},
+          {"max_excursion_time", excursion_time},
+          {"first_exit", first_exit}};
 }
 
 void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesColumn>& columns, const std::string& path) {
@@ -330,6 +369,8 @@ json summaryJson(const ScenarioRun& run) {
     if (deepest.is_null() || td.penetration_m > deepest.get<double>()) deepest = td.penetration_m;
   j["max_touchdown_penetration"] = deepest;
   j["contact"] = contactJson(r);
+  j["actuators"] = actuatorsJson(run);
+  j["joint_limits"] = jointLimitsJson(run);
   j["ground"] = groundJson(run);
   j["clamped_links"] = json::array();
   for (std::size_t i = 0; i < r.link_names.size(); ++i)

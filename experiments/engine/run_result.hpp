@@ -16,18 +16,34 @@
 namespace biped {
 
 // How a run ended. Ok: it reached its end (the last touchdown of a walk, or its duration).
-// Fell .. NoLiftOff: the robot did something the model cannot continue from (a point below the
-// ground, a late touchdown, a stance contact beyond the ground's limits). WallTimeLimit,
+// Fell .. JointLimit: the robot did something the model cannot continue from (a point below the
+// ground, a late touchdown, a stance contact beyond the ground's limits), or its controller asked
+// for a torque beyond an actuator's limit, or a joint left its range (with those limits "stop"). WallTimeLimit,
 // TimeseriesLimit, Error: the run stopped short of a result for a reason of the software or the
 // numbers, not of the robot (stoppedShortOfResult).
-enum class RunStatus { Ok, Fell, NoTouchdown, LiftOff, Slip, ImpactSlip, NoLiftOff, WallTimeLimit, TimeseriesLimit, Error };
-inline constexpr std::array<EnumName<RunStatus>, 10> kRunStatusNames{{{RunStatus::Ok, "ok"},
+enum class RunStatus {
+  Ok,
+  Fell,
+  NoTouchdown,
+  LiftOff,
+  Slip,
+  ImpactSlip,
+  NoLiftOff,
+  ActuatorLimit,
+  JointLimit,
+  WallTimeLimit,
+  TimeseriesLimit,
+  Error
+};
+inline constexpr std::array<EnumName<RunStatus>, 12> kRunStatusNames{{{RunStatus::Ok, "ok"},
                                                                      {RunStatus::Fell, "fell"},
                                                                      {RunStatus::NoTouchdown, "no-touchdown"},
                                                                      {RunStatus::LiftOff, "lift-off"},
                                                                      {RunStatus::Slip, "slip"},
                                                                      {RunStatus::ImpactSlip, "impact-slip"},
                                                                      {RunStatus::NoLiftOff, "no-lift-off"},
+                                                                     {RunStatus::ActuatorLimit, "actuator-limit"},
+                                                                     {RunStatus::JointLimit, "joint-limit"},
                                                                      {RunStatus::WallTimeLimit, "wall-time-limit"},
                                                                      {RunStatus::TimeseriesLimit, "timeseries-limit"},
                                                                      {RunStatus::Error, "error"}}};
@@ -38,7 +54,9 @@ struct SampleRecord {
   double t = 0.0;
   int step = 0;
   Stance stance = Stance::Right;
-  VectorN q, q_d, qdot, qdot_d, tau, gamma;  // gamma: the true Gamma = -M^{-1} Pi at the sample
+  // tau: applied to the plant (the command within the actuator limits); tau_commanded: the
+  // controller's. gamma: the true Gamma = -M^{-1} Pi at the sample.
+  VectorN q, q_d, qdot, qdot_d, tau, tau_commanded, gamma;
   // The controller's reported outputs (ControlOutput): empty vectors when it reports none.
   double toe_moment_required = 0.0;          // N m
   VectorN gamma_hat, weight_norm;
@@ -91,6 +109,25 @@ struct JointMetrics {
   VectorN max_weight_norm;  // max over the samples of ||W_hat_l|| (0 without weight norms)
 };
 
+// The actuators against the robot file's torque_limit, per joint (coordinate) over the control
+// samples: how many commanded more than the limit (saturated with actuator_limits "saturate"),
+// and the largest command. Joints without a limit: torque_limit infinite, count 0.
+struct ActuatorMetrics {
+  VectorN torque_limit_Nm;
+  Eigen::VectorXi saturated_samples;
+  VectorN peak_abs_commanded_Nm;
+};
+
+// The joints against their ranges (the robot file's limits), per joint: the largest excursion
+// beyond the range (rad, 0: inside throughout) and when; the first exit (joint -1: none).
+struct JointLimitMetrics {
+  VectorN max_excursion_rad;
+  VectorN max_excursion_time_s;
+  int first_exit_joint = -1;
+  double first_exit_time_s = -1.0;
+  double first_exit_value_rad = 0.0;
+};
+
 struct SimulationResult {
   RunStatus status = RunStatus::Ok;
   std::string error;  // what and when, for every status but ok
@@ -103,8 +140,11 @@ struct SimulationResult {
   std::vector<TouchdownRecord> touchdowns;
   std::uint16_t clamped_links_mask = 0;  // physical links that were ever clamped
   std::vector<std::string> link_names;   // the robot's links, by physical index (for the mask)
+  std::vector<std::string> joint_names;  // the robot's coordinates, by index
   JointMetrics metrics;
   ContactMetrics contact;
+  ActuatorMetrics actuators;
+  JointLimitMetrics joint_limits;
   double wall_time_s = 0.0;
   ControlOutputs control_outputs;             // what the controller reported besides tau
   std::vector<std::string> diagnostic_names;  // its further diagnostics

@@ -164,7 +164,8 @@ void addSimulationKeys(std::vector<ScenarioKey>& t) {
                   "simulated time; <= 0: the gait's duration plus `touchdown_grace` (walk) or the first step's "
                   "duration (single support). A walk may end earlier (status `ok` at the last touchdown, `fell`, "
                   "`no-touchdown`, a stance-contact status `lift-off`, `slip`, `impact-slip`, `no-lift-off` (\"The "
-                  "stance contact\" below), `error`)")
+                  "stance contact\" below), `actuator-limit`, `joint-limit` (\"Actuator and joint limits\"), "
+                  "`error`)")
                   .range(-1, 1e4));
 }
 
@@ -276,6 +277,46 @@ void addLimitKeys(std::vector<ScenarioKey>& t) {
 }
 
 // The keys of the seed, and the controller and gait by name with their parameters.
+// What the robot file's actuator and joint limits do in the run.
+void addRobotLimitKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(KeyRow(
+                  "actuator_limits", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.actuator_limits = parseEnum(kActuatorLimitsNames, text(v), "actuator_limits");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["actuator_limits"] = toString(s.simulation.actuator_limits);
+                  },
+                  "the robot file's `torque_limit` per joint: `saturate`: the command is clamped to it before the "
+                  "plant; `stop`: the first command beyond it ends the run with status `actuator-limit` (that "
+                  "sample's torque clamped); `none`: applied as commanded. The summary counts the commands beyond it "
+                  "per joint in every mode; nothing to do for a joint without a limit")
+                  .choices(enumChoices(kActuatorLimitsNames)));
+  t.push_back(KeyRow(
+                  "joint_limits", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.joint_limits = parseEnum(kJointLimitsNames, text(v), "joint_limits");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["joint_limits"] = toString(s.simulation.joint_limits);
+                  },
+                  "the robot file's joint `limits`: `stop`: a joint past its range by `joint_limit_tolerance` ends "
+                  "the run with status `joint-limit` at that instant (located between samples), naming the joint, "
+                  "the time and the value; `record`: nothing stops; `none`: not looked at. The summary reports "
+                  "each joint's largest excursion past its range and the first exit (`stop`, `record`)")
+                  .choices(enumChoices(kJointLimitsNames)));
+  t.push_back(KeyRow(
+                  "joint_limit_tolerance", Type::Real, "rad",
+                  [](Scenario& s, const ScenarioValue& v) { s.simulation.joint_limit_tolerance_rad = real(v); },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["joint_limit_tolerance"] = s.simulation.joint_limit_tolerance_rad;
+                  },
+                  "`joint_limits = stop`: how far past its range a joint may go before the run stops (no joint stop "
+                  "is rigid; measured on the shipped scenarios: 1.5e-4 rad for the paper's straight stance knee, "
+                  "1.6e-4 rad for the nine-link walk's ankle at its impacts, 8e-7 rad for RABBIT's held knee)")
+                  .range(0, 1));
+}
+
 void addControlKeys(std::vector<ScenarioKey>& t) {
   t.push_back(KeyRow(
                   "seed", Type::Integer, "",
@@ -316,6 +357,7 @@ std::vector<ScenarioKey> keyTable() {
   addModelKeys(t);
   addSimulationKeys(t);
   addLimitKeys(t);
+  addRobotLimitKeys(t);
   addControlKeys(t);
   return t;
 }

@@ -29,6 +29,16 @@ struct SimulationSettings {
   // the new stance) to the next sample of the grid.
   enum class TouchdownControl { Sample, Hold };
   TouchdownControl touchdown_control = TouchdownControl::Sample;
+  // The robot file's torque_limit at the plant: Saturate clamps the command to it; Stop ends the
+  // run at the first command beyond it (status actuator-limit, the torque clamped); None applies
+  // the command as it is. Every mode counts the commands beyond it per joint.
+  enum class ActuatorLimits { Saturate, Stop, None };
+  ActuatorLimits actuator_limits = ActuatorLimits::Saturate;
+  // The robot file's joint limits: Stop ends the run where a joint leaves its range (located,
+  // status joint-limit); Record reports the excursions; None ignores them.
+  enum class JointLimits { Stop, Record, None };
+  JointLimits joint_limits = JointLimits::Stop;
+  double joint_limit_tolerance_rad = 1e-3;  // Stop: a joint this far past its range ends the run
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
   int record_every = 1;                // keep_samples: every N-th sample and the first of each step
@@ -59,6 +69,16 @@ inline constexpr std::array<EnumName<SimulationSettings::ContactLimits>, 2> kCon
     {{SimulationSettings::ContactLimits::Stop, "stop"}, {SimulationSettings::ContactLimits::Record, "record"}}};
 inline constexpr std::array<EnumName<SimulationSettings::TouchdownControl>, 2> kTouchdownControlNames{
     {{SimulationSettings::TouchdownControl::Sample, "sample"}, {SimulationSettings::TouchdownControl::Hold, "hold"}}};
+inline constexpr std::array<EnumName<SimulationSettings::ActuatorLimits>, 3> kActuatorLimitsNames{
+    {{SimulationSettings::ActuatorLimits::Saturate, "saturate"},
+     {SimulationSettings::ActuatorLimits::Stop, "stop"},
+     {SimulationSettings::ActuatorLimits::None, "none"}}};
+inline constexpr std::array<EnumName<SimulationSettings::JointLimits>, 3> kJointLimitsNames{
+    {{SimulationSettings::JointLimits::Stop, "stop"},
+     {SimulationSettings::JointLimits::Record, "record"},
+     {SimulationSettings::JointLimits::None, "none"}}};
+inline std::string toString(SimulationSettings::ActuatorLimits a) { return enumName(kActuatorLimitsNames, a); }
+inline std::string toString(SimulationSettings::JointLimits j) { return enumName(kJointLimitsNames, j); }
 inline std::string toString(SimulationSettings::TouchdownControl c) { return enumName(kTouchdownControlNames, c); }
 inline std::string toString(SimulationSettings::Mode m) { return enumName(kSimulationModeNames, m); }
 inline std::string toString(SimulationSettings::ContactLimits c) { return enumName(kContactLimitsNames, c); }

@@ -122,11 +122,24 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
 
 }  // namespace
 
+namespace {
+
+// "ok | fell | ...": every RunStatus, for the docstring (kept alive: pybind11 keeps the pointer).
+const std::string& statusChoices() {
+  static const std::string text = [] {
+    std::string out;
+    for (const std::string& name : enumChoices(kRunStatusNames)) out += (out.empty() ? "" : " | ") + name;
+    return out;
+  }();
+  return text;
+}
+
+}  // namespace
+
 void defineRuns(py::module_& m) {
   py::class_<PyRun, std::shared_ptr<PyRun>>(m, "Run", "The result of simulate(): time series, summary, configuration.")
       .def_property_readonly("status", [](const PyRun& r) { return toString(r.run.result.status); },
-                             "ok | fell | no-touchdown | lift-off | slip | impact-slip | no-lift-off | wall-time-limit | "
-                             "timeseries-limit | error")
+                             statusChoices().c_str())
       .def_property_readonly("error", [](const PyRun& r) { return r.run.result.error; })
       .def_property_readonly("controller", [](const PyRun& r) { return r.controller; })
       .def_property_readonly("gait", [](const PyRun& r) { return r.gait; })

@@ -11,7 +11,7 @@ Without --series: one line per controller when the rows hold several controllers
 axis, or a case axis that sets `controller`), one per value of each other axis that varies beside
 --x. Controllers keep the colour and line style of every figure (figure_style.py). Runs with status
 "error" have no metrics: they are counted in the legend; runs that fell are drawn hollow, runs
-stopped at a stance-contact limit (status lift-off, slip, impact-slip, no-lift-off) as crosses.
+stopped at a limit (status lift-off, slip, impact-slip, no-lift-off, actuator-limit, joint-limit) as crosses.
 Statuses: docs/experiments.md ("Results"). Every problem (a bad option, a malformed results line,
 an unwritable --out) is one line on stderr and exit status 2.
 """
@@ -47,8 +47,9 @@ METRIC_NAMES = {
 PARAMETER_NAMES = {"alpha": r"model uncertainty $\alpha$", "beta": r"disturbance scale $\beta$",
                    "gain_scale": r"gain scale $s$", "sample_period": r"sample period $T_s$ (s)",
                    "friction_coefficient": r"friction coefficient $\mu$", "duration": "duration (s)"}
-# Statuses of a run that the stance contact's limits stopped (contact_limits = "stop").
-CONTACT_STATUSES = ("lift-off", "slip", "impact-slip", "no-lift-off")
+# Statuses of a run that a limit stopped: the stance contact's (contact_limits = "stop"), an
+# actuator's or a joint's (actuator_limits, joint_limits = "stop").
+CONTACT_STATUSES = ("lift-off", "slip", "impact-slip", "no-lift-off", "actuator-limit", "joint-limit")
 
 
 class PlotError(Exception):

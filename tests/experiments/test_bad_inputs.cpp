@@ -329,7 +329,7 @@ TEST_CASE("bad inputs: a run whose time series could exceed max_timeseries_bytes
   // 1e10 samples of the paper's robot: some 14 TB of CSV and as much memory, refused at once.
   const auto start = std::chrono::steady_clock::now();
   refused("simulate --set duration=10000 --set sample_period=1e-6 --out " + (dir / "huge"),
-          {"rows of 79 columns (the run's end 10000 s / sample_period 1e-06 s / record_every 1)",
+          {"rows of 88 columns (the run's end 10000 s / sample_period 1e-06 s / record_every 1)",
            "above scenario key 'max_timeseries_bytes' = 2e+09", "raise record_every"});
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
   CHECK_FALSE(fs::exists(fs::path(dir / "huge") / "timeseries.csv"));
@@ -423,13 +423,13 @@ TEST_CASE("bad inputs: max_wall_time ends a run with its own status and partial 
   CHECK(summaryJson(run)["configuration"]["max_wall_time"] == limit);
 
   // Inside one Simbody sample: CTC at a 10 ms sample diverges, nothing else stops it (speed limit
-  // 1e6, fall tolerance 1 m), and from t = 0.07 s Simbody's error control shrinks its steps to
-  // 1e-7 s: without the limit one sample takes minutes. Measured: status wall-time-limit after 1 s.
+  // 1e6, fall tolerance 1 m, joint limits not looked at), and from t = 0.07 s Simbody's error
+  // control shrinks its steps to 1e-7 s: without the limit one sample takes minutes. Measured: status wall-time-limit after 1 s.
   ++bad_inputs;
   Scenario d = loadScenario(paperScenarioPath());
   for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
            {"mode", "single-support"}, {"controller", "ctc"}, {"sample_period", "0.01"}, {"max_joint_speed", "1e6"},
-           {"fall_tolerance", "1"}, {"max_wall_time", "1"}})
+           {"fall_tolerance", "1"}, {"joint_limits", "none"}, {"max_wall_time", "1"}})
     applyScenarioSetting(d, k, v);
   const auto d_start = std::chrono::steady_clock::now();
   const ScenarioRun diverging = experiment_test::session().run(d);
