@@ -188,18 +188,6 @@ void addLimitKeys(std::vector<ScenarioKey>& t) {
                   "walk: a step may touch down this long after its planned end, else status `no-touchdown`")
                   .range(0, 10));
   t.push_back(KeyRow(
-                  "touchdown_control", Type::Choice, "",
-                  [](Scenario& s, const ScenarioValue& v) {
-                    s.simulation.touchdown_control = parseEnum(kTouchdownControlNames, text(v), "touchdown_control");
-                  },
-                  [](json& j, const Scenario& s, const RobotDescription&) {
-                    j["touchdown_control"] = toString(s.simulation.touchdown_control);
-                  },
-                  "walk: at a touchdown between two control samples, `sample`: the controller is also asked at the "
-                  "touchdown's instant (woken by a contact switch) and the grid of samples continues; `hold`: the "
-                  "torques stay as they were, on the joints they drive, until the next sample of the grid")
-                  .choices(enumChoices(kTouchdownControlNames)));
-  t.push_back(KeyRow(
                   "fall_tolerance", Type::Real, "m",
                   [](Scenario& s, const ScenarioValue& v) { s.simulation.fall_tolerance_m = real(v); },
                   [](json& j, const Scenario& s, const RobotDescription&) {
@@ -277,8 +265,21 @@ void addLimitKeys(std::vector<ScenarioKey>& t) {
 }
 
 // The keys of the seed, and the controller and gait by name with their parameters.
-// What the robot file's actuator and joint limits do in the run.
-void addRobotLimitKeys(std::vector<ScenarioKey>& t) {
+// What acts after a touchdown between samples, and what the robot file's actuator and joint
+// limits do in the run.
+void addEventAndRobotLimitKeys(std::vector<ScenarioKey>& t) {
+  t.push_back(KeyRow(
+                  "touchdown_control", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.touchdown_control = parseEnum(kTouchdownControlNames, text(v), "touchdown_control");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["touchdown_control"] = toString(s.simulation.touchdown_control);
+                  },
+                  "walk: at a touchdown between two control samples, `sample`: the controller is also asked at the "
+                  "touchdown's instant (woken by a contact switch) and the grid of samples continues; `hold`: the "
+                  "torques stay as they were, on the joints they drive, until the next sample of the grid")
+                  .choices(enumChoices(kTouchdownControlNames)));
   t.push_back(KeyRow(
                   "actuator_limits", Type::Choice, "",
                   [](Scenario& s, const ScenarioValue& v) {
@@ -357,7 +358,7 @@ std::vector<ScenarioKey> keyTable() {
   addModelKeys(t);
   addSimulationKeys(t);
   addLimitKeys(t);
-  addRobotLimitKeys(t);
+  addEventAndRobotLimitKeys(t);
   addControlKeys(t);
   return t;
 }
