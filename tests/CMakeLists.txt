@@ -24,6 +24,7 @@ biped_test(test_biped
   biped/test_mass_rate_term.cpp
   biped/test_random_tree.cpp
   biped/test_generic_scalar_dynamics.cpp
+  biped/test_rotor_inertia.cpp
   biped/test_elf_check.cpp
   biped/test_number_text.cpp
   biped/test_toml_reader.cpp

@@ -22,6 +22,7 @@ struct SymbolicCase {
   double t;
   VectorN masses_physical;  // by link of the description
   VectorN masses_chain;     // by position of this stance's tree
+  VectorN armature_chain;   // the joints' reflected rotor inertias, by position of this stance's tree
   VectorN q, qdot;
   MatrixN M;
   VectorN C, G;
@@ -97,6 +98,7 @@ inline SymbolicFixture loadSymbolicFixture(const std::string& robot_or_path) {
     s.t = c.at("t").get<double>();
     s.masses_physical = vecN(c.at("masses_by_physical_link"));
     s.masses_chain = vecN(c.at("masses_by_chain_position"));
+    s.armature_chain = vecN(c.at("armature_by_chain_position"));
     s.q = vecN(c.at("q"));
     s.qdot = vecN(c.at("qdot"));
     s.M = matN(c.at("M"));

@@ -168,6 +168,7 @@ Terms<S> dynamicsTerms(const ChainModel& chain, const MassDistribution& md, doub
     m_a.col(col) = angleMapTransposeApply<S>(chain, Vec<S>(m_phi * unit));
   }
   out.M = m_a;
+  for (int k = 0; k < n; ++k) out.M(k, k) += chain.armature_kgm2[k];  // the rotors, in q (planar_dynamics.cpp)
   out.C = angleMapTransposeApply<S>(chain, c_phi);
   out.G = angleMapTransposeApply<S>(chain, g_phi);
   return out;

@@ -23,7 +23,8 @@ ImpactResult impactKernel(const ChainModel& chain, const VectorN& masses_kg, con
   using Jacobian = Eigen::Matrix<double, 2, N, Eigen::ColMajor, 2, kMaxOf<N>>;
   const int n = chain.n;
   const int extended = n + 2;
-  // Extended mass matrix from the centres of mass: T = 1/2 sum m |vb + J_i qdot|^2 + 1/2 I w^2.
+  // Extended mass matrix from the centres of mass: T = 1/2 sum m |vb + J_i qdot|^2 + 1/2 I w^2
+  // (+ the rotors, below).
   Extended me = Extended::Zero(extended, extended);
   const auto a = fixedView<N>(chain.angle_map);
   for (int i = 0; i < n; ++i) {
@@ -35,6 +36,9 @@ ImpactResult impactKernel(const ChainModel& chain, const VectorN& masses_kg, con
         m * j.transpose() * j + chain.inertia_kgm2[i] * a.row(i).transpose() * a.row(i);
   }
   me.template block<N, 2>(2, 0, n, 2) = me.template block<2, N>(0, 2, 2, n).transpose();
+  // The rotors: + 1/2 a_i qdot_i^2, on the joint coordinates only (a rotor turns with its joint,
+  // not with the base), so the base rows and the momentum about the contact keep their form.
+  me.template bottomRightCorner<N, N>(n, n).diagonal() += fixedView<N>(chain.armature_kgm2);
 
   Eigen::Matrix<double, 2, E, Eigen::ColMajor, 2, kMaxE> e(2, extended);
   e.template leftCols<2>().setIdentity();

@@ -5,9 +5,10 @@
 // plane for the instant of impact, with extended coordinates (base velocity of the old pivot,
 // qdot), the impulse Lambda acts at the new contact only:
 //   Me (x+ - x-) = E^T Lambda,   E x+ = 0,   x- = (0, qdot-)
-// where Me is the extended mass matrix and E the Jacobian of the new contact point. The result
-// conserves angular momentum about the new contact and is the identity when the toe lands at
-// rest. The velocities returned are in the old labelling; exchangeStance() then relabels them
+// where Me is the extended mass matrix (the joints' reflected rotor inertias on their diagonal
+// entries) and E the Jacobian of the new contact point. The result conserves the links' angular
+// momentum about the new contact (a turn of the whole robot about a point moves q0 alone, and
+// joint 0 has no rotor) and is the identity when the toe lands at rest. The velocities returned are in the old labelling; exchangeStance() then relabels them
 // (relative to the new pivot, which is at rest after the impact).
 #pragma once
 
@@ -26,8 +27,9 @@ struct ImpactResult {
 ImpactResult touchdownImpact(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q,
                              const VectorN& qdot_minus);
 
-// Angular momentum of the robot about the world point `about` (kg m^2/s), with the old pivot
-// moving at `base_velocity`: for checking the impact map.
+// Angular momentum of the links about the world point `about` (kg m^2/s), with the old pivot
+// moving at `base_velocity`: for checking the impact map (the rotors' part is not in it: the
+// armature model has none about a point, docs/model.md).
 double angularMomentumAbout(const ChainModel& chain, const VectorN& masses_kg, const VectorN& q, const VectorN& qdot,
                             const Point2& base_velocity, const Point2& about);
 

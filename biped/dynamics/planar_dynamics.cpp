@@ -70,6 +70,9 @@ struct ChainKernel {
       m_phi += fixedView<N>(masses.S).cwiseProduct(sn.lazyProduct(cs.transpose()) - cs.lazyProduct(sn.transpose()));
     m_phi.diagonal() += fixedView<N>(chain.inertia_kgm2);
     angle_map::congruence<N>(chain, m_phi, out.M);
+    // A rotor turns at its gear ratio times a joint rate qdot_i, not an absolute one: its
+    // reflected inertia adds to M in q, after the congruence. Constant, so no C or G term.
+    fixedView<N>(out.M).diagonal() += fixedView<N>(chain.armature_kgm2);
     // C_phi_j = sum_k (K_jk sin(phi_j - phi_k) - S_jk cos(phi_j - phi_k)) w_k^2.
     const Vec w2 = w.cwiseProduct(w);
     const Vec cw2 = cs.cwiseProduct(w2), sw2 = sn.cwiseProduct(w2);
@@ -145,7 +148,8 @@ double chainKineticEnergy(const ChainModel& chain, const VectorN& masses_kg, con
   MatrixN m_phi;
   massMatrixAbsolute(chain, massDistribution(chain, masses_kg), cs, sn, m_phi);
   m_phi.diagonal() += chain.inertia_kgm2;
-  return 0.5 * w.dot(m_phi * w);  // energies are for checks and reports: no fixed-size kernel
+  // Energies are for checks and reports: no fixed-size kernel. The rotors: 1/2 a_i qdot_i^2.
+  return 0.5 * w.dot(m_phi * w) + 0.5 * qdot.dot(chain.armature_kgm2.cwiseProduct(qdot));
 }
 
 double chainPotentialEnergy(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2, const VectorN& q) {

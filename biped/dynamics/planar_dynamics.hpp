@@ -9,7 +9,8 @@
 //   its link's axis, as for the nine-link robot and RABBIT), so that
 //   C_phi_j = sum_k (K_jk sin(phi_j - phi_k) - S_jk cos(phi_j - phi_k)) phidot_k^2,
 //   G_phi_j = g (h_j cos(phi_j) - h~_j sin(phi_j)),  h = sum_i m_i along_i, h~ = sum_i m_i across_i,
-// and, phi being affine in q, M = A^T M_phi A, C = A^T C_phi, G = A^T G_phi.
+// and, phi being affine in q, M = A^T M_phi A + diag(a), C = A^T C_phi, G = A^T G_phi, with a the
+// joints' reflected rotor inertias (chain.armature_kgm2, constant: no C or G of their own).
 //
 // Why a closed form beside Simbody: the actual plant needs M, C, G for masses that change with
 // time, and Simbody's mass properties are fixed at topology time. Evaluating them here costs

@@ -113,6 +113,7 @@ ChainModel buildChainModel(const RobotDescription& robot, Stance stance) {
   c.length_m = VectorN::Zero(n);
   c.inertia_kgm2 = VectorN::Zero(n);
   c.mass_nominal_kg = VectorN::Zero(n);
+  c.armature_kgm2 = VectorN::Zero(n);
   c.com_along = c.com_across = MatrixN::Zero(n, n);
   c.joint_along = c.joint_across = MatrixN::Zero(n, n);
   c.end_along = c.end_across = MatrixN::Zero(n, n);
@@ -124,6 +125,7 @@ ChainModel buildChainModel(const RobotDescription& robot, Stance stance) {
     c.physical_joint[p] = !mirrored || p == 0 ? p
                                               : jointBetween(robot, mirrorPosition(robot, joint.parent),
                                                              mirrorPosition(robot, p));
+    c.armature_kgm2[p] = robot.joints[c.physical_joint[p]].reflectedInertia_kgm2();
     c.angle_sign[p] = joint.sign;
     c.joint_offset_rad[p] = joint.offset_rad;
     c.angle_offset_rad[p] = (joint.parent < 0 ? 0.0 : c.angle_offset_rad[joint.parent]) + joint.offset_rad;

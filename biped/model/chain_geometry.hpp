@@ -11,8 +11,8 @@
 // is what makes the closed-form dynamics of biped/dynamics/planar_dynamics.hpp cheap.
 //
 // The other stance's tree is the reference tree with every link replaced by its mirror image:
-// the same geometry and nominal data at each position, the physical links (and so the actual
-// masses and friction) of the other leg.
+// the same geometry and nominal data at each position, the physical links and joints (and so the
+// actual masses, friction and rotors) of the other leg.
 #pragma once
 
 #include "biped/model/robot_description.hpp"
@@ -35,7 +35,7 @@ struct ChainModel {
   int n = 0;                                 // links = joints = coordinates
   std::array<int, kMaxDof> parent{};         // tree parent of link i, -1: the ground (i = 0 only)
   std::array<int, kMaxDof> physical_link{};  // tree position -> link of the description
-  std::array<int, kMaxDof> physical_joint{};  // tree joint -> joint of the description (friction)
+  std::array<int, kMaxDof> physical_joint{};  // tree joint -> joint of the description (friction, rotor)
   VectorN angle_sign;        // sign_i of the angle convention
   MatrixN angle_map;         // A, dense (for Jacobians and the impact map; the products use the tree)
   MatrixN sign_outer;        // sign_j sign_k, for A^T X A
@@ -45,6 +45,9 @@ struct ChainModel {
   VectorN length_m;
   VectorN inertia_kgm2;
   VectorN mass_nominal_kg;
+  // Joint i's reflected rotor inertia gear_ratio^2 rotor_inertia, of the physical joint (MuJoCo's
+  // armature): added to M(i, i), nominal and actual alike (docs/model.md, "Drives").
+  VectorN armature_kgm2;
   // Row i: link i's centre of mass, its proximal joint, its distal point (x = length).
   MatrixN com_along, com_across;
   MatrixN joint_along, joint_across;

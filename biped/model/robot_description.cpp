@@ -40,6 +40,7 @@ constexpr double kMaxLinkLength = 100.0;   // m
 constexpr double kMaxInertia = 1e5;        // kg m^2
 constexpr double kMaxTorque = 1e9;         // N m
 constexpr double kMaxFriction = 1e6;       // N m s/rad, N m, rad/s
+constexpr double kMaxGearRatio = 1e4;      // rotor rate / joint rate
 constexpr double kMaxLength = 100.0;       // m, also the bound of angles in rad
 
 // A number, or a string holding an expression. `allow_t`: whether it may depend on time.
@@ -67,7 +68,7 @@ double constant(const TomlValue& v, double lo = -kMaxLength, double hi = kMaxLen
 // Masses, lengths, inertias, gravity, limits of torque and friction velocity: (0, hi].
 double positive(const TomlValue& v, double hi) { return constant(v, 0.0, hi, LowerBound::Exclusive); }
 
-// Friction: optional, 0 when absent.
+// Friction and rotor inertia: optional, 0 when absent.
 double nonNegative(const TomlTable& t, const std::string& key, double hi) {
   const std::optional<TomlValue> v = t.find(key);
   return v ? constant(*v, 0.0, hi) : 0.0;
@@ -161,7 +162,18 @@ std::string readJointPlace(const TomlTable& jt, std::size_t i, const std::map<st
   return child;
 }
 
-// Joint i's numbers: angle convention, actuation, limits, friction and disturbance.
+// The joint's drive: the rotor inertia and gear ratio of its motor. A passive joint has none, so
+// a rotor there is an error rather than a number nothing would use.
+void readDrive(const TomlTable& jt, JointData& j) {
+  for (const char* key : {"rotor_inertia", "gear_ratio"})
+    if (const std::optional<TomlValue> v = jt.find(key); v && !j.actuated)
+      v->fail("the stance contact is a passive pin without a motor; rotor_inertia and gear_ratio belong to "
+              "actuated joints");
+  j.rotor_inertia_kgm2 = nonNegative(jt, "rotor_inertia", kMaxInertia);
+  if (const std::optional<TomlValue> ratio = jt.find("gear_ratio")) j.gear_ratio = positive(*ratio, kMaxGearRatio);
+}
+
+// Joint i's numbers: angle convention, actuation, limits, friction, drive and disturbance.
 void readJointNumbers(const TomlTable& jt, std::size_t i, JointData& j) {
   if (const std::optional<TomlValue> sign = jt.find("sign")) {
     j.sign = constant(*sign);
@@ -187,6 +199,7 @@ void readJointNumbers(const TomlTable& jt, std::size_t i, JointData& j) {
   j.coulomb_nominal_Nm = nonNegative(jt, "coulomb_nominal", kMaxFriction);
   j.viscous_actual_Nms = nonNegative(jt, "viscous_actual", kMaxFriction);
   j.coulomb_actual_Nm = nonNegative(jt, "coulomb_actual", kMaxFriction);
+  readDrive(jt, j);
   if (const std::optional<TomlValue> disturbance = jt.find("disturbance")) j.disturbance_Nm = finiteExpression(*disturbance);
 }
 
@@ -202,7 +215,8 @@ void readJoints(const TomlTable& root, const std::map<std::string, LinkData>& by
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const TomlTable& jt = joints[i];
     jt.allowOnly({"name", "parent", "child", "at", "sign", "offset", "actuated", "limits", "torque_limit",
-                  "viscous_nominal", "coulomb_nominal", "viscous_actual", "coulomb_actual", "disturbance"});
+                  "viscous_nominal", "coulomb_nominal", "viscous_actual", "coulomb_actual", "rotor_inertia",
+                  "gear_ratio", "disturbance"});
     JointData j;
     const std::string child = readJointPlace(jt, i, by_name, link_position, d, j);
     readJointNumbers(jt, i, j);

@@ -1,14 +1,14 @@
 // The robot as data: its structure (links, joints, contact points, the left/right mirror) and
-// its numbers (nominal and actual link data, friction, the external disturbance, the policy for
-// unphysical actual masses), read from a TOML file (biped/robots/*.toml, docs/robot-file.md).
+// its numbers (nominal and actual link data, friction, the drives' rotor inertias, the external
+// disturbance, the policy for unphysical actual masses), read from a TOML file (biped/robots/*.toml, docs/robot-file.md).
 //
 // The file describes the single-support tree of the reference stance: a pin at that leg's
 // contact point (joint 0) carries the root link, and every further joint hangs a child link on a
 // parent link. Coordinate i is the angle of joint i, with the file's angle convention
 //   phi_child = phi_parent + sign_i q_i + offset_i      (phi: absolute link direction).
 // The other stance is the mirror image: the same tree with each link replaced by its mirror
-// (biped/model/chain_geometry.hpp). Only the numbers of the physical links (actual masses,
-// friction) may differ between the legs.
+// (biped/model/chain_geometry.hpp). Only the numbers of the physical links and joints (actual
+// masses, friction, rotors) may differ between the legs.
 //
 // The loader is strict: an unknown key, a missing link, a value of the wrong type, a length or
 // inertia that is not positive, a tree that is not a tree, legs that are not mirror images, or an
@@ -54,7 +54,15 @@ struct JointData {
   // F_i(qdot) = viscous qdot_i + coulomb tanh(qdot_i / coulomb_velocity), of the physical joint.
   double viscous_nominal_Nms = 0.0, coulomb_nominal_Nm = 0.0;
   double viscous_actual_Nms = 0.0, coulomb_actual_Nm = 0.0;
+  // The drive of the physical joint (actuated joints only): its motor's rotor, turning at
+  // gear_ratio times the joint rate. Known to the nominal model and the plant alike.
+  double rotor_inertia_kgm2 = 0.0;  // about the rotor's own axis
+  double gear_ratio = 1.0;          // rotor rate / joint rate
   TimeExpression disturbance_Nm;   // tau_d on this coordinate, in either stance
+
+  // gear_ratio^2 rotor_inertia: what the rotor adds to this joint's diagonal entry of M
+  // (MuJoCo's armature; docs/model.md, "Drives").
+  double reflectedInertia_kgm2() const { return gear_ratio * gear_ratio * rotor_inertia_kgm2; }
 };
 
 // A point of a leg that can rest on the ground: the pivot when that leg is in stance.

@@ -38,6 +38,7 @@ struct ExportLink {
   double torque_limit = INFINITY;
   bool actuated = true;
   double damping = 0.0;     // nominal viscous friction of the physical joint
+  double armature = 0.0;    // reflected rotor inertia gear_ratio^2 rotor_inertia of the physical joint
   bool limited() const { return std::isfinite(lower) && std::isfinite(upper); }
 };
 
@@ -81,6 +82,7 @@ ExportTree exportTree(const RobotDescription& robot, Stance stance) {
     l.torque_limit = joint.torque_limit_Nm;
     l.actuated = joint.actuated;
     l.damping = robot.joints[chain.physical_joint[p]].viscous_nominal_Nms;
+    l.armature = chain.armature_kgm2[p];
     for (const std::string* name : {&l.link_name, &l.joint_name})
       if (!names.insert(*name).second)
         throw std::invalid_argument("biped export: the name '" + *name + "' of " + robot.source +
@@ -113,6 +115,18 @@ std::string headerComment(const ExportTree& tree, const std::string& format_note
 
 std::string xyz(const Point2& p) { return num(p.x()) + " " + num(p.y()) + " 0"; }
 
+// What URDF cannot say of the drives: MuJoCo's armature has no URDF element (a <transmission>
+// has a mechanicalReduction but no rotor inertia), so the file names the reflected inertias it
+// lacks; empty without rotors.
+std::string urdfRotorNote(const ExportTree& tree) {
+  std::string joints;
+  for (const ExportLink& l : tree.links)
+    if (l.armature > 0.0) joints += (joints.empty() ? "" : ", ") + commentSafe(l.joint_name) + " " + num(l.armature);
+  if (joints.empty()) return "";
+  return "\n     Not in this file either (URDF has no element for it): the drives' reflected rotor\n"
+         "     inertias gear_ratio^2 rotor_inertia on M's diagonal, kg m^2: " + joints + ".";
+}
+
 // Unit quaternion (w x y z) of Rz(angle).
 std::string quatZ(double angle) {
   return num(std::cos(angle / 2)) + " 0 0 " + num(std::sin(angle / 2));
@@ -132,7 +146,7 @@ std::string exportUrdf(const RobotDescription& robot, Stance stance) {
   s << "<?xml version=\"1.0\"?>\n"
     << headerComment(tree, "URDF has no gravity element: gravity is the consumer's, the\n"
                            "     robot file's is " + num(tree.gravity) + " m/s^2. A limit's effort -1 or velocity -1 means\n"
-                           "     no limit in the robot file; effort 0 on the passive contact joint.")
+                           "     no limit in the robot file; effort 0 on the passive contact joint." + urdfRotorNote(tree))
     << "<robot name=\"" << xmlEscaped(tree.name) << "\">\n"
     << "  <link name=\"" << kExportWorldLink << "\"/>\n"
     << "  <link name=\"" << kExportContactFrame << "\"/>\n"
@@ -222,7 +236,7 @@ std::string exportMjcf(const RobotDescription& robot, Stance stance) {
       s << " limited=\"true\" range=\"" << num(l.lower) << " " << num(l.upper) << "\"";
     else
       s << " limited=\"false\"";
-    s << " damping=\"" << num(l.damping) << "\"/>\n"
+    s << " armature=\"" << num(l.armature) << "\" damping=\"" << num(l.damping) << "\"/>\n"
       << in << "  <inertial pos=\"" << xyz(l.com) << "\" mass=\"" << num(l.mass) << "\" diaginertia=\""
       << num(thinAxisInertia(l.inertia)) << " " << num(l.inertia) << " " << num(l.inertia) << "\"/>\n"
       << in << "  <geom name=\"" << xmlEscaped(l.link_name) << "\" fromto=\"0 0 0 " << num(l.length) << " 0 0\"/>\n";

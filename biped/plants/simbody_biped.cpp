@@ -36,6 +36,65 @@ SimTK::Body::Rigid linkBody(const ChainModel& chain, int p) {
   return SimTK::Body::Rigid(SimTK::MassProperties(m, com, central.shiftFromMassCenter(-com, m)));
 }
 
+// A drive's rotor: inertia J about its own axis (the same about the others: they never turn),
+// centred on that axis. Simbody refuses a massless body with inertia; any mass is exact here,
+// because the centre sits on a Pin to Ground: it never moves, so the mass adds nothing to M and
+// its weight does no work (its height is 0: no potential energy either).
+SimTK::Body::Rigid rotorBody(double inertia_kgm2) {
+  constexpr double kRotorMass_kg = 1.0;
+  return SimTK::Body::Rigid(SimTK::MassProperties(kRotorMass_kg, Vec3(0), SimTK::Inertia(inertia_kgm2)));
+}
+
+// Every rotor's coupling, rotor angle - gear_ratio q_joint = 0: one constraint, one holonomic
+// equation per rotor. (Constraint::CoordinateCoupler says the same through a general Function;
+// one of those per rotor made RABBIT's Simbody plant a third slower than this, measured.)
+class RotorCouplings : public SimTK::Constraint::Custom::Implementation {
+ public:
+  struct Pair {
+    SimTK::ConstrainedMobilizerIndex rotor, joint;
+    double gear_ratio;
+  };
+  RotorCouplings(SimTK::SimbodyMatterSubsystem& matter, int count) : Implementation(matter, count, 0, 0) {}
+  void add(const SimTK::MobilizedBody& rotor, const SimTK::MobilizedBody& joint, double gear_ratio) {
+    pairs_.push_back({addConstrainedMobilizer(rotor), addConstrainedMobilizer(joint), gear_ratio});
+  }
+  Implementation* clone() const override { return new RotorCouplings(*this); }
+
+  void calcPositionErrors(const SimTK::State& s, const SimTK::Array_<Transform, SimTK::ConstrainedBodyIndex>&,
+                          const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q,
+                          SimTK::Array_<SimTK::Real>& perr) const override {
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      perr[k] = getOneQ(s, q, pairs_[k].rotor, kAngle) - pairs_[k].gear_ratio * getOneQ(s, q, pairs_[k].joint, kAngle);
+  }
+  void calcPositionDotErrors(const SimTK::State& s, const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                             const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qdot,
+                             SimTK::Array_<SimTK::Real>& pverr) const override {
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      pverr[k] = getOneQDot(s, qdot, pairs_[k].rotor, kAngle) -
+                 pairs_[k].gear_ratio * getOneQDot(s, qdot, pairs_[k].joint, kAngle);
+  }
+  void calcPositionDotDotErrors(const SimTK::State& s,
+                                const SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                const SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& qddot,
+                                SimTK::Array_<SimTK::Real>& paerr) const override {
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      paerr[k] = getOneQDotDot(s, qddot, pairs_[k].rotor, kAngle) -
+                 pairs_[k].gear_ratio * getOneQDotDot(s, qddot, pairs_[k].joint, kAngle);
+  }
+  void addInPositionConstraintForces(const SimTK::State& s, const SimTK::Array_<SimTK::Real>& multipliers,
+                                     SimTK::Array_<SimTK::SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                     SimTK::Array_<SimTK::Real, SimTK::ConstrainedQIndex>& q_forces) const override {
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      addInOneQForce(s, pairs_[k].rotor, kAngle, multipliers[k], q_forces);
+      addInOneQForce(s, pairs_[k].joint, kAngle, -pairs_[k].gear_ratio * multipliers[k], q_forces);
+    }
+  }
+
+ private:
+  inline static const SimTK::MobilizerQIndex kAngle{0};  // a Pin's only coordinate
+  std::vector<Pair> pairs_;
+};
+
 }  // namespace
 
 SimbodyBiped::SimbodyBiped(const RobotDescription& robot, Stance stance, UncertaintyLevels levels,
@@ -63,6 +122,7 @@ SimbodyBiped::SimbodyBiped(std::shared_ptr<const RobotModel> model, Stance stanc
                                   linkBody(chain, p), Transform(childFrameRotation(chain, p)));
     bodies_[p] = pin.getMobilizedBodyIndex();
   }
+  addRotors(chain);
   if (plant_force == PlantForce::Actual) {
     auto* plant = new ActualPlantForce(forces_, *dynamics_);
     plant_ = plant;
@@ -70,6 +130,27 @@ SimbodyBiped::SimbodyBiped(std::shared_ptr<const RobotModel> model, Stance stanc
   }
   default_state_ = system_.realizeTopology();
   system_.realizeModel(default_state_);
+  for (Rotor& r : rotors_) {
+    const SimTK::MobilizedBody& body = matter_.getMobilizedBody(r.body);
+    r.q = body.getFirstQIndex(default_state_);
+    r.u = body.getFirstUIndex(default_state_);
+  }
+}
+
+void SimbodyBiped::addRotors(const ChainModel& chain) {
+  const RobotDescription& description = dynamics_->robot();
+  // After every link's body: the robot's mobilities stay the first n of the state.
+  for (int p = 1; p < chain.n; ++p) {
+    const JointData& drive = description.joints[chain.physical_joint[p]];
+    if (drive.rotor_inertia_kgm2 == 0.0) continue;
+    SimTK::MobilizedBody::Pin rotor(matter_.updGround(), Transform(), rotorBody(drive.rotor_inertia_kgm2), Transform());
+    rotors_.push_back({p, drive.gear_ratio, rotor.getMobilizedBodyIndex(), {}, {}});
+  }
+  if (rotors_.empty()) return;
+  auto* couplings = new RotorCouplings(matter_, static_cast<int>(rotors_.size()));
+  for (const Rotor& r : rotors_)
+    couplings->add(matter_.getMobilizedBody(r.body), matter_.getMobilizedBody(bodies_[r.joint]), r.gear_ratio);
+  SimTK::Constraint::Custom{couplings};  // the constraint takes ownership
 }
 
 SimTK::State SimbodyBiped::makeState(const VectorN& q, const VectorN& qdot, double t) const {
@@ -80,22 +161,24 @@ SimTK::State SimbodyBiped::makeState(const VectorN& q, const VectorN& qdot, doub
   return s;
 }
 
-void SimbodyBiped::setQ(SimTK::State& s, const VectorN& q) {
+void SimbodyBiped::setQ(SimTK::State& s, const VectorN& q) const {
   for (int i = 0; i < q.size(); ++i) s.updQ()[i] = q[i];
+  for (const Rotor& r : rotors_) s.updQ()[r.q] = r.gear_ratio * q[r.joint];
 }
 
-void SimbodyBiped::setQdot(SimTK::State& s, const VectorN& qdot) {
+void SimbodyBiped::setQdot(SimTK::State& s, const VectorN& qdot) const {
   for (int i = 0; i < qdot.size(); ++i) s.updU()[i] = qdot[i];
+  for (const Rotor& r : rotors_) s.updU()[r.u] = r.gear_ratio * qdot[r.joint];
 }
 
-VectorN SimbodyBiped::q(const SimTK::State& s) {
-  VectorN v(s.getNQ());
+VectorN SimbodyBiped::q(const SimTK::State& s) const {
+  VectorN v(dynamics_->dof());
   for (int i = 0; i < v.size(); ++i) v[i] = s.getQ()[i];
   return v;
 }
 
-VectorN SimbodyBiped::qdot(const SimTK::State& s) {
-  VectorN v(s.getNU());
+VectorN SimbodyBiped::qdot(const SimTK::State& s) const {
+  VectorN v(dynamics_->dof());
   for (int i = 0; i < v.size(); ++i) v[i] = s.getU()[i];
   return v;
 }
@@ -111,13 +194,26 @@ VectorN SimbodyBiped::torque(const SimTK::State& s) const {
 
 std::string SimbodyBiped::lastPlantError() const { return plant_ ? plant_->lastError() : std::string(); }
 
+VectorN SimbodyBiped::toCoordinates(const SimTK::Vector& mobilities) const {
+  VectorN out(dynamics_->dof());
+  for (int i = 0; i < out.size(); ++i) out[i] = mobilities[i];
+  for (const Rotor& r : rotors_) out[r.joint] += r.gear_ratio * mobilities[r.u];
+  return out;
+}
+
 MatrixN SimbodyBiped::massMatrix(const SimTK::State& s) const {
   SimTK::Matrix m;
   matter_.calcM(s, m);
+  // P^T M_u P, column by column: column j of M_u P is M_u's column j plus the gear ratio times
+  // the columns of the rotors that turn with joint j.
   const int n = dynamics_->dof();
   MatrixN out(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) out(i, j) = m(i, j);
+  for (int j = 0; j < n; ++j) {
+    SimTK::Vector column = m.col(j);
+    for (const Rotor& r : rotors_)
+      if (r.joint == j) column += r.gear_ratio * m.col(r.u);
+    out.col(j) = toCoordinates(column);
+  }
   return out;
 }
 
@@ -125,18 +221,14 @@ VectorN SimbodyBiped::coriolis(const SimTK::State& s) const {
   // Inverse dynamics with zero acceleration and no applied forces leaves the velocity terms.
   SimTK::Vector residual;
   matter_.calcResidualForceIgnoringConstraints(s, SimTK::Vector(), SimTK::Vector_<SimTK::SpatialVec>(),
-                                               SimTK::Vector(dynamics_->dof(), 0.0), residual);
-  VectorN out(dynamics_->dof());
-  for (int i = 0; i < out.size(); ++i) out[i] = residual[i];
-  return out;
+                                               SimTK::Vector(s.getNU(), 0.0), residual);
+  return toCoordinates(residual);
 }
 
 VectorN SimbodyBiped::gravity(const SimTK::State& s) const {
   SimTK::Vector applied;
   matter_.multiplyBySystemJacobianTranspose(s, gravity_->getBodyForces(s), applied);
-  VectorN out(dynamics_->dof());
-  for (int i = 0; i < out.size(); ++i) out[i] = -applied[i];  // G is on the left-hand side of M qdd + C + G = tau
-  return out;
+  return -toCoordinates(applied);  // G is on the left-hand side of M qdd + C + G = tau
 }
 
 VectorN SimbodyBiped::accelerations(const SimTK::State& s) const {

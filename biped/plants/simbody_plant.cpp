@@ -15,8 +15,8 @@ SimbodyPlant::SimbodyPlant(const std::shared_ptr<const RobotModel>& robot, Uncer
 
 void SimbodyPlant::readState() {
   const SimTK::State& s = current_->integrator.getState();
-  q_ = SimbodyBiped::q(s);
-  qdot_ = SimbodyBiped::qdot(s);
+  q_ = current_->model.q(s);
+  qdot_ = current_->model.qdot(s);
 }
 
 void SimbodyPlant::setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) {

@@ -82,6 +82,8 @@ void runModel(const ModelOptions& o) {
   j["G_actual"] = toJson(act.G);
   j["F_actual"] = toJson(act.F);
   j["masses_actual"] = toJson(masses.kg);
+  // Tree order, kg m^2: gear_ratio^2 rotor_inertia of each position's physical joint, in M and M_actual.
+  j["reflected_rotor_inertia"] = toJson(dyn.chain().armature_kgm2);
   j["kinetic_energy"] = dyn.kineticEnergy(q, qdot);
   j["potential_energy"] = dyn.potentialEnergy(q);
   // What produced these numbers, so the output stands on its own.

@@ -73,7 +73,9 @@ inline RobotState randomState(const RobotDescription& robot, std::mt19937& rng, 
 // with `head`, a link hung off-axis on the torso's distal end (its own mirror image, off the
 // path between the contacts). The stance leg's centres of mass lie off the link axes by
 // +0.004 j m, the swing leg's by the mirror amount -0.004 j m, and the torso's off its axis too,
-// so the mirror check and the across terms both have work to do. 2 leg_links + 1 + head links.
+// so the mirror check and the across terms both have work to do. The leg joints and hips have
+// drives whose rotors differ between the legs (like the actual masses), so the other stance's
+// tree must find each at its physical joint; the neck has none. 2 leg_links + 1 + head links.
 inline std::string generatedBipedText(int leg_links, bool head) {
   std::ostringstream os;
   os.precision(17);
@@ -83,6 +85,13 @@ inline std::string generatedBipedText(int leg_links, bool head) {
   const auto across = [](int j) { return 0.004 * j; };
   const auto mass = [](int j) { return 0.5 + 0.7 * j; };
   const auto inertia = [](int j) { return 0.002 + 0.003 * j; };
+  // The drive of the joint at the upper end of leg link j - 1 (j = leg_links + 1: the hip).
+  const auto drive = [](int j, bool right) {
+    std::ostringstream d;
+    d.precision(17);
+    d << "rotor_inertia = " << (right ? 1e-4 : 1.3e-4) * j << "\ngear_ratio = 30\n";
+    return d.str();
+  };
   for (int j = 1; j <= leg_links; ++j)
     os << "[links.right_" << j << "]\nmass_nominal = " << mass(j) << "\nmass_actual = " << 1.1 * mass(j)
        << "\nlength = " << length(j) << "\ncom = [" << along(j) << ", " << across(j) << "]\ninertia = " << inertia(j)
@@ -96,15 +105,15 @@ inline std::string generatedBipedText(int leg_links, bool head) {
   os << "[[joints]]\nname = \"contact\"\nparent = \"ground\"\nchild = \"right_1\"\nactuated = false\n";
   for (int j = 2; j <= leg_links; ++j)
     os << "[[joints]]\nname = \"stance_" << j << "\"\nparent = \"right_" << j - 1 << "\"\nchild = \"right_" << j
-       << "\"\nat = [" << length(j - 1) << ", 0]\n";
+       << "\"\nat = [" << length(j - 1) << ", 0]\n" << drive(j, true);
   os << "[[joints]]\nname = \"stance_hip\"\nparent = \"right_" << leg_links << "\"\nchild = \"torso\"\nat = ["
-     << length(leg_links) << ", 0]\n";
+     << length(leg_links) << ", 0]\n" << drive(leg_links + 1, true);
   if (head) os << "[[joints]]\nname = \"neck\"\nparent = \"torso\"\nchild = \"head\"\nat = [0.7, 0.03]\n";
   os << "[[joints]]\nname = \"swing_hip\"\nparent = \"torso\"\nchild = \"left_" << leg_links
-     << "\"\nat = [0, 0]\noffset = \"-_pi\"\n";
+     << "\"\nat = [0, 0]\noffset = \"-_pi\"\n" << drive(leg_links + 1, false);
   for (int j = leg_links - 1; j >= 1; --j)
     os << "[[joints]]\nname = \"swing_" << j << "\"\nparent = \"left_" << j + 1 << "\"\nchild = \"left_" << j
-       << "\"\nat = [" << length(j + 1) << ", 0]\n";
+       << "\"\nat = [" << length(j + 1) << ", 0]\n" << drive(j + 1, false);
   os << "[contacts.right]\nlink = \"right_1\"\nat = [0, 0]\n";
   os << "[contacts.left]\nlink = \"left_1\"\nat = [" << length(1) << ", 0]\n";
   os << "[mirror]\nlinks = [";
@@ -116,7 +125,9 @@ inline std::string generatedBipedText(int leg_links, bool head) {
 // A random planar tree built in code (no file): `links` links, each hung on a random earlier
 // link at a random point of its frame (off the parent's axis too), random sign and offset on
 // every joint (joint 0's included), centres of mass off the link axes, the right contact at the
-// root and the left one anywhere. Its mirror map is the identity: only the reference stance
+// root and the left one anywhere; a drive on every actuated joint (reflected rotor inertias 0.01 to
+// 0.48 kg m^2), set from the joint's index so that the random stream, and so every tree, is the
+// one drawn before the drives existed. Its mirror map is the identity: only the reference stance
 // (Right) is meaningful.
 inline RobotDescription randomTree(std::mt19937& rng, int links) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -147,6 +158,10 @@ inline RobotDescription randomTree(std::mt19937& rng, int links) {
     j.sign = u(rng) < 0.5 ? -1.0 : 1.0;
     j.offset_rad = between(-3.14, 3.14);
     j.actuated = i != 0;
+    if (j.actuated) {
+      j.rotor_inertia_kgm2 = 1e-4 * (1 + i % 3);
+      j.gear_ratio = 10.0 * (1 + i % 4);
+    }
     r.joints.push_back(j);
     r.mirror.push_back(i);
   }

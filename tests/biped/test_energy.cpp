@@ -108,7 +108,7 @@ TEST_CASE("the passive frictionless nominal Simbody model conserves energy over 
       INFO(robot.name << ", stance " << toString(stance) << " E0 " << e0 << " J, worst drift " << worst << " J, "
                       << integ.getNumStepsTaken() << " steps");
       CHECK(worst / scale < 1e-8);
-      CHECK(SimbodyBiped::qdot(integ.getState()).norm() > 1.0);  // it really moved
+      CHECK(model.qdot(integ.getState()).norm() > 1.0);  // it really moved
     }
   }
 }
@@ -169,7 +169,7 @@ TEST_CASE("power balance along a driven Simbody run with friction") {
       const double e_minus = totalEnergy(model, integ.getState());
       ts.stepTo(t0 + 0.05 + h);
       const SimTK::State mid = integ.getState();
-      const VectorN v = SimbodyBiped::qdot(mid);
+      const VectorN v = model.qdot(mid);
       const double power = v.dot(tau - model.dynamics().nominalFriction(v));
       ts.stepTo(t0 + 0.05 + 2 * h);
       const double e_plus = totalEnergy(model, integ.getState());

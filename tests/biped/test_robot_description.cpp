@@ -107,6 +107,9 @@ TEST_CASE("the shipped nine-link robot is Table 1 verbatim") {
     CHECK(r.joints[j].viscous_actual_Nms == 0.0);
     CHECK(r.joints[j].coulomb_actual_Nm == 0.0);
     CHECK(std::isinf(r.joints[j].torque_limit_Nm));
+    CHECK(r.joints[j].rotor_inertia_kgm2 == 0.0);  // nor drives
+    CHECK(r.joints[j].gear_ratio == 1.0);
+    CHECK(r.joints[j].reflectedInertia_kgm2() == 0.0);
   }
   // Joint limits: the file's stated assumption (the paper gives none), for the gait optimiser.
   const std::vector<std::pair<double, double>> limits = {
@@ -134,7 +137,7 @@ TEST_CASE("the shipped nine-link robot is Table 1 verbatim") {
   CHECK_FALSE(r.mass_rate_term);  // the paper's algebraic form
 }
 
-TEST_CASE("the shipped RABBIT is Westervelt, Grizzle and Koditschek 2003, Table I") {
+TEST_CASE("the shipped RABBIT is Westervelt, Grizzle and Koditschek 2003, Table I, with its published drives") {
   const RobotDescription r = loadRobotDescription(rabbitRobotPath());
   REQUIRE(r.dof() == 5);
   CHECK(r.name == "rabbit");
@@ -170,6 +173,10 @@ TEST_CASE("the shipped RABBIT is Westervelt, Grizzle and Koditschek 2003, Table 
     CHECK(r.joints[j].actuated == (j != 0));
     CHECK(r.joints[j].disturbance_Nm(0.7) == 0.0);
     CHECK(r.joints[j].viscous_nominal_Nms == 0.0);
+    // Gear ratio 50 and rotor inertia 3.32e-4 kg m^2 on the actuated joints (rabbit.toml's source).
+    CHECK(r.joints[j].rotor_inertia_kgm2 == (j == 0 ? 0.0 : 3.32e-4));
+    CHECK(r.joints[j].gear_ratio == (j == 0 ? 1.0 : 50.0));
+    CHECK(r.joints[j].reflectedInertia_kgm2() == Approx(j == 0 ? 0.0 : 0.83).epsilon(1e-15));
   }
   CHECK(r.contact(Stance::Right).link == 0);
   CHECK(r.contact(Stance::Right).at_m == Point2::Zero());
@@ -371,6 +378,39 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("joints[0].actuated") && Catch::Contains("passive"));
     CHECK_THROWS_WITH(parse(edited("name = \"swing_knee\"", "name = \"swing_knee\"\nactuated = false")),
                       Catch::Contains("joints[6].actuated") && Catch::Contains("only the stance contact"));
+  }
+  SECTION("drives: rotor inertia and gear ratio, on actuated joints only") {
+    const std::string negative = edited("name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = -1e-4");
+    CHECK_THROWS_WITH(parse(negative), "bad.toml:" + test::lineOf(negative, "rotor_inertia") +
+                                           ": joints[3].rotor_inertia = -1e-04 is out of range; valid: [0, 1e+05]");
+    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = nan")),
+                      Catch::Contains("joints[3].rotor_inertia = nan is not finite; valid: [0, 1e+05]"));
+    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = \"1e-4*t\"")),
+                      Catch::Contains("joints[3].rotor_inertia") && Catch::Contains("must be a constant"));
+    const std::string zero = edited("name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = 0");
+    CHECK_THROWS_WITH(parse(zero), "bad.toml:" + test::lineOf(zero, "gear_ratio") +
+                                       ": joints[3].gear_ratio = 0 is out of range; valid: (0, 10000]");
+    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = -50")),
+                      Catch::Contains("joints[3].gear_ratio = -50 is out of range; valid: (0, 10000]"));
+    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = inf")),
+                      Catch::Contains("joints[3].gear_ratio = inf") && Catch::Contains("valid: (0, 10000]"));
+    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = \"1/0\"")),
+                      Catch::Contains("joints[3].gear_ratio") && Catch::Contains("valid: (0, 10000]"));
+    // The passive contact has no motor: either key there is refused, at its line.
+    for (const std::string key : {"rotor_inertia = 3.32e-4", "gear_ratio = 50", "rotor_inertia = 0"}) {
+      const std::string text = edited(rabbitText(), "name = \"contact\"", "name = \"contact\"\n" + key);
+      CHECK_THROWS_WITH(parse(text), "bad.toml:" + test::lineOf(text, key) + ": joints[0]." + key.substr(0, key.find(' ')) +
+                                         ": the stance contact is a passive pin without a motor; rotor_inertia and "
+                                         "gear_ratio belong to actuated joints");
+    }
+    // Given, they are read; the reflected inertia is gear_ratio^2 rotor_inertia.
+    const RobotDescription r = parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\n"
+                                                                       "rotor_inertia = \"3.32e-4\"\ngear_ratio = 50"));
+    CHECK(r.joints[3].rotor_inertia_kgm2 == 3.32e-4);
+    CHECK(r.joints[3].gear_ratio == 50.0);
+    CHECK(r.joints[3].reflectedInertia_kgm2() == 2500.0 * 3.32e-4);
+    const RobotDescription ratio_only = parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = 50"));
+    CHECK(ratio_only.joints[3].reflectedInertia_kgm2() == 0.0);  // a gear alone has no rotor to reflect
   }
   SECTION("one contact must be the root of the tree") {
     CHECK_THROWS_WITH(parse(edited("link = \"right_toe\"\nat = \\[0, 0\\]", "link = \"right_toe\"\nat = [0.01, 0]")),

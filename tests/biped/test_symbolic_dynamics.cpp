@@ -105,12 +105,14 @@ TEST_CASE("each fixture has enough cases of each kind") {
   }
 }
 
-TEST_CASE("the fixtures' tree masses are the physical masses read through the mirror map") {
+TEST_CASE("the fixtures' tree masses and rotors are the physical ones read through the mirror map") {
   for (const ShippedRobot& s : shippedRobots()) {
     for (const auto& c : s.fixture.cases) {
       INFO(s.robot.name << " " << c.label);
       const ChainModel chain = buildChainModel(s.robot, c.stance);
       for (int p = 0; p < chain.n; ++p) CHECK(c.masses_chain[p] == c.masses_physical[chain.physical_link[p]]);
+      // The script's gear_ratio^2 * rotor_inertia of the physical joint, the loader's to rounding.
+      CHECK(relativeError(chain.armature_kgm2, c.armature_chain) < 1e-15);
       if (!c.actual)
         for (int p = 0; p < chain.n; ++p) CHECK(c.masses_chain[p] == chain.mass_nominal_kg[p]);
     }

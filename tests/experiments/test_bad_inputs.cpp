@@ -178,6 +178,8 @@ TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, na
       {"name = \"stance_knee\"", "name = \"stance_knee\"\nviscous_actual = nan", "joints[3].viscous_actual", "nan", "[0, 1e+06]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\ncoulomb_nominal = 1e300", "joints[3].coulomb_nominal", "1e+300", "[0, 1e+06]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\ntorque_limit = inf", "joints[3].torque_limit", "inf", "(0, 1e+09]"},
+      {"name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = nan", "joints[3].rotor_inertia", "nan", "[0, 1e+05]"},
+      {"name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = inf", "joints[3].gear_ratio", "inf", "(0, 10000]"},
       {"standing_posture = \\[1.92,", "standing_posture = [nan,", "standing_posture[0]", "nan", "[-100, 100]"},
   };
   for (const Case& c : cases) {
@@ -272,6 +274,8 @@ TEST_CASE("bad inputs: robot files through the CLI name the file and key") {
       {"gravity", {"gravity = 9.81", "gravity = 1e300"}},
       {"gravity", {"gravity = 9.81", "gravity = inf"}},
       {"viscous_actual", {"name = \"stance_knee\"", "name = \"stance_knee\"\nviscous_actual = nan"}},
+      {"rotor_inertia", {"name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = -1"}},
+      {"gear_ratio", {"name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = 0"}},
   };
   int i = 0;
   for (const auto& [key, edit] : cases) {

@@ -2,7 +2,8 @@
 // subcommand named with the valid ones; help texts and `biped list` print numbers in their
 // shortest form; a copied sweep file finds the shipped scenario it names, and one whose base
 // path resolves nowhere says where it looked; the example plugin walks whole steps of both
-// robots' passive-toe gaits at the default sample period.
+// robots' passive-toe gaits at the default sample period; `biped model` shows RABBIT's drives as
+// gear_ratio^2 rotor_inertia on M's actuated diagonal and nowhere else.
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 #include "biped/support/text_file.hpp"
@@ -10,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -90,5 +92,29 @@ TEST_CASE("cli: the example plugin walks whole steps of both robots' passive-toe
     CHECK(summary.at("steps_completed") == 3);
     CHECK(summary.at("configuration").at("contact_limits") == "stop");
     for (const auto& e : summary.at("rms_error")) CHECK(e.get<double>() < 0.05);
+  }
+}
+
+TEST_CASE("cli: biped model on RABBIT with and without its rotors differs by gear_ratio^2 rotor_inertia on M's diagonal") {
+  const ScratchDir dir("model-rotors");
+  const std::string text = biped::readTextFile(kSource + "/biped/robots/rabbit.toml").value();
+  const std::string bare = dir.write("rabbit_bare.toml", std::regex_replace(text, std::regex("\nrotor_inertia = [^\n]*"), ""));
+  const std::string state = " --q 1.4,0.35,-0.2,0.45,-0.5 --qdot 0.3,-1.2,0.8,2.1,-0.6 --t 0.5";
+  const auto with = runBiped("model --robot " + kSource + "/biped/robots/rabbit.toml" + state);
+  const auto without = runBiped("model --robot " + bare + state);
+  REQUIRE(with.status == 0);
+  REQUIRE(without.status == 0);
+  const nlohmann::json a = nlohmann::json::parse(with.output), b = nlohmann::json::parse(without.output);
+  for (int i = 0; i < 5; ++i) {
+    const double reflected = i == 0 ? 0.0 : 50.0 * 50.0 * 3.32e-4;  // rabbit.toml's drives: 0.83 kg m^2
+    CHECK(a.at("reflected_rotor_inertia").at(i).get<double>() == Approx(reflected).epsilon(1e-15));
+    CHECK(b.at("reflected_rotor_inertia").at(i).get<double>() == 0.0);
+    for (const char* term : {"M", "M_actual"})
+      for (int j = 0; j < 5; ++j) {
+        INFO(term << "(" << i << ", " << j << ")");
+        const double difference = a.at(term).at(i).at(j).get<double>() - b.at(term).at(i).at(j).get<double>();
+        CHECK(std::abs(difference - (i == j ? reflected : 0.0)) < 1e-12);
+      }
+    for (const char* term : {"C", "G", "C_actual", "G_actual"}) CHECK(a.at(term).at(i) == b.at(term).at(i));
   }
 }

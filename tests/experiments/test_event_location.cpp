@@ -151,12 +151,12 @@ TEST_CASE("a fall is located where the lowest point reaches fall_tolerance, and 
 }
 
 TEST_CASE("a slip between two samples is located where the friction ratio reaches mu, and recorded") {
-  // RABBIT's walk needs a friction ratio of 0.25 at its start and 0.38 late in each step. The
-  // force follows the torque, so it mostly jumps across a limit at a sample, when the torque
-  // changes (mu = 0.31 to 0.35: slip at a sample); at mu = 0.37 the ratio reaches it while the
-  // torque is held (measured), and the run ends at that instant.
+  // RABBIT's walk needs a friction ratio of 0.17 at its start and 0.49 at the end of each step.
+  // The force follows the torque, so it mostly jumps across a limit at a sample, when the torque
+  // changes (mu = 0.25 and 0.33 to 0.48: slip at a sample); at mu = 0.30 the ratio reaches it
+  // while the torque is held (measured), and the run ends at that instant.
   const WalkRun w = walk("rabbit_walk.toml", {{"controller", "ctc"}, {"gait.steps", "2"},
-                                              {"friction_coefficient", "0.37"}});
+                                              {"friction_coefficient", "0.30"}});
   const SimulationResult& r = w.result;
   INFO(r.status << ": " << r.error);
   REQUIRE(r.status == RunStatus::Slip);
@@ -168,8 +168,8 @@ TEST_CASE("a slip between two samples is located where the friction ratio reache
   CHECK_FALSE(onGrid(last.t, w.prepared.simulation.sample_period_s));
   const Point2 f = last.contact_force_N;
   INFO("F = (" << f.x() << ", " << f.y() << ") N");
-  CHECK(std::abs(0.37 * f.y() - std::abs(f.x())) <= 1e-6);
+  CHECK(std::abs(0.30 * f.y() - std::abs(f.x())) <= 1e-6);
   // The row before it, a control sample, was inside the cone.
   const SampleRecord& previous = r.records[r.records.size() - 2];
-  CHECK(std::abs(previous.contact_force_N.x()) < 0.37 * previous.contact_force_N.y());
+  CHECK(std::abs(previous.contact_force_N.x()) < 0.30 * previous.contact_force_N.y());
 }

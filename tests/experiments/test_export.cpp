@@ -5,11 +5,12 @@
 // gravity at zero acceleration) must equal the closed form's nominal M(q) and C(q, qdot) + G(q)
 // at random states, with qpos = q and qvel = qdot (no coordinate map), for every shipped robot in
 // both stances and for random trees (off-axis centres of mass, a sign and an offset on every
-// joint). Its bodies must be where the closed-form kinematics puts the links. The URDF must parse
+// joint), the drives' reflected rotor inertias included (MuJoCo's armature, RABBIT's 0.83 kg m^2). Its bodies must be where the closed-form kinematics puts the links. The URDF must parse
 // with urdfdom and carry the robot file's links, joints, limits, masses and inertias, and its
 // frames composed joint by joint must give the same link positions and directions.
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_export.hpp"
+#include "biped/support/number_text.hpp"
 #include "biped/robot_test_support.hpp"
 #include "experiments/cli_test_support.hpp"
 
@@ -137,6 +138,7 @@ Agreement compareWithMujoco(const RobotDescription& robot, Stance stance, std::m
     CHECK(mj.m->jnt_qposadr[joint] == p);
     CHECK(mj.m->jnt_type[joint] == mjJNT_HINGE);
     CHECK(mj.m->body_mass[body] == Approx(chain.mass_nominal_kg[p]).epsilon(1e-15));
+    CHECK(mj.m->dof_armature[mj.m->jnt_dofadr[joint]] == chain.armature_kgm2[p]);  // of the physical joint
     const bool limited = std::isfinite(robot.joints[p].lower_rad);
     CHECK(static_cast<bool>(mj.m->jnt_limited[joint]) == limited);
     if (limited) {
@@ -190,8 +192,10 @@ Agreement compareWithMujoco(const RobotDescription& robot, Stance stance, std::m
 TEST_CASE("MuJoCo on the exported MJCF has the closed form's M and C + G at random states", "[export][mujoco]") {
   std::printf("MuJoCo %s (mj_version %d)\n", mj_versionString(), mj_version());
   std::mt19937 rng(12);
+  int with_rotors = 0;
   for (const std::string& path : test::shippedRobotPaths()) {
     const RobotDescription robot = loadRobotDescription(path);
+    with_rotors += buildChainModel(robot, Stance::Right).armature_kgm2.maxCoeff() > 0.0;
     for (const Stance stance : {Stance::Right, Stance::Left}) {
       INFO(path << ", " << toString(stance) << " stance");
       // Wide states: every coordinate +-1.5 rad about the reference posture, rates +-4 rad/s.
@@ -202,6 +206,7 @@ TEST_CASE("MuJoCo on the exported MJCF has the closed form's M and C + G at rand
       CHECK(a.bias < 1e-12);
     }
   }
+  CHECK(with_rotors > 0);  // the armature was compared (RABBIT)
 }
 
 TEST_CASE("MuJoCo agrees on random trees: off-axis centres of mass, signs and offsets on every joint",
@@ -278,6 +283,12 @@ TEST_CASE("the exported URDF parses and carries the robot file's tree", "[export
         }
         CHECK(joint->limits->effort == (jd.actuated ? -1.0 : 0.0));  // no torque limits in these files
       }
+      // URDF has no rotor inertia: the file's header names the reflected inertias it lacks.
+      const std::string text = exportUrdf(robot, stance);
+      for (int p = 0; p < n; ++p)
+        if (chain.armature_kgm2[p] > 0.0)
+          CHECK(text.find(robot.joints[p].name + " " + shortestText(chain.armature_kgm2[p])) != std::string::npos);
+      CHECK((text.find("reflected rotor") != std::string::npos) == (chain.armature_kgm2.maxCoeff() > 0.0));
       // Compose the URDF's frames joint by joint at random q: link origins and x axes must be the
       // closed-form kinematics' joints and link directions (the world's (x, 0, y)).
       const BipedDynamics dyn(robot, stance, {0.0, 0.0});

@@ -111,6 +111,13 @@ WalkFromRest walkFromRest(const std::string& sample_period, int steps) {
   return w;
 }
 
+// The mean of the post-impact phase rate over the last `count` steps.
+double lastMean(const std::vector<double>& rates, std::size_t count) {
+  double sum = 0.0;
+  for (std::size_t k = rates.size() - count; k < rates.size(); ++k) sum += rates[k];
+  return sum / static_cast<double>(count);
+}
+
 // The largest step-to-step change of the post-impact phase rate over the last `count` steps.
 double lastChanges(const std::vector<double>& rates, std::size_t count) {
   double largest = 0.0;
@@ -122,10 +129,12 @@ double lastChanges(const std::vector<double>& rates, std::size_t count) {
 TEST_CASE("released at rest, the closed loop converges to the orbit at the rate of its multiplier") {
   // zeta = (kappa thetadot)^2 / 2 shrinks by delta^2 per step near the orbit, so the distance in
   // thetadot+ shrinks by the multiplier delta, and so do the steps' changes. Touchdowns are located:
-  // what is left is the sampled controller's. Its zero-order hold leaves the outputs O(h) off their
-  // constraints, which puts the closed loop's fixed point O(h) from the designed one (7e-5 rad/s
-  // at h = 0.25 ms, measured); and where the impact falls between two samples changes from step to
-  // step, which dithers thetadot+ by about 1e-6 rad/s (2e-7 at h / 2). Both shrink with h.
+  // what is left is the sampled controller's. Its zero-order hold leaves the outputs off their
+  // constraints, which puts the closed loop's fixed point off the designed one (measured, as the
+  // mean of the last 8 steps: 4.6e-7 rad/s at h = 0.25 ms, 1.5e-7 at h / 2, 2.6e-8 at h / 4); and
+  // where the impact falls between two samples changes from step to step, which dithers thetadot+
+  // by about as much (4.4e-7 rad/s, 2.6e-7 at h / 2): the mean over those steps tells the offset
+  // from the dither. Both shrink with h.
   const WalkFromRest w = walkFromRest("0.00025", 32);
   const std::vector<double>& rates = w.rates;
   const gaits::ZeroDynamicsGait& gait = w.gait();
@@ -139,20 +148,20 @@ TEST_CASE("released at rest, the closed loop converges to the orbit at the rate 
     const double change = rates[k + 1] - rates[k], next = rates[k + 2] - rates[k + 1];
     if (std::abs(next) < 1e-5) break;  // ten times the dither
     INFO("step " << k << ": thetadot+ changes by " << change << " then " << next << " rad/s");
-    CHECK(next / change == Approx(gait.multiplier()).margin(0.03));  // measured 0.520-0.567
+    CHECK(next / change == Approx(gait.multiplier()).margin(0.03));  // measured 0.550-0.580
     ++checked;
   }
   CHECK(checked >= 12);  // from 0.06 down to 2e-5 rad/s (before: to the 1e-2 floor of detection at samples)
   const WalkFromRest finer = walkFromRest("0.000125", 32);
-  const double distance = std::abs(rates.back() - fixed), finer_distance = std::abs(finer.rates.back() - fixed);
+  const double distance = std::abs(lastMean(rates, 8) - fixed), finer_distance = std::abs(lastMean(finer.rates, 8) - fixed);
   const double dither = lastChanges(rates, 8), finer_dither = lastChanges(finer.rates, 8);
-  INFO("after 32 steps, at h = 0.25 ms and 0.125 ms: distance to the designed fixed point "
-       << distance << ", " << finer_distance << " rad/s; changes over the last 8 steps up to " << dither << ", "
+  INFO("after 32 steps, at h = 0.25 ms and 0.125 ms: mean distance of the last 8 steps to the designed fixed "
+       "point " << distance << ", " << finer_distance << " rad/s; changes over them up to " << dither << ", "
        << finer_dither << " rad/s");
-  CHECK(distance < 1e-4);
-  CHECK(finer_distance / distance == Approx(0.5).margin(0.05));
-  CHECK(dither < 5e-6);
-  CHECK(finer_dither < 0.35 * dither);
+  CHECK(distance < 1e-6);
+  CHECK(finer_distance < 0.5 * distance);
+  CHECK(dither < 1e-6);
+  CHECK(finer_dither < dither);
 }
 
 TEST_CASE("the hzd gait's per-sample work allocates nothing") {

@@ -10,13 +10,15 @@ file's angle convention
     origin_child = origin_parent + R(phi_parent) at,    point = origin + R(phi) point_in_frame,
 
 forms the Lagrangian L = T - V in the coordinates q with symbolic masses, and derives M(q),
-C(q, qdot) and G(q) with SymPy. Numeric fixtures are written for both stances, nominal and
+C(q, qdot) and G(q) with SymPy. Each drive's reflected rotor inertia a_j = gear_ratio^2 *
+rotor_inertia (MuJoCo's armature, docs/model.md) adds 1/2 a_j qdot_j^2 to T. Numeric fixtures are written for both stances, nominal and
 actual masses. Nothing here reads the C++ code or its coefficient matrices: the point is a
 second, independent derivation of the same model from the same file.
 
 Left stance (the stance that is not the file's reference tree): the same tree with each link
 replaced by its mirror image, so position p keeps the geometry, inertia and nominal mass of the
-reference tree's link p and carries the actual mass of physical link mirror[p]. A sanity check
+reference tree's link p and carries the actual mass of physical link mirror[p], and its joint the
+rotor of the physical joint between mirror[parent(p)] and mirror[p]. A sanity check
 verifies that reading: it reconstructs, from a posture of the reference tree, the coordinates of
 the mirrored tree that put every identified physical point (joints, centres of mass, contacts)
 in the same place, and compares the energies.
@@ -184,6 +186,7 @@ class Robot:
         self.link_names, self.joint_names = [], []
         self.parent, self.at, self.sign, self.offset = [], [], [], []
         self.length, self.com, self.inertia, self.mass_nominal, self.mass_actual = [], [], [], [], []
+        self.armature = []  # by joint of the file: gear_ratio^2 * rotor_inertia, kg m^2
         for i, j in enumerate(joints):
             key = "joints[%d]" % i
             child = j["child"]
@@ -206,6 +209,8 @@ class Robot:
             self.at.append(point(j.get("at"), key + ".at"))
             self.sign.append(sign)
             self.offset.append(expression(j.get("offset", 0), key + ".offset"))
+            self.armature.append(expression(j.get("gear_ratio", 1), key + ".gear_ratio") ** 2
+                                 * expression(j.get("rotor_inertia", 0), key + ".rotor_inertia"))
             lk = links[child]
             lkey = "links." + child
             self.length.append(expression(lk["length"], lkey + ".length"))
@@ -242,6 +247,23 @@ class Robot:
     def masses_in_tree(self, physical, stance):
         """Masses by tree position: position p of the mirrored tree carries physical link mirror[p]."""
         return list(physical) if stance == self.reference else [physical[self.mirror[p]] for p in range(self.n)]
+
+    def physical_joint(self, p):
+        """The joint of the file at position p of the mirrored tree: the one between the physical
+        links mirror[parent(p)] and mirror[p] (position 0: the contact, joint 0)."""
+        if p == 0:
+            return 0
+        a, b = self.mirror[self.parent[p]], self.mirror[p]
+        if self.parent[b] == a:
+            return b
+        if self.parent[a] == b:
+            return a
+        fail("%s: mirror pairs %s and %s are not joined" % (self.name, self.link_names[a], self.link_names[b]))
+
+    def armature_in_tree(self, stance):
+        """Reflected rotor inertias by tree position, kg m^2: a rotor sits at its physical joint."""
+        joints = range(self.n) if stance == self.reference else [self.physical_joint(p) for p in range(self.n)]
+        return [float(self.armature[j]) for j in joints]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -289,6 +311,7 @@ def derive(robot):
     q = sp.symbols("q0:%d" % n)
     qd = sp.symbols("qd0:%d" % n)
     m = sp.symbols("m0:%d" % n)  # tree-position masses, symbolic: one derivation for all cases
+    a = sp.symbols("a0:%d" % n)  # tree-position reflected rotor inertias, likewise
     g = sp.Symbol("g")
     k = kinematics(robot, q, sp.cos, sp.sin, lambda x: x)
 
@@ -301,6 +324,7 @@ def derive(robot):
         (x, y), w = k["coms"][i], ddt(k["phi"][i])
         vx, vy = ddt(x), ddt(y)
         T += sp.Rational(1, 2) * m[i] * (vx ** 2 + vy ** 2) + sp.Rational(1, 2) * robot.inertia[i] * w ** 2
+        T += sp.Rational(1, 2) * a[i] * qd[i] ** 2  # the rotor of joint i, turning at gear ratio * qdot_i
         V += m[i] * g * y
 
     # T is a quadratic form in qdot, so its Hessian in qdot is M(q) exactly.
@@ -311,13 +335,13 @@ def derive(robot):
     C = p.jacobian(q) * sp.Matrix(qd) - sp.Matrix([sp.diff(T, qi) for qi in q])
     G = sp.Matrix([sp.diff(V, qi) for qi in q])
 
-    aq, aqd, am = list(q), list(qd), list(m)
+    aq, aqd, am, aa = list(q), list(qd), list(m), list(a)
     points = lambda key: sp.lambdify([aq], sp.Matrix(k[key]), "numpy")
     return {
-        "M": sp.lambdify([aq, am], M, "numpy", cse=True),
-        "C": sp.lambdify([aq, aqd, am], C, "numpy", cse=True),
+        "M": sp.lambdify([aq, am, aa], M, "numpy", cse=True),
+        "C": sp.lambdify([aq, aqd, am], C, "numpy", cse=True),  # constant rotor inertias: no velocity terms
         "G": sp.lambdify([aq, am, g], G, "numpy", cse=True),
-        "T": sp.lambdify([aq, aqd, am], T, "numpy", cse=True),
+        "T": sp.lambdify([aq, aqd, am, aa], T, "numpy", cse=True),
         "V": sp.lambdify([aq, am, g], V, "numpy", cse=True),
         "joints": points("joints"), "ends": points("ends"), "coms": points("coms"),
         "swing_contact": sp.lambdify([aq], sp.Matrix([k["swing_contact"]]), "numpy"),
@@ -332,9 +356,10 @@ def evaluate_points(f, q):
 # Sanity checks of the derivation, independent of the C++ code
 # ---------------------------------------------------------------------------------------------
 
-def numeric_mass(robot, q, m):
-    """M from plain numpy kinematics, sum of m J'J + I w'w, with the Jacobians by complex step
-    (exact to round-off), so the finite differences below carry only their own error."""
+def numeric_mass(robot, q, m, armature):
+    """M from plain numpy kinematics, sum of m J'J + I w'w plus the reflected rotor inertias on
+    the diagonal, with the Jacobians by complex step (exact to round-off), so the finite
+    differences below carry only their own error."""
     n = robot.n
     q = np.asarray(q, dtype=float)
     h = 1e-30
@@ -348,7 +373,7 @@ def numeric_mass(robot, q, m):
         J[:, :, j] = np.imag(np.array(k["coms"])) / h
         Jphi[:, j] = np.imag(np.array(k["phi"])) / h
     return (np.einsum("k,kai,kaj->ij", np.asarray(m), J, J)
-            + np.einsum("k,ki,kj->ij", inertia, Jphi, Jphi))
+            + np.einsum("k,ki,kj->ij", inertia, Jphi, Jphi) + np.diag(armature))
 
 
 def wrap(a):
@@ -376,14 +401,7 @@ def mirrored_coordinates(robot, q):
     shift = np.array(ref["swing_contact"])
 
     def physical_joint(p):  # physical location of the mirrored tree's joint p
-        if p == 0:
-            return shift
-        a, b = mir[robot.parent[p]], mir[p]
-        if robot.parent[b] == a:
-            return np.array(ref["joints"][b])
-        if robot.parent[a] == b:
-            return np.array(ref["joints"][a])
-        fail("%s: mirror pairs %s and %s are not joined" % (robot.name, robot.link_names[a], robot.link_names[b]))
+        return shift if p == 0 else np.array(ref["joints"][robot.physical_joint(p)])
 
     pairs = []
     for p in range(n):
@@ -445,7 +463,8 @@ def check_mirror(robot, f):
         m_ref = robot.masses_in_tree(physical, robot.reference)
         m_new = robot.masses_in_tree(physical, robot.other)
         g = float(robot.gravity)
-        T_ref, T_new = float(f["T"](q, qd, m_ref)), float(f["T"](qn, qdn, m_new))
+        a_ref, a_new = robot.armature_in_tree(robot.reference), robot.armature_in_tree(robot.other)
+        T_ref, T_new = float(f["T"](q, qd, m_ref, a_ref)), float(f["T"](qn, qdn, m_new, a_new))
         V_ref, V_new = float(f["V"](q, m_ref, g)), float(f["V"](qn, m_new, g)) + sum(physical) * g * shift[1]
         worst_energy = max(worst_energy, abs(T_new - T_ref) / abs(T_ref), abs(V_new - V_ref) / max(1.0, abs(V_ref)))
     if worst_point > 1e-12:
@@ -481,8 +500,9 @@ def sanity_checks(robot, f):
     rng = np.random.default_rng(12345)  # separate stream: the checks must not shift the cases
     q = np.array(reference_posture(robot)) + rng.uniform(-0.6, 0.6, n)
     qd = rng.uniform(-2, 2, n)
-    M = np.array(f["M"](q, m), dtype=float)
-    Mn = numeric_mass(robot, q, m)
+    arm = robot.armature_in_tree(robot.reference)
+    M = np.array(f["M"](q, m, arm), dtype=float)
+    Mn = numeric_mass(robot, q, m, arm)
     m_err = np.max(np.abs(M - Mn))
     if m_err > 1e-10 * np.max(np.abs(M)):
         fail("%s: symbolic M differs from numeric-kinematics M by %.3g" % (robot.name, m_err))
@@ -490,8 +510,8 @@ def sanity_checks(robot, f):
     # C by finite differences of the numeric T = qd' Mn qd / 2, independent of the symbolic
     # Jacobian and diff: with qdd = 0, d/dt(dT/dqd) is the derivative of Mn(q + s qd) qd in s.
     h = 1e-5
-    T_num = lambda qq: 0.5 * qd @ numeric_mass(robot, qq, m) @ qd
-    ddt = (numeric_mass(robot, q + h * qd, m) @ qd - numeric_mass(robot, q - h * qd, m) @ qd) / (2 * h)
+    T_num = lambda qq: 0.5 * qd @ numeric_mass(robot, qq, m, arm) @ qd
+    ddt = (numeric_mass(robot, q + h * qd, m, arm) @ qd - numeric_mass(robot, q - h * qd, m, arm) @ qd) / (2 * h)
     dTdq = np.array([(T_num(q + h * e) - T_num(q - h * e)) / (2 * h) for e in np.eye(n)])
     C_fd = ddt - dTdq
     C = np.array(f["C"](q, qd, m), dtype=float).ravel()
@@ -526,15 +546,16 @@ def reference_posture(robot):
 
 def make_case(robot, f, label, stance, kind, t, physical, q, qd):
     mc = robot.masses_in_tree(physical, stance)
+    arm = robot.armature_in_tree(stance)
     g = float(robot.gravity)
-    M = np.array(f["M"](q, mc), dtype=float)
+    M = np.array(f["M"](q, mc, arm), dtype=float)
     if np.max(np.abs(M - M.T)) > 1e-12 * np.max(np.abs(M)):
         fail(label + ": M not symmetric")
     if min(mc) > 0 and np.min(np.linalg.eigvalsh(M)) <= 0:
         fail(label + ": M not positive definite with positive masses")
     C = np.array(f["C"](q, qd, mc), dtype=float).ravel()
     G = np.array(f["G"](q, mc, g), dtype=float).ravel()
-    T = float(f["T"](q, qd, mc))
+    T = float(f["T"](q, qd, mc, arm))
     scale = sum(abs(m) for m in mc) * g * max(float(v) for v in robot.length)
     if np.max(np.abs(G)) < 1e-6 * scale:
         fail(label + ": G vanishes at this posture (every link vertical?) and has no relative accuracy; "
@@ -546,6 +567,7 @@ def make_case(robot, f, label, stance, kind, t, physical, q, qd):
         "label": label, "stance": stance, "masses_kind": kind, "t": float(t),
         "masses_by_physical_link": [float(x) for x in physical],
         "masses_by_chain_position": [float(x) for x in mc],
+        "armature_by_chain_position": arm,
         "q": [float(x) for x in q], "qdot": [float(x) for x in qd],
         "M": M.tolist(), "C": C.tolist(), "G": G.tolist(),
         "joints": pts["joints"].tolist(), "ends": pts["ends"].tolist(), "coms": pts["coms"].tolist(),
