@@ -10,7 +10,9 @@ function(biped_test name)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 biped_model nlohmann_json::nlohmann_json)
   target_compile_definitions(${name} PRIVATE BIPED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
-  catch_discover_tests(${name} TEST_PREFIX "${name}:")
+  # --warn NoTests: a test name that matches nothing (a name with ";" is split into two by the
+  # discovery) fails instead of passing with no test run.
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" EXTRA_ARGS --warn NoTests)
 endfunction()
 
 biped_test(test_biped

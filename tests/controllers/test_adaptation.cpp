@@ -112,7 +112,7 @@ TEST_CASE("IABC with Z2 = 0: ||W_hat_l|| decays as (1 - sigma lambda dt)^n at ev
   }
 }
 
-TEST_CASE("e-modification has no leakage when Z2 = 0; projection keeps ||W|| within the bound") {
+TEST_CASE("e-modification has no leakage when Z2 = 0, projection keeps ||W|| within the bound") {
   AdaptationSettings s;
   s.lambda = 1.0;
   s.sigma = 0.5;
@@ -315,7 +315,7 @@ TEST_CASE("IABC options: input_scaling, output_scale and adaptation_normalizatio
   }
 }
 
-TEST_CASE("Each IABC option changes the torques; the defaults are the options off") {
+TEST_CASE("Each IABC option changes the torques, the defaults are the options off") {
   const ControllerRegistry registry = test::builtinRegistry(test::nineLinkRobot());
   const BipedDynamics dynamics = test::nominalDynamics(Stance::Right);
   const auto run = [&](std::map<std::string, std::string> overrides) {

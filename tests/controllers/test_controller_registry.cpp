@@ -53,7 +53,7 @@ const ParameterSpec& specOf(const ControllerRegistry& registry, const std::strin
 
 }  // namespace
 
-TEST_CASE("The built-in controllers are registered; an unknown name lists the valid ones") {
+TEST_CASE("The built-in controllers are registered, an unknown name lists the valid ones") {
   for (const RobotDescription* robot : test::shippedRobots()) {
     INFO(robot->name);
     const ControllerRegistry registry = test::builtinRegistry(*robot);
@@ -291,7 +291,7 @@ TEST_CASE("A bad parameter says which and why") {
                     Catch::Contains("'init_weight_range'") && Catch::Contains("min <= max"));
 }
 
-TEST_CASE("Each law declares what it reports besides the torque; further diagnostics are named") {
+TEST_CASE("Each law declares what it reports besides the torque, further diagnostics are named") {
   for (const RobotDescription* robot : test::shippedRobots()) {
     INFO(robot->name);
     const ControllerRegistry registry = test::builtinRegistry(*robot);

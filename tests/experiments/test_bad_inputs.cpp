@@ -119,7 +119,7 @@ TEST_CASE("numeric check: decimal text only, finite, in range, with a readable r
   CHECK(requireNumber("1e-400", "w", "k", 0, 1) == 0.0);
 }
 
-TEST_CASE("bad inputs: typed parameters (--set) refuse hex, nan, inf and too large; an underflow is a number") {
+TEST_CASE("bad inputs: typed parameters (--set) refuse hex, nan, inf and too large, an underflow is a number") {
   const std::vector<ParameterSpec> specs = {realParameter("alpha", 1.0, "", "a", 0.0, 1e3),
                                             realListParameter("K", "1,2", "", "k", 2, 0.0, 1e6)};
   for (const char* text : {"0x10", "nan", "inf", "-inf"}) {
@@ -304,7 +304,7 @@ TEST_CASE("bad inputs: special and oversized files are not read as configuration
   CHECK_FALSE(fs::exists(dir / "o"));
 }
 
-TEST_CASE("bad inputs: --out is checked before the run; an oversized gait CSV is refused before writing") {
+TEST_CASE("bad inputs: --out is checked before the run, an oversized gait CSV is refused before writing") {
   ScratchDir dir("bad_out");
   const auto start = std::chrono::steady_clock::now();
   // The paper's scenario takes minutes: refused at once.

@@ -7,6 +7,7 @@
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 #include "biped/support/text_file.hpp"
+#include "support/text_lines.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -57,7 +58,7 @@ TEST_CASE("cli: help texts and the controller list print numbers in their shorte
   CHECK(contains(runBiped("gait --help").output, "step_length = 0.3 [m]"));
 }
 
-TEST_CASE("cli: a copied sweep file finds the shipped scenario; one whose base path resolves nowhere says where it looked") {
+TEST_CASE("cli: a copied sweep file finds the shipped scenario, one whose base path resolves nowhere says where it looked") {
   const ScratchDir dir("copied-sweep");
   std::string text = biped::readTextFile(kSource + "/experiments/sweeps/gains.toml").value();
   const std::string copy = dir.write("gains.toml", text);
@@ -69,7 +70,8 @@ TEST_CASE("cli: a copied sweep file finds the shipped scenario; one whose base p
   const std::string moved_path = dir.write("moved.toml", moved);
   const auto missing = runBiped("sweep " + moved_path + " --out " + (dir / "out2"));
   CHECK(missing.status == 2);
-  CHECK(contains(missing.output, moved_path + ": base.scenario = '../nothere/paper.toml': no such file"));
+  CHECK(contains(missing.output, moved_path + ":" + biped::test::lineOf(moved, "../nothere") +
+                                     ": base.scenario: '../nothere/paper.toml': no such file"));
   CHECK(contains(missing.output, "beside the sweep file (" + (fs::path(copy).parent_path().parent_path() / "nothere" / "paper.toml").string() + ")"));
   CHECK(contains(missing.output, "beside the shipped sweep files (" + kSource + "/experiments/nothere/paper.toml)"));
   CHECK_FALSE(fs::exists(dir / "out2/results.jsonl"));

@@ -87,7 +87,7 @@ TEST_CASE("actuator limits: with saturate every applied torque is within its lim
   CHECK(std::isinf(nominal.torqueLimit(0)));
 }
 
-TEST_CASE("actuator limits: stop ends the run at the first command beyond a limit; none applies it") {
+TEST_CASE("actuator limits: stop ends the run at the first command beyond a limit, none applies it") {
   const test::ScratchDir dir("actuator_limits_stop");
   const double limit = 15.0;
   const std::string robot = rabbitWithTorqueLimit(dir, limit);

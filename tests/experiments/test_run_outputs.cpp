@@ -28,7 +28,7 @@ std::vector<std::string> cells(const std::string& line) {
 
 }  // namespace
 
-TEST_CASE("run outputs: the sidecar documents every column; observer columns are empty without an observer") {
+TEST_CASE("run outputs: the sidecar documents every column, observer columns are empty without an observer") {
   const test::ScratchDir dir("run-outputs");
   for (const std::string controller : {"ctc", "iabc"}) {
     INFO(controller);

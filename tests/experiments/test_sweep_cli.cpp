@@ -159,7 +159,7 @@ TEST_CASE("sweep CLI: merge exits non-zero for missing runs unless --allow-missi
   CHECK(readResults(dir / "m.jsonl").rows.size() == 2);
 }
 
-TEST_CASE("sweep CLI: a second sweep on a directory in use is refused naming the first; the first finishes without duplicates") {
+TEST_CASE("sweep CLI: a second sweep on a directory in use is refused naming the first, the first finishes without duplicates") {
   const ScratchDir dir("sweep_cli_lock");
   const std::string file = dir.write("sweep.toml", sweepText());
   const std::string out = dir / "out", results = dir / "out/results.jsonl";

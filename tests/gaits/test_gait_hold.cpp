@@ -89,7 +89,7 @@ TEST_CASE("hold: a constant reference at the robot file's standing posture, zero
         0.0);
 }
 
-TEST_CASE("hold: posture, duration and stance parameters; the Cartesian points are the tree's") {
+TEST_CASE("hold: posture, duration and stance parameters, the Cartesian points are the tree's") {
   for (const RobotDescription* robot : gait_test::shippedRobots()) {
     INFO(robot->name);
     const int n = robot->dof();

@@ -85,7 +85,7 @@ TEST_CASE("overrides change the plan as documented") {
   CHECK((left_first->at(0.0).q_d - gait_test::paperInitialVector()).cwiseAbs().maxCoeff() < 1e-12);
 }
 
-TEST_CASE("steady: half step, passing steps, half step; gather: out and together") {
+TEST_CASE("steady: half step, passing steps, half step, gather: out and together") {
   CHECK(steadyPivots(5, 0.3) == std::vector<double>{0.0, 0.3, 0.6, 0.8999999999999999, 1.2, 1.2});
   CHECK(gatherPivots(4, 0.3) == std::vector<double>{0.0, 0.3, 0.3, 0.6, 0.6});
   // In the steady pattern the swing toe passes the stance toe in every step but the first and

@@ -136,7 +136,7 @@ double zetaOf(const NominalModel& dyn, const VectorN& q, const VectorN& qdot) {
 
 }  // namespace
 
-TEST_CASE("one simulated step from the fixed point returns to it; the multiplier matches the return map's slope") {
+TEST_CASE("one simulated step from the fixed point returns to it, the multiplier matches the return map's slope") {
   for (const Shipped& s : shipped()) {
     const PeriodicGaitDesign design = readGaitFile(s.file, *s.robot);
     const ZeroDynamicsGait gait(RobotModel::make(*s.robot), design, 2, s.file);
