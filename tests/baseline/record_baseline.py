@@ -6,9 +6,15 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# 490987583491007993aebbe687c6341192f36c0d (a clean clone, its biped target built as scripts/build.sh does), with
-#   /usr/bin/python3 tests/baseline/record_baseline.py --biped /tmp/baseline-main/build/bin/biped \
-#       --source-dir /tmp/baseline-main --out tests/fixtures/baseline
+# 8cca177127c919c92f8bee0aff3a3ccc79139ce2 (a clean checkout, its biped target built as scripts/build.sh does), with
+#   /usr/bin/python3 tests/baseline/record_baseline.py --biped build/bin/biped --source-dir . \
+#       --out tests/fixtures/baseline
+# Against those of 4909875 (compare_baseline.py --fixtures OLD): reproduce_paper, sweep_paper_1000,
+# sweep_uncertainty, sweep_throughput and sweep_observer_lambda kept every value (reproduce_paper's
+# time series has the 9 tau_commanded columns more); the walks and the walking sweeps changed where
+# issue 20 changed the physics (touchdowns located inside the control interval, joint limits
+# enforced, RABBIT's drives and re-designed gait); in sweep_gains and sweep_observer_options runs
+# that fell or diverged before now stop earlier, where a joint leaves its range.
 # Run with /usr/bin/python3 (the interpreter with numpy and matplotlib, which `biped reproduce` uses).
 import argparse
 import os
