@@ -58,11 +58,6 @@ REPRODUCE_CASES = [
      "args": ["reproduce", "--config", "experiments/scenarios/walking.toml"], "timeseries_stride": 2000},
 ]
 TIMESERIES_DIGITS = 10  # csv.precision(10) in experiments/scenario_runner.cpp (writeRunOutputs)
-# timeseries.csv columns added after the fixtures were recorded (the stance contact's force,
-# SampleRecord::contact_force_N). They are left out of "#columns", so that the recorded count
-# still checks that no old column went missing; their values are new keys of each sample and,
-# like every key not recorded, ignored by the comparison (a re-recording records them).
-COLUMNS_ADDED_AFTER_RECORDING = ("contact_fx_N", "contact_fy_N")
 
 
 def repo_root():
@@ -145,7 +140,7 @@ def read_reproduce(out_dir, case):
             if last_line is not None:
                 rows[last_index] = last_line
         groups[f"{c}/timeseries"] = {"#rows": last_index + 1,
-                                 "#columns": sum(h not in COLUMNS_ADDED_AFTER_RECORDING for h in header)}
+                                 "#columns": len(header)}
         for i in sorted(rows):
             fields = rows[i].rstrip("\n").split(",")
             if len(fields) != len(header):
