@@ -6,7 +6,7 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# 8cca177127c919c92f8bee0aff3a3ccc79139ce2 (a clean checkout, its biped target built as scripts/build.sh does), with
+# f44acc2693136f8387ef77eb09427f26482718a8 (a clean checkout, its biped target built as scripts/build.sh does), with
 #   /usr/bin/python3 tests/baseline/record_baseline.py --biped build/bin/biped --source-dir . \
 #       --out tests/fixtures/baseline
 # Against those of 4909875 (compare_baseline.py --fixtures OLD): reproduce_paper, sweep_paper_1000,
