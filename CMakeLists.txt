@@ -1,6 +1,9 @@
 # biped: simulation and control workbench for planar biped robots.
 cmake_minimum_required(VERSION 3.20)
 project(biped VERSION 0.1.0 LANGUAGES CXX)
+# SPDX identifier of the licence, Apache-2.0 as Simbody's and MuJoCo's: in `biped --version`, the
+# Python module's __license__, the CMake package and the .deb's copyright (below).
+set(BIPED_LICENSE "Apache-2.0")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -110,6 +113,25 @@ install(PROGRAMS experiments/slurm/submit.sh experiments/slurm/parallel.sh
 install(FILES experiments/slurm/sweep_array.sbatch experiments/slurm/merge.sbatch
   DESTINATION ${BIPED_DATA_SUBDIR}/experiments/slurm)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The licence (BIPED_LICENSE, at the top): LICENSE is its text; `copyright` is the machine-readable
+# form Debian packages carry in their doc folder (the .deb's, docs/installing.md).
+file(WRITE ${CMAKE_BINARY_DIR}/copyright
+"Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: biped
+Source: the biped source tree (README.md)
+
+Files: *
+Copyright: 2026 the biped authors
+License: ${BIPED_LICENSE}
+ Licensed under the Apache License, Version 2.0 (the \"License\"); you may not use this
+ software except in compliance with the License. Unless required by applicable law or agreed to
+ in writing, software distributed under the License is distributed on an \"AS IS\" BASIS,
+ WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ .
+ The full text is LICENSE in this folder; on Debian systems also
+ /usr/share/common-licenses/Apache-2.0.
+")
+install(FILES LICENSE ${CMAKE_BINARY_DIR}/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY controllers/plugins/example_pd DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
 
@@ -122,9 +144,11 @@ file(WRITE ${CMAKE_BINARY_DIR}/bipedConfig.cmake.in [=[
 #                       the static libraries (not with COMPONENTS plugin alone; they need Simbody,
 #                       NLopt, toml++, muParser, CLI11, nlohmann_json)
 #   biped_DATA_DIR      the installed data folder (robots, gains, scenarios, sweeps)
+#   biped_LICENSE       the licence's SPDX identifier (Apache-2.0; the text: the doc folder's LICENSE)
 @PACKAGE_INIT@
 # Before any find_dependency: a dependency's own config may redefine PACKAGE_PREFIX_DIR.
 set_and_check(biped_DATA_DIR "@PACKAGE_BIPED_DATA_SUBDIR@")
+set(biped_LICENSE "@BIPED_LICENSE@")
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.3 NO_MODULE)
 include("${CMAKE_CURRENT_LIST_DIR}/bipedPluginTargets.cmake")
@@ -172,7 +196,9 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib")
+# python3-pil: `biped animate` writes .gif through Pillow.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib, python3-pil")
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
 include(CPack)
 

@@ -53,7 +53,7 @@ target_link_libraries(biped_cli PUBLIC biped_experiments CLI11::CLI11)
 
 add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_cli)
-target_compile_definitions(biped PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(biped PRIVATE BIPED_VERSION="${PROJECT_VERSION}" BIPED_LICENSE="${BIPED_LICENSE}")
 set_target_properties(biped PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # The Python module `biped` (option BIPED_PYTHON, on when pybind11 is found; docs/python.md).

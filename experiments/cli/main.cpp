@@ -20,12 +20,13 @@
 int main(int argc, char** argv) {
   CLI::App app{"biped: simulation and control workbench for planar biped robots"};
   app.require_subcommand(1);
-  // The data folder too: which installation (or build tree) this program reads its robots from.
+  // The data folder too (which installation or build tree this program reads its robots from), and
+  // the licence.
   app.set_version_flag("--version", [] {
     try {
-      return std::string("biped " BIPED_VERSION "\ndata: ") + biped::dataDirectory().string();
+      return std::string("biped " BIPED_VERSION "\ndata: ") + biped::dataDirectory().string() + "\nlicence: " BIPED_LICENSE;
     } catch (const std::exception& e) {
-      return std::string("biped " BIPED_VERSION "\ndata: not found (") + e.what() + ")";
+      return std::string("biped " BIPED_VERSION "\ndata: not found (") + e.what() + ")\nlicence: " BIPED_LICENSE;
     }
   });
   biped::addModelCommand(app);

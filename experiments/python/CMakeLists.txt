@@ -47,7 +47,7 @@ endforeach()
 pybind11_add_module(biped_python NO_EXTRAS biped_module.cpp python_conversions.cpp python_robot.cpp python_gaits.cpp
   python_runs.cpp python_sweeps.cpp)
 target_link_libraries(biped_python PRIVATE biped_experiments)
-target_compile_definitions(biped_python PRIVATE BIPED_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(biped_python PRIVATE BIPED_VERSION="${PROJECT_VERSION}" BIPED_LICENSE="${BIPED_LICENSE}")
 set_target_properties(biped_python PROPERTIES
   OUTPUT_NAME biped
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)

@@ -86,6 +86,7 @@ PYBIND11_MODULE(biped, m) {
       "results). Errors are biped.Error (InputError: a ValueError; RunError, UnphysicalModelError,\n"
       "PluginError: RuntimeErrors) with the messages of the biped command line.";
   m.attr("__version__") = BIPED_VERSION;
+  m.attr("__license__") = BIPED_LICENSE;  // SPDX; the text: LICENSE in the doc folder
   m.def("data_directory", [] { return biped::dataDirectory().string(); },
         "The data folder in use (robots, gains, scenarios; docs/installing.md): $BIPED_DATA_DIR, else\n"
         "share/biped beside the installed module or the build tree. Raises RunError when none is found.");

@@ -45,7 +45,7 @@ add_dependencies(test_figures biped)
 biped_test(test_cli test_cli_friction.cpp)
 target_link_libraries(test_cli PRIVATE biped_cli)
 target_compile_definitions(test_cli PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>" BIPED_VERSION="${PROJECT_VERSION}"
-  EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>")
+  BIPED_LICENSE="${BIPED_LICENSE}" EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>")
 add_dependencies(test_cli biped example_pd)
 
 # Export to MJCF and URDF (issue 12, item 3): MuJoCo (libmujoco-dev) as a second engine, its M and

@@ -35,7 +35,9 @@ TEST_CASE("cli: --version, and an unknown subcommand named with the valid ones")
   const auto version = runBiped("--version");
   CHECK(version.status == 0);
   // The build tree's program reads the source tree's data, through <build>/share/biped.
-  CHECK(version.output == "biped " BIPED_VERSION "\ndata: " + std::filesystem::canonical(kSource).string() + "\n");
+  CHECK(version.output == "biped " BIPED_VERSION "\ndata: " + std::filesystem::canonical(kSource).string() +
+                              "\nlicence: " BIPED_LICENSE "\n");
+  CHECK(std::string(BIPED_LICENSE) == "Apache-2.0");
   const auto unknown = runBiped("frobnicate --out x");
   CHECK(unknown.status != 0);
   CHECK(contains(unknown.output, "unknown subcommand 'frobnicate'"));

@@ -22,7 +22,7 @@ for f in bin/biped share/biped/biped/robots/nine_link.toml share/biped/biped/rob
          share/biped/gaits/periodic/rabbit.toml share/doc/biped/README.md share/doc/biped/installing.md \
          share/doc/biped/examples/example_pd/example_pd.cpp include/biped/controllers/plugin_api.hpp \
          include/biped/biped/dynamics/biped_dynamics.hpp lib/cmake/biped/bipedConfig.cmake \
-         lib/cmake/biped/bipedConfigVersion.cmake lib/libbiped_model.a; do
+         lib/cmake/biped/bipedConfigVersion.cmake lib/libbiped_model.a share/doc/biped/LICENSE share/doc/biped/copyright; do
   [ -e "$work/prefix/$f" ] || fail "cmake --install did not install $f"
 done
 echo "installed $(wc -l < "$build/install_manifest.txt") files"

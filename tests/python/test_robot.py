@@ -16,6 +16,13 @@ def vec(values):
     return ",".join(repr(float(v)) for v in values)
 
 
+def test_the_module_names_its_version_and_licence_as_the_cli_does():
+    lines = run_cli("--version").stdout.splitlines()
+    assert lines[0] == "biped " + biped.__version__
+    assert biped.__license__ == "Apache-2.0"
+    assert lines[2] == "licence: " + biped.__license__
+
+
 def test_nine_link_properties_match_the_robot_file():
     sym = fixture("symbolic_dynamics_nine_link.json")
     robot = biped.Robot()

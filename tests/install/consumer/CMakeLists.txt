@@ -5,3 +5,7 @@ project(biped_consumer LANGUAGES CXX)
 find_package(biped 0.1 REQUIRED)
 add_executable(biped_consumer main.cpp)
 target_link_libraries(biped_consumer PRIVATE biped::model)
+# The package names its licence (SPDX), for tools that collect the licences of what a program links.
+if(NOT biped_LICENSE STREQUAL "Apache-2.0")
+  message(FATAL_ERROR "find_package(biped) gives biped_LICENSE '${biped_LICENSE}', not Apache-2.0")
+endif()
