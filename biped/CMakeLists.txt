@@ -8,6 +8,7 @@ add_library(biped_model
   support/text_file.cpp
   support/writable_path.cpp
   support/toml_reader.cpp
+  support/name_suggestion.cpp
   support/parameters.cpp
   support/time_expression.cpp
   model/types.cpp

@@ -48,6 +48,7 @@ add_library(biped_cli STATIC
   cli/cli_sweep.cpp
   cli/cli_animate.cpp
   cli/cli_export.cpp
+  cli/cli_errors.cpp
 )
 target_link_libraries(biped_cli PUBLIC biped_experiments CLI11::CLI11)
 

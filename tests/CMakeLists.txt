@@ -30,6 +30,7 @@ biped_test(test_biped
   biped/test_elf_check.cpp
   biped/test_number_text.cpp
   biped/test_toml_reader.cpp
+  biped/test_name_suggestion.cpp
   support/allocation_counter.cpp
 )
 

@@ -1,5 +1,6 @@
 #include "biped/support/parameters.hpp"
 
+#include "biped/support/name_suggestion.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 
@@ -15,12 +16,6 @@ namespace {
 
 std::string rangeText(const ParameterSpec& s) { return biped::rangeText(s.min, s.max); }
 
-std::string commaSeparated(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text;
-}
-
 void refuseUndeclared(const std::vector<ParameterSpec>& specs, const std::map<std::string, std::string>& overrides,
                       const std::string& owner) {
   std::vector<std::string> declared;
@@ -28,7 +23,7 @@ void refuseUndeclared(const std::vector<ParameterSpec>& specs, const std::map<st
   for (const auto& [key, value] : overrides)
     if (std::find(declared.begin(), declared.end(), key) == declared.end())
       throw ParameterError(owner + ": unknown parameter '" + key +
-                           "'; valid: " + (declared.empty() ? "(none)" : commaSeparated(declared)));
+                           "'; valid: " + (declared.empty() ? "(none)" : validNamesText(key, declared)));
 }
 
 // `text` as the value of a Real or Integer parameter; `where` names the parameter and the text.
@@ -48,7 +43,7 @@ bool parsedBoolean(const std::string& text, const std::string& where) {
 
 void refuseUnlistedChoice(const ParameterSpec& s, const std::string& text, const std::string& where) {
   if (s.choices.empty() || std::find(s.choices.begin(), s.choices.end(), text) != s.choices.end()) return;
-  throw ParameterError(where + " is not valid; valid: " + commaSeparated(s.choices));
+  throw ParameterError(where + " is not valid; valid: " + validNamesText(text, s.choices));
 }
 
 // Comma-separated numbers, optionally in brackets: "700,300" or "[700, 300]".

@@ -4,6 +4,7 @@
 // that a linker may drop.
 #pragma once
 
+#include "biped/support/name_suggestion.hpp"
 #include "biped/support/parameters.hpp"
 
 #include <functional>
@@ -43,9 +44,9 @@ class Registry {
   const Entry& find(const std::string& name) const {
     for (const auto& e : entries_)
       if (e.name == name) return e;
-    std::string valid;
-    for (const auto& e : entries_) valid += (valid.empty() ? "" : ", ") + e.name;
-    throw std::invalid_argument("unknown " + kind_ + " '" + name + "'; valid: " + valid);
+    std::vector<std::string> valid;
+    for (const auto& e : entries_) valid.push_back(e.name);
+    throw std::invalid_argument("unknown " + kind_ + " '" + name + "'; valid: " + validNamesText(name, valid));
   }
 
   ParameterSet resolve(const std::string& name, const std::map<std::string, std::string>& overrides) const {

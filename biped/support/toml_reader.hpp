@@ -65,10 +65,7 @@ class TomlInputError : public std::runtime_error {
 // empty path (the file as a whole).
 std::string tomlErrorText(const std::string& source, int line, const std::string& key_path, const std::string& message);
 
-// The valid name within edit distance 2 of `name`, letter case ignored (the nearest; the first
-// listed of equals), if any: what a "did you mean" names.
-std::optional<std::string> nearestName(const std::string& name, const std::vector<std::string>& valid_names);
-// "unknown key; valid keys here: a, b, c", and "; did you mean 'b'?" with the nearestName.
+// "unknown key; valid keys here: a, b, c", and "; did you mean 'b'?" (name_suggestion.hpp).
 std::string unknownKeyMessage(const std::string& key, const std::vector<std::string>& valid_keys);
 
 // The bound of a range that has none (rangeText prints such a range as "any finite number").

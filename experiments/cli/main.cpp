@@ -1,5 +1,6 @@
 // The `biped` command line: one executable, one subcommand per task.
 #include "experiments/cli/cli_animate.hpp"
+#include "experiments/cli/cli_errors.hpp"
 #include "experiments/cli/cli_export.hpp"
 #include "experiments/cli/cli_gait.hpp"
 #include "experiments/cli/cli_model.hpp"
@@ -44,21 +45,23 @@ int main(int argc, char** argv) {
     return false;
   };
   if (argc > 1 && argv[1][0] != '-' && !known(argv[1])) {
-    std::string valid;
-    for (const CLI::App* sub : app.get_subcommands({})) valid += (valid.empty() ? "" : ", ") + sub->get_name();
-    std::cerr << "biped: unknown subcommand '" << argv[1] << "'; valid: " << valid << " (biped --help)\n";
-    return static_cast<int>(CLI::ExitCodes::ExtrasError);
+    std::cerr << "biped: error: " << biped::unknownSubcommandText(app, argv[1]) << "\n";
+    return biped::kExitInputError;
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand's own status (a sweep's), already explained
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);  // --help, --version
+    std::cerr << "biped: error: " << biped::parseErrorText(app, e) << "\n";
+    return biped::kExitInputError;
   } catch (const biped::UnphysicalModelError& e) {
-    std::cerr << "biped: unphysical actual model: " << e.what() << "\n";
-    return 3;
+    std::cerr << "biped: error: unphysical actual model: " << e.what() << "\n";
+    return biped::kExitUnphysicalModel;
   } catch (const std::exception& e) {
     std::cerr << "biped: error: " << e.what() << "\n";
-    return 2;
+    return biped::kExitInputError;
   }
-  return 0;
+  return biped::kExitOk;
 }

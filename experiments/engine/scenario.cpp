@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "biped/support/data_directory.hpp"
+#include "biped/support/name_suggestion.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/toml_reader.hpp"
 
@@ -384,12 +385,7 @@ std::vector<std::string> settingNames() {
 }
 
 [[noreturn]] void unknownKey(const std::string& key) {
-  std::vector<std::string> names = settingNames();
-  std::string valid;
-  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
-  const std::optional<std::string> nearest = nearestName(key, names);
-  throw ScenarioError("unknown scenario key '" + key + "'; valid: " + valid +
-                      (nearest ? "; did you mean '" + *nearest + "'?" : ""));
+  throw ScenarioError("unknown scenario key '" + key + "'; valid: " + validNamesText(key, settingNames()));
 }
 
 // Applies a value read for `k`: a parameter is stored as text for its registry; a choice's own

@@ -44,6 +44,37 @@ TEST_CASE("cli: --version, and an unknown subcommand named with the valid ones")
   CHECK(contains(unknown.output, "valid: model, gait, simulate, list, reproduce, sweep, animate"));
 }
 
+TEST_CASE("cli: every refusal is one line 'biped: error: ...' with exit status 2 and a did-you-mean for a near miss") {
+  const auto subcommand = runBiped("simulat --out x");
+  CHECK(subcommand.status == 2);
+  CHECK(subcommand.output == "biped: error: unknown subcommand 'simulat'; valid: model, gait, simulate, list, reproduce, "
+                             "sweep, animate, export; did you mean 'simulate'? (biped --help)\n");
+  // The parser's own errors: the subcommand, the message, the option meant, where the valid ones are.
+  const auto option = runBiped("simulate --robto x --out run");
+  CHECK(option.status == 2);
+  CHECK(contains(option.output, "biped: error: biped simulate: The following arguments were not expected:"));
+  CHECK(contains(option.output, "did you mean '--robot' for '--robto'? (biped simulate --help)"));
+  const auto nested = runBiped("gait optimize --robot " + kSource + "/biped/robots/rabbit.toml --out g.toml --stpe-length 0.3");
+  CHECK(nested.status == 2);
+  CHECK(contains(nested.output, "did you mean '--step-length' for '--stpe-length'? (biped gait optimize --help)"));
+  const auto required = runBiped("simulate");
+  CHECK(required.status == 2);
+  CHECK(required.output == "biped: error: biped simulate: --out is required (biped simulate --help)\n");
+  const auto missing = runBiped("simulate --robot no_such_robot.toml --out run");
+  CHECK(missing.status == 2);
+  CHECK(missing.output == "biped: error: --robot: File does not exist: no_such_robot.toml\n");
+  // Names the program resolves: controllers, gaits, parameters, scenario keys.
+  const auto controller = runBiped("simulate --controller iabd --out run");
+  CHECK(controller.status == 2);
+  CHECK(contains(controller.output, "biped: error: unknown controller 'iabd'; valid: ctc, iabc, backstepping, ctc_matched; "
+                                    "did you mean 'iabc'?"));
+  CHECK(contains(runBiped("simulate --set gait=stedy --out run").output, "did you mean 'steady'?"));
+  CHECK(contains(runBiped("simulate --set controller.kpp=1 --controller ctc --out run").output,
+                 "unknown parameter 'kpp'; valid: Kp, Kd, toe_kp, toe_kd; did you mean 'Kp'?"));
+  CHECK(contains(runBiped("simulate --set aplha=1 --out run").output, "did you mean 'alpha'?"));
+  CHECK(runBiped("simulate --help").status == 0);
+}
+
 TEST_CASE("cli: help texts and the controller list print numbers in their shortest form") {
   // 17 significant digits ("0.29999999999999999") or a printed 1e300 ("1000000...") are the defects
   // (an integer bound such as the seed's 2^53 = 9007199254740992 is not).

@@ -32,7 +32,7 @@ def cli_error(*args):
     done = run_cli(*args, check=False)
     assert done.returncode != 0, f"biped {' '.join(map(str, args))} succeeded"
     line = done.stderr.strip().splitlines()[-1]
-    for prefix in ("biped: error: ", "biped: unphysical actual model: "):
+    for prefix in ("biped: error: unphysical actual model: ", "biped: error: "):
         if line.startswith(prefix):
             return line[len(prefix):]
     return line
