@@ -11,6 +11,7 @@ add_library(biped_gaits
   gait_optimizer.cpp
   periodic_gait_file.cpp
   zero_dynamics_gait.cpp
+  gait_design_limits.cpp
 )
 target_include_directories(biped_gaits PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 find_package(NLopt REQUIRED)

@@ -4,6 +4,8 @@
 #define EIGEN_STACK_ALLOCATION_LIMIT 0
 #include "gaits/gait_optimizer.hpp"
 
+#include "gaits/gait_design_limits.hpp"
+
 #include "biped/support/number_text.hpp"
 
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
@@ -375,7 +377,7 @@ template <class S>
 void stanceConstraints(const DesignContext& ctx, const StepSurface<S>& surface, const OrbitPoint<S>& p, const S& zeta_plus,
                        int i, ConstraintSink<S>& sink) {
   const GaitDesignRequest& rq = ctx.request;
-  const double min_force = std::max(rq.min_normal_force_fraction * ctx.weight, rq.ground.min_normal_force_N);
+  const double min_force = minNormalForce(rq, ctx.weight);
   sink.inequality((min_force - p.fy) / ctx.weight, ConstraintKind::NormalForce);
   sink.inequality((p.fx - rq.max_friction_ratio * p.fy) / ctx.weight, ConstraintKind::FrictionForward);
   sink.inequality((-p.fx - rq.max_friction_ratio * p.fy) / ctx.weight, ConstraintKind::FrictionBackward);
@@ -385,7 +387,7 @@ void stanceConstraints(const DesignContext& ctx, const StepSurface<S>& surface, 
   // The torso upright within the lean bound: its direction's vertical part at least cos(bound).
   sink.inequality(std::cos(rq.max_torso_lean_rad) - surface.trig[i].s[ctx.torso], ConstraintKind::TorsoLean);
   if (i > 0 && i < ctx.grid)
-    sink.inequality((rq.swing_clearance_m * 4.0 * ctx.s[i] * (1.0 - ctx.s[i]) - p.swing[1]) / ctx.ell,
+    sink.inequality((swingClearanceFloor(rq, ctx.s[i]) - p.swing[1]) / ctx.ell,
                     ConstraintKind::SwingClearance);
 }
 
@@ -406,7 +408,7 @@ void jointConstraints(const DesignContext& ctx, const StepSurface<S>& surface, c
     // is fast after the impact).
     if (std::isfinite(jd.upper_rad)) sink.inequality(surface.q[i][j] - jd.upper_rad, ConstraintKind::UpperLimit, j);
     if (std::isfinite(jd.lower_rad)) sink.inequality(jd.lower_rad - surface.q[i][j], ConstraintKind::LowerLimit, j);
-    const double torque_limit = rq.max_torque_Nm > 0 ? std::min(rq.max_torque_Nm, jd.torque_limit_Nm) : jd.torque_limit_Nm;
+    const double torque_limit = jointTorqueLimit(jd, rq);
     if (std::isfinite(torque_limit)) {
       sink.inequality((p.tau[j] - torque_limit) / torque_limit, ConstraintKind::TorqueLimit, j);
       sink.inequality((-p.tau[j] - torque_limit) / torque_limit, ConstraintKind::TorqueLimit, j);
@@ -550,27 +552,10 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
   recordDesign(ctx, d, surface, map, totals, landing, out);
 }
 
-int hipTreeIndex(const ChainModel& chain) {
-  const int hip = hipLink(chain);
-  if (chain.part[hip] != 't')
-    throw GaitDesignError("gait design: the robot has no unpaired link (torso) whose proximal joint is the hip");
-  return hip;
-}
-
 DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest& rq, int grid) {
-  if (robot.dof() < 3) throw GaitDesignError("gait design: robot '" + robot.name + "' (" + robot.source + ") has " +
-                                             std::to_string(robot.dof()) + " joints; at least 3 are needed");
-  if (robot.joints[0].actuated)
-    throw GaitDesignError("gait design: joint 0 ('" + robot.joints[0].name + "') of robot '" + robot.name + "' (" +
-                          robot.source + ") is actuated; the zero dynamics need the passive stance contact");
-  if (rq.degree < 3 || rq.degree > 12)
-    throw GaitDesignError("gait design: degree " + std::to_string(rq.degree) + " is not valid; valid: 3..12");
+  checkDesignableRobot(robot, rq.degree);
   if (grid < 4 || grid % 2) throw GaitDesignError("gait design: grid_intervals " + std::to_string(grid) +
                                                   " is not valid; valid: an even number >= 4");
-  for (const JointData& j : robot.joints)
-    if (j.viscous_nominal_Nms != 0.0 || j.coulomb_nominal_Nm != 0.0)
-      throw GaitDesignError("gait design: joint '" + j.name + "' of robot '" + robot.name +
-                            "' has nominal friction; the zero dynamics here are frictionless");
   DesignContext ctx;
   ctx.robot = &robot;
   ctx.request = rq;
@@ -597,15 +582,7 @@ DesignContext makeContext(const RobotDescription& robot, const GaitDesignRequest
   }
   // Scales: the hip height at the standing posture, the weight, the momentum of the whole robot
   // turning at 1 rad/s about the contact.
-  std::vector<double> standing = robot.standing_posture_rad;
-  if (static_cast<int>(standing.size()) != ctx.n)
-    throw GaitDesignError("gait design: robot '" + robot.name + "' (" + robot.source +
-                          ") has no standing_posture; it is the design's starting point");
-  const VectorN q_stand = Eigen::Map<const VectorN>(standing.data(), ctx.n);
-  const Posture posture = forwardKinematics(ctx.chain, q_stand);
-  double top = 0.0;
-  for (int i = 0; i < ctx.n; ++i) top = std::max(top, posture.joint[i].y());
-  ctx.ell = std::max(0.1, top);
+  ctx.ell = standingHipHeight(robot, ctx.chain);
   ctx.weight = ctx.total_mass_kg * ctx.gravity;
   ctx.kappa_scale = ctx.total_mass_kg * ctx.ell * ctx.ell;
   ctx.zeta_scale = 0.5 * ctx.kappa_scale * ctx.kappa_scale;
@@ -901,14 +878,7 @@ OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign&
 PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignRequest& request,
                                 const DesignProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  if (!(request.step_length_m > 0))
-    throw GaitDesignError("gait design: step_length " + std::to_string(request.step_length_m) +
-                          " m is not valid; valid: > 0");
-  if (request.max_friction_ratio > request.ground.friction_coefficient)
-    throw GaitDesignError("gait design: max_friction_ratio " + shortestText(request.max_friction_ratio) +
-                          " exceeds the ground's friction_coefficient " +
-                          shortestText(request.ground.friction_coefficient) +
-                          "; a design may use at most the friction the floor has");
+  checkDesignRequest(request);
   const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
   const int nv = ctx.variables();
   if (nv > kMaxVariables)

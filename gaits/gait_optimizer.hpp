@@ -26,6 +26,7 @@
 #pragma once
 
 #include "biped/model/robot_description.hpp"
+#include "gaits/gait_design_limits.hpp"
 #include "gaits/periodic_gait_design.hpp"
 
 #include <functional>
@@ -33,11 +34,6 @@
 #include <vector>
 
 namespace biped::gaits {
-
-class GaitDesignError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Progress: the evaluation count, the scaled cost and the largest scaled constraint violation.
 using DesignProgress = std::function<void(int evaluations, double cost, double max_violation)>;

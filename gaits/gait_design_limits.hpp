@@ -1,0 +1,43 @@
+// What both gait designers hold a design to: the SLSQP design over Bezier coefficients
+// (gait_optimizer.hpp) and the direct collocation of one step (collocation_optimizer.hpp) read the
+// same robot file and GaitDesignRequest through these functions, so that their gaits satisfy the
+// same limits and can be compared.
+#pragma once
+
+#include "biped/model/chain_geometry.hpp"
+#include "biped/model/robot_description.hpp"
+#include "gaits/periodic_gait_design.hpp"
+
+#include <stdexcept>
+
+namespace biped::gaits {
+
+class GaitDesignError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws GaitDesignError naming what the zero dynamics cannot take: fewer than 3 joints, an
+// actuated joint 0, a Bezier degree outside 3..12, nominal joint friction.
+void checkDesignableRobot(const RobotDescription& robot, int degree);
+// Throws GaitDesignError for a step length <= 0 or a design friction ratio above the floor's.
+void checkDesignRequest(const GaitDesignRequest& request);
+
+// The tree index of the unpaired link (torso), whose proximal joint is the hip.
+int hipTreeIndex(const ChainModel& chain);
+// m: the hip height at the standing posture (at least 0.1), the length the constraints are scaled by.
+double standingHipHeight(const RobotDescription& robot, const ChainModel& chain);
+
+// N m: the bound on |tau_j| of actuated joint j, the robot file's torque_limit and the request's
+// max_torque (when > 0), whichever is lower; infinite when neither is given.
+double jointTorqueLimit(const JointData& joint, const GaitDesignRequest& request);
+// N: the least normal force along the step, a fraction of the weight or the floor's own minimum.
+double minNormalForce(const GaitDesignRequest& request, double weight_N);
+// m: the height the swing contact must clear at phase s in [0, 1], peaking mid-step (any scalar:
+// the collocation differentiates it in s).
+template <class S>
+S swingClearanceFloor(const GaitDesignRequest& request, const S& s) {
+  return request.swing_clearance_m * 4.0 * s * (1.0 - s);
+}
+
+}  // namespace biped::gaits
