@@ -58,4 +58,17 @@ double minNormalForce(const GaitDesignRequest& request, double weight_N) {
   return std::max(request.min_normal_force_fraction * weight_N, request.ground.min_normal_force_N);
 }
 
+const char* landingConstraintName(LandingConstraint constraint) {
+  switch (constraint) {
+    case LandingConstraint::SwingOnGround: return "the swing contact on the ground at the impact";
+    case LandingConstraint::StepLength: return "the step length";
+    case LandingConstraint::SwingMovingDown: return "the swing contact moving down at the impact";
+    case LandingConstraint::ImpulseUp: return "the impact impulse pointing up";
+    case LandingConstraint::ImpulseFrictionForward: return "the impulse in the friction cone (forward)";
+    case LandingConstraint::ImpulseFrictionBackward: return "the impulse in the friction cone (backward)";
+    case LandingConstraint::OldContactLifting: return "the old stance contact lifting at the impact";
+  }
+  return "an unnamed landing constraint";  // every one is named above
+}
+
 }  // namespace biped::gaits

@@ -40,4 +40,16 @@ S swingClearanceFloor(const GaitDesignRequest& request, const S& s) {
   return request.swing_clearance_m * 4.0 * s * (1.0 - s);
 }
 
+// The constraints at the impact, which both designers impose and name alike in their reports.
+enum class LandingConstraint {
+  SwingOnGround,
+  StepLength,
+  SwingMovingDown,
+  ImpulseUp,
+  ImpulseFrictionForward,
+  ImpulseFrictionBackward,
+  OldContactLifting,
+};
+const char* landingConstraintName(LandingConstraint constraint);
+
 }  // namespace biped::gaits

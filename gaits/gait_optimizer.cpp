@@ -4,15 +4,14 @@
 #define EIGEN_STACK_ALLOCATION_LIMIT 0
 #include "gaits/gait_optimizer.hpp"
 
+#include "gaits/design_autodiff.hpp"
 #include "gaits/gait_design_limits.hpp"
 
 #include "biped/support/number_text.hpp"
 
-#include "biped/dynamics/generic_scalar_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 
 #include <nlopt.hpp>
-#include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
 #include <chrono>
@@ -26,8 +25,8 @@ namespace biped::gaits {
 namespace {
 
 constexpr int kMaxVariables = 64;
-using Gradient = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxVariables, 1>;
-using AD = Eigen::AutoDiffScalar<Gradient>;
+using Gradient = DesignGradient<kMaxVariables>;
+using AD = DesignAD<kMaxVariables>;
 template <class S>
 using SVec = generic::Vec<S>;
 
@@ -74,19 +73,14 @@ enum class ConstraintKind {
   LowerLimit,
   TorqueLimit,
   SpeedLimit,
-  SwingOnGround,
-  StepLength,
-  SwingMovingDown,
-  ImpulseUp,
-  ImpulseFrictionForward,
-  ImpulseFrictionBackward,
-  OldContactLifting,
+  Landing,
   Speed,
 };
 
 struct ConstraintLabel {
   ConstraintKind kind;
   int joint;  // the joint of the per-joint kinds, else -1
+  LandingConstraint landing = LandingConstraint::SwingOnGround;  // which, of kind Landing
 };
 
 struct ConstraintLabels {
@@ -110,13 +104,7 @@ std::string constraintName(const DesignContext& ctx, const ConstraintLabel& labe
     case ConstraintKind::LowerLimit: return "the lower limit of " + joint();
     case ConstraintKind::TorqueLimit: return "the torque limit of " + joint();
     case ConstraintKind::SpeedLimit: return "the speed limit of " + joint();
-    case ConstraintKind::SwingOnGround: return "the swing contact on the ground at the impact";
-    case ConstraintKind::StepLength: return "the step length";
-    case ConstraintKind::SwingMovingDown: return "the swing contact moving down at the impact";
-    case ConstraintKind::ImpulseUp: return "the impact impulse pointing up";
-    case ConstraintKind::ImpulseFrictionForward: return "the impulse in the friction cone (forward)";
-    case ConstraintKind::ImpulseFrictionBackward: return "the impulse in the friction cone (backward)";
-    case ConstraintKind::OldContactLifting: return "the old stance contact lifting at the impact";
+    case ConstraintKind::Landing: return landingConstraintName(label.landing);
     case ConstraintKind::Speed: return "the speed";
   }
   return "an unnamed constraint";  // every kind is named above
@@ -151,18 +139,20 @@ class ConstraintSink {
     out_.equality.push_back(value);
     if (labels_) labels_->equality.push_back({kind, -1});
   }
+  void inequality(const S& value, LandingConstraint which) {
+    out_.inequality.push_back(value);
+    if (labels_) labels_->inequality.push_back({ConstraintKind::Landing, -1, which});
+  }
+  void equality(const S& value, LandingConstraint which) {
+    out_.equality.push_back(value);
+    if (labels_) labels_->equality.push_back({ConstraintKind::Landing, -1, which});
+  }
 
  private:
   Evaluation<S>& out_;
   ConstraintLabels* labels_;  // null on the solver's path
 };
 
-template <class S>
-S dotPhase(const RowN& c, const SVec<S>& v) {
-  S sum = S(0.0);
-  for (int i = 0; i < c.size(); ++i) sum += c[i] * v[i];
-  return sum;
-}
 
 // The variables (alpha_2..alpha_M, theta-, zeta+ scaled) and what impact invariance
 // (hybrid_zero_dynamics.hpp) makes of them: q- from alpha_M and theta-, the impact, alpha_0 and
@@ -196,7 +186,7 @@ ImpactInvariance<S> impactInvariance(const DesignContext& ctx, const std::vector
   }
   q_minus[0] = (d.theta_minus - ca) / ctx.phase[0];
   const SVec<S> q_plus = generic::exchangeConfiguration<S>(ctx.chain, q_minus);
-  d.theta_plus = dotPhase<S>(ctx.phase, q_plus);
+  d.theta_plus = phaseOf<S>(ctx.phase, q_plus);
   d.span = d.theta_minus - d.theta_plus;
   d.lam_minus.resize(ctx.n);
   S cl = S(0.0);
@@ -208,7 +198,7 @@ ImpactInvariance<S> impactInvariance(const DesignContext& ctx, const std::vector
   d.trig_minus = generic::trig<S>(ctx.chain, q_minus);
   d.impact = generic::touchdown<S>(ctx.chain, ctx.md, ctx.total_mass_kg, d.trig_minus, d.lam_minus);
   d.qdot_plus = generic::exchangeVelocity<S>(ctx.chain, d.impact.qdot_plus);
-  d.thetadot_plus_unit = dotPhase<S>(ctx.phase, d.qdot_plus);
+  d.thetadot_plus_unit = phaseOf<S>(ctx.phase, d.qdot_plus);
   for (int r = 0; r < na; ++r) {
     d.alpha[0][r] = q_plus[r + 1];
     d.alpha[1][r] = d.alpha[0][r] + (d.span / double(m)) * d.qdot_plus[r + 1] / d.thetadot_plus_unit;
@@ -473,23 +463,23 @@ Landing<S> landingConstraints(const DesignContext& ctx, const ImpactInvariance<S
   const ChainModel& chain = ctx.chain;
   Landing<S> l;
   l.swing_minus = generic::point<S>(d.trig_minus, chain.swing_contact.along, chain.swing_contact.across);
-  sink.equality(l.swing_minus[1] / ctx.ell, ConstraintKind::SwingOnGround);
-  sink.equality((l.swing_minus[0] - rq.step_length_m) / ctx.ell, ConstraintKind::StepLength);
+  sink.equality(l.swing_minus[1] / ctx.ell, LandingConstraint::SwingOnGround);
+  sink.equality((l.swing_minus[0] - rq.step_length_m) / ctx.ell, LandingConstraint::StepLength);
   const auto j_swing = generic::pointJacobian<S>(chain, d.trig_minus, chain.swing_contact.along, chain.swing_contact.across);
   S dy_ds = S(0.0);
   for (int k = 0; k < ctx.n; ++k) dy_ds += j_swing(1, k) * d.lam_minus[k] * d.span;
-  sink.inequality((dy_ds + 0.02 * ctx.ell) / ctx.ell, ConstraintKind::SwingMovingDown);
+  sink.inequality((dy_ds + 0.02 * ctx.ell) / ctx.ell, LandingConstraint::SwingMovingDown);
   const S zeta_minus = d.zeta_plus - surface.v_z[ctx.grid];
   const double span_sign = generic::valueOf(d.span) > 0 ? 1.0 : -1.0;
   l.thetadot_minus = span_sign * sqrt(floorPositive<S>(2.0 * zeta_minus, 1e-8)) / surface.kappa[ctx.grid];
   l.px = d.impact.impulse[0] * l.thetadot_minus;
   l.py = d.impact.impulse[1] * l.thetadot_minus;
   const double impulse_scale = ctx.total_mass_kg * ctx.velocity_scale;
-  sink.inequality(-l.py / impulse_scale, ConstraintKind::ImpulseUp);
-  sink.inequality((l.px - rq.max_friction_ratio * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionForward);
-  sink.inequality((-l.px - rq.max_friction_ratio * l.py) / impulse_scale, ConstraintKind::ImpulseFrictionBackward);
+  sink.inequality(-l.py / impulse_scale, LandingConstraint::ImpulseUp);
+  sink.inequality((l.px - rq.max_friction_ratio * l.py) / impulse_scale, LandingConstraint::ImpulseFrictionForward);
+  sink.inequality((-l.px - rq.max_friction_ratio * l.py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
   l.lift = d.impact.base_velocity[1] * l.thetadot_minus;
-  sink.inequality((0.02 * ctx.velocity_scale - l.lift) / ctx.velocity_scale, ConstraintKind::OldContactLifting);
+  sink.inequality((0.02 * ctx.velocity_scale - l.lift) / ctx.velocity_scale, LandingConstraint::OldContactLifting);
   return l;
 }
 
