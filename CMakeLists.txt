@@ -120,7 +120,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/bipedConfig.cmake.in [=[
 #   biped::biped        the installed program
 #   biped::model, biped::gaits, biped::controllers, biped::engine, biped::experiments
 #                       the static libraries (not with COMPONENTS plugin alone; they need Simbody,
-#                       NLopt, toml++, muParser, CLI11, nlohmann_json)
+#                       NLopt, IPOPT, toml++, muParser, CLI11, nlohmann_json)
 #   biped_DATA_DIR      the installed data folder (robots, gains, scenarios, sweeps)
 @PACKAGE_INIT@
 # Before any find_dependency: a dependency's own config may redefine PACKAGE_PREFIX_DIR.
@@ -146,6 +146,8 @@ if(biped_libraries_wanted)
   find_dependency(tomlplusplus)
   find_dependency(muparser)
   find_dependency(NLopt)
+  find_dependency(PkgConfig)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
   find_dependency(CLI11)
   find_dependency(nlohmann_json)
   find_dependency(Threads)
@@ -173,7 +175,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, coinor-libipopt-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
 include(CPack)
 
 include(CTest)

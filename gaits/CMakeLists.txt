@@ -12,7 +12,12 @@ add_library(biped_gaits
   periodic_gait_file.cpp
   zero_dynamics_gait.cpp
   gait_design_limits.cpp
+  collocation_transcription.cpp
+  collocation_optimizer.cpp
 )
 target_include_directories(biped_gaits PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
 find_package(NLopt REQUIRED)
-target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt)
+# IPOPT (Debian's coinor-libipopt-dev, with MUMPS) for the collocation designer.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+target_link_libraries(biped_gaits PUBLIC biped_model PRIVATE NLopt::nlopt PkgConfig::IPOPT)

@@ -13,6 +13,7 @@ packages=(
   chromium  # the animated walk in a real headless browser (tests/experiments/browser_animation_test.sh)
   libmujoco-dev liburdfdom-dev  # biped export: MuJoCo and urdfdom read the exported models (tests/experiments/test_export.cpp)
   pybind11-dev python3-dev python3-pytest  # the Python module (experiments/python) and its pytest suite (tests/python)
+  coinor-libipopt-dev  # IPOPT (with MUMPS): the collocation gait designer (gaits/collocation_optimizer.cpp)
 )
 
 missing=()

@@ -11,3 +11,8 @@ biped_test(test_gaits
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
 )
 target_link_libraries(test_gaits PRIVATE biped_gaits)
+
+# The direct collocation designer (issue 21): its Jacobian and a RABBIT design warm-started from
+# the shipped gait.
+biped_test(test_gait_collocation test_gait_collocation.cpp)
+target_link_libraries(test_gait_collocation PRIVATE biped_gaits)

@@ -1,0 +1,206 @@
+#include "gaits/collocation_optimizer.hpp"
+
+#include "biped/dynamics/robot_model.hpp"
+#include "gaits/collocation_transcription.hpp"
+#include "gaits/zero_dynamics_gait.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <IpoptConfig.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace biped::gaits {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// The transcription as IPOPT's TNLP; the Hessian is left to IPOPT's limited-memory update.
+class CollocationNlp : public Ipopt::TNLP {
+ public:
+  CollocationNlp(const CollocationTranscription& transcription, std::vector<double> start, DesignProgress progress)
+      : tr_(transcription), x_(std::move(start)), progress_(std::move(progress)) {}
+
+  const std::vector<double>& solution() const { return x_; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = tr_.variables();
+    m = tr_.constraints();
+    nnz_jac_g = tr_.jacobianNonzeros();
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
+    tr_.variableBounds(x_l, x_u);
+    tr_.constraintBounds(g_l, g_u);
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
+                          Number*) override {
+    if (init_z || init_lambda) return false;  // no multipliers to warm-start from
+    if (init_x) std::copy(x_.begin(), x_.begin() + n, x);
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
+    obj_value = tr_.objective(x);
+    return std::isfinite(obj_value);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad_f) override {
+    tr_.objectiveGradient(x, grad_f);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    tr_.evaluateConstraints(x, g);
+    return std::all_of(g, g + m, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index nele_jac, Index* i_row, Index* j_col,
+                  Number* values) override {
+    if (values) {
+      tr_.jacobianValues(x, values);
+      return std::all_of(values, values + nele_jac, [](double v) { return std::isfinite(v); });
+    }
+    tr_.jacobianStructure(i_row, j_col);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_.assign(x, x + n);
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (progress_) progress_(iter, obj_value, inf_pr);
+    return true;
+  }
+
+ private:
+  const CollocationTranscription& tr_;
+  std::vector<double> x_;
+  DesignProgress progress_;
+};
+
+std::string ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded: return "success";
+    case Ipopt::Solved_To_Acceptable_Level: return "solved to acceptable level";
+    case Ipopt::Infeasible_Problem_Detected: return "infeasible problem detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction too small";
+    case Ipopt::Diverging_Iterates: return "diverging iterates";
+    case Ipopt::Maximum_Iterations_Exceeded: return "maximum iterations exceeded";
+    case Ipopt::Restoration_Failed: return "restoration failed";
+    case Ipopt::Error_In_Step_Computation: return "error in step computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "maximum CPU time exceeded";
+    case Ipopt::Invalid_Number_Detected: return "invalid number detected";
+    default: return "failure " + std::to_string(static_cast<int>(status));
+  }
+}
+
+// The options: the exact Jacobian with a limited-memory Hessian, MUMPS, IPOPT's adaptive barrier
+// update and gradient-based scaling; silent (progress goes through the callback). Nothing random.
+void setOptions(Ipopt::IpoptApplication& app, const GaitDesignRequest& request) {
+  Ipopt::OptionsList& o = *app.Options();
+  o.SetStringValue("hessian_approximation", "limited-memory");
+  o.SetStringValue("linear_solver", "mumps");
+  o.SetStringValue("mu_strategy", "adaptive");
+  o.SetStringValue("nlp_scaling_method", "gradient-based");
+  o.SetStringValue("sb", "yes");
+  o.SetIntegerValue("print_level", 0);
+  o.SetIntegerValue("max_iter", request.max_evaluations);
+  o.SetNumericValue("tol", 1e-8);
+  o.SetNumericValue("constr_viol_tol", request.constraint_tolerance);
+}
+
+}  // namespace
+
+std::vector<double> sampleGaitOnGrid(const RobotDescription& robot, const CollocationTranscription& tr,
+                                     const PeriodicGaitDesign& gait) {
+  const std::shared_ptr<const RobotModel> model = RobotModel::make(robot);
+  const ZeroDynamicsGait zd(model, gait, 1, "the warm start");
+  const int n = tr.dof(), points = tr.points();
+  std::vector<double> x(tr.variables(), 0.0);
+  const double period = zd.period();
+  DynamicsTerms terms(n);
+  for (int p = 0; p < points; ++p) {
+    const GaitSample s = zd.sample(0, period * p / (points - 1));
+    const int q = tr.qVariable(p);
+    for (int j = 0; j < n; ++j) {
+      x[q + j] = s.q_d[j];
+      x[q + n + j] = s.qdot_d[j];
+      x[q + 2 * n + j] = s.qddot_d[j];
+    }
+    model->nominalTerms(robot.reference_stance, s.q_d, s.qdot_d, terms);
+    const VectorN tau = terms.M * s.qddot_d + terms.C + terms.G;
+    for (int j = 1; j < n; ++j) x[tr.tauVariable(p) + j - 1] = tau[j];
+    if (p == 0) {
+      x[tr.sigmaPlusVariable()] = terms.M.row(0).dot(s.qdot_d);
+    }
+  }
+  x[tr.durationVariable()] = period;
+  x[tr.thetaPlusVariable()] = gait.theta_plus_rad;
+  x[tr.thetaMinusVariable()] = gait.theta_minus_rad;
+  for (int r = 0; r < n - 1; ++r)
+    for (int k = 0; k <= tr.degree(); ++k) x[tr.alphaVariable(r, k)] = gait.alpha(r, k);
+  return x;
+}
+
+CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
+                                            const PeriodicGaitDesign& warm_start, const DesignProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (warm_start.robot_name != robot.name)
+    throw GaitDesignError("gait design: the warm start is a gait of robot '" + warm_start.robot_name + "', not '" +
+                          robot.name + "'");
+  if (warm_start.alpha.cols() != request.degree + 1)
+    throw GaitDesignError("gait design: the warm start has degree " + std::to_string(warm_start.alpha.cols() - 1) +
+                          ", the request " + std::to_string(request.degree) + "; collocation keeps the degree");
+  const double direction = warm_start.theta_minus_rad >= warm_start.theta_plus_rad ? 1.0 : -1.0;
+  const CollocationTranscription tr(robot, request, direction);
+  Ipopt::SmartPtr<CollocationNlp> nlp = new CollocationNlp(tr, sampleGaitOnGrid(robot, tr, warm_start), progress);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  setOptions(*app, request);
+  if (app->Initialize() != Ipopt::Solve_Succeeded) throw GaitDesignError("gait design: IPOPT did not initialise");
+  const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+
+  CollocationResult result;
+  result.x = nlp->solution();
+  const double* x = result.x.data();
+  PeriodicGaitDesign& design = result.design;
+  design.robot_name = robot.name;
+  design.robot_path = robot.source;
+  design.phase.assign(tr.phase().data(), tr.phase().data() + tr.dof());
+  design.theta_plus_rad = x[tr.thetaPlusVariable()];
+  design.theta_minus_rad = x[tr.thetaMinusVariable()];
+  design.alpha.resize(tr.dof() - 1, tr.degree() + 1);
+  for (int r = 0; r < tr.dof() - 1; ++r)
+    for (int k = 0; k <= tr.degree(); ++k) design.alpha(r, k) = x[tr.alphaVariable(r, k)];
+  design.request = request;
+  SolverRecord& solver = design.solver;
+  solver.name = std::string("Ipopt ") + IPOPT_VERSION + " (MUMPS, limited-memory Hessian), Hermite-Simpson collocation";
+  solver.status = ipoptStatusName(status);
+  solver.evaluations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+  std::string worst;
+  solver.max_violation = tr.maxViolation(x, &worst);
+  solver.active_constraint = solver.max_violation > 10 * request.constraint_tolerance
+                                 ? "violated: " + worst
+                                 : tr.activeConstraints(x, 1e-5);
+  result.step_period_s = x[tr.durationVariable()];
+  result.cost = tr.costPerMetre(x);
+  result.peak_torque_Nm.assign(tr.dof(), 0.0);
+  for (int p = 0; p < tr.points(); ++p)
+    for (int j = 1; j < tr.dof(); ++j)
+      result.peak_torque_Nm[j] = std::max(result.peak_torque_Nm[j], std::abs(x[tr.tauVariable(p) + j - 1]));
+  std::vector<std::string> excess;
+  design.orbit = checkOrbit(robot, design, 200, &excess);
+  for (const std::string& e : excess)
+    design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
+  solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace biped::gaits

@@ -1,0 +1,584 @@
+// The AD scalars carry up to kMaxLocal derivatives and the scalar-generic dynamics keep their
+// matrices at a fixed maximum size on the stack, beyond Eigen's default per-object check (a few
+// hundred kB each, a few MB at most inside the main thread's stack).
+#define EIGEN_STACK_ALLOCATION_LIMIT 0
+#include "gaits/collocation_transcription.hpp"
+
+#include "biped/model/chain_geometry.hpp"
+#include "gaits/design_autodiff.hpp"
+#include "gaits/gait_design_limits.hpp"
+#include "gaits/gait_optimizer.hpp"
+
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace biped::gaits {
+
+namespace {
+
+// The widest block: the output constraints of a nine-link point at degree 12, 2 x 9 states, 3
+// shared numbers and 8 x 13 coefficients.
+constexpr int kMaxLocal = 160;
+using AD = DesignAD<kMaxLocal>;
+
+constexpr double kInfinity = 1e20;  // IPOPT's default reads |bound| >= 1e19 as none
+constexpr double kMinPhaseSpan_rad = 0.05;
+constexpr double kMinDownSpeedFraction = 0.02;  // of sqrt(g l): the swing contact's touchdown speed
+constexpr double kMinLiftFraction = 0.02;       // of sqrt(g l): the old contact's lift-off speed
+
+enum class BlockKind { Point, Surface, Interval, Boundary };
+
+enum class RowKind {
+  Dynamics,
+  NormalForce,
+  FrictionForward,
+  FrictionBackward,
+  TorsoLean,
+  JointAboveGround,
+  MomentumMargin,
+  Output,
+  OutputRate,
+  OutputAcceleration,
+  PhaseRate,
+  SwingClearance,
+  MidpointDefect,
+  SimpsonDefect,
+  ThetaPlus,
+  ThetaMinus,
+  PhaseSpan,
+  PeriodicConfiguration,
+  PeriodicVelocity,
+  SigmaPlus,
+  MultiplierBound,
+  Landing,
+  Speed,
+};
+
+struct Row {
+  RowKind kind;
+  int joint;  // the coordinate of the per-joint kinds, else -1
+  int where;  // the point, the interval, or -1 for the boundary
+  bool equality;
+  LandingConstraint landing = LandingConstraint::SwingOnGround;  // which, of kind Landing
+};
+
+struct Block {
+  BlockKind kind;
+  int index = 0;  // the point or the interval
+  std::vector<int> variables;
+  int first_row = 0, rows = 0, first_nonzero = 0;
+};
+
+// Where a block's evaluation puts its values and, when `rows` is given, what each is.
+template <class S>
+struct Sink {
+  std::vector<S> values;
+  std::vector<Row>* rows = nullptr;
+  int where = -1;
+  void equal(const S& value, RowKind kind, int joint = -1) { add(value, kind, joint, true); }
+  void atMost(const S& value, RowKind kind, int joint = -1) { add(value, kind, joint, false); }
+  void equal(const S& value, LandingConstraint which) { add(value, RowKind::Landing, -1, true, which); }
+  void atMost(const S& value, LandingConstraint which) { add(value, RowKind::Landing, -1, false, which); }
+  void add(const S& value, RowKind kind, int joint, bool equality,
+           LandingConstraint which = LandingConstraint::SwingOnGround) {
+    values.push_back(value);
+    if (rows) rows->push_back({kind, joint, where, equality, which});
+  }
+};
+
+template <class S>
+generic::Vec<S> take(const std::vector<S>& v, int offset, int size) {
+  generic::Vec<S> out(size);
+  for (int i = 0; i < size; ++i) out[i] = v[offset + i];
+  return out;
+}
+
+
+}  // namespace
+
+struct CollocationTranscription::Model {
+  RobotDescription robot;
+  GaitDesignRequest request;
+  ChainModel chain;
+  MassDistribution md;
+  RowN phase;
+  double direction = 1.0;
+  int n = 0, na = 0, m = 0, intervals = 0, points = 0, torso = 0;
+  double total_mass_kg = 0.0, gravity = 9.81, weight = 1.0, ell = 1.0, velocity_scale = 1.0;
+  double momentum_scale = 1.0;  // kg m^2/s: the whole robot turning at 1 rad/s about the contact
+  double cost_scale = 1.0;      // N^2 m s per m
+  std::vector<double> binomial[3];  // C(M - d, k) for d = 0, 1, 2
+  std::vector<Block> blocks;
+  std::vector<Row> rows;
+  int nonzeros = 0;
+
+  int pointStride() const { return 3 * n + na; }
+  int shared() const { return points * pointStride(); }  // T, theta+, theta-, sigma+, alpha
+  int variables() const { return shared() + 4 + na * (m + 1); }
+  int alpha(int r, int k) const { return shared() + 4 + k * na + r; }
+};
+
+namespace {
+
+using Model = CollocationTranscription::Model;
+
+// Simpson's weight of point p for the integral over the step, in units of h = T / N.
+double simpsonWeight(const Model& md, int p) {
+  if (p % 2) return 4.0 / 6.0;
+  return (p == 0 || p == md.points - 1) ? 1.0 / 6.0 : 2.0 / 6.0;
+}
+
+// The dynamics, the contact force, the posture and the momentum margin at one point. Local
+// variables: q, qdot, qddot, tau, sigma+.
+template <class S>
+void pointConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
+  const int n = md.n;
+  const generic::Vec<S> q = take(v, 0, n), qdot = take(v, n, n), qddot = take(v, 2 * n, n);
+  const S sigma_plus = v[3 * n + md.na];
+  const generic::Trig<S> t = generic::trig<S>(md.chain, q);
+  const generic::Terms<S> terms = generic::dynamicsTerms<S>(md.chain, md.md, md.gravity, t, qdot);
+  const double torque_scale = md.weight * md.ell;
+  for (int j = 0; j < n; ++j) {
+    S residual = terms.C[j] + terms.G[j];
+    for (int k = 0; k < n; ++k) residual += terms.M(j, k) * qddot[k];
+    if (j > 0) residual -= v[3 * n + j - 1];
+    sink.equal(residual / torque_scale, RowKind::Dynamics, j);
+  }
+  const GaitDesignRequest& rq = md.request;
+  const generic::Vec2<S> f = generic::contactForce<S>(md.chain, md.md, md.total_mass_kg, md.gravity, t, qdot, qddot);
+  sink.atMost((minNormalForce(rq, md.weight) - f[1]) / md.weight, RowKind::NormalForce);
+  sink.atMost((f[0] - rq.max_friction_ratio * f[1]) / md.weight, RowKind::FrictionForward);
+  sink.atMost((-f[0] - rq.max_friction_ratio * f[1]) / md.weight, RowKind::FrictionBackward);
+  // The torso upright within the lean bound: its direction's vertical part at least cos(bound).
+  sink.atMost(std::cos(rq.max_torso_lean_rad) - t.s[md.torso], RowKind::TorsoLean);
+  for (int j = 1; j < n; ++j) {
+    const generic::Vec2<S> joint = generic::point<S>(t, md.chain.joint_along.row(j), md.chain.joint_across.row(j));
+    sink.atMost(-joint[1] / md.ell, RowKind::JointAboveGround, j);
+  }
+  // sigma = (M qdot)_0 keeps the sign of the phase rate (kappa > 0 on the surface); its size at
+  // least a fraction of sigma+ is zeta >= fraction^2 zeta+ of the SLSQP design.
+  S sigma = S(0.0);
+  for (int k = 0; k < n; ++k) sigma += terms.M(0, k) * qdot[k];
+  sink.atMost(md.direction * (rq.min_phase_rate_fraction * sigma_plus - sigma) / md.momentum_scale,
+              RowKind::MomentumMargin);
+}
+
+// The outputs of the virtual constraints, their rates and accelerations, and the phase at one
+// point. Local variables: q, qdot, qddot, T, theta+, theta-, alpha (k-major).
+template <class S>
+void surfaceConstraints(const Model& md, int point, const std::vector<S>& v, Sink<S>& sink) {
+  const int n = md.n, na = md.na, m = md.m;
+  const generic::Vec<S> q = take(v, 0, n), qdot = take(v, n, n), qddot = take(v, 2 * n, n);
+  const S duration = v[3 * n], theta_plus = v[3 * n + 1], theta_minus = v[3 * n + 2];
+  const int alpha0 = 3 * n + 3;
+  const auto alpha = [&](int k, int r) -> const S& { return v[alpha0 + k * na + r]; };
+  const S span = theta_minus - theta_plus;
+  const S thetadot = phaseOf<S>(md.phase, qdot), thetaddot = phaseOf<S>(md.phase, qddot);
+  const S s = (phaseOf<S>(md.phase, q) - theta_plus) / span;
+  // Powers of s and 1 - s for the Bernstein polynomials of degrees M, M - 1, M - 2.
+  std::vector<S> s_pow(m + 1), r_pow(m + 1);
+  s_pow[0] = r_pow[0] = S(1.0);
+  for (int k = 1; k <= m; ++k) {
+    s_pow[k] = s_pow[k - 1] * s;
+    r_pow[k] = r_pow[k - 1] * (1.0 - s);
+  }
+  for (int r = 0; r < na; ++r) {
+    S b = S(0.0), db = S(0.0), ddb = S(0.0);
+    for (int k = 0; k <= m; ++k) b += md.binomial[0][k] * s_pow[k] * r_pow[m - k] * alpha(k, r);
+    for (int k = 0; k < m; ++k)
+      db += (double(m) * md.binomial[1][k]) * s_pow[k] * r_pow[m - 1 - k] * (alpha(k + 1, r) - alpha(k, r));
+    for (int k = 0; k < m - 1; ++k)
+      ddb += (double(m * (m - 1)) * md.binomial[2][k]) * s_pow[k] * r_pow[m - 2 - k] *
+             (alpha(k + 2, r) - 2.0 * alpha(k + 1, r) + alpha(k, r));
+    sink.equal(q[r + 1] - b, RowKind::Output, r + 1);
+    sink.equal(qdot[r + 1] - db * thetadot / span, RowKind::OutputRate, r + 1);
+    sink.equal((qddot[r + 1] - ddb * thetadot * thetadot / (span * span) - db * thetaddot / span) * duration * duration,
+               RowKind::OutputAcceleration, r + 1);
+  }
+  const GaitDesignRequest& rq = md.request;
+  sink.atMost(md.direction * (rq.min_phase_rate_fraction * span - thetadot * duration), RowKind::PhaseRate);
+  if (point > 0 && point < md.points - 1) {
+    const generic::Trig<S> t = generic::trig<S>(md.chain, q);
+    const generic::Vec2<S> swing = generic::point<S>(t, md.chain.swing_contact.along, md.chain.swing_contact.across);
+    sink.atMost((swingClearanceFloor(rq, s) - swing[1]) / md.ell, RowKind::SwingClearance);
+  }
+}
+
+// The Hermite-Simpson defects of one interval along the phase, x = (theta, thetadot) with
+// xdot = (thetadot, thetaddot), theta = c q: the other n - 1 directions of the state are the
+// virtual constraints' at every point, so their defects would only repeat these (and, counted
+// with them, give more equalities than variables). Local variables: q, qdot, qddot at the
+// interval's start, midpoint and end, then T.
+template <class S>
+void intervalConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
+  const int n = md.n;
+  const S h = v[9 * n] / double(md.intervals);
+  const auto along = [&](int point, int part) { return phaseOf<S>(md.phase, take(v, 3 * n * point + part * n, n)); };
+  for (int part = 0; part < 2; ++part) {  // x = theta, then x = thetadot
+    const S x_a = along(0, part), x_m = along(1, part), x_b = along(2, part);
+    const S f_a = along(0, part + 1), f_m = along(1, part + 1), f_b = along(2, part + 1);
+    sink.equal(x_m - 0.5 * (x_a + x_b) - (h / 8.0) * (f_a - f_b), RowKind::MidpointDefect, part);
+    sink.equal(x_b - x_a - (h / 6.0) * (f_a + 4.0 * f_m + f_b), RowKind::SimpsonDefect, part);
+  }
+}
+
+// The two ends of the step: the phase's ends, the impact and the stance exchange from node N to
+// node 0, the landing. Local variables: q_0, qdot_0, q_N, qdot_N, T, theta+, theta-, sigma+.
+template <class S>
+void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
+  const int n = md.n;
+  const GaitDesignRequest& rq = md.request;
+  const ChainModel& chain = md.chain;
+  const generic::Vec<S> q0 = take(v, 0, n), qdot0 = take(v, n, n), qN = take(v, 2 * n, n), qdotN = take(v, 3 * n, n);
+  const S duration = v[4 * n], theta_plus = v[4 * n + 1], theta_minus = v[4 * n + 2], sigma_plus = v[4 * n + 3];
+  sink.equal(theta_plus - phaseOf<S>(md.phase, q0), RowKind::ThetaPlus);
+  sink.equal(theta_minus - phaseOf<S>(md.phase, qN), RowKind::ThetaMinus);
+  sink.atMost(kMinPhaseSpan_rad - md.direction * (theta_minus - theta_plus), RowKind::PhaseSpan);
+  const generic::Vec<S> q_exchanged = generic::exchangeConfiguration<S>(chain, qN);
+  for (int j = 0; j < n; ++j) sink.equal(q0[j] - q_exchanged[j], RowKind::PeriodicConfiguration, j);
+  const generic::Trig<S> t_minus = generic::trig<S>(chain, qN);
+  const generic::Impact<S> impact = generic::touchdown<S>(chain, md.md, md.total_mass_kg, t_minus, qdotN);
+  const generic::Vec<S> qdot_exchanged = generic::exchangeVelocity<S>(chain, impact.qdot_plus);
+  for (int j = 0; j < n; ++j) sink.equal(qdot0[j] - qdot_exchanged[j], RowKind::PeriodicVelocity, j);
+  // sigma+ and sigma- from row 0 of M (gravity and velocity play no part in it).
+  const generic::Vec<S> zero = generic::Vec<S>::Zero(n);
+  const generic::Terms<S> terms0 = generic::dynamicsTerms<S>(chain, md.md, 0.0, generic::trig<S>(chain, q0), zero);
+  const generic::Terms<S> termsN = generic::dynamicsTerms<S>(chain, md.md, 0.0, t_minus, zero);
+  S sigma0 = S(0.0), sigma_minus = S(0.0);
+  for (int k = 0; k < n; ++k) {
+    sigma0 += terms0.M(0, k) * qdot0[k];
+    sigma_minus += termsN.M(0, k) * qdotN[k];
+  }
+  sink.equal((sigma_plus - sigma0) / md.momentum_scale, RowKind::SigmaPlus);
+  sink.atMost((sigma_plus * sigma_plus - rq.multiplier_bound * sigma_minus * sigma_minus) /
+                  (md.momentum_scale * md.momentum_scale),
+              RowKind::MultiplierBound);
+  const generic::Vec2<S> swing = generic::point<S>(t_minus, chain.swing_contact.along, chain.swing_contact.across);
+  sink.equal(swing[1] / md.ell, LandingConstraint::SwingOnGround);
+  sink.equal((swing[0] - rq.step_length_m) / md.ell, LandingConstraint::StepLength);
+  const generic::Mat<S> j_swing = generic::pointJacobian<S>(chain, t_minus, chain.swing_contact.along,
+                                                            chain.swing_contact.across);
+  S swing_vy = S(0.0);
+  for (int k = 0; k < n; ++k) swing_vy += j_swing(1, k) * qdotN[k];
+  sink.atMost(swing_vy / md.velocity_scale + kMinDownSpeedFraction, LandingConstraint::SwingMovingDown);
+  const double impulse_scale = md.total_mass_kg * md.velocity_scale;
+  const S px = impact.impulse[0], py = impact.impulse[1];
+  sink.atMost(-py / impulse_scale, LandingConstraint::ImpulseUp);
+  sink.atMost((px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionForward);
+  sink.atMost((-px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
+  sink.atMost(kMinLiftFraction - impact.base_velocity[1] / md.velocity_scale, LandingConstraint::OldContactLifting);
+  if (rq.speed_mps > 0)
+    sink.equal((rq.step_length_m / duration - rq.speed_mps) / md.velocity_scale, RowKind::Speed);
+}
+
+template <class S>
+void evaluateBlock(const Model& md, const Block& block, const std::vector<S>& local, Sink<S>& sink) {
+  sink.where = block.kind == BlockKind::Boundary ? -1 : block.index;
+  switch (block.kind) {
+    case BlockKind::Point: pointConstraints(md, local, sink); break;
+    case BlockKind::Surface: surfaceConstraints(md, block.index, local, sink); break;
+    case BlockKind::Interval: intervalConstraints(md, local, sink); break;
+    case BlockKind::Boundary: boundaryConstraints(md, local, sink); break;
+  }
+}
+
+void appendRange(std::vector<int>& v, int first, int count) {
+  for (int i = 0; i < count; ++i) v.push_back(first + i);
+}
+
+// The blocks and their variables; then each block evaluated once to learn its rows (their number
+// and kinds never depend on the values).
+void layOutBlocks(Model& md) {
+  const int n = md.n, stride = md.pointStride(), shared = md.shared();
+  const int node_n = (md.points - 1) * stride;
+  for (int p = 0; p < md.points; ++p) {
+    Block point{BlockKind::Point, p, {}};
+    appendRange(point.variables, p * stride, stride);
+    point.variables.push_back(shared + 3);
+    md.blocks.push_back(point);
+    Block surface{BlockKind::Surface, p, {}};
+    appendRange(surface.variables, p * stride, 3 * n);
+    appendRange(surface.variables, shared, 3);
+    appendRange(surface.variables, shared + 4, md.na * (md.m + 1));
+    md.blocks.push_back(surface);
+  }
+  for (int k = 0; k < md.intervals; ++k) {
+    Block interval{BlockKind::Interval, k, {}};
+    for (int p = 2 * k; p <= 2 * k + 2; ++p) appendRange(interval.variables, p * stride, 3 * n);
+    interval.variables.push_back(shared);
+    md.blocks.push_back(interval);
+  }
+  Block boundary{BlockKind::Boundary, -1, {}};
+  appendRange(boundary.variables, 0, 2 * n);
+  appendRange(boundary.variables, node_n, 2 * n);
+  appendRange(boundary.variables, shared, 4);
+  md.blocks.push_back(boundary);
+  for (Block& b : md.blocks) {
+    Sink<double> sink;
+    sink.rows = &md.rows;
+    std::vector<double> local(b.variables.size());
+    for (std::size_t i = 0; i < local.size(); ++i) local[i] = 0.1 * double(i + 1);  // any point with span != 0
+    b.first_row = static_cast<int>(md.rows.size());
+    evaluateBlock(md, b, local, sink);
+    b.rows = static_cast<int>(md.rows.size()) - b.first_row;
+    b.first_nonzero = md.nonzeros;
+    md.nonzeros += b.rows * static_cast<int>(b.variables.size());
+  }
+}
+
+std::string rowKindName(const Row& row) {
+  switch (row.kind) {
+    case RowKind::Landing: return landingConstraintName(row.landing);
+    case RowKind::Dynamics: return "the dynamics";
+    case RowKind::NormalForce: return "the normal force";
+    case RowKind::FrictionForward: return "the friction cone (forward)";
+    case RowKind::FrictionBackward: return "the friction cone (backward)";
+    case RowKind::TorsoLean: return "the torso lean";
+    case RowKind::JointAboveGround: return "above the ground";
+    case RowKind::MomentumMargin: return "the phase rate margin (sigma)";
+    case RowKind::Output: return "the output";
+    case RowKind::OutputRate: return "the output rate";
+    case RowKind::OutputAcceleration: return "the output acceleration";
+    case RowKind::PhaseRate: return "the phase rate";
+    case RowKind::SwingClearance: return "the swing clearance";
+    case RowKind::MidpointDefect: return "the Hermite midpoint defect";
+    case RowKind::SimpsonDefect: return "the Simpson defect";
+    case RowKind::ThetaPlus: return "theta+ = c q at node 0";
+    case RowKind::ThetaMinus: return "theta- = c q at node N";
+    case RowKind::PhaseSpan: return "the phase span";
+    case RowKind::PeriodicConfiguration: return "the periodic configuration";
+    case RowKind::PeriodicVelocity: return "the periodic velocity";
+    case RowKind::SigmaPlus: return "sigma+ at node 0";
+    case RowKind::MultiplierBound: return "the multiplier bound";
+    case RowKind::Speed: return "the speed";
+  }
+  return "an unnamed constraint";  // every kind is named above
+}
+
+}  // namespace
+
+CollocationTranscription::CollocationTranscription(const RobotDescription& robot, const GaitDesignRequest& request,
+                                                   double phase_direction)
+    : model_(std::make_unique<Model>()) {
+  checkDesignableRobot(robot, request.degree);
+  checkDesignRequest(request);
+  if (request.grid_intervals < 2)
+    throw GaitDesignError("gait design: grid_intervals " + std::to_string(request.grid_intervals) +
+                          " is not valid for collocation; valid: >= 2");
+  Model& md = *model_;
+  md.robot = robot;
+  md.request = request;
+  md.chain = buildChainModel(robot, robot.reference_stance);
+  md.md = massDistribution(md.chain, md.chain.mass_nominal_kg);
+  const std::vector<double> c = hipLinePhase(robot);
+  md.phase = Eigen::Map<const RowN>(c.data(), static_cast<Eigen::Index>(c.size()));
+  md.direction = phase_direction >= 0 ? 1.0 : -1.0;
+  md.n = md.chain.n;
+  md.na = md.n - 1;
+  md.m = request.degree;
+  md.intervals = request.grid_intervals;
+  md.points = 2 * md.intervals + 1;
+  md.torso = hipTreeIndex(md.chain);
+  md.total_mass_kg = md.chain.mass_nominal_kg.sum();
+  md.gravity = robot.gravity_mps2;
+  md.weight = md.total_mass_kg * md.gravity;
+  md.ell = standingHipHeight(robot, md.chain);
+  md.velocity_scale = std::sqrt(md.gravity * md.ell);
+  md.momentum_scale = md.total_mass_kg * md.ell * md.ell;
+  // A twentieth of the weight's moment over the hip height as the torque that costs one unit,
+  // so that the cost is of order one to ten at a walking gait, like the scaled constraints.
+  const double torque_unit = 0.05 * md.weight * md.ell;
+  md.cost_scale = torque_unit * torque_unit * std::sqrt(md.ell / md.gravity) / md.ell;
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k <= md.m - d; ++k)
+      md.binomial[d].push_back(std::tgamma(md.m - d + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(md.m - d - k + 1.0)));
+  layOutBlocks(md);
+}
+
+CollocationTranscription::~CollocationTranscription() = default;
+
+int CollocationTranscription::dof() const { return model_->n; }
+int CollocationTranscription::intervals() const { return model_->intervals; }
+int CollocationTranscription::degree() const { return model_->m; }
+const RowN& CollocationTranscription::phase() const { return model_->phase; }
+double CollocationTranscription::phaseDirection() const { return model_->direction; }
+int CollocationTranscription::variables() const { return model_->variables(); }
+int CollocationTranscription::qVariable(int point) const { return point * model_->pointStride(); }
+int CollocationTranscription::tauVariable(int point) const { return point * model_->pointStride() + 3 * model_->n; }
+int CollocationTranscription::durationVariable() const { return model_->shared(); }
+int CollocationTranscription::thetaPlusVariable() const { return model_->shared() + 1; }
+int CollocationTranscription::thetaMinusVariable() const { return model_->shared() + 2; }
+int CollocationTranscription::sigmaPlusVariable() const { return model_->shared() + 3; }
+int CollocationTranscription::alphaVariable(int actuated_joint, int k) const { return model_->alpha(actuated_joint, k); }
+int CollocationTranscription::constraints() const { return static_cast<int>(model_->rows.size()); }
+int CollocationTranscription::jacobianNonzeros() const { return model_->nonzeros; }
+
+void CollocationTranscription::variableBounds(double* lower, double* upper) const {
+  const Model& md = *model_;
+  std::fill(lower, lower + md.variables(), -kInfinity);
+  std::fill(upper, upper + md.variables(), kInfinity);
+  for (int p = 0; p < md.points; ++p) {
+    const int q = qVariable(p);
+    for (int j = 0; j < md.n; ++j) {
+      const JointData& jd = md.robot.joints[j];
+      lower[q + j] = j > 0 && std::isfinite(jd.lower_rad) ? jd.lower_rad : -2.0 * M_PI;
+      upper[q + j] = j > 0 && std::isfinite(jd.upper_rad) ? jd.upper_rad : 2.0 * M_PI;
+      lower[q + md.n + j] = -md.request.max_joint_speed_radps;  // the contact too: a flipping toe is no walk
+      upper[q + md.n + j] = md.request.max_joint_speed_radps;
+    }
+    for (int j = 1; j < md.n; ++j) {
+      const double limit = jointTorqueLimit(md.robot.joints[j], md.request);
+      if (std::isfinite(limit)) {
+        lower[tauVariable(p) + j - 1] = -limit;
+        upper[tauVariable(p) + j - 1] = limit;
+      }
+    }
+  }
+  lower[durationVariable()] = 0.05;
+  upper[durationVariable()] = 10.0;
+  for (int k = 0; k <= md.m; ++k)
+    for (int r = 0; r < md.na; ++r) {
+      lower[md.alpha(r, k)] = -2.0 * M_PI;
+      upper[md.alpha(r, k)] = 2.0 * M_PI;
+    }
+}
+
+void CollocationTranscription::constraintBounds(double* lower, double* upper) const {
+  for (std::size_t i = 0; i < model_->rows.size(); ++i) {
+    lower[i] = model_->rows[i].equality ? 0.0 : -kInfinity;
+    upper[i] = 0.0;
+  }
+}
+
+double CollocationTranscription::costPerMetre(const double* x) const {
+  const Model& md = *model_;
+  const double h = x[durationVariable()] / md.intervals;
+  double sum = 0.0;
+  for (int p = 0; p < md.points; ++p) {
+    double tau_sq = 0.0;
+    for (int j = 0; j < md.na; ++j) tau_sq += x[tauVariable(p) + j] * x[tauVariable(p) + j];
+    sum += simpsonWeight(md, p) * tau_sq;
+  }
+  return sum * h / md.request.step_length_m;
+}
+
+double CollocationTranscription::objective(const double* x) const { return costPerMetre(x) / model_->cost_scale; }
+
+void CollocationTranscription::objectiveGradient(const double* x, double* gradient) const {
+  const Model& md = *model_;
+  std::fill(gradient, gradient + md.variables(), 0.0);
+  const double duration = x[durationVariable()];
+  const double scale = duration / (md.intervals * md.request.step_length_m * md.cost_scale);
+  for (int p = 0; p < md.points; ++p)
+    for (int j = 0; j < md.na; ++j) gradient[tauVariable(p) + j] = 2.0 * simpsonWeight(md, p) * x[tauVariable(p) + j] * scale;
+  gradient[durationVariable()] = objective(x) / duration;  // the cost is linear in T
+}
+
+void CollocationTranscription::evaluateConstraints(const double* x, double* g) const {
+  const Model& md = *model_;
+  for (const Block& b : md.blocks) {
+    std::vector<double> local(b.variables.size());
+    for (std::size_t i = 0; i < local.size(); ++i) local[i] = x[b.variables[i]];
+    Sink<double> sink;
+    evaluateBlock(md, b, local, sink);
+    std::copy(sink.values.begin(), sink.values.end(), g + b.first_row);
+  }
+}
+
+void CollocationTranscription::jacobianStructure(int* rows, int* columns) const {
+  for (const Block& b : model_->blocks) {
+    int at = b.first_nonzero;
+    for (int r = 0; r < b.rows; ++r)
+      for (int v : b.variables) {
+        rows[at] = b.first_row + r;
+        columns[at] = v;
+        ++at;
+      }
+  }
+}
+
+void CollocationTranscription::jacobianValues(const double* x, double* values) const {
+  const Model& md = *model_;
+  for (const Block& b : md.blocks) {
+    const int nv = static_cast<int>(b.variables.size());
+    std::vector<AD> local(nv);
+    for (int i = 0; i < nv; ++i) local[i] = AD(x[b.variables[i]], nv, i);
+    Sink<AD> sink;
+    evaluateBlock(md, b, local, sink);
+    int at = b.first_nonzero;
+    for (const AD& value : sink.values) {
+      const DesignGradient<kMaxLocal>& d = value.derivatives();
+      for (int i = 0; i < nv; ++i) values[at++] = d.size() ? d[i] : 0.0;
+    }
+  }
+}
+
+std::string CollocationTranscription::constraintName(int row) const {
+  const Model& md = *model_;
+  const Row& r = md.rows.at(row);
+  const bool defect = r.kind == RowKind::MidpointDefect || r.kind == RowKind::SimpsonDefect;
+  std::string name = rowKindName(r);
+  if (defect) name += r.joint == 0 ? " of theta" : " of thetadot";
+  else if (r.joint >= 0) name += " of " + md.robot.joints[r.joint].name;
+  if (r.where >= 0) name += (defect ? " on interval " : " at point ") + std::to_string(r.where);
+  return name;
+}
+
+double CollocationTranscription::maxViolation(const double* x, std::string* worst) const {
+  const Model& md = *model_;
+  std::vector<double> g(md.rows.size()), g_lower(g.size()), g_upper(g.size());
+  evaluateConstraints(x, g.data());
+  constraintBounds(g_lower.data(), g_upper.data());
+  double largest = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double excess = std::max(g[i] - g_upper[i], g_lower[i] - g[i]);
+    if (excess > largest || std::isnan(g[i])) {
+      largest = std::isnan(g[i]) ? std::numeric_limits<double>::infinity() : excess;
+      if (worst) *worst = constraintName(static_cast<int>(i));
+    }
+  }
+  std::vector<double> x_lower(md.variables()), x_upper(md.variables());
+  variableBounds(x_lower.data(), x_upper.data());
+  for (int i = 0; i < md.variables(); ++i) {
+    const double excess = std::max(x[i] - x_upper[i], x_lower[i] - x[i]);
+    if (excess > largest) {
+      largest = excess;
+      if (worst) *worst = "the bound of variable " + std::to_string(i);
+    }
+  }
+  return largest;
+}
+
+std::string CollocationTranscription::activeConstraints(const double* x, double band) const {
+  const Model& md = *model_;
+  std::vector<double> g(md.rows.size());
+  evaluateConstraints(x, g.data());
+  std::map<std::string, int> kinds;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Row& r = md.rows[i];
+    if (r.equality || g[i] <= -band) continue;
+    ++kinds[rowKindName(r) + (r.joint >= 0 ? " of " + md.robot.joints[r.joint].name : "")];
+  }
+  // The bounds that are limits of the robot or the request (the others only keep IPOPT in range).
+  for (int p = 0; p < md.points; ++p)
+    for (int j = 0; j < md.n; ++j) {
+      const JointData& jd = md.robot.joints[j];
+      const double q = x[qVariable(p) + j], qdot = x[qVariable(p) + md.n + j];
+      if (j > 0 && ((std::isfinite(jd.upper_rad) && q > jd.upper_rad - band) ||
+                    (std::isfinite(jd.lower_rad) && q < jd.lower_rad + band)))
+        ++kinds["the joint limit of " + jd.name];
+      if (std::abs(qdot) > md.request.max_joint_speed_radps * (1 - band)) ++kinds["the speed limit of " + jd.name];
+      const double limit = j > 0 ? jointTorqueLimit(jd, md.request) : 0.0;
+      if (j > 0 && std::isfinite(limit) && std::abs(x[tauVariable(p) + j - 1]) > limit * (1 - band))
+        ++kinds["the torque limit of " + jd.name];
+    }
+  std::string text;
+  for (const auto& [kind, count] : kinds)
+    text += (text.empty() ? "" : "; ") + kind + (count > 1 ? " (" + std::to_string(count) + " points)" : "");
+  return text.empty() ? "none" : text;
+}
+
+}  // namespace biped::gaits
