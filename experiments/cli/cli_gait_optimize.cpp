@@ -3,6 +3,7 @@
 
 #include "biped/model/robot_description.hpp"
 #include "biped/support/toml_reader.hpp"
+#include "gaits/collocation_optimizer.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/periodic_gait_file.hpp"
 
@@ -22,6 +23,8 @@ struct OptimizeOptions {
   double speed_mps = -1;
   int degree = 0;
   std::string out_path;
+  std::string method = "slsqp";
+  std::string warm_start_path;
   bool quiet = false;
 };
 
@@ -42,19 +45,30 @@ void runOptimize(const OptimizeOptions& o) {
   if (o.step_length_m >= 0) request.step_length_m = o.step_length_m;
   if (o.speed_mps >= 0) request.speed_mps = o.speed_mps;
   if (o.degree > 0) request.degree = o.degree;
-  // Progress: one line, rewritten, every few evaluations.
+  const bool collocation = o.method == "collocation";
+  if (collocation && o.warm_start_path.empty())
+    throw std::runtime_error("--method collocation needs --warm-start, a gait file of robot '" + robot.name +
+                             "' to start from (e.g. the shipped gaits/periodic/ one)");
+  if (!collocation && !o.warm_start_path.empty())
+    throw std::runtime_error("--warm-start is for --method collocation; slsqp makes its own starts");
+  // Progress: one line, rewritten, every few evaluations (SLSQP) or every iteration (IPOPT).
   const bool tty = !o.quiet;
-  const auto progress = [tty](int evaluations, double cost, double violation) {
-    if (!tty || (evaluations % 5 != 0 && evaluations != 1)) return;
-    std::fprintf(stderr, "\rgait optimize: evaluation %5d  cost %.6g  max violation %.3g   ", evaluations, cost, violation);
+  const char* counted = collocation ? "iteration" : "evaluation";
+  const auto progress = [tty, collocation, counted](int count, double cost, double violation) {
+    if (!tty || (!collocation && count % 5 != 0 && count != 1)) return;
+    std::fprintf(stderr, "\rgait optimize: %s %5d  cost %.6g  max violation %.3g   ", counted, count, cost, violation);
     std::fflush(stderr);
   };
-  const gaits::PeriodicGaitDesign design = gaits::optimizeGait(robot, request, progress);
+  const gaits::PeriodicGaitDesign design =
+      collocation ? gaits::optimizeGaitByCollocation(robot, request, gaits::readGaitFile(o.warm_start_path, robot),
+                                                     progress)
+                        .design
+                  : gaits::optimizeGait(robot, request, progress);
   if (tty) std::fprintf(stderr, "\n");
   gaits::writeGaitFile(design, robot, o.out_path);
   const gaits::OrbitSummary& orbit = design.orbit;
-  std::printf("%s: %s after %d evaluations in %.2f s; max violation %.3g\n", o.out_path.c_str(),
-              design.solver.status.c_str(), design.solver.evaluations, design.solver.time_s, design.solver.max_violation);
+  std::printf("%s: %s after %d %ss in %.2f s; max violation %.3g\n", o.out_path.c_str(), design.solver.status.c_str(),
+              design.solver.evaluations, counted, design.solver.time_s, design.solver.max_violation);
   std::printf("  orbit: step %.4g m in %.4g s (%.4g m/s), multiplier %.4g, peak friction ratio %.3g, min normal force %.4g N\n",
               orbit.step_length_m, orbit.step_period_s, orbit.speed_mps, orbit.multiplier, orbit.peak_friction_ratio,
               orbit.min_normal_force_N);
@@ -70,7 +84,7 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
   auto options = std::make_shared<OptimizeOptions>();
   CLI::App* cmd = gait_command.add_subcommand(
       "optimize", "Design a periodic gait for the zero dynamics (virtual constraints, a stable orbit, feasible contact "
-                  "forces) with NLopt's SLSQP; write the gait file");
+                  "forces) with NLopt's SLSQP or by direct collocation with IPOPT; write the gait file");
   cmd->add_option("--robot", options->robot_path, "robot description TOML")->required()->check(CLI::ExistingFile);
   cmd->add_option("--config", options->config_path, "design configuration TOML (a [design] table; docs/gaits.md)")
       ->check(CLI::ExistingFile);
@@ -80,6 +94,12 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
       ->check(numberIn(0.0, 10.0));
   cmd->add_option("--degree", options->degree, "Bezier degree (overrides the configuration)")->check(integerIn(3, 12));
   cmd->add_option("--out", options->out_path, "gait file to write (TOML)")->required();
+  cmd->add_option("--method", options->method,
+                  "slsqp: NLopt's SLSQP over the Bezier coefficients, limits on a grid of the phase (default); "
+                  "collocation: Hermite-Simpson collocation with IPOPT, limits at every node and midpoint")
+      ->check(CLI::IsMember({"slsqp", "collocation"}));
+  cmd->add_option("--warm-start", options->warm_start_path, "gait file the collocation starts from (its orbit on the nodes)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {
     try {

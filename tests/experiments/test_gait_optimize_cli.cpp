@@ -19,6 +19,16 @@ namespace {
 
 const std::string kRabbit = std::string(BIPED_SOURCE_DIR) + "/biped/robots/rabbit.toml";
 
+// Three steps of RABBIT's walking scenario with the gait file `gait` under CTC.
+void checkWalksThreeSteps(const ScratchDir& dir, const std::string& gait) {
+  const Outcome walk = runBiped("simulate --config " + std::string(BIPED_SOURCE_DIR) +
+                                "/experiments/scenarios/rabbit_walk.toml --set gait.file=" + gait +
+                                " --set gait.steps=3 --set controller=ctc --out " + (dir / "run"));
+  INFO(walk.output);
+  CHECK(walk.status == 0);
+  CHECK(walk.output.find("status ok, 3 steps") != std::string::npos);
+}
+
 }  // namespace
 
 TEST_CASE("biped gait optimize writes a gait file that the hzd gait walks") {
@@ -31,12 +41,38 @@ TEST_CASE("biped gait optimize writes a gait file that the hzd gait walks") {
   const std::string text = biped::readTextFile(gait).value_or("");
   CHECK(text.find("name = \"NLopt") != std::string::npos);
   CHECK(text.find("step_length = 0.45") != std::string::npos);
-  const Outcome walk = runBiped("simulate --config " + std::string(BIPED_SOURCE_DIR) +
-                                "/experiments/scenarios/rabbit_walk.toml --set gait.file=" + gait +
-                                " --set gait.steps=3 --set controller=ctc --out " + (dir / "run"));
-  INFO(walk.output);
-  CHECK(walk.status == 0);
-  CHECK(walk.output.find("status ok, 3 steps") != std::string::npos);
+  checkWalksThreeSteps(dir, gait);
+}
+
+TEST_CASE("biped gait optimize --method collocation writes a gait file that the hzd gait walks") {
+  ScratchDir dir("gait_optimize_cli_collocation");
+  const std::string gait = dir / "gait.toml";
+  const std::string periodic = std::string(BIPED_SOURCE_DIR) + "/gaits/periodic/";
+  const Outcome o = runBiped("gait optimize --method collocation --robot " + kRabbit + " --config " + periodic +
+                             "rabbit.design.toml --warm-start " + periodic + "rabbit.toml --out " + gait);
+  INFO(o.output);
+  REQUIRE(o.status == 0);
+  // The summary and the progress line (IPOPT's iterations) on the terminal, the solver in the file.
+  for (const char* said : {"success after", "gait optimize: iteration"}) CHECK(o.output.find(said) != std::string::npos);
+  const std::string text = biped::readTextFile(gait).value_or("");
+  for (const char* recorded : {"name = \"Ipopt 3.11.9", "status = \"success\""})
+    CHECK(text.find(recorded) != std::string::npos);
+  checkWalksThreeSteps(dir, gait);
+}
+
+TEST_CASE("biped gait optimize refuses an unknown method and a collocation without a start, by name") {
+  ScratchDir dir("gait_optimize_cli_method");
+  const std::string out = " --out " + (dir / "g.toml");
+  Outcome o = runBiped("gait optimize --method simplex --robot " + kRabbit + out);
+  INFO(o.output);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("--method") != std::string::npos);
+  CHECK(o.output.find("simplex") != std::string::npos);
+  CHECK(o.output.find("slsqp") != std::string::npos);
+  CHECK(o.output.find("collocation") != std::string::npos);
+  o = runBiped("gait optimize --method collocation --robot " + kRabbit + out);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("--method collocation needs --warm-start") != std::string::npos);
 }
 
 TEST_CASE("biped gait optimize refuses bad options and design files by name") {
