@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 namespace biped::gaits {
 
@@ -197,6 +198,16 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
       result.peak_torque_Nm[j] = std::max(result.peak_torque_Nm[j], std::abs(x[tr.tauVariable(p) + j - 1]));
   std::vector<std::string> excess;
   design.orbit = checkOrbit(robot, design, 200, &excess);
+  // A mesh too coarse for the motion (a fast post-impact transient) lets the collocated step
+  // differ from the zero dynamics of its own coefficients: the record says so.
+  const double period_mismatch = std::abs(result.step_period_s - design.orbit.step_period_s) / design.orbit.step_period_s;
+  if (period_mismatch > 1e-2) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the collocated period (" << result.step_period_s << " s against the orbit's " << design.orbit.step_period_s
+       << " s, " << period_mismatch << " relative)";
+    excess.push_back(os.str());
+  }
   for (const std::string& e : excess)
     design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
   solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -73,6 +73,8 @@ void runOptimize(const OptimizeOptions& o) {
               orbit.step_length_m, orbit.step_period_s, orbit.speed_mps, orbit.multiplier, orbit.peak_friction_ratio,
               orbit.min_normal_force_N);
   std::printf("  active constraints: %s\n", design.solver.active_constraint.c_str());
+  if (!orbit.between_grid_excess.empty())
+    std::printf("  exceeded between the grid points (200 intervals): %s\n", orbit.between_grid_excess.c_str());
   if (design.solver.max_violation > 10 * request.constraint_tolerance)
     throw std::runtime_error("no feasible gait found: " + design.solver.active_constraint + " (the point is written to " +
                              o.out_path + " for inspection)");
