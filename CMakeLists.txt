@@ -142,7 +142,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/bipedConfig.cmake.in [=[
 #   biped::biped        the installed program
 #   biped::model, biped::gaits, biped::controllers, biped::engine, biped::experiments
 #                       the static libraries (not with COMPONENTS plugin alone; they need Simbody,
-#                       NLopt, toml++, muParser, CLI11, nlohmann_json)
+#                       NLopt, IPOPT, toml++, muParser, CLI11, nlohmann_json)
 #   biped_DATA_DIR      the installed data folder (robots, gains, scenarios, sweeps)
 #   biped_LICENSE       the licence's SPDX identifier (Apache-2.0; the text: the doc folder's LICENSE)
 @PACKAGE_INIT@
@@ -170,6 +170,8 @@ if(biped_libraries_wanted)
   find_dependency(tomlplusplus)
   find_dependency(muparser)
   find_dependency(NLopt)
+  find_dependency(PkgConfig)
+  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
   find_dependency(CLI11)
   find_dependency(nlohmann_json)
   find_dependency(Threads)
@@ -199,7 +201,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # python3-pil: `biped animate` writes .gif through Pillow.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib, python3-pil")
 set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, coinor-libipopt-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
 include(CPack)
 
 include(CTest)
