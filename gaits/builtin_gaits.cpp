@@ -188,7 +188,10 @@ void registerBuiltinGaits(GaitRegistry& registry, std::shared_ptr<const RobotMod
 
 std::string gaitFilePath(const std::string& path) {
   namespace fs = std::filesystem;
-  return fs::exists(path) ? path : shippedFileOr(path);  // shippedFileOr keeps empty and absolute paths
+  // The file as given, else the shipped one (a path under the data folder or a bare name); an empty
+  // or unknown path is left to the gait file reader, which names the parameter.
+  if (path.empty() || fs::exists(path)) return path;
+  return shippedFile(DataFileKind::GaitFile, path).value_or(path);
 }
 
 void registerBuiltinGaits(GaitRegistry& registry) {

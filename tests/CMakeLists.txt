@@ -31,6 +31,7 @@ biped_test(test_biped
   biped/test_number_text.cpp
   biped/test_toml_reader.cpp
   biped/test_name_suggestion.cpp
+  biped/test_data_files.cpp
   support/allocation_counter.cpp
 )
 

@@ -1,7 +1,10 @@
 #include "biped/support/data_directory.hpp"
 
+#include "biped/support/name_suggestion.hpp"
+
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 #include <system_error>
@@ -85,11 +88,67 @@ std::string dataRelativePath(const std::string& path) {
   return path.rfind(root, 0) == 0 ? path.substr(root.size()) : path;
 }
 
-std::string shippedFileOr(const std::string& path) {
-  if (path.empty() || fs::path(path).is_absolute()) return path;
+namespace {
+
+const char* folderOf(DataFileKind kind) {
+  switch (kind) {
+    case DataFileKind::Robot: return "biped/robots";
+    case DataFileKind::Scenario: return "experiments/scenarios";
+    case DataFileKind::Sweep: return "experiments/sweeps";
+    case DataFileKind::GaitFile: return "gaits/periodic";
+  }
+  return "";
+}
+
+const char* nounOf(DataFileKind kind) {
+  switch (kind) {
+    case DataFileKind::Robot: return "robot";
+    case DataFileKind::Scenario: return "scenario";
+    case DataFileKind::Sweep: return "sweep";
+    case DataFileKind::GaitFile: return "gait file";
+  }
+  return "";
+}
+
+// The shipped files of a kind by name (file stem), sorted: what a bare name may be.
+std::vector<std::string> shippedNames(DataFileKind kind) {
+  std::vector<std::string> names;
   std::error_code ec;
-  const fs::path shipped = dataDirectory() / path;
-  return fs::exists(shipped, ec) ? shipped.string() : path;
+  for (const fs::directory_entry& e : fs::directory_iterator(dataDirectory() / folderOf(kind), ec))
+    if (e.path().extension() == ".toml" && e.path().stem().extension().empty()) names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool isFile(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+}  // namespace
+
+std::optional<std::string> shippedFile(DataFileKind kind, const std::string& name_or_path) {
+  const fs::path given(name_or_path);
+  if (name_or_path.empty() || given.is_absolute()) return std::nullopt;
+  if (const fs::path in_data = dataDirectory() / given; isFile(in_data)) return in_data.string();
+  if (!given.has_parent_path() && given.extension() != ".toml")
+    if (const fs::path named = dataDirectory() / folderOf(kind) / (name_or_path + ".toml"); isFile(named))
+      return named.string();
+  return std::nullopt;
+}
+
+std::string resolveDataFile(DataFileKind kind, const std::string& name_or_path) {
+  if (name_or_path.empty()) throw std::invalid_argument(std::string("an empty ") + nounOf(kind) + " name");
+  // Whatever is there, a FIFO or a device too: the file readers refuse those, saying what they are.
+  std::error_code ec;
+  if (fs::exists(name_or_path, ec)) return name_or_path;
+  if (const std::optional<std::string> shipped = shippedFile(kind, name_or_path)) return *shipped;
+  std::string looked = fs::absolute(name_or_path, ec).string();
+  if (fs::path(name_or_path).is_relative()) looked += ", " + (dataDirectory() / name_or_path).string();
+  const std::vector<std::string> names = shippedNames(kind);
+  throw std::invalid_argument("no " + std::string(nounOf(kind)) + " '" + name_or_path + "' (looked for " + looked +
+                              "); give a file, a path under the data folder, or the name of a shipped " + nounOf(kind) +
+                              ": " + (names.empty() ? std::string("none shipped") : validNamesText(name_or_path, names)));
 }
 
 }  // namespace biped

@@ -12,6 +12,7 @@
 //     links <build>/share/biped to the source tree.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace biped {
@@ -27,8 +28,25 @@ std::string dataPath(const std::string& relative);
 // echo, so results do not depend on where the data is installed.
 std::string dataRelativePath(const std::string& path);
 
-// For a relative path that names a shipped file (it exists under the data folder): that file;
-// else the path unchanged. Absolute paths are returned unchanged.
-std::string shippedFileOr(const std::string& path);
+// The kinds of data file a user names, each with its folder under the data folder.
+enum class DataFileKind {
+  Robot,     // biped/robots/
+  Scenario,  // experiments/scenarios/
+  Sweep,     // experiments/sweeps/
+  GaitFile,  // gaits/periodic/
+};
+
+// A shipped file a relative path or bare name stands for: the path under the data folder
+// ("biped/robots/rabbit.toml"), else the bare name of a shipped file of that kind ("rabbit":
+// biped/robots/rabbit.toml); none for an absolute path or when the data folder has neither.
+std::optional<std::string> shippedFile(DataFileKind kind, const std::string& name_or_path);
+
+// The rule for every command-line option and Python argument that names a data file, from any
+// directory, first hit wins: the file as given (absolute, or relative to the current directory),
+// then shippedFile(). Otherwise std::invalid_argument naming the places looked at, the shipped
+// names of that kind and the nearest of them ("did you mean"). A path written in a scenario file
+// follows the file instead (experiments/engine/scenario.cpp: the shipped file, else relative to
+// the scenario file).
+std::string resolveDataFile(DataFileKind kind, const std::string& name_or_path);
 
 }  // namespace biped

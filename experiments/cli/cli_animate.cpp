@@ -24,7 +24,7 @@ void addAnimateCommand(CLI::App& app) {
                   "frames kept per second of simulated time; default 60 for .html, 25 for .gif/.mp4, every sample for "
                   "--positions")
       ->check(numberIn(0.0, 1e6));
-  cmd->add_option("--robot", o->robot, "the run's robot file; default: the robot of RUN_DIR/summary.json")->check(CLI::ExistingFile);
+  cmd->add_option("--robot", o->robot, "the run's robot file; default: the robot of RUN_DIR/summary.json")->transform(dataFile(DataFileKind::Robot));
   cmd->add_option("--python", o->python, "Python 3 interpreter with matplotlib, numpy and Pillow (.gif, .mp4)")
       ->capture_default_str();
   cmd->add_option("--dpi", o->dpi, "resolution of .gif and .mp4 frames")->capture_default_str()->check(integerIn(20, 600));

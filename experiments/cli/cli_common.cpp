@@ -25,6 +25,19 @@ CLI::Validator numberIn(double lo, double hi, LowerBound lower) {
       "NUMBER in " + rangeText(lo, hi, lower));
 }
 
+CLI::Validator dataFile(DataFileKind kind) {
+  return CLI::Validator(
+      [kind](std::string& value) -> std::string {
+        try {
+          value = resolveDataFile(kind, value);
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "FILE or NAME");
+}
+
 CLI::Validator integerIn(double lo, double hi) {
   return CLI::Validator(
       [lo, hi](std::string& value) -> std::string {
@@ -52,14 +65,15 @@ VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& 
 namespace biped {
 
 void addScenarioOptions(CLI::App& cmd, ScenarioOptions& o) {
-  cmd.add_option("--config", o.config, "scenario file (TOML); default experiments/scenarios/paper.toml")
-      ->check(CLI::ExistingFile);
+  cmd.add_option("--config", o.config, "scenario file (TOML) or shipped scenario name (rabbit_walk); default paper")
+      ->transform(dataFile(DataFileKind::Scenario));
   cmd.add_option("--set", o.sets,
                  "override a scenario key (alpha=0.5, sample_period=1e-4, mode=single-support) or a parameter "
                  "(controller.K1=..., gait.steps=6); repeatable");
   cmd.add_option("--plugin", o.plugins, "load controllers from this shared library; repeatable")->check(CLI::ExistingFile);
-  cmd.add_option("--robot", o.robot, "robot file (TOML), the scenario key robot; default: the scenario's")
-      ->check(CLI::ExistingFile);
+  cmd.add_option("--robot", o.robot, "robot file (TOML) or shipped robot name (rabbit), the scenario key robot; "
+                                     "default: the scenario's")
+      ->transform(dataFile(DataFileKind::Robot));
   cmd.add_option("--seed", o.seed, "random seed (SRWNN initial weights); default: the scenario's")->check(integerIn(0, 4294967295.0));
 }
 

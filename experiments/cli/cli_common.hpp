@@ -4,6 +4,7 @@
 #pragma once
 
 #include "biped/model/types.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/writable_path.hpp"
 #include "experiments/engine/session.hpp"
@@ -40,6 +41,10 @@ CLI::Option* addJointVectorOption(CLI::App& app, const std::string& name, std::v
 CLI::Validator numberIn(double lo, double hi, LowerBound lower = LowerBound::Inclusive);
 // The same for a whole number (integer options: CLI11 alone would read 0x10 as 16).
 CLI::Validator integerIn(double lo, double hi);
+// An option that names a data file (--robot, --config, a sweep file, --warm-start): the file as
+// given, a path under the data folder or a shipped name (biped/support/data_directory.hpp,
+// resolveDataFile), replaced by the file found; apply with ->transform(), which may change the value.
+CLI::Validator dataFile(DataFileKind kind);
 
 // Throws CLI::ValidationError naming `option` unless `v` has one value per joint of a robot with
 // `dof` joints.

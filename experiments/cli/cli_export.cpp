@@ -1,6 +1,7 @@
 #include "experiments/cli/cli_export.hpp"
 
 #include "biped/model/robot_export.hpp"
+#include "experiments/cli/cli_common.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -47,7 +48,7 @@ void addExportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "export", "Write the robot's nominal single-support tree as a URDF or MJCF (MuJoCo) model; its joint angles are "
                 "the robot file's coordinates q (docs/robot-file.md, \"Exporting a robot\")");
-  cmd->add_option("--robot", o->robot, "robot description (TOML)")->check(CLI::ExistingFile)->capture_default_str();
+  cmd->add_option("--robot", o->robot, "robot file (TOML) or shipped robot name")->transform(dataFile(DataFileKind::Robot))->capture_default_str();
   cmd->add_option("--stance", o->stance, "stance leg: right or left")->capture_default_str();
   cmd->add_option("--format", o->format, "output format: urdf or mjcf")->required();
   cmd->add_option("--out", o->out, "file to write")->required();

@@ -196,7 +196,8 @@ void addGaitCommand(CLI::App& app) {
   cmd->add_option("--set", options->assignments, "gait parameter key=value (repeatable)");
   cmd->add_option("--out", options->csv_path, "CSV file to write (required without a subcommand)");
   cmd->add_option("--svg", options->svg_path, "SVG file of stick figures to write");
-  cmd->add_option("--robot", options->robot_path, "robot description TOML (default: biped/robots/nine_link.toml)");
+  cmd->add_option("--robot", options->robot_path, "robot file (TOML) or shipped robot name (default: nine_link)")
+      ->transform(dataFile(DataFileKind::Robot));
   cmd->add_option("--max-output-bytes", options->max_output_bytes,
                   "refuse a CSV larger than this many bytes, before writing it (0: no limit)")
       ->check(numberIn(0.0, 1e15))

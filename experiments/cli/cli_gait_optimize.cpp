@@ -87,7 +87,8 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
   CLI::App* cmd = gait_command.add_subcommand(
       "optimize", "Design a periodic gait for the zero dynamics (virtual constraints, a stable orbit, feasible contact "
                   "forces) with NLopt's SLSQP or by direct collocation with IPOPT; write the gait file");
-  cmd->add_option("--robot", options->robot_path, "robot description TOML")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--robot", options->robot_path, "robot file (TOML) or shipped robot name")->required()
+      ->transform(dataFile(DataFileKind::Robot));
   cmd->add_option("--config", options->config_path, "design configuration TOML (a [design] table; docs/gaits.md)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--step-length", options->step_length_m, "m, step length (overrides the configuration)")
@@ -100,8 +101,9 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
                   "slsqp: NLopt's SLSQP over the Bezier coefficients, limits on a grid of the phase (default); "
                   "collocation: Hermite-Simpson collocation with IPOPT, limits at every node and midpoint")
       ->check(CLI::IsMember({"slsqp", "collocation"}));
-  cmd->add_option("--warm-start", options->warm_start_path, "gait file the collocation starts from (its orbit on the nodes)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--warm-start", options->warm_start_path,
+                  "gait file (or shipped gait name: rabbit) the collocation starts from (its orbit on the nodes)")
+      ->transform(dataFile(DataFileKind::GaitFile));
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {
     try {

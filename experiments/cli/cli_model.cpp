@@ -115,7 +115,7 @@ void addModelCommand(CLI::App& app) {
       ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--stance", o->stance, "stance leg")->check(CLI::IsMember(enumChoices(kStanceNames)))->capture_default_str();
-  cmd->add_option("--robot", o->robot, "robot description (TOML)")->check(CLI::ExistingFile)->capture_default_str();
+  cmd->add_option("--robot", o->robot, "robot file (TOML) or shipped robot name")->transform(dataFile(DataFileKind::Robot))->capture_default_str();
   cmd->add_option("--alpha", o->alpha, "uncertainty level: scales actual minus nominal model (0 nominal, 1 paper)")
       ->check(numberIn(0.0, 1e3))
       ->capture_default_str();

@@ -86,8 +86,8 @@ void addListCommand(CLI::App& app) {
   auto robot_path = std::make_shared<std::string>(defaultRobotPath());
   CLI::App* cmd = app.add_subcommand("list", "List every controller and gait with its parameters and defaults");
   cmd->add_option("--plugin", *plugins, "also list the controllers of this plugin; repeatable")->check(CLI::ExistingFile);
-  cmd->add_option("--robot", *robot_path, "the robot whose gains are the controllers' defaults")
-      ->check(CLI::ExistingFile)
+  cmd->add_option("--robot", *robot_path, "the robot (file or shipped name) whose gains are the controllers' defaults")
+      ->transform(dataFile(DataFileKind::Robot))
       ->capture_default_str();
   cmd->callback([plugins, robot_path] { printList(*robot_path, *plugins); });
 }

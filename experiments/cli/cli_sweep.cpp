@@ -114,8 +114,8 @@ void runPlotCommand(const PlotOptions& o) {
 void addSweepCommand(CLI::App& app) {
   auto o = std::make_shared<SweepCommandOptions>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run a parameter sweep (a TOML sweep file) with N workers; merge and plot results");
-  cmd->add_option("file", o->file, "sweep file (TOML; docs/experiments.md, examples in experiments/sweeps/)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("file", o->file, "sweep file (TOML; docs/experiments.md) or shipped sweep name (uncertainty)")
+      ->transform(dataFile(DataFileKind::Sweep));
   cmd->add_option("--out", o->out, "output directory: results.jsonl, sweep.json, base_configuration.json");
   cmd->add_option("--jobs,-j", o->jobs, "worker threads (default 1)")->check(integerIn(1, 1024));
   cmd->add_option("--shard", o->shard,

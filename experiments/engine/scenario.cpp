@@ -52,14 +52,18 @@ void addModelKeys(std::vector<ScenarioKey>& t) {
   t.push_back(
       KeyRow(
           "robot", Type::Path, "path",
-          // A shipped robot when the data folder has the file (what configurations echo), else as given.
-          [](Scenario& s, const ScenarioValue& v) { s.robot_path = shippedFileOr(text(v)); },
+          // A shipped robot when the data folder has the file or the name (what configurations echo), else as given.
+          [](Scenario& s, const ScenarioValue& v) {
+            s.robot_path = shippedFile(DataFileKind::Robot, text(v)).value_or(text(v));
+          },
           [](json& j, const Scenario& s, const RobotDescription&) { j["robot"] = dataRelativePath(s.robot_path); },
           "the robot: structure, geometry, nominal and actual parameters, friction, disturbance, mass policy; "
           "the controllers' default gains come from its gains files (controllers/gains/<name>.toml). A "
           "relative path is relative to the data folder (the repository root in a checkout, "
           "`<prefix>/share/biped` installed: docs/installing.md) when it exists there, else to the scenario "
-          "file's directory (in a file) or the current directory (`--set`, `--robot`)")
+          "file's directory (in a file) or the current directory (`--set`); a bare name (`rabbit`) is a "
+          "shipped robot (`biped/robots/rabbit.toml`). The `--robot` option looks in the current directory first "
+          "(docs/experiments.md, \"Names and paths\")")
           .notes("", "a robot file (docs/robot-file.md): `nine_link.toml`, `rabbit.toml` or your own"));
   t.push_back(KeyRow(
                   "alpha", Type::Real, "", [](Scenario& s, const ScenarioValue& v) { s.levels.alpha = real(v); },
@@ -535,13 +539,10 @@ Scenario readScenario(const TomlTable& root, const std::string& path) {
     for (const auto& [key, value] : t->entries()) applyTomlSetting(s, key, value);
   for (const char* part : {"controller", "gait"})
     if (const std::optional<TomlTable> t = root.findTable(part)) readChoice(s, *t, part);
-  // A relative robot path names a shipped robot when the data folder has it, else is relative to the file.
+  // A relative robot path that names no shipped robot (the key's setter tried) is relative to the file.
   namespace fs = std::filesystem;
   const fs::path robot(s.robot_path);
-  if (robot.is_relative()) {
-    const std::string shipped = shippedFileOr(s.robot_path);
-    s.robot_path = shipped != s.robot_path ? shipped : (fs::path(path).parent_path() / robot).string();
-  }
+  if (robot.is_relative()) s.robot_path = (fs::path(path).parent_path() / robot).string();
   return s;
 }
 

@@ -4,14 +4,13 @@
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_export.hpp"
+#include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
 
 namespace biped::python {
 
 std::string robotPath(const std::string& robot) {
-  if (robot.empty() || robot == "nine_link") return defaultRobotPath();
-  if (robot == "rabbit") return rabbitRobotPath();
-  return robot;
+  return robot.empty() ? defaultRobotPath() : resolveDataFile(DataFileKind::Robot, robot);
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // as `biped simulate` runs it, with its time series as arrays from the one column table.
 #include "experiments/python/python_module.hpp"
 
+#include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/writable_path.hpp"
@@ -91,7 +92,7 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
                                 const py::object& plugins, const py::object& out, bool check) {
   // Everything from Python first (with the GIL), then the run without it.
   ScenarioRequest request;
-  if (!scenario.is_none()) request.scenario_file = pathText(scenario);
+  if (!scenario.is_none()) request.scenario_file = resolveDataFile(DataFileKind::Scenario, pathText(scenario));
   if (!controller.is_none()) request.controller = controller.cast<std::string>();
   if (!gait.is_none()) request.gait = gait.cast<std::string>();
   if (!robot.is_none()) request.robot = robotPath(pathText(robot));

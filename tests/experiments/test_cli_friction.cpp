@@ -62,7 +62,7 @@ TEST_CASE("cli: every refusal is one line 'biped: error: ...' with exit status 2
   CHECK(required.output == "biped: error: biped simulate: --out is required (biped simulate --help)\n");
   const auto missing = runBiped("simulate --robot no_such_robot.toml --out run");
   CHECK(missing.status == 2);
-  CHECK(missing.output == "biped: error: --robot: File does not exist: no_such_robot.toml\n");
+  CHECK(contains(missing.output, "biped: error: --robot: no robot 'no_such_robot.toml' (looked for "));
   // Names the program resolves: controllers, gaits, parameters, scenario keys.
   const auto controller = runBiped("simulate --controller iabd --out run");
   CHECK(controller.status == 2);
@@ -73,6 +73,32 @@ TEST_CASE("cli: every refusal is one line 'biped: error: ...' with exit status 2
                  "unknown parameter 'kpp'; valid: Kp, Kd, toe_kp, toe_kd; did you mean 'Kp'?"));
   CHECK(contains(runBiped("simulate --set aplha=1 --out run").output, "did you mean 'alpha'?"));
   CHECK(runBiped("simulate --help").status == 0);
+}
+
+TEST_CASE("cli: robots, scenarios, sweeps and gait files by name or data path, from outside the source tree") {
+  // ctest runs this in the build tree: the source tree (the data folder) is elsewhere.
+  REQUIRE_FALSE(std::filesystem::exists("biped/robots/rabbit.toml"));
+  const ScratchDir dir("names");
+  const auto by_name = runBiped("simulate --config rabbit_walk --robot rabbit --set gait.steps=1 --set plant=closed-form "
+                                "--out " + (dir / "a"));
+  CHECK(by_name.status == 0);
+  const auto by_path = runBiped("simulate --config experiments/scenarios/rabbit_walk.toml --robot biped/robots/rabbit.toml "
+                                "--set gait.steps=1 --set plant=closed-form --out " + (dir / "b"));
+  CHECK(by_path.status == 0);
+  // The same run, echoed the same way.
+  const auto summary = [](const std::string& d) {
+    return nlohmann::json::parse(biped::readTextFile(d + "/summary.json").value()).at("configuration");
+  };
+  CHECK(summary(dir / "a") == summary(dir / "b"));
+  CHECK(summary(dir / "a").at("robot") == "biped/robots/rabbit.toml");
+  CHECK(runBiped("model --robot rabbit --q 1.6,0,0,0.3,-0.6").status == 0);
+  CHECK(runBiped("list --robot rabbit").status == 0);
+  CHECK(contains(runBiped("simulate --config rabbit_walk --set robot=rabbit --set gait.steps=1 --set plant=closed-form --out " +
+                          (dir / "c")).output, "status ok"));
+  const auto wrong = runBiped("simulate --robot rabit --out " + (dir / "d"));
+  CHECK(wrong.status == 2);
+  CHECK(contains(wrong.output, "biped: error: --robot: no robot 'rabit'"));
+  CHECK(contains(wrong.output, "the name of a shipped robot: nine_link, rabbit; did you mean 'rabbit'?"));
 }
 
 TEST_CASE("cli: help texts and the controller list print numbers in their shortest form") {

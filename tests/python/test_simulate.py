@@ -221,3 +221,19 @@ def test_plugin_controller_runs_as_in_the_cli(tmp_path):
         assert without_timing(run.summary) == without_timing(json.load(f))
     with pytest.raises(biped.PluginError):
         biped.simulate(overrides=SHORT, plugins=[os.path.join(SOURCE_DIR, "README.md")])
+
+
+def test_scenarios_and_robots_by_name_or_data_path_from_any_directory(tmp_path, monkeypatch):
+    """The one rule of docs/experiments.md "Names and paths", as the command line has it."""
+    monkeypatch.chdir(tmp_path)  # outside the source tree: nothing of the data here
+    settings = {"gait.steps": 1, "plant": "closed-form"}
+    by_name = biped.simulate("rabbit_walk", settings)
+    by_path = biped.simulate("experiments/scenarios/rabbit_walk.toml", settings)
+    assert by_name.status == by_path.status == "ok"
+    assert by_name.configuration == by_path.configuration
+    assert by_name.configuration["robot"] == "biped/robots/rabbit.toml"
+    assert biped.Robot("biped/robots/rabbit.toml").name == biped.Robot("rabbit").name == "rabbit"
+    with pytest.raises(biped.InputError, match="did you mean 'rabbit_walk'"):
+        biped.simulate("rabbit_wlak", settings)
+    with pytest.raises(biped.InputError, match="did you mean 'rabbit'"):
+        biped.Robot("rabit")
