@@ -1,7 +1,9 @@
 #include "gaits/collocation_optimizer.hpp"
 
 #include "biped/dynamics/robot_model.hpp"
+#include "gaits/bezier.hpp"
 #include "gaits/collocation_transcription.hpp"
+#include "gaits/gait_design_limits.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 
 #include <IpIpoptApplication.hpp>
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace biped::gaits {
@@ -21,7 +24,7 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// The transcription as IPOPT's TNLP; the Hessian is left to IPOPT's limited-memory update.
+// The transcription as IPOPT's TNLP, with the Hessian of the Lagrangian from the transcription.
 class CollocationNlp : public Ipopt::TNLP {
  public:
   CollocationNlp(const CollocationTranscription& transcription, std::vector<double> start, DesignProgress progress)
@@ -33,7 +36,7 @@ class CollocationNlp : public Ipopt::TNLP {
     n = tr_.variables();
     m = tr_.constraints();
     nnz_jac_g = tr_.jacobianNonzeros();
-    nnz_h_lag = 0;
+    nnz_h_lag = tr_.hessianNonzeros();
     index_style = C_STYLE;
     return true;
   }
@@ -46,6 +49,15 @@ class CollocationNlp : public Ipopt::TNLP {
                           Number*) override {
     if (init_z || init_lambda) return false;  // no multipliers to warm-start from
     if (init_x) std::copy(x_.begin(), x_.begin() + n, x);
+    return true;
+  }
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling,
+                              bool& use_g_scaling, Index, Number*) override {
+    obj_scaling = 1.0;
+    use_x_scaling = true;
+    use_g_scaling = false;  // the transcription's constraints are scaled to order one
+    tr_.variableScales(x_scaling);
+    (void)n;
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
@@ -67,6 +79,15 @@ class CollocationNlp : public Ipopt::TNLP {
       return std::all_of(values, values + nele_jac, [](double v) { return std::isfinite(v); });
     }
     tr_.jacobianStructure(i_row, j_col);
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index nele_hess,
+              Index* i_row, Index* j_col, Number* values) override {
+    if (values) {
+      tr_.hessianValues(x, obj_factor, lambda, values);
+      return std::all_of(values, values + nele_hess, [](double v) { return std::isfinite(v); });
+    }
+    tr_.hessianStructure(i_row, j_col);
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
@@ -103,15 +124,19 @@ std::string ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
   }
 }
 
-// The options: the exact Jacobian with a limited-memory Hessian, MUMPS, IPOPT's adaptive barrier
-// update and gradient-based scaling; silent (progress goes through the callback). Nothing random.
+// The options: the exact Jacobian and the (differenced) Lagrangian Hessian, MUMPS, IPOPT's adaptive barrier
+// update and the transcription's own scaling of variables and constraints; silent (progress goes through the callback). Nothing random.
 void setOptions(Ipopt::IpoptApplication& app, const GaitDesignRequest& request) {
   Ipopt::OptionsList& o = *app.Options();
-  o.SetStringValue("hessian_approximation", "limited-memory");
+  o.SetStringValue("hessian_approximation", "exact");
   o.SetStringValue("linear_solver", "mumps");
   o.SetStringValue("mu_strategy", "adaptive");
-  o.SetStringValue("nlp_scaling_method", "gradient-based");
+  o.SetStringValue("nlp_scaling_method", "user-scaling");
   o.SetStringValue("sb", "yes");
+  // IPOPT relaxes bounds by 1e-8 internally; projecting its answer back onto them would move a
+  // joint resting on its limit and break the equalities that depend on it steeply (an output's
+  // acceleration by 1e-5 in its scaled units, measured on the nine-link robot).
+  o.SetStringValue("honor_original_bounds", "no");
   o.SetIntegerValue("print_level", 0);
   o.SetIntegerValue("max_iter", request.max_evaluations);
   o.SetNumericValue("tol", 1e-8);
@@ -151,18 +176,54 @@ std::vector<double> sampleGaitOnGrid(const RobotDescription& robot, const Colloc
   return x;
 }
 
-CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
-                                            const PeriodicGaitDesign& warm_start, const DesignProgress& progress) {
+std::vector<double> traceAtConstantPhaseRate(const RobotDescription& robot, const CollocationTranscription& tr,
+                                             const PeriodicGaitDesign& design, double period_s) {
+  const std::shared_ptr<const RobotModel> model = RobotModel::make(robot);
+  const int n = tr.dof(), points = tr.points();
+  const BezierCurve curve(design.alpha);
+  const RowN& c = tr.phase();
+  const double span = design.theta_minus_rad - design.theta_plus_rad;
+  const double thetadot = span / period_s;
+  std::vector<double> x(tr.variables(), 0.0);
+  DynamicsTerms terms(n);
+  VectorN q(n), qdot(n), qddot(n);
+  for (int p = 0; p < points; ++p) {
+    const double s = double(p) / (points - 1);
+    const BezierValue b = curve.evaluate(s);
+    q.tail(n - 1) = b.b;
+    qdot.tail(n - 1) = b.db * (thetadot / span);
+    qddot.tail(n - 1) = b.ddb * (thetadot * thetadot / (span * span));
+    // theta = c q fixes the contact angle; its rates follow from thetadot constant.
+    q[0] = (design.theta_plus_rad + s * span - c.tail(n - 1).dot(q.tail(n - 1))) / c[0];
+    qdot[0] = (thetadot - c.tail(n - 1).dot(qdot.tail(n - 1))) / c[0];
+    qddot[0] = -c.tail(n - 1).dot(qddot.tail(n - 1)) / c[0];
+    const int v = tr.qVariable(p);
+    for (int j = 0; j < n; ++j) {
+      x[v + j] = q[j];
+      x[v + n + j] = qdot[j];
+      x[v + 2 * n + j] = qddot[j];
+    }
+    model->nominalTerms(robot.reference_stance, q, qdot, terms);
+    const VectorN tau = terms.M * qddot + terms.C + terms.G;
+    for (int j = 1; j < n; ++j) x[tr.tauVariable(p) + j - 1] = tau[j];
+    if (p == 0) x[tr.sigmaPlusVariable()] = terms.M.row(0).dot(qdot);
+  }
+  x[tr.durationVariable()] = period_s;
+  x[tr.thetaPlusVariable()] = design.theta_plus_rad;
+  x[tr.thetaMinusVariable()] = design.theta_minus_rad;
+  for (int r = 0; r < n - 1; ++r)
+    for (int k = 0; k <= tr.degree(); ++k) x[tr.alphaVariable(r, k)] = design.alpha(r, k);
+  return x;
+}
+
+namespace {
+
+// One IPOPT solve of `tr` from `x0`, and the record of its result.
+CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
+                                   const CollocationTranscription& tr, std::vector<double> x0,
+                                   const DesignProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
-  if (warm_start.robot_name != robot.name)
-    throw GaitDesignError("gait design: the warm start is a gait of robot '" + warm_start.robot_name + "', not '" +
-                          robot.name + "'");
-  if (warm_start.alpha.cols() != request.degree + 1)
-    throw GaitDesignError("gait design: the warm start has degree " + std::to_string(warm_start.alpha.cols() - 1) +
-                          ", the request " + std::to_string(request.degree) + "; collocation keeps the degree");
-  const double direction = warm_start.theta_minus_rad >= warm_start.theta_plus_rad ? 1.0 : -1.0;
-  const CollocationTranscription tr(robot, request, direction);
-  Ipopt::SmartPtr<CollocationNlp> nlp = new CollocationNlp(tr, sampleGaitOnGrid(robot, tr, warm_start), progress);
+  Ipopt::SmartPtr<CollocationNlp> nlp = new CollocationNlp(tr, std::move(x0), progress);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   setOptions(*app, request);
   if (app->Initialize() != Ipopt::Solve_Succeeded) throw GaitDesignError("gait design: IPOPT did not initialise");
@@ -182,7 +243,7 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
     for (int k = 0; k <= tr.degree(); ++k) design.alpha(r, k) = x[tr.alphaVariable(r, k)];
   design.request = request;
   SolverRecord& solver = design.solver;
-  solver.name = std::string("Ipopt ") + IPOPT_VERSION + " (MUMPS, limited-memory Hessian), Hermite-Simpson collocation";
+  solver.name = std::string("Ipopt ") + IPOPT_VERSION + " (MUMPS, Lagrangian Hessian by differences of exact gradients), Hermite-Simpson collocation";
   solver.status = ipoptStatusName(status);
   solver.evaluations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   std::string worst;
@@ -212,6 +273,50 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
     design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
   solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+}  // namespace
+
+CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
+                                            const PeriodicGaitDesign& warm_start, const DesignProgress& progress) {
+  if (warm_start.robot_name != robot.name)
+    throw GaitDesignError("gait design: the warm start is a gait of robot '" + warm_start.robot_name + "', not '" +
+                          robot.name + "'");
+  if (warm_start.alpha.cols() != request.degree + 1)
+    throw GaitDesignError("gait design: the warm start has degree " + std::to_string(warm_start.alpha.cols() - 1) +
+                          ", the request " + std::to_string(request.degree) + "; collocation keeps the degree");
+  const double direction = warm_start.theta_minus_rad >= warm_start.theta_plus_rad ? 1.0 : -1.0;
+  const CollocationTranscription tr(robot, request, direction);
+  return solveCollocation(robot, request, tr, sampleGaitOnGrid(robot, tr, warm_start), progress);
+}
+
+CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
+                                            const DesignProgress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::shared_ptr<const RobotModel> model = RobotModel::make(robot);
+  const double hip_height = standingHipHeight(robot, model->chain(robot.reference_stance));
+  const double period = request.step_length_m /
+                        (request.speed_mps > 0 ? request.speed_mps : 0.3 * std::sqrt(robot.gravity_mps2 * hip_height));
+  CollocationResult best;
+  double best_violation = std::numeric_limits<double>::infinity();
+  int starts = 0;
+  for (const double hip_fraction : {0.5, 0.4, 0.6}) {
+    ++starts;
+    const PeriodicGaitDesign straight = straightStepDesign(robot, request, hip_fraction);
+    const double direction = straight.theta_minus_rad >= straight.theta_plus_rad ? 1.0 : -1.0;
+    const CollocationTranscription tr(robot, request, direction);
+    CollocationResult result =
+        solveCollocation(robot, request, tr, traceAtConstantPhaseRate(robot, tr, straight, period), progress);
+    const double violation = result.design.solver.max_violation;
+    if (violation < best_violation) {
+      best_violation = violation;
+      best = std::move(result);
+    }
+    if (best_violation <= 10 * request.constraint_tolerance) break;
+  }
+  best.design.solver.starts = starts;
+  best.design.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return best;
 }
 
 }  // namespace biped::gaits

@@ -31,6 +31,21 @@ struct CollocationResult {
 CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
                                             const PeriodicGaitDesign& warm_start, const DesignProgress& progress = {});
 
+// The cold start: no gait to begin from. Straight steps (straightStepDesign) with the hip midway,
+// a little behind and a little ahead, each played at a constant phase rate over the period the
+// request's speed gives (else 0.3 sqrt(g l) per step length, l the standing hip height); the first
+// whose solution holds every constraint is returned, else the least violated.
+CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
+                                            const DesignProgress& progress = {});
+
+// A design's virtual constraints traced at the constant phase rate (theta- - theta+) / period_s,
+// on the transcription's nodes and midpoints: q on the surface, qdot and qddot of that motion, the
+// torques of the nominal inverse dynamics (the contact's residual left for the solver), the period,
+// theta+, theta-, sigma+ and the coefficients. A start, not an orbit: nothing in it is feasible but
+// the surface.
+std::vector<double> traceAtConstantPhaseRate(const RobotDescription& robot, const CollocationTranscription& transcription,
+                                             const PeriodicGaitDesign& design, double period_s);
+
 // The orbit of `gait` (on the nominal model, at its fixed point) sampled at the transcription's
 // nodes and midpoints, equally spaced in time over its period: q, qdot, qddot, the torques of the
 // nominal inverse dynamics, T, theta+, theta-, sigma+ and the coefficients.

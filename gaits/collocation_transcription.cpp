@@ -27,7 +27,6 @@ using AD = DesignAD<kMaxLocal>;
 constexpr double kInfinity = 1e20;  // IPOPT's default reads |bound| >= 1e19 as none
 constexpr double kMinPhaseSpan_rad = 0.05;
 constexpr double kMinDownSpeedFraction = 0.02;  // of sqrt(g l): the swing contact's touchdown speed
-constexpr double kMinLiftFraction = 0.02;       // of sqrt(g l): the old contact's lift-off speed
 
 enum class BlockKind { Point, Surface, Interval, Boundary };
 
@@ -70,6 +69,12 @@ struct Block {
   int index = 0;  // the point or the interval
   std::vector<int> variables;
   int first_row = 0, rows = 0, first_nonzero = 0;
+  // The Hessian of the block's rows: the local variables it is differenced in (every other one
+  // enters the block linearly and is multiplied by differenced ones only: tau, sigma+ and qddot
+  // in a point, the coefficients in the surface, the states in an interval), and for each local
+  // pair (i, j <= i), row-major, the Lagrangian Hessian's entry it adds to (-1: zero by that).
+  std::vector<int> differenced;
+  std::vector<int> hessian_slots;
 };
 
 // Where a block's evaluation puts its values and, when `rows` is given, what each is.
@@ -114,6 +119,9 @@ struct CollocationTranscription::Model {
   std::vector<Block> blocks;
   std::vector<Row> rows;
   int nonzeros = 0;
+  std::vector<int> hessian_rows, hessian_columns;  // the Lagrangian Hessian's lower triangle, no duplicates
+  std::vector<int> cost_tau_slots, cost_tau_duration_slots;  // the cost's entries, per tau variable
+  std::vector<double> typical;                     // 1 / the solver's scale of each variable
 
   int pointStride() const { return 3 * n + na; }
   int shared() const { return points * pointStride(); }  // T, theta+, theta-, sigma+, alpha
@@ -269,7 +277,7 @@ void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink
   sink.atMost(-py / impulse_scale, LandingConstraint::ImpulseUp);
   sink.atMost((px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionForward);
   sink.atMost((-px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
-  sink.atMost(kMinLiftFraction - impact.base_velocity[1] / md.velocity_scale, LandingConstraint::OldContactLifting);
+  sink.atMost(rq.min_lift_speed_fraction - impact.base_velocity[1] / md.velocity_scale, LandingConstraint::OldContactLifting);
   if (rq.speed_mps > 0)
     sink.equal((rq.step_length_m / duration - rq.speed_mps) / md.velocity_scale, RowKind::Speed);
 }
@@ -289,6 +297,36 @@ void appendRange(std::vector<int>& v, int first, int count) {
   for (int i = 0; i < count; ++i) v.push_back(first + i);
 }
 
+// The Lagrangian Hessian's structure: each block's local pairs touched by a differenced variable,
+// and the cost's (tau_j^2 T: tau-tau on the diagonal, tau-T), merged into one list without
+// duplicates (lower triangle, row >= column).
+void layOutHessian(Model& md) {
+  std::map<std::pair<int, int>, int> slots;
+  const auto slot = [&](int a, int b) {
+    const std::pair<int, int> key{std::max(a, b), std::min(a, b)};
+    const auto [it, inserted] = slots.emplace(key, static_cast<int>(md.hessian_rows.size()));
+    if (inserted) {
+      md.hessian_rows.push_back(key.first);
+      md.hessian_columns.push_back(key.second);
+    }
+    return it->second;
+  };
+  for (Block& b : md.blocks) {
+    const int nv = static_cast<int>(b.variables.size());
+    std::vector<bool> in(nv, false);
+    for (int i : b.differenced) in[i] = true;
+    for (int i = 0; i < nv; ++i)
+      for (int j = 0; j <= i; ++j) b.hessian_slots.push_back(in[i] || in[j] ? slot(b.variables[i], b.variables[j]) : -1);
+  }
+  const int duration = md.shared();
+  for (int p = 0; p < md.points; ++p)
+    for (int j = 0; j < md.na; ++j) {
+      const int tau = p * md.pointStride() + 3 * md.n + j;
+      md.cost_tau_slots.push_back(slot(tau, tau));
+      md.cost_tau_duration_slots.push_back(slot(tau, duration));
+    }
+}
+
 // The blocks and their variables; then each block evaluated once to learn its rows (their number
 // and kinds never depend on the values).
 void layOutBlocks(Model& md) {
@@ -298,23 +336,27 @@ void layOutBlocks(Model& md) {
     Block point{BlockKind::Point, p, {}};
     appendRange(point.variables, p * stride, stride);
     point.variables.push_back(shared + 3);
+    appendRange(point.differenced, 0, 2 * n);  // q, qdot
     md.blocks.push_back(point);
     Block surface{BlockKind::Surface, p, {}};
     appendRange(surface.variables, p * stride, 3 * n);
     appendRange(surface.variables, shared, 3);
     appendRange(surface.variables, shared + 4, md.na * (md.m + 1));
+    appendRange(surface.differenced, 0, 3 * n + 3);  // q, qdot, qddot (b'(s) thetaddot), T, theta+, theta-
     md.blocks.push_back(surface);
   }
   for (int k = 0; k < md.intervals; ++k) {
     Block interval{BlockKind::Interval, k, {}};
     for (int p = 2 * k; p <= 2 * k + 2; ++p) appendRange(interval.variables, p * stride, 3 * n);
     interval.variables.push_back(shared);
+    interval.differenced.push_back(9 * n);  // T: h times the rates
     md.blocks.push_back(interval);
   }
   Block boundary{BlockKind::Boundary, -1, {}};
   appendRange(boundary.variables, 0, 2 * n);
   appendRange(boundary.variables, node_n, 2 * n);
   appendRange(boundary.variables, shared, 4);
+  appendRange(boundary.differenced, 0, static_cast<int>(boundary.variables.size()));
   md.blocks.push_back(boundary);
   for (Block& b : md.blocks) {
     Sink<double> sink;
@@ -327,6 +369,7 @@ void layOutBlocks(Model& md) {
     b.first_nonzero = md.nonzeros;
     md.nonzeros += b.rows * static_cast<int>(b.variables.size());
   }
+  layOutHessian(md);
 }
 
 std::string rowKindName(const Row& row) {
@@ -396,6 +439,9 @@ CollocationTranscription::CollocationTranscription(const RobotDescription& robot
     for (int k = 0; k <= md.m - d; ++k)
       md.binomial[d].push_back(std::tgamma(md.m - d + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(md.m - d - k + 1.0)));
   layOutBlocks(md);
+  md.typical.resize(md.variables());
+  variableScales(md.typical.data());
+  for (double& t : md.typical) t = 1.0 / t;
 }
 
 CollocationTranscription::~CollocationTranscription() = default;
@@ -423,9 +469,9 @@ void CollocationTranscription::variableBounds(double* lower, double* upper) cons
   for (int p = 0; p < md.points; ++p) {
     const int q = qVariable(p);
     for (int j = 0; j < md.n; ++j) {
-      const JointData& jd = md.robot.joints[j];
-      lower[q + j] = j > 0 && std::isfinite(jd.lower_rad) ? jd.lower_rad : -2.0 * M_PI;
-      upper[q + j] = j > 0 && std::isfinite(jd.upper_rad) ? jd.upper_rad : 2.0 * M_PI;
+      const JointRange range = designJointRange(md.robot.joints[j], md.request);
+      lower[q + j] = j > 0 && std::isfinite(range.lower) ? range.lower : -2.0 * M_PI;
+      upper[q + j] = j > 0 && std::isfinite(range.upper) ? range.upper : 2.0 * M_PI;
       lower[q + md.n + j] = -md.request.max_joint_speed_radps;  // the contact too: a flipping toe is no walk
       upper[q + md.n + j] = md.request.max_joint_speed_radps;
     }
@@ -444,6 +490,22 @@ void CollocationTranscription::variableBounds(double* lower, double* upper) cons
       lower[md.alpha(r, k)] = -2.0 * M_PI;
       upper[md.alpha(r, k)] = 2.0 * M_PI;
     }
+}
+
+void CollocationTranscription::variableScales(double* scale) const {
+  const Model& md = *model_;
+  const double rate = std::sqrt(md.gravity / md.ell), torque = md.weight * md.ell;
+  std::fill(scale, scale + md.variables(), 1.0);
+  for (int p = 0; p < md.points; ++p) {
+    const int q = qVariable(p);
+    for (int j = 0; j < md.n; ++j) {
+      scale[q + md.n + j] = 1.0 / rate;
+      scale[q + 2 * md.n + j] = 1.0 / (rate * rate);
+    }
+    for (int j = 1; j < md.n; ++j) scale[tauVariable(p) + j - 1] = 1.0 / torque;
+  }
+  scale[durationVariable()] = rate;
+  scale[sigmaPlusVariable()] = 1.0 / md.momentum_scale;
 }
 
 void CollocationTranscription::constraintBounds(double* lower, double* upper) const {
@@ -516,6 +578,77 @@ void CollocationTranscription::jacobianValues(const double* x, double* values) c
   }
 }
 
+int CollocationTranscription::hessianNonzeros() const { return static_cast<int>(model_->hessian_rows.size()); }
+
+void CollocationTranscription::hessianStructure(int* rows, int* columns) const {
+  std::copy(model_->hessian_rows.begin(), model_->hessian_rows.end(), rows);
+  std::copy(model_->hessian_columns.begin(), model_->hessian_columns.end(), columns);
+}
+
+namespace {
+
+// The gradient of sum_r lambda_r g_r over one block's rows, in its local variables.
+void weightedBlockGradient(const Model& md, const Block& b, const std::vector<double>& local, const double* lambda,
+                           std::vector<double>& gradient) {
+  const int nv = static_cast<int>(local.size());
+  std::vector<AD> ad(nv);
+  for (int i = 0; i < nv; ++i) ad[i] = AD(local[i], nv, i);
+  Sink<AD> sink;
+  evaluateBlock(md, b, ad, sink);
+  gradient.assign(nv, 0.0);
+  for (std::size_t r = 0; r < sink.values.size(); ++r) {
+    const DesignGradient<kMaxLocal>& d = sink.values[r].derivatives();
+    if (lambda[r] == 0.0 || d.size() == 0) continue;
+    for (int i = 0; i < nv; ++i) gradient[i] += lambda[r] * d[i];
+  }
+}
+
+}  // namespace
+
+void CollocationTranscription::hessianValues(const double* x, double cost_factor, const double* lambda,
+                                             double* values) const {
+  const Model& md = *model_;
+  std::fill(values, values + md.hessian_rows.size(), 0.0);
+  std::vector<double> local, plus, minus;
+  std::vector<std::vector<double>> column;
+  for (const Block& b : md.blocks) {
+    const int nv = static_cast<int>(b.variables.size());
+    local.resize(nv);
+    for (int i = 0; i < nv; ++i) local[i] = x[b.variables[i]];
+    // Central differences of the exact (automatic) gradient: second order in the step, a step of
+    // 1e-5 of the variable's size.
+    column.assign(nv, {});
+    for (int j : b.differenced) {
+      const double step = 1e-5 * (std::abs(local[j]) + md.typical[b.variables[j]]);
+      const double saved = local[j];
+      local[j] = saved + step;
+      weightedBlockGradient(md, b, local, lambda + b.first_row, plus);
+      local[j] = saved - step;
+      weightedBlockGradient(md, b, local, lambda + b.first_row, minus);
+      local[j] = saved;
+      column[j].resize(nv);
+      for (int i = 0; i < nv; ++i) column[j][i] = (plus[i] - minus[i]) / (2.0 * step);
+    }
+    int at = 0;
+    for (int i = 0; i < nv; ++i)
+      for (int j = 0; j <= i; ++j, ++at) {
+        const int slot = b.hessian_slots[at];
+        if (slot < 0) continue;
+        const bool has_i = !column[i].empty(), has_j = !column[j].empty();
+        values[slot] += has_i && has_j ? 0.5 * (column[j][i] + column[i][j]) : has_j ? column[j][i] : column[i][j];
+      }
+  }
+  // The cost K T sum_p w_p |tau_p|^2, K = 1 / (N L cost_scale).
+  const double k = 1.0 / (md.intervals * md.request.step_length_m * md.cost_scale);
+  const double duration = x[durationVariable()];
+  for (int p = 0, at = 0; p < md.points; ++p)
+    for (int j = 0; j < md.na; ++j, ++at) {
+      const double w = simpsonWeight(md, p);
+      values[md.cost_tau_slots[at]] += cost_factor * 2.0 * k * w * duration;
+      values[md.cost_tau_duration_slots[at]] += cost_factor * 2.0 * k * w * x[tauVariable(p) + j];
+    }
+}
+
 std::string CollocationTranscription::constraintName(int row) const {
   const Model& md = *model_;
   const Row& r = md.rows.at(row);
@@ -567,8 +700,9 @@ std::string CollocationTranscription::activeConstraints(const double* x, double 
     for (int j = 0; j < md.n; ++j) {
       const JointData& jd = md.robot.joints[j];
       const double q = x[qVariable(p) + j], qdot = x[qVariable(p) + md.n + j];
-      if (j > 0 && ((std::isfinite(jd.upper_rad) && q > jd.upper_rad - band) ||
-                    (std::isfinite(jd.lower_rad) && q < jd.lower_rad + band)))
+      const JointRange range = designJointRange(jd, md.request);
+      if (j > 0 && ((std::isfinite(range.upper) && q > range.upper - band) ||
+                    (std::isfinite(range.lower) && q < range.lower + band)))
         ++kinds["the joint limit of " + jd.name];
       if (std::abs(qdot) > md.request.max_joint_speed_radps * (1 - band)) ++kinds["the speed limit of " + jd.name];
       const double limit = j > 0 ? jointTorqueLimit(jd, md.request) : 0.0;

@@ -83,6 +83,10 @@ class CollocationTranscription {
   int jacobianNonzeros() const;
 
   void variableBounds(double* lower, double* upper) const;
+  // The solver's scale of each variable, 1 / its typical size: 1/rad for angles and coefficients,
+  // by sqrt(g / l) and g / l for rates and accelerations, the weight times l for torques, the
+  // momentum of the robot turning at 1 rad/s for sigma+, sqrt(l / g) for T (l the hip height).
+  void variableScales(double* scale) const;
   void constraintBounds(double* lower, double* upper) const;
 
   // The scaled cost (what the solver minimises) and its gradient; costPerMetre is the same in
@@ -97,6 +101,14 @@ class CollocationTranscription {
   // differentiation of each block alone.
   void jacobianStructure(int* rows, int* columns) const;
   void jacobianValues(const double* x, double* values) const;
+
+  // The Hessian of the Lagrangian cost_factor f + sum_i lambda_i g_i, lower triangle in triplets
+  // without duplicates: for each block, central differences (step 1e-5 of each variable's size) of
+  // the automatic gradient of its weighted rows in the variables it is nonlinear in, the rest by
+  // symmetry; the cost's exactly.
+  int hessianNonzeros() const;
+  void hessianStructure(int* rows, int* columns) const;
+  void hessianValues(const double* x, double cost_factor, const double* lambda, double* values) const;
 
   // What row `row` is, e.g. "the friction cone (forward) at point 13".
   std::string constraintName(int row) const;

@@ -50,6 +50,10 @@ double standingHipHeight(const RobotDescription& robot, const ChainModel& chain)
   return std::max(0.1, top);
 }
 
+JointRange designJointRange(const JointData& joint, const GaitDesignRequest& request) {
+  return {joint.lower_rad + request.joint_limit_margin_rad, joint.upper_rad - request.joint_limit_margin_rad};
+}
+
 double jointTorqueLimit(const JointData& joint, const GaitDesignRequest& request) {
   return request.max_torque_Nm > 0 ? std::min(request.max_torque_Nm, joint.torque_limit_Nm) : joint.torque_limit_Nm;
 }

@@ -28,6 +28,13 @@ int hipTreeIndex(const ChainModel& chain);
 // m: the hip height at the standing posture (at least 0.1), the length the constraints are scaled by.
 double standingHipHeight(const RobotDescription& robot, const ChainModel& chain);
 
+// rad: the range the design keeps joint j in: the robot file's limits moved inwards by the
+// request's joint_limit_margin (infinite where the file gives none).
+struct JointRange {
+  double lower, upper;
+};
+JointRange designJointRange(const JointData& joint, const GaitDesignRequest& request);
+
 // N m: the bound on |tau_j| of actuated joint j, the robot file's torque_limit and the request's
 // max_torque (when > 0), whichever is lower; infinite when neither is given.
 double jointTorqueLimit(const JointData& joint, const GaitDesignRequest& request);

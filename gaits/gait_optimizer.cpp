@@ -396,8 +396,9 @@ void jointConstraints(const DesignContext& ctx, const StepSurface<S>& surface, c
     // alpha_0, alpha_1 too, which would hold the limits everywhere by the convex hull property,
     // is too strict: alpha_1 carries the post-impact velocity and leaves the range when a joint
     // is fast after the impact).
-    if (std::isfinite(jd.upper_rad)) sink.inequality(surface.q[i][j] - jd.upper_rad, ConstraintKind::UpperLimit, j);
-    if (std::isfinite(jd.lower_rad)) sink.inequality(jd.lower_rad - surface.q[i][j], ConstraintKind::LowerLimit, j);
+    const JointRange range = designJointRange(jd, ctx.request);
+    if (std::isfinite(range.upper)) sink.inequality(surface.q[i][j] - range.upper, ConstraintKind::UpperLimit, j);
+    if (std::isfinite(range.lower)) sink.inequality(range.lower - surface.q[i][j], ConstraintKind::LowerLimit, j);
     const double torque_limit = jointTorqueLimit(jd, rq);
     if (std::isfinite(torque_limit)) {
       sink.inequality((p.tau[j] - torque_limit) / torque_limit, ConstraintKind::TorqueLimit, j);
@@ -479,7 +480,8 @@ Landing<S> landingConstraints(const DesignContext& ctx, const ImpactInvariance<S
   sink.inequality((l.px - rq.max_friction_ratio * l.py) / impulse_scale, LandingConstraint::ImpulseFrictionForward);
   sink.inequality((-l.px - rq.max_friction_ratio * l.py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
   l.lift = d.impact.base_velocity[1] * l.thetadot_minus;
-  sink.inequality((0.02 * ctx.velocity_scale - l.lift) / ctx.velocity_scale, LandingConstraint::OldContactLifting);
+  sink.inequality((ctx.request.min_lift_speed_fraction * ctx.velocity_scale - l.lift) / ctx.velocity_scale,
+                  LandingConstraint::OldContactLifting);
   return l;
 }
 
@@ -839,6 +841,26 @@ std::vector<double> hipLinePhase(const RobotDescription& robot) {
   for (int k = 0; k < n; ++k) c[k] = (p.x() * j(1, k) - p.y() * j(0, k)) / p.squaredNorm();
   c[0] = chain.angle_sign[0];  // exact: q0 turns the whole robot about the contact
   return c;
+}
+
+PeriodicGaitDesign straightStepDesign(const RobotDescription& robot, const GaitDesignRequest& request,
+                                      double hip_fraction) {
+  checkDesignRequest(request);
+  const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
+  // Only the ends of the SLSQP start: its alpha_1, impact-invariant for a straight step's landing
+  // velocity, can lie far outside the joint limits (the collocation imposes the impact itself).
+  const ImpactInvariance<double> ends = impactInvariance<double>(ctx, initialGuess(ctx, Start{hip_fraction, 1.0}));
+  PeriodicGaitDesign design;
+  design.robot_name = robot.name;
+  design.robot_path = robot.source;
+  design.phase.assign(ctx.phase.data(), ctx.phase.data() + ctx.n);
+  design.theta_plus_rad = ends.theta_plus;
+  design.theta_minus_rad = ends.theta_minus;
+  design.alpha.resize(ctx.na, ctx.m + 1);
+  for (int k = 0; k <= ctx.m; ++k)
+    design.alpha.col(k) = ends.alpha[0] + (double(k) / ctx.m) * (ends.alpha[ctx.m] - ends.alpha[0]);
+  design.request = request;
+  return design;
 }
 
 OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign& design, int grid_intervals,

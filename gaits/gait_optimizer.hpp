@@ -53,6 +53,14 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
 OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign& design, int grid_intervals,
                         std::vector<std::string>* violations = nullptr, double tolerance = 1e-6);
 
+// A start for a solver that needs one (the collocation's cold start), not a gait: the pre-impact
+// posture nearest the standing posture with the swing contact on the ground at the step length and
+// the hip at `hip_fraction` of it ahead of the stance contact, its stance exchange as the
+// post-impact posture, the coefficients in a straight line between them (not impact-invariant).
+// Sets phase, theta+, theta-, alpha and the request; no orbit.
+PeriodicGaitDesign straightStepDesign(const RobotDescription& robot, const GaitDesignRequest& request,
+                                      double hip_fraction);
+
 // The phase variable this project uses: the absolute angle of the line from the stance contact to
 // the hip (the proximal joint of the first unpaired link), linearised at the standing posture, so
 // that theta = c q is linear (c_0 = the contact joint's sign).

@@ -30,8 +30,14 @@ struct GaitDesignRequest {
   double min_normal_force_fraction = 0.2;  // F_y >= this times the weight, all along the step
   double swing_clearance_m = 0.04;   // swing contact above 4 s (1 - s) times this (peak mid-step)
   double min_phase_rate_fraction = 0.2;    // zeta(theta) >= this^2 zeta+: thetadot never near zero
+  // The old stance contact's upward speed just after the impact at least this times sqrt(g l), l
+  // the standing hip height (0: it may leave the ground at zero speed and lift by accelerating).
+  double min_lift_speed_fraction = 0.02;
   double max_joint_speed_radps = 10.0;     // |qdot_j| of every joint (the contact's too) along the orbit
   double max_torso_lean_rad = 0.5;         // the torso (the unpaired link) within this of vertical
+  // rad: the design keeps every joint this far inside the robot file's limits (a margin for the
+  // closed loop's tracking errors and the motion between the design's points).
+  double joint_limit_margin_rad = 0.0;
   double max_torque_Nm = 0.0;              // > 0: |tau_j| of every actuated joint at most this (and the robot file's)
   int max_evaluations = 8000;
   double tolerance = 1e-8;           // SLSQP's relative tolerance on the cost and the variables

@@ -57,6 +57,8 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "min_normal_force_fraction = " << shortestText(r.min_normal_force_fraction) << "\n"
      << "swing_clearance = " << shortestText(r.swing_clearance_m) << "\n"
      << "min_phase_rate_fraction = " << shortestText(r.min_phase_rate_fraction) << "\n"
+     << "min_lift_speed_fraction = " << shortestText(r.min_lift_speed_fraction) << "\n"
+     << "joint_limit_margin = " << shortestText(r.joint_limit_margin_rad) << "   # rad\n"
      << "max_joint_speed = " << shortestText(r.max_joint_speed_radps) << "\n"
      << "max_torso_lean = " << shortestText(r.max_torso_lean_rad) << "\n"
      << "max_torque = " << shortestText(r.max_torque_Nm) << "\n"
@@ -202,6 +204,8 @@ void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
               {"min_normal_force_fraction", &r.min_normal_force_fraction, 0.0, 1.0},
               {"swing_clearance", &r.swing_clearance_m, 0.0, 1.0},
               {"min_phase_rate_fraction", &r.min_phase_rate_fraction, 0.0, 0.99},
+              {"min_lift_speed_fraction", &r.min_lift_speed_fraction, 0.0, 1.0},
+              {"joint_limit_margin", &r.joint_limit_margin_rad, 0.0, 0.5},
               {"max_joint_speed", &r.max_joint_speed_radps, 0.1, 1000.0},
               {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
               {"max_torque", &r.max_torque_Nm, 0.0, 1e6},

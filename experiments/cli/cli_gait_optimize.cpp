@@ -46,9 +46,6 @@ void runOptimize(const OptimizeOptions& o) {
   if (o.speed_mps >= 0) request.speed_mps = o.speed_mps;
   if (o.degree > 0) request.degree = o.degree;
   const bool collocation = o.method == "collocation";
-  if (collocation && o.warm_start_path.empty())
-    throw std::runtime_error("--method collocation needs --warm-start, a gait file of robot '" + robot.name +
-                             "' to start from (e.g. the shipped gaits/periodic/ one)");
   if (!collocation && !o.warm_start_path.empty())
     throw std::runtime_error("--warm-start is for --method collocation; slsqp makes its own starts");
   // Progress: one line, rewritten, every few evaluations (SLSQP) or every iteration (IPOPT).
@@ -60,10 +57,11 @@ void runOptimize(const OptimizeOptions& o) {
     std::fflush(stderr);
   };
   const gaits::PeriodicGaitDesign design =
-      collocation ? gaits::optimizeGaitByCollocation(robot, request, gaits::readGaitFile(o.warm_start_path, robot),
-                                                     progress)
-                        .design
-                  : gaits::optimizeGait(robot, request, progress);
+      !collocation                 ? gaits::optimizeGait(robot, request, progress)
+      : o.warm_start_path.empty() ? gaits::optimizeGaitByCollocation(robot, request, progress).design
+                                  : gaits::optimizeGaitByCollocation(
+                                        robot, request, gaits::readGaitFile(o.warm_start_path, robot), progress)
+                                        .design;
   if (tty) std::fprintf(stderr, "\n");
   gaits::writeGaitFile(design, robot, o.out_path);
   const gaits::OrbitSummary& orbit = design.orbit;
@@ -102,7 +100,8 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
                   "collocation: Hermite-Simpson collocation with IPOPT, limits at every node and midpoint")
       ->check(CLI::IsMember({"slsqp", "collocation"}));
   cmd->add_option("--warm-start", options->warm_start_path,
-                  "gait file (or shipped gait name: rabbit) the collocation starts from (its orbit on the nodes)")
+                  "gait file (or shipped gait name: rabbit) the collocation starts from (its orbit on the nodes); "
+                  "without it, straight steps from the standing posture at a constant phase rate")
       ->transform(dataFile(DataFileKind::GaitFile));
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {

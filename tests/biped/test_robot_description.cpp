@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -106,10 +107,15 @@ TEST_CASE("the shipped nine-link robot is Table 1 verbatim") {
     CHECK(r.joints[j].coulomb_nominal_Nm == 0.0);
     CHECK(r.joints[j].viscous_actual_Nms == 0.0);
     CHECK(r.joints[j].coulomb_actual_Nm == 0.0);
-    CHECK(std::isinf(r.joints[j].torque_limit_Nm));
     CHECK(r.joints[j].rotor_inertia_kgm2 == 0.0);  // nor drives
     CHECK(r.joints[j].gear_ratio == 1.0);
     CHECK(r.joints[j].reflectedInertia_kgm2() == 0.0);
+  }
+  // Torque limits: the file's stated assumption too (the paper gives none), at most 300 N m.
+  const double torque_limit[9] = {std::numeric_limits<double>::infinity(), 100, 200, 250, 250, 250, 250, 200, 100};
+  for (int j = 0; j < 9; ++j) {
+    INFO(joint_names[j]);
+    CHECK(r.joints[j].torque_limit_Nm == torque_limit[j]);
   }
   // Joint limits: the file's stated assumption (the paper gives none), for the gait optimiser.
   const std::vector<std::pair<double, double>> limits = {
@@ -302,7 +308,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
                       Catch::Contains("joints[3].limits") && Catch::Contains("[lower, upper]"));
     CHECK_THROWS_WITH(parse(edited("limits = \\[0, 2\\.2\\]", "limits = [1, -1]")),
                       Catch::Contains("joints[3].limits") && Catch::Contains("lower must be below upper"));
-    CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\ntorque_limit = -5")),
+    CHECK_THROWS_WITH(parse(edited("torque_limit = 250", "torque_limit = -5")),
                       Catch::Contains("joints[3].torque_limit = -5 is out of range; valid: (0, 1e+09]"));
     CHECK_THROWS_WITH(parse(edited("name = \"stance_knee\"", "name = \"stance_knee\"\nviscous_actual = -0.1")),
                       Catch::Contains("joints[3].viscous_actual = -0.1 is out of range; valid: [0, 1e+06]"));
@@ -314,7 +320,7 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
     CHECK_THROWS_WITH(parse(edited("coulomb_velocity = 0.01", "coulomb_velocity = 0")),
                       Catch::Contains("friction.coulomb_velocity = 0 is out of range"));
     // Limits, torque limits and friction, when given, are read.
-    const RobotDescription r = parse(edited("limits = \\[0, 2\\.2\\]", "limits = [-0.1, 2.5]\n"
+    const RobotDescription r = parse(edited("limits = \\[0, 2\\.2\\]\ntorque_limit = 250", "limits = [-0.1, 2.5]\n"
                                                                       "torque_limit = 150\nviscous_nominal = 0.3\n"
                                                                       "coulomb_actual = \"1/4\""));
     CHECK(r.joints[3].lower_rad == -0.1);

@@ -177,7 +177,7 @@ TEST_CASE("bad inputs: robot-file numbers are finite and in a sensible range, na
       {"limits = \\[1.2, 3.1\\]", "limits = [nan, 3.1]", "joints[1].limits[0]", "nan", "[-100, 100]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\nviscous_actual = nan", "joints[3].viscous_actual", "nan", "[0, 1e+06]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\ncoulomb_nominal = 1e300", "joints[3].coulomb_nominal", "1e+300", "[0, 1e+06]"},
-      {"name = \"stance_knee\"", "name = \"stance_knee\"\ntorque_limit = inf", "joints[3].torque_limit", "inf", "(0, 1e+09]"},
+      {"torque_limit = 250", "torque_limit = inf", "joints[3].torque_limit", "inf", "(0, 1e+09]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\nrotor_inertia = nan", "joints[3].rotor_inertia", "nan", "[0, 1e+05]"},
       {"name = \"stance_knee\"", "name = \"stance_knee\"\ngear_ratio = inf", "joints[3].gear_ratio", "inf", "(0, 10000]"},
       {"standing_posture = \\[1.92,", "standing_posture = [nan,", "standing_posture[0]", "nan", "[-100, 100]"},

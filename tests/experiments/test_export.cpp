@@ -281,7 +281,9 @@ TEST_CASE("the exported URDF parses and carries the robot file's tree", "[export
           CHECK(joint->limits->lower == jd.lower_rad);
           CHECK(joint->limits->upper == jd.upper_rad);
         }
-        CHECK(joint->limits->effort == (jd.actuated ? -1.0 : 0.0));  // no torque limits in these files
+        // effort: the file's torque_limit, -1 (not enforced) without one, 0 on the passive joint.
+        CHECK(joint->limits->effort ==
+              (!jd.actuated ? 0.0 : std::isfinite(jd.torque_limit_Nm) ? jd.torque_limit_Nm : -1.0));
       }
       // URDF has no rotor inertia: the file's header names the reflected inertias it lacks.
       const std::string text = exportUrdf(robot, stance);

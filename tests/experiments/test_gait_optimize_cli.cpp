@@ -60,7 +60,7 @@ TEST_CASE("biped gait optimize --method collocation writes a gait file that the 
   checkWalksThreeSteps(dir, gait);
 }
 
-TEST_CASE("biped gait optimize refuses an unknown method and a collocation without a start, by name") {
+TEST_CASE("biped gait optimize refuses an unknown method and a warm start of another robot, by name") {
   ScratchDir dir("gait_optimize_cli_method");
   const std::string out = " --out " + (dir / "g.toml");
   Outcome o = runBiped("gait optimize --method simplex --robot " + kRabbit + out);
@@ -70,9 +70,10 @@ TEST_CASE("biped gait optimize refuses an unknown method and a collocation witho
   CHECK(o.output.find("simplex") != std::string::npos);
   CHECK(o.output.find("slsqp") != std::string::npos);
   CHECK(o.output.find("collocation") != std::string::npos);
-  o = runBiped("gait optimize --method collocation --robot " + kRabbit + out);
+  o = runBiped("gait optimize --method collocation --warm-start nine_link --robot " + kRabbit + out);
+  INFO(o.output);
   CHECK(o.status != 0);
-  CHECK(o.output.find("--method collocation needs --warm-start") != std::string::npos);
+  CHECK(o.output.find("nine_link.toml:4: robot: the gait is for robot 'nine_link', not 'rabbit'") != std::string::npos);
 }
 
 TEST_CASE("biped gait optimize refuses bad options and design files by name") {

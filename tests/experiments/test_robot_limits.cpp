@@ -127,9 +127,17 @@ TEST_CASE("actuator limits: stop ends the run at the first command beyond a limi
 }
 
 TEST_CASE("joint limits: stop ends the run where a joint passes its range by the tolerance, record reports it") {
-  // The nine-link passive-toe walk: its stance ankle goes 1.6e-4 rad past its range at the impacts
-  // (measured), inside the default joint_limit_tolerance; with no tolerance the walk stops there.
-  const ScenarioRun recorded = walk("nine_link_walk.toml", {{"controller", "ctc"}, {"gait.steps", "3"}, {"joint_limits", "record"}});
+  // The former nine-link passive-toe gait (gaits/periodic/nine_link_unlimited.toml, 12 kN m: no
+  // actuator limits): its stance ankle goes 1.6e-4 rad past its range at the impacts (measured),
+  // inside the default joint_limit_tolerance; with no tolerance the walk stops there.
+  const std::vector<std::pair<std::string, std::string>> old_gait = {
+      {"controller", "ctc"}, {"gait.steps", "3"}, {"gait.file", "gaits/periodic/nine_link_unlimited.toml"},
+      {"actuator_limits", "none"}};
+  const auto with = [&](std::vector<std::pair<std::string, std::string>> more) {
+    more.insert(more.begin(), old_gait.begin(), old_gait.end());
+    return more;
+  };
+  const ScenarioRun recorded = walk("nine_link_walk.toml", with({{"joint_limits", "record"}}));
   REQUIRE(recorded.result.status == RunStatus::Ok);
   const JointLimitMetrics& m = recorded.result.joint_limits;
   REQUIRE(m.first_exit_joint >= 0);
@@ -140,8 +148,7 @@ TEST_CASE("joint limits: stop ends the run where a joint passes its range by the
   CHECK(summary["joint_limits"]["limits"] == "record");
   CHECK(summary["joint_limits"]["first_exit"]["joint"] == recorded.result.joint_names[m.first_exit_joint]);
 
-  const ScenarioRun stopped = walk("nine_link_walk.toml", {{"controller", "ctc"}, {"gait.steps", "3"},
-                                                           {"joint_limit_tolerance", "0"}});
+  const ScenarioRun stopped = walk("nine_link_walk.toml", with({{"joint_limit_tolerance", "0"}}));
   const SimulationResult& r = stopped.result;
   INFO(r.error);
   REQUIRE(r.status == RunStatus::JointLimit);
@@ -156,8 +163,8 @@ TEST_CASE("joint limits: stop ends the run where a joint passes its range by the
   const double distance = std::min(std::abs(last.q[j] - lower), std::abs(last.q[j] - upper));
   CHECK(distance <= 1e-9);  // on its limit
 
-  const ScenarioRun ignored = walk("nine_link_walk.toml", {{"controller", "ctc"}, {"gait.steps", "3"},
-                                                           {"joint_limit_tolerance", "0"}, {"joint_limits", "none"}});
+  const ScenarioRun ignored =
+      walk("nine_link_walk.toml", with({{"joint_limit_tolerance", "0"}, {"joint_limits", "none"}}));
   CHECK(ignored.result.status == RunStatus::Ok);
   CHECK(ignored.result.joint_limits.first_exit_joint == -1);
 }

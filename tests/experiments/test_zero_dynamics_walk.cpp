@@ -91,6 +91,44 @@ TEST_CASE("every controller walks the shipped gaits on the nominal plant, on the
   }
 }
 
+TEST_CASE("the shipped nine-link gait walks 50 steps with every controller within the robot's limits") {
+  // The walk the issue asks of the paper's robot on its passive toe, on the nominal plant, judged by
+  // a plant that applies the limits: actuator_limits = stop ends a run at the first command beyond
+  // a joint's torque_limit, joint_limits = stop at the first joint out of its range. Measured
+  // (IABC): peak torques 61/117/136/72/78/32/4.5/1.6 N m against 100/200/250/250/250/250/200/100,
+  // actuated joint speeds up to 9.93 rad/s, friction ratio 0.453, cost of transport 0.44.
+  const RobotDescription& robot = nineLink().robot;
+  const double weight_N = buildChainModel(robot, robot.reference_stance).mass_nominal_kg.sum() * robot.gravity_mps2;
+  for (const char* controller : {"iabc", "ctc", "ctc_matched", "backstepping"}) {
+    INFO(controller);
+    const Scenario s = walk("nine_link_walk.toml", {{"controller", controller}, {"actuator_limits", "stop"}});
+    REQUIRE(s.simulation.joint_limits == SimulationSettings::JointLimits::Stop);
+    const PreparedRun p = experiment_test::session().prepare(s);
+    const SimulationResult r = simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
+    INFO(r.status << ": " << r.error);
+    REQUIRE(r.status == RunStatus::Ok);
+    CHECK(r.steps_completed == 50);
+    CHECK(r.contact.violating_samples == 0);
+    CHECK(r.contact.peak_friction_ratio < 0.6);
+    double positive_work_J = 0.0, fastest = 0.0;
+    for (std::size_t k = 0; k < r.records.size(); ++k) {
+      const SampleRecord& rec = r.records[k];
+      for (int j = 1; j < static_cast<int>(robot.joints.size()); ++j) {
+        REQUIRE(std::abs(rec.tau[j]) <= robot.joints[j].torque_limit_Nm);
+        fastest = std::max(fastest, std::abs(rec.qdot[j]));
+        if (k + 1 < r.records.size())
+          positive_work_J += std::max(0.0, rec.tau[j] * rec.qdot[j]) * (r.records[k + 1].t - rec.t);
+      }
+    }
+    const double distance_m = r.touchdowns.back().x_world;
+    const double cost_of_transport = positive_work_J / (weight_N * distance_m);
+    INFO("fastest actuated joint " << fastest << " rad/s, cost of transport " << cost_of_transport);
+    CHECK(fastest <= 10.0);
+    CHECK(cost_of_transport <= 0.5);
+    CHECK(distance_m == Approx(50 * 0.4).epsilon(1e-3));
+  }
+}
+
 // RABBIT's walk released at rest, with CTC, at a sample period: its post-impact phase rates.
 struct WalkFromRest {
   PreparedRun prepared;

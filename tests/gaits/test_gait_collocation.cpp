@@ -90,6 +90,64 @@ TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-
   }
 }
 
+TEST_CASE("collocation: the Lagrangian Hessian equals central differences of the exact gradients") {
+  // Independent of which variables each block declares itself nonlinear in: the whole Lagrangian's
+  // gradient (cost factor times the cost's, plus the Jacobian's transpose times lambda) differenced
+  // in every variable.
+  const PeriodicGaitDesign gait = shippedRabbitGait();
+  GaitDesignRequest request = gait.request;
+  request.grid_intervals = 4;
+  const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
+  std::vector<double> x = sampleGaitOnGrid(gait_test::rabbit(), tr, gait);
+  std::mt19937 random(22);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (double& v : x) v += unit(random) * (0.05 * std::abs(v) + 0.05);
+  const int nv = tr.variables(), nc = tr.constraints(), nnz = tr.jacobianNonzeros(), nh = tr.hessianNonzeros();
+  std::vector<double> lambda(nc);
+  for (double& l : lambda) l = unit(random);
+  const double cost_factor = 0.7;
+  std::vector<int> jr(nnz), jc(nnz), hr(nh), hc(nh);
+  tr.jacobianStructure(jr.data(), jc.data());
+  tr.hessianStructure(hr.data(), hc.data());
+  const auto lagrangianGradient = [&](const std::vector<double>& at) {
+    std::vector<double> grad(nv), jac(nnz);
+    tr.objectiveGradient(at.data(), grad.data());
+    for (double& v : grad) v *= cost_factor;
+    tr.jacobianValues(at.data(), jac.data());
+    for (int e = 0; e < nnz; ++e) grad[jc[e]] += lambda[jr[e]] * jac[e];
+    return grad;
+  };
+  std::vector<double> values(nh);
+  tr.hessianValues(x.data(), cost_factor, lambda.data(), values.data());
+  std::vector<double> dense(static_cast<std::size_t>(nv) * nv, 0.0);
+  std::set<std::pair<int, int>> seen;
+  for (int e = 0; e < nh; ++e) {
+    REQUIRE(hr[e] >= hc[e]);                         // the lower triangle
+    REQUIRE(seen.insert({hr[e], hc[e]}).second);     // no entry given twice
+    dense[static_cast<std::size_t>(hr[e]) * nv + hc[e]] = values[e];
+  }
+  double worst = 0.0;
+  int compared = 0;
+  for (int j = 0; j < nv; ++j) {
+    const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
+    std::vector<double> xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const std::vector<double> up = lagrangianGradient(xp), down = lagrangianGradient(xm);
+    for (int i = j; i < nv; ++i) {
+      const double fd = (up[i] - down[i]) / (2 * h);
+      const double given = dense[static_cast<std::size_t>(i) * nv + j];
+      const double error = std::abs(given - fd) / std::max(1.0, std::abs(fd));
+      worst = std::max(worst, error);
+      if (std::abs(fd) > 1e-3) ++compared;
+      if (error > 1e-4) FAIL_CHECK("entry (" << i << ", " << j << "): " << given << " vs " << fd);
+    }
+  }
+  INFO("worst relative difference " << worst << " over " << compared << " entries above 1e-3");
+  CHECK(worst < 1e-4);
+  CHECK(compared > 100);
+}
+
 TEST_CASE("collocation: a RABBIT gait warm-started from the shipped one converges and is its own orbit") {
   const PeriodicGaitDesign gait = shippedRabbitGait();
   const GaitDesignRequest& request = gait.request;  // 24 intervals, 0.5 m at 0.7 m/s
@@ -133,4 +191,48 @@ TEST_CASE("collocation: a RABBIT gait warm-started from the shipped one converge
   CHECK(again.design.theta_minus_rad == d.theta_minus_rad);
   CHECK(again.design.alpha == d.alpha);
   CHECK(again.x == r.x);
+}
+
+TEST_CASE("collocation: from straight steps (no gait file) RABBIT reaches the shipped orbit") {
+  // The cold start (optimizeGaitByCollocation without a warm start) on the shipped request finds
+  // the orbit the warm start finds (measured: 21 iterations against 18, the same cost to 1e-9).
+  const PeriodicGaitDesign gait = shippedRabbitGait();
+  const CollocationResult cold = optimizeGaitByCollocation(gait_test::rabbit(), gait.request);
+  const CollocationResult warm = optimizeGaitByCollocation(gait_test::rabbit(), gait.request, gait);
+  INFO(cold.design.solver.status << " after " << cold.design.solver.evaluations << " iterations; "
+                                 << cold.design.solver.active_constraint);
+  CHECK(cold.design.solver.status == "success");
+  CHECK(cold.design.solver.starts == 1);
+  CHECK(cold.design.solver.max_violation <= gait.request.constraint_tolerance);
+  CHECK(cold.cost == Approx(warm.cost).epsilon(1e-6));
+  CHECK(cold.step_period_s == Approx(warm.step_period_s).epsilon(1e-6));
+}
+
+TEST_CASE("collocation: the shipped nine-link gait comes back from its design file, within every limit") {
+  // gaits/periodic/nine_link.toml was written by `biped gait optimize --method collocation` from
+  // nine_link.design.toml (its [request]); the same solve gives the same coefficients.
+  const RobotDescription& robot = gait_test::robot();
+  const PeriodicGaitDesign shipped =
+      readGaitFile(std::string(BIPED_SOURCE_DIR) + "/gaits/periodic/nine_link.toml", robot);
+  const CollocationResult r = optimizeGaitByCollocation(robot, shipped.request);
+  const PeriodicGaitDesign& d = r.design;
+  INFO(d.solver.status << " after " << d.solver.evaluations << " iterations, " << d.solver.time_s << " s; "
+                       << d.solver.active_constraint);
+  REQUIRE(d.solver.status == "success");
+  CHECK(d.solver.max_violation <= shipped.request.constraint_tolerance);
+  CHECK((d.alpha - shipped.alpha).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(d.theta_minus_rad == Approx(shipped.theta_minus_rad).margin(1e-9));
+  // The robot file's torque limits at every node and midpoint, and on checkOrbit's fine grid to
+  // its 1 % (the walk's own check is the closed loop's, tests/experiments/test_zero_dynamics_walk).
+  for (int j = 1; j < static_cast<int>(robot.joints.size()); ++j) {
+    const double limit = jointTorqueLimit(robot.joints[j], shipped.request);
+    INFO(robot.joints[j].name << ": limit " << limit << " N m, nodes " << r.peak_torque_Nm[j] << ", fine grid "
+                              << d.orbit.peak_torque_Nm[j]);
+    REQUIRE(std::isfinite(limit));
+    CHECK(limit <= 300.0);
+    CHECK(r.peak_torque_Nm[j] <= limit * (1 + 1e-9));
+    CHECK(d.orbit.peak_torque_Nm[j] <= limit * 1.01);
+  }
+  CHECK(d.orbit.peak_friction_ratio <= shipped.request.max_friction_ratio * 1.01);
+  CHECK(d.orbit.old_contact_lift_mps > 0.0);
 }

@@ -185,11 +185,14 @@ TEST_CASE("the shipped gaits satisfy their design on a fine grid, and their reco
     CHECK(recorded_text == design.orbit.between_grid_excess);
     // The floor's limits in the simulation (mu = 0.6, the scenarios' default; F_y > 0) hold
     // everywhere on the fine grid, not only at the design's points (a design may ask for a margin).
+    // The design's own bounds to the fine grid's quadrature: a collocated design holds them at its
+    // nodes and midpoints, where its multiplier and impulse sit on their bounds (measured on 400
+    // intervals: 1.3e-8 and 4e-6 relative above them for the nine-link gait).
     const double floor_mu = 0.6;
-    CHECK(fine.multiplier < design.request.multiplier_bound + 1e-9);
+    CHECK(fine.multiplier < design.request.multiplier_bound * (1 + 1e-6));
     CHECK(fine.peak_friction_ratio <= floor_mu);
     CHECK(fine.min_normal_force_N > 0.0);
-    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.max_friction_ratio) + 1e-6);
+    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.max_friction_ratio) * (1 + 1e-5));
     CHECK(fine.old_contact_lift_mps > 0.0);
     // The [orbit] record equals the recomputation (it was made with 200 intervals).
     CHECK(design.orbit.multiplier == Approx(fine.multiplier).epsilon(1e-6));
