@@ -6,15 +6,15 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# f44acc2693136f8387ef77eb09427f26482718a8 (a clean checkout, its biped target built as scripts/build.sh does), with
+# 2e49b48e15877b848b13d4e88b8f5a259a039dbb (a clean checkout, its biped target built as scripts/build.sh does), with
 #   /usr/bin/python3 tests/baseline/record_baseline.py --biped build/bin/biped --source-dir . \
 #       --out tests/fixtures/baseline
-# Against those of 4909875 (compare_baseline.py --fixtures OLD): reproduce_paper, sweep_paper_1000,
-# sweep_uncertainty, sweep_throughput and sweep_observer_lambda kept every value (reproduce_paper's
-# time series has the 9 tau_commanded columns more); the walks and the walking sweeps changed where
-# issue 20 changed the physics (touchdowns located inside the control interval, joint limits
-# enforced, RABBIT's drives and re-designed gait); in sweep_gains and sweep_observer_options runs
-# that fell or diverged before now stop earlier, where a joint leaves its range.
+# Against those of f44acc2 (compare_baseline.py --fixtures OLD): every value of the runs' dynamics
+# is kept except on the nine-link passive-toe walk, whose gait issue 21 replaced (a collocation
+# design within the robot file's new torque limits): sweep_nine_link_walk_uncertainty (and its new
+# level 0.01, Table 1's masses clamped) and sweep_observer_nine_link_walk (now at alpha = beta =
+# 0.01) changed; reproduce_paper and reproduce_walking differ only in the echoed actuator fields
+# (actuator_limits = "none", the torque limits named, the commands beyond them counted).
 # Run with /usr/bin/python3 (the interpreter with numpy and matplotlib, which `biped reproduce` uses).
 import argparse
 import os
