@@ -1,9 +1,9 @@
 // Gait optimisation for the zero dynamics: the shipped designs (gaits/periodic/<robot>.design.toml,
 // as recorded in each gait file's [request]) solved from scratch by both designers, wall time per
 // design on one core (targets: RABBIT under 1 minute, the nine-link robot under 10 minutes).
-// SLSQP (gaits/gait_optimizer.hpp) on RABBIT's request and on the former nine-link request
-// (gaits/periodic/nine_link_unlimited.toml, no torque limits); direct collocation with IPOPT from
-// straight steps (gaits/collocation_optimizer.hpp) on RABBIT's and on the shipped nine-link request.
+// SLSQP (gaits/gait_optimizer.hpp) on RABBIT's request; direct collocation with IPOPT from straight
+// steps (gaits/collocation_optimizer.hpp) on RABBIT's and on the shipped nine-link request. (SLSQP
+// on the nine-link robot within its torque limits finds no gait: docs/gaits.md.)
 // Run: scripts/bench.sh
 #include "gaits/collocation_optimizer.hpp"
 #include "gaits/gait_optimizer.hpp"
@@ -35,9 +35,6 @@ void optimise(benchmark::State& st, Method method, const char* robot_file, const
 }  // namespace
 
 BENCHMARK_CAPTURE(optimise, slsqp_rabbit, Method::Slsqp, "biped/robots/rabbit.toml", "gaits/periodic/rabbit.toml")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(optimise, slsqp_nine_link_unlimited, Method::Slsqp, "biped/robots/nine_link.toml",
-                  "gaits/periodic/nine_link_unlimited.toml")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(optimise, collocation_rabbit, Method::Collocation, "biped/robots/rabbit.toml",
                   "gaits/periodic/rabbit.toml")
