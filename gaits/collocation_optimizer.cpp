@@ -145,6 +145,37 @@ void setOptions(Ipopt::IpoptApplication& app, const GaitDesignRequest& request) 
 
 }  // namespace
 
+namespace {
+
+// A start's point p: q, qdot, qddot, the torques of the nominal inverse dynamics there (the
+// contact's residual left for the solver) and, at point 0, sigma+.
+void storeStartPoint(const RobotModel& model, Stance stance, const CollocationTranscription& tr, int p,
+                     const VectorN& q, const VectorN& qdot, const VectorN& qddot, DynamicsTerms& terms,
+                     std::vector<double>& x) {
+  const int n = tr.dof(), v = tr.qVariable(p);
+  for (int j = 0; j < n; ++j) {
+    x[v + j] = q[j];
+    x[v + n + j] = qdot[j];
+    x[v + 2 * n + j] = qddot[j];
+  }
+  model.nominalTerms(stance, q, qdot, terms);
+  const VectorN tau = terms.M * qddot + terms.C + terms.G;
+  for (int j = 1; j < n; ++j) x[tr.tauVariable(p) + j - 1] = tau[j];
+  if (p == 0) x[tr.sigmaPlusVariable()] = terms.M.row(0).dot(qdot);
+}
+
+// A start's numbers shared by every point: T, theta+, theta-, the coefficients.
+void storeStartShared(const CollocationTranscription& tr, const PeriodicGaitDesign& design, double period_s,
+                      std::vector<double>& x) {
+  x[tr.durationVariable()] = period_s;
+  x[tr.thetaPlusVariable()] = design.theta_plus_rad;
+  x[tr.thetaMinusVariable()] = design.theta_minus_rad;
+  for (int r = 0; r < tr.dof() - 1; ++r)
+    for (int k = 0; k <= tr.degree(); ++k) x[tr.alphaVariable(r, k)] = design.alpha(r, k);
+}
+
+}  // namespace
+
 std::vector<double> sampleGaitOnGrid(const RobotDescription& robot, const CollocationTranscription& tr,
                                      const PeriodicGaitDesign& gait) {
   const std::shared_ptr<const RobotModel> model = RobotModel::make(robot);
@@ -155,24 +186,9 @@ std::vector<double> sampleGaitOnGrid(const RobotDescription& robot, const Colloc
   DynamicsTerms terms(n);
   for (int p = 0; p < points; ++p) {
     const GaitSample s = zd.sample(0, period * p / (points - 1));
-    const int q = tr.qVariable(p);
-    for (int j = 0; j < n; ++j) {
-      x[q + j] = s.q_d[j];
-      x[q + n + j] = s.qdot_d[j];
-      x[q + 2 * n + j] = s.qddot_d[j];
-    }
-    model->nominalTerms(robot.reference_stance, s.q_d, s.qdot_d, terms);
-    const VectorN tau = terms.M * s.qddot_d + terms.C + terms.G;
-    for (int j = 1; j < n; ++j) x[tr.tauVariable(p) + j - 1] = tau[j];
-    if (p == 0) {
-      x[tr.sigmaPlusVariable()] = terms.M.row(0).dot(s.qdot_d);
-    }
+    storeStartPoint(*model, robot.reference_stance, tr, p, s.q_d, s.qdot_d, s.qddot_d, terms, x);
   }
-  x[tr.durationVariable()] = period;
-  x[tr.thetaPlusVariable()] = gait.theta_plus_rad;
-  x[tr.thetaMinusVariable()] = gait.theta_minus_rad;
-  for (int r = 0; r < n - 1; ++r)
-    for (int k = 0; k <= tr.degree(); ++k) x[tr.alphaVariable(r, k)] = gait.alpha(r, k);
+  storeStartShared(tr, gait, period, x);
   return x;
 }
 
@@ -197,22 +213,9 @@ std::vector<double> traceAtConstantPhaseRate(const RobotDescription& robot, cons
     q[0] = (design.theta_plus_rad + s * span - c.tail(n - 1).dot(q.tail(n - 1))) / c[0];
     qdot[0] = (thetadot - c.tail(n - 1).dot(qdot.tail(n - 1))) / c[0];
     qddot[0] = -c.tail(n - 1).dot(qddot.tail(n - 1)) / c[0];
-    const int v = tr.qVariable(p);
-    for (int j = 0; j < n; ++j) {
-      x[v + j] = q[j];
-      x[v + n + j] = qdot[j];
-      x[v + 2 * n + j] = qddot[j];
-    }
-    model->nominalTerms(robot.reference_stance, q, qdot, terms);
-    const VectorN tau = terms.M * qddot + terms.C + terms.G;
-    for (int j = 1; j < n; ++j) x[tr.tauVariable(p) + j - 1] = tau[j];
-    if (p == 0) x[tr.sigmaPlusVariable()] = terms.M.row(0).dot(qdot);
+    storeStartPoint(*model, robot.reference_stance, tr, p, q, qdot, qddot, terms, x);
   }
-  x[tr.durationVariable()] = period_s;
-  x[tr.thetaPlusVariable()] = design.theta_plus_rad;
-  x[tr.thetaMinusVariable()] = design.theta_minus_rad;
-  for (int r = 0; r < n - 1; ++r)
-    for (int k = 0; k <= tr.degree(); ++k) x[tr.alphaVariable(r, k)] = design.alpha(r, k);
+  storeStartShared(tr, design, period_s, x);
   return x;
 }
 

@@ -843,6 +843,24 @@ std::vector<double> hipLinePhase(const RobotDescription& robot) {
   return c;
 }
 
+namespace {
+
+// The [constraints] of a design (robot, phase, theta+, theta-, coefficients) and its request.
+template <class Alpha>
+void setConstraints(const DesignContext& ctx, const std::vector<Alpha>& alpha, double theta_plus, double theta_minus,
+                    PeriodicGaitDesign& design) {
+  design.robot_name = ctx.robot->name;
+  design.robot_path = ctx.robot->source;
+  design.phase.assign(ctx.phase.data(), ctx.phase.data() + ctx.n);
+  design.theta_plus_rad = theta_plus;
+  design.theta_minus_rad = theta_minus;
+  design.alpha.resize(ctx.na, ctx.m + 1);
+  for (int k = 0; k <= ctx.m; ++k) design.alpha.col(k) = alpha[k];
+  design.request = ctx.request;
+}
+
+}  // namespace
+
 PeriodicGaitDesign straightStepDesign(const RobotDescription& robot, const GaitDesignRequest& request,
                                       double hip_fraction) {
   checkDesignRequest(request);
@@ -850,16 +868,10 @@ PeriodicGaitDesign straightStepDesign(const RobotDescription& robot, const GaitD
   // Only the ends of the SLSQP start: its alpha_1, impact-invariant for a straight step's landing
   // velocity, can lie far outside the joint limits (the collocation imposes the impact itself).
   const ImpactInvariance<double> ends = impactInvariance<double>(ctx, initialGuess(ctx, Start{hip_fraction, 1.0}));
+  std::vector<VectorN> line(ctx.m + 1);
+  for (int k = 0; k <= ctx.m; ++k) line[k] = ends.alpha[0] + (double(k) / ctx.m) * (ends.alpha[ctx.m] - ends.alpha[0]);
   PeriodicGaitDesign design;
-  design.robot_name = robot.name;
-  design.robot_path = robot.source;
-  design.phase.assign(ctx.phase.data(), ctx.phase.data() + ctx.n);
-  design.theta_plus_rad = ends.theta_plus;
-  design.theta_minus_rad = ends.theta_minus;
-  design.alpha.resize(ctx.na, ctx.m + 1);
-  for (int k = 0; k <= ctx.m; ++k)
-    design.alpha.col(k) = ends.alpha[0] + (double(k) / ctx.m) * (ends.alpha[ctx.m] - ends.alpha[0]);
-  design.request = request;
+  setConstraints(ctx, line, ends.theta_plus, ends.theta_minus, design);
   return design;
 }
 
@@ -979,14 +991,7 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
       violated.empty() ? activeConstraints(ctx, final_eval.inequality, labels, 1e-5) : "violated: " + violated;
   design.solver.evaluations = problem.evaluations;
   design.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  design.robot_name = robot.name;
-  design.robot_path = robot.source;
-  design.phase.assign(ctx.phase.data(), ctx.phase.data() + ctx.n);
-  design.theta_plus_rad = final_eval.theta_plus;
-  design.theta_minus_rad = final_eval.theta_minus;
-  design.alpha.resize(ctx.na, ctx.m + 1);
-  for (int k = 0; k <= ctx.m; ++k) design.alpha.col(k) = final_eval.alpha[k];
-  design.request = request;
+  setConstraints(ctx, final_eval.alpha, final_eval.theta_plus, final_eval.theta_minus, design);
   // The record: the orbit recomputed on a fine grid (the design grid's quadratures are coarse).
   std::vector<std::string> excess;
   design.orbit = checkOrbit(robot, design, 200, &excess);

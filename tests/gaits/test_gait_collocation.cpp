@@ -29,6 +29,16 @@ PeriodicGaitDesign shippedRabbitGait() {
 
 double direction(const PeriodicGaitDesign& g) { return g.theta_minus_rad >= g.theta_plus_rad ? 1.0 : -1.0; }
 
+// The shipped orbit on the transcription's grid, every variable moved by up to 5 % of its size plus
+// 0.05: no constraint holds there, and no entry of a derivative is special.
+std::vector<double> perturbedOrbit(const CollocationTranscription& tr, const PeriodicGaitDesign& gait,
+                                   std::mt19937& random) {
+  std::vector<double> x = sampleGaitOnGrid(gait_test::rabbit(), tr, gait);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (double& v : x) v += unit(random) * (0.05 * std::abs(v) + 0.05);
+  return x;
+}
+
 }  // namespace
 
 TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-feasible point") {
@@ -36,12 +46,8 @@ TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 6;
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
-  // The shipped orbit on the grid, every variable moved by up to 5 % of its size plus 0.05: no
-  // constraint holds there, and no entry of the Jacobian is special.
-  std::vector<double> x = sampleGaitOnGrid(gait_test::rabbit(), tr, gait);
   std::mt19937 random(21);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (double& v : x) v += unit(random) * (0.05 * std::abs(v) + 0.05);
+  const std::vector<double> x = perturbedOrbit(tr, gait, random);
   const int nv = tr.variables(), nc = tr.constraints(), nnz = tr.jacobianNonzeros();
   std::vector<int> rows(nnz), cols(nnz);
   std::vector<double> values(nnz);
@@ -98,10 +104,9 @@ TEST_CASE("collocation: the Lagrangian Hessian equals central differences of the
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 4;
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
-  std::vector<double> x = sampleGaitOnGrid(gait_test::rabbit(), tr, gait);
   std::mt19937 random(22);
+  const std::vector<double> x = perturbedOrbit(tr, gait, random);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (double& v : x) v += unit(random) * (0.05 * std::abs(v) + 0.05);
   const int nv = tr.variables(), nc = tr.constraints(), nnz = tr.jacobianNonzeros(), nh = tr.hessianNonzeros();
   std::vector<double> lambda(nc);
   for (double& l : lambda) l = unit(random);
