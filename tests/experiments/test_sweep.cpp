@@ -323,7 +323,8 @@ TEST_CASE("sweep: the observer study's files expand to the documented runs") {
   CHECK(nine_link.runs.size() == 7 * 3 * 2);
   for (const auto& r : nine_link.runs) {
     REQUIRE(r.scenario.controller == "iabc");
-    REQUIRE(r.scenario.levels.alpha == 0.02);
+    REQUIRE(r.scenario.levels.alpha == 0.01);
+    REQUIRE(r.scenario.levels.beta == 0.01);
     REQUIRE(r.configuration["gait"]["parameters"]["steps"] == "50");
   }
 }
