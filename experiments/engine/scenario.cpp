@@ -319,7 +319,7 @@ void addEventAndRobotLimitKeys(std::vector<ScenarioKey>& t) {
                   },
                   "`joint_limits = stop`: how far past its range a joint may go before the run stops (no joint stop "
                   "is rigid; measured on the shipped scenarios: 1.5e-4 rad for the paper's straight stance knee, "
-                  "1.6e-4 rad for the nine-link walk's ankle at its impacts, 8e-7 rad for RABBIT's held knee)")
+                  "1.6e-4 rad for the former nine-link gait's ankle at its impacts, 8e-7 rad for RABBIT's held knee)")
                   .range(0, 1));
 }
 
