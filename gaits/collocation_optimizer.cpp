@@ -51,13 +51,12 @@ class CollocationNlp : public Ipopt::TNLP {
     if (init_x) std::copy(x_.begin(), x_.begin() + n, x);
     return true;
   }
-  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index n, Number* x_scaling,
+  bool get_scaling_parameters(Number& obj_scaling, bool& use_x_scaling, Index, Number* x_scaling,
                               bool& use_g_scaling, Index, Number*) override {
     obj_scaling = 1.0;
     use_x_scaling = true;
     use_g_scaling = false;  // the transcription's constraints are scaled to order one
     tr_.variableScales(x_scaling);
-    (void)n;
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
@@ -124,8 +123,9 @@ std::string ipoptStatusName(Ipopt::ApplicationReturnStatus status) {
   }
 }
 
-// The options: the exact Jacobian and the (differenced) Lagrangian Hessian, MUMPS, IPOPT's adaptive barrier
-// update and the transcription's own scaling of variables and constraints; silent (progress goes through the callback). Nothing random.
+// The options: the exact Jacobian and the (differenced) Lagrangian Hessian, MUMPS, IPOPT's
+// adaptive barrier update and the transcription's own scaling of variables and constraints;
+// silent (progress goes through the callback). Nothing random.
 void setOptions(Ipopt::IpoptApplication& app, const GaitDesignRequest& request) {
   Ipopt::OptionsList& o = *app.Options();
   o.SetStringValue("hessian_approximation", "exact");
@@ -142,10 +142,6 @@ void setOptions(Ipopt::IpoptApplication& app, const GaitDesignRequest& request) 
   o.SetNumericValue("tol", 1e-8);
   o.SetNumericValue("constr_viol_tol", request.constraint_tolerance);
 }
-
-}  // namespace
-
-namespace {
 
 // A start's point p: q, qdot, qddot, the torques of the nominal inverse dynamics there (the
 // contact's residual left for the solver) and, at point 0, sigma+.
@@ -246,7 +242,8 @@ CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesi
     for (int k = 0; k <= tr.degree(); ++k) design.alpha(r, k) = x[tr.alphaVariable(r, k)];
   design.request = request;
   SolverRecord& solver = design.solver;
-  solver.name = std::string("Ipopt ") + IPOPT_VERSION + " (MUMPS, Lagrangian Hessian by differences of exact gradients), Hermite-Simpson collocation";
+  solver.name = std::string("Ipopt ") + IPOPT_VERSION +
+                " (MUMPS, Lagrangian Hessian by differences of exact gradients), Hermite-Simpson collocation";
   solver.status = ipoptStatusName(status);
   solver.evaluations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   std::string worst;
@@ -264,7 +261,8 @@ CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesi
   design.orbit = checkOrbit(robot, design, 200, &excess);
   // A mesh too coarse for the motion (a fast post-impact transient) lets the collocated step
   // differ from the zero dynamics of its own coefficients: the record says so.
-  const double period_mismatch = std::abs(result.step_period_s - design.orbit.step_period_s) / design.orbit.step_period_s;
+  const double period_mismatch =
+      std::abs(result.step_period_s - design.orbit.step_period_s) / design.orbit.step_period_s;
   if (period_mismatch > 1e-2) {
     std::ostringstream os;
     os.precision(3);

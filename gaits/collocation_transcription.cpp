@@ -73,8 +73,8 @@ struct Block {
   // enters the block linearly and is multiplied by differenced ones only: tau, sigma+ and qddot
   // in a point, the coefficients in the surface, the states in an interval), and for each local
   // pair (i, j <= i), row-major, the Lagrangian Hessian's entry it adds to (-1: zero by that).
-  std::vector<int> differenced;
-  std::vector<int> hessian_slots;
+  std::vector<int> differenced{};
+  std::vector<int> hessian_slots{};
 };
 
 // Where a block's evaluation puts its values and, when `rows` is given, what each is.
@@ -277,7 +277,8 @@ void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink
   sink.atMost(-py / impulse_scale, LandingConstraint::ImpulseUp);
   sink.atMost((px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionForward);
   sink.atMost((-px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
-  sink.atMost(rq.min_lift_speed_fraction - impact.base_velocity[1] / md.velocity_scale, LandingConstraint::OldContactLifting);
+  sink.atMost(rq.min_lift_speed_fraction - impact.base_velocity[1] / md.velocity_scale,
+              LandingConstraint::OldContactLifting);
   if (rq.speed_mps > 0)
     sink.equal((rq.step_length_m / duration - rq.speed_mps) / md.velocity_scale, RowKind::Speed);
 }
@@ -562,14 +563,28 @@ void CollocationTranscription::jacobianStructure(int* rows, int* columns) const 
   }
 }
 
+namespace {
+
+// One block's rows with their derivatives in the block's local variables, at `local`.
+Sink<AD> differentiateBlock(const Model& md, const Block& b, const std::vector<double>& local) {
+  const int nv = static_cast<int>(local.size());
+  std::vector<AD> ad(nv);
+  for (int i = 0; i < nv; ++i) ad[i] = AD(local[i], nv, i);
+  Sink<AD> sink;
+  evaluateBlock(md, b, ad, sink);
+  return sink;
+}
+
+}  // namespace
+
 void CollocationTranscription::jacobianValues(const double* x, double* values) const {
   const Model& md = *model_;
+  std::vector<double> local;
   for (const Block& b : md.blocks) {
     const int nv = static_cast<int>(b.variables.size());
-    std::vector<AD> local(nv);
-    for (int i = 0; i < nv; ++i) local[i] = AD(x[b.variables[i]], nv, i);
-    Sink<AD> sink;
-    evaluateBlock(md, b, local, sink);
+    local.resize(nv);
+    for (int i = 0; i < nv; ++i) local[i] = x[b.variables[i]];
+    const Sink<AD> sink = differentiateBlock(md, b, local);
     int at = b.first_nonzero;
     for (const AD& value : sink.values) {
       const DesignGradient<kMaxLocal>& d = value.derivatives();
@@ -591,10 +606,7 @@ namespace {
 void weightedBlockGradient(const Model& md, const Block& b, const std::vector<double>& local, const double* lambda,
                            std::vector<double>& gradient) {
   const int nv = static_cast<int>(local.size());
-  std::vector<AD> ad(nv);
-  for (int i = 0; i < nv; ++i) ad[i] = AD(local[i], nv, i);
-  Sink<AD> sink;
-  evaluateBlock(md, b, ad, sink);
+  const Sink<AD> sink = differentiateBlock(md, b, local);
   gradient.assign(nv, 0.0);
   for (std::size_t r = 0; r < sink.values.size(); ++r) {
     const DesignGradient<kMaxLocal>& d = sink.values[r].derivatives();
