@@ -24,6 +24,9 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+// The finest mesh a refinement goes to (the gait file's grid_intervals bound).
+constexpr int kMaxMeshIntervals = 400;
+
 // The transcription as IPOPT's TNLP, with the Hessian of the Lagrangian from the transcription.
 class CollocationNlp : public Ipopt::TNLP {
  public:
@@ -217,11 +220,13 @@ std::vector<double> traceAtConstantPhaseRate(const RobotDescription& robot, cons
 
 namespace {
 
-// One IPOPT solve of `tr` from `x0`, and the record of its result.
+// One IPOPT solve of `tr` from `x0` (its objective's own variables set from the rest), and the
+// record of its result: `request` is what was asked, `tr` may be on a finer mesh.
 CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
                                    const CollocationTranscription& tr, std::vector<double> x0,
                                    const DesignProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
+  tr.setObjectiveVariables(x0.data());
   Ipopt::SmartPtr<CollocationNlp> nlp = new CollocationNlp(tr, std::move(x0), progress);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   setOptions(*app, request);
@@ -246,6 +251,7 @@ CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesi
                 " (MUMPS, Lagrangian Hessian by differences of exact gradients), Hermite-Simpson collocation";
   solver.status = ipoptStatusName(status);
   solver.evaluations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+  solver.mesh_intervals = tr.intervals();
   std::string worst;
   solver.max_violation = tr.maxViolation(x, &worst);
   solver.active_constraint = solver.max_violation > 10 * request.constraint_tolerance
@@ -253,26 +259,64 @@ CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesi
                                  : tr.activeConstraints(x, 1e-5);
   result.step_period_s = x[tr.durationVariable()];
   result.cost = tr.costPerMetre(x);
+  result.cost_of_transport = tr.costOfTransport(x);
   result.peak_torque_Nm.assign(tr.dof(), 0.0);
   for (int p = 0; p < tr.points(); ++p)
     for (int j = 1; j < tr.dof(); ++j)
       result.peak_torque_Nm[j] = std::max(result.peak_torque_Nm[j], std::abs(x[tr.tauVariable(p) + j - 1]));
   std::vector<std::string> excess;
-  design.orbit = checkOrbit(robot, design, 200, &excess);
+  design.orbit = checkOrbit(robot, design, verificationIntervals(tr.intervals()), &excess);
   // A mesh too coarse for the motion (a fast post-impact transient) lets the collocated step
   // differ from the zero dynamics of its own coefficients: the record says so.
   const double period_mismatch =
       std::abs(result.step_period_s - design.orbit.step_period_s) / design.orbit.step_period_s;
-  if (period_mismatch > 1e-2) {
+  if (period_mismatch > 1e-6) {
     std::ostringstream os;
     os.precision(3);
     os << "the collocated period (" << result.step_period_s << " s against the orbit's " << design.orbit.step_period_s
        << " s, " << period_mismatch << " relative)";
     excess.push_back(os.str());
   }
+  design.orbit.max_between_grid_excess = std::max(design.orbit.max_between_grid_excess, period_mismatch);
   for (const std::string& e : excess)
     design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
   solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+// The solve on the request's mesh and, while the result holds its constraints at its points but
+// exceeds one by more than 1 % on the verification grid, on a mesh twice as fine, started from the
+// zero dynamics of the coefficients found (up to request.max_mesh_refinements times). The record
+// counts the iterations and time of every solve.
+CollocationResult solveWithMeshRefinement(const RobotDescription& robot, const GaitDesignRequest& request,
+                                          double direction, std::vector<double> x0, const DesignProgress& progress) {
+  GaitDesignRequest mesh = request;
+  CollocationResult result =
+      solveCollocation(robot, request, CollocationTranscription(robot, mesh, direction), std::move(x0), progress);
+  int iterations = result.design.solver.evaluations;
+  double time_s = result.design.solver.time_s;
+  for (int refinement = 0; refinement < request.max_mesh_refinements; ++refinement) {
+    const PeriodicGaitDesign& design = result.design;
+    if (design.solver.max_violation > 10 * request.constraint_tolerance ||
+        design.orbit.max_between_grid_excess <= kMeshRefinementExcess || 2 * mesh.grid_intervals > kMaxMeshIntervals)
+      break;
+    mesh.grid_intervals *= 2;
+    const CollocationTranscription fine(robot, mesh, direction);
+    std::vector<double> start;
+    try {
+      start = sampleGaitOnGrid(robot, fine, design);
+    } catch (const std::exception& e) {
+      // No periodic orbit of its own to start from (the coarse step was not its zero dynamics'):
+      // the coarse result stands, with its excess on record.
+      result.design.orbit.between_grid_excess += "; not refined: " + std::string(e.what());
+      break;
+    }
+    result = solveCollocation(robot, request, fine, std::move(start), progress);
+    iterations += result.design.solver.evaluations;
+    time_s += result.design.solver.time_s;
+  }
+  result.design.solver.evaluations = iterations;
+  result.design.solver.time_s = time_s;
   return result;
 }
 
@@ -288,7 +332,7 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
                           ", the request " + std::to_string(request.degree) + "; collocation keeps the degree");
   const double direction = warm_start.theta_minus_rad >= warm_start.theta_plus_rad ? 1.0 : -1.0;
   const CollocationTranscription tr(robot, request, direction);
-  return solveCollocation(robot, request, tr, sampleGaitOnGrid(robot, tr, warm_start), progress);
+  return solveWithMeshRefinement(robot, request, direction, sampleGaitOnGrid(robot, tr, warm_start), progress);
 }
 
 CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
@@ -306,8 +350,29 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
     const PeriodicGaitDesign straight = straightStepDesign(robot, request, hip_fraction);
     const double direction = straight.theta_minus_rad >= straight.theta_plus_rad ? 1.0 : -1.0;
     const CollocationTranscription tr(robot, request, direction);
-    CollocationResult result =
-        solveCollocation(robot, request, tr, traceAtConstantPhaseRate(robot, tr, straight, period), progress);
+    std::vector<double> x0 = traceAtConstantPhaseRate(robot, tr, straight, period);
+    // A torque margin is reached in two steps: straight steps are far from any gait, and with every
+    // bound tightened IPOPT wanders (the nine-link robot at a 10 % margin had not converged after
+    // several minutes); the solution without the margin is a near start (there: 46 iterations).
+    int iterations = 0;
+    double time_s = 0.0;
+    if (request.torque_limit_margin > 0) {
+      GaitDesignRequest no_margin = request;
+      no_margin.torque_limit_margin = 0.0;
+      const CollocationResult first = solveWithMeshRefinement(robot, no_margin, direction, x0, progress);
+      iterations = first.design.solver.evaluations;
+      time_s = first.design.solver.time_s;
+      if (first.design.solver.max_violation <= 10 * request.constraint_tolerance) {
+        try {
+          x0 = sampleGaitOnGrid(robot, tr, first.design);
+        } catch (const std::exception&) {
+          // no orbit of its own to start from: the straight steps again
+        }
+      }
+    }
+    CollocationResult result = solveWithMeshRefinement(robot, request, direction, std::move(x0), progress);
+    result.design.solver.evaluations += iterations;
+    result.design.solver.time_s += time_s;
     const double violation = result.design.solver.max_violation;
     if (violation < best_violation) {
       best_violation = violation;

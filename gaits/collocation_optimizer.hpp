@@ -1,9 +1,10 @@
 // The second gait designer: the direct collocation of one periodic step
 // (collocation_transcription.hpp) solved by IPOPT (interior point, sparse, the exact constraint
-// Jacobian, a limited-memory Hessian), warm-started from an existing gait file. The limits hold
-// at every node and midpoint; the result is a gait for the `hzd` gait like the SLSQP design's
-// (gait_optimizer.hpp), and its orbit record is that design's checkOrbit on a fine grid: the
-// zero dynamics of the coefficients found, between the nodes as well as on them.
+// Jacobian and Lagrangian Hessian), from straight steps or warm-started from a gait file. The
+// limits hold at every node and midpoint; the result is a gait for the `hzd` gait like the SLSQP
+// design's (gait_optimizer.hpp). It is verified on a grid 20 times finer than its mesh (checkOrbit:
+// the zero dynamics of the coefficients found, between the nodes as well as on them); where a
+// constraint is exceeded there by more than 1 %, the mesh is doubled and the step solved again.
 #pragma once
 
 #include "biped/model/robot_description.hpp"
@@ -21,6 +22,7 @@ struct CollocationResult {
   std::vector<double> x;               // the solution, in the transcription's layout
   double step_period_s = 0.0;          // T of the solution
   double cost = 0.0;                   // its own integral of |tau|^2 dt per m, N^2 m s
+  double cost_of_transport = 0.0;      // its own positive joint work / (m g L), on the points
   std::vector<double> peak_torque_Nm;  // max over the nodes and midpoints of |tau_j| (0 at joint 0)
 };
 
@@ -34,7 +36,9 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
 // The cold start: no gait to begin from. Straight steps (straightStepDesign) with the hip midway,
 // a little behind and a little ahead, each played at a constant phase rate over the period the
 // request's speed gives (else 0.3 sqrt(g l) per step length, l the standing hip height); the first
-// whose solution holds every constraint is returned, else the least violated.
+// whose solution holds every constraint is returned, else the least violated. With a
+// torque_limit_margin, each start is first solved without it and the request then started from
+// that gait's orbit.
 CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
                                             const DesignProgress& progress = {});
 

@@ -28,7 +28,7 @@ constexpr double kInfinity = 1e20;  // IPOPT's default reads |bound| >= 1e19 as 
 constexpr double kMinPhaseSpan_rad = 0.05;
 constexpr double kMinDownSpeedFraction = 0.02;  // of sqrt(g l): the swing contact's touchdown speed
 
-enum class BlockKind { Point, Surface, Interval, Boundary };
+enum class BlockKind { Point, Surface, Interval, Boundary, Objective };
 
 enum class RowKind {
   Dynamics,
@@ -54,6 +54,8 @@ enum class RowKind {
   MultiplierBound,
   Landing,
   Speed,
+  PositiveWork,
+  PeakTorque,
 };
 
 struct Row {
@@ -115,18 +117,35 @@ struct CollocationTranscription::Model {
   double total_mass_kg = 0.0, gravity = 9.81, weight = 1.0, ell = 1.0, velocity_scale = 1.0;
   double momentum_scale = 1.0;  // kg m^2/s: the whole robot turning at 1 rad/s about the contact
   double cost_scale = 1.0;      // N^2 m s per m
+  double torque_unit = 1.0;     // N m: the torque that costs one unit of |tau|^2 (and of the peak)
+  double power_scale = 1.0;     // W: the weight times sqrt(g l)
+  // The scaled objective: squared_weight (T / (N L cost_scale)) sum_p w_p |tau_p|^2
+  //   + work_weight (T / (N m g L)) sum_p w_p sum_j work_jp + peak_weight peak / torque_unit,
+  // work_jp >= max(tau_j qdot_j, 0) and peak >= |tau_jp| the objective's own variables (slack and
+  // epigraph) held by the Objective blocks. The |tau|^2 term is kept, small, under the other two
+  // objectives: it makes the torques that do not set the objective unique.
+  double squared_weight = 1.0, work_weight = 0.0, peak_weight = 0.0;
   std::vector<double> binomial[3];  // C(M - d, k) for d = 0, 1, 2
   std::vector<Block> blocks;
   std::vector<Row> rows;
   int nonzeros = 0;
   std::vector<int> hessian_rows, hessian_columns;  // the Lagrangian Hessian's lower triangle, no duplicates
   std::vector<int> cost_tau_slots, cost_tau_duration_slots;  // the cost's entries, per tau variable
+  std::vector<int> cost_work_duration_slots;                  // per work variable
   std::vector<double> typical;                     // 1 / the solver's scale of each variable
 
   int pointStride() const { return 3 * n + na; }
   int shared() const { return points * pointStride(); }  // T, theta+, theta-, sigma+, alpha
-  int variables() const { return shared() + 4 + na * (m + 1); }
+  int objectiveBase() const { return shared() + 4 + na * (m + 1); }  // the objective's variables
+  int objectiveVariables() const {
+    return request.objective == GaitObjective::CostOfTransport ? points * na
+           : request.objective == GaitObjective::PeakTorque    ? 1
+                                                               : 0;
+  }
+  int variables() const { return objectiveBase() + objectiveVariables(); }
   int alpha(int r, int k) const { return shared() + 4 + k * na + r; }
+  int work(int p, int r) const { return objectiveBase() + p * na + r; }  // J/s: joint r + 1's positive power
+  int peak() const { return objectiveBase(); }                             // N m
 };
 
 namespace {
@@ -283,6 +302,24 @@ void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink
     sink.equal((rq.step_length_m / duration - rq.speed_mps) / md.velocity_scale, RowKind::Speed);
 }
 
+// The objective's own constraints at one point: each joint's positive power under its slack
+// (cost of transport; local variables tau, the actuated joints' qdot, the slacks), or each torque
+// under the epigraph variable (peak torque; local variables tau, the peak).
+template <class S>
+void objectiveConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
+  const int na = md.na;
+  if (md.request.objective == GaitObjective::CostOfTransport) {
+    for (int r = 0; r < na; ++r)
+      sink.atMost((v[r] * v[na + r] - v[2 * na + r]) / md.power_scale, RowKind::PositiveWork, r + 1);
+  } else {
+    const S& peak = v[na];
+    for (int r = 0; r < na; ++r) {
+      sink.atMost((v[r] - peak) / md.torque_unit, RowKind::PeakTorque, r + 1);
+      sink.atMost((-v[r] - peak) / md.torque_unit, RowKind::PeakTorque, r + 1);
+    }
+  }
+}
+
 template <class S>
 void evaluateBlock(const Model& md, const Block& block, const std::vector<S>& local, Sink<S>& sink) {
   sink.where = block.kind == BlockKind::Boundary ? -1 : block.index;
@@ -291,6 +328,7 @@ void evaluateBlock(const Model& md, const Block& block, const std::vector<S>& lo
     case BlockKind::Surface: surfaceConstraints(md, block.index, local, sink); break;
     case BlockKind::Interval: intervalConstraints(md, local, sink); break;
     case BlockKind::Boundary: boundaryConstraints(md, local, sink); break;
+    case BlockKind::Objective: objectiveConstraints(md, local, sink); break;
   }
 }
 
@@ -325,6 +363,7 @@ void layOutHessian(Model& md) {
       const int tau = p * md.pointStride() + 3 * md.n + j;
       md.cost_tau_slots.push_back(slot(tau, tau));
       md.cost_tau_duration_slots.push_back(slot(tau, duration));
+      if (md.work_weight > 0) md.cost_work_duration_slots.push_back(slot(md.work(p, j), duration));
     }
 }
 
@@ -353,6 +392,19 @@ void layOutBlocks(Model& md) {
     interval.differenced.push_back(9 * n);  // T: h times the rates
     md.blocks.push_back(interval);
   }
+  if (md.request.objective != GaitObjective::TorqueSquared)
+    for (int p = 0; p < md.points; ++p) {
+      Block objective{BlockKind::Objective, p, {}};
+      appendRange(objective.variables, p * stride + 3 * n, md.na);  // tau
+      if (md.request.objective == GaitObjective::CostOfTransport) {
+        appendRange(objective.variables, p * stride + n + 1, md.na);  // the actuated joints' qdot
+        appendRange(objective.variables, md.work(p, 0), md.na);
+        appendRange(objective.differenced, md.na, md.na);  // tau qdot: qdot times tau
+      } else {
+        objective.variables.push_back(md.peak());  // linear rows: nothing differenced
+      }
+      md.blocks.push_back(objective);
+    }
   Block boundary{BlockKind::Boundary, -1, {}};
   appendRange(boundary.variables, 0, 2 * n);
   appendRange(boundary.variables, node_n, 2 * n);
@@ -398,6 +450,8 @@ std::string rowKindName(const Row& row) {
     case RowKind::SigmaPlus: return "sigma+ at node 0";
     case RowKind::MultiplierBound: return "the multiplier bound";
     case RowKind::Speed: return "the speed";
+    case RowKind::PositiveWork: return "the positive work's slack";
+    case RowKind::PeakTorque: return "the least peak torque";
   }
   return "an unnamed constraint";  // every kind is named above
 }
@@ -434,8 +488,14 @@ CollocationTranscription::CollocationTranscription(const RobotDescription& robot
   md.momentum_scale = md.total_mass_kg * md.ell * md.ell;
   // A twentieth of the weight's moment over the hip height as the torque that costs one unit,
   // so that the cost is of order one to ten at a walking gait, like the scaled constraints.
-  const double torque_unit = 0.05 * md.weight * md.ell;
-  md.cost_scale = torque_unit * torque_unit * std::sqrt(md.ell / md.gravity) / md.ell;
+  md.torque_unit = 0.05 * md.weight * md.ell;
+  md.cost_scale = md.torque_unit * md.torque_unit * std::sqrt(md.ell / md.gravity) / md.ell;
+  md.power_scale = md.weight * md.velocity_scale;
+  // The other objectives weighed to order one to ten like the |tau|^2 cost (a cost of transport of
+  // 0.1-1 times 10), which stays at a thousandth of its weight.
+  if (request.objective != GaitObjective::TorqueSquared) md.squared_weight = 1e-3;
+  if (request.objective == GaitObjective::CostOfTransport) md.work_weight = 10.0;
+  if (request.objective == GaitObjective::PeakTorque) md.peak_weight = 1.0;
   for (int d = 0; d < 3; ++d)
     for (int k = 0; k <= md.m - d; ++k)
       md.binomial[d].push_back(std::tgamma(md.m - d + 1.0) / (std::tgamma(k + 1.0) * std::tgamma(md.m - d - k + 1.0)));
@@ -484,6 +544,7 @@ void CollocationTranscription::variableBounds(double* lower, double* upper) cons
       }
     }
   }
+  for (int i = md.objectiveBase(); i < md.variables(); ++i) lower[i] = 0.0;  // slacks and the peak
   lower[durationVariable()] = 0.05;
   upper[durationVariable()] = 10.0;
   for (int k = 0; k <= md.m; ++k)
@@ -507,6 +568,9 @@ void CollocationTranscription::variableScales(double* scale) const {
   }
   scale[durationVariable()] = rate;
   scale[sigmaPlusVariable()] = 1.0 / md.momentum_scale;
+  const double objective_scale =
+      md.request.objective == GaitObjective::CostOfTransport ? 1.0 / md.power_scale : 1.0 / torque;
+  for (int i = md.objectiveBase(); i < md.variables(); ++i) scale[i] = objective_scale;
 }
 
 void CollocationTranscription::constraintBounds(double* lower, double* upper) const {
@@ -528,16 +592,65 @@ double CollocationTranscription::costPerMetre(const double* x) const {
   return sum * h / md.request.step_length_m;
 }
 
-double CollocationTranscription::objective(const double* x) const { return costPerMetre(x) / model_->cost_scale; }
+double CollocationTranscription::costOfTransport(const double* x) const {
+  const Model& md = *model_;
+  double work = 0.0;
+  for (int p = 0; p < md.points; ++p)
+    for (int j = 0; j < md.na; ++j)
+      work += simpsonWeight(md, p) * std::max(0.0, x[tauVariable(p) + j] * x[qVariable(p) + md.n + j + 1]);
+  return work * x[durationVariable()] / (md.intervals * md.weight * md.request.step_length_m);
+}
+
+namespace {
+
+// The objective's work term without T: sum_p w_p sum_j work_jp / (N m g L), over the slacks.
+double slackWorkPerDuration(const Model& md, const double* x) {
+  double sum = 0.0;
+  for (int p = 0; p < md.points; ++p)
+    for (int j = 0; j < md.na; ++j) sum += simpsonWeight(md, p) * x[md.work(p, j)];
+  return sum / (md.intervals * md.weight * md.request.step_length_m);
+}
+
+}  // namespace
+
+double CollocationTranscription::objective(const double* x) const {
+  const Model& md = *model_;
+  double value = md.squared_weight * costPerMetre(x) / md.cost_scale;
+  if (md.work_weight > 0) value += md.work_weight * x[durationVariable()] * slackWorkPerDuration(md, x);
+  if (md.peak_weight > 0) value += md.peak_weight * x[md.peak()] / md.torque_unit;
+  return value;
+}
 
 void CollocationTranscription::objectiveGradient(const double* x, double* gradient) const {
   const Model& md = *model_;
   std::fill(gradient, gradient + md.variables(), 0.0);
   const double duration = x[durationVariable()];
-  const double scale = duration / (md.intervals * md.request.step_length_m * md.cost_scale);
+  const double scale = md.squared_weight * duration / (md.intervals * md.request.step_length_m * md.cost_scale);
   for (int p = 0; p < md.points; ++p)
     for (int j = 0; j < md.na; ++j) gradient[tauVariable(p) + j] = 2.0 * simpsonWeight(md, p) * x[tauVariable(p) + j] * scale;
-  gradient[durationVariable()] = objective(x) / duration;  // the cost is linear in T
+  // Both integrals are linear in T.
+  gradient[durationVariable()] = md.squared_weight * costPerMetre(x) / md.cost_scale / duration;
+  if (md.work_weight > 0) {
+    gradient[durationVariable()] += md.work_weight * slackWorkPerDuration(md, x);
+    const double k = md.work_weight * duration / (md.intervals * md.weight * md.request.step_length_m);
+    for (int p = 0; p < md.points; ++p)
+      for (int j = 0; j < md.na; ++j) gradient[md.work(p, j)] = simpsonWeight(md, p) * k;
+  }
+  if (md.peak_weight > 0) gradient[md.peak()] = md.peak_weight / md.torque_unit;
+}
+
+void CollocationTranscription::setObjectiveVariables(double* x) const {
+  const Model& md = *model_;
+  if (md.request.objective == GaitObjective::CostOfTransport)
+    for (int p = 0; p < md.points; ++p)
+      for (int j = 0; j < md.na; ++j)
+        x[md.work(p, j)] = std::max(0.0, x[tauVariable(p) + j] * x[qVariable(p) + md.n + j + 1]);
+  if (md.request.objective == GaitObjective::PeakTorque) {
+    double peak = 0.0;
+    for (int p = 0; p < md.points; ++p)
+      for (int j = 0; j < md.na; ++j) peak = std::max(peak, std::abs(x[tauVariable(p) + j]));
+    x[md.peak()] = peak;
+  }
 }
 
 void CollocationTranscription::evaluateConstraints(const double* x, double* g) const {
@@ -650,14 +763,17 @@ void CollocationTranscription::hessianValues(const double* x, double cost_factor
         values[slot] += has_i && has_j ? 0.5 * (column[j][i] + column[i][j]) : has_j ? column[j][i] : column[i][j];
       }
   }
-  // The cost K T sum_p w_p |tau_p|^2, K = 1 / (N L cost_scale).
-  const double k = 1.0 / (md.intervals * md.request.step_length_m * md.cost_scale);
+  // The cost: K T sum_p w_p |tau_p|^2 with K = squared_weight / (N L cost_scale), and
+  // K' T sum_p w_p sum_j work_jp with K' = work_weight / (N m g L) (the peak is linear).
+  const double k = md.squared_weight / (md.intervals * md.request.step_length_m * md.cost_scale);
+  const double k_work = md.work_weight / (md.intervals * md.weight * md.request.step_length_m);
   const double duration = x[durationVariable()];
   for (int p = 0, at = 0; p < md.points; ++p)
     for (int j = 0; j < md.na; ++j, ++at) {
       const double w = simpsonWeight(md, p);
       values[md.cost_tau_slots[at]] += cost_factor * 2.0 * k * w * duration;
       values[md.cost_tau_duration_slots[at]] += cost_factor * 2.0 * k * w * x[tauVariable(p) + j];
+      if (md.work_weight > 0) values[md.cost_work_duration_slots[at]] += cost_factor * k_work * w;
     }
 }
 
@@ -688,7 +804,9 @@ double CollocationTranscription::maxViolation(const double* x, std::string* wors
   std::vector<double> x_lower(md.variables()), x_upper(md.variables());
   variableBounds(x_lower.data(), x_upper.data());
   for (int i = 0; i < md.variables(); ++i) {
-    const double excess = std::max(x[i] - x_upper[i], x_lower[i] - x[i]);
+    // Scaled like the constraints: by the variable's typical size (a torque on its limit to IPOPT's
+    // bound relaxation of 1e-8 is 1e-6 N m over it, a billionth of the weight times the hip height).
+    const double excess = std::max(x[i] - x_upper[i], x_lower[i] - x[i]) / md.typical[i];
     if (excess > largest) {
       largest = excess;
       if (worst) *worst = "the bound of variable " + std::to_string(i);
@@ -704,7 +822,8 @@ std::string CollocationTranscription::activeConstraints(const double* x, double 
   std::map<std::string, int> kinds;
   for (std::size_t i = 0; i < g.size(); ++i) {
     const Row& r = md.rows[i];
-    if (r.equality || g[i] <= -band) continue;
+    // The slacks sit on their rows wherever a joint does positive work: not a limit.
+    if (r.equality || g[i] <= -band || r.kind == RowKind::PositiveWork) continue;
     ++kinds[rowKindName(r) + (r.joint >= 0 ? " of " + md.robot.joints[r.joint].name : "")];
   }
   // The bounds that are limits of the robot or the request (the others only keep IPOPT in range).

@@ -37,8 +37,13 @@
 //             when one is asked for
 // Bounds on the variables hold the joint limits (q), the joint speeds (qdot, the contact's too)
 // and the torque limits (tau) at every point exactly.
-// Cost: the integral of |tau|^2 dt per step length by Simpson's rule on each interval, the SLSQP
-// design's cost.
+//   objective (cost-of-transport) each actuated joint's positive power tau_j qdot_j under its slack;
+//             (peak-torque) each |tau_j| under the epigraph variable, at every point
+// Cost, by the request's objective (docs/gaits.md, "Objectives"), Simpson's rule on each interval:
+// torque-squared, the integral of |tau|^2 dt per step length (the SLSQP design's cost);
+// cost-of-transport, the slacks' integral per m g L (at a solution each slack is max(tau qdot, 0):
+// the smooth form of the positive work); peak-torque, the epigraph variable. The last two add a
+// thousandth of the first.
 // Every constraint is scaled to order one (by the weight, the hip height, sqrt(g l)); an equality
 // is held at 0, an inequality written value <= 0.
 #pragma once
@@ -78,6 +83,9 @@ class CollocationTranscription {
   int thetaMinusVariable() const;
   int sigmaPlusVariable() const;
   int alphaVariable(int actuated_joint, int k) const;  // joint r + 1's alpha_k
+  // The objective's own variables after the coefficients: for cost-of-transport a slack per point and
+  // actuated joint (W, >= its positive power), for peak-torque one epigraph variable (N m, >= every
+  // |tau|); none for torque-squared.
 
   int constraints() const;
   int jacobianNonzeros() const;
@@ -94,6 +102,11 @@ class CollocationTranscription {
   double objective(const double* x) const;
   void objectiveGradient(const double* x, double* gradient) const;
   double costPerMetre(const double* x) const;
+  // Every actuated joint's positive work over the step (Simpson on the points) / (m g L).
+  double costOfTransport(const double* x) const;
+  // The objective's own variables set from the rest of x: each slack to its positive power, the
+  // peak to the largest |tau| (a start's, before the solve).
+  void setObjectiveVariables(double* x) const;
 
   void evaluateConstraints(const double* x, double* g) const;
   // The constraint Jacobian in triplets: the structure is fixed at construction, each block's
@@ -112,7 +125,8 @@ class CollocationTranscription {
 
   // What row `row` is, e.g. "the friction cone (forward) at point 13".
   std::string constraintName(int row) const;
-  // The largest excess over its bounds of any scaled constraint or variable at x, and which.
+  // The largest excess over its bounds of any scaled constraint or variable (by its typical size,
+  // 1 / variableScales) at x, and which.
   double maxViolation(const double* x, std::string* worst = nullptr) const;
   // The inequalities within `band` of their bound at x and the joint, speed and torque limits
   // within `band` (relative for speeds and torques), by kind with how many points

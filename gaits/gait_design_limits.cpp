@@ -3,6 +3,7 @@
 #include "biped/support/number_text.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 
 namespace biped::gaits {
@@ -55,11 +56,34 @@ JointRange designJointRange(const JointData& joint, const GaitDesignRequest& req
 }
 
 double jointTorqueLimit(const JointData& joint, const GaitDesignRequest& request) {
-  return request.max_torque_Nm > 0 ? std::min(request.max_torque_Nm, joint.torque_limit_Nm) : joint.torque_limit_Nm;
+  const double robot_limit =
+      request.robot_torque_limits ? joint.torque_limit_Nm : std::numeric_limits<double>::infinity();
+  const double limit = request.max_torque_Nm > 0 ? std::min(request.max_torque_Nm, robot_limit) : robot_limit;
+  return limit * (1.0 - request.torque_limit_margin);
 }
 
 double minNormalForce(const GaitDesignRequest& request, double weight_N) {
   return std::max(request.min_normal_force_fraction * weight_N, request.ground.min_normal_force_N);
+}
+
+const char* objectiveName(GaitObjective objective) {
+  switch (objective) {
+    case GaitObjective::TorqueSquared: return "torque-squared";
+    case GaitObjective::CostOfTransport: return "cost-of-transport";
+    case GaitObjective::PeakTorque: return "peak-torque";
+  }
+  return "torque-squared";  // every objective is named above
+}
+
+std::optional<GaitObjective> objectiveNamed(const std::string& name) {
+  for (GaitObjective o : {GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque})
+    if (name == objectiveName(o)) return o;
+  return std::nullopt;
+}
+
+std::string objectiveNames() {
+  return std::string(objectiveName(GaitObjective::TorqueSquared)) + ", " +
+         objectiveName(GaitObjective::CostOfTransport) + ", " + objectiveName(GaitObjective::PeakTorque);
 }
 
 const char* landingConstraintName(LandingConstraint constraint) {

@@ -8,7 +8,9 @@
 #include "biped/model/robot_description.hpp"
 #include "gaits/periodic_gait_design.hpp"
 
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 namespace biped::gaits {
 
@@ -23,6 +25,20 @@ void checkDesignableRobot(const RobotDescription& robot, int degree);
 // Throws GaitDesignError for a step length <= 0 or a design friction ratio above the floor's.
 void checkDesignRequest(const GaitDesignRequest& request);
 
+// The objective's name in files and on the command line ("torque-squared", "cost-of-transport",
+// "peak-torque"), and back: nullopt for any other text.
+const char* objectiveName(GaitObjective objective);
+std::optional<GaitObjective> objectiveNamed(const std::string& name);
+// Every valid name, for messages: "torque-squared, cost-of-transport, peak-torque".
+std::string objectiveNames();
+
+// The verification grid of a design solved on `mesh_intervals`: 20 times finer, where every
+// constraint is evaluated again on the orbit of the coefficients found (checkOrbit).
+inline int verificationIntervals(int mesh_intervals) { return 20 * mesh_intervals; }
+// A constraint exceeding its bound by more than this (scaled) on the verification grid makes the
+// collocation refine its mesh.
+constexpr double kMeshRefinementExcess = 0.01;
+
 // The tree index of the unpaired link (torso), whose proximal joint is the hip.
 int hipTreeIndex(const ChainModel& chain);
 // m: the hip height at the standing posture (at least 0.1), the length the constraints are scaled by.
@@ -36,7 +52,8 @@ struct JointRange {
 JointRange designJointRange(const JointData& joint, const GaitDesignRequest& request);
 
 // N m: the bound on |tau_j| of actuated joint j, the robot file's torque_limit and the request's
-// max_torque (when > 0), whichever is lower; infinite when neither is given.
+// max_torque (when > 0), whichever is lower, less the request's torque_limit_margin of it;
+// infinite when neither is given (the robot file's left out when robot_torque_limits is false).
 double jointTorqueLimit(const JointData& joint, const GaitDesignRequest& request);
 // N: the least normal force along the step, a fraction of the weight or the floor's own minimum.
 double minNormalForce(const GaitDesignRequest& request, double weight_N);

@@ -424,6 +424,7 @@ template <class S>
 struct StepTotals {
   S period = S(0.0);  // s
   S cost = S(0.0);    // integral of |tau|^2 dt, N^2 m^2 s
+  double positive_work = 0.0;  // J: every actuated joint's positive work over the step
   double min_fy = std::numeric_limits<double>::infinity();         // N
   double peak_friction_ratio = 0.0;                                // |F_x| / F_y
   double min_clearance = std::numeric_limits<double>::infinity();  // m, s in [0.1, 0.9]
@@ -431,11 +432,15 @@ struct StepTotals {
 
   explicit StepTotals(int n) : peak_torque(n, 0.0) {}
 
-  void add(const DesignContext& ctx, const S& span, const OrbitPoint<S>& p, int i) {
+  // `lam`: dq/dtheta at the point. Joint j's power tau_j lam_j thetadot over dt = |dtheta / thetadot|
+  // is tau_j lam_j dtheta, with dtheta = span ds along the step.
+  void add(const DesignContext& ctx, const S& span, const OrbitPoint<S>& p, const SVec<S>& lam, int i) {
     const double w = simpsonWeight(i, ctx.grid);
     period += w * abs(span) / p.thetadot;
     S tau_sq = S(0.0);
     for (int j = 1; j < ctx.n; ++j) tau_sq += p.tau[j] * p.tau[j];
+    for (int j = 1; j < ctx.n; ++j)
+      positive_work += w * std::max(0.0, generic::valueOf(p.tau[j] * lam[j] * span));
     cost += w * tau_sq * abs(span) / p.thetadot;
     const double fy = generic::valueOf(p.fy);
     min_fy = std::min(min_fy, fy);
@@ -517,6 +522,7 @@ void recordDesign(const DesignContext& ctx, const ImpactInvariance<S>& d, const 
   o.old_contact_lift_mps = generic::valueOf(landing.lift);
   o.min_swing_clearance_m = totals.min_clearance;
   o.cost = generic::valueOf(totals.cost) / ctx.request.step_length_m;
+  o.cost_of_transport = totals.positive_work / (ctx.weight * o.step_length_m);
   o.peak_torque_Nm = totals.peak_torque;
 }
 
@@ -534,7 +540,7 @@ void evaluate(const DesignContext& ctx, const std::vector<S>& x, Evaluation<S>& 
     const OrbitPoint<S> point = orbitAt(ctx, surface, d.zeta_plus, i);
     stanceConstraints(ctx, surface, point, d.zeta_plus, i, sink);
     jointConstraints(ctx, surface, point, i, sink);
-    totals.add(ctx, d.span, point, i);
+    totals.add(ctx, d.span, point, surface.lam[i], i);
   }
   const Landing<S> landing = landingConstraints(ctx, d, surface, sink);
   const GaitDesignRequest& rq = ctx.request;
@@ -889,13 +895,15 @@ OrbitSummary checkOrbit(const RobotDescription& robot, const PeriodicGaitDesign&
   const double zeta_star = mult < 1.0 ? -mult * first.v_z_minus / (1.0 - mult) : 0.0;
   ConstraintLabels labels;
   evaluate<double>(ctx, packVariables(ctx, alpha, design.theta_minus_rad, zeta_star), second, &labels);
+  double worst = 0.0;
+  const std::string text = violatedConstraints(ctx, second.inequality, second.equality, labels, tolerance, worst);
   if (violations) {
-    double worst = 0.0;
-    const std::string text = violatedConstraints(ctx, second.inequality, second.equality, labels, tolerance, worst);
     violations->clear();
     if (mult >= 1.0) violations->push_back("the multiplier is " + std::to_string(mult) + " (no stable fixed point)");
     if (!text.empty()) violations->push_back(text);
   }
+  second.orbit.check_intervals = ctx.grid;
+  second.orbit.max_between_grid_excess = worst;
   return second.orbit;
 }
 
@@ -903,6 +911,9 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
                                 const DesignProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   checkDesignRequest(request);
+  if (request.objective != GaitObjective::TorqueSquared)
+    throw GaitDesignError(std::string("gait design: objective ") + objectiveName(request.objective) +
+                          " is for --method collocation; slsqp minimises torque-squared only");
   const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
   const int nv = ctx.variables();
   if (nv > kMaxVariables)
@@ -991,10 +1002,11 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
       violated.empty() ? activeConstraints(ctx, final_eval.inequality, labels, 1e-5) : "violated: " + violated;
   design.solver.evaluations = problem.evaluations;
   design.solver.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  design.solver.mesh_intervals = request.grid_intervals;
   setConstraints(ctx, final_eval.alpha, final_eval.theta_plus, final_eval.theta_minus, design);
-  // The record: the orbit recomputed on a fine grid (the design grid's quadratures are coarse).
+  // The record: the orbit recomputed on the verification grid (the design grid's quadratures are coarse).
   std::vector<std::string> excess;
-  design.orbit = checkOrbit(robot, design, 200, &excess);
+  design.orbit = checkOrbit(robot, design, verificationIntervals(request.grid_intervals), &excess);
   for (const std::string& e : excess) design.orbit.between_grid_excess += (design.orbit.between_grid_excess.empty() ? "" : "; ") + e;
   return design;
 }

@@ -13,6 +13,13 @@
 
 namespace biped::gaits {
 
+// What the collocation minimises (docs/gaits.md, "Objectives"); the SLSQP design knows the first only.
+enum class GaitObjective {
+  TorqueSquared,    // the integral of |tau|^2 dt per step length (N^2 m s)
+  CostOfTransport,  // the mechanical cost of transport: every joint's positive work / (m g d)
+  PeakTorque,       // the largest |tau_j| over the joints and the step (N m), an epigraph variable
+};
+
 // What the design must satisfy, with defaults (the `[request]` table of a gait file, the keys of
 // `biped gait optimize --config`).
 struct GaitDesignRequest {
@@ -39,6 +46,16 @@ struct GaitDesignRequest {
   // closed loop's tracking errors and the motion between the design's points).
   double joint_limit_margin_rad = 0.0;
   double max_torque_Nm = 0.0;              // > 0: |tau_j| of every actuated joint at most this (and the robot file's)
+  // The design keeps every torque this fraction below its limit (the robot file's torque_limit or
+  // max_torque): room for the feedback that tracks the gait in the closed loop.
+  double torque_limit_margin = 0.0;
+  // false: the robot file's torque limits are left out of the design (max_torque still holds), for
+  // measuring the torque a gait needs (the frontier of docs/gaits.md); the gait file records it.
+  bool robot_torque_limits = true;
+  GaitObjective objective = GaitObjective::TorqueSquared;
+  // The collocation's mesh is doubled and the step solved again, at most this many times, while a
+  // constraint on the verification grid (20 times finer) exceeds its bound by more than 1 %.
+  int max_mesh_refinements = 2;
   int max_evaluations = 8000;
   double tolerance = 1e-8;           // SLSQP's relative tolerance on the cost and the variables
   double constraint_tolerance = 1e-7;  // on each scaled constraint
@@ -59,10 +76,16 @@ struct OrbitSummary {
   double old_contact_lift_mps = 0.0;    // vertical velocity of the old stance contact after impact
   double min_swing_clearance_m = 0.0;   // min over 0.1 <= s <= 0.9 of the swing contact height
   double cost = 0.0;            // integral of |tau|^2 dt per step length, N^2 m s
+  double cost_of_transport = 0.0;  // every actuated joint's positive work per step / (m g step length)
   std::vector<double> peak_torque_Nm;  // per joint (0: the passive contact, zero)
-  // Constraints exceeded between the design grid's points (checked on 200 intervals), with the
-  // worst scaled excess of each kind; empty when none is exceeded by more than 1e-6.
+  // The verification: the orbit on `check_intervals` intervals of the phase (20 times the design's
+  // mesh), each constraint at every one of its points. `between_grid_excess` names the constraints
+  // exceeded there with the worst scaled excess of each kind (empty when none exceeds 1e-6);
+  // `max_between_grid_excess` is the largest (scaled as the design scales them: relative for torque
+  // and speed limits, of the weight for forces, of the hip height for heights, rad for angles).
+  int check_intervals = 0;
   std::string between_grid_excess;
+  double max_between_grid_excess = 0.0;
 };
 
 struct SolverRecord {
@@ -70,6 +93,7 @@ struct SolverRecord {
   std::string status;       // NLopt's result
   int evaluations = 0;
   int starts = 1;           // starting points tried (gait_optimizer.cpp)
+  int mesh_intervals = 0;   // the grid the result was solved on (the request's, or refined from it)
   double time_s = 0.0;
   double max_violation = 0.0;  // of the scaled constraints at the result
   std::string active_constraint;  // the most violated (or most nearly active) constraint

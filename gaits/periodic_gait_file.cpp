@@ -1,6 +1,7 @@
 #include "gaits/periodic_gait_file.hpp"
 
 #include "biped/support/number_text.hpp"
+#include "gaits/gait_design_limits.hpp"
 
 #include <fstream>
 #include <limits>
@@ -62,6 +63,10 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "max_joint_speed = " << shortestText(r.max_joint_speed_radps) << "\n"
      << "max_torso_lean = " << shortestText(r.max_torso_lean_rad) << "\n"
      << "max_torque = " << shortestText(r.max_torque_Nm) << "\n"
+     << "torque_limit_margin = " << shortestText(r.torque_limit_margin) << "   # of each torque limit\n"
+     << "robot_torque_limits = " << (r.robot_torque_limits ? "true" : "false") << "\n"
+     << "objective = " << quoted(objectiveName(r.objective)) << "\n"
+     << "max_mesh_refinements = " << r.max_mesh_refinements << "\n"
      << "max_evaluations = " << r.max_evaluations << "\n"
      << "tolerance = " << shortestText(r.tolerance) << "\n"
      << "constraint_tolerance = " << shortestText(r.constraint_tolerance) << "\n"
@@ -83,14 +88,19 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "old_contact_lift = " << shortestText(o.old_contact_lift_mps) << "   # m/s\n"
      << "min_swing_clearance = " << shortestText(o.min_swing_clearance_m) << "   # m, for 0.1 <= s <= 0.9\n"
      << "cost = " << shortestText(o.cost) << "               # integral of |tau|^2 dt per m, N^2 m s\n"
+     << "cost_of_transport = " << shortestText(o.cost_of_transport) << "   # positive joint work / (m g d)\n"
      << "peak_torque = " << list(o.peak_torque_Nm) << "   # N m\n"
-     << "# constraints exceeded between the design grid's points (200 intervals; scaled excess)\n"
+     << "# the verification: every constraint on check_intervals intervals of the phase; those exceeded\n"
+     << "# between the design's points, with their worst scaled excess\n"
+     << "check_intervals = " << o.check_intervals << "\n"
      << "between_grid_excess = " << quoted(o.between_grid_excess) << "\n"
+     << "max_between_grid_excess = " << shortestText(o.max_between_grid_excess) << "\n"
      << "\n[solver]\n"
      << "name = " << quoted(d.solver.name) << "\n"
      << "status = " << quoted(d.solver.status) << "\n"
      << "evaluations = " << d.solver.evaluations << "\n"
      << "starts = " << d.solver.starts << "\n"
+     << "mesh_intervals = " << d.solver.mesh_intervals << "   # the grid solved on\n"
      << "time = " << shortestText(d.solver.time_s) << "   # s, wall\n"
      << "max_violation = " << shortestText(d.solver.max_violation) << "\n"
      << "active_constraints = " << quoted(d.solver.active_constraint) << "\n";
@@ -177,15 +187,18 @@ void readOrbit(const TomlTable& t, OrbitSummary& o) {
               {"step_length", &o.step_length_m}, {"speed", &o.speed_mps}, {"min_normal_force", &o.min_normal_force_N},
               {"peak_friction_ratio", &o.peak_friction_ratio}, {"impulse_friction_ratio", &o.impulse_friction_ratio},
               {"old_contact_lift", &o.old_contact_lift_mps}, {"min_swing_clearance", &o.min_swing_clearance_m},
-              {"cost", &o.cost}},
-             {}, {{"between_grid_excess", &o.between_grid_excess}}, {"peak_torque"});
+              {"cost", &o.cost}, {"cost_of_transport", &o.cost_of_transport},
+              {"max_between_grid_excess", &o.max_between_grid_excess}},
+             {{"check_intervals", &o.check_intervals, 0, 1000000}}, {{"between_grid_excess", &o.between_grid_excess}},
+             {"peak_torque"});
   if (t.has("peak_torque")) o.peak_torque_Nm = t.numbers("peak_torque");
 }
 
 void readSolver(const TomlTable& t, SolverRecord& s) {
   constexpr int kMaxCount = std::numeric_limits<int>::max();
   readFields(t, {{"time", &s.time_s, 0.0}, {"max_violation", &s.max_violation}},
-             {{"evaluations", &s.evaluations, 0, kMaxCount}, {"starts", &s.starts, 1, kMaxCount}},
+             {{"evaluations", &s.evaluations, 0, kMaxCount}, {"starts", &s.starts, 1, kMaxCount},
+              {"mesh_intervals", &s.mesh_intervals, 0, kMaxCount}},
              {{"name", &s.name}, {"status", &s.status}, {"active_constraints", &s.active_constraint}});
 }
 
@@ -209,11 +222,19 @@ void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
               {"max_joint_speed", &r.max_joint_speed_radps, 0.1, 1000.0},
               {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
               {"max_torque", &r.max_torque_Nm, 0.0, 1e6},
+              {"torque_limit_margin", &r.torque_limit_margin, 0.0, 0.5},
               {"tolerance", &r.tolerance, 1e-14, 1e-2},
               {"constraint_tolerance", &r.constraint_tolerance, 1e-12, 1e-2}},
              {{"degree", &r.degree, 3, 12}, {"grid_intervals", &r.grid_intervals, 4, 400},
-              {"max_evaluations", &r.max_evaluations, 1, 1000000}},
-             {});
+              {"max_evaluations", &r.max_evaluations, 1, 1000000},
+              {"max_mesh_refinements", &r.max_mesh_refinements, 0, 4}},
+             {}, {"objective", "robot_torque_limits"});
+  if (const std::optional<TomlValue> v = t.find("robot_torque_limits")) r.robot_torque_limits = v->boolean();
+  if (const std::optional<TomlValue> objective = t.find("objective")) {
+    const std::optional<GaitObjective> named = objectiveNamed(objective->string());
+    if (!named) t.failAt("objective", "'" + objective->string() + "' is not an objective; valid: " + objectiveNames());
+    r.objective = *named;
+  }
   if (r.grid_intervals % 2)
     t.failAt("grid_intervals", "must be even (Simpson's rule), not " + std::to_string(r.grid_intervals));
 }

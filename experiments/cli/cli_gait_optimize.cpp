@@ -4,9 +4,11 @@
 #include "biped/model/robot_description.hpp"
 #include "biped/support/toml_reader.hpp"
 #include "gaits/collocation_optimizer.hpp"
+#include "gaits/gait_design_limits.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/periodic_gait_file.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -25,6 +27,7 @@ struct OptimizeOptions {
   std::string out_path;
   std::string method = "slsqp";
   std::string warm_start_path;
+  std::string objective;  // empty: the config's or the default
   bool quiet = false;
 };
 
@@ -45,7 +48,11 @@ void runOptimize(const OptimizeOptions& o) {
   if (o.step_length_m >= 0) request.step_length_m = o.step_length_m;
   if (o.speed_mps >= 0) request.speed_mps = o.speed_mps;
   if (o.degree > 0) request.degree = o.degree;
+  if (!o.objective.empty()) request.objective = *gaits::objectiveNamed(o.objective);
   const bool collocation = o.method == "collocation";
+  if (!collocation && request.objective != gaits::GaitObjective::TorqueSquared)
+    throw std::runtime_error(std::string("objective ") + gaits::objectiveName(request.objective) +
+                             " is for --method collocation; slsqp minimises torque-squared only");
   if (!collocation && !o.warm_start_path.empty())
     throw std::runtime_error("--warm-start is for --method collocation; slsqp makes its own starts");
   // Progress: one line, rewritten, every few evaluations (SLSQP) or every iteration (IPOPT).
@@ -70,9 +77,15 @@ void runOptimize(const OptimizeOptions& o) {
   std::printf("  orbit: step %.4g m in %.4g s (%.4g m/s), multiplier %.4g, peak friction ratio %.3g, min normal force %.4g N\n",
               orbit.step_length_m, orbit.step_period_s, orbit.speed_mps, orbit.multiplier, orbit.peak_friction_ratio,
               orbit.min_normal_force_N);
+  double peak_torque = 0.0;
+  for (double t : orbit.peak_torque_Nm) peak_torque = std::max(peak_torque, t);
+  std::printf("  objective %s: cost %.6g N^2 m s, cost of transport %.4g, peak torque %.4g N m; mesh %d intervals\n",
+              gaits::objectiveName(request.objective), orbit.cost, orbit.cost_of_transport, peak_torque,
+              design.solver.mesh_intervals);
   std::printf("  active constraints: %s\n", design.solver.active_constraint.c_str());
   if (!orbit.between_grid_excess.empty())
-    std::printf("  exceeded between the grid points (200 intervals): %s\n", orbit.between_grid_excess.c_str());
+    std::printf("  exceeded between the grid points (verified on %d intervals): %s\n", orbit.check_intervals,
+                orbit.between_grid_excess.c_str());
   if (design.solver.max_violation > 10 * request.constraint_tolerance)
     throw std::runtime_error("no feasible gait found: " + design.solver.active_constraint + " (the point is written to " +
                              o.out_path + " for inspection)");
@@ -103,6 +116,11 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
                   "gait file (or shipped gait name: rabbit) the collocation starts from (its orbit on the nodes); "
                   "without it, straight steps from the standing posture at a constant phase rate")
       ->transform(dataFile(DataFileKind::GaitFile));
+  cmd->add_option("--objective", options->objective,
+                  "what the collocation minimises (overrides the configuration): torque-squared (the integral of "
+                  "|tau|^2 dt per metre, default), cost-of-transport (positive joint work / (m g d)), peak-torque "
+                  "(the largest |tau| of any joint)")
+      ->check(CLI::IsMember({"torque-squared", "cost-of-transport", "peak-torque"}));
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {
     try {

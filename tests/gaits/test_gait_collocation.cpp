@@ -6,6 +6,7 @@
 
 #include "gaits/collocation_optimizer.hpp"
 #include "gaits/collocation_transcription.hpp"
+#include "gaits/gait_design_limits.hpp"
 #include "gaits/periodic_gait_file.hpp"
 #include "gaits/zero_dynamics_gait.hpp"
 #include "biped/dynamics/robot_model.hpp"
@@ -45,6 +46,8 @@ TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-
   const PeriodicGaitDesign gait = shippedRabbitGait();
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 6;
+  request.objective = GENERATE(GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque);
+  INFO("objective " << objectiveName(request.objective));
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
   std::mt19937 random(21);
   const std::vector<double> x = perturbedOrbit(tr, gait, random);
@@ -103,6 +106,8 @@ TEST_CASE("collocation: the Lagrangian Hessian equals central differences of the
   const PeriodicGaitDesign gait = shippedRabbitGait();
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 4;
+  request.objective = GENERATE(GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque);
+  INFO("objective " << objectiveName(request.objective));
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
   std::mt19937 random(22);
   const std::vector<double> x = perturbedOrbit(tr, gait, random);
@@ -227,17 +232,95 @@ TEST_CASE("collocation: the shipped nine-link gait comes back from its design fi
   CHECK(d.solver.max_violation <= shipped.request.constraint_tolerance);
   CHECK((d.alpha - shipped.alpha).cwiseAbs().maxCoeff() < 1e-9);
   CHECK(d.theta_minus_rad == Approx(shipped.theta_minus_rad).margin(1e-9));
-  // The robot file's torque limits at every node and midpoint, and on checkOrbit's fine grid to
-  // its 1 % (the walk's own check is the closed loop's, tests/experiments/test_zero_dynamics_walk).
+  // The robot file's torque limits less the design's margin at every node and midpoint (to IPOPT's
+  // bound relaxation of 1e-8), and on the verification grid to its 1 % (the walk's own check is the
+  // closed loop's, tests/experiments/test_zero_dynamics_walk).
+  REQUIRE(shipped.request.torque_limit_margin > 0);
   for (int j = 1; j < static_cast<int>(robot.joints.size()); ++j) {
     const double limit = jointTorqueLimit(robot.joints[j], shipped.request);
-    INFO(robot.joints[j].name << ": limit " << limit << " N m, nodes " << r.peak_torque_Nm[j] << ", fine grid "
-                              << d.orbit.peak_torque_Nm[j]);
+    INFO(robot.joints[j].name << ": design limit " << limit << " N m, nodes " << r.peak_torque_Nm[j]
+                              << ", verification grid " << d.orbit.peak_torque_Nm[j]);
     REQUIRE(std::isfinite(limit));
-    CHECK(limit <= 300.0);
-    CHECK(r.peak_torque_Nm[j] <= limit * (1 + 1e-9));
+    CHECK(robot.joints[j].torque_limit_Nm <= 300.0);
+    CHECK(limit == Approx(robot.joints[j].torque_limit_Nm * (1 - shipped.request.torque_limit_margin)));
+    CHECK(r.peak_torque_Nm[j] <= limit * (1 + 1e-8));
     CHECK(d.orbit.peak_torque_Nm[j] <= limit * 1.01);
   }
-  CHECK(d.orbit.peak_friction_ratio <= shipped.request.max_friction_ratio * 1.01);
+  CHECK(d.orbit.check_intervals == verificationIntervals(d.solver.mesh_intervals));
+  CHECK(d.orbit.max_between_grid_excess <= kMeshRefinementExcess);
+  // The cone's 1 % is in the design's scale, of the weight: (F_x - mu F_y) / (m g) = 0.0054 at most
+  // between the points (recorded), which is 2.5 % of this gait's ratio of 0.3 (measured 0.3075).
+  CHECK(d.orbit.peak_friction_ratio <= shipped.request.max_friction_ratio * 1.03);
+  CHECK(d.orbit.peak_friction_ratio < shipped.request.ground.friction_coefficient);
   CHECK(d.orbit.old_contact_lift_mps > 0.0);
+  // Designed for the least cost of transport: a quarter of the 0.5 asked of the walk (0.115).
+  CHECK(shipped.request.objective == GaitObjective::CostOfTransport);
+  CHECK(d.orbit.cost_of_transport < 0.2);
+}
+
+TEST_CASE("collocation: a mesh too coarse for the motion is refined until the verification grid holds to 1 %") {
+  // RABBIT's shipped request on 6 intervals: the solution holds every constraint at its 13 points,
+  // and the orbit of its coefficients on the 120-interval verification grid exceeds some by more
+  // than 1 %; the mesh is doubled and solved again until it does not (or the refinements run out).
+  const PeriodicGaitDesign gait = shippedRabbitGait();
+  GaitDesignRequest request = gait.request;
+  request.grid_intervals = 6;
+  request.max_mesh_refinements = 0;
+  const CollocationResult coarse = optimizeGaitByCollocation(gait_test::rabbit(), request, gait);
+  INFO("coarse: " << coarse.design.solver.status << ", verification excess "
+                  << coarse.design.orbit.max_between_grid_excess << ": " << coarse.design.orbit.between_grid_excess);
+  REQUIRE(coarse.design.solver.max_violation <= 10 * request.constraint_tolerance);
+  CHECK(coarse.design.solver.mesh_intervals == 6);
+  CHECK(coarse.design.orbit.check_intervals == verificationIntervals(6));
+  REQUIRE(coarse.design.orbit.max_between_grid_excess > kMeshRefinementExcess);
+
+  request.max_mesh_refinements = 3;
+  const CollocationResult refined = optimizeGaitByCollocation(gait_test::rabbit(), request, gait);
+  const PeriodicGaitDesign& d = refined.design;
+  INFO("refined: " << d.solver.status << " on " << d.solver.mesh_intervals << " intervals, verification excess "
+                   << d.orbit.max_between_grid_excess << ": " << d.orbit.between_grid_excess);
+  CHECK(d.solver.status == "success");
+  CHECK(d.solver.mesh_intervals > 6);
+  CHECK(d.orbit.check_intervals == verificationIntervals(d.solver.mesh_intervals));
+  CHECK(d.orbit.max_between_grid_excess <= kMeshRefinementExcess);
+  CHECK(d.solver.evaluations > coarse.design.solver.evaluations);  // every solve counted
+  CHECK(d.request.grid_intervals == 6);                             // the request is what was asked
+  // The record is the verification's, recomputed here on the same grid: the constraints' worst
+  // excess, or the collocated period's relative distance from the orbit's if larger.
+  const OrbitSummary recheck = checkOrbit(gait_test::rabbit(), d, d.orbit.check_intervals);
+  const double period_mismatch = std::abs(refined.step_period_s - recheck.step_period_s) / recheck.step_period_s;
+  CHECK(d.orbit.max_between_grid_excess ==
+        Approx(std::max(recheck.max_between_grid_excess, period_mismatch)).margin(1e-12));
+}
+
+TEST_CASE("collocation: each objective lowers what it measures against the torque-squared design") {
+  // RABBIT's shipped request, warm-started from the shipped gait, once per objective. Each design
+  // is judged on its verification grid (checkOrbit), not by its own objective value.
+  const PeriodicGaitDesign gait = shippedRabbitGait();
+  const auto design = [&](GaitObjective objective) {
+    GaitDesignRequest request = gait.request;
+    request.objective = objective;
+    CollocationResult r = optimizeGaitByCollocation(gait_test::rabbit(), request, gait);
+    INFO(objectiveName(objective) << ": " << r.design.solver.status << " after " << r.design.solver.evaluations
+                                  << " iterations; " << r.design.solver.active_constraint);
+    REQUIRE(r.design.solver.status == "success");
+    REQUIRE(r.design.solver.max_violation <= gait.request.constraint_tolerance);
+    return r;
+  };
+  const auto peak = [](const OrbitSummary& o) { return *std::max_element(o.peak_torque_Nm.begin(), o.peak_torque_Nm.end()); };
+  const CollocationResult squared = design(GaitObjective::TorqueSquared);
+  const CollocationResult transport = design(GaitObjective::CostOfTransport);
+  const CollocationResult least_peak = design(GaitObjective::PeakTorque);
+  const OrbitSummary &s = squared.design.orbit, &t = transport.design.orbit, &p = least_peak.design.orbit;
+  INFO("cost of transport " << s.cost_of_transport << " / " << t.cost_of_transport << " / " << p.cost_of_transport
+                            << "; peak torque " << peak(s) << " / " << peak(t) << " / " << peak(p) << " N m; cost "
+                            << s.cost << " / " << t.cost << " / " << p.cost);
+  CHECK(t.cost_of_transport < 0.9 * s.cost_of_transport);
+  CHECK(peak(p) < 0.9 * peak(s));
+  CHECK(s.cost < t.cost);
+  CHECK(s.cost < p.cost);
+  // The collocation's own cost of transport (Simpson on its points, slacks aside) is the orbit's.
+  CHECK(transport.cost_of_transport == Approx(t.cost_of_transport).epsilon(2e-2));
+  // The least peak is one number shared by several joints or instants: the epigraph is active.
+  CHECK(least_peak.design.solver.active_constraint.find("the least peak torque") != std::string::npos);
 }

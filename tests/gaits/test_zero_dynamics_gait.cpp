@@ -5,6 +5,7 @@
 // orbit on the orbit.
 #include "biped/dynamics/impact_map.hpp"
 #include "biped/support/text_file.hpp"
+#include "gaits/gait_design_limits.hpp"
 #include "gaits/gait_optimizer.hpp"
 #include "gaits/hybrid_zero_dynamics.hpp"
 #include "gaits/periodic_gait_file.hpp"
@@ -178,23 +179,28 @@ TEST_CASE("the shipped gaits satisfy their design on a fine grid, and their reco
     for (const std::string& v : violations) text += v + "; ";
     INFO(s.file << ": " << text << " (recorded: " << design.orbit.between_grid_excess << ")");
     CHECK(violations.empty());
+    // The record is the verification on its own grid (20 times the design's mesh); a collocated
+    // design's adds how far its collocated period lies from the orbit's.
+    REQUIRE(design.orbit.check_intervals == verificationIntervals(design.solver.mesh_intervals));
     std::vector<std::string> recorded;
-    checkOrbit(*s.robot, design, 200, &recorded);
+    const OrbitSummary verification = checkOrbit(*s.robot, design, design.orbit.check_intervals, &recorded);
     std::string recorded_text;
     for (const std::string& v : recorded) recorded_text += (recorded_text.empty() ? "" : "; ") + v;
-    CHECK(recorded_text == design.orbit.between_grid_excess);
+    CHECK(design.orbit.between_grid_excess.rfind(recorded_text, 0) == 0);
+    CHECK(design.orbit.max_between_grid_excess >= verification.max_between_grid_excess);
+    CHECK(design.orbit.max_between_grid_excess <= kMeshRefinementExcess);
     // The floor's limits in the simulation (mu = 0.6, the scenarios' default; F_y > 0) hold
     // everywhere on the fine grid, not only at the design's points (a design may ask for a margin).
     // The design's own bounds to the fine grid's quadrature: a collocated design holds them at its
     // nodes and midpoints, where its multiplier and impulse sit on their bounds (measured on 400
-    // intervals: 1.3e-8 and 4e-6 relative above them for the nine-link gait).
+    // intervals: 1.3e-8 and 1.5e-5 relative above them for the nine-link gait).
     const double floor_mu = 0.6;
     CHECK(fine.multiplier < design.request.multiplier_bound * (1 + 1e-6));
     CHECK(fine.peak_friction_ratio <= floor_mu);
     CHECK(fine.min_normal_force_N > 0.0);
-    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.max_friction_ratio) * (1 + 1e-5));
+    CHECK(fine.impulse_friction_ratio <= std::min(floor_mu, design.request.max_friction_ratio) * (1 + 5e-5));
     CHECK(fine.old_contact_lift_mps > 0.0);
-    // The [orbit] record equals the recomputation (it was made with 200 intervals).
+    // The [orbit] record (made on its check_intervals) equals the recomputation on 400 intervals.
     CHECK(design.orbit.multiplier == Approx(fine.multiplier).epsilon(1e-6));
     CHECK(design.orbit.step_period_s == Approx(fine.step_period_s).epsilon(1e-4));
     CHECK(design.orbit.peak_friction_ratio == Approx(fine.peak_friction_ratio).epsilon(5e-3));  // 200 vs 400 intervals
@@ -228,6 +234,9 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
   r = GaitDesignRequest{};
   r.step_length_m = -0.1;
   CHECK_THROWS_WITH(optimizeGait(robot, r), Catch::Contains("step_length"));
+  r = GaitDesignRequest{};
+  r.objective = GaitObjective::PeakTorque;
+  CHECK_THROWS_WITH(optimizeGait(robot, r), Catch::Contains("objective peak-torque is for --method collocation"));
   // A step the legs cannot reach: no feasible point, reported with the violated constraints.
   r = GaitDesignRequest{};
   r.step_length_m = 3.0;
@@ -266,12 +275,19 @@ TEST_CASE("gait design and gait files refuse what cannot be posed, naming it") {
   refusedAt("theta_minus = 1", "theta_minus = \"x\" #", "constraints.theta_minus: must be a number, not a string");
   refusedAt("degree = 5\ngrid", "degree = \"five\"\ngrid", "request.degree: must be an integer, not a string");
   refusedAt("degree = 5\ngrid", "degree = 5.5\ngrid", "request.degree = 5.5 is not an integer; valid: integer in [3, 12]");
-  refusedAt("delta = ", "dleta = ", "orbit.dleta: unknown key; valid keys here: multiplier, delta, zeta_plus, thetadot_plus, "
-            "step_period, step_length, speed, min_normal_force, peak_friction_ratio, impulse_friction_ratio, "
-            "old_contact_lift, min_swing_clearance, cost, between_grid_excess, peak_torque; did you mean 'delta'?");
+  refusedAt("delta = ", "dleta = ", "orbit.dleta: unknown key; valid keys here: check_intervals, multiplier, delta, "
+            "zeta_plus, thetadot_plus, step_period, step_length, speed, min_normal_force, peak_friction_ratio, "
+            "impulse_friction_ratio, old_contact_lift, min_swing_clearance, cost, cost_of_transport, "
+            "max_between_grid_excess, between_grid_excess, peak_torque; did you mean 'delta'?");
+  refusedAt("objective = \"torque-squared\"", "objective = \"work\"",
+            "request.objective: 'work' is not an objective; valid: torque-squared, cost-of-transport, peak-torque");
+  refusedAt("robot_torque_limits = true", "robot_torque_limits = 1",
+            "request.robot_torque_limits: must be a boolean: true or false, not an integer");
+  refusedAt("max_mesh_refinements = 2", "max_mesh_refinements = 9",
+            "request.max_mesh_refinements = 9 is out of range; valid: [0, 4]");
   refusedAt("peak_torque = [", "peak_torque = [\"high\", ", "orbit.peak_torque[0]: must be a number, not a string");
-  refusedAt("starts = 1", "restarts = 1", "solver.restarts: unknown key; valid keys here: evaluations, starts, time, "
-            "max_violation, name, status, active_constraints; did you mean 'starts'?");
+  refusedAt("starts = 1", "restarts = 1", "solver.restarts: unknown key; valid keys here: evaluations, starts, "
+            "mesh_intervals, time, max_violation, name, status, active_constraints; did you mean 'starts'?");
   refusedAt("\nevaluations = ", "\nevaluations = [2] # ", "solver.evaluations: must be an integer, not an array");
   CHECK_THROWS_WITH(readGaitFile("/nonexistent/gait.toml", robot), Catch::Contains("cannot open"));
   std::remove(path.c_str());
