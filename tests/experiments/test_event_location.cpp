@@ -130,9 +130,12 @@ TEST_CASE("the closed form and Simbody locate the same touchdown instants") {
 
 TEST_CASE("a fall is located where the lowest point reaches fall_tolerance, and recorded") {
   // Held through the impact, the old stance leg's torques (1116 N m at the knee) act on the light
-  // new swing leg of the nine-link passive-toe gait and drive its toe tip into the ground (its
+  // new swing leg of the former nine-link passive-toe gait (no torque limits in its design; on the
+  // shipped one, at most 177 N m, the hold walks on) and drive its toe tip into the ground (its
   // swing ankle leaves its range on the way, 0.5 ms before: recorded here, not a stop).
   const WalkRun w = walk("nine_link_walk.toml", {{"controller", "ctc"}, {"gait.steps", "2"},
+                                                  {"gait.file", "gaits/periodic/nine_link_unlimited.toml"},
+                                                  {"actuator_limits", "none"},
                                                   {"touchdown_control", "hold"}, {"joint_limits", "record"}});
   const SimulationResult& r = w.result;
   INFO(r.status << ": " << r.error);

@@ -95,8 +95,10 @@ TEST_CASE("the shipped nine-link gait walks 50 steps with every controller withi
   // The walk the issue asks of the paper's robot on its passive toe, on the nominal plant, judged by
   // a plant that applies the limits: actuator_limits = stop ends a run at the first command beyond
   // a joint's torque_limit, joint_limits = stop at the first joint out of its range. Measured
-  // (IABC): peak torques 61/117/136/72/78/32/4.5/1.6 N m against 100/200/250/250/250/250/200/100,
-  // actuated joint speeds up to 9.93 rad/s, friction ratio 0.453, cost of transport 0.44.
+  // (IABC; the gait designed for the least cost of transport 30 % inside every torque limit): peak
+  // torques 70/140/177/29/116/59/4.2/1.4 N m against 100/200/250/250/250/250/200/100, actuated
+  // joint speeds up to 9.80 rad/s, friction ratio 0.308, cost of transport 0.114 (every controller
+  // within 2 N m of these peaks and at 0.114).
   const RobotDescription& robot = nineLink().robot;
   const double weight_N = buildChainModel(robot, robot.reference_stance).mass_nominal_kg.sum() * robot.gravity_mps2;
   for (const char* controller : {"iabc", "ctc", "ctc_matched", "backstepping"}) {
