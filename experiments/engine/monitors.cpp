@@ -313,7 +313,9 @@ TrackingMonitor::TrackingMonitor(int dof, const ControlOutputs& outputs, bool cl
       peak_torque_(VectorN::Zero(dof)),
       sum_sq_gamma_(VectorN::Zero(dof)),
       sum_sq_gamma_error_(VectorN::Zero(dof)),
-      max_weight_norm_(VectorN::Zero(dof)) {}
+      max_weight_norm_(VectorN::Zero(dof)),
+      positive_work_(VectorN::Zero(dof)),
+      held_power_(VectorN::Zero(dof)) {}
 
 Verdict TrackingMonitor::controlled(const ClosedLoopSample& s) {
   // The metrics are over the controller's grid: an event's instant is not a sample of it.
@@ -330,6 +332,9 @@ Verdict TrackingMonitor::controlled(const ClosedLoopSample& s) {
   sum_sq_error_ += error.cwiseAbs2();
   max_error_ = max_error_.cwiseMax(error.cwiseAbs());
   peak_torque_ = peak_torque_.cwiseMax(s.output.tau.cwiseAbs());
+  // The previous sample's power over the interval since (its torque was held; dt = 0 at the first).
+  positive_work_ += held_power_.cwiseMax(0.0) * s.input.dt;
+  held_power_ = s.output.tau.cwiseProduct(s.input.qdot);
   sum_sq_gamma_ += gamma.cwiseAbs2();
   sum_sq_gamma_error_ += (gamma - gamma_hat).cwiseAbs2();
   if (outputs_.weight_norms)
@@ -347,6 +352,7 @@ void TrackingMonitor::report(SimulationResult& result) {
   result.samples = static_cast<int>(samples_);
   result.clamped_links_mask = clamped_links_mask_;
   m.max_weight_norm = max_weight_norm_;
+  m.positive_work = positive_work_;
   if (samples_ == 0) {
     m.rms_error = m.max_error = m.peak_torque = m.rms_gamma = m.rms_gamma_error = VectorN::Zero(sum_sq_error_.size());
     return;

@@ -207,6 +207,7 @@ class TrackingMonitor final : public Monitor {
   ControlOutputs outputs_;
   bool clamp_policy_;  // the robot's mass policy can clamp (only then is the mask read)
   VectorN sum_sq_error_, max_error_, peak_torque_, sum_sq_gamma_, sum_sq_gamma_error_, max_weight_norm_;
+  VectorN positive_work_, held_power_;
   long samples_ = 0;
   std::uint16_t clamped_links_mask_ = 0;
 };

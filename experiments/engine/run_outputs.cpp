@@ -348,6 +348,7 @@ json summaryJson(const ScenarioRun& run) {
   j["rms_error"] = actuated(r.metrics.rms_error);
   j["max_abs_error"] = actuated(r.metrics.max_error);
   j["peak_abs_torque"] = toJson(r.metrics.peak_torque);
+  j["positive_work"] = toJson(r.metrics.positive_work);
   j["rms_gamma"] = actuated(r.metrics.rms_gamma);
   j["rms_gamma_minus_gamma_hat"] = actuated(r.metrics.rms_gamma_error);
   // The observer study (docs/experiments.md): RMS(Gamma - Gamma_hat) / RMS(Gamma) per joint (null

@@ -107,6 +107,9 @@ struct JointMetrics {
   VectorN rms_gamma_error;  // RMS(Gamma - Gamma_hat) (with an uncertainty estimate; else RMS Gamma)
   VectorN rms_gamma;
   VectorN max_weight_norm;  // max over the samples of ||W_hat_l|| (0 without weight norms)
+  // J: each coordinate's positive mechanical work, the sum over the control intervals of
+  // max(tau_j qdot_j, 0) dt at the interval's start (its torque held); the cost of transport's numerator.
+  VectorN positive_work;
 };
 
 // The actuators against the robot file's torque_limit, per joint (coordinate) over the control

@@ -77,6 +77,13 @@ def clipped_handle():
             "clipped extreme at the axis edge (value in the panel's note)")
 
 
+LIMIT_STYLE = {"color": "0.35", "linewidth": 0.8, "linestyle": (0, (5.0, 2.5)), "zorder": 2}
+
+
+def limit_handle():
+    return mlines.Line2D([], [], **LIMIT_STYLE), "torque limit of the robot file"
+
+
 def same_reference(runs, column):
     first = next(iter(runs.values()))[column]
     return all(r[column].shape == first.shape and np.allclose(r[column], first, rtol=0, atol=1e-12) for r in runs.values())
@@ -171,18 +178,23 @@ def network_figure(run, name, joints, style):
     return finish(fig, axes.flat, f"{name}: SRWNN outputs and weight norms, {math_span(joints)}", extra)
 
 
-def torque_figure(runs, styles):
+def torque_figure(runs, styles, limits=None):
     """tau1..tau8, and the stance-toe moment tau0 first when a run's toe is actuated; impact
-    spikes clipped (figure_style.clip_spikes)."""
+    spikes clipped (figure_style.clip_spikes); +-limit as dashed lines where the robot file gives
+    joint j a torque limit (limits[j], None where it gives none)."""
     actuated = [name for name, r in runs.items() if actuated_toe(r)]
     joints = ([0] if actuated else []) + actuated_joints(runs)
     rows = (len(joints) + 1) // 2
     fig, axes = plt.subplots(rows, 2, figsize=(7.2, 1.6 * rows + 0.4), sharex=True, squeeze=False)
-    clipped = False
+    clipped = shown = False
     for k, j in enumerate(joints):
         ax = axes[k // 2][k % 2]
         plot_runs(ax, runs, f"tau{j}", styles)
         clipped |= fs.clip_spikes(ax, [(n, r["time"], r[f"tau{j}"], styles[n]["color"]) for n, r in runs.items()], NM)
+        if limits and j < len(limits) and limits[j] is not None:
+            for sign in (1, -1):
+                ax.axhline(sign * limits[j], **LIMIT_STYLE)
+            shown = True
         ax.set_ylabel(rf"$\tau_{{{j}}}$ ({NM})" if j else rf"toe moment $\tau_0$ ({NM})")
     for ax in axes.flat[len(joints):]:
         ax.set_visible(False)
@@ -197,7 +209,8 @@ def torque_figure(runs, styles):
         title = rf"stance-toe moment $\tau_0$ (actuated toe) and control torques $\tau_1\ldots\tau_{{{last}}}$"
     else:
         title = rf"control torques $\tau_1\ldots\tau_{{{last}}}$, and $\tau_0$ (stance toe actuated in {', '.join(actuated)})"
-    extra = ([exchange_handle()] if any_exchange(runs) else []) + ([clipped_handle()] if clipped else [])
+    extra = (([exchange_handle()] if any_exchange(runs) else []) + ([clipped_handle()] if clipped else [])
+             + ([limit_handle()] if shown else []))
     return finish(fig, list(axes.flat)[:len(joints)], title, extra)
 
 
@@ -306,9 +319,17 @@ def main():
     parser.add_argument("--min-normal-force", type=float, default=0.0, help="the scenario's min_normal_force, N")
     parser.add_argument("--phase", help="c of the phase variable theta = c q, comma-separated (a gait for the zero dynamics)")
     parser.add_argument("--orbit", help="CSV of the designed orbit over one step (columns theta, thetadot)")
+    parser.add_argument("--torque-limits", help="N m per joint 0..n-1, comma-separated, 'none' where the robot file "
+                        "gives none (dashed lines in the torque figure)")
     a = parser.parse_args()
     if bool(a.phase) != bool(a.orbit):
         parser.error("--phase and --orbit go together")
+    limits = None
+    if a.torque_limits:
+        try:
+            limits = [None if v == "none" else float(v) for v in a.torque_limits.split(",")]
+        except ValueError:
+            parser.error(f"--torque-limits '{a.torque_limits}': numbers or 'none', comma-separated")
     formats = ["png"] + [f for f in a.formats.split(",") if f and f != "png"]
     for f in formats:
         if f not in fs.FORMATS:
@@ -349,7 +370,7 @@ def main():
             save(network_figure(runs[name], name, part, styles[name]), f"fig{fig}_srwnn_{file_span}_{name}",
                  f"Fig. {fig} equivalent ({name}): SRWNN outputs Gamma_hat against the true uncertainty Gamma, and "
                  f"||W_hat||, networks {part[0]}..{part[-1]}")
-    save(torque_figure(runs, styles), "fig9_torques",
+    save(torque_figure(runs, styles, limits), "fig9_torques",
          f"Fig. 9 equivalent: control torques tau1..tau{joints[-1]} ({names})"
          + ("" if toe_kind(runs) == "passive" else f", and the stance-toe moment tau0 ({toe_kind(runs)} toe)"))
     save(stance_toe_figure(runs, styles), "stance_toe",

@@ -11,6 +11,7 @@
 #include "gaits/zero_dynamics_gait.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -151,6 +152,14 @@ void runReproduction(Session& session, const ReproductionRequest& request, std::
                                    "--friction-coefficient", shortestText(first.simulation.ground.friction_coefficient),
                                    "--min-normal-force", shortestText(first.simulation.ground.min_normal_force_N)};
   for (std::string& a : orbitArguments(*session.prepare(first).gait, out / "figures")) plot.push_back(std::move(a));
+  // The robot file's torque limits, drawn in the torque figure.
+  std::string limits;
+  bool any_limit = false;
+  for (const JointData& j : robot.model->description().joints) {
+    any_limit |= std::isfinite(j.torque_limit_Nm);
+    limits += (limits.empty() ? "" : ",") + (std::isfinite(j.torque_limit_Nm) ? shortestText(j.torque_limit_Nm) : "none");
+  }
+  if (any_limit) plot.insert(plot.end(), {"--torque-limits", limits});
   ReportContext context;
   std::vector<ReproducedRun> runs;
   for (std::size_t i = 0; i < scenarios.size(); ++i) {

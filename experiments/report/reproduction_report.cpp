@@ -305,6 +305,57 @@ void findings(std::ostringstream& md, const std::vector<ReproducedRun>& runs) {
   md << "\n";
 }
 
+// The runs against the robot file's torque limits and the floor, and what they cost: per joint
+// the limit and each run's peak applied torque, per run the mechanical cost of transport
+// (positive joint work over the nominal weight times the distance walked) and the friction margin.
+void limitsAndCost(std::ostringstream& md, const std::vector<ReproducedRun>& runs, const ReportContext& c) {
+  const int n = jointCount(runs.front().summary);
+  const ChainModel chain = buildChainModel(c.robot, c.robot.reference_stance);
+  const double weight_N = chain.mass_nominal_kg.sum() * c.robot.gravity_mps2;
+  md << "## Limits and cost\n\n"
+     << "Torque limits of the robot file `" << dataRelativePath(c.robot.source) << "` (\"none\": it gives none), "
+     << "actuator limits " << scenarioValue(runs, "actuator_limits") << "; each run's largest applied torque, and its "
+     << "share of the limit:\n\n| joint | torque limit (N m) |";
+  for (const auto& r : runs) md << " " << r.controller << " (N m) |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";
+  md << "\n";
+  for (int j = 1; j < n; ++j) {
+    const Json& limit = runs.front().summary.at("actuators").at("torque_limit").at(j);
+    md << "| " << c.robot.joints[j].name << " (q" << j << ") | " << (limit.is_null() ? "none" : num(limit.get<double>()))
+       << " |";
+    for (const auto& r : runs) {
+      const double peak = r.summary.at("peak_abs_torque").at(j).get<double>();
+      md << " " << num(peak);
+      if (!limit.is_null()) md << " (" << num(100 * peak / limit.get<double>()) << " %)";
+      md << " |";
+    }
+    md << "\n";
+  }
+  md << "\nThe mechanical cost of transport is the positive work of every joint (the applied torque times the "
+        "joint speed, held over each control interval) over the nominal weight ("
+     << num(weight_N) << " N) times the distance from the first stance contact to the last touchdown; the friction "
+        "margin is the floor's mu less the run's peak |F_x| / F_y.\n\n"
+     << "| controller | steps | distance (m) | positive work (J) | cost of transport | peak abs F_x / F_y | friction margin "
+        "| samples saturated |\n|---|---|---|---|---|---|---|---|\n";
+  const double mu = runs.front().summary.at("ground").at("friction_coefficient").get<double>();
+  for (const auto& r : runs) {
+    const Json& s = r.summary;
+    double work = 0.0;
+    for (const auto& w : s.at("positive_work")) work += w.get<double>();
+    const Json& touchdowns = s.at("touchdowns");
+    const double distance = touchdowns.empty() ? 0.0 : touchdowns.back().at("x").get<double>();
+    const Json& ratio = s.at("contact").at("peak_friction_ratio");
+    long saturated = 0;
+    for (const auto& k : s.at("actuators").at("saturated_samples")) saturated += k.get<long>();
+    md << "| " << r.controller << " | " << s.at("steps_completed").get<int>() << " | " << num(distance) << " | "
+       << num(work) << " | " << (distance > 0 ? num(work / (weight_N * distance)) : std::string("-")) << " | "
+       << numOrDash(ratio) << " | " << (ratio.is_null() ? std::string("-") : num(mu - ratio.get<double>())) << " | "
+       << saturated << " |\n";
+  }
+  md << "\n";
+}
+
 void choices(std::ostringstream& md, const std::vector<ReproducedRun>& runs, const ReportContext& c) {
   const bool paper_robot = c.robot.name == "nine_link";
   md << "## Choices where the paper is silent (from the resolved configurations)\n\n"
@@ -418,6 +469,7 @@ std::string reproductionReport(const std::vector<ReproducedRun>& runs, const Rep
         "workbench.\n\n";
   resultsTables(md, runs);
   findings(md, runs);
+  limitsAndCost(md, runs, c);
   md << "## Figures\n\n";
   for (const auto& f : c.figures)
     md << "**" << f.at("caption").get<std::string>() << ".**\n\n![" << f.at("caption").get<std::string>() << "]("
