@@ -31,6 +31,12 @@ echo "reproduce: RABBIT hold report in $out/reproduce-rabbit/report.md"
 build/bin/biped reproduce --config experiments/scenarios/nine_link_walk.toml --set gait.steps=20 --set record_every=4 \
   --out "$out/reproduce-passive-toe"
 echo "reproduce: passive-toe walk of the nine-link robot in $out/reproduce-passive-toe/report.md"
+# The former nine-link gait (no torque limits in its design: 12 kN m at the knee), for the side by
+# side of "Limits and cost" (its commands pass every limit, so the actuators apply them unlimited).
+build/bin/biped reproduce --config experiments/scenarios/nine_link_walk.toml --set gait.steps=20 --set record_every=4 \
+  --set gait.file=gaits/periodic/nine_link_unlimited.toml --set actuator_limits=none \
+  --out "$out/reproduce-passive-toe-former"
+echo "reproduce: the former passive-toe gait of the nine-link robot in $out/reproduce-passive-toe-former/report.md"
 build/bin/biped reproduce --config experiments/scenarios/rabbit_walk.toml --set alpha=1 --set beta=1 \
   --set gait.steps=20 --set record_every=4 --out "$out/reproduce-rabbit-walk"
 echo "reproduce: RABBIT walking at alpha = beta = 1 in $out/reproduce-rabbit-walk/report.md"
@@ -56,3 +62,10 @@ for sweep in lambda options rabbit_walk nine_link_walk; do
 done
 /usr/bin/python3 experiments/report/observer_study.py "$study"
 echo "reproduce: observer study in $study/observer_study.md, observer_study.png"
+# The frontier of the nine-link robot's gaits (docs/gaits.md, "The frontier"): the least peak
+# torque over step lengths 0.1-0.5 m and speeds 0.2-1.0 m/s, 25 collocation designs (about an
+# hour on 2 cores; a killed run resumes where it stopped).
+/usr/bin/python3 experiments/report/gait_frontier.py --biped build/bin/biped --robot nine_link \
+  --robot-file biped/robots/nine_link.toml --config gaits/periodic/nine_link.frontier.design.toml \
+  --out "$out/frontier-nine-link" --jobs 2
+echo "reproduce: the frontier in $out/frontier-nine-link/frontier.csv, frontier.png"
