@@ -6,15 +6,14 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# 2e49b48e15877b848b13d4e88b8f5a259a039dbb (a clean checkout, its biped target built as scripts/build.sh does), with
+# 62ff94b6cfd7ef7d33382bf9ca1de78107e66c8f (its biped target built as scripts/build.sh does), with
 #   /usr/bin/python3 tests/baseline/record_baseline.py --biped build/bin/biped --source-dir . \
 #       --out tests/fixtures/baseline
-# Against those of f44acc2 (compare_baseline.py --fixtures OLD): every value of the runs' dynamics
-# is kept except on the nine-link passive-toe walk, whose gait issue 21 replaced (a collocation
-# design within the robot file's new torque limits): sweep_nine_link_walk_uncertainty (and its new
-# level 0.01, Table 1's masses clamped) and sweep_observer_nine_link_walk (now at alpha = beta =
-# 0.01) changed; reproduce_paper and reproduce_walking differ only in the echoed actuator fields
-# (actuator_limits = "none", the torque limits named, the commands beyond them counted).
+# Against those of 2e49b48 (compare_baseline.py --fixtures OLD): every value is kept except on the
+# nine-link passive-toe walk, whose gait issue 21 redesigned again (the least cost of transport,
+# 30 % inside the torque limits, verified on a 20x finer grid): sweep_nine_link_walk_uncertainty and
+# sweep_observer_nine_link_walk changed (4509 values, one run's error text gone); reproduce_paper,
+# reproduce_walking and every other sweep are equal to rtol 1e-12.
 # Run with /usr/bin/python3 (the interpreter with numpy and matplotlib, which `biped reproduce` uses).
 import argparse
 import os
