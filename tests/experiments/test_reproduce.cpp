@@ -271,3 +271,49 @@ TEST_CASE("reproduce: RABBIT's hold gives a table row per actuated joint and fig
   }
   fs::remove_all(out);
 }
+
+TEST_CASE("reproduce: a walk within torque limits reports each joint's peak against its limit and the cost of transport") {
+  // The nine-link passive-toe walk, two steps, CTC: the robot file's torque limits, the runs'
+  // peaks and shares of them, and the cost of transport from summary.json's positive work.
+  const fs::path out = scratch("limits");
+  REQUIRE(reproduce({"--out", out.string(), "--config",
+                     std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/nine_link_walk.toml", "--controllers", "ctc",
+                     "--set", "gait.steps=2", "--set", "actuator_limits=stop", "--dpi", "40"}) == "");
+  const std::string report = readFile(out / "report.md");
+  const nlohmann::json summary = nlohmann::json::parse(readFile(out / "ctc" / "summary.json"));
+  REQUIRE(summary["status"] == "ok");
+  CHECK(report.find("## Limits and cost") != std::string::npos);
+  const std::vector<std::string> names = {"stance_ball", "stance_ankle", "stance_knee", "stance_hip",
+                                          "swing_hip",   "swing_knee",   "swing_ankle", "swing_ball"};
+  for (int j = 1; j <= 8; ++j) {
+    std::stringstream in(report);
+    std::vector<std::string> row;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("| " + names[j - 1] + " (q" + std::to_string(j) + ") |", 0) == 0) row = cells(line);
+    INFO(names[j - 1]);
+    REQUIRE(row.size() == 3);
+    const double limit = summary["actuators"]["torque_limit"][j].get<double>();
+    const double peak = summary["peak_abs_torque"][j].get<double>();
+    CHECK(number(row[1]) == limit);
+    CHECK(number(row[2]) == Approx(peak).epsilon(6e-4));
+    const std::string share = row[2].substr(row[2].find('(') + 1);
+    CHECK(number(share) == Approx(100 * peak / limit).epsilon(6e-4));
+    CHECK(peak <= limit);
+  }
+  double work = 0.0;
+  for (const auto& w : summary["positive_work"]) work += w.get<double>();
+  CHECK(work > 0);
+  const double distance = summary["touchdowns"].back()["x"].get<double>();
+  const double weight = (2 * (0.6 + 0.6 + 4.55 + 7.63) + 49) * 9.81;  // Table 1's nominal masses
+  const auto cost = rows(report, "ctc", "2");
+  REQUIRE(cost.size() == 1);
+  REQUIRE(cost[0].size() == 8);
+  CHECK(number(cost[0][2]) == Approx(distance).epsilon(6e-4));
+  CHECK(number(cost[0][3]) == Approx(work).epsilon(6e-4));
+  CHECK(number(cost[0][4]) == Approx(work / (weight * distance)).epsilon(6e-4));
+  CHECK(number(cost[0][4]) < 0.5);
+  const double ratio = summary["contact"]["peak_friction_ratio"].get<double>();
+  CHECK(number(cost[0][6]) == Approx(0.6 - ratio).epsilon(6e-4));
+  CHECK(number(cost[0][7]) == 0);
+  fs::remove_all(out);
+}
