@@ -324,3 +324,26 @@ TEST_CASE("collocation: each objective lowers what it measures against the torqu
   // The least peak is one number shared by several joints or instants: the epigraph is active.
   CHECK(least_peak.design.solver.active_constraint.find("the least peak torque") != std::string::npos);
 }
+
+TEST_CASE("collocation: a torque margin is kept at every node, reached from straight steps through the gait without it") {
+  // RABBIT's request with every torque at most 25 N m (RABBIT's file gives no limit) and a 10 %
+  // margin: the cold start solves without the margin first, then with it from that gait's orbit.
+  GaitDesignRequest request = shippedRabbitGait().request;
+  request.max_torque_Nm = 25.0;
+  request.torque_limit_margin = 0.1;
+  const CollocationResult r = optimizeGaitByCollocation(gait_test::rabbit(), request);
+  const PeriodicGaitDesign& d = r.design;
+  INFO(d.solver.status << " after " << d.solver.evaluations << " iterations; " << d.solver.active_constraint);
+  REQUIRE(d.solver.status == "success");
+  CHECK(d.solver.max_violation <= request.constraint_tolerance);
+  for (std::size_t j = 1; j < r.peak_torque_Nm.size(); ++j) {
+    INFO("joint " << j << ": " << r.peak_torque_Nm[j] << " N m at the points, " << d.orbit.peak_torque_Nm[j]
+                  << " on the verification grid");
+    CHECK(r.peak_torque_Nm[j] <= 22.5 * (1 + 1e-8));
+    CHECK(d.orbit.peak_torque_Nm[j] <= 22.5 * 1.01);
+  }
+  CHECK(d.solver.active_constraint.find("the torque limit") != std::string::npos);
+  // The margin is the design's: the request keeps the limit and the margin as given.
+  CHECK(d.request.max_torque_Nm == 25.0);
+  CHECK(d.request.torque_limit_margin == 0.1);
+}
