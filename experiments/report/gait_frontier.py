@@ -15,7 +15,9 @@ Written into --out:
   frontier.jsonl                         one line per finished point (a killed run resumes from it)
   frontier.csv                           the table, sorted by step length and speed
   frontier.png/.pdf/.svg                 least peak torque against step length, one line per speed,
-                                         the robot file's torque limits as horizontal lines
+                                         the robot file's torque limits as horizontal lines; a
+                                         point feasible at its nodes but beyond 1 % on the
+                                         verification grid is hollow, x marks no gait found
 
 Usage:
   gait_frontier.py --biped build/bin/biped --robot nine_link \\
@@ -33,6 +35,15 @@ import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_style as fs  # noqa: E402
+
+
+VERIFIED_EXCESS = 0.01  # the collocation's refinement threshold (gaits/gait_design_limits.hpp)
+
+
+def is_verified(row):
+    """Feasible at its points and within 1 % on the verification grid (docs/gaits.md)."""
+    excess = row.get("max_between_grid_excess")
+    return bool(row.get("feasible")) and excess is not None and excess <= VERIFIED_EXCESS
 
 
 def fail(message):
@@ -87,7 +98,8 @@ def run_point(step, speed, base, args):
     command = [args.biped, "gait", "optimize", "--robot", args.robot, "--config", design_path,
                "--method", "collocation", "--out", gait_path, "--quiet"]
     done = subprocess.run(command, capture_output=True, text=True)
-    row = {"step_length": step, "speed": speed, "feasible": done.returncode == 0, "gait_file": gait_path}
+    row = {"step_length": step, "speed": speed, "feasible": done.returncode == 0, "verified": False,
+           "gait_file": gait_path}
     if not os.path.exists(gait_path):
         row.update(error=(done.stderr or done.stdout).strip()[-400:])
         return row
@@ -109,13 +121,14 @@ def run_point(step, speed, base, args):
                time_s=solver.get("time"),
                status=solver.get("status"),
                binding=solver.get("active_constraints", ""))
+    row["verified"] = is_verified(row)
     if done.returncode != 0:
         row["error"] = (done.stderr or done.stdout).strip()[-400:]
     return row
 
 
 def write_table(rows, path):
-    columns = ["step_length", "speed", "feasible", "peak_torque", "peak_joint", "cost_of_transport", "cost",
+    columns = ["step_length", "speed", "feasible", "verified", "peak_torque", "peak_joint", "cost_of_transport", "cost",
                "multiplier", "peak_friction_ratio", "max_between_grid_excess", "iterations", "time_s", "status",
                "binding"]
     with open(path, "w") as f:
@@ -148,8 +161,13 @@ def plot(rows, speeds, args, limits):
         line = sorted((r for r in rows if r["speed"] == v), key=lambda r: r["step_length"])
         xs = [r["step_length"] for r in line if r["feasible"]]
         ys = [r["peak_torque"] for r in line if r["feasible"]]
-        style = ax.plot(xs, ys, marker=markers[k % len(markers)], markersize=3.5, linewidth=1.2,
-                        label=f"{v:g} m/s")[0]
+        marker = markers[k % len(markers)]
+        style = ax.plot(xs, ys, marker=marker, markersize=3.5, linewidth=1.2, label=f"{v:g} m/s")[0]
+        # Feasible at the points but beyond 1 % between them (not refined far enough): hollow.
+        loose = [r for r in line if r["feasible"] and not r["verified"]]
+        if loose:
+            ax.plot([r["step_length"] for r in loose], [r["peak_torque"] for r in loose], linestyle="none",
+                    marker=marker, markersize=5, markerfacecolor="white", color=style.get_color(), zorder=6)
         missing = [r["step_length"] for r in line if not r["feasible"]]
         if missing:
             ax.plot(missing, [0] * len(missing), linestyle="none", marker="x", color=style.get_color(),
@@ -164,7 +182,8 @@ def plot(rows, speeds, args, limits):
     ax.set_title(f"{args.robot}: the torque a gait needs" + ("" if not args.keep_torque_limits else
                                                              " (within the robot's limits)"))
     ax.legend(title="speed", loc="upper left", frameon=False)
-    ax.text(0.99, 0.01, "x: no gait found", transform=ax.transAxes, ha="right", va="bottom", fontsize=7)
+    ax.text(0.99, 0.01, "x: no gait found; hollow: beyond 1 % between the points", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=7)
     return fs.save(fig, args.out, "frontier")
 
 
@@ -227,12 +246,15 @@ def main(argv=None):
                   f"v {row['speed']:g} m/s: {peak}        ", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     rows = [r for r in rows if r["step_length"] in steps and r["speed"] in speeds]
+    for r in rows:
+        r["verified"] = is_verified(r)
     write_table(rows, os.path.join(args.out, "frontier.csv"))
     if not args.no_figure:
         limits = torque_limits(args.robot_file) if args.robot_file else {}
         plot(rows, speeds, args, limits)
     feasible = [r for r in rows if r["feasible"]]
-    print(f"gait_frontier.py: {len(feasible)} of {len(rows)} points have a gait; wrote "
+    verified = [r for r in rows if r.get("verified")]
+    print(f"gait_frontier.py: {len(feasible)} of {len(rows)} points have a gait ({len(verified)} verified); wrote "
           f"{os.path.join(args.out, 'frontier.csv')}", file=sys.stderr)
 
 
