@@ -60,7 +60,7 @@ TEST_CASE("biped gait optimize --method collocation writes a gait file that the 
   checkWalksThreeSteps(dir, gait);
 }
 
-TEST_CASE("biped gait optimize refuses an unknown method and a warm start of another robot, by name") {
+TEST_CASE("biped gait optimize refuses an unknown method or objective, an objective slsqp lacks and a warm start of another robot, by name") {
   ScratchDir dir("gait_optimize_cli_method");
   const std::string out = " --out " + (dir / "g.toml");
   Outcome o = runBiped("gait optimize --method simplex --robot " + kRabbit + out);
@@ -74,6 +74,17 @@ TEST_CASE("biped gait optimize refuses an unknown method and a warm start of ano
   INFO(o.output);
   CHECK(o.status != 0);
   CHECK(o.output.find("nine_link.toml:4: robot: the gait is for robot 'nine_link', not 'rabbit'") != std::string::npos);
+  // The objectives: an unknown one lists the valid; SLSQP knows torque-squared only.
+  o = runBiped("gait optimize --method collocation --objective work --robot " + kRabbit + out);
+  INFO(o.output);
+  CHECK(o.status != 0);
+  for (const char* said : {"--objective", "work", "torque-squared", "cost-of-transport", "peak-torque"})
+    CHECK(o.output.find(said) != std::string::npos);
+  o = runBiped("gait optimize --objective peak-torque --robot " + kRabbit + out);
+  INFO(o.output);
+  CHECK(o.status != 0);
+  CHECK(o.output.find("objective peak-torque is for --method collocation; slsqp minimises torque-squared only") !=
+        std::string::npos);
 }
 
 TEST_CASE("biped gait optimize refuses bad options and design files by name") {
