@@ -159,16 +159,19 @@ def plot(rows, speeds, args, limits):
     markers = "osD^v<>p"
     for k, v in enumerate(speeds):
         line = sorted((r for r in rows if r["speed"] == v), key=lambda r: r["step_length"])
-        xs = [r["step_length"] for r in line if r["feasible"]]
-        ys = [r["peak_torque"] for r in line if r["feasible"]]
+        # A point without a gait breaks its line (NaN) rather than being bridged.
+        xs = [r["step_length"] for r in line]
+        ys = [r["peak_torque"] if r["feasible"] else float("nan") for r in line]
         marker = markers[k % len(markers)]
-        style = ax.plot(xs, ys, marker=marker, markersize=3.5, linewidth=1.2, label=f"{v:g} m/s")[0]
+        style = ax.plot(xs, ys, marker=marker, markersize=3.5, linewidth=1.2, label=f"{v:.1f} m/s")[0]
         # Feasible at the points but beyond 1 % between them (not refined far enough): hollow.
         loose = [r for r in line if r["feasible"] and not r["verified"]]
         if loose:
             ax.plot([r["step_length"] for r in loose], [r["peak_torque"] for r in loose], linestyle="none",
                     marker=marker, markersize=5, markerfacecolor="white", color=style.get_color(), zorder=6)
-        missing = [r["step_length"] for r in line if not r["feasible"]]
+        # No gait: an x on the axis, each speed a little apart so that coinciding ones stay visible.
+        shift = (k - (len(speeds) - 1) / 2) * 0.004 * (max(r["step_length"] for r in rows) or 1.0)
+        missing = [r["step_length"] + shift for r in line if not r["feasible"]]
         if missing:
             ax.plot(missing, [0] * len(missing), linestyle="none", marker="x", color=style.get_color(),
                     markersize=5, clip_on=False)
