@@ -239,3 +239,61 @@ TEST_CASE("figures: the walk picture has axes in metres, a scale bar and a legen
   const std::regex tick(R"(text-anchor='(middle|end)'>(0|0\.5|1)</text>)");
   CHECK(std::distance(std::sregex_iterator(svg.begin(), svg.end(), tick), std::sregex_iterator()) >= 4);
 }
+
+TEST_CASE("figures: gait_frontier.py designs each point, tabulates it as its gait file says, resumes, refuses bad options") {
+  // RABBIT, one step length at two speeds (warm-up-free cold starts of about a second each).
+  ScratchDir dir("gait_frontier");
+  const std::string out = dir / "frontier";
+  const std::string design = dir / "base.design.toml";
+  std::ofstream(design) << "[design]\ndegree = 5\ngrid_intervals = 24\n";
+  const std::string command = "/usr/bin/python3 " + quoted(kReport + "/gait_frontier.py") + " --biped " +
+                              quoted(BIPED_EXECUTABLE) + " --robot rabbit --config " + quoted(design) + " --out " +
+                              quoted(out) + " --step-lengths 0.5 --speeds 0.6,0.7 --jobs 2";
+  const std::string log = dir / "log.txt";
+  REQUIRE(run(command, log) == 0);
+  INFO(slurp(log));
+  CHECK(slurp(log).find("2 points, 0 done before, 2 to design") != std::string::npos);
+  CHECK(fs::file_size(out + "/frontier.png") > 1000);
+  const std::string csv = slurp(out + "/frontier.csv");
+  REQUIRE(lines(csv) == 3);
+  std::stringstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  CHECK(header.rfind("step_length,speed,feasible,verified,peak_torque,peak_joint,cost_of_transport", 0) == 0);
+  int rows = 0;
+  while (std::getline(in, row)) {
+    ++rows;
+    std::vector<std::string> cell;
+    std::stringstream fields(row);
+    for (std::string c; std::getline(fields, c, ',');) cell.push_back(c);
+    REQUIRE(cell.size() >= 7);
+    CHECK(cell[0] == "0.5");
+    CHECK(cell[2] == "True");
+    CHECK(cell[3] == "True");
+    // The table's peak is the largest of the gait file's [orbit] peak_torque, and the request
+    // the point's: the peak-torque objective, without the robot's torque limits.
+    char name[32];
+    std::snprintf(name, sizeof name, "L0.5_v%g", std::stod(cell[1]));
+    const std::string gait = slurp(out + "/gaits/" + name + ".toml");
+    CHECK(gait.find("objective = \"peak-torque\"") != std::string::npos);
+    CHECK(gait.find("robot_torque_limits = false") != std::string::npos);
+    CHECK(gait.find("speed = " + cell[1] + "\n") != std::string::npos);
+    std::smatch m;
+    REQUIRE(std::regex_search(gait, m, std::regex("\npeak_torque = \\[([^\\]]*)\\]")));
+    double peak = 0.0;
+    std::stringstream values(m[1].str());
+    for (std::string v; std::getline(values, v, ',');) peak = std::max(peak, std::stod(v));
+    CHECK(std::stod(cell[4]) == Approx(peak).epsilon(1e-12));
+    CHECK(peak < 28.4);  // below the torque-squared gait's 28.4 N m at 0.7 m/s
+  }
+  CHECK(rows == 2);
+  // Run again: nothing left to design, the same table.
+  REQUIRE(run(command + " --no-figure", log) == 0);
+  CHECK(slurp(log).find("2 points, 2 done before, 0 to design") != std::string::npos);
+  CHECK(slurp(out + "/frontier.csv") == csv);
+  // Bad options are refused by name before any design.
+  CHECK(run(command + " --speeds 0.6,fast", log) == 2);
+  CHECK(slurp(log).find("--speeds '0.6,fast' is not a comma-separated list of numbers") != std::string::npos);
+  CHECK(run(command + " --max-refinements 9", log) == 2);
+  CHECK(slurp(log).find("--max-refinements 9: valid 0..4") != std::string::npos);
+}
