@@ -244,7 +244,151 @@ std::vector<TomlTable> TomlTable::tables(const std::string& key) const {
 
 // ---- Reading
 
+namespace {
+
+// A lexical pass over the text before toml++ sees it: toml++ bounds the nesting of arrays and
+// inline tables (256) but not of dotted keys and table headers, and a key of some 40 000 parts
+// (80 kB) overflows its stack in every reader. Counted here: the parts of every key and table
+// header (dots outside quotes), the nesting of arrays and inline tables inside values, the length
+// of every line and the number of keys. Strings (basic, literal, multi-line) and comments are
+// skipped; anything malformed is left for toml++ to report.
+class TomlBoundsScan {
+ public:
+  TomlBoundsScan(const std::string& text, const std::string& source) : t_(text), source_(source) {}
+
+  void run() {
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '\n') {
+        endLine();
+        ++i_;
+        if (nest_.empty()) expect_key_ = true;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++i_;
+      } else if (c == '#') {
+        while (i_ < t_.size() && t_[i_] != '\n') ++i_;
+      } else if (expect_key_) {
+        key(c);
+      } else {
+        value(c);
+      }
+    }
+    endLine();
+  }
+
+ private:
+  void fail(const std::string& what) const {
+    throw TomlInputError(source_ + ":" + std::to_string(line_) + ": " + what);
+  }
+
+  void endLine() {
+    const std::size_t length = i_ - line_start_;
+    if (length > kMaxTomlLineBytes)
+      fail("a line of " + std::to_string(length) + " bytes; at most " + std::to_string(kMaxTomlLineBytes) +
+           " are read");
+    ++line_;
+    line_start_ = i_ + 1;
+  }
+
+  // A key of a key/value pair, or a table header at a statement's start.
+  void key(char c) {
+    if (c == '}' && !nest_.empty() && nest_.back() == '{') {  // the empty inline table {}
+      nest_.pop_back();
+      expect_key_ = false;
+      ++i_;
+      return;
+    }
+    const bool header = c == '[' && nest_.empty();
+    if (header) {
+      ++i_;
+      if (i_ < t_.size() && t_[i_] == '[') ++i_;
+    }
+    const int parts = keyParts(header ? ']' : '=');
+    if (parts > kMaxTomlKeyParts)
+      fail(std::string(header ? "a table header" : "a key") + " of " + std::to_string(parts) +
+           " dotted parts; at most " + std::to_string(kMaxTomlKeyParts) + " are read");
+    if (header) {
+      while (i_ < t_.size() && t_[i_] != '\n') ++i_;  // the closing brackets and a comment
+      return;
+    }
+    if (++keys_ > kMaxTomlKeys) fail("more than " + std::to_string(kMaxTomlKeys) + " keys; at most that many are read");
+    if (i_ < t_.size() && t_[i_] == '=') ++i_;
+    expect_key_ = false;
+  }
+
+  // The dotted parts of a key up to `end` on this line, quoted parts counted as one.
+  int keyParts(char end) {
+    int parts = 1;
+    while (i_ < t_.size() && t_[i_] != end && t_[i_] != '\n') {
+      if (t_[i_] == '"' || t_[i_] == '\'') {
+        skipString();
+        continue;
+      }
+      if (t_[i_] == '.') ++parts;
+      ++i_;
+    }
+    return parts;
+  }
+
+  void value(char c) {
+    if (c == '"' || c == '\'') {
+      skipString();
+      return;
+    }
+    if (c == '[' || c == '{') {
+      nest_.push_back(c);
+      if (static_cast<int>(nest_.size()) > kMaxTomlNesting)
+        fail("arrays and inline tables nested " + std::to_string(nest_.size()) + " deep; at most " +
+             std::to_string(kMaxTomlNesting) + " are read");
+      expect_key_ = c == '{';
+    } else if (c == ']' || c == '}') {
+      if (!nest_.empty()) nest_.pop_back();
+    } else if (c == ',') {
+      expect_key_ = !nest_.empty() && nest_.back() == '{';
+    }
+    ++i_;
+  }
+
+  // A string from its opening quote to after its closing one (three for a multi-line string);
+  // an unterminated one ends at the line's end (toml++ reports it).
+  void skipString() {
+    const char q = t_[i_];
+    const bool multi = i_ + 2 < t_.size() && t_[i_ + 1] == q && t_[i_ + 2] == q;
+    i_ += multi ? 3 : 1;
+    while (i_ < t_.size()) {
+      const char c = t_[i_];
+      if (c == '\\' && q == '"') {
+        if (i_ + 1 < t_.size() && t_[i_ + 1] == '\n') {
+          ++i_;
+          endLine();
+        }
+        i_ += 2;
+        continue;
+      }
+      if (c == '\n') {
+        if (!multi) return;
+        endLine();
+      } else if (c == q && (!multi || (i_ + 2 < t_.size() && t_[i_ + 1] == q && t_[i_ + 2] == q))) {
+        i_ += multi ? 3 : 1;
+        while (multi && i_ < t_.size() && t_[i_] == q) ++i_;  // up to two quotes of the content
+        return;
+      }
+      ++i_;
+    }
+  }
+
+  const std::string& t_;
+  const std::string& source_;
+  std::size_t i_ = 0, line_start_ = 0;
+  long line_ = 1, keys_ = 0;
+  std::vector<char> nest_;  // '[' or '{' inside a value
+  bool expect_key_ = true;
+};
+
+}  // namespace
+
 TomlTable parseToml(const std::string& text, const std::string& source) {
+  TomlBoundsScan(text, source).run();
   auto document = std::make_shared<Document>();
   document->source = source;
   try {

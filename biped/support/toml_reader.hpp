@@ -167,8 +167,17 @@ class TomlTable {
   std::string path_;
 };
 
+// What a TOML text may hold before it is parsed (toml++ bounds only the nesting of arrays and
+// inline tables; a key of tens of thousands of dotted parts overflows its stack): the dotted parts
+// of a key or table header, the nesting of arrays and inline tables, a line's length, the keys.
+constexpr int kMaxTomlKeyParts = 64;
+constexpr int kMaxTomlNesting = 64;
+constexpr std::size_t kMaxTomlLineBytes = std::size_t{1} << 20;
+constexpr long kMaxTomlKeys = 1000000;
+
 // The root table of `text`; `source` names it in messages (a path, or "bad.toml" in tests).
-// Throws TomlInputError "SOURCE:LINE:COLUMN: not valid TOML: ...".
+// Throws TomlInputError "SOURCE:LINE:COLUMN: not valid TOML: ...", or "SOURCE:LINE: a key of N
+// dotted parts; at most 64 are read" (and alike for the other bounds above) before parsing.
 TomlTable parseToml(const std::string& text, const std::string& source);
 // The root table of the file at `path` (readConfigurationFile: regular files only, 16 MiB);
 // nothing when the file cannot be opened (the caller says what the file was for). A file refused

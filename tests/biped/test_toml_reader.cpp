@@ -159,3 +159,60 @@ TEST_CASE("toml reader: a reader keeps its own exception type") {
   CHECK(tomlErrorText("f.toml", 0, "mirror.links", "no pair") == "f.toml: mirror.links: no pair");
   CHECK(tomlErrorText("f.toml", 3, "", "whole file") == "f.toml:3: whole file");
 }
+
+namespace {
+
+std::string dotted(int parts, const std::string& name = "a") {
+  std::string key = name;
+  for (int k = 1; k < parts; ++k) key += "." + name;
+  return key;
+}
+
+std::string nested(char open, char close, int depth, const std::string& inside) {
+  return std::string(depth, open) + inside + std::string(depth, close);
+}
+
+// An inline table in `depth` levels: { k = { k = ... { k = 1 } ... } }.
+std::string nestedTables(int depth) {
+  std::string text = "1";
+  for (int k = 0; k < depth; ++k) text = "{ k = " + text + " }";
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("toml reader: keys, headers and nesting are bounded before toml++ parses, refused at their line") {
+  // 40 000 dotted parts (80 kB) overflowed toml++'s stack in every reader; 64 are read.
+  CHECK(messageOf([] { parseToml(dotted(40000) + " = 1\n", "bad.toml"); }) ==
+        "bad.toml:1: a key of 40000 dotted parts; at most 64 are read");
+  CHECK(messageOf([] { parseToml("x = 1\n\n[" + dotted(100000) + "]\n", "bad.toml"); }) ==
+        "bad.toml:3: a table header of 100000 dotted parts; at most 64 are read");
+  CHECK(messageOf([] { parseToml("[[" + dotted(65) + "]]\n", "bad.toml"); }) ==
+        "bad.toml:1: a table header of 65 dotted parts; at most 64 are read");
+  CHECK(messageOf([] { parseToml("t = { b = 2, " + dotted(65) + " = 1 }\n", "bad.toml"); }) ==
+        "bad.toml:1: a key of 65 dotted parts; at most 64 are read");
+  CHECK(messageOf([] { parseToml("v = " + nested('[', ']', 65, "1") + "\n", "bad.toml"); }) ==
+        "bad.toml:1: arrays and inline tables nested 65 deep; at most 64 are read");
+  CHECK(messageOf([] { parseToml("v = [" + nestedTables(64) + "]\n", "bad.toml"); }) ==
+        "bad.toml:1: arrays and inline tables nested 65 deep; at most 64 are read");
+  CHECK(messageOf([] { parseToml("x = \"" + std::string(kMaxTomlLineBytes, 'y') + "\"\n", "bad.toml"); }) ==
+        "bad.toml:1: a line of " + std::to_string(kMaxTomlLineBytes + 6) + " bytes; at most " +
+            std::to_string(kMaxTomlLineBytes) + " are read");
+  // At the bounds, and dots that are not key parts: in quoted keys, strings, multi-line strings
+  // (their lines counted), comments and values.
+  const std::string fine = dotted(64) + " = 1\n"                                                  // 1
+                           "[" + dotted(64, "b") + "]\n"                                           // 2
+                           "\"" + dotted(100) + "\" = 2.5\n"                                       // 3
+                           "s = \"" + dotted(100) + "\"   # " + dotted(100) + "\n"                 // 4
+                           "m = \"\"\"\n" + dotted(100) + " = 1\n[" + dotted(100) + "]\n\"\"\"\n"  // 5-8
+                           "l = '''\n" + dotted(100) + "'''\n"                                     // 9-10
+                           "e = \"\\\"" + dotted(100) + "\"\n"                                     // 11
+                           "v = " + nested('[', ']', 64, "1") + "\n"                               // 12
+                           "t = { " + dotted(64, "c") + " = { d = [1, 2] }, e = 'x.y' }\n"         // 13
+                           "w = [" + nestedTables(63) + ", {}]\n";                                 // 14
+  const TomlTable root = parseToml(fine, "fine.toml");
+  CHECK(root.has("a"));
+  CHECK(root.has("b"));
+  CHECK(messageOf([&] { parseToml(fine + dotted(65, "z") + " = 1\n", "fine.toml"); }) ==
+        "fine.toml:15: a key of 65 dotted parts; at most 64 are read");
+}
