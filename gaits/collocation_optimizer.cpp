@@ -284,15 +284,16 @@ CollocationResult solveCollocation(const RobotDescription& robot, const GaitDesi
   return result;
 }
 
-// The solve on the request's mesh and, while the result holds its constraints at its points but
-// exceeds one by more than 1 % on the verification grid, on a mesh twice as fine, started from the
-// zero dynamics of the coefficients found (up to request.max_mesh_refinements times). The record
-// counts the iterations and time of every solve.
+// The solve of `request` on `coarse` (its transcription on the request's mesh) and, while the
+// result holds its constraints at its points but exceeds one by more than 1 % on the verification
+// grid, on a mesh twice as fine, started from the zero dynamics of the coefficients found (up to
+// request.max_mesh_refinements times). The record counts the iterations and time of every solve.
 CollocationResult solveWithMeshRefinement(const RobotDescription& robot, const GaitDesignRequest& request,
-                                          double direction, std::vector<double> x0, const DesignProgress& progress) {
+                                          const CollocationTranscription& coarse, std::vector<double> x0,
+                                          const DesignProgress& progress) {
+  const double direction = coarse.phaseDirection();
   GaitDesignRequest mesh = request;
-  CollocationResult result =
-      solveCollocation(robot, request, CollocationTranscription(robot, mesh, direction), std::move(x0), progress);
+  CollocationResult result = solveCollocation(robot, request, coarse, std::move(x0), progress);
   int iterations = result.design.solver.evaluations;
   double time_s = result.design.solver.time_s;
   for (int refinement = 0; refinement < request.max_mesh_refinements; ++refinement) {
@@ -332,7 +333,7 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
                           ", the request " + std::to_string(request.degree) + "; collocation keeps the degree");
   const double direction = warm_start.theta_minus_rad >= warm_start.theta_plus_rad ? 1.0 : -1.0;
   const CollocationTranscription tr(robot, request, direction);
-  return solveWithMeshRefinement(robot, request, direction, sampleGaitOnGrid(robot, tr, warm_start), progress);
+  return solveWithMeshRefinement(robot, request, tr, sampleGaitOnGrid(robot, tr, warm_start), progress);
 }
 
 CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const GaitDesignRequest& request,
@@ -359,7 +360,8 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
     if (request.torque_limit_margin > 0) {
       GaitDesignRequest no_margin = request;
       no_margin.torque_limit_margin = 0.0;
-      const CollocationResult first = solveWithMeshRefinement(robot, no_margin, direction, x0, progress);
+      const CollocationResult first =
+          solveWithMeshRefinement(robot, no_margin, CollocationTranscription(robot, no_margin, direction), x0, progress);
       iterations = first.design.solver.evaluations;
       time_s = first.design.solver.time_s;
       if (first.design.solver.max_violation <= 10 * request.constraint_tolerance) {
@@ -370,7 +372,7 @@ CollocationResult optimizeGaitByCollocation(const RobotDescription& robot, const
         }
       }
     }
-    CollocationResult result = solveWithMeshRefinement(robot, request, direction, std::move(x0), progress);
+    CollocationResult result = solveWithMeshRefinement(robot, request, tr, std::move(x0), progress);
     result.design.solver.evaluations += iterations;
     result.design.solver.time_s += time_s;
     const double violation = result.design.solver.max_violation;

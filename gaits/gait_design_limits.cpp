@@ -76,14 +76,15 @@ const char* objectiveName(GaitObjective objective) {
 }
 
 std::optional<GaitObjective> objectiveNamed(const std::string& name) {
-  for (GaitObjective o : {GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque})
+  for (GaitObjective o : kGaitObjectives)
     if (name == objectiveName(o)) return o;
   return std::nullopt;
 }
 
 std::string objectiveNames() {
-  return std::string(objectiveName(GaitObjective::TorqueSquared)) + ", " +
-         objectiveName(GaitObjective::CostOfTransport) + ", " + objectiveName(GaitObjective::PeakTorque);
+  std::string names;
+  for (GaitObjective o : kGaitObjectives) names += (names.empty() ? "" : ", ") + std::string(objectiveName(o));
+  return names;
 }
 
 const char* landingConstraintName(LandingConstraint constraint) {

@@ -27,6 +27,8 @@ void checkDesignRequest(const GaitDesignRequest& request);
 
 // The objective's name in files and on the command line ("torque-squared", "cost-of-transport",
 // "peak-torque"), and back: nullopt for any other text.
+constexpr GaitObjective kGaitObjectives[] = {GaitObjective::TorqueSquared, GaitObjective::CostOfTransport,
+                                             GaitObjective::PeakTorque};
 const char* objectiveName(GaitObjective objective);
 std::optional<GaitObjective> objectiveNamed(const std::string& name);
 // Every valid name, for messages: "torque-squared, cost-of-transport, peak-torque".

@@ -13,6 +13,8 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace biped {
 
@@ -39,6 +41,12 @@ void applyConfig(const std::string& path, gaits::GaitDesignRequest& r) {
   root->allowOnly({"design", "ground"});
   gaits::readDesignRequest(root->table("design"), r);
   if (const std::optional<TomlTable> ground = root->findTable("ground")) gaits::readGround(*ground, r.ground);
+}
+
+std::vector<std::string> objectiveChoices() {
+  std::vector<std::string> names;
+  for (gaits::GaitObjective objective : gaits::kGaitObjectives) names.emplace_back(gaits::objectiveName(objective));
+  return names;
 }
 
 void runOptimize(const OptimizeOptions& o) {
@@ -120,7 +128,7 @@ void addGaitOptimizeCommand(CLI::App& gait_command) {
                   "what the collocation minimises (overrides the configuration): torque-squared (the integral of "
                   "|tau|^2 dt per metre, default), cost-of-transport (positive joint work / (m g d)), peak-torque "
                   "(the largest |tau| of any joint)")
-      ->check(CLI::IsMember({"torque-squared", "cost-of-transport", "peak-torque"}));
+      ->check(CLI::IsMember(objectiveChoices()));
   cmd->add_flag("--quiet", options->quiet, "no progress line");
   cmd->callback([options] {
     try {

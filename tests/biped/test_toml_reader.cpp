@@ -195,6 +195,11 @@ TEST_CASE("toml reader: keys, headers and nesting are bounded before toml++ pars
         "bad.toml:1: arrays and inline tables nested 65 deep; at most 64 are read");
   CHECK(messageOf([] { parseToml("v = [" + nestedTables(64) + "]\n", "bad.toml"); }) ==
         "bad.toml:1: arrays and inline tables nested 65 deep; at most 64 are read");
+  std::string many;
+  for (long k = 0; k <= kMaxTomlKeys; ++k) many += "k=1\n";
+  CHECK(messageOf([&] { parseToml(many, "bad.toml"); }) ==
+        "bad.toml:" + std::to_string(kMaxTomlKeys + 1) + ": more than " + std::to_string(kMaxTomlKeys) +
+            " keys; at most that many are read");
   CHECK(messageOf([] { parseToml("x = \"" + std::string(kMaxTomlLineBytes, 'y') + "\"\n", "bad.toml"); }) ==
         "bad.toml:1: a line of " + std::to_string(kMaxTomlLineBytes + 6) + " bytes; at most " +
             std::to_string(kMaxTomlLineBytes) + " are read");

@@ -128,6 +128,9 @@ TEST_CASE("the shipped nine-link gait walks 50 steps with every controller withi
     CHECK(fastest <= 10.0);
     CHECK(cost_of_transport <= 0.5);
     CHECK(distance_m == Approx(50 * 0.4).epsilon(1e-3));
+    // The run's own record of the positive work (summary.json positive_work, over the control
+    // intervals) is this integral over the recorded rows (events split a few intervals).
+    CHECK(r.metrics.positive_work.sum() == Approx(positive_work_J).epsilon(1e-3));
   }
 }
 
