@@ -39,8 +39,14 @@ class CoreLoop {
   void advance();       // zero-order hold: tau to the next control sample
   // Records a verdict that ends the run; false when it proceeds.
   bool ends(const Verdict& v);
+  // The steps above, through one control sample (and a touchdown before it); false when the run ends.
+  bool runSample();
   void stopOnCurrentException();
   SimulationResult finish();
+
+  const PlantBackend& plant() const { return *plant_; }
+  const ClosedLoopSample& sample() const { return sample_; }
+  const std::vector<TouchdownRecord>& touchdowns() const { return touchdowns_; }
 
  private:
   // Asks every monitor at one point of the sample (monitor.hpp: the first verdict that is not
@@ -61,6 +67,7 @@ class CoreLoop {
   ClosedLoopSample sample_;
   IntervalStart interval_;  // the interval that ends at the sample (invalid before the first)
   std::vector<double> diagnostics_;
+  std::vector<TouchdownRecord> touchdowns_;  // so far, for a caller that steps the loop
   MassDistribution contact_distribution_;  // its centre-of-mass part, for the contact force
   VectorN torque_limit_;                   // N m per joint, the robot file's (infinite: none)
   SimulationResult result_;
@@ -217,6 +224,7 @@ bool CoreLoop::touchDown() {
   td.impulse_Ns = impact.impulse_Ns;
   td.old_contact_velocity_y = impact.base_velocity.y();
   td.impulse_in_friction_cone = settings_.ground.insideFrictionCone(impact.impulse_Ns);
+  touchdowns_.push_back(td);
   Verdict first;
   for (const auto& monitor : monitors_.all) {
     Verdict v = monitor->touchedDown(td, impact);
@@ -298,6 +306,26 @@ bool CoreLoop::ends(const Verdict& v) {
   return true;
 }
 
+bool CoreLoop::runSample() {
+  for (;;) {
+    if (ends(measure())) return false;
+    const Verdict referenced = locate(reference(), &Monitor::referenced);
+    if (referenced.action == Verdict::Action::Touchdown) {
+      if (touchDown()) continue;  // the post-impact state at the same instant, on the new stance
+      return false;
+    }
+    if (referenced.action == Verdict::Action::Stop) {
+      ends(referenced);
+      return false;
+    }
+    // StopAfterThisSample (a located fall): the sample is completed, and recorded, first.
+    const Verdict controlled = locate(control(), &Monitor::controlled);
+    if (ends(controlled.proceeds() ? referenced : controlled) || atEnd()) return false;
+    advance();
+    return true;
+  }
+}
+
 void CoreLoop::stopOnCurrentException() {
   result_.status = RunStatus::Error;
   try {
@@ -336,28 +364,45 @@ RunEnd runEnd(const gaits::Gait& gait, const SimulationSettings& settings) {
   return {planned, gait.stateDependent() ? 10.0 * gait.duration() + settings.touchdown_grace_s : planned};
 }
 
+struct ClosedLoopSimulation::Loop : CoreLoop {
+  using CoreLoop::CoreLoop;
+};
+
+ClosedLoopSimulation::ClosedLoopSimulation(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
+                                           const gaits::Gait& gait, Controller& controller,
+                                           const SimulationSettings& settings)
+    : loop_(std::make_unique<Loop>(robot, levels, gait, controller, settings)) {}
+
+ClosedLoopSimulation::~ClosedLoopSimulation() = default;
+
+bool ClosedLoopSimulation::step() {
+  if (ended_) return false;
+  try {
+    ended_ = !loop_->runSample();
+  } catch (...) {
+    loop_->stopOnCurrentException();
+    ended_ = true;
+  }
+  return !ended_;
+}
+
+double ClosedLoopSimulation::time() const { return loop_->plant().time(); }
+const VectorN& ClosedLoopSimulation::q() const { return loop_->plant().q(); }
+const VectorN& ClosedLoopSimulation::qdot() const { return loop_->plant().qdot(); }
+const ClosedLoopSample& ClosedLoopSimulation::lastSample() const { return loop_->sample(); }
+const std::vector<TouchdownRecord>& ClosedLoopSimulation::touchdowns() const { return loop_->touchdowns(); }
+
+SimulationResult ClosedLoopSimulation::finish() {
+  if (finished_) throw std::logic_error("ClosedLoopSimulation::finish called twice");
+  finished_ = true;
+  ended_ = true;
+  return loop_->finish();
+}
+
 SimulationResult simulateClosedLoop(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
                                     const gaits::Gait& gait, Controller& controller, const SimulationSettings& settings) {
-  CoreLoop loop(robot, levels, gait, controller, settings);
-  try {
-    for (;;) {
-      if (loop.ends(loop.measure())) break;
-      const Verdict referenced = loop.locate(loop.reference(), &Monitor::referenced);
-      if (referenced.action == Verdict::Action::Touchdown) {
-        if (loop.touchDown()) continue;  // the post-impact state at the same instant, on the new stance
-        break;
-      }
-      if (referenced.action == Verdict::Action::Stop) {
-        loop.ends(referenced);
-        break;
-      }
-      // StopAfterThisSample (a located fall): the sample is completed, and recorded, first.
-      const Verdict controlled = loop.locate(loop.control(), &Monitor::controlled);
-      if (loop.ends(controlled.proceeds() ? referenced : controlled) || loop.atEnd()) break;
-      loop.advance();
-    }
-  } catch (...) {
-    loop.stopOnCurrentException();
+  ClosedLoopSimulation loop(robot, levels, gait, controller, settings);
+  while (loop.step()) {
   }
   return loop.finish();
 }

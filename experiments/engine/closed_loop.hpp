@@ -34,6 +34,7 @@
 #include "gaits/gait.hpp"
 
 #include <memory>
+#include <vector>
 
 namespace biped {
 
@@ -44,6 +45,46 @@ struct RunEnd {
   double planned_s = 0.0, latest_s = 0.0;
 };
 RunEnd runEnd(const gaits::Gait& gait, const SimulationSettings& settings);
+
+struct ClosedLoopSample;
+
+// The closed loop one control sample at a time, for a caller that watches or drives it between
+// samples (the Python module's Simulation); simulateClosedLoop runs it to its end. The robot, gait,
+// controller and settings must outlive it; the controller is reset on construction.
+class ClosedLoopSimulation {
+ public:
+  ClosedLoopSimulation(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
+                       const gaits::Gait& gait, Controller& controller, const SimulationSettings& settings);
+  ~ClosedLoopSimulation();
+  ClosedLoopSimulation(const ClosedLoopSimulation&) = delete;
+  ClosedLoopSimulation& operator=(const ClosedLoopSimulation&) = delete;
+
+  // Runs through the next control sample (with a touchdown located before it) and holds its
+  // torque to the following one, where the plant then is. False when the run ended in it (or had
+  // ended): a stop, an error (never thrown, as for simulateClosedLoop) or the run's end.
+  bool step();
+  bool ended() const { return ended_; }
+
+  // The plant's state: at the next control sample after step(); before a touchdown located
+  // inside the interval just integrated, which the next step() applies.
+  double time() const;  // s
+  const VectorN& q() const;
+  const VectorN& qdot() const;
+  // The last sample the loop completed: its input (measured state, reference, nominal terms), the
+  // controller's output and the torque applied, the stance, the step and its phase.
+  const ClosedLoopSample& lastSample() const;
+  const std::vector<TouchdownRecord>& touchdowns() const;  // so far
+
+  // What the monitors watched, as simulateClosedLoop returns it; once. Before the run's end it is
+  // the run so far (its status is that of what has happened, end_time the last sample's).
+  SimulationResult finish();
+
+ private:
+  struct Loop;
+  std::unique_ptr<Loop> loop_;
+  bool ended_ = false;
+  bool finished_ = false;
+};
 
 // Runs one scenario on the shared constant model. The controller is reset at the start. Never
 // throws for what happens in the simulation (unphysical model, divergence): those end the run with

@@ -20,7 +20,14 @@ struct ResolvedParameters {
   ParameterSet controller, gait;
 };
 
-ResolvedParameters resolveRunParameters(const Scenario& scenario, const RobotContext& robot) {
+ResolvedParameters resolveRunParameters(const Scenario& scenario, const RobotContext& robot, bool supplied_controller) {
+  if (supplied_controller) {
+    if (!scenario.controller_parameters.empty())
+      throw ScenarioError("controller." + scenario.controller_parameters.begin()->first +
+                          " is set, but the controller is supplied (an object, not a registered name): its "
+                          "parameters are its own");
+    return {ParameterSet{}, robot.gaits.resolve(scenario.gait, scenario.gait_parameters)};
+  }
   // The scenario's seed feeds a controller's own `seed` unless that is set explicitly.
   std::map<std::string, std::string> controller_overrides = scenario.controller_parameters;
   for (const auto& spec : robot.controllers.find(scenario.controller).parameters)
@@ -120,32 +127,41 @@ std::shared_ptr<const gaits::Gait> Session::gait(const RobotContext& robot, cons
 
 nlohmann::ordered_json Session::configuration(const Scenario& scenario) {
   const RobotContext& robot = this->robot(scenario);
-  const ResolvedParameters p = resolveRunParameters(scenario, robot);
+  const ResolvedParameters p = resolveRunParameters(scenario, robot, false);
   return scenarioToJson(scenario, robot.model->description(), p.controller.asText(), p.gait.asText());
 }
 
-PreparedRun Session::prepare(const Scenario& scenario) {
+PreparedRun Session::prepare(const Scenario& scenario, SuppliedController supplied) {
   const RobotContext& robot = this->robot(scenario);
-  const ResolvedParameters resolved = resolveRunParameters(scenario, robot);
+  const bool is_supplied = supplied.controller != nullptr;
+  const ResolvedParameters resolved = resolveRunParameters(scenario, robot, is_supplied);
   PreparedRun p;
   p.robot = robot.model;
   p.gait = gait(robot, scenario, resolved.gait);
-  p.controller = robot.controllers.find(scenario.controller).make(resolved.controller);
+  p.controller = is_supplied ? std::move(supplied.controller)
+                             : robot.controllers.find(scenario.controller).make(resolved.controller);
   p.levels = scenario.levels;
   p.simulation = limitTimeseries(*p.gait, robot.model->dof(), scenario.simulation);
+  Scenario named = scenario;
+  if (is_supplied) named.controller = supplied.name;
   p.configuration =
-      scenarioToJson(scenario, robot.model->description(), resolved.controller.asText(), resolved.gait.asText());
+      scenarioToJson(named, robot.model->description(), resolved.controller.asText(), resolved.gait.asText());
   return p;
 }
 
-ScenarioRun Session::run(const Scenario& scenario) {
-  const PreparedRun p = prepare(scenario);
+ScenarioRun scenarioRun(const PreparedRun& prepared, SimulationResult result) {
   ScenarioRun run;
-  run.configuration = p.configuration;
-  run.ground = p.simulation.ground;
-  run.gait_ground = p.gait->designedGround();
-  run.result = simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
+  run.configuration = prepared.configuration;
+  run.robot = prepared.robot;
+  run.ground = prepared.simulation.ground;
+  run.gait_ground = prepared.gait->designedGround();
+  run.result = std::move(result);
   return run;
+}
+
+ScenarioRun Session::run(const Scenario& scenario, SuppliedController supplied) {
+  const PreparedRun p = prepare(scenario, std::move(supplied));
+  return scenarioRun(p, simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation));
 }
 
 }  // namespace biped

@@ -64,9 +64,20 @@ struct PreparedRun {
 
 struct ScenarioRun {
   SimulationResult result;
+  std::shared_ptr<const RobotModel> robot;  // the robot it ran (the scenario's actual-model settings)
   nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
   Ground ground;                         // the floor the run was on
   std::optional<Ground> gait_ground;     // the floor its gait was designed for, if any
+};
+// A prepared run's result with its configuration and floors.
+ScenarioRun scenarioRun(const PreparedRun& prepared, SimulationResult result);
+
+// A controller made outside the registries (the Python module's controllers written in Python):
+// the run uses it in place of the scenario's, and its configuration names it `name`, without
+// parameters.
+struct SuppliedController {
+  std::string name;
+  std::unique_ptr<Controller> controller;
 };
 
 class Session {
@@ -90,8 +101,8 @@ class Session {
   // parameters throw (ParameterError, std::invalid_argument), so a sweep checks all its runs first.
   nlohmann::ordered_json configuration(const Scenario& scenario);
   // Throws like configuration(), and ScenarioError for a time series beyond max_timeseries_bytes.
-  PreparedRun prepare(const Scenario& scenario);
-  ScenarioRun run(const Scenario& scenario);
+  PreparedRun prepare(const Scenario& scenario, SuppliedController supplied = {});
+  ScenarioRun run(const Scenario& scenario, SuppliedController supplied = {});
 
  private:
   const RobotContext& robotContext(const std::string& key, RobotDescription description);

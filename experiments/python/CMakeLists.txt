@@ -45,7 +45,7 @@ endforeach()
 # NO_EXTRAS: no link-time optimization of the one file (slow to link, nothing to gain against the
 # static libraries) and no stripping.
 pybind11_add_module(biped_python NO_EXTRAS biped_module.cpp python_conversions.cpp python_robot.cpp python_gaits.cpp
-  python_runs.cpp python_sweeps.cpp)
+  python_runs.cpp python_sweeps.cpp python_simulation.cpp python_batch.cpp)
 target_link_libraries(biped_python PRIVATE biped_experiments)
 target_compile_definitions(biped_python PRIVATE BIPED_VERSION="${PROJECT_VERSION}" BIPED_LICENSE="${BIPED_LICENSE}")
 set_target_properties(biped_python PROPERTIES

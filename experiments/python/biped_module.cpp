@@ -96,4 +96,6 @@ PYBIND11_MODULE(biped, m) {
   python::defineGait(m);
   python::defineRuns(m);
   python::defineSweeps(m);
+  python::defineControllersInPython(m);
+  python::defineBatch(m);
 }

@@ -32,8 +32,14 @@ py::array_t<double> pointArray(const Point2& p) {
 // A joint vector from Python (list, tuple, numpy array): one finite value per joint, in the same
 // range as the command line's option (`biped model --q`: [-100, 100], --qdot: [-1e4, 1e4]).
 VectorN jointVector(const py::handle& obj, int dof, const std::string& name, double lo, double hi) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a) throw std::invalid_argument(name + ": expected an array of " + std::to_string(dof) + " numbers");
+  // Real numbers only: a cast to double would drop a complex value's imaginary part.
+  const py::array raw = py::array::ensure(obj);
+  const char kind = raw ? raw.dtype().kind() : 'O';
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw py::type_error(name + ": expected " + std::to_string(dof) + " real numbers, got a " +
+                         std::string(py::str(py::type::handle_of(obj).attr("__name__"))) +
+                         (raw ? " of dtype " + std::string(py::str(raw.dtype())) : std::string()));
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   if (a.ndim() != 1 || a.shape(0) != dof)
     throw std::invalid_argument(name + ": expected " + std::to_string(dof) + " values (joints 0.." + std::to_string(dof - 1) +
                                 " of the robot), got shape (" +

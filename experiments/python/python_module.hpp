@@ -7,11 +7,14 @@
 //   python_gaits.cpp        Gait, and the registries as data (controllers(), gaits(), scenario_keys())
 //   python_runs.cpp         simulate() and Run: a scenario run's time series, summary, files
 //   python_sweeps.cpp       read_sweep(), sweep_table(), read_sweep_info()
+//   python_batch.cpp        run_sweep(), reproduce(), animate(): the command line's batch work
+//   python_simulation.cpp   controllers written in Python, Simulation: the closed loop stepped from Python
 // This header is internal to the module.
 #pragma once
 
 #include "biped/dynamics/robot_model.hpp"
 #include "biped/model/types.hpp"
+#include "experiments/engine/session.hpp"
 
 #include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
@@ -62,11 +65,39 @@ std::shared_ptr<const RobotModel> robotArgument(const py::object& robot);
 // functions against the process).
 void exposeSymbolsForPlugins();
 
+// --- runs (python_runs.cpp)
+// simulate()'s arguments as a request (controller: a registered name or empty).
+ScenarioRequest scenarioRequest(const py::object& scenario, const py::object& overrides, const std::string& controller,
+                                const py::object& gait, const py::object& robot, const py::object& seed);
+// A biped.Run of a finished run.
+py::object makeRun(ScenarioRun run, std::string controller, std::string gait);
+
+// --- batch work (python_batch.cpp)
+// A run's animation (html, gif or mp4 by the extension), as biped simulate --animate writes it.
+void writeRunAnimation(const ScenarioRun& run, const std::string& title, const py::object& path, const py::object& fps,
+                       int dpi, const std::string& python);
+
+// --- controllers written in Python (python_simulation.cpp)
+struct PythonRaised;
+// A controller argument: None or a registered name (text, in `name`), or an object with
+// compute(t, q, qdot, reference) -> tau and optionally reset(model, first_run), wrapped as a
+// Controller in `supplied` and named "python:<its class>". Anything else is a TypeError.
+struct ControllerChoice {
+  std::string name;  // the scenario's controller; empty: the scenario file's
+  std::shared_ptr<PythonRaised> raised;  // where the wrapped object's exception is kept
+  SuppliedController supplied;
+};
+ControllerChoice controllerArgument(const py::object& controller);
+// Raises the Python exception a controller written in Python raised inside the loop, if any.
+void raiseFromController(const std::shared_ptr<PythonRaised>& raised);
+
 // The parts of the module.
 void defineRobot(py::module_& m);
 void defineRegistries(py::module_& m);
 void defineGait(py::module_& m);
 void defineRuns(py::module_& m);
 void defineSweeps(py::module_& m);
+void defineControllersInPython(py::module_& m);
+void defineBatch(py::module_& m);
 
 }  // namespace biped::python

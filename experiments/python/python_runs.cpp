@@ -37,8 +37,33 @@ struct PyRun {
   ScenarioRun run;
   std::string controller, gait;
   // Built on first access (with the GIL).
-  py::object summary, timeseries, columns, diagnostics;
+  py::object summary, timeseries, arrays, columns, diagnostics;
 };
+
+}  // namespace
+
+ScenarioRequest scenarioRequest(const py::object& scenario, const py::object& overrides, const std::string& controller,
+                                const py::object& gait, const py::object& robot, const py::object& seed) {
+  ScenarioRequest request;
+  if (!scenario.is_none()) request.scenario_file = resolveDataFile(DataFileKind::Scenario, pathText(scenario));
+  request.controller = controller;
+  if (!gait.is_none()) request.gait = gait.cast<std::string>();
+  if (!robot.is_none()) request.robot = robotPath(pathText(robot));
+  if (!seed.is_none())
+    request.seed = static_cast<unsigned long>(requireInteger(settingText(seed, "seed"), "", "seed", 0, 4294967295.0));
+  request.settings = settings(overrides);
+  return request;
+}
+
+py::object makeRun(ScenarioRun run, std::string controller, std::string gait) {
+  auto r = std::make_shared<PyRun>();
+  r->run = std::move(run);
+  r->controller = std::move(controller);
+  r->gait = std::move(gait);
+  return py::cast(r);
+}
+
+namespace {
 
 // The columns of timeseries.csv as arrays, from the one column table (run_outputs.hpp): an empty
 // cell there is NaN here, the step an integer array, the stance a string array.
@@ -62,6 +87,29 @@ py::object timeseriesDict(const SimulationResult& r) {
       d[py::str(column.name)] = a;
     }
   }
+  return std::move(d);
+}
+
+// The per-joint columns as (samples, n) matrices: column j of arrays["q"] is timeseries["q<j>"].
+py::object jointArraysDict(const SimulationResult& r) {
+  const auto m = static_cast<py::ssize_t>(r.records.size());
+  const py::ssize_t n = static_cast<py::ssize_t>(r.joint_names.size());
+  std::map<std::string, py::array_t<double>> arrays;
+  std::vector<std::string> order;
+  for (const TimeseriesColumn& column : timeseriesColumns(r)) {
+    const TimeseriesField& f = *column.field;
+    if (!f.per_joint) continue;
+    auto [it, added] = arrays.try_emplace(f.name, py::array_t<double>({m, n}));
+    if (added) {
+      order.push_back(f.name);
+      std::fill(it->second.mutable_data(), it->second.mutable_data() + m * n, kNaN);
+    }
+    if (!column.has_values) continue;
+    auto w = it->second.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < m; ++i) w(i, column.joint) = f.get(r.records[static_cast<std::size_t>(i)], column.joint);
+  }
+  py::dict d;
+  for (const std::string& name : order) d[py::str(name)] = arrays.at(name);
   return std::move(d);
 }
 
@@ -91,30 +139,29 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
                                 const py::object& gait, const py::object& robot, const py::object& seed,
                                 const py::object& plugins, const py::object& out, bool check) {
   // Everything from Python first (with the GIL), then the run without it.
-  ScenarioRequest request;
-  if (!scenario.is_none()) request.scenario_file = resolveDataFile(DataFileKind::Scenario, pathText(scenario));
-  if (!controller.is_none()) request.controller = controller.cast<std::string>();
-  if (!gait.is_none()) request.gait = gait.cast<std::string>();
-  if (!robot.is_none()) request.robot = robotPath(pathText(robot));
-  if (!seed.is_none())
-    request.seed = static_cast<unsigned long>(requireInteger(settingText(seed, "seed"), "", "seed", 0, 4294967295.0));
-  request.settings = settings(overrides);
+  ControllerChoice choice = controllerArgument(controller);
+  const ScenarioRequest request = scenarioRequest(scenario, overrides, choice.name, gait, robot, seed);
   const std::vector<std::string> plugin_paths = stringList(plugins, "plugins");
   const std::string out_dir = out.is_none() ? std::string() : pathText(out);
   if (!plugin_paths.empty()) exposeSymbolsForPlugins();
 
   auto result = std::make_shared<PyRun>();
-  {
+  try {
     py::gil_scoped_release release;
     // biped simulate (experiments/cli/cli_simulate.cpp), step by step.
     Session session(plugin_paths);
     const Scenario s = session.scenario(request);
     if (!out_dir.empty()) requireWritableDirectory(out_dir, "out");
-    result->run = session.run(s);
-    result->controller = s.controller;
+    result->run = session.run(s, std::move(choice.supplied));
+    result->controller = result->run.configuration["controller"]["name"].get<std::string>();
     result->gait = s.gait;
     if (!out_dir.empty()) writeRunOutputs(result->run, out_dir);
+  } catch (const std::exception&) {
+    raiseFromController(choice.raised);  // a Python controller's exception in its reset
+    throw;
   }
+  // A Python controller's exception ended the run: raised here, after the partial results are written.
+  raiseFromController(choice.raised);
   const SimulationResult& r = result->run.result;
   if (check && stoppedShortOfResult(r))
     throw std::runtime_error("run stopped: " + r.error + (out_dir.empty() ? "" : " (partial results written)"));
@@ -154,6 +201,11 @@ void defineRuns(py::module_& m) {
         if (!r.timeseries) r.timeseries = timeseriesDict(r.run.result);
         return r.timeseries;
       }, "dict column -> numpy array, the columns of timeseries.csv (NaN where the CSV cell is empty)")
+      .def_property_readonly("arrays", [](PyRun& r) {
+        if (!r.arrays) r.arrays = jointArraysDict(r.run.result);
+        return r.arrays;
+      }, "dict per-joint field -> (samples, n) numpy array: q, q_d, error, qdot, tau, Gamma, Gamma_hat, W_norm; "
+         "column j is timeseries['<field><j>'] (NaN where that column is empty)")
       .def_property_readonly("columns", [](PyRun& r) {
         if (!r.columns) r.columns = columnsList(r.run.result);
         return r.columns;
@@ -167,6 +219,13 @@ void defineRuns(py::module_& m) {
         requireWritableDirectory(dir, "directory");
         writeRunOutputs(r.run, dir);
       }, "directory"_a, "Write timeseries.csv, timeseries.columns.json and summary.json (as biped simulate --out).")
+      .def("animate", [](const PyRun& r, const py::object& path, const py::object& fps, int dpi, const std::string& python) {
+        const SimulationResult& s = r.run.result;
+        writeRunAnimation(r.run, r.controller + ": gait " + r.gait + ", status " + toString(s.status) + ", t = 0 .. " +
+                                     shortestText(s.end_time) + " s",
+                          path, fps, dpi, python);
+      }, "path"_a, py::kw_only(), "fps"_a = py::none(), "dpi"_a = 80, "python"_a = "/usr/bin/python3",
+           "Write the animated walk: FILE.html (a self-contained page), FILE.gif or FILE.mp4, as simulate --animate.")
       .def("__repr__", [](const PyRun& r) {
         const auto& s = r.run.result;
         return "biped.Run(controller='" + r.controller + "', gait='" + r.gait + "', status='" + toString(s.status) +

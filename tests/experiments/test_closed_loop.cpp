@@ -1,6 +1,7 @@
 // The closed loop: sampled-data convergence on the nominal plant, tau_0 = 0 at every sample,
 // bounded signals on the paper's scenario, partial results and clear errors, touchdown
 // detection and the stance exchange; the actuated-toe extension (walking.toml) walks every step.
+#include "experiments/engine/monitor.hpp"
 #include "experiments/engine/run_outputs.hpp"
 
 #include "experiment_test_support.hpp"
@@ -279,4 +280,50 @@ TEST_CASE("configurations echo the robot file relative to the data folder, and l
   applyScenarioSetting(s, "robot", echoed.at("robot").get<std::string>());
   CHECK(experiment_test::session().configuration(s) == echoed);
   CHECK(dataRelativePath("/elsewhere/robot.toml") == "/elsewhere/robot.toml");
+}
+
+TEST_CASE("the loop stepped sample by sample is simulateClosedLoop's run, and a run finished early is the run so far") {
+  Scenario s = loadScenario(std::string(BIPED_SOURCE_DIR) + "/experiments/scenarios/rabbit_walk.toml");
+  applyScenarioSetting(s, "controller", "ctc");
+  applyScenarioSetting(s, "gait.steps", "3");
+  const PreparedRun p = experiment_test::session().prepare(s);
+  const SimulationResult whole = simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
+  REQUIRE(whole.status == RunStatus::Ok);
+  REQUIRE(whole.touchdowns.size() == 3);
+
+  ClosedLoopSimulation loop(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
+  CHECK(loop.time() == 0.0);
+  long steps = 0;
+  while (loop.step()) {
+    ++steps;
+    // The plant is at the next control sample: each step() moves one sample on the grid, but the
+    // one after a touchdown located inside an interval, whose post-impact sample ends that interval.
+    const auto held = static_cast<long>(loop.touchdowns().size());
+    CHECK(loop.time() == Approx((steps - held) * p.simulation.sample_period_s).epsilon(1e-12));
+    CHECK(loop.lastSample().step == static_cast<int>(loop.touchdowns().size()));
+  }
+  CHECK(loop.ended());
+  CHECK_FALSE(loop.step());  // an ended run stays ended
+  const SimulationResult stepped = loop.finish();
+  CHECK(stepped.status == RunStatus::Ok);
+  REQUIRE(stepped.records.size() == whole.records.size());
+  for (std::size_t i = 0; i < whole.records.size(); ++i) {
+    CHECK(stepped.records[i].t == whole.records[i].t);
+    CHECK(stepped.records[i].q == whole.records[i].q);
+  }
+  REQUIRE(loop.touchdowns().size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) CHECK(loop.touchdowns()[k].t == whole.touchdowns[k].t);
+  // Every step() that went on completed one sample (the grid's and the post-impact ones); the last
+  // one ended the walk at the third touchdown.
+  CHECK(steps == whole.samples);
+
+  ClosedLoopSimulation early(p.robot, p.levels, *p.gait, *p.controller, p.simulation);
+  for (int k = 0; k < 400; ++k) REQUIRE(early.step());
+  CHECK(early.time() == Approx(400 * p.simulation.sample_period_s).epsilon(1e-14));
+  const SimulationResult part = early.finish();
+  CHECK(part.status == RunStatus::Ok);
+  CHECK(part.samples == 400);
+  CHECK(part.end_time == Approx(399 * p.simulation.sample_period_s).epsilon(1e-14));
+  CHECK(part.touchdowns.empty());
+  CHECK_THROWS_AS(early.finish(), std::logic_error);
 }

@@ -237,3 +237,14 @@ def test_scenarios_and_robots_by_name_or_data_path_from_any_directory(tmp_path, 
         biped.simulate("rabbit_wlak", settings)
     with pytest.raises(biped.InputError, match="did you mean 'rabbit'"):
         biped.Robot("rabit")
+
+
+def test_joint_arrays_are_the_per_joint_columns(run):
+    arrays = run.arrays
+    samples, n = len(run.timeseries["time"]), 9
+    assert list(arrays) == ["q", "q_d", "error", "qdot", "tau", "tau_commanded", "Gamma", "Gamma_hat", "W_norm"]
+    for field, matrix in arrays.items():
+        assert matrix.shape == (samples, n)
+        for j in range(n):
+            np.testing.assert_array_equal(matrix[:, j], run.timeseries[f"{field}{j}"])
+    assert np.all(np.isnan(arrays["Gamma_hat"][:, 0]))  # joint 0 has no observer: its column is empty
