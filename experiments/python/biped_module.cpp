@@ -82,8 +82,10 @@ PYBIND11_MODULE(biped, m) {
   m.doc() =
       "biped: simulation and control workbench for planar biped robots (docs/python.md).\n\n"
       "Robot (dynamics at a state), Gait (reference trajectories), simulate (a scenario run: time\n"
-      "series and summary as in timeseries.csv and summary.json), read_sweep / sweep_table (sweep\n"
-      "results). Errors are biped.Error (InputError: a ValueError; RunError, UnphysicalModelError,\n"
+      "series and summary as in timeseries.csv and summary.json; controller= may be a Python object\n"
+      "with compute(t, q, qdot, reference)), Simulation (the closed loop stepped sample by sample),\n"
+      "run_sweep / reproduce / animate (the command line's batch work), read_sweep / sweep_table\n"
+      "(sweep results). Errors are biped.Error (InputError: a ValueError; RunError, UnphysicalModelError,\n"
       "PluginError: RuntimeErrors) with the messages of the biped command line.";
   m.attr("__version__") = BIPED_VERSION;
   m.attr("__license__") = BIPED_LICENSE;  // SPDX; the text: LICENSE in the doc folder
