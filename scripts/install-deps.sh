@@ -12,7 +12,7 @@ packages=(
   clang libclang-rt-14-dev  # libFuzzer targets of the parsers (scripts/fuzz.sh, tests/fuzz/README.md)
   chromium  # the animated walk in a real headless browser (tests/experiments/browser_animation_test.sh)
   libmujoco-dev liburdfdom-dev  # biped export: MuJoCo and urdfdom read the exported models (tests/experiments/test_export.cpp)
-  pybind11-dev python3-dev python3-pytest  # the Python module (experiments/python) and its pytest suite (tests/python)
+  pybind11-dev python3-dev python3-pytest mypy  # the Python module (experiments/python), its pytest suite and its type stubs' check (tests/python)
   coinor-libipopt-dev  # IPOPT (with MUMPS): the collocation gait designer (gaits/collocation_optimizer.cpp)
 )
 

@@ -59,3 +59,6 @@ set(BIPED_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "where `im
 # too deep for the data lookup, biped/support/data_directory.hpp).
 set(BIPED_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "where the Python module is installed, relative to the prefix")
 install(TARGETS biped_python LIBRARY DESTINATION ${BIPED_PYTHON_INSTALL_DIR} COMPONENT python)
+# The type stubs beside the module, in the build tree (copied when they change) and installed.
+configure_file(biped.pyi ${CMAKE_BINARY_DIR}/python/biped.pyi COPYONLY)
+install(FILES biped.pyi DESTINATION ${BIPED_PYTHON_INSTALL_DIR} COMPONENT python)

@@ -43,6 +43,7 @@ assert biped.__file__.startswith('$prefix/'), biped.__file__
 assert biped.data_directory() == '$expected_data', biped.data_directory()
 assert biped.Robot('rabbit').dof == 5
 print('python module: data', biped.data_directory())" || fail "the installed Python module does not read the moved data"
+  [ -f "$prefix/lib/python3/dist-packages/biped.pyi" ] || fail "the Python module's type stubs (biped.pyi) are not installed beside it"
 fi
 
 cp -r "$prefix/share/doc/biped/examples/example_pd" "$work/example_pd"
