@@ -15,6 +15,7 @@ add_library(biped_model
   model/robot_description.cpp
   model/chain_geometry.cpp
   model/robot_export.cpp
+  model/robot_import.cpp
   dynamics/planar_dynamics.cpp
   dynamics/robot_model.cpp
   dynamics/biped_dynamics.cpp
@@ -35,3 +36,15 @@ target_include_directories(biped_model SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 # Simbody's headers use std::iterator (deprecated in C++17) and trip a GCC 12 -Warray-bounds
 # false positive in Rotation; silence those two.
 target_compile_options(biped_model PUBLIC -Wno-deprecated-declarations -Wno-array-bounds)
+
+# Robots from URDF (urdfdom) and MJCF (MuJoCo's compiler): biped_import, linked by the biped program
+# and the Python module only (robot_import.hpp's registered readers), so the libraries of the CMake
+# package need neither. find_library rather than Debian's mujocoConfig.cmake, whose target names an
+# include directory that does not exist.
+find_path(BIPED_MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(BIPED_MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(BIPED_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
+find_library(BIPED_URDFDOM_MODEL_LIBRARY urdfdom_model REQUIRED)
+add_library(biped_import import/foreign_readers.cpp import/urdf_reader.cpp import/mjcf_reader.cpp)
+target_include_directories(biped_import SYSTEM PRIVATE ${BIPED_MUJOCO_INCLUDE_DIR} ${BIPED_URDFDOM_INCLUDE_DIR})
+target_link_libraries(biped_import PUBLIC biped_model PRIVATE ${BIPED_MUJOCO_LIBRARY} ${BIPED_URDFDOM_MODEL_LIBRARY})

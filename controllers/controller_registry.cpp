@@ -4,6 +4,8 @@
 #include "controllers/adaptive_backstepping.hpp"
 #include "controllers/computed_torque.hpp"
 
+#include <filesystem>
+
 namespace biped {
 
 namespace {
@@ -162,8 +164,22 @@ void registerBuiltinControllers(ControllerRegistry& registry) {
 
 void registerBuiltinControllers(ControllerRegistry& registry, const RobotDescription& robot, std::string gains_path,
                                 std::string stance_toe_gains_path) {
+  const bool default_files = gains_path.empty() && stance_toe_gains_path.empty();
   if (gains_path.empty()) gains_path = defaultControllerGainsPath(robot);
   if (stance_toe_gains_path.empty()) stance_toe_gains_path = defaultStanceToeGainsPath(robot);
+  // A robot without gains files (a new or imported one) still runs controllers written in Python
+  // and plugins; the built-ins are listed, and asking for one says which file it needs.
+  if (default_files && !std::filesystem::exists(gains_path) && !std::filesystem::exists(stance_toe_gains_path)) {
+    for (const char* name : {"ctc", "iabc", "backstepping", "ctc_matched"}) {
+      const std::string message = "controller '" + std::string(name) + "' needs the gains files of robot '" + robot.name +
+                                  "', " + gains_path + " and " + stance_toe_gains_path +
+                                  ", which do not exist (docs/robot-file.md, \"The gains files\"); write them, or run "
+                                  "a controller written in Python or a plugin";
+      registry.add({name, "unavailable: robot '" + robot.name + "' has no gains files", {},
+                    [message](const ParameterSet&) -> std::unique_ptr<Controller> { throw GainsFileError(message); }});
+    }
+    return;
+  }
   const ControllerGainDefaults g = loadControllerGains(robot, gains_path, stance_toe_gains_path);
   const int actuated = robot.dof() - 1;
   std::vector<ControllerRegistry::Entry> entries;

@@ -48,9 +48,10 @@ add_library(biped_cli STATIC
   cli/cli_sweep.cpp
   cli/cli_animate.cpp
   cli/cli_export.cpp
+  cli/cli_import.cpp
   cli/cli_errors.cpp
 )
-target_link_libraries(biped_cli PUBLIC biped_experiments CLI11::CLI11)
+target_link_libraries(biped_cli PUBLIC biped_experiments biped_import CLI11::CLI11)
 
 add_executable(biped cli/main.cpp)
 target_link_libraries(biped PRIVATE biped_cli)

@@ -1,6 +1,7 @@
 #include "biped/model/robot_description.hpp"
 
 #include "biped/model/chain_geometry.hpp"
+#include "biped/model/robot_import.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/numeric_check.hpp"
@@ -338,6 +339,7 @@ RobotDescription parseRobotDescription(const std::string& toml_text, const std::
 }
 
 RobotDescription loadRobotDescription(const std::string& path) {
+  if (isForeignModelFile(path)) return parseRobotDescription(importRobotFile(path, {}), path);
   return withTomlErrorsAs<RobotFileError>([&] {
     const std::optional<TomlTable> root = readTomlFile(path);
     if (!root) throw TomlInputError(path + ": cannot open robot file");

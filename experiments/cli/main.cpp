@@ -3,12 +3,14 @@
 #include "experiments/cli/cli_errors.hpp"
 #include "experiments/cli/cli_export.hpp"
 #include "experiments/cli/cli_gait.hpp"
+#include "experiments/cli/cli_import.hpp"
 #include "experiments/cli/cli_model.hpp"
 #include "experiments/cli/cli_reproduce.hpp"
 #include "experiments/cli/cli_simulate.hpp"
 #include "experiments/cli/cli_sweep.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/import/foreign_readers.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/parameters.hpp"
 #include "biped/model/robot_description.hpp"
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
   biped::addSweepCommand(app);
   biped::addAnimateCommand(app);
   biped::addExportCommand(app);
+  biped::addImportCommand(app);
+  biped::registerForeignModelReaders();  // --robot FILE.urdf|.xml everywhere, and biped import
   // CLI11 reads an unknown first word as a stray argument ("A subcommand is required"): name it.
   const auto known = [&app](const std::string& word) {
     for (const CLI::App* sub : app.get_subcommands({}))

@@ -35,7 +35,7 @@ endif()
 # The project's libraries are static; linked into a shared module they must be position independent.
 # -fno-semantic-interposition keeps GCC inlining and optimizing within each library as without
 # -fPIC (the executables link the same libraries; nothing interposes their functions).
-set(biped_python_libraries biped_model biped_gaits biped_controllers biped_engine biped_experiments)
+set(biped_python_libraries biped_model biped_import biped_gaits biped_controllers biped_engine biped_experiments)
 set_target_properties(${biped_python_libraries} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 foreach(library ${biped_python_libraries})
   target_compile_options(${library} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
@@ -46,7 +46,7 @@ endforeach()
 # static libraries) and no stripping.
 pybind11_add_module(biped_python NO_EXTRAS biped_module.cpp python_conversions.cpp python_robot.cpp python_gaits.cpp
   python_runs.cpp python_sweeps.cpp python_simulation.cpp python_batch.cpp)
-target_link_libraries(biped_python PRIVATE biped_experiments)
+target_link_libraries(biped_python PRIVATE biped_experiments biped_import)
 target_compile_definitions(biped_python PRIVATE BIPED_VERSION="${PROJECT_VERSION}" BIPED_LICENSE="${BIPED_LICENSE}")
 set_target_properties(biped_python PROPERTIES
   OUTPUT_NAME biped

@@ -3,6 +3,7 @@
 #include "experiments/python/python_module.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/import/foreign_readers.hpp"
 #include "biped/model/robot_description.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/text_file.hpp"
@@ -92,6 +93,7 @@ PYBIND11_MODULE(biped, m) {
   m.def("data_directory", [] { return biped::dataDirectory().string(); },
         "The data folder in use (robots, gains, scenarios; docs/installing.md): $BIPED_DATA_DIR, else\n"
         "share/biped beside the installed module or the build tree. Raises RunError when none is found.");
+  biped::registerForeignModelReaders();  // Robot('model.urdf'), import_robot
   python::defineErrors(m);
   python::defineRobot(m);
   python::defineRegistries(m);

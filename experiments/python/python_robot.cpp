@@ -4,8 +4,12 @@
 
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_export.hpp"
+#include "biped/model/robot_import.hpp"
+#include "biped/support/number_text.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
+
+#include <fstream>
 
 namespace biped::python {
 
@@ -227,7 +231,46 @@ std::shared_ptr<const RobotModel> robotArgument(const py::object& robot) {
   return RobotModel::make(loadRobotDescription(robotPath(pathText(robot))));
 }
 
+namespace {
+
+std::string importRobot(const py::object& path, const py::object& out, const std::string& contact,
+                        const py::object& contact_point, const py::object& mirror, const std::string& name) {
+  ImportOptions options;
+  options.contact = contact;
+  if (!contact_point.is_none()) {
+    if (py::isinstance<py::str>(contact_point)) {
+      options.contact_point = contact_point.cast<std::string>();
+    } else {
+      const VectorN p = jointVector(contact_point, 3, "contact_point", -100, 100);
+      options.contact_point = shortestText(p[0]) + "," + shortestText(p[1]) + "," + shortestText(p[2]);
+    }
+  }
+  if (!mirror.is_none()) {
+    if (!py::isinstance<py::dict>(mirror)) throw py::type_error("mirror: expected a dict {stance_link: swing_link}");
+    for (const auto& [a, b] : mirror.cast<py::dict>()) options.mirror.emplace_back(py::str(a), py::str(b));
+  }
+  options.name = name;
+  const std::string file = pathText(path);
+  const std::string text = importRobotFile(file, options);
+  if (!out.is_none()) {
+    const std::string target = pathText(out);
+    std::ofstream file(target, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.close();
+    if (!file) throw std::runtime_error("out: cannot write '" + target + "' (does its directory exist and is it writable?)");
+  }
+  return text;
+}
+
+}  // namespace
+
 void defineRobot(py::module_& m) {
+  m.def("import_robot", &importRobot, "path"_a, "out"_a = py::none(), py::kw_only(), "contact"_a = "",
+        "contact_point"_a = py::none(), "mirror"_a = py::none(), "name"_a = "",
+        "A planar robot from URDF (.urdf) or MJCF (.xml) as a robot file, as biped import: returns its TOML text\n"
+        "and writes it to `out` if given. contact: the stance foot's body (for a floating base), contact_point:\n"
+        "a site's name or (x, y, z) in that body's frame, mirror: {stance_link: swing_link} (default: inferred),\n"
+        "name: the robot's. Robot('model.urdf') and simulate(robot='model.xml') load a pinned model directly.");
   py::class_<PyRobot> robot(m, "Robot",
                       "A robot file: its structure and numbers, and its nominal and actual dynamics at a state.\n\n"
                       "Robot(robot='nine_link', *, mass_policy=None, mass_floor=None, mass_rate_term=None)\n"

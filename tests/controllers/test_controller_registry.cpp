@@ -262,11 +262,22 @@ TEST_CASE("A defective gains file is refused, naming the file and the key") {
                     Catch::Contains("/nonexistent/gains.toml") && Catch::Contains("cannot open gains file"));
   CHECK_THROWS_WITH(registerBuiltinControllers(registry, nineLink(), "", "/nonexistent/stance_toe.toml"),
                     Catch::Contains("/nonexistent/stance_toe.toml") && Catch::Contains("cannot open gains file"));
+  CHECK(registry.entries().empty());
+
+  // A robot without either default file (a new or imported one): the built-ins are listed as
+  // unavailable, and making one names the files it needs.
   RobotDescription unknown = rabbit();
   unknown.name = "no_such_robot";
-  CHECK_THROWS_WITH(registerBuiltinControllers(registry, unknown),
-                    Catch::Contains("controllers/gains/no_such_robot.toml") && Catch::Contains("cannot open gains file"));
-  CHECK(registry.entries().empty());
+  registerBuiltinControllers(registry, unknown);
+  REQUIRE(registry.entries().size() == 4);
+  for (const auto& e : registry.entries()) {
+    INFO(e.name);
+    CHECK(e.summary == "unavailable: robot 'no_such_robot' has no gains files");
+    CHECK_THROWS_AS(registry.create(e.name, {}), GainsFileError);
+    CHECK_THROWS_WITH(registry.create(e.name, {}), Catch::Contains("controller '" + e.name + "' needs the gains files") &&
+                                                       Catch::Contains("controllers/gains/no_such_robot.toml") &&
+                                                       Catch::Contains("no_such_robot_stance_toe.toml"));
+  }
 }
 
 TEST_CASE("A bad parameter says which and why") {

@@ -63,6 +63,13 @@ if(BIPED_MUJOCO_INCLUDE_DIR AND BIPED_MUJOCO_LIBRARY AND BIPED_URDFDOM_INCLUDE_D
   target_link_libraries(test_export PRIVATE biped_cli ${BIPED_MUJOCO_LIBRARY} ${BIPED_URDFDOM_MODEL_LIBRARY})
   target_compile_definitions(test_export PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
   add_dependencies(test_export biped)
+  # Import from URDF and MJCF (biped import, --robot FILE.urdf|.xml): round trips and a third-party-style
+  # MJCF walker against MuJoCo's own energies.
+  biped_test(test_import test_import.cpp)
+  target_include_directories(test_import SYSTEM PRIVATE ${BIPED_MUJOCO_INCLUDE_DIR})
+  target_link_libraries(test_import PRIVATE biped_cli ${BIPED_MUJOCO_LIBRARY})
+  target_compile_definitions(test_import PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
+  add_dependencies(test_import biped)
 else()
   message(WARNING "test_export not built: MuJoCo (libmujoco-dev) or urdfdom (liburdfdom-dev) not found; "
                   "scripts/install-deps.sh installs both")

@@ -48,7 +48,7 @@ TEST_CASE("cli: every refusal is one line 'biped: error: ...' with exit status 2
   const auto subcommand = runBiped("simulat --out x");
   CHECK(subcommand.status == 2);
   CHECK(subcommand.output == "biped: error: unknown subcommand 'simulat'; valid: model, gait, simulate, list, reproduce, "
-                             "sweep, animate, export; did you mean 'simulate'? (biped --help)\n");
+                             "sweep, animate, export, import; did you mean 'simulate'? (biped --help)\n");
   // The parser's own errors: the subcommand, the message, the option meant, where the valid ones are.
   const auto option = runBiped("simulate --robto x --out run");
   CHECK(option.status == 2);

@@ -11,7 +11,7 @@ set(biped_python_test_environment
   "BIPED_EXAMPLE_PD_PLUGIN=$<TARGET_FILE:example_pd>"
   "BIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
-foreach(test_file test_robot test_gait test_simulate test_sweep test_controllers test_batch test_stubs)
+foreach(test_file test_robot test_gait test_simulate test_sweep test_controllers test_batch test_stubs test_import)
   add_test(NAME python:${test_file}
     COMMAND ${BIPED_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${test_file}.py
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,10 @@
+#include "biped/import/foreign_readers.hpp"
+
+namespace biped {
+
+void registerForeignModelReaders() {
+  registerForeignModelReader(".urdf", &readUrdf);
+  registerForeignModelReader(".xml", &readMjcf);
+}
+
+}  // namespace biped
