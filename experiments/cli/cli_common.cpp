@@ -2,6 +2,8 @@
 
 #include "biped/support/parameters.hpp"
 
+#include <fstream>
+
 namespace biped {
 
 CLI::Option* addJointVectorOption(CLI::App& app, const std::string& name, std::vector<double>& target,
@@ -86,6 +88,14 @@ ScenarioRequest scenarioRequest(const ScenarioOptions& o) {
   for (const auto& s : o.sets) r.settings.push_back(parseAssignment(s));
   if (o.seed >= 0) r.seed = static_cast<unsigned long>(o.seed);
   return r;
+}
+
+void writeOutputFile(const std::string& path, const std::string& text, const std::string& option) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) throw CLI::ValidationError(option, "cannot write '" + path + "' (does its directory exist and is it writable?)");
+  file << text;
+  file.close();
+  if (!file) throw CLI::ValidationError(option, "writing '" + path + "' failed");
 }
 
 }  // namespace biped

@@ -50,4 +50,7 @@ CLI::Validator dataFile(DataFileKind kind);
 // `dof` joints.
 VectorN toJointVector(const std::vector<double>& v, int dof, const std::string& option);
 
+// Writes a command's text output to `path`; a failure is a CLI::ValidationError of `option`.
+void writeOutputFile(const std::string& path, const std::string& text, const std::string& option = "--out");
+
 }  // namespace biped

@@ -3,7 +3,6 @@
 #include "biped/model/robot_export.hpp"
 #include "experiments/cli/cli_common.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -32,11 +31,7 @@ void runExport(const ExportOptions& o) {
     throw CLI::ValidationError("--stance", "unknown stance '" + o.stance + "'; valid: right, left");
   const RobotDescription robot = loadRobotDescription(o.robot);
   const std::string text = exportRobot(robot, stanceFromString(o.stance), format);
-  std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
-  if (!file) throw CLI::ValidationError("--out", "cannot write '" + o.out + "' (does its directory exist and is it writable?)");
-  file << text;
-  file.close();
-  if (!file) throw CLI::ValidationError("--out", "writing '" + o.out + "' failed");
+  writeOutputFile(o.out, text);
   std::cout << "biped export: wrote " << o.out << " (" << (format == ExportFormat::Urdf ? "URDF" : "MJCF") << ", robot '"
             << robot.name << "', " << robot.dof() << " joints, " << o.stance << " leg in stance)\n";
 }

@@ -4,7 +4,6 @@
 #include "biped/support/writable_path.hpp"
 #include "experiments/cli/cli_common.hpp"
 
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -38,11 +37,7 @@ void runImport(const ImportCommandOptions& o) {
     throw CLI::ValidationError("FILE", "'" + o.file + "' is neither .urdf nor .xml (MJCF)");
   ImportOptions options{o.contact, o.contact_point, mirrorPairs(o.mirror), o.name};
   const std::string text = importRobotFile(o.file, options);
-  std::ofstream file(o.out, std::ios::binary | std::ios::trunc);
-  if (!file) throw CLI::ValidationError("--out", "cannot write '" + o.out + "' (does its directory exist and is it writable?)");
-  file << text;
-  file.close();
-  if (!file) throw CLI::ValidationError("--out", "writing '" + o.out + "' failed");
+  writeOutputFile(o.out, text);
   const RobotDescription robot = parseRobotDescription(text, o.out);
   std::cout << "biped import: wrote " << o.out << " (robot '" << robot.name << "', " << robot.dof() << " joints, from "
             << o.file << "); check it with: biped model --robot " << o.out << "\n";

@@ -22,6 +22,15 @@ py::array_t<double> matrixArray(const MatrixN& m) {
   return a;
 }
 
+py::dict termsDict(const DynamicsTerms& t) {
+  py::dict d;
+  d["M"] = matrixArray(t.M);
+  d["C"] = vectorArray(t.C);
+  d["G"] = vectorArray(t.G);
+  d["F"] = vectorArray(t.F);
+  return d;
+}
+
 py::array_t<double> pointArray(const Point2& p) {
   py::array_t<double> a(2);
   a.mutable_at(0) = p.x();

@@ -40,6 +40,7 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 py::array_t<double> vectorArray(const VectorN& v);
 py::array_t<double> matrixArray(const MatrixN& m);
 py::array_t<double> pointArray(const Point2& p);
+py::dict termsDict(const DynamicsTerms& t);  // {M, C, G, F} as arrays
 // A joint vector from Python (list, tuple, numpy array): one finite value per joint, in the same
 // range as the command line's option (`biped model --q`: [-100, 100], --qdot: [-1e4, 1e4]).
 VectorN jointVector(const py::handle& obj, int dof, const std::string& name, double lo, double hi);

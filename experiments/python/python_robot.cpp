@@ -40,15 +40,6 @@ PyRobot makeRobot(const py::object& robot, const std::optional<std::string>& mas
   return {RobotModel::make(std::move(description))};
 }
 
-py::dict termsDict(const DynamicsTerms& t) {
-  py::dict d;
-  d["M"] = matrixArray(t.M);
-  d["C"] = vectorArray(t.C);
-  d["G"] = vectorArray(t.G);
-  d["F"] = vectorArray(t.F);
-  return d;
-}
-
 std::vector<std::string> treeLinkNames(const PyRobot& r, const BipedDynamics& dyn) {
   std::vector<std::string> names;
   for (int p = 0; p < r.dof(); ++p) names.push_back(r.robot().links[dyn.chain().physical_link[p]].name);

@@ -333,12 +333,7 @@ void defineControllersInPython(py::module_& m) {
         const VectorN qd = jointVector(qdot, m.model.dof(), "qdot", -1e4, 1e4);
         DynamicsTerms t(m.model.dof());
         m.model.terms(qv, qd, t);
-        py::dict d;
-        d["M"] = matrixArray(t.M);
-        d["C"] = vectorArray(t.C);
-        d["G"] = vectorArray(t.G);
-        d["F"] = vectorArray(t.F);
-        return d;
+        return termsDict(t);
       }, "q"_a, "qdot"_a,
            "The nominal M (n x n), C (the vector C(q, qdot) qdot), G, F at (q, qdot): M qdd + C + G + F = tau.")
       .def("__repr__", [](const PyNominalModel& m) {

@@ -8,39 +8,17 @@ the median per case is printed. Figures: docs/performance.md ("Controllers writt
     PYTHONPATH=build/python /usr/bin/python3 tests/benchmarks/bench_python_controller.py [--rounds 5]
 """
 import argparse
+import os
+import sys
 import statistics
 import time
 
-import numpy as np
-
 import biped
 
-KP, KD = 10000.0, 200.0  # controllers/gains/rabbit.toml's ctc gains
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
+from laws import ComputedTorque, ProportionalDerivative  # noqa: E402 (tests/python/laws.py)
+
 STEPS = {"gait.steps": 10}
-
-
-class ComputedTorque:
-    def reset(self, model, first_run):
-        self.model = model
-
-    def compute(self, t, q, qdot, ref):
-        terms = self.model.terms(q, qdot)
-        M, h = terms["M"], terms["C"] + terms["G"] + terms["F"]
-        u = np.empty(len(q))
-        u[1:] = ref.qddot[1:] + KD * (ref.qdot[1:] - qdot[1:]) + KP * (ref.q[1:] - q[1:])
-        u[0] = -(M[0, 1:] @ u[1:] + h[0]) / M[0, 0]
-        tau = M @ u + h
-        tau[0] = 0.0
-        return tau
-
-
-class ProportionalDerivative:
-    """tau = kp e + kd e' on the actuated joints (no model): the cheapest useful Python law."""
-
-    def compute(self, t, q, qdot, ref):
-        tau = 300.0 * (ref.q - q) + 20.0 * (ref.qdot - qdot)
-        tau[0] = 0.0
-        return tau
 
 
 def simulated(controller):

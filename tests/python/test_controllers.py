@@ -11,31 +11,9 @@ import numpy as np
 import pytest
 
 import biped
+from laws import ComputedTorque
 
-RABBIT = "rabbit_walk"
-KP, KD = 10000.0, 200.0  # controllers/gains/rabbit.toml's ctc gains
-
-
-class ComputedTorque:
-    """docs/python.md's computed-torque law: the actuated joints follow the reference with
-    e'' + KD e' + KP e = 0, the passive stance contact (joint 0) gets no torque."""
-
-    def __init__(self):
-        self.resets = []
-
-    def reset(self, model, first_run):
-        self.model = model
-        self.resets.append((first_run, model.stance))
-
-    def compute(self, t, q, qdot, ref):
-        terms = self.model.terms(q, qdot)
-        M, h = terms["M"], terms["C"] + terms["G"] + terms["F"]
-        u = np.empty(len(q))
-        u[1:] = ref.qddot[1:] + KD * (ref.qdot[1:] - qdot[1:]) + KP * (ref.q[1:] - q[1:])
-        u[0] = -(M[0, 1:] @ u[1:] + h[0]) / M[0, 0]  # row 0 of M u + h = tau has tau_0 = 0
-        tau = M @ u + h
-        tau[0] = 0.0
-        return tau
+RABBIT = "rabbit_walk"  # ComputedTorque() with its default gains is RABBIT's built-in ctc
 
 
 @pytest.fixture(scope="module")

@@ -8,23 +8,9 @@ import pytest
 
 import biped
 from conftest import SOURCE_DIR, run_cli
+from laws import ComputedTorque
 
 WALKER = os.path.join(SOURCE_DIR, "tests", "fixtures", "import", "five_link_walker.xml")
-
-
-class ComputedTorque:
-    def reset(self, model, first_run):
-        self.model = model
-
-    def compute(self, t, q, qdot, ref):
-        terms = self.model.terms(q, qdot)
-        M, h = terms["M"], terms["C"] + terms["G"] + terms["F"]
-        u = np.empty(len(q))
-        u[1:] = ref.qddot[1:] + 200.0 * (ref.qdot[1:] - qdot[1:]) + 10000.0 * (ref.q[1:] - q[1:])
-        u[0] = -(M[0, 1:] @ u[1:] + h[0]) / M[0, 0]
-        tau = M @ u + h
-        tau[0] = 0.0
-        return tau
 
 
 def test_import_robot_is_biped_import(tmp_path):
