@@ -81,3 +81,13 @@ set_tests_properties(architecture:checker_refuses_cli_include PROPERTIES
   PASS_REGULAR_EXPRESSION "uses_cli.cpp:2: includes a command-line header")
 set_tests_properties(architecture:function_length architecture:front_ends_independent
   architecture:checker_refuses_long_function architecture:checker_refuses_cli_include PROPERTIES LABELS "architecture")
+
+# Every shell command of README.md and docs/*.md, run in a scratch copy of the tree's layout
+# (tests/docs/run_doc_commands.py: a few skipped or shortened, each rule with its reason), so that
+# the manual cannot drift from the program. Needs the Python module (docs/python.md's commands).
+if(TARGET biped_python)
+  add_test(NAME docs:commands
+    COMMAND ${BIPED_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_commands.py
+            --source-dir ${PROJECT_SOURCE_DIR} --build-dir ${CMAKE_BINARY_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/doc_commands)
+  set_tests_properties(docs:commands PROPERTIES LABELS "docs" TIMEOUT 1200)
+endif()
