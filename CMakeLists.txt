@@ -103,15 +103,16 @@ foreach(room biped gaits controllers experiments)
     endif()
   endforeach()
 endforeach()
-install(DIRECTORY biped/robots DESTINATION ${BIPED_DATA_SUBDIR}/biped)
-install(DIRECTORY controllers/gains DESTINATION ${BIPED_DATA_SUBDIR}/controllers)
-install(DIRECTORY gaits/periodic DESTINATION ${BIPED_DATA_SUBDIR}/gaits)
-install(DIRECTORY experiments/scenarios experiments/sweeps DESTINATION ${BIPED_DATA_SUBDIR}/experiments)
-install(DIRECTORY experiments/report DESTINATION ${BIPED_DATA_SUBDIR}/experiments FILES_MATCHING PATTERN "*.py")
+# The data (component data: also what `pip install .` ships beside the module, setup.py).
+install(DIRECTORY biped/robots DESTINATION ${BIPED_DATA_SUBDIR}/biped COMPONENT data)
+install(DIRECTORY controllers/gains DESTINATION ${BIPED_DATA_SUBDIR}/controllers COMPONENT data)
+install(DIRECTORY gaits/periodic DESTINATION ${BIPED_DATA_SUBDIR}/gaits COMPONENT data)
+install(DIRECTORY experiments/scenarios experiments/sweeps DESTINATION ${BIPED_DATA_SUBDIR}/experiments COMPONENT data)
+install(DIRECTORY experiments/report DESTINATION ${BIPED_DATA_SUBDIR}/experiments COMPONENT data FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS experiments/slurm/submit.sh experiments/slurm/parallel.sh
-  DESTINATION ${BIPED_DATA_SUBDIR}/experiments/slurm)
+  DESTINATION ${BIPED_DATA_SUBDIR}/experiments/slurm COMPONENT data)
 install(FILES experiments/slurm/sweep_array.sbatch experiments/slurm/merge.sbatch
-  DESTINATION ${BIPED_DATA_SUBDIR}/experiments/slurm)
+  DESTINATION ${BIPED_DATA_SUBDIR}/experiments/slurm COMPONENT data)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The licence (BIPED_LICENSE, at the top): LICENSE is its text; `copyright` is the machine-readable
 # form Debian packages carry in their doc folder (the .deb's, docs/installing.md).

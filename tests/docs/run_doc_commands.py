@@ -32,6 +32,7 @@ SKIPPED = [
      "installing: tests/install installs to a scratch prefix, moves it and runs it, and builds the .deb"),
     (r"<prefix>", "an installed tree's placeholder: tests/install builds the example plugin against the installed package"),
     (r"^ctest", "running the tests: this is one of them"),
+    (r"pip install", "installing with pip: tests/install's install:pip_install runs it into a scratch prefix"),
     (r"derive_dynamics\.py( --robot \S+ --out \S+)?$", "writes the committed fixtures; the --check form of the same command runs"),
 ]
 
