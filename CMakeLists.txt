@@ -143,7 +143,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/bipedConfig.cmake.in [=[
 #   biped::biped        the installed program
 #   biped::model, biped::gaits, biped::controllers, biped::engine, biped::experiments
 #                       the static libraries (not with COMPONENTS plugin alone; they need Simbody,
-#                       NLopt, IPOPT, toml++, muParser, CLI11, nlohmann_json)
+#                       NLopt, IPOPT, toml++, muParser, CLI11, nlohmann_json, HDF5)
 #   biped_DATA_DIR      the installed data folder (robots, gains, scenarios, sweeps)
 #   biped_LICENSE       the licence's SPDX identifier (Apache-2.0; the text: the doc folder's LICENSE)
 @PACKAGE_INIT@
@@ -175,6 +175,7 @@ if(biped_libraries_wanted)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
   find_dependency(CLI11)
   find_dependency(nlohmann_json)
+  pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
   find_dependency(Threads)
   include("${CMAKE_CURRENT_LIST_DIR}/bipedTargets.cmake")
 endif()
@@ -199,8 +200,8 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# python3-pil: `biped animate` writes .gif through Pillow.
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib, python3-pil")
+# python3-pil: `biped animate` writes .gif through Pillow; python3-h5py: the figures of a run recorded as HDF5.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-numpy, python3-matplotlib, python3-pil, python3-h5py")
 set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libsimbody-dev, libnlopt-cxx-dev, coinor-libipopt-dev, libtomlplusplus-dev, libmuparser-dev, libcli11-dev, nlohmann-json3-dev")
 include(CPack)

@@ -10,10 +10,16 @@ add_library(biped_engine
   engine/scenario.cpp
   engine/session.cpp
   engine/run_outputs.cpp
+  engine/timeseries_hdf5.cpp
 )
 target_include_directories(biped_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)
+# HDF5's C library (libhdf5-dev, through pkg-config: CMake's FindHDF5 needs the C language
+# enabled, here and in every project that uses the package): record_format = "hdf5".
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 target_link_libraries(biped_engine
-  PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json)
+  PUBLIC biped_model biped_gaits biped_controllers nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::HDF5)
 
 # batch/ (sweeps) and report/ (the reproduction, reports, figures, animations) over the engine:
 # what every front end shares. No command-line parsing: the Python module links this.

@@ -14,6 +14,7 @@ packages=(
   libmujoco-dev liburdfdom-dev  # biped export: MuJoCo and urdfdom read the exported models (tests/experiments/test_export.cpp)
   pybind11-dev python3-dev python3-pytest mypy  # the Python module (experiments/python), its pytest suite and its type stubs' check (tests/python)
   python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (setup.py; test install:pip_install)
+  libhdf5-dev python3-h5py  # the time series as HDF5 (record_format = "hdf5"), read back by h5py
   coinor-libipopt-dev  # IPOPT (with MUMPS): the collocation gait designer (gaits/collocation_optimizer.cpp)
 )
 

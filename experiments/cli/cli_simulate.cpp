@@ -36,7 +36,7 @@ void runSimulate(const SimulateOptions& o) {
   std::cerr << "simulate: " << scenario.controller << " on " << scenario.gait << ": status " << toString(r.status)
             << (r.error.empty() ? "" : " (" + r.error + ")") << ", " << r.steps_completed << " steps, t_end "
             << r.end_time << " s, real-time factor " << (r.wall_time_s > 0 ? r.end_time / r.wall_time_s : 0.0)
-            << "; wrote " << o.out << "/timeseries.csv and summary.json\n";
+            << "; wrote " << timeseriesFile(o.out) << " and summary.json\n";
   if (!o.animate.empty() && !r.records.empty()) {
     std::ostringstream title;
     title.precision(4);
@@ -75,7 +75,7 @@ void addSimulateCommand(CLI::App& app) {
   cmd->add_option("--controller", o->scenario.controller, "controller name (biped list); default: the scenario's");
   cmd->add_option("--gait", o->scenario.gait, "gait name (biped list); default: the scenario's");
   addScenarioOptions(*cmd, o->scenario);
-  cmd->add_option("--out", o->out, "output directory for timeseries.csv and summary.json")->required();
+  cmd->add_option("--out", o->out, "output directory for timeseries.csv (or .h5) and summary.json")->required();
   cmd->add_option("--animate", o->animate, "also write the animated walk: FILE.html, FILE.gif or FILE.mp4 (biped animate)");
   cmd->add_option("--python", o->python, "Python 3 interpreter for --animate FILE.gif|.mp4")->capture_default_str();
   cmd->callback([o] { runSimulate(*o); });

@@ -1,5 +1,7 @@
 #include "experiments/engine/run_outputs.hpp"
 
+#include "experiments/engine/timeseries_hdf5.hpp"
+
 #include "biped/support/text_file.hpp"
 #include "experiments/engine/json_values.hpp"
 
@@ -240,9 +242,9 @@ void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesC
   if (!csv) throw std::runtime_error(path + ": write failed");
 }
 
-void writeSidecar(const std::vector<TimeseriesColumn>& columns, const std::string& path) {
+void writeSidecar(const std::vector<TimeseriesColumn>& columns, const std::string& file, const std::string& path) {
   json sidecar;
-  sidecar["file"] = "timeseries.csv";
+  sidecar["file"] = file;
   sidecar["rows"] = "one per recorded control sample (record_every: every N-th, the first of every step and the last)";
   sidecar["empty_cell"] = "the controller has no such quantity (Gamma_hat, W_norm without an SRWNN observer)";
   sidecar["positions"] = "world positions of every joint point per sample: biped animate RUN_DIR --positions FILE.csv";
@@ -385,12 +387,32 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   namespace fs = std::filesystem;
   fs::create_directories(directory);
   const std::vector<TimeseriesColumn> columns = timeseriesColumns(run.result);
-  writeTimeseriesCsv(run.result, columns, (fs::path(directory) / "timeseries.csv").string());
-  writeSidecar(columns, (fs::path(directory) / "timeseries.columns.json").string());
+  const bool hdf5 = run.record_format == SimulationSettings::RecordFormat::Hdf5;
+  const std::string file = hdf5 ? "timeseries.h5" : "timeseries.csv";
+  // A run written over another in the other format leaves one time series, not two.
+  std::error_code ignored;
+  fs::remove(fs::path(directory) / (hdf5 ? "timeseries.csv" : "timeseries.h5"), ignored);
+  if (hdf5)
+    writeTimeseriesHdf5(run.result, columns, (fs::path(directory) / file).string());
+  else
+    writeTimeseriesCsv(run.result, columns, (fs::path(directory) / file).string());
+  writeSidecar(columns, file, (fs::path(directory) / "timeseries.columns.json").string());
   const std::string json_path = (fs::path(directory) / "summary.json").string();
   std::ofstream js(json_path);
   if (!js) throw std::runtime_error(json_path + ": cannot write");
   js << summaryJson(run).dump(1) << "\n";
+}
+
+std::string timeseriesFile(const std::string& run_directory) {
+  namespace fs = std::filesystem;
+  for (const char* name : {"timeseries.h5", "timeseries.csv"})
+    if (fs::exists(fs::path(run_directory) / name)) return (fs::path(run_directory) / name).string();
+  return {};
+}
+
+std::vector<SampleRecord> readTimeseries(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".h5" ? readTimeseriesHdf5(path) : readTimeseriesCsv(path);
 }
 
 std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {

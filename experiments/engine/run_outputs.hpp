@@ -53,8 +53,8 @@ std::string timeseriesColumnsMarkdown();
 // summary.json content: configuration, metrics, touchdowns, status.
 nlohmann::ordered_json summaryJson(const ScenarioRun& run);
 
-// DIR/timeseries.csv, its sidecar and DIR/summary.json (DIR is created). Throws naming the file
-// that cannot be written.
+// DIR/timeseries.csv (or DIR/timeseries.h5 with record_format = "hdf5"), its sidecar and
+// DIR/summary.json (DIR is created). Throws naming the file that cannot be written.
 void writeRunOutputs(const ScenarioRun& run, const std::string& directory);
 
 // The samples of a run directory's timeseries.csv as writeRunOutputs writes it: every column the
@@ -62,5 +62,9 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory);
 // std::runtime_error naming the path and line when the file cannot be read, a column needed is
 // missing or a value is not a number.
 std::vector<SampleRecord> readTimeseriesCsv(const std::string& path);
+// The same from a timeseries.csv or timeseries.h5 (by the extension; timeseries_hdf5.hpp).
+std::vector<SampleRecord> readTimeseries(const std::string& path);
+// A run directory's time series: DIR/timeseries.h5 or DIR/timeseries.csv; empty when neither exists.
+std::string timeseriesFile(const std::string& run_directory);
 
 }  // namespace biped

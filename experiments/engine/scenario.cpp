@@ -163,6 +163,18 @@ void addSimulationKeys(std::vector<ScenarioKey>& t) {
           "sample that stops it at a contact limit; the summary's metrics use every sample")
           .range(1, 1e6));
   t.push_back(KeyRow(
+                  "record_format", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.simulation.record_format = parseEnum(kRecordFormatNames, text(v), "record_format");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["record_format"] = toString(s.simulation.record_format);
+                  },
+                  "the time series' file: `csv`, `timeseries.csv` (ten significant digits); `hdf5`, "
+                  "`timeseries.h5`: the same columns, one dataset each at full precision, chunked and compressed, "
+                  "with their units and meanings as attributes (read by `biped animate`, the reports, h5py)")
+                  .choices(enumChoices(kRecordFormatNames)));
+  t.push_back(KeyRow(
                   "duration", Type::Real, "s",
                   [](Scenario& s, const ScenarioValue& v) { s.simulation.duration_s = real(v); },
                   [](json& j, const Scenario& s, const RobotDescription&) { j["duration"] = s.simulation.duration_s; },

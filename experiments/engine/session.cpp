@@ -155,6 +155,7 @@ ScenarioRun scenarioRun(const PreparedRun& prepared, SimulationResult result) {
   run.robot = prepared.robot;
   run.ground = prepared.simulation.ground;
   run.gait_ground = prepared.gait->designedGround();
+  run.record_format = prepared.simulation.record_format;
   run.result = std::move(result);
   return run;
 }

@@ -68,6 +68,7 @@ struct ScenarioRun {
   nlohmann::ordered_json configuration;  // the scenario with every parameter resolved
   Ground ground;                         // the floor the run was on
   std::optional<Ground> gait_ground;     // the floor its gait was designed for, if any
+  SimulationSettings::RecordFormat record_format = SimulationSettings::RecordFormat::Csv;  // its time series' file
 };
 // A prepared run's result with its configuration and floors.
 ScenarioRun scenarioRun(const PreparedRun& prepared, SimulationResult result);

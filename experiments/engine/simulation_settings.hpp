@@ -41,6 +41,10 @@ struct SimulationSettings {
   double joint_limit_tolerance_rad = 1e-3;  // Stop: a joint this far past its range ends the run
   double fall_tolerance_m = 1e-3;      // a point this far below the ground is a fall
   bool keep_samples = true;            // false: metrics only (sweeps)
+  // The time series' file: timeseries.csv, or timeseries.h5 (HDF5: one chunked, compressed dataset
+  // per column; experiments/engine/timeseries_hdf5.hpp).
+  enum class RecordFormat { Csv, Hdf5 };
+  RecordFormat record_format = RecordFormat::Csv;
   int record_every = 1;                // keep_samples: every N-th sample and the first of each step
   // keep_samples: the largest time series (bytes of timeseries.csv, bounded from above) a run may
   // record; a run that could record more by its planned end is refused before it starts
@@ -62,6 +66,10 @@ struct SimulationSettings {
   // wall-time-limit and what was recorded up to then (also inside one slow Simbody sample).
   double max_wall_time_s = 3600.0;
 };
+
+inline constexpr std::array<EnumName<SimulationSettings::RecordFormat>, 2> kRecordFormatNames{
+    {{SimulationSettings::RecordFormat::Csv, "csv"}, {SimulationSettings::RecordFormat::Hdf5, "hdf5"}}};
+inline std::string toString(SimulationSettings::RecordFormat f) { return enumName(kRecordFormatNames, f); }
 
 inline constexpr std::array<EnumName<SimulationSettings::Mode>, 2> kSimulationModeNames{
     {{SimulationSettings::Mode::Walk, "walk"}, {SimulationSettings::Mode::SingleSupport, "single-support"}}};

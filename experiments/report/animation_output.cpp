@@ -141,16 +141,17 @@ void animateRunDirectory(const RunAnimationRequest& o, std::ostream& progress) {
       "give the directory of a run: biped simulate --out DIR, or DIR/<controller>/ of biped reproduce --out DIR";
   if (!fs::exists(dir)) throw std::runtime_error("animate: RUN_DIR " + o.run_dir + " does not exist; " + what_is_a_run);
   if (!fs::is_directory(dir)) throw std::runtime_error("animate: RUN_DIR " + o.run_dir + " is not a directory; " + what_is_a_run);
-  const fs::path csv = dir / "timeseries.csv";
-  if (!fs::exists(csv)) {
+  const fs::path csv = timeseriesFile(dir.string());
+  if (csv.empty()) {
     // A reproduce directory: name its runs.
     std::vector<std::string> runs;
     for (const auto& entry : fs::directory_iterator(dir))
-      if (entry.is_directory() && fs::exists(entry.path() / "timeseries.csv")) runs.push_back(entry.path().string());
+      if (entry.is_directory() && !timeseriesFile(entry.path().string()).empty()) runs.push_back(entry.path().string());
     std::sort(runs.begin(), runs.end());
     std::string hint;
     for (const auto& r : runs) hint += (hint.empty() ? "; its subdirectories with runs: " : ", ") + r;
-    throw std::runtime_error("animate: " + csv.string() + " not found; " + what_is_a_run + hint);
+    throw std::runtime_error("animate: " + (dir / "timeseries.csv").string() + " (or timeseries.h5) not found; " +
+                             what_is_a_run + hint);
   }
   if (!o.out.empty()) checkAnimationOutput(o.out, o.python);
 
@@ -175,7 +176,7 @@ void animateRunDirectory(const RunAnimationRequest& o, std::ostream& progress) {
     robot_path = resolveRobot((*config)["robot"].get<std::string>(), dir);
   }
   const RobotDescription robot = loadRobotDescription(robot_path);
-  const std::vector<SampleRecord> records = readTimeseriesCsv(csv.string());
+  const std::vector<SampleRecord> records = readTimeseries(csv.string());
   if (static_cast<int>(records.front().q.size()) != robot.dof())
     throw std::runtime_error("animate: " + csv.string() + " has " + std::to_string(records.front().q.size()) +
                              " joints, robot " + robot.name + " (" + robot_path + ") has " + std::to_string(robot.dof()) +

@@ -34,7 +34,13 @@ NM = "N m"
 
 
 def load(path):
-    """Numeric columns of a timeseries.csv by name (the text column `stance` is skipped)."""
+    """Numeric columns of a timeseries.csv or timeseries.h5 (record_format = "hdf5", read with
+    h5py) by name (the text column `stance` is skipped)."""
+    if path.endswith(".h5"):
+        import h5py  # Debian's python3-h5py; only for HDF5 time series
+
+        with h5py.File(path, "r") as f:
+            return {name: np.asarray(f[name], dtype=float) for name in f if name != "stance"}
     with open(path, newline="") as f:
         header = next(csv.reader(f))
     numeric = [i for i, name in enumerate(header) if name != "stance"]

@@ -102,7 +102,7 @@ ReproducedRun reproduceOne(Session& session, const Scenario& scenario, const std
   writeRunOutputs(run, dir.string());
   const SimulationResult& r = run.result;
   ReproducedRun reproduced = reproducedRun(name, summaryJson(run), r);
-  plot.insert(plot.end(), {"--run", name + "=" + (dir / "timeseries.csv").string()});
+  plot.insert(plot.end(), {"--run", name + "=" + timeseriesFile(dir.string())});
   if (reproduced.has_network) plot.insert(plot.end(), {"--network", name});
   if (!r.records.empty()) {
     const RobotDescription& robot = session.robot(scenario).model->description();

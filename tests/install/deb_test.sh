@@ -15,7 +15,7 @@ deb=${debs[0]}
 echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 dpkg-deb -f "$deb" Package Version Architecture Depends
 depends=$(dpkg-deb -f "$deb" Depends)
-for d in libsimbody python3-matplotlib python3-numpy python3-pil libnlopt; do
+for d in libsimbody python3-matplotlib python3-numpy python3-pil python3-h5py libhdf5 libnlopt; do
   grep -q "$d" <<< "$depends" || fail "Depends lacks $d: $depends"
 done
 dpkg-deb -c "$deb" | awk '{print $NF}' > "$work/contents.txt"

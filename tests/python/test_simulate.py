@@ -248,3 +248,23 @@ def test_joint_arrays_are_the_per_joint_columns(run):
         for j in range(n):
             np.testing.assert_array_equal(matrix[:, j], run.timeseries[f"{field}{j}"])
     assert np.all(np.isnan(arrays["Gamma_hat"][:, 0]))  # joint 0 has no observer: its column is empty
+
+
+def test_record_format_hdf5_is_read_by_h5py_with_the_arrays_columns(tmp_path):
+    h5py = pytest.importorskip("h5py", reason="python3-h5py (scripts/install-deps.sh) reads timeseries.h5")
+    run = biped.simulate("rabbit_walk", {"gait.steps": 1, "record_format": "hdf5"}, controller="ctc", out=tmp_path)
+    assert run.configuration["record_format"] == "hdf5"
+    assert not (tmp_path / "timeseries.csv").exists()
+    with h5py.File(tmp_path / "timeseries.h5", "r") as f:
+        assert f.attrs["format"] == b"biped timeseries 1" or f.attrs["format"] == "biped timeseries 1"
+        names = [c["name"] for c in run.columns]
+        assert sorted(f) == sorted(names)
+        for column in run.columns:
+            name = column["name"]
+            data = f[name][:]
+            assert f[name].attrs["unit"].decode() in (column["unit"], " ")
+            if name == "stance":
+                assert [s.decode() for s in data] == list(run.timeseries["stance"])
+            else:
+                np.testing.assert_array_equal(data, run.timeseries[name])  # full precision, NaN where empty
+        assert f["q1"].compression == "gzip" and f["q1"].chunks is not None
