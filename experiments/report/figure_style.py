@@ -178,8 +178,8 @@ def robust_limits(values, lower=2.0, upper=98.0, margin=0.3, factor=1.0):
 def clip_spikes(ax, curves, unit, fmt="{:.3g}"):
     """Clips the y axis of a spiky panel to robust_limits and says so: for each side cut off, a
     triangle at the edge at the time of each curve's extreme value (in the curve's colour) and a
-    note with the largest one, its time and curve, e.g. 'clipped: \u25b2 4.65e+04 N m at t = 2.42 s
-    (iabc)', one line per side. `curves` is a list of (label, time, values, colour). Returns True when it clipped."""
+    note above the panel with the largest one, its time and curve, e.g. 'clipped: \u25b2 4.65e+04 N m at
+    t = 2.42 s (iabc)', both sides on one line. `curves` is a list of (label, time, values, colour). Returns True when it clipped."""
     limits = robust_limits([c[2] for c in curves])
     if limits is None:
         return False
@@ -202,7 +202,7 @@ def clip_spikes(ax, curves, unit, fmt="{:.3g}"):
                 worst = (t[k], v[k], label)
         if worst is not None:
             notes.append(f"{symbol} {fmt.format(worst[1])} {unit} at $t$ = {worst[0]:.3g} s ({worst[2]})")
-    ax.text(0.995, 0.975, "clipped: " + "\n".join(notes), transform=ax.transAxes, fontsize=6, va="top", ha="right",
-            linespacing=1.1, bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "0.6", "lw": 0.4, "alpha": 0.8},
-            zorder=7)
+    # Above the panel's frame, right-aligned (panel titles are left-aligned): a note never covers a curve.
+    ax.text(1.0, 1.01, "clipped: " + ";  ".join(notes), transform=ax.transAxes, fontsize=6.5, va="bottom", ha="right",
+            clip_on=False, zorder=7)
     return True

@@ -27,6 +27,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figure_style as fs  # noqa: E402  (the style of every figure of the project)
+
 SWEEPS = [("lambda", "single support (paper.toml, alpha = beta = 1)"),
           ("options", "single support, input_scaling x output_scale"),
           ("rabbit-walk", "RABBIT walk, 50 steps, alpha = beta = 1"),
@@ -102,8 +105,10 @@ def main():
           "Ranges are over the runs of a row (gradient forms and robust modifications; the options sweep: "
           "truncated, sigma). 'chatters': finished, but the torques asked the ground for a friction ratio "
           f"above mu = {MU}; 'diverged': a joint above max_joint_speed (status error).", ""]
-    metrics = [("worst_rms_error", "worst RMS error (rad)"), ("max_gamma_ratio", "max RMS(G - G^)/RMS(G)"),
-               ("peak_weight_norm", "max ||W||")]
+    metrics = [("worst_rms_error", "worst RMS error (rad)"),
+               ("max_gamma_ratio", r"max $\mathrm{RMS}(\Gamma - \hat{\Gamma})\,/\,\mathrm{RMS}(\Gamma)$"),
+               ("peak_weight_norm", r"max $\Vert\hat{W}\Vert$")]
+    fs.apply()
     fig, axes = plt.subplots(len(present), len(metrics), figsize=(13, 3.2 * len(present)), squeeze=False)
     for i, (name, title) in enumerate(present):
         rows = load(os.path.join(args.study_dir, name))
@@ -118,28 +123,33 @@ def main():
             if extra:
                 label = f"{p(r, 'input_scaling')}, s = {p(r, 'output_scale'):g}, {p(r, 'adaptation_normalization')}"
             series.setdefault(label, []).append(r)
+        # One colour and dash pattern per series (the shared style's palette: distinct for every
+        # series of a panel, however many), markers for the runs' outcomes.
+        styles = fs.styles_for(sorted(series))
         for j, (metric, ylabel) in enumerate(metrics):
             ax = axes[i][j]
             for label, rs in sorted(series.items()):
                 pts = sorted((p(r, "lambda"), r["metrics"][metric], outcome(r, walk)) for r in rs
                              if r["metrics"] and r["metrics"].get(metric) is not None)
-                line, = ax.plot([q[0] for q in pts], [q[1] for q in pts], "-", lw=1, label=label)
+                line, = ax.plot([q[0] for q in pts], [q[1] for q in pts], label=label,
+                                **fs.line_kwargs(styles[label], linewidth=1.1))
                 for x, y, o in pts:
                     style = {"bounded": "o", "walked": "o", "chatters": "^", "stopped": "x", "diverged": "s"}[o]
-                    ax.plot(x, y, style, color=line.get_color(), ms=4, mfc="none" if o == "diverged" else line.get_color())
+                    ax.plot(x, y, style, color=line.get_color(), ms=4, mfc="none" if o == "diverged" else line.get_color(),
+                            zorder=6)
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlabel("lambda")
             ax.set_ylabel(ylabel)
             ax.grid(True, which="both", lw=0.3)
             if j == 0:
-                ax.set_title(title, fontsize=9, loc="left")
-        axes[i][-1].legend(fontsize=6, loc="center left", bbox_to_anchor=(1.02, 0.5))
-    fig.text(0.01, 0.003, "markers: o bounded / walked all steps, ^ chatters (friction ratio > mu), "
-             "x walk stopped (slip), hollow square diverged (status error, metrics up to then)", fontsize=8)
+                ax.set_title(title, loc="left")
+        axes[i][-1].legend(loc="center left", bbox_to_anchor=(1.02, 0.5), handlelength=3.2)
+    fig.text(0.01, 0.003, "markers: \u25cf bounded / walked all steps, \u25b2 chatters (friction ratio > \u03bc), "
+             "\u00d7 walk stopped (slip), \u25a1 diverged (status error, metrics up to then)")
     fig.tight_layout(rect=(0, 0.02, 1, 1))
     png = os.path.join(args.study_dir, "observer_study.png")
-    fig.savefig(png, dpi=110)
+    fig.savefig(png, dpi=150)
     with open(os.path.join(args.study_dir, "observer_study.md"), "w") as f:
         f.write("\n".join(md))
     print(f"observer_study: wrote {png} and {os.path.join(args.study_dir, 'observer_study.md')}")

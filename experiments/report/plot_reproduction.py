@@ -153,8 +153,8 @@ def joint_figure(runs, joints, styles, title):
         ax_e.set_ylabel(rf"$q_{{{j}}} - q_{{{j}}}^{{\mathrm{{d}}}}$ (rad)")
         ax_e.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
     mark_exchanges(axes.flat, runs, styles)
-    axes[0][0].set_title("joint angle: actual and desired")
-    axes[0][1].set_title("tracking error")
+    axes[0][0].set_title("joint angle: actual and desired", loc="left")
+    axes[0][1].set_title("tracking error", loc="left")
     for ax in axes[-1]:
         ax.set_xlabel(TIME)
     return finish(fig, axes.flat, title, [exchange_handle()] if any_exchange(runs) else ())
@@ -176,8 +176,8 @@ def network_figure(run, name, joints, style):
         ax_w.set_ylabel(rf"$\Vert\hat{{W}}_{{{j}}}\Vert$ (-)")
         ax_w.ticklabel_format(axis="y", useOffset=False)  # the norms barely move: show their values
     mark_exchanges(axes.flat, {name: run}, {name: style})
-    axes[0][0].set_title(r"uncertainty: true $\Gamma$ and estimated $\hat{\Gamma}$")
-    axes[0][1].set_title(r"norm of the weight vector $\Vert\hat{W}\Vert$")
+    axes[0][0].set_title(r"uncertainty: true $\Gamma$ and estimated $\hat{\Gamma}$", loc="left")
+    axes[0][1].set_title(r"norm of the weight vector $\Vert\hat{W}\Vert$", loc="left")
     for ax in axes[-1]:
         ax.set_xlabel(TIME)
     extra = ([exchange_handle()] if len(exchange_times(run)) else []) + ([clipped_handle()] if clipped else [])

@@ -248,6 +248,20 @@ def main(argv=None):
 
     fig, ax = plt.subplots(figsize=(5.5, 3.6))
     log_y = not a.linear_y
+
+    def series_points(group):
+        points = sorted((float(r["parameters"][x]), metric_value(r, a.metric), r["status"]) for r in group
+                        if r["status"] != "error")
+        return [(px, py, s) for px, py, s in points if py is not None and not (log_y and py <= 0)]
+
+    # Series with the same values at every point would hide one another: they are drawn as nested
+    # rings (the first largest) and named under the plot.
+    coincident = {}
+    for label, group in groups.items():
+        key = tuple((px, py) for px, py, _ in series_points(group))
+        coincident.setdefault(key, []).append(label)
+    ring = {label: (len(same) - 1 - m, len(same)) for same in coincident.values() if len(same) > 1
+            for m, label in enumerate(same)}
     seen = {}
     for k, (label, group) in enumerate(groups.items()):
         if by_controller:
@@ -259,20 +273,21 @@ def main(argv=None):
                 style["linestyle"] = variants[n % len(variants)]
         else:
             style = dict(styles.get(label) if label in fs.CONTROLLERS else generic[f"series {k}"])
-        points = sorted((float(r["parameters"][x]), metric_value(r, a.metric), r["status"]) for r in group
-                        if r["status"] != "error")
-        points = [(px, py, s) for px, py, s in points if py is not None and not (log_y and py <= 0)]
+        points = series_points(group)
         errors = sum(r["status"] == "error" for r in group)
         text = label + (f" ({errors} error{'s' if errors > 1 else ''})" if errors else "")
         marker = style.pop("marker", "o")
         ax.plot([q[0] for q in points], [q[1] for q in points], **fs.line_kwargs(style), label=text)
         colour = style["color"]
+        outer, rings = ring.get(label, (0, 1))
+        size = 3.5 + 2.8 * outer  # a coincident series' ring grows by its place in the group
         for px, py, s in points:
             if s in CONTACT_STATUSES:
-                ax.plot(px, py, "x", color=colour, ms=5, zorder=style["zorder"] + 1)
+                ax.plot(px, py, "x", color=colour, ms=5 + 2.8 * outer, zorder=style["zorder"] + 1)
             else:
-                ax.plot(px, py, marker, color=colour, mfc="none" if s == "fell" else colour, ms=3.5,
-                        zorder=style["zorder"] + 1)
+                hollow = s == "fell" or outer > 0
+                ax.plot(px, py, marker, color=colour, mfc="none" if hollow else colour, ms=size,
+                        mew=1.0 if outer else None, zorder=style["zorder"] + 1 + rings - outer)
     if log_y:
         ax.set_yscale("log")
     if a.log_x:
@@ -285,6 +300,10 @@ def main(argv=None):
     ax.set_ylabel(metric_label(a.metric))
     ax.grid(True, which="both", alpha=0.3)
     fig.suptitle(f"{len(rows)} runs; filled: ok, hollow: fell, $\\times$: stopped at a contact limit", fontsize=8)
+    same = [" = ".join(s) for s in coincident.values() if len(s) > 1]
+    if same:
+        ax.text(0.0, -0.22, "the same values at every point (nested rings): " + "; ".join(same),
+                transform=ax.transAxes, fontsize=7, va="top", ha="left")
     fig.tight_layout()
     fs.figure_legend(fig, [ax])
     try:
@@ -293,7 +312,8 @@ def main(argv=None):
         fail(f"cannot write {a.out or stem + '.png'}: {e.strerror or e}")
     written = ", ".join(os.path.join(os.path.dirname(stem), files[f]) for f in fs.FORMATS)
     print(f"sweep plot: {len(groups)} line{'s' if len(groups) > 1 else ''} ({'; '.join(groups)}) of {a.metric} "
-          f"against {x}; wrote {written}", file=sys.stderr)
+          f"against {x}" + (f" (the same values at every point: {'; '.join(same)})" if same else "") +
+          f"; wrote {written}", file=sys.stderr)
     return 0
 
 

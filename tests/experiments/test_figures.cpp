@@ -190,6 +190,23 @@ TEST_CASE("figures: biped sweep plot draws one line per controller by default an
   CHECK_THAT(ok, Catch::Contains("3 lines (iabc; ctc; backstepping) of worst_rms_error against gain_scale"));
   for (const char* ext : {".png", ".pdf", ".svg"}) CHECK(fs::file_size(sweep + "/worst_rms_error_vs_gain_scale" + ext) > 1000);
   CHECK(std::labs(pngPixelsPerMetre(sweep + "/worst_rms_error_vs_gain_scale.png") - 11811) <= 1);
+  // The fixture's iabc and backstepping rows have the same values (the scale only distinguishes the CTC rows).
+  CHECK_THAT(ok, Catch::Contains("(the same values at every point: iabc = backstepping)"));
+
+  // Series with the same values at every point (steps walked: all 50) are named as such.
+  std::ostringstream same_rows;
+  index = 0;
+  for (const char* c : {"iabc", "ctc", "backstepping"})
+    for (double s : {0.5, 1.0, 2.0}) {
+      nlohmann::json row = {{"id", "0000" + std::to_string(index)}, {"index", index},
+                            {"parameters", {{"gain_scale", s}, {"controller", c}}}, {"status", "ok"}, {"error", ""},
+                            {"metrics", {{"worst_rms_error", c[0] == 'i' ? 2e-3 : 1e-3}}}, {"wall_time", 0.1}};
+      same_rows << row.dump() << "\n";
+      ++index;
+    }
+  std::ofstream(sweep + "/results.jsonl") << same_rows.str();
+  REQUIRE(run(quoted(biped) + " sweep plot " + quoted(sweep), dir / "same.log") == 0);
+  CHECK_THAT(slurp(dir / "same.log"), Catch::Contains("(the same values at every point: ctc = backstepping)"));
 
   auto refused = [&](const std::vector<std::string>& options, const std::string& input, const std::string& expected) {
     std::string command = quoted(biped) + " sweep plot " + quoted(input);
