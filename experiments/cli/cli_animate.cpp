@@ -28,6 +28,8 @@ void addAnimateCommand(CLI::App& app) {
   cmd->add_option("--python", o->python, "Python 3 interpreter with matplotlib, numpy and Pillow (.gif, .mp4)")
       ->capture_default_str();
   cmd->add_option("--dpi", o->dpi, "resolution of .gif and .mp4 frames")->capture_default_str()->check(integerIn(20, 600));
+  cmd->add_option("--width", o->width_px, "width of .gif and .mp4 frames in pixels (the height follows the view)")
+      ->capture_default_str()->check(integerIn(64, 4096));
   cmd->callback([o] { animateRunDirectory(*o, std::cerr); });
 }
 

@@ -93,8 +93,10 @@ void reproduce(const py::object& out, const py::object& scenario, const py::obje
   runReproduction(session, request, lines.stream());
 }
 
+int widthArgument(int width) { return static_cast<int>(requireFinite(width, "", "width", 64, 4096)); }
+
 void animate(const py::object& run_dir, const py::object& out, const py::object& positions, const py::object& robot,
-             const py::object& fps, int dpi, const std::string& python) {
+             const py::object& fps, int dpi, int width, const std::string& python) {
   RunAnimationRequest request;
   request.run_dir = pathText(run_dir);
   request.out = out.is_none() ? std::string() : pathText(out);
@@ -102,6 +104,7 @@ void animate(const py::object& run_dir, const py::object& out, const py::object&
   request.robot = robot.is_none() ? std::string() : robotPath(pathText(robot));
   request.fps = fpsArgument(fps);
   request.dpi = dpiArgument(dpi, 20);
+  request.width_px = widthArgument(width);
   request.python = python;
   ProgressStream lines(false);
   py::gil_scoped_release release;
@@ -111,15 +114,16 @@ void animate(const py::object& run_dir, const py::object& out, const py::object&
 }  // namespace
 
 void writeRunAnimation(const ScenarioRun& run, const std::string& title, const py::object& path, const py::object& fps,
-                       int dpi, const std::string& python) {
+                       int dpi, int width, const std::string& python) {
   const std::string file = pathText(path);
   checkAnimationOutput(file, python);
   if (run.result.records.empty())
     throw std::invalid_argument("animate: the run kept no samples (keep_samples = false); nothing to animate");
   const double max_fps = fpsArgument(fps);
   const int dots = dpiArgument(dpi, 20);
+  const int pixels = widthArgument(width);
   py::gil_scoped_release release;
-  writeAnimationFile(run.result.records, run.robot->description(), title, file, max_fps, python, dots);
+  writeAnimationFile(run.result.records, run.robot->description(), title, file, max_fps, python, dots, pixels);
 }
 
 void defineBatch(py::module_& m) {
@@ -136,7 +140,8 @@ void defineBatch(py::module_& m) {
         "ctc, backstepping, ctc_matched), the figures, the walk's stick figures and animation, report.md.\n"
         "scenario, overrides, robot, seed as for simulate(); progress lines on stderr unless progress=False.");
   m.def("animate", &animate, "run_dir"_a, "out"_a = py::none(), py::kw_only(), "positions"_a = py::none(),
-        "robot"_a = py::none(), "fps"_a = py::none(), "dpi"_a = 80, "python"_a = "/usr/bin/python3",
+        "robot"_a = py::none(), "fps"_a = py::none(), "dpi"_a = 80, "width"_a = kDefaultAnimationWidthPx,
+        "python"_a = "/usr/bin/python3",
         "Animate a run directory (simulate(out=...), biped simulate --out) as biped animate: out FILE.html, .gif\n"
         "or .mp4 and/or positions FILE.csv (every joint point's world position per frame).");
 }

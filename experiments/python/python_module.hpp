@@ -76,7 +76,7 @@ py::object makeRun(ScenarioRun run, std::string controller, std::string gait);
 // --- batch work (python_batch.cpp)
 // A run's animation (html, gif or mp4 by the extension), as biped simulate --animate writes it.
 void writeRunAnimation(const ScenarioRun& run, const std::string& title, const py::object& path, const py::object& fps,
-                       int dpi, const std::string& python);
+                       int dpi, int width, const std::string& python);
 
 // --- controllers written in Python (python_simulation.cpp)
 struct PythonRaised;

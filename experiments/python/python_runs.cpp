@@ -219,12 +219,13 @@ void defineRuns(py::module_& m) {
         requireWritableDirectory(dir, "directory");
         writeRunOutputs(r.run, dir);
       }, "directory"_a, "Write timeseries.csv, timeseries.columns.json and summary.json (as biped simulate --out).")
-      .def("animate", [](const PyRun& r, const py::object& path, const py::object& fps, int dpi, const std::string& python) {
+      .def("animate", [](const PyRun& r, const py::object& path, const py::object& fps, int dpi, int width,
+                         const std::string& python) {
         const SimulationResult& s = r.run.result;
         writeRunAnimation(r.run, r.controller + ": gait " + r.gait + ", status " + toString(s.status) + ", t = 0 .. " +
                                      shortestText(s.end_time) + " s",
-                          path, fps, dpi, python);
-      }, "path"_a, py::kw_only(), "fps"_a = py::none(), "dpi"_a = 80, "python"_a = "/usr/bin/python3",
+                          path, fps, dpi, width, python);
+      }, "path"_a, py::kw_only(), "fps"_a = py::none(), "dpi"_a = 80, "width"_a = 512, "python"_a = "/usr/bin/python3",
            "Write the animated walk: FILE.html (a self-contained page), FILE.gif or FILE.mp4, as simulate --animate.")
       .def("__repr__", [](const PyRun& r) {
         const auto& s = r.run.result;

@@ -5,7 +5,7 @@ experiments/report/walk_animation.hpp, walkPositionsCsv; docs/experiments.md, "W
 One frame per row. `biped animate RUN_DIR --out walk.gif` runs this script itself.
 
 usage: animate_walk.py --positions CSV --out FILE.gif|FILE.mp4 --parts sssstwwww --hip 4
-                       [--fps 25] [--dpi 80] [--title TEXT] [--whole]
+                       [--fps 25] [--dpi 80] [--width 512] [--title TEXT] [--whole]
 """
 import argparse
 import csv
@@ -50,6 +50,7 @@ def main():
     ap.add_argument("--hip", type=int, required=True, help="the tree link whose proximal joint is the hip")
     ap.add_argument("--fps", type=float, default=25.0, help="frames per second of the file (real time: the rows' rate)")
     ap.add_argument("--dpi", type=int, default=80)
+    ap.add_argument("--width", type=int, default=512, help="frame width in pixels (the height follows the view)")
     ap.add_argument("--title", default="")
     ap.add_argument("--whole", action="store_true", help="show the whole walk instead of following the hip")
     a = ap.parse_args()
@@ -80,7 +81,8 @@ def main():
     width = 1.6 * height
     if a.whole:
         width = max(width, x_max - x_min + 0.3)
-    fig, ax = plt.subplots(figsize=(6.4, 6.4 * height / width if a.whole else 4.0))
+    inches = a.width / a.dpi
+    fig, ax = plt.subplots(figsize=(inches, inches * (height / width if a.whole else 0.625)))
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -88,8 +90,9 @@ def main():
     ax.plot(cols[f"planned_joint{a.hip}_x_m"], cols[f"planned_joint{a.hip}_y_m"], color="#aaaaaa", lw=1.2)
     ax.plot(cols[f"joint{a.hip}_x_m"], cols[f"joint{a.hip}_y_m"], color="black", lw=0.8)
     widths = {"s": 4.0, "w": 2.0, "t": 5.0}
-    planned = [ax.plot([], [], lw=1.5, ls="--", alpha=0.5)[0] for _ in range(n)]
     actual = [ax.plot([], [], lw=widths[p], solid_capstyle="round", marker="o", ms=3, mfc="white")[0] for p in a.parts]
+    # The planned posture over the actual one, thin, dashed and black: it shows where tracking is exact.
+    planned = [ax.plot([], [], lw=1.1, ls=(0, (4, 3)), color="#111111", alpha=0.9, zorder=5)[0] for _ in range(n)]
     label = ax.text(0.01, 0.98, "", transform=ax.transAxes, va="top", family="monospace", fontsize=9)
     if a.title:
         ax.set_title(a.title, fontsize=9)
@@ -103,7 +106,8 @@ def main():
             xs, ys = points(prefix, f)
             for i, line in enumerate(lines):
                 line.set_data(xs[i], ys[i])
-                line.set_color(colour(a.parts[i], stance[f]))
+                if lines is actual:
+                    line.set_color(colour(a.parts[i], stance[f]))
         if a.whole:
             ax.set_xlim(x_min - 0.15, x_min - 0.15 + width)
         else:

@@ -93,7 +93,7 @@ void checkAnimationOutput(const std::string& path, const std::string& python) {
 }
 
 void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
-                        const std::string& path, double max_fps, const std::string& python, int dpi) {
+                        const std::string& path, double max_fps, const std::string& python, int dpi, int width_px) {
   const std::string kind = animationKind(path);
   const double fps = max_fps > 0 ? max_fps : defaultAnimationFps(kind);
   const WalkAnimation animation = walkAnimation(records, robot, title, fps);
@@ -113,7 +113,8 @@ void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDes
   rate << fps;
   const std::string command =
       shellCommand({python, scriptPath(), "--positions", scratch.string(), "--out", path, "--parts", walkParts(animation),
-                    "--hip", std::to_string(animation.hip), "--fps", rate.str(), "--dpi", std::to_string(dpi), "--title",
+                    "--hip", std::to_string(animation.hip), "--fps", rate.str(), "--dpi", std::to_string(dpi), "--width",
+                    std::to_string(width_px), "--title",
                     title}) +
       " > /dev/null";
   const int status = runShellCommand(command);
@@ -189,7 +190,7 @@ void animateRunDirectory(const RunAnimationRequest& o, std::ostream& progress) {
     progress << "animate: wrote " << o.positions << " (" << positions.frames.size() << " samples)\n";
   }
   if (!o.out.empty()) {
-    writeAnimationFile(records, robot, title, o.out, o.fps, o.python, o.dpi);
+    writeAnimationFile(records, robot, title, o.out, o.fps, o.python, o.dpi, o.width_px);
     progress << "animate: wrote " << o.out << " (" << fs::file_size(o.out) << " bytes)\n";
   }
 }

@@ -25,13 +25,16 @@ double defaultAnimationFps(const std::string& kind);
 // to install or choose instead.
 void checkAnimationOutput(const std::string& path, const std::string& python);
 
+// The width of .gif and .mp4 frames (pixels) unless one is given; the height follows the view.
+inline constexpr int kDefaultAnimationWidthPx = 512;
+
 // Writes the animation of `records` to `path` (html, gif or mp4 by its extension), at most
 // `max_fps` frames per second of simulated time (<= 0: defaultAnimationFps). For gif and mp4 call
 // checkAnimationOutput first (before a run): here a missing interpreter or module is only the
 // script's failure.
 void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
                         const std::string& path, double max_fps, const std::string& python = "/usr/bin/python3",
-                        int dpi = 80);
+                        int dpi = 80, int width_px = kDefaultAnimationWidthPx);
 
 // A run directory to animate.
 struct RunAnimationRequest {
@@ -42,6 +45,7 @@ struct RunAnimationRequest {
   std::string python = "/usr/bin/python3";
   double fps = 0.0;  // frames per second of simulated time; <= 0: the default of the output (defaultAnimationFps)
   int dpi = 80;
+  int width_px = kDefaultAnimationWidthPx;  // .gif and .mp4 frames
 };
 
 // Everything is checked (RUN_DIR, its timeseries.csv and robot, the extensions, the interpreter)

@@ -72,12 +72,16 @@ window.onerror = function (message, source, line) {
 };
 </script>
 <style>
-body { font-family: sans-serif; margin: 12px; color: #222; }
+html { height: 100%; }
+/* The page fills the window and the drawing takes what the title, controls and legend leave: no
+   scrolling at any window size (data-fits-window says whether it fits). */
+body { font-family: sans-serif; margin: 0; padding: 12px; box-sizing: border-box; height: 100%; color: #222;
+       display: flex; flex-direction: column; }
 h1 { font-size: 15px; font-weight: normal; margin: 0 0 8px 0; }
 #controls { display: flex; flex-wrap: wrap; align-items: center; gap: 10px; margin-bottom: 6px; font-size: 13px; }
 #slider { flex: 1 1 300px; }
 #readout { font-family: monospace; font-size: 13px; white-space: pre; }
-#view { width: 100%; max-width: 1100px; height: auto; border: 1px solid #ddd; background: white; display: block; }
+#view { flex: 1 1 0; min-height: 120px; width: 100%; border: 1px solid #ddd; background: white; display: block; }
 .legend { font-size: 12px; color: #555; margin: 6px 0; }
 </style>
 </head>
@@ -94,7 +98,7 @@ h1 { font-size: 15px; font-weight: normal; margin: 0 0 8px 0; }
 <span id="readout"></span>
 </div>
 <svg id="view" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 16 10" preserveAspectRatio="xMidYMid meet"></svg>
-<p class="legend">Solid: the actual posture (q); dashed, faint: the planned posture (q_d). Right leg dark blue, left leg
+<p class="legend">Solid: the actual posture (q); dashed black, on top: the planned posture (q_d). Right leg dark blue, left leg
 orange, torso grey, the stance leg thick; grey line: the planned hip path, black: the actual one. Axes in metres (x forward,
 y up, the ground at y = 0). Keys: space plays and pauses, arrows step one frame. Open with <code>#t=0.35</code> to start
 paused at 0.35 s, <code>#play=1</code> to start playing.</p>
@@ -124,7 +128,8 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
   var yLo = Math.min(D.box[2], 0) - 0.12, yHi = D.box[3] + margin, H = yHi - yLo, Wf = H * aspect;
   var spanX = D.box[1] - D.box[0] + 2 * margin;
   var Ww = Math.max(Wf, spanX), Hw = Ww / aspect;
-  var gridLayer = el("g", {}), pathLayer = el("g", {}), plannedLayer = el("g", {}), actualLayer = el("g", {});
+  // The planned posture on top of the actual one, thin and dashed: it shows where tracking is exact.
+  var gridLayer = el("g", {}), pathLayer = el("g", {}), actualLayer = el("g", {}), plannedLayer = el("g", {id: "planned"});
   var ground = el("line", {stroke: "#333", "stroke-width": 1.5, "vector-effect": "non-scaling-stroke"});
 
   function px(f, k) { return D.a[f * W + k]; }
@@ -140,7 +145,7 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
     var fig = {links: [], joints: [], contact: null};
     for (var i = 0; i < n; ++i) {
       var width = D.parts[i] === "s" ? 4 : D.parts[i] === "w" ? 2 : 6;
-      fig.links.push(el("line", planned ? {"stroke-width": 2, "stroke-dasharray": "7 4", opacity: 0.5, "vector-effect": "non-scaling-stroke", "stroke-linecap": "round"}
+      fig.links.push(el("line", planned ? {"stroke-width": 1.4, "stroke-dasharray": "6 4", opacity: 0.9, "vector-effect": "non-scaling-stroke", "stroke-linecap": "butt"}
                                         : {"stroke-width": width, "vector-effect": "non-scaling-stroke", "stroke-linecap": "round"}, layer));
     }
     if (!planned) {
@@ -159,7 +164,7 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
   function draw(fig, data, f, r) {
     var base = f * W, stance = D.stance[f];
     for (var i = 0; i < n; ++i) {
-      var line = fig.links[i], c = colour(D.parts[i], stance);
+      var line = fig.links[i], c = fig.joints.length ? colour(D.parts[i], stance) : "#111111";
       line.setAttribute("x1", data[base + 4 * i]);
       line.setAttribute("y1", -data[base + 4 * i + 1]);
       line.setAttribute("x2", data[base + 4 * i + 2]);
@@ -194,7 +199,9 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
     for (k = Math.ceil(x0 / step); k * step <= x1; ++k) {
       v = k * step;
       el("line", {x1: v, y1: -y1, x2: v, y2: -y0, stroke: "#eeeeee", "stroke-width": 1, "vector-effect": "non-scaling-stroke"}, gridLayer);
-      var tx = el("text", {x: v, y: -(y0 + 0.4 * fs), "font-size": fs, "text-anchor": "middle", fill: "#777"}, gridLayer);
+      // A label near an edge is anchored inside the window, not cut in half by it.
+      var anchor = v - x0 < 1.5 * fs ? "start" : x1 - v < 1.5 * fs ? "end" : "middle";
+      var tx = el("text", {x: v, y: -(y0 + 0.4 * fs), "font-size": fs, "text-anchor": anchor, fill: "#777", "class": "tick-x"}, gridLayer);
       tx.textContent = v.toFixed(dx);
     }
     for (k = Math.ceil(y0 / step); k * step <= y1; ++k) {
@@ -203,7 +210,8 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
       var ty = el("text", {x: x0 + 0.3 * fs, y: -v - 0.2 * fs, "font-size": fs, fill: "#777"}, gridLayer);
       ty.textContent = v.toFixed(dx);
     }
-    var unit = el("text", {x: x1 - 0.3 * fs, y: -(y0 + 0.4 * fs), "font-size": fs, "text-anchor": "end", fill: "#444"}, gridLayer);
+    // One row above the tick labels, so that it never covers the last one.
+    var unit = el("text", {x: x1 - 0.3 * fs, y: -(y0 + 1.6 * fs), "font-size": fs, "text-anchor": "end", fill: "#444", id: "unit-x"}, gridLayer);
     unit.textContent = "x (m)";
     var unitY = el("text", {x: x0 + 3 * fs, y: -(y1 - 1.2 * fs), "font-size": fs, fill: "#444"}, gridLayer);
     unitY.textContent = "y (m)";
@@ -288,7 +296,14 @@ paused at 0.35 s, <code>#play=1</code> to start playing.</p>
       time = D.t[f]; render();
     }
   });
+  // Whether the page fits the window without scrolling (read by the browser test at 800 x 500).
+  function layout() {
+    var doc = document.documentElement;
+    document.body.dataset.fitsWindow = doc.scrollHeight <= window.innerHeight + 1 && doc.scrollWidth <= window.innerWidth + 1;
+  }
+  window.addEventListener("resize", layout);
   fromLocation();
+  layout();
   if (document.body.dataset.status === "loading") document.body.dataset.status = "ready";
 })();
 </script>

@@ -1,7 +1,8 @@
 #!/bin/sh
 # The animated walk (biped animate RUN_DIR --out walk.html) in a real headless browser, Debian's
 # chromium: the page loads and plays without a script error (its body's data-status is "ready",
-# the time shown advances), and screenshots at two times (#t=0.1, #t=0.6) differ. Exit 77 (ctest:
+# the time shown advances), it fits an 800 x 500 window with the planned posture on top and the axis
+# labels apart, and screenshots at two times (#t=0.1, #t=0.6) differ. Exit 77 (ctest:
 # skipped) only when chromium is not installed; scripts/install-deps.sh installs it, so CI runs this.
 # usage: browser_animation_test.sh BIPED SCRATCH_DIR
 set -eu
@@ -40,6 +41,32 @@ case "$shown" in
   "t = 0.000 s" | "") echo "FAIL: playing did not advance the time (${shown:-no time shown})"; exit 1 ;;
 esac
 # Each chromium start takes about 4 s here: one page load for the DOM, two for the screenshots.
+
+# The layout at a small window (800 x 500): the page fits without scrolling, the planned posture
+# is the drawing's top layer (over the actual one, so it shows where tracking is exact), the x
+# axis' unit sits above the tick labels' row, and no tick label is anchored across the window's edge.
+dom_small=$(run_browser --dump-dom --window-size=800,500 "file://$dir/walk.html#t=0.3")
+printf '%s' "$dom_small" > "$dir/small.html"
+/usr/bin/python3 - "$dir/small.html" <<'PY' || exit 1
+import re, sys
+page = open(sys.argv[1]).read()
+fits = re.search(r'data-fits-window="([^"]*)"', page)
+if not fits or fits.group(1) != "true":
+    sys.exit(f"FAIL: at 800 x 500 the page does not fit the window (data-fits-window={fits.group(1) if fits else None})")
+groups = re.findall(r"<g[^>]*>", page[page.index('<svg id="view"'):])
+if 'id="planned"' not in groups[-1]:
+    sys.exit("FAIL: the planned posture is not the drawing's top layer: " + groups[-1])
+unit = re.search(r'<text[^>]*id="unit-x"[^>]*>', page).group(0)
+ticks = re.findall(r'<text[^>]*class="tick-x"[^>]*>', page)
+y = lambda tag: float(re.search(r' y="([^"]*)"', tag).group(1))
+if not ticks or any(abs(y(unit) - y(t)) < 1e-9 for t in ticks):
+    sys.exit("FAIL: the x axis' unit is on the tick labels' row")
+x = lambda tag: float(re.search(r' x="([^"]*)"', tag).group(1))
+anchors = [re.search(r'text-anchor="([^"]*)"', t).group(1) for t in ticks]
+if anchors[0] == "end" or anchors[-1] == "start":
+    sys.exit(f"FAIL: tick labels anchored across the window's edge: {anchors}")
+print(f"browser_animation_test: fits 800 x 500, planned on top, {len(ticks)} x ticks anchored {anchors[0]} .. {anchors[-1]}")
+PY
 
 run_browser --screenshot="$dir/a.png" --window-size=800,600 "file://$dir/walk.html#t=0.1"
 run_browser --screenshot="$dir/b.png" --window-size=800,600 "file://$dir/walk.html#t=0.6"

@@ -215,7 +215,19 @@ TEST_CASE("biped animate writes a GIF through matplotlib, and an MP4 only with f
   Outcome o = runBiped("animate " + run + " --out " + (dir / "walk.gif") + " --fps 10 --dpi 40");
   INFO(o.output);
   REQUIRE(o.status == 0);
-  CHECK(readTextFile(dir / "walk.gif").value_or("").rfind("GIF89a", 0) == 0);
+  const std::string gif = readTextFile(dir / "walk.gif").value_or("");
+  CHECK(gif.rfind("GIF89a", 0) == 0);
+  // The logical screen's width, bytes 6-7 little-endian: --width, 512 px by default.
+  const auto gifWidth = [](const std::string& g) {
+    return g.size() < 8 ? -1 : static_cast<unsigned char>(g[6]) | (static_cast<unsigned char>(g[7]) << 8);
+  };
+  CHECK(gifWidth(gif) == 512);
+  o = runBiped("animate " + run + " --out " + (dir / "small.gif") + " --fps 10 --dpi 40 --width 200");
+  REQUIRE(o.status == 0);
+  CHECK(gifWidth(readTextFile(dir / "small.gif").value_or("")) == 200);
+  o = runBiped("animate " + run + " --out " + (dir / "small.gif") + " --width 10");
+  CHECK(o.status != 0);
+  CHECK(contains(o.output, "--width"));
   o = runBiped("animate " + run + " --out " + (dir / "walk.mp4") + " --fps 10 --dpi 40");
   if (std::system("command -v ffmpeg > /dev/null 2>&1") != 0) {
     CHECK(o.status != 0);
