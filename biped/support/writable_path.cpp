@@ -26,6 +26,8 @@ std::string probeWritable(const std::filesystem::path& dir) {
 void requireWritableDirectory(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;
   const auto fail = [&](const std::string& why) { return OutputPathError(what + ": cannot write in '" + path + "': " + why); };
+  // An empty path would be the current directory to the check and nothing to the writers.
+  if (path.empty()) throw OutputPathError(what + ": the path is empty; give a directory (\".\" for this one)");
   // The directory itself, or the nearest ancestor that exists (the run creates the rest): a
   // directory, and a file can be written in it.
   fs::path at = fs::path(path).lexically_normal();

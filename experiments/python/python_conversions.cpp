@@ -94,6 +94,10 @@ py::object toPython(const json& j) {
 std::string settingText(const py::handle& v, const std::string& key) {
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (py::isinstance<py::array>(v) && py::cast<py::array>(v).ndim() == 0) return settingText(v.attr("item")(), key);
+  // One value or one list per key: a matrix would be flattened into a list of the wrong meaning.
+  if (py::isinstance<py::array>(v) && py::cast<py::array>(v).ndim() > 1)
+    throw py::type_error(key + ": a " + std::to_string(py::cast<py::array>(v).ndim()) +
+                         "-dimensional array; give one value or a list (1-D) of values");
   if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::isinstance<py::array>(v)) {
     std::string out;
     for (const py::handle e : py::iter(v)) out += (out.empty() ? "" : ",") + settingText(e, key);

@@ -142,7 +142,8 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
   ControllerChoice choice = controllerArgument(controller);
   const ScenarioRequest request = scenarioRequest(scenario, overrides, choice.name, gait, robot, seed);
   const std::vector<std::string> plugin_paths = stringList(plugins, "plugins");
-  const std::string out_dir = out.is_none() ? std::string() : pathText(out);
+  const bool write_out = !out.is_none();  // out="" is refused by the check below, not ignored
+  const std::string out_dir = write_out ? pathText(out) : std::string();
   if (!plugin_paths.empty()) exposeSymbolsForPlugins();
 
   auto result = std::make_shared<PyRun>();
@@ -151,11 +152,11 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
     // biped simulate (experiments/cli/cli_simulate.cpp), step by step.
     Session session(plugin_paths);
     const Scenario s = session.scenario(request);
-    if (!out_dir.empty()) requireWritableDirectory(out_dir, "out");
+    if (write_out) requireWritableDirectory(out_dir, "out");
     result->run = session.run(s, std::move(choice.supplied));
     result->controller = result->run.configuration["controller"]["name"].get<std::string>();
     result->gait = s.gait;
-    if (!out_dir.empty()) writeRunOutputs(result->run, out_dir);
+    if (write_out) writeRunOutputs(result->run, out_dir);
   } catch (const std::exception&) {
     raiseFromController(choice.raised);  // a Python controller's exception in its reset
     throw;
@@ -164,7 +165,7 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
   raiseFromController(choice.raised);
   const SimulationResult& r = result->run.result;
   if (check && stoppedShortOfResult(r))
-    throw std::runtime_error("run stopped: " + r.error + (out_dir.empty() ? "" : " (partial results written)"));
+    throw std::runtime_error("run stopped: " + r.error + (write_out ? " (partial results written)" : ""));
   return result;
 }
 

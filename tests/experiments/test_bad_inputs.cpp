@@ -313,6 +313,9 @@ TEST_CASE("bad inputs: --out is checked before the run, an oversized gait CSV is
   refused("sweep " BIPED_SOURCE_DIR "/experiments/sweeps/gains.toml --out /dev/null/x", {"--out", "/dev/null/x"});
   const std::string file = dir.write("file", "x");
   refused("simulate --set mode=single-support --set duration=0.001 --out " + file + "/sub", {"--out", "not a directory"});
+  // An empty --out is refused before the run (it used to run the paper's scenario, then fail to write).
+  refused("simulate --out ''", {"--out", "the path is empty"});
+  refused("sweep " BIPED_SOURCE_DIR "/experiments/sweeps/gains.toml --out ''", {"--out DIR is required"});
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(60));
 
   const std::string csv = dir / "x.csv";

@@ -239,6 +239,13 @@ def test_scenarios_and_robots_by_name_or_data_path_from_any_directory(tmp_path, 
         biped.Robot("rabit")
 
 
+def test_a_matrix_where_one_list_is_expected_is_a_type_error():
+    with pytest.raises(TypeError, match=r"controller.K1: a 2-dimensional array; give one value or a list \(1-D\)"):
+        biped.simulate(overrides={"controller.K1": np.ones((2, 4)), "duration": 0.01})
+    with pytest.raises(biped.InputError, match="out: the path is empty"):
+        biped.simulate(overrides=SHORT, out="")
+
+
 def test_joint_arrays_are_the_per_joint_columns(run):
     arrays = run.arrays
     samples, n = len(run.timeseries["time"]), 9
