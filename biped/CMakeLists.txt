@@ -7,6 +7,7 @@ add_library(biped_model
   support/elf_check.cpp
   support/text_file.cpp
   support/writable_path.cpp
+  support/atomic_file.cpp
   support/toml_reader.cpp
   support/name_suggestion.cpp
   support/parameters.cpp

@@ -1,5 +1,6 @@
 #include "gaits/periodic_gait_file.hpp"
 
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/number_text.hpp"
 #include "gaits/gait_design_limits.hpp"
 
@@ -108,10 +109,11 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
 }
 
 void writeGaitFile(const PeriodicGaitDesign& design, const RobotDescription& robot, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw GaitFileError(path + ": cannot write the gait file");
-  out << gaitFileText(design, robot);
-  if (!out) throw GaitFileError(path + ": write failed");
+  try {
+    writeFileAtomically(path, gaitFileText(design, robot));
+  } catch (const std::runtime_error& e) {
+    throw GaitFileError(e.what());
+  }
 }
 
 namespace {

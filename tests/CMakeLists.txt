@@ -32,6 +32,7 @@ biped_test(test_biped
   biped/test_toml_reader.cpp
   biped/test_name_suggestion.cpp
   biped/test_data_files.cpp
+  biped/test_atomic_file.cpp
   support/allocation_counter.cpp
 )
 

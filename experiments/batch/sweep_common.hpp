@@ -21,9 +21,6 @@ class SweepError : public std::invalid_argument {
 
 namespace sweep_detail {
 
-// Writes to path.tmp and renames it over path, so a reader (or a resumed sweep) never sees half a
-// sweep.json or merged results file.
-void writeFileAtomically(const std::filesystem::path& path, const std::string& content);
 
 // A JSON file (sweep.json); a missing or malformed one is a SweepError naming it.
 nlohmann::ordered_json readJsonFile(const std::filesystem::path& path);

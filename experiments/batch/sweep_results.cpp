@@ -1,5 +1,6 @@
 // Reading results files and merging the results of shards (sweep_results.hpp).
 #include "experiments/batch/sweep_results.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/text_file.hpp"
 
 #include <algorithm>
@@ -14,7 +15,6 @@ namespace biped {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using sweep_detail::readJsonFile;
-using sweep_detail::writeFileAtomically;
 
 ResultsFile readResults(const std::string& path) {
   ResultsFile out;

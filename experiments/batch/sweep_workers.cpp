@@ -5,6 +5,7 @@
 // they touch is read-only (the registries, muParser's locale); the determinism test checks 1 and 2
 // workers give bit-identical metrics.
 #include "experiments/batch/sweep_workers.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "experiments/batch/sweep_results.hpp"
 
 #include "experiments/engine/run_outputs.hpp"
@@ -36,7 +37,6 @@ namespace biped {
 namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using sweep_detail::readJsonFile;
-using sweep_detail::writeFileAtomically;
 
 nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session) {
   const auto start = std::chrono::steady_clock::now();

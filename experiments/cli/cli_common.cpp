@@ -1,8 +1,7 @@
 #include "experiments/cli/cli_common.hpp"
 
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/parameters.hpp"
-
-#include <fstream>
 
 namespace biped {
 
@@ -91,11 +90,11 @@ ScenarioRequest scenarioRequest(const ScenarioOptions& o) {
 }
 
 void writeOutputFile(const std::string& path, const std::string& text, const std::string& option) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw CLI::ValidationError(option, "cannot write '" + path + "' (does its directory exist and is it writable?)");
-  file << text;
-  file.close();
-  if (!file) throw CLI::ValidationError(option, "writing '" + path + "' failed");
+  try {
+    writeFileAtomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw CLI::ValidationError(option, e.what());
+  }
 }
 
 }  // namespace biped

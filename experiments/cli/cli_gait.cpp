@@ -1,6 +1,7 @@
 // `biped gait`: options, CSV of the joint reference, SVG of stick figures (docs/gaits.md).
 
 #include "experiments/cli/cli_gait.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "experiments/cli/cli_common.hpp"
 
 #include "experiments/cli/cli_gait_optimize.hpp"
@@ -83,8 +84,8 @@ void checkCsvSize(const gaits::Gait& gait, double dt_s, double max_bytes) {
 }
 
 void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write CSV file");
+  AtomicFile file(path, std::ios::out);
+  std::ostream& out = file.stream();
   out << "t,step,stance";
   const int n = static_cast<int>(gait.sample(0, 0.0).q_d.size());
   for (const char* prefix : {"qd", "dqd", "ddqd"})
@@ -103,7 +104,7 @@ void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
     out << ',' << number(c.hip.x()) << ',' << number(c.hip.y()) << ',' << number(c.swing_toe_tip.x()) << ','
         << number(c.swing_toe_tip.y()) << '\n';
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  file.commit();
 }
 
 void writeSvg(const gaits::Gait& gait, const RobotDescription& robot, double interval_s, const std::string& title,

@@ -1,5 +1,6 @@
 #include "experiments/engine/run_outputs.hpp"
 
+#include "biped/support/atomic_file.hpp"
 #include "experiments/engine/timeseries_hdf5.hpp"
 
 #include "biped/support/text_file.hpp"
@@ -217,9 +218,7 @@ json jointLimitsJson(const ScenarioRun& run) {
           {"first_exit", first_exit}};
 }
 
-void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesColumn>& columns, const std::string& path) {
-  std::ofstream csv(path);
-  if (!csv) throw std::runtime_error(path + ": cannot write");
+void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesColumn>& columns, std::ostream& csv) {
   for (std::size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].name;
   csv << "\n";
   // Ten significant digits: a fixed precision for a data file (the summary's metrics, computed
@@ -239,10 +238,9 @@ void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesC
     }
     csv << "\n";
   }
-  if (!csv) throw std::runtime_error(path + ": write failed");
 }
 
-void writeSidecar(const std::vector<TimeseriesColumn>& columns, const std::string& file, const std::string& path) {
+json sidecarJson(const std::vector<TimeseriesColumn>& columns, const std::string& file) {
   json sidecar;
   sidecar["file"] = file;
   sidecar["rows"] = "one per recorded control sample (record_every: every N-th, the first of every step and the last)";
@@ -251,9 +249,7 @@ void writeSidecar(const std::vector<TimeseriesColumn>& columns, const std::strin
   json list = json::array();
   for (const TimeseriesColumn& c : columns) list.push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
   sidecar["columns"] = list;
-  std::ofstream side(path);
-  side << sidecar.dump(1) << "\n";
-  if (!side) throw std::runtime_error(path + ": cannot write");
+  return sidecar;
 }
 
 std::vector<std::string> splitCsvLine(const std::string& line) {
@@ -389,18 +385,28 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   const std::vector<TimeseriesColumn> columns = timeseriesColumns(run.result);
   const bool hdf5 = run.record_format == SimulationSettings::RecordFormat::Hdf5;
   const std::string file = hdf5 ? "timeseries.h5" : "timeseries.csv";
+  const fs::path dir(directory);
+  // The three files appear together or not at all: each completed (written, checked, on disk)
+  // under a temporary name before any replaces its predecessor, so a failure keeps the previous
+  // run's files whole and never mixes them with this one's.
+  AtomicFile series((dir / file).string(), hdf5 ? std::ios::out | std::ios::binary : std::ios::out);
+  if (hdf5)
+    writeTimeseriesHdf5(run.result, columns, series.stream(), (dir / file).string());
+  else
+    writeTimeseriesCsv(run.result, columns, series.stream());
+  AtomicFile sidecar((dir / "timeseries.columns.json").string());
+  sidecar.stream() << sidecarJson(columns, file).dump(1) << "\n";
+  AtomicFile summary((dir / "summary.json").string());
+  summary.stream() << summaryJson(run).dump(1) << "\n";
+  series.complete();
+  sidecar.complete();
+  summary.complete();
+  series.publish();
+  sidecar.publish();
+  summary.publish();
   // A run written over another in the other format leaves one time series, not two.
   std::error_code ignored;
-  fs::remove(fs::path(directory) / (hdf5 ? "timeseries.csv" : "timeseries.h5"), ignored);
-  if (hdf5)
-    writeTimeseriesHdf5(run.result, columns, (fs::path(directory) / file).string());
-  else
-    writeTimeseriesCsv(run.result, columns, (fs::path(directory) / file).string());
-  writeSidecar(columns, file, (fs::path(directory) / "timeseries.columns.json").string());
-  const std::string json_path = (fs::path(directory) / "summary.json").string();
-  std::ofstream js(json_path);
-  if (!js) throw std::runtime_error(json_path + ": cannot write");
-  js << summaryJson(run).dump(1) << "\n";
+  fs::remove(dir / (hdf5 ? "timeseries.csv" : "timeseries.h5"), ignored);
 }
 
 std::string timeseriesFile(const std::string& run_directory) {

@@ -102,17 +102,31 @@ void quietHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 }  // namespace
 
 void writeTimeseriesHdf5(const SimulationResult& result, const std::vector<TimeseriesColumn>& columns,
-                         const std::string& path) {
+                         std::ostream& out, const std::string& path) {
   quietHdf5();
-  const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-                    path + ": cannot create the HDF5 file (does its directory exist and is it writable?)");
-  stringAttribute(file, "format", kFormat, path);
-  std::string names;
-  for (const TimeseriesColumn& c : columns) names += (names.empty() ? "" : ",") + c.name;
-  stringAttribute(file, "columns", names, path);
-  stringAttribute(file, "rows", std::to_string(result.records.size()), path);
-  for (const TimeseriesColumn& c : columns) writeColumn(file, result, c, path);
-  check(H5Fflush(file, H5F_SCOPE_GLOBAL), path + ": cannot flush");
+  // The file is built in memory (HDF5's core driver, no backing store) and written as one image by
+  // the caller (an AtomicFile): a failing write is then this project's error, checked and named,
+  // and never leaves HDF5 holding a half-written file open.
+  std::vector<char> image;
+  {
+    const Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path + ": HDF5 file access properties");
+    check(H5Pset_fapl_core(access, 1 << 22, 0), path + ": HDF5 in-memory driver");
+    const Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), H5Fclose,
+                      path + ": cannot create the HDF5 image");
+    stringAttribute(file, "format", kFormat, path);
+    std::string names;
+    for (const TimeseriesColumn& c : columns) names += (names.empty() ? "" : ",") + c.name;
+    stringAttribute(file, "columns", names, path);
+    stringAttribute(file, "rows", std::to_string(result.records.size()), path);
+    for (const TimeseriesColumn& c : columns) writeColumn(file, result, c, path);
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), path + ": cannot complete the HDF5 image");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    if (size <= 0) throw std::runtime_error(path + ": cannot complete the HDF5 image");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file, image.data(), image.size()) != size)
+      throw std::runtime_error(path + ": cannot copy the HDF5 image");
+  }
+  out.write(image.data(), static_cast<std::streamsize>(image.size()));
 }
 
 std::vector<SampleRecord> readTimeseriesHdf5(const std::string& path) {

@@ -4,7 +4,8 @@
 // empty), `step` int64, `stance` fixed-length strings "right"/"left"; each chunked (8192 rows) and
 // compressed (shuffle + deflate 4), with the attributes `unit` and `description`. The root's
 // attributes: `format` ("biped timeseries 1"), `rows`, `columns` (the names in the CSV's order).
-// Read by biped animate and the reports (readTimeseries), in Python by h5py.
+// Built in memory and written in one checked, atomic write (biped/support/atomic_file.hpp). Read by
+// biped animate and the reports (readTimeseries), in Python by h5py.
 #pragma once
 
 #include "experiments/engine/run_outputs.hpp"
@@ -15,8 +16,9 @@
 namespace biped {
 
 // Throws std::runtime_error naming the path and what failed.
+// The file's bytes into `out`; `name` names it in messages.
 void writeTimeseriesHdf5(const SimulationResult& result, const std::vector<TimeseriesColumn>& columns,
-                         const std::string& path);
+                         std::ostream& out, const std::string& name);
 
 // The samples of a timeseries.h5 as readTimeseriesCsv reads a CSV (the columns the schema reads
 // back). Throws std::runtime_error naming the path and the dataset.

@@ -5,11 +5,11 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/robot_export.hpp"
 #include "biped/model/robot_import.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
 
-#include <fstream>
 
 namespace biped::python {
 
@@ -245,10 +245,7 @@ std::string importRobot(const py::object& path, const py::object& out, const std
   const std::string text = importRobotFile(file, options);
   if (!out.is_none()) {
     const std::string target = pathText(out);
-    std::ofstream file(target, std::ios::binary | std::ios::trunc);
-    file << text;
-    file.close();
-    if (!file) throw std::runtime_error("out: cannot write '" + target + "' (does its directory exist and is it writable?)");
+    writeFileAtomically(target, text);
   }
   return text;
 }

@@ -1,5 +1,6 @@
 #include "experiments/report/reproduction.hpp"
 
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/data_directory.hpp"
 #include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
@@ -80,7 +81,8 @@ std::vector<std::string> orbitArguments(const gaits::Gait& gait, const fs::path&
   const auto* hzd = dynamic_cast<const gaits::ZeroDynamicsGait*>(&gait);
   if (!hzd) return {};
   const fs::path orbit = figures / "orbit.csv";
-  std::ofstream csv(orbit);
+  AtomicFile file(orbit.string(), std::ios::out);
+  std::ostream& csv = file.stream();
   csv << "time,theta,thetadot\n";
   const double period = hzd->period();
   for (int k = 0; k <= 400; ++k) {
@@ -88,7 +90,7 @@ std::vector<std::string> orbitArguments(const gaits::Gait& gait, const fs::path&
     csv << shortestText(period * k / 400.0) << ',' << shortestText(hzd->constraints().phase(g.q_d)) << ','
         << shortestText(hzd->constraints().phaseRate(g.qdot_d)) << '\n';
   }
-  if (!csv) throw std::runtime_error(orbit.string() + ": cannot write");
+  file.commit();
   std::string phase;
   for (int j = 0; j < hzd->constraints().dof(); ++j) phase += (j ? "," : "") + shortestText(hzd->constraints().phaseRow()[j]);
   return {"--phase", phase, "--orbit", orbit.string()};
@@ -181,10 +183,7 @@ void runReproduction(Session& session, const ReproductionRequest& request, std::
   if (request.scenario.seed) context.overrides.push_back("--seed " + std::to_string(*request.scenario.seed));
   context.robot = robot.model->description();
   const std::string report_path = (out / "report.md").string();
-  std::ofstream report(report_path);
-  if (!report) throw std::runtime_error(report_path + ": cannot write");
-  report << reproductionReport(runs, context);
-  if (!report) throw std::runtime_error(report_path + ": write failed");
+  writeFileAtomically(report_path, reproductionReport(runs, context));
   progress << "reproduce: wrote " << report_path << "\n";
 }
 

@@ -1,4 +1,5 @@
 #include "experiments/report/svg_canvas.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/xml_text.hpp"
 
 #include <cmath>
@@ -183,10 +184,6 @@ std::string SvgCanvas::str() const {
   return os.str();
 }
 
-void SvgCanvas::save(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write SVG file");
-  out << str();
-}
+void SvgCanvas::save(const std::string& path) const { writeFileAtomically(path, str()); }
 
 }  // namespace biped

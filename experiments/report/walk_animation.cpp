@@ -1,4 +1,5 @@
 #include "experiments/report/walk_animation.hpp"
+#include "biped/support/atomic_file.hpp"
 #include "biped/support/xml_text.hpp"
 
 #include "biped/support/text_file.hpp"
@@ -316,12 +317,7 @@ void replaceAll(std::string& text, const std::string& from, const std::string& t
     text.replace(at, from.size(), to);
 }
 
-void writeText(const std::string& text, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot write");
-  out << text;
-  if (!out) throw std::runtime_error(path + ": write failed");
-}
+void writeText(const std::string& text, const std::string& path) { writeFileAtomically(path, text); }
 
 }  // namespace
 

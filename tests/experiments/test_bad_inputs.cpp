@@ -457,3 +457,34 @@ struct BadInputCount : Catch::TestEventListenerBase {
   }
 };
 CATCH_REGISTER_LISTENER(BadInputCount)
+
+TEST_CASE("bad inputs: a write that fails is an error naming the file, and the previous results stay whole") {
+  ScratchDir dir("write_fails");
+  const std::string out = dir / "run";
+  const std::string run = std::string("simulate --config rabbit_walk --controller ctc --set gait.steps=2 --out ") + out;
+  REQUIRE(runBiped(run).status == 0);
+  const std::string csv_before = readTextFile(out + "/timeseries.csv").value();
+  const std::string summary_before = readTextFile(out + "/summary.json").value();
+  // A file-size limit of 32 kB (SIGXFSZ ignored, so the write fails with EFBIG rather than killing
+  // the process), as a full disk would: the 2.6 MB time series cannot be written.
+  for (const std::string format : {"csv", "hdf5"}) {
+    INFO(format);
+    const std::string command = "sh -c \"trap '' XFSZ; ulimit -f 64; '" + std::string(BIPED_EXECUTABLE) + "' " + run +
+                                " --set alpha=0.5 --set record_format=" + format + "\" 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    const int status = pclose(pipe);
+    INFO(output);
+    CHECK(WEXITSTATUS(status) != 0);
+    CHECK_THAT(output, Catch::Contains("biped: error: " + out + "/timeseries." + (format == "csv" ? "csv" : "h5")) &&
+                           Catch::Contains("writing failed") && !Catch::Contains("wrote"));
+    // The previous run's files, complete and unchanged; no temporary file left beside them.
+    CHECK(readTextFile(out + "/timeseries.csv").value_or("") == csv_before);
+    CHECK(readTextFile(out + "/summary.json").value_or("") == summary_before);
+    for (const auto& entry : fs::directory_iterator(out))
+      CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+  }
+}
