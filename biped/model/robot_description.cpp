@@ -319,8 +319,13 @@ RobotDescription readRobot(const TomlTable& root) {
                   "actual_model"});
   RobotDescription d;
   d.source = root.source();
-  // The name picks the robot's gains files (controllers/gains/<name>.toml): required.
+  // The name picks the robot's gains files (controllers/gains/<name>.toml): required, and a name,
+  // not a path (a "../" in it would read a gains file outside the data folder).
   d.name = name(root.value("name"));
+  if (d.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string::npos ||
+      d.name.front() == '.')
+    root.value("name").fail("'" + d.name + "' is not a robot name: letters, digits, '_', '-' and '.' only, not starting "
+                            "with '.' (it names the gains files controllers/gains/<name>.toml)");
   if (const std::optional<TomlValue> gravity = root.find("gravity")) d.gravity_mps2 = positive(*gravity, kMaxGravity);
   readJoints(root, readLinks(root), d);
   readContacts(root, d);

@@ -310,6 +310,10 @@ double cellValue(const Field& f, const std::string& cell, const std::string& whe
   errno = 0;
   const double v = std::strtod(begin, &end);
   if (end == begin || *end != '\0' || errno == ERANGE) throw std::runtime_error(where + ": '" + cell + "' is not a number");
+  // A damaged file's NaN or infinity would reach the animation's page and break its data.
+  if (!std::isfinite(v)) throw std::runtime_error(where + ": '" + cell + "' is not a finite number");
+  if (f.kind == Kind::Integer && (v != std::floor(v) || std::abs(v) > 1e9))
+    throw std::runtime_error(where + ": '" + cell + "' is not a step number (an integer up to 1e9)");
   return v;
 }
 

@@ -180,6 +180,9 @@ std::vector<SampleRecord> readTimeseriesHdf5(const std::string& path) {
         if (!std::isfinite(values[i]))
           throw std::runtime_error(where + ": row " + std::to_string(i) + " is " + std::to_string(values[i]) +
                                    ", not a finite number");
+        if (f.kind == TimeseriesField::Kind::Integer && (values[i] != std::floor(values[i]) || std::abs(values[i]) > 1e9))
+          throw std::runtime_error(where + ": row " + std::to_string(i) + " is " + std::to_string(values[i]) +
+                                   ", not a step number (an integer up to 1e9)");
         f.set(records[i], j, values[i]);
       }
     }

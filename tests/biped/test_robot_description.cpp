@@ -218,6 +218,16 @@ TEST_CASE("bad robot files get an error naming the file, the key and what is val
   REQUIRE_NOTHROW(parse(shippedText()));
   REQUIRE_NOTHROW(parse(rabbitText()));
 
+  SECTION("a name, not a path") {
+    // The name picks controllers/gains/<name>.toml: "../" would read a file outside the data folder.
+    for (const char* bad : {"../../etc/x", "a/b", ".hidden", "two words"}) {
+      INFO(bad);
+      CHECK_THROWS_WITH(parse(edited("name = \"nine_link\"", std::string("name = \"") + bad + "\"")),
+                        Catch::Contains("bad.toml:") && Catch::Contains("name: '" + std::string(bad) + "' is not a robot name"));
+    }
+    CHECK_NOTHROW(parse(edited("name = \"nine_link\"", "name = \"nine-link_2.v1\"")));
+  }
+
   SECTION("unknown key") {
     // The line of the offending key, its full path, the valid keys and the near one.
     const std::string typo = edited("length = 0.431", "lenght = 0.431");

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 using namespace biped;
 using biped::test::ScratchDir;
@@ -241,6 +242,47 @@ TEST_CASE("biped animate writes a GIF through matplotlib, and an MP4 only with f
   o = runBiped("animate " + run + " --out " + (dir / "walk.gif") + " --python /nonexistent/python3");
   CHECK(o.status != 0);
   CHECK(contains(o.output, "/nonexistent/python3"));
+}
+
+TEST_CASE("biped animate refuses a damaged time series by row and column: non-finite values, broken step numbers") {
+  ScratchDir dir("animate_damaged");
+  const std::string run = simulatePaper(dir);
+  const std::string csv = readTextFile(run + "/timeseries.csv").value();
+  const std::string header = csv.substr(0, csv.find('\n'));
+  const auto column = [&](const std::string& name) {
+    int k = 0;
+    for (std::size_t at = 0, next; (next = header.find(',', at)), true; at = next + 1, ++k) {
+      if (header.substr(at, next == std::string::npos ? std::string::npos : next - at) == name) return k;
+      if (next == std::string::npos) return -1;
+    }
+  };
+  // Row 3 (file line 4) damaged in one cell at a time.
+  const auto damaged = [&](const std::string& name, const std::string& value) {
+    std::vector<std::string> lines;
+    std::stringstream in(csv);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    std::vector<std::string> cells;
+    std::stringstream row(lines[3]);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    cells[static_cast<std::size_t>(column(name))] = value;
+    std::string joined;
+    for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    lines[3] = joined;
+    std::string text;
+    for (const auto& l : lines) text += l + "\n";
+    std::ofstream(run + "/timeseries.csv") << text;
+  };
+  for (const auto& [name, value, expected] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"q2", "nan", "'nan' is not a finite number"},
+           {"time", "-inf", "'-inf' is not a finite number"},
+           {"step", "1e300", "'1e300' is not a step number"},
+           {"step", "0.5", "'0.5' is not a step number"}}) {
+    INFO(name << " = " << value);
+    damaged(name, value);
+    const Outcome o = runBiped("animate " + run + " --out " + (dir / "walk.html"));
+    CHECK(o.status != 0);
+    CHECK(contains(o.output, run + "/timeseries.csv:4: column " + name + ": " + expected));
+  }
 }
 
 TEST_CASE("biped animate refuses a bad RUN_DIR, a missing timeseries and an unknown extension, naming them") {
