@@ -255,7 +255,12 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
     if (!index_of.count(id))
       throw SweepError(results_path.string() + ": row id '" + id + "' is not a run of " + sweep.path +
                        "; use another --out directory");
-    done.insert(id);
+    // A sweep appends each run once: a second row of one run is damage (two sweeps in one folder
+    // without its lock, a hand edit), refused rather than carried on.
+    if (!done.insert(id).second)
+      throw SweepError(results_path.string() + ": run '" + id + "' has two rows; the file was written twice for it "
+                       "(biped sweep merge " + options.out_dir + " --out FILE keeps one of identical rows and names "
+                       "conflicting ones); resume from a file with one row per run, or use another --out directory");
   }
 
   SweepOutcome outcome;

@@ -2,9 +2,12 @@
 // errors before any run, run errors as rows, determinism across workers and shards, merge.
 #include "sweep_test_support.hpp"
 
+#include "biped/support/text_file.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <fstream>
 #include <set>
 
 using namespace biped;
@@ -223,6 +226,15 @@ TEST_CASE("sweep: rerunning skips finished runs and another sweep in the same di
   const Sweep other = load(dir, test::shortSweepText("0.03"), "other.toml");
   CHECK_THROWS_WITH(runSweep(other, c, o), Catch::Contains("another sweep") && Catch::Contains("another --out"));
   CHECK_THROWS_WITH(runSweep(s, c, SweepOptions{dir / "out", 1, Shard{1, 2}, false}), Catch::Contains("shard"));
+
+  // A duplicated row (a run written twice) is refused by a resume, naming the file and the run.
+  const std::string results = dir / "out/results.jsonl";
+  const std::string text = readTextFile(results).value();
+  const std::string first_row = text.substr(0, text.find('\n') + 1);
+  std::ofstream(results, std::ios::app) << first_row;
+  const std::string id = nlohmann::json::parse(first_row).at("id");
+  CHECK_THROWS_WITH(runSweep(s, c, o), Catch::Contains(results) && Catch::Contains("run '" + id + "' has two rows") &&
+                                           Catch::Contains("biped sweep merge"));
 }
 
 TEST_CASE("sweep merge: reports identical and conflicting duplicates and missing runs") {
