@@ -31,8 +31,6 @@ struct PyReference {
   py::array_t<double> q, qdot, qddot;
 };
 
-py::array_t<double> vectorCopy(const VectorN& v) { return vectorArray(v); }
-
 // A joint torque vector a Python controller returned: real numbers, one per joint, finite.
 void torquesFromPython(const py::handle& value, const NominalModel& model, double t, VectorN& tau) {
   const int n = model.dof();
@@ -92,8 +90,8 @@ class PythonController final : public Controller {
     py::gil_scoped_acquire gil;
     callPython([&] {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      PyReference reference{vectorCopy(in.reference.q), vectorCopy(in.reference.qdot), vectorCopy(in.reference.qddot)};
-      const py::object tau = compute_(in.t, vectorCopy(in.q), vectorCopy(in.qdot), std::move(reference));
+      PyReference reference{vectorArray(in.reference.q), vectorArray(in.reference.qdot), vectorArray(in.reference.qddot)};
+      const py::object tau = compute_(in.t, vectorArray(in.q), vectorArray(in.qdot), std::move(reference));
       out.tau.resize(model_->dof());
       torquesFromPython(tau, *model_, in.t, out.tau);
     });
@@ -377,7 +375,7 @@ void defineControllersInPython(py::module_& m) {
                              "N m, the torque applied since the last sample (within the actuator limits)")
       .def_property_readonly("reference", [](const PySimulation& s) {
         const JointReference& r = s.loop().lastSample().input.reference;
-        return PyReference{vectorCopy(r.q), vectorCopy(r.qdot), vectorCopy(r.qddot)};
+        return PyReference{vectorArray(r.q), vectorArray(r.qdot), vectorArray(r.qddot)};
       }, "the gait's reference at the last sample")
       .def_property_readonly("touchdowns", [](const PySimulation& s) {
         py::list l;
