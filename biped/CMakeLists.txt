@@ -5,6 +5,7 @@
 add_library(biped_model
   support/data_directory.cpp
   support/elf_check.cpp
+  support/child_process.cpp
   support/text_file.cpp
   support/writable_path.cpp
   support/atomic_file.cpp

@@ -2,6 +2,7 @@
 
 #include "controllers/plugin_api.hpp"
 
+#include "biped/support/child_process.hpp"
 #include "biped/support/elf_check.hpp"
 
 #include <dlfcn.h>
@@ -20,17 +21,18 @@ namespace {
 // code (registered factories, its exceptions), so those are destroyed first.
 class LibraryHandle {
  public:
-  explicit LibraryHandle(void* handle) : handle_(handle) {}
+  LibraryHandle() = default;
   LibraryHandle(const LibraryHandle&) = delete;
   LibraryHandle& operator=(const LibraryHandle&) = delete;
   ~LibraryHandle() {
     if (handle_) dlclose(handle_);
   }
   void* get() const { return handle_; }
+  void open(void* handle) { handle_ = handle; }
   void keepLoaded() { handle_ = nullptr; }
 
  private:
-  void* handle_;
+  void* handle_ = nullptr;
 };
 
 void* findSymbol(void* handle, const char* name, const std::string& where, const std::string& hint) {
@@ -85,6 +87,83 @@ void checkAbiTag(void* library, const std::string& where) {
   if (!mismatch.empty()) throw PluginError(where + ": " + mismatch + "; rebuild the plugin against this installation's headers");
 }
 
+// Opens the library into `library`, checks its ABI tag and registers what it registers into
+// `scratch` (so that a failure leaves `registry` untouched), refusing names `registry` has.
+void loadAndRegister(const std::string& absolute, const std::string& where, const ControllerRegistry& registry,
+                     LibraryHandle& library, ControllerRegistry& scratch) {
+  dlerror();
+  library.open(dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL));
+  if (!library.get()) {
+    const char* error = dlerror();
+    throw PluginError(where + ": cannot be loaded as a shared library: " + (error ? error : "unknown dlopen error"));
+  }
+
+  checkAbiTag(library.get(), where);
+
+  const auto register_controllers = reinterpret_cast<ControllerPluginRegisterFunction>(
+      findSymbol(library.get(), kControllerPluginRegisterSymbol, where,
+                 "a plugin must define BIPED_CONTROLLER_PLUGIN_EXPORT void biped_register_controllers("
+                 "biped::ControllerRegistry&)"));
+  try {
+    register_controllers(scratch);
+  } catch (const std::exception& e) {
+    throw PluginError(where + ": registration failed: " + e.what());
+  } catch (...) {
+    throw PluginError(where + ": registration failed with an exception that is not a std::exception");
+  }
+  if (scratch.entries().empty()) throw PluginError(where + ": registered no " + registry.kind());
+  for (const auto& e : scratch.entries())
+    if (registry.contains(e.name))
+      throw PluginError(where + ": registers " + registry.kind() + " '" + e.name +
+                        "', which is already registered (built in or by an earlier plugin)");
+}
+
+std::string durationText(std::chrono::milliseconds duration) {
+  return duration.count() % 1000 == 0 ? std::to_string(duration.count() / 1000) + " s"
+                                      : std::to_string(duration.count()) + " ms";
+}
+
+// The whole load done first in a child process: a plugin whose load-time code (its global
+// objects' constructors, __attribute__((constructor)), its registration) crashes, aborts, exits
+// or hangs is refused, saying which, and this process never runs that code.
+void probeInChildProcess(const std::string& absolute, const std::string& where, const ControllerRegistry& registry,
+                         std::chrono::milliseconds timeout) {
+  const ChildProcessOutcome probe = runInChildProcess(
+      [&] {
+        LibraryHandle library;
+        ControllerRegistry scratch(registry.kind());
+        try {
+          loadAndRegister(absolute, where, registry, library, scratch);
+        } catch (const PluginError& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      },
+      timeout);
+  const std::string load_time_code =
+      "its load-time code (a global object's constructor, __attribute__((constructor)) or biped_register_controllers)";
+  switch (probe.ending) {
+    case ChildProcessOutcome::Ending::returned:
+      if (!probe.report.empty()) throw PluginError(probe.report);
+      return;
+    case ChildProcessOutcome::Ending::crashed:
+      throw PluginError(where + ": crashed with " + signalDescription(probe.signal) +
+                        " while being loaded in a separate process, in " + load_time_code +
+                        "; it was not loaded into this one. Fix or rebuild the plugin");
+    case ChildProcessOutcome::Ending::exited:
+      throw PluginError(where + ": ended the separate process loading it with exit status " +
+                        std::to_string(probe.exit_status) + "; does " + load_time_code +
+                        " call exit? It was not loaded into this one");
+    case ChildProcessOutcome::Ending::timed_out:
+      throw PluginError(where + ": did not finish loading within " + durationText(timeout) +
+                        " in a separate process; does " + load_time_code + " hang? It was not loaded into this one");
+    case ChildProcessOutcome::Ending::not_started:
+      break;
+  }
+  throw PluginError(where + ": cannot be tried in a separate process before loading (" + probe.report +
+                    "); not loaded");
+}
+
 }  // namespace
 
 std::string controllerPluginAbiMismatch(const std::string& plugin_tag, const std::string& program_tag) {
@@ -105,7 +184,8 @@ std::string controllerPluginAbiMismatch(const std::string& plugin_tag, const std
   return differences;
 }
 
-std::vector<std::string> loadControllerPlugin(const std::string& path, ControllerRegistry& registry) {
+std::vector<std::string> loadControllerPlugin(const std::string& path, ControllerRegistry& registry,
+                                              std::chrono::milliseconds load_timeout) {
   const std::string where = "controller plugin '" + path + "'";
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw PluginError(where + ": no such file");
@@ -118,35 +198,11 @@ std::vector<std::string> loadControllerPlugin(const std::string& path, Controlle
 
   // An absolute path: dlopen searches the library path, not the working directory, for a bare name.
   const std::string absolute = std::filesystem::absolute(path, ec).string();
-  dlerror();
-  LibraryHandle library(dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL));
-  if (!library.get()) {
-    const char* error = dlerror();
-    throw PluginError(where + ": cannot be loaded as a shared library: " + (error ? error : "unknown dlopen error"));
-  }
+  probeInChildProcess(absolute, where, registry, load_timeout);
 
-  checkAbiTag(library.get(), where);
-
-  const auto register_controllers = reinterpret_cast<ControllerPluginRegisterFunction>(
-      findSymbol(library.get(), kControllerPluginRegisterSymbol, where,
-                 "a plugin must define BIPED_CONTROLLER_PLUGIN_EXPORT void biped_register_controllers("
-                 "biped::ControllerRegistry&)"));
-
-  // Register into a scratch registry first, so that a failure leaves `registry` untouched.
+  LibraryHandle library;
   ControllerRegistry scratch(registry.kind());
-  try {
-    register_controllers(scratch);
-  } catch (const std::exception& e) {
-    throw PluginError(where + ": registration failed: " + e.what());
-  } catch (...) {
-    throw PluginError(where + ": registration failed with an exception that is not a std::exception");
-  }
-  if (scratch.entries().empty()) throw PluginError(where + ": registered no " + registry.kind());
-  for (const auto& e : scratch.entries())
-    if (registry.contains(e.name))
-      throw PluginError(where + ": registers " + registry.kind() + " '" + e.name +
-                        "', which is already registered (built in or by an earlier plugin)");
-
+  loadAndRegister(absolute, where, registry, library, scratch);
   std::vector<std::string> names;
   for (const auto& e : scratch.entries()) {
     registry.add(e);

@@ -142,11 +142,9 @@ Defect headerTablesOutside(const Ehdr& header, std::uint64_t file_bytes) {
   return std::nullopt;
 }
 
-// Every segment's bytes inside the file, and a dynamic segment among them.
-Defect segmentsOutside(const FileReader& file, const Ehdr& header, std::uint64_t file_bytes) {
-  std::vector<Phdr> segments(header.e_phnum);
-  if (!file.readAt(header.e_phoff, segments.data(), segments.size() * sizeof(Phdr)))
-    return std::string("cannot read its program headers");
+// Every segment's bytes inside the file, an executable segment wholly in the file and a dynamic
+// segment among them.
+Defect segmentsOutside(const std::vector<Phdr>& segments, std::uint64_t file_bytes) {
   bool dynamic = false;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const Phdr& segment = segments[i];
@@ -154,10 +152,93 @@ Defect segmentsOutside(const FileReader& file, const Ehdr& header, std::uint64_t
     if (!inside(segment.p_offset, 1, segment.p_filesz, file_bytes))
       return "its segment " + std::to_string(i) + " lies at " + byteRange(segment.p_offset, segment.p_filesz) +
              truncatedAt(file_bytes);
-    if (segment.p_type == PT_LOAD && segment.p_filesz > segment.p_memsz)
+    if (segment.p_type != PT_LOAD) continue;
+    if (segment.p_filesz > segment.p_memsz)
       return "a malformed segment " + std::to_string(i) + " (more bytes in the file than in memory)";
+    // Only data may be filled with zeros past the file's bytes; code so cut would run zeros.
+    if ((segment.p_flags & PF_X) && segment.p_filesz != segment.p_memsz)
+      return "a damaged executable segment " + std::to_string(i) + " (" + std::to_string(segment.p_filesz) +
+             " bytes in the file, " + std::to_string(segment.p_memsz) + " in memory); copy or rebuild the plugin";
   }
   if (!dynamic) return std::string("an ELF file without a dynamic segment: not a shared library");
+  return std::nullopt;
+}
+
+// Does [address, address + bytes) lie in the part of a loadable segment that the file fills?
+bool fileBacked(const std::vector<Phdr>& segments, std::uint64_t address, std::uint64_t bytes) {
+  for (const Phdr& segment : segments)
+    if (segment.p_type == PT_LOAD && address >= segment.p_vaddr && address - segment.p_vaddr <= segment.p_filesz &&
+        bytes <= segment.p_filesz - (address - segment.p_vaddr))
+      return true;
+  return false;
+}
+
+// The dynamic-section entries the loader reads through as addresses, each with the entry that
+// gives its size (DT_NULL: none; one entry's worth is checked).
+struct AddressEntry {
+  std::int64_t tag;
+  const char* name;
+  std::int64_t size_tag;
+  std::uint64_t minimum_bytes;
+};
+constexpr AddressEntry kAddressEntries[] = {
+    {DT_STRTAB, "DT_STRTAB", DT_STRSZ, 1},
+    {DT_SYMTAB, "DT_SYMTAB", DT_NULL, sizeof(ElfW(Sym))},
+    {DT_HASH, "DT_HASH", DT_NULL, 8},
+    {DT_GNU_HASH, "DT_GNU_HASH", DT_NULL, 16},
+    {DT_RELA, "DT_RELA", DT_RELASZ, 0},
+    {DT_REL, "DT_REL", DT_RELSZ, 0},
+    {DT_JMPREL, "DT_JMPREL", DT_PLTRELSZ, 0},
+    {DT_PLTGOT, "DT_PLTGOT", DT_NULL, sizeof(void*)},
+    {DT_INIT, "DT_INIT", DT_NULL, 1},
+    {DT_FINI, "DT_FINI", DT_NULL, 1},
+    {DT_INIT_ARRAY, "DT_INIT_ARRAY", DT_INIT_ARRAYSZ, 0},
+    {DT_FINI_ARRAY, "DT_FINI_ARRAY", DT_FINI_ARRAYSZ, 0},
+    {DT_PREINIT_ARRAY, "DT_PREINIT_ARRAY", DT_PREINIT_ARRAYSZ, 0},
+    {DT_VERSYM, "DT_VERSYM", DT_NULL, 2},
+    {DT_VERDEF, "DT_VERDEF", DT_NULL, sizeof(ElfW(Verdef))},
+    {DT_VERNEED, "DT_VERNEED", DT_NULL, sizeof(ElfW(Verneed))},
+};
+
+// Every address in the dynamic section inside the file's loaded bytes, with its size: the loader
+// follows them before anything can check it, and a damaged one (an entry patched far outside
+// the file) ends dlopen with SIGSEGV. The names in DT_NEEDED, DT_SONAME and DT_RUNPATH inside
+// the string table.
+Defect dynamicEntriesOutside(const FileReader& file, const std::vector<Phdr>& segments) {
+  using Dyn = ElfW(Dyn);
+  const Phdr* dynamic_segment = nullptr;
+  for (const Phdr& segment : segments)
+    if (segment.p_type == PT_DYNAMIC) dynamic_segment = &segment;
+  if (!dynamic_segment) return std::nullopt;
+  std::vector<Dyn> entries(dynamic_segment->p_filesz / sizeof(Dyn));
+  if (!entries.empty() && !file.readAt(dynamic_segment->p_offset, entries.data(), entries.size() * sizeof(Dyn)))
+    return std::string("cannot read its dynamic section");
+  const auto value = [&entries](std::int64_t tag) -> std::optional<std::uint64_t> {
+    for (const Dyn& entry : entries) {
+      if (entry.d_tag == DT_NULL) break;
+      if (entry.d_tag == tag) return entry.d_un.d_val;
+    }
+    return std::nullopt;
+  };
+  const auto damaged = [](const std::string& what) {
+    return "a damaged dynamic section: " + what + "; copy or rebuild the plugin";
+  };
+  for (const AddressEntry& e : kAddressEntries) {
+    const std::optional<std::uint64_t> address = value(e.tag);
+    if (!address) continue;
+    const std::uint64_t bytes = e.size_tag == DT_NULL ? e.minimum_bytes : value(e.size_tag).value_or(0);
+    if (!fileBacked(segments, *address, bytes))
+      return damaged(std::string(e.name) + " points to address " + std::to_string(*address) + " (" +
+                     std::to_string(bytes) + " bytes), outside every segment's bytes in the file");
+  }
+  const std::uint64_t string_bytes = value(DT_STRSZ).value_or(0);
+  for (const Dyn& entry : entries) {
+    if (entry.d_tag == DT_NULL) break;
+    if ((entry.d_tag == DT_NEEDED || entry.d_tag == DT_SONAME || entry.d_tag == DT_RUNPATH || entry.d_tag == DT_RPATH) &&
+        entry.d_un.d_val >= string_bytes)
+      return damaged("a library name at offset " + std::to_string(entry.d_un.d_val) + " of a string table of " +
+                     std::to_string(string_bytes) + " bytes");
+  }
   return std::nullopt;
 }
 
@@ -186,8 +267,12 @@ std::optional<std::string> whyNotACompleteSharedObject(const std::string& path) 
   if (Defect d = readElfHeader(file, file_bytes, header)) return d;
   if (Defect d = foreignOrNotShared(header)) return d;
   if (Defect d = headerTablesOutside(header, file_bytes)) return d;
-  if (Defect d = segmentsOutside(file, header, file_bytes)) return d;
-  return sectionsOutside(file, header, file_bytes);
+  std::vector<Phdr> segments(header.e_phnum);
+  if (!file.readAt(header.e_phoff, segments.data(), segments.size() * sizeof(Phdr)))
+    return std::string("cannot read its program headers");
+  if (Defect d = segmentsOutside(segments, file_bytes)) return d;
+  if (Defect d = sectionsOutside(file, header, file_bytes)) return d;
+  return dynamicEntriesOutside(file, segments);
 }
 
 }  // namespace biped

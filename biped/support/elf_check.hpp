@@ -10,14 +10,17 @@
 // (ET_DYN), not an executable or an object file; this program's machine; a sane header size;
 // program headers present, of the expected entry size, their table inside the file; the section
 // header table inside the file; every segment's file range inside the file, no loadable segment
-// with more bytes in the file than in memory, and a dynamic segment; every section's file range
-// inside the file.
+// with more bytes in the file than in memory, no executable segment with fewer, and a dynamic
+// segment; every section's file range inside the file; every address the dynamic section gives
+// the loader (string and symbol tables, hash tables, relocations, initializers, version tables)
+// inside a segment's bytes in the file with the size it declares, and its library names inside
+// its string table.
 //
 // What it cannot catch: anything dlopen itself reports as an error (an undefined symbol, a
-// missing dependency); bytes corrupted inside the file's bounds (a dynamic section pointing at
-// garbage, broken relocations); and code that runs at load time: a library whose own
-// constructor (a global object's, or __attribute__((constructor))) crashes takes the process down
-// inside dlopen, and only running it in another process could tell.
+// missing dependency); bytes corrupted inside the file's bounds (a symbol table of garbage,
+// broken relocations) and code that runs at load time (a library whose own constructor crashes).
+// The plugin loader therefore loads a plugin in a separate process first
+// (controllers/plugin_loader.hpp); this check gives the reason for a file that would crash there.
 #pragma once
 
 #include <optional>

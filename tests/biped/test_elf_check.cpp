@@ -2,6 +2,7 @@
 // truncated copy, a text file and a header patched to another class, byte order, type or machine,
 // or with broken tables are refused with a message saying which.
 #include "biped/support/elf_check.hpp"
+#include "support/elf_patching.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -16,6 +17,7 @@
 #include <iterator>
 
 using namespace biped;
+using namespace biped::test;
 
 namespace {
 
@@ -25,11 +27,6 @@ std::string sharedLibraryOfThisProcess() {
   REQUIRE(dladdr(reinterpret_cast<void*>(&dladdr), &info) != 0);
   REQUIRE(info.dli_fname != nullptr);
   return info.dli_fname;
-}
-
-std::string fileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 // A scratch folder, removed with its files.
@@ -47,45 +44,6 @@ struct ScratchFolder {
     return file;
   }
 };
-
-template <class Header>
-Header headerAt(const std::string& bytes, std::uint64_t offset) {
-  Header h{};
-  std::memcpy(&h, bytes.data() + offset, sizeof h);
-  return h;
-}
-
-template <class Header>
-void putHeader(std::string& bytes, std::uint64_t offset, const Header& h) {
-  std::memcpy(bytes.data() + offset, &h, sizeof h);
-}
-
-// The library with its ELF header changed by `patch`.
-template <class Patch>
-std::string withElfHeader(const std::string& library, Patch patch) {
-  ElfW(Ehdr) header = headerAt<ElfW(Ehdr)>(library, 0);
-  patch(header);
-  std::string patched = library;
-  putHeader(patched, 0, header);
-  return patched;
-}
-
-// The library with its first program header of type `type` changed by `patch`.
-template <class Patch>
-std::string withSegment(const std::string& library, ElfW(Word) type, Patch patch) {
-  const ElfW(Ehdr) header = headerAt<ElfW(Ehdr)>(library, 0);
-  std::string patched = library;
-  for (int i = 0; i < header.e_phnum; ++i) {
-    const std::uint64_t offset = header.e_phoff + std::uint64_t(i) * sizeof(ElfW(Phdr));
-    ElfW(Phdr) segment = headerAt<ElfW(Phdr)>(library, offset);
-    if (segment.p_type != type) continue;
-    patch(segment);
-    putHeader(patched, offset, segment);
-    return patched;
-  }
-  FAIL("no segment of type " << type);
-  return patched;
-}
 
 void refused(const std::string& path, const std::string& why) {
   const std::optional<std::string> defect = whyNotACompleteSharedObject(path);
@@ -168,4 +126,22 @@ TEST_CASE("Broken program and section header tables are refused before anything 
           "(more bytes in the file than in memory)");
   refused(scratch.write("no_dynamic.so", withSegment(library, PT_DYNAMIC, [](auto& s) { s.p_type = PT_NULL; })),
           "without a dynamic segment: not a shared library");
+}
+
+// A dynamic-section address patched far outside the file made dlopen die of SIGSEGV (issue 23),
+// as did an executable segment cut to 16 bytes in the file.
+TEST_CASE("Dynamic-section addresses outside the file and a cut executable segment are refused, naming them") {
+  const ScratchFolder scratch;
+  const std::string library = fileBytes(sharedLibraryOfThisProcess());
+  const std::uint64_t far = std::uint64_t(library.size()) * 64;
+  for (const DynamicAddressTag& entry : kDynamicAddressTags)
+    refused(scratch.write(std::string(entry.name) + ".so", withDynamicEntry(library, entry.tag, far)),
+            std::string("a damaged dynamic section: ") + entry.name + " points to address " + std::to_string(far));
+  refused(scratch.write("strsz.so", withDynamicEntry(library, DT_STRSZ, far)), "DT_STRTAB points to address");
+  refused(scratch.write("needed.so", withDynamicEntry(library, DT_NEEDED, far)),
+          "a library name at offset " + std::to_string(far) + " of a string table of");
+  refused(scratch.write("code_cut.so",
+                        withSegment(library, PT_LOAD, [](auto& s) { s.p_filesz = 16; },
+                                    [](const ElfW(Phdr)& s) { return (s.p_flags & PF_X) != 0; })),
+          "a damaged executable segment ");
 }

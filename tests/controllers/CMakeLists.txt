@@ -10,7 +10,8 @@ biped_test(test_controllers
 target_link_libraries(test_controllers PRIVATE biped_controllers)
 
 # Defective plugins, one per way a load can fail; each is a module like a real plugin.
-set(broken_plugins missing_abi missing_register wrong_abi older_abi throws duplicate registers_twice registers_nothing)
+set(broken_plugins missing_abi missing_register wrong_abi older_abi throws duplicate registers_twice registers_nothing
+    crashes_on_load aborts exits_on_load hangs)
 foreach(broken ${broken_plugins})
   add_library(plugin_${broken} MODULE plugins/${broken}.cpp)
   set_target_properties(plugin_${broken} PROPERTIES PREFIX "")

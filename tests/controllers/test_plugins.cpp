@@ -4,10 +4,12 @@
 #include "biped/support/text_file.hpp"
 #include "controllers/plugin_api.hpp"
 #include "controllers/plugin_loader.hpp"
+#include "support/elf_patching.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -126,6 +128,22 @@ TEST_CASE("Plugin load errors say why, naming the file") {
   refused(PLUGIN_REGISTERS_NOTHING_PATH, "registered no controller");
 }
 
+// A plugin's load-time code runs first in a child process (issue 23): a crash, an abort, an exit
+// or a hang there is refused, naming the signal or status, and the test process goes on.
+TEST_CASE("A plugin that crashes, aborts, exits or hangs while loading is refused by its signal or status") {
+  refused(PLUGIN_CRASHES_ON_LOAD_PATH, "crashed with signal 11 (SIGSEGV, Segmentation fault) while being loaded in a "
+                                       "separate process, in its load-time code");
+  refused(PLUGIN_ABORTS_PATH, "crashed with signal 6 (SIGABRT, Aborted)");
+  refused(PLUGIN_EXITS_ON_LOAD_PATH, "ended the separate process loading it with exit status 3");
+  ControllerRegistry registry = builtins();
+  const auto started = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(loadControllerPlugin(PLUGIN_HANGS_PATH, registry, std::chrono::milliseconds(300)),
+                    Catch::Contains(PLUGIN_HANGS_PATH) && Catch::Contains("did not finish loading within 300 ms"));
+  CHECK(std::chrono::steady_clock::now() - started < std::chrono::seconds(20));
+  // The failures above left nothing behind: a good plugin loads after them.
+  CHECK(loadControllerPlugin(EXAMPLE_PD_PLUGIN_PATH, registry) == std::vector<std::string>{"pd_limited"});
+}
+
 TEST_CASE("The ABI tag names the project's interface version, the compiler, the standard library, its ABI, the C++ "
           "standard and Eigen") {
   constexpr ControllerPluginAbiTag tag = controllerPluginAbiTag();
@@ -206,5 +224,28 @@ TEST_CASE("Truncated copies, text, empty files and directories named .so are ref
   // The whole file still loads.
   ControllerRegistry registry("controller");
   CHECK(loadControllerPlugin(write("complete.so", library), registry) == std::vector<std::string>{"pd_limited"});
+  std::filesystem::remove_all(dir);
+}
+
+// Copies of the example plugin with one dynamic-section address patched far outside the file, or
+// its code segment cut to 16 bytes, died of SIGSEGV in dlopen (issue 23). Each is refused by the
+// ELF check, naming the entry; the test process goes on.
+TEST_CASE("Copies of a plugin with a damaged dynamic section or code segment are refused, naming the damage") {
+  char pattern[] = "/tmp/biped_test_plugins_XXXXXX";
+  REQUIRE(mkdtemp(pattern));
+  const std::filesystem::path dir(pattern);
+  const std::string library = test::fileBytes(EXAMPLE_PD_PLUGIN_PATH);
+  const auto write = [&](const std::string& name, const std::string& bytes) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  };
+  const std::uint64_t far = std::uint64_t(1) << 40;
+  for (const test::DynamicAddressTag& entry : test::kDynamicAddressTags)
+    refused(write(std::string(entry.name) + ".so", test::withDynamicEntry(library, entry.tag, far)),
+            std::string("cannot be loaded as a shared library: a damaged dynamic section: ") + entry.name);
+  refused(write("code_cut.so", test::withSegment(library, PT_LOAD, [](auto& s) { s.p_filesz = 16; },
+                                                 [](const ElfW(Phdr)& s) { return (s.p_flags & PF_X) != 0; })),
+          "a damaged executable segment");
   std::filesystem::remove_all(dir);
 }

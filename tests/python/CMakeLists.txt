@@ -1,7 +1,7 @@
 # The Python module's tests (pytest, label python; docs/python.md): one ctest per file, run with
 # the interpreter the module is built for, importing it from the build tree. BIPED_EXECUTABLE:
 # the command line whose outputs the module must reproduce; BIPED_EXAMPLE_PD_PLUGIN: the example
-# controller plugin.
+# controller plugin; BIPED_CRASHING_PLUGIN: one whose load-time code dies of SIGSEGV.
 if(NOT TARGET biped_python)
   return()
 endif()
@@ -9,6 +9,7 @@ set(biped_python_test_environment
   "PYTHONPATH=${BIPED_PYTHON_MODULE_DIR}"
   "BIPED_EXECUTABLE=$<TARGET_FILE:biped>"
   "BIPED_EXAMPLE_PD_PLUGIN=$<TARGET_FILE:example_pd>"
+  "BIPED_CRASHING_PLUGIN=$<TARGET_FILE:plugin_crashes_on_load>"
   "BIPED_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1")
 foreach(test_file test_robot test_gait test_simulate test_sweep test_controllers test_batch test_stubs test_import)

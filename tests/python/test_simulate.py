@@ -223,6 +223,15 @@ def test_plugin_controller_runs_as_in_the_cli(tmp_path):
         biped.simulate(overrides=SHORT, plugins=[os.path.join(SOURCE_DIR, "README.md")])
 
 
+def test_a_plugin_that_crashes_while_loading_raises_and_the_interpreter_goes_on():
+    plugin = os.environ.get("BIPED_CRASHING_PLUGIN")
+    if not plugin or not os.path.exists(plugin):
+        pytest.skip("BIPED_CRASHING_PLUGIN not built")
+    with pytest.raises(biped.PluginError, match=r"crashed with signal 11 \(SIGSEGV"):
+        biped.controllers(plugins=[plugin])
+    assert "ctc" in biped.controllers()
+
+
 def test_scenarios_and_robots_by_name_or_data_path_from_any_directory(tmp_path, monkeypatch):
     """The one rule of docs/experiments.md "Names and paths", as the command line has it."""
     monkeypatch.chdir(tmp_path)  # outside the source tree: nothing of the data here
