@@ -9,6 +9,7 @@ add_library(biped_model
   support/text_file.cpp
   support/writable_path.cpp
   support/atomic_file.cpp
+  support/directory_lock.cpp
   support/toml_reader.cpp
   support/name_suggestion.cpp
   support/parameters.cpp

@@ -6,6 +6,7 @@ add_library(biped_engine
   engine/closed_loop.cpp
   engine/event_location.cpp
   engine/monitors.cpp
+  engine/stop_request.cpp
   engine/json_values.cpp
   engine/scenario.cpp
   engine/session.cpp

@@ -33,6 +33,7 @@ biped_test(test_biped
   biped/test_name_suggestion.cpp
   biped/test_data_files.cpp
   biped/test_atomic_file.cpp
+  biped/test_directory_lock.cpp
   support/allocation_counter.cpp
 )
 

@@ -6,12 +6,13 @@
 // workers give bit-identical metrics.
 #include "experiments/batch/sweep_workers.hpp"
 #include "biped/support/atomic_file.hpp"
+#include "biped/support/directory_lock.hpp"
 #include "experiments/batch/sweep_results.hpp"
 
 #include "experiments/engine/run_outputs.hpp"
+#include "experiments/engine/stop_request.hpp"
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,7 +20,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -94,33 +94,6 @@ namespace {
 
 constexpr int kFormatVersion = 1;
 
-// Set by SIGINT/SIGTERM: workers take no new run. SA_RESETHAND makes a second signal fatal,
-// which loses nothing either (every finished row is already on disk).
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void onStopSignal(int signal) { g_stop_signal = signal; }
-
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = onStopSignal;
-    sigemptyset(&action.sa_mask);
-    action.sa_flags = SA_RESETHAND | SA_RESTART;
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {}, old_term_ {};
-};
-
 json shardJson(const std::optional<Shard>& shard) {
   if (!shard) return nullptr;
   return {{"index", shard->index}, {"count", shard->count}, {"rule", "run index % count == index - 1"}};
@@ -164,65 +137,16 @@ void appendRow(int fd, const std::string& line, const std::string& path) {
   if (::fsync(fd) != 0) throw std::runtime_error(path + ": fsync failed: " + std::strerror(errno));
 }
 
-// The exclusive lock of one output directory (DIR/sweep.lock, flock): two `biped sweep`
-// processes on one --out would both run every pending run and append duplicate rows, so the
-// second is refused, naming the first. The kernel drops the lock when the holder exits, however
-// it ends (SIGKILL included): there is never a stale lock to remove, and the file stays.
-// Shards of one sweep write separate directories (shard-I-of-N) and do not contend.
-class DirectoryLock {
- public:
-  explicit DirectoryLock(const fs::path& dir) : path_((dir / "sweep.lock").string()) {
-    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error(path_ + ": cannot create the lock file: " + std::strerror(errno));
-    int rc;
-    while ((rc = ::flock(fd_, LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
-    }
-    if (rc != 0) {
-      const int error = errno;
-      if (error == EWOULDBLOCK) {
-        std::string holder = holderText();
-        ::close(fd_);
-        throw SweepError(dir.string() + " is in use by another biped sweep (" +
-                         (holder.empty() ? std::string("holder unknown") : holder) + "; lock " + path_ +
-                         "): two processes on one --out would run the same runs twice. Wait for it to finish (then "
-                         "rerun this command to resume), or use another --out directory");
-      }
-      // A file system without flock (some network file systems): run, but say what is not guarded.
-      std::cerr << "sweep: warning: cannot lock " << path_ << " (" << std::strerror(error)
-                << "); make sure no other process writes to " << dir.string() << "\n";
-      return;
-    }
-    char host[256] = "?";
-    ::gethostname(host, sizeof host - 1);
-    const std::string text = "pid " + std::to_string(::getpid()) + " on " + host + "\n";
-    if (::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, text.data(), text.size(), 0) < 0) {
-      // Only informative: the lock itself is held.
-    }
-  }
-  DirectoryLock(const DirectoryLock&) = delete;
-  DirectoryLock& operator=(const DirectoryLock&) = delete;
-  ~DirectoryLock() {
-    if (fd_ >= 0) ::close(fd_);  // releases the lock
-  }
-
- private:
-  std::string holderText() const {
-    char buffer[512] = {};
-    const ssize_t n = ::pread(fd_, buffer, sizeof buffer - 1, 0);
-    std::string text = n > 0 ? std::string(buffer, static_cast<std::size_t>(n)) : std::string();
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    return text;
-  }
-  std::string path_;
-  int fd_ = -1;
-};
-
 }  // namespace
 
 SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& options) {
   const fs::path dir(options.out_dir);
   fs::create_directories(dir);
-  const DirectoryLock lock(dir);  // held until the sweep returns
+  // Held until the sweep returns: two processes on one --out would both run every pending run
+  // and append duplicate rows. Shards of one sweep write separate directories and do not contend.
+  const DirectoryLock lock(options.out_dir, "biped sweep",
+                           "two processes on one --out would run the same runs twice. Wait for it to finish (then "
+                           "rerun this command to resume), or use another --out directory");
   const fs::path sweep_json = dir / "sweep.json", results_path = dir / "results.jsonl";
   const json shard = shardJson(options.shard);
   if (fs::exists(sweep_json)) {
@@ -281,7 +205,11 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
     ~Closer() { ::close(fd); }
   } closer{fd};
 
-  const StopSignals signals;
+  // SIGINT/SIGTERM: workers take no new run; the running ones finish (a second signal is fatal,
+  // which loses nothing either: every finished row is already on disk).
+  StopRequest stop;
+  const StopOnSignals signals(stop);
+  std::atomic<bool> write_failed{false};
   std::mutex mutex;
   std::atomic<std::size_t> next{0};
   std::string first_error;
@@ -297,7 +225,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   };
   progress();
   auto worker = [&] {
-    while (!g_stop_signal) {
+    while (!stop.requested() && !write_failed) {
       const std::size_t i = next++;
       if (i >= pending.size()) return;
       const json row = runSweepRun(*pending[i], session);
@@ -307,7 +235,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
         appendRow(fd, row.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", results_path.string());
       } catch (const std::exception& e) {
         if (first_error.empty()) first_error = e.what();
-        g_stop_signal = -1;
+        write_failed = true;
         return;
       }
       ++outcome.finished;
@@ -322,8 +250,8 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   for (auto& t : threads) t.join();
   if (options.progress) std::cerr << "\n";
   if (!first_error.empty()) throw std::runtime_error(first_error);
-  outcome.interrupted = g_stop_signal != 0;
-  outcome.stop_signal = g_stop_signal;
+  outcome.interrupted = stop.requested();
+  outcome.stop_signal = stop.signal();
   return outcome;
 }
 

@@ -3,6 +3,7 @@
 
 #include "biped/support/parameters.hpp"
 #include "experiments/engine/run_outputs.hpp"
+#include "experiments/engine/stop_request.hpp"
 #include "experiments/report/animation_output.hpp"
 
 #include <iostream>
@@ -25,7 +26,13 @@ void runSimulate(const SimulateOptions& o) {
   const Scenario scenario = session.scenario(scenarioRequest(o.scenario));
   if (!o.animate.empty()) checkAnimationOutput(o.animate, o.python);
   requireWritableDirectory(o.out, "--out");  // before the run spends its time
-  const ScenarioRun run = session.run(scenario);
+  // SIGINT/SIGTERM end the run at its next sample like max_wall_time: its partial results are
+  // written, then the command exits 128 + the signal. Armed before the lock is taken, so that a
+  // signal to a process whose lock is visible never kills it mid-way.
+  StopRequest stop;
+  const StopOnSignals signals(stop);
+  const RunDirectoryLock lock(o.out, "biped simulate");
+  const ScenarioRun run = session.run(scenario, {}, &stop);
   writeRunOutputs(run, o.out);
   if (run.gait_ground && *run.gait_ground != run.ground)
     std::cerr << "simulate: note: gait " << scenario.gait << " was designed for a ground of friction_coefficient "
@@ -44,6 +51,10 @@ void runSimulate(const SimulateOptions& o) {
           << r.end_time << " s";
     writeAnimationFile(r.records, session.robot(scenario).model->description(), title.str(), o.animate, 0.0, o.python);
     std::cerr << "simulate: wrote " << o.animate << "\n";
+  }
+  if (r.status == RunStatus::Interrupted) {
+    std::cerr << "simulate: " << r.error << ": partial results written to " << o.out << "\n";
+    throw CLI::RuntimeError(128 + stop.signal());
   }
   if (stoppedShortOfResult(r))
     throw std::runtime_error("run stopped: " + r.error + " (partial results written)");

@@ -4,13 +4,13 @@
 #include "experiments/cli/cli_common.hpp"
 
 #include "experiments/batch/sweep.hpp"
+#include "experiments/engine/stop_request.hpp"
 #include "biped/support/data_directory.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -59,7 +59,7 @@ void runSweepCommand(const SweepCommandOptions& o) {
             << " of " << sweep.runs.size() << ": " << r.finished << " finished now, " << r.skipped << " already done, "
             << r.failed << " failed (status error); rows in " << o.out << "/results.jsonl\n";
   if (r.interrupted) {
-    std::cerr << "sweep: interrupted by " << (r.stop_signal == SIGTERM ? "SIGTERM" : "SIGINT") << ": "
+    std::cerr << "sweep: interrupted by " << stopSignalName(r.stop_signal) << ": "
               << r.selected - r.skipped - r.finished
               << " runs not done; every finished run is saved. Run the same command again to resume.\n";
     throw CLI::RuntimeError(128 + r.stop_signal);

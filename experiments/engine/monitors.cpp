@@ -25,6 +25,13 @@ Verdict WallTimeMonitor::measured(const ClosedLoopSample& s) {
   return Verdict::stop(RunStatus::WallTimeLimit, os.str());
 }
 
+Verdict StopRequestMonitor::controlled(const ClosedLoopSample& s) {
+  if (!request_.requested()) return Verdict::proceed();
+  // The sample is completed and recorded first: the time series ends where the summary does.
+  return Verdict::stopAfterThisSample(RunStatus::Interrupted,
+                                      std::string("interrupted by ") + stopSignalName(request_.signal()) + atTime(s.t));
+}
+
 Verdict JointStateMonitor::measured(const ClosedLoopSample& s) {
   const ControlInput& in = s.input;
   if (!in.q.allFinite() || !in.qdot.allFinite()) return Verdict::stop(RunStatus::Error, "state is not finite" + atTime(s.t));
@@ -416,6 +423,7 @@ RunMonitors standardMonitors(const SimulationSettings& settings, const gaits::Ga
   RunMonitors m;
   const std::string swing_point = "swing " + robot.contact(otherStance(robot.reference_stance)).point;
   m.all.push_back(std::make_unique<WallTimeMonitor>(wall_deadline, settings.max_wall_time_s));
+  if (settings.stop_request) m.all.push_back(std::make_unique<StopRequestMonitor>(*settings.stop_request));
   m.all.push_back(std::make_unique<JointStateMonitor>(settings.max_joint_speed_radps));
   if (settings.mode == SimulationSettings::Mode::Walk)
     m.all.push_back(std::make_unique<TouchdownMonitor>(gait, settings.touchdown_grace_s, swing_point));

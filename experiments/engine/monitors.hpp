@@ -1,5 +1,7 @@
 // The monitors of every run (monitor.hpp), in the order the core loop asks them:
 //   WallTimeMonitor     measured    past max_wall_time: status wall-time-limit
+//   StopRequestMonitor  controlled  with a stop_request, once it is made (SIGINT/SIGTERM): interrupted
+//                                   after this sample (recorded, the time series' last row)
 //   JointStateMonitor   measured    a state that is not finite, a joint faster than max_joint_speed: error
 //   TouchdownMonitor    referenced  walk: the swing contact reaching the ground moving down past
 //                                   mid-step (a Touchdown event, located where the contact's height
@@ -47,6 +49,15 @@ class WallTimeMonitor final : public Monitor {
  private:
   std::chrono::steady_clock::time_point deadline_;
   double limit_s_;
+};
+
+class StopRequestMonitor final : public Monitor {
+ public:
+  explicit StopRequestMonitor(const StopRequest& request) : request_(request) {}
+  Verdict controlled(const ClosedLoopSample& s) override;
+
+ private:
+  const StopRequest& request_;
 };
 
 class JointStateMonitor final : public Monitor {

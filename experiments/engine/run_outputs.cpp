@@ -392,7 +392,10 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   const fs::path dir(directory);
   // The three files appear together or not at all: each completed (written, checked, on disk)
   // under a temporary name before any replaces its predecessor, so a failure keeps the previous
-  // run's files whole and never mixes them with this one's.
+  // run's files whole and never mixes them with this one's. summary.json is the mark of a
+  // complete run directory: the previous one is removed before the first rename and the new one
+  // renamed last, so a kill between the renames (SIGKILL, a power cut) leaves a time series
+  // without a summary, never a summary beside another run's time series.
   AtomicFile series((dir / file).string(), hdf5 ? std::ios::out | std::ios::binary : std::ios::out);
   if (hdf5)
     writeTimeseriesHdf5(run.result, columns, series.stream(), (dir / file).string());
@@ -405,11 +408,12 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory) {
   series.complete();
   sidecar.complete();
   summary.complete();
+  std::error_code ignored;
+  fs::remove(dir / "summary.json", ignored);
   series.publish();
   sidecar.publish();
   summary.publish();
   // A run written over another in the other format leaves one time series, not two.
-  std::error_code ignored;
   fs::remove(dir / (hdf5 ? "timeseries.csv" : "timeseries.h5"), ignored);
 }
 

@@ -5,6 +5,8 @@
 // sidecar, the Python module's arrays and the docs' column table all follow.
 #pragma once
 
+#include "biped/support/directory_lock.hpp"
+
 #include "experiments/engine/run_result.hpp"
 #include "experiments/engine/session.hpp"
 
@@ -52,6 +54,16 @@ std::string timeseriesColumnsMarkdown();
 
 // summary.json content: configuration, metrics, touchdowns, status.
 nlohmann::ordered_json summaryJson(const ScenarioRun& run);
+
+// The lock of a run directory while a run is made and written into it (biped/support/directory_lock.hpp):
+// a second writer is refused naming this one (`holder`, "biped simulate").
+class RunDirectoryLock : public DirectoryLock {
+ public:
+  RunDirectoryLock(const std::string& directory, const std::string& holder)
+      : DirectoryLock(directory, holder,
+                      "two runs writing one directory would mix their files. Wait for it to finish, or write to "
+                      "another directory") {}
+};
 
 // DIR/timeseries.csv (or DIR/timeseries.h5 with record_format = "hdf5"), its sidecar and
 // DIR/summary.json (DIR is created). Throws naming the file that cannot be written.

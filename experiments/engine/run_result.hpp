@@ -19,7 +19,7 @@ namespace biped {
 // Fell .. JointLimit: the robot did something the model cannot continue from (a point below the
 // ground, a late touchdown, a stance contact beyond the ground's limits), or its controller asked
 // for a torque beyond an actuator's limit, or a joint left its range (with those limits "stop"). WallTimeLimit,
-// TimeseriesLimit, Error: the run stopped short of a result for a reason of the software or the
+// TimeseriesLimit, Interrupted (SIGINT/SIGTERM, stop_request.hpp), Error: the run stopped short of a result for a reason of the software or the
 // numbers, not of the robot (stoppedShortOfResult).
 enum class RunStatus {
   Ok,
@@ -33,9 +33,10 @@ enum class RunStatus {
   JointLimit,
   WallTimeLimit,
   TimeseriesLimit,
+  Interrupted,
   Error
 };
-inline constexpr std::array<EnumName<RunStatus>, 12> kRunStatusNames{{{RunStatus::Ok, "ok"},
+inline constexpr std::array<EnumName<RunStatus>, 13> kRunStatusNames{{{RunStatus::Ok, "ok"},
                                                                      {RunStatus::Fell, "fell"},
                                                                      {RunStatus::NoTouchdown, "no-touchdown"},
                                                                      {RunStatus::LiftOff, "lift-off"},
@@ -46,6 +47,7 @@ inline constexpr std::array<EnumName<RunStatus>, 12> kRunStatusNames{{{RunStatus
                                                                      {RunStatus::JointLimit, "joint-limit"},
                                                                      {RunStatus::WallTimeLimit, "wall-time-limit"},
                                                                      {RunStatus::TimeseriesLimit, "timeseries-limit"},
+                                                                     {RunStatus::Interrupted, "interrupted"},
                                                                      {RunStatus::Error, "error"}}};
 inline std::string toString(RunStatus s) { return enumName(kRunStatusNames, s); }
 inline std::ostream& operator<<(std::ostream& os, RunStatus s) { return os << enumName(kRunStatusNames, s); }
@@ -155,9 +157,11 @@ struct SimulationResult {
 };
 
 // The run stopped short of a result, for a reason of the software, not of the robot: status error,
-// wall-time-limit or timeseries-limit. `biped simulate` exits 2 for it, Python's check= raises.
+// wall-time-limit, timeseries-limit or interrupted. `biped simulate` exits 2 for it (128 + the
+// signal when interrupted), Python's check= raises.
 inline bool stoppedShortOfResult(const SimulationResult& r) {
-  return r.status == RunStatus::Error || r.status == RunStatus::WallTimeLimit || r.status == RunStatus::TimeseriesLimit;
+  return r.status == RunStatus::Error || r.status == RunStatus::WallTimeLimit || r.status == RunStatus::TimeseriesLimit ||
+         r.status == RunStatus::Interrupted;
 }
 
 }  // namespace biped

@@ -160,8 +160,9 @@ ScenarioRun scenarioRun(const PreparedRun& prepared, SimulationResult result) {
   return run;
 }
 
-ScenarioRun Session::run(const Scenario& scenario, SuppliedController supplied) {
-  const PreparedRun p = prepare(scenario, std::move(supplied));
+ScenarioRun Session::run(const Scenario& scenario, SuppliedController supplied, const StopRequest* stop) {
+  PreparedRun p = prepare(scenario, std::move(supplied));
+  p.simulation.stop_request = stop;
   return scenarioRun(p, simulateClosedLoop(p.robot, p.levels, *p.gait, *p.controller, p.simulation));
 }
 

@@ -103,7 +103,8 @@ class Session {
   nlohmann::ordered_json configuration(const Scenario& scenario);
   // Throws like configuration(), and ScenarioError for a time series beyond max_timeseries_bytes.
   PreparedRun prepare(const Scenario& scenario, SuppliedController supplied = {});
-  ScenarioRun run(const Scenario& scenario, SuppliedController supplied = {});
+  // stop: ends the run at its next sample once requested (status interrupted; stop_request.hpp).
+  ScenarioRun run(const Scenario& scenario, SuppliedController supplied = {}, const StopRequest* stop = nullptr);
 
  private:
   const RobotContext& robotContext(const std::string& key, RobotDescription description);

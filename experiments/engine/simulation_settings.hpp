@@ -7,6 +7,7 @@
 #include "biped/model/ground.hpp"
 #include "biped/plants/plant_backend.hpp"
 #include "biped/support/enum_names.hpp"
+#include "experiments/engine/stop_request.hpp"
 
 #include <string>
 
@@ -65,6 +66,9 @@ struct SimulationSettings {
   // s of wall-clock time a run may take (0: no limit); past it the run ends with status
   // wall-time-limit and what was recorded up to then (also inside one slow Simbody sample).
   double max_wall_time_s = 3600.0;
+  // Not a scenario key: set by the caller (`biped simulate`) to end the run at its next sample,
+  // status interrupted, once the request is made (SIGINT/SIGTERM); null: no such request.
+  const StopRequest* stop_request = nullptr;
 };
 
 inline constexpr std::array<EnumName<SimulationSettings::RecordFormat>, 2> kRecordFormatNames{

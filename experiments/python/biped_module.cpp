@@ -6,6 +6,7 @@
 #include "biped/import/foreign_readers.hpp"
 #include "biped/model/robot_description.hpp"
 #include "biped/support/data_directory.hpp"
+#include "biped/support/directory_lock.hpp"
 #include "biped/support/text_file.hpp"
 #include "controllers/controller_gains.hpp"
 #include "controllers/plugin_loader.hpp"
@@ -67,6 +68,8 @@ void defineErrors(py::module_& m) {
     } catch (const gaits::GaitFileError& e) {
       PyErr_SetString(g_input_error, e.what());
     } catch (const TextFileError& e) {
+      PyErr_SetString(g_input_error, e.what());
+    } catch (const DirectoryInUseError& e) {
       PyErr_SetString(g_input_error, e.what());
     } catch (const std::invalid_argument& e) {  // ParameterError, ScenarioError, SweepError, NumericInputError
       PyErr_SetString(g_input_error, e.what());

@@ -13,6 +13,7 @@
 #include <dlfcn.h>
 
 #include <mutex>
+#include <optional>
 
 namespace biped::python {
 
@@ -152,7 +153,11 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
     // biped simulate (experiments/cli/cli_simulate.cpp), step by step.
     Session session(plugin_paths);
     const Scenario s = session.scenario(request);
-    if (write_out) requireWritableDirectory(out_dir, "out");
+    std::optional<RunDirectoryLock> lock;
+    if (write_out) {
+      requireWritableDirectory(out_dir, "out");
+      lock.emplace(out_dir, "biped.simulate (Python)");
+    }
     result->run = session.run(s, std::move(choice.supplied));
     result->controller = result->run.configuration["controller"]["name"].get<std::string>();
     result->gait = s.gait;
@@ -218,6 +223,7 @@ void defineRuns(py::module_& m) {
       .def("write", [](const PyRun& r, const py::object& directory) {
         const std::string dir = pathText(directory);
         requireWritableDirectory(dir, "directory");
+        const RunDirectoryLock lock(dir, "biped Run.write (Python)");
         writeRunOutputs(r.run, dir);
       }, "directory"_a, "Write timeseries.csv, timeseries.columns.json and summary.json (as biped simulate --out).")
       .def("animate", [](const PyRun& r, const py::object& path, const py::object& fps, int dpi, int width,
@@ -243,7 +249,7 @@ void defineRuns(py::module_& m) {
         "gait.<p>; lists as comma-separated values), applied in order after robot, controller and gait and\n"
         "before seed (the command line's order). plugins: controller plugin paths (--plugin). out: also write\n"
         "the run's files there (--out). check: raise RunError for a run that stopped (status error,\n"
-        "wall-time-limit or timeseries-limit), as the command line exits 2; by default the Run reports it in status.\n"
+        "wall-time-limit, timeseries-limit or interrupted), as the command line exits 2; by default the Run reports it in status.\n"
         "The GIL is released while the run is built and simulated: threads can run several at once.");
 }
 

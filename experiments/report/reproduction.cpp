@@ -145,6 +145,7 @@ void runReproduction(Session& session, const ReproductionRequest& request, std::
     session.configuration(scenarios.back());
   }
   requireWritableDirectory(request.out, "--out");
+  const RunDirectoryLock lock(request.out, "biped reproduce");
   const fs::path out(request.out);
   fs::create_directories(out / "figures");
   const Scenario& first = scenarios.front();

@@ -5,7 +5,7 @@ biped_test(test_experiments test_closed_loop.cpp test_reproduce.cpp test_contact
 target_link_libraries(test_experiments PRIVATE biped_cli)
 
 # Sweeps (issue 5): the engine as a library, and the `biped sweep` executable as a child process.
-biped_test(test_sweep test_sweep.cpp test_sweep_cli.cpp test_gait_optimize_cli.cpp)
+biped_test(test_sweep test_sweep.cpp test_sweep_cli.cpp test_simulate_cli.cpp test_gait_optimize_cli.cpp)
 target_link_libraries(test_sweep PRIVATE biped_cli)
 target_compile_definitions(test_sweep PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
 add_dependencies(test_sweep biped)
@@ -80,5 +80,9 @@ endif()
 # writing; integer sweep ranges; the wall-time limit. Loaders as a library and `biped` as a child process.
 biped_test(test_bad_inputs test_bad_inputs.cpp)
 target_link_libraries(test_bad_inputs PRIVATE biped_cli)
-target_compile_definitions(test_bad_inputs PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>")
-add_dependencies(test_bad_inputs biped)
+target_compile_definitions(test_bad_inputs PRIVATE BIPED_EXECUTABLE="$<TARGET_FILE:biped>"
+  EXAMPLE_PD_PLUGIN_PATH="$<TARGET_FILE:example_pd>"
+  PLUGIN_CRASHES_ON_LOAD_PATH="$<TARGET_FILE:plugin_crashes_on_load>"
+  PLUGIN_ABORTS_PATH="$<TARGET_FILE:plugin_aborts>"
+  PLUGIN_EXITS_ON_LOAD_PATH="$<TARGET_FILE:plugin_exits_on_load>")
+add_dependencies(test_bad_inputs biped example_pd plugin_crashes_on_load plugin_aborts plugin_exits_on_load)

@@ -8,6 +8,7 @@
 #define CATCH_CONFIG_EXTERNAL_INTERFACES
 #include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
+#include "support/elf_patching.hpp"
 #include "support/text_lines.hpp"
 
 #include "biped/dynamics/biped_dynamics.hpp"
@@ -62,6 +63,7 @@ void refused(const std::string& arguments, const std::vector<std::string>& parts
   const auto o = runBiped(arguments);
   INFO(o.output);
   CHECK(o.status != 0);
+  CHECK(o.status < 128);  // refused, never killed by a signal (the shell reports one as 128 + N)
   for (const auto& p : parts) CHECK(contains(o.output, p));
   CHECK_FALSE(contains(o.output, "179769313486231570"));  // never a 300-digit DBL_MAX
   CHECK_FALSE(contains(o.output, ": null"));  // no JSON printed with a NaN in it
@@ -486,5 +488,24 @@ TEST_CASE("bad inputs: a write that fails is an error naming the file, and the p
     CHECK(readTextFile(out + "/summary.json").value_or("") == summary_before);
     for (const auto& entry : fs::directory_iterator(out))
       CHECK(entry.path().filename().string().find(".tmp.") == std::string::npos);
+  }
+}
+
+// Plugins that killed the program (issue 23): load-time code that crashes, aborts or exits, and
+// copies with a dynamic-section address patched outside the file or a cut code segment. Each is
+// refused by the command line with exit 2, naming the file and the cause.
+TEST_CASE("bad inputs: plugins that crash, abort or exit while loading, or are damaged, are refused by name") {
+  refused(std::string("list --plugin ") + PLUGIN_CRASHES_ON_LOAD_PATH,
+          {PLUGIN_CRASHES_ON_LOAD_PATH, "crashed with signal 11 (SIGSEGV", "it was not loaded into this one"});
+  refused(std::string("list --plugin ") + PLUGIN_ABORTS_PATH, {PLUGIN_ABORTS_PATH, "crashed with signal 6 (SIGABRT"});
+  refused(std::string("simulate --plugin ") + PLUGIN_EXITS_ON_LOAD_PATH + " --out /tmp/never",
+          {PLUGIN_EXITS_ON_LOAD_PATH, "exit status 3"});
+  ScratchDir dir("damaged_plugins");
+  const std::string library = test::fileBytes(EXAMPLE_PD_PLUGIN_PATH);
+  for (const test::DynamicAddressTag& entry : test::kDynamicAddressTags) {
+    const std::string name = entry.name;
+    const std::string path = dir / (name + ".so");
+    std::ofstream(path, std::ios::binary) << test::withDynamicEntry(library, entry.tag, std::uint64_t(1) << 40);
+    refused("list --plugin " + path, {path, "a damaged dynamic section: " + name + " points to address"});
   }
 }

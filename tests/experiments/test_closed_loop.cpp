@@ -102,6 +102,27 @@ TEST_CASE("an unphysical model stops the run with what and when, keeping what wa
   CHECK(r.records.size() > 6000);  // everything up to pi/2 s is there
 }
 
+// What `biped simulate` does on SIGINT/SIGTERM (issue 23), without the signal: a run given a
+// request ends after the sample that sees it, recorded, with status interrupted; one never asked
+// runs to its end, and a run without a request is unchanged by the feature.
+TEST_CASE("a stop request ends the run after the sample that sees it, recorded, status interrupted") {
+  Scenario s = loadScenario(paperScenarioPath());
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+           {"controller", "ctc"}, {"mode", "single-support"}, {"duration", "0.01"}, {"record_every", "7"}})
+    applyScenarioSetting(s, k, v);
+  StopRequest stop;
+  const SimulationResult untouched = experiment_test::session().run(s, {}, &stop).result;
+  CHECK(untouched.status == RunStatus::Ok);
+  CHECK(untouched.end_time == Approx(0.01));
+  stop.request(15);  // SIGTERM
+  const SimulationResult r = experiment_test::session().run(s, {}, &stop).result;
+  CHECK(r.status == RunStatus::Interrupted);
+  CHECK(r.error == "interrupted by SIGTERM at t = 0 s");
+  CHECK(stoppedShortOfResult(r));
+  REQUIRE(r.records.size() == 1);  // the first sample, the last of the run
+  CHECK(r.records.back().t == r.end_time);
+}
+
 TEST_CASE("walking on the paper's setup: the free stance-toe joint tips the robot back, no touchdown") {
   // The paper plans joint 0 but cannot drive it (tau_0 = 0). Its zero dynamics are an inverted
   // pendulum on the toe tip: the robot rotates backwards and the swing toe never reaches the

@@ -1,6 +1,7 @@
 // `biped sweep` as a user runs it, as a child process: killed with SIGKILL in the middle and
 // rerun (no finished run lost, no duplicate, a torn last line dropped), stopped by SIGINT (exit
 // 130 with a resume hint), and a bad sweep file refused with exit 2 before any run.
+#include "cli_test_support.hpp"
 #include "sweep_test_support.hpp"
 #include "biped/support/text_file.hpp"
 
@@ -12,15 +13,17 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
 
-extern char** environ;
-
 using namespace biped;
 using biped::test::ScratchDir;
+using biped::test::slurp;
+using biped::test::spawnBiped;
+using biped::test::waitStatus;
 
 namespace {
 
@@ -31,28 +34,6 @@ std::string sweepText() {
          "[[axis]]\nkey = \"alpha\"\nvalues = [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75]\n";
 }
 constexpr std::size_t kRuns = 16;
-
-pid_t spawnBiped(const std::vector<std::string>& arguments, const std::string& stderr_path) {
-  std::vector<std::string> args = {BIPED_EXECUTABLE};
-  args.insert(args.end(), arguments.begin(), arguments.end());
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-int waitStatus(pid_t pid) {
-  int status = 0;
-  REQUIRE(waitpid(pid, &status, 0) == pid);
-  return status;
-}
 
 std::size_t completeLines(const std::string& path) {
   const std::string text = readTextFile(path).value_or("");
@@ -69,7 +50,6 @@ void waitForRows(pid_t pid, const std::string& path, std::size_t rows) {
   }
 }
 
-std::string slurp(const std::string& path) { return readTextFile(path).value_or(""); }
 
 // Every line whole, parsable, each run once, the same content as a clean run.
 void checkComplete(const std::string& results, const std::string& clean_results) {
@@ -169,8 +149,13 @@ TEST_CASE("sweep CLI: a second sweep on a directory in use is refused naming the
   CHECK(WIFEXITED(second));
   CHECK(WEXITSTATUS(second) == 2);
   const std::string message = slurp(dir / "second.err");
-  CHECK_THAT(message, Catch::Contains(out + " is in use by another biped sweep") &&
-                          Catch::Contains("pid " + std::to_string(first)) && Catch::Contains("another --out"));
+  CHECK_THAT(message, Catch::Contains(out + " is in use by another writer (biped sweep, pid " + std::to_string(first)) &&
+                          Catch::Contains("another --out"));
+  // The lock is on the directory: removing the file that names the holder lets no one in (issue 23).
+  REQUIRE(std::filesystem::remove(out + "/.biped-lock"));
+  const int third = waitStatus(spawnBiped({"sweep", file, "--out", out, "--jobs", "1"}, dir / "third.err"));
+  CHECK(WEXITSTATUS(third) == 2);
+  CHECK_THAT(slurp(dir / "third.err"), Catch::Contains(out + " is in use by another writer (holder unknown)"));
   int status = 0;
   REQUIRE(waitpid(first, &status, WNOHANG) == 0);  // refused while the first still ran
   CHECK(WEXITSTATUS(waitStatus(first)) == 0);
