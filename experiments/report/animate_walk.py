@@ -19,6 +19,9 @@ import matplotlib.animation as animation  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from atomic_output import atomic_path  # noqa: E402
+
 BLUE, ORANGE, GREY = "#1f4e79", "#d9822b", "#555555"
 
 
@@ -119,7 +122,8 @@ def main():
 
     movie = animation.FuncAnimation(fig, draw, frames=len(t), blit=False)
     writer = animation.PillowWriter(fps=a.fps) if ext == ".gif" else animation.FFMpegWriter(fps=a.fps)
-    movie.save(a.out, writer=writer, dpi=a.dpi)
+    with atomic_path(a.out) as temporary:
+        movie.save(temporary, writer=writer, dpi=a.dpi)
     print(f"animate_walk.py: wrote {a.out} ({len(t)} frames)")
 
 

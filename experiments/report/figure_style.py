@@ -17,6 +17,8 @@ import zlib
 
 import numpy as np
 
+from atomic_output import atomic_path
+
 
 def _pyplot():
     """matplotlib.pyplot with the Agg backend (files only, no display), imported when first
@@ -126,12 +128,13 @@ def line_kwargs(style, **overrides):
 
 
 def save(fig, out_dir, stem, dpi=DPI, formats=FORMATS):
-    """Writes stem.png (at dpi), stem.pdf and stem.svg into out_dir; returns {format: file name}."""
+    """Writes stem.png (at dpi), stem.pdf and stem.svg into out_dir, each atomically; returns {format: file name}."""
     files = {}
     for fmt in formats:
         name = f"{stem}.{fmt}"
-        fig.savefig(os.path.join(out_dir, name), dpi=dpi if fmt == "png" else None, format=fmt,
-                    metadata=None if fmt != "png" else {"Software": "biped (matplotlib)"})
+        with atomic_path(os.path.join(out_dir, name)) as temporary:
+            fig.savefig(temporary, dpi=dpi if fmt == "png" else None, format=fmt,
+                        metadata=None if fmt != "png" else {"Software": "biped (matplotlib)"})
         files[fmt] = name
     _pyplot().close(fig)
     return files

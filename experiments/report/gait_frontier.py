@@ -35,6 +35,7 @@ import tomllib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_style as fs  # noqa: E402
+from atomic_output import write_text  # noqa: E402
 
 
 VERIFIED_EXCESS = 0.01  # the collocation's refinement threshold (gaits/gait_design_limits.hpp)
@@ -93,8 +94,7 @@ def run_point(step, speed, base, args):
     name = point_name(step, speed)
     design_path = os.path.join(args.out, "designs", name + ".design.toml")
     gait_path = os.path.join(args.out, "gaits", name + ".toml")
-    with open(design_path, "w") as f:
-        f.write(design_text(base, step, speed, args))
+    write_text(design_path, design_text(base, step, speed, args))
     command = [args.biped, "gait", "optimize", "--robot", args.robot, "--config", design_path,
                "--method", "collocation", "--out", gait_path, "--quiet"]
     done = subprocess.run(command, capture_output=True, text=True)
@@ -131,11 +131,11 @@ def write_table(rows, path):
     columns = ["step_length", "speed", "feasible", "verified", "peak_torque", "peak_joint", "cost_of_transport", "cost",
                "multiplier", "peak_friction_ratio", "max_between_grid_excess", "iterations", "time_s", "status",
                "binding"]
-    with open(path, "w") as f:
-        f.write(",".join(columns) + "\n")
-        for r in sorted(rows, key=lambda r: (r["step_length"], r["speed"])):
-            f.write(",".join(json.dumps(r.get(c, "")) if isinstance(r.get(c), str) else
-                             ("" if r.get(c) is None else str(r.get(c))) for c in columns) + "\n")
+    lines = [",".join(columns)]
+    for r in sorted(rows, key=lambda r: (r["step_length"], r["speed"])):
+        lines.append(",".join(json.dumps(r.get(c, "")) if isinstance(r.get(c), str) else
+                              ("" if r.get(c) is None else str(r.get(c))) for c in columns))
+    write_text(path, "\n".join(lines) + "\n")
 
 
 def torque_limits(robot_toml):

@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_style as fs  # noqa: E402  (the style of every figure of the project)
+from atomic_output import atomic_path, write_text  # noqa: E402
 
 SWEEPS = [("lambda", "single support (paper.toml, alpha = beta = 1)"),
           ("options", "single support, input_scaling x output_scale"),
@@ -149,9 +150,9 @@ def main():
              "\u00d7 walk stopped (slip), \u25a1 diverged (status error, metrics up to then)")
     fig.tight_layout(rect=(0, 0.02, 1, 1))
     png = os.path.join(args.study_dir, "observer_study.png")
-    fig.savefig(png, dpi=150)
-    with open(os.path.join(args.study_dir, "observer_study.md"), "w") as f:
-        f.write("\n".join(md))
+    with atomic_path(png) as temporary:
+        fig.savefig(temporary, dpi=150, format="png")
+    write_text(os.path.join(args.study_dir, "observer_study.md"), "\n".join(md))
     print(f"observer_study: wrote {png} and {os.path.join(args.study_dir, 'observer_study.md')}")
 
 

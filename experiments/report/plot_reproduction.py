@@ -20,6 +20,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_style as fs  # noqa: E402
+from atomic_output import write_text  # noqa: E402
 
 import matplotlib  # noqa: E402
 
@@ -395,8 +396,7 @@ def main():
         save(poincare_figure(runs, styles, c, orbit), "poincare_iterates",
              f"Poincare iterates: the phase rate just after each impact ({names}) and its distance to the fixed point")
 
-    with open(os.path.join(a.out, "figures.json"), "w") as f:
-        json.dump(manifest, f, indent=1)
+    write_text(os.path.join(a.out, "figures.json"), json.dumps(manifest, indent=1))
     return 0
 
 

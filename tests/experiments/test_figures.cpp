@@ -220,6 +220,20 @@ TEST_CASE("figures: biped sweep plot draws one line per controller by default an
     CHECK(log.find("Traceback") == std::string::npos);
   };
   refused({"--x", "controller"}, sweep, "--x 'controller' is not numeric");
+  // A write that fails (a file-size limit of 4 kB, as a full disk): a one-line refusal, no
+  // "wrote", the previous figures whole and no temporary file left (issue 23: figures are
+  // written atomically, experiments/report/atomic_output.py).
+  const std::string png = sweep + "/worst_rms_error_vs_gain_scale.png";
+  const std::string png_before = slurp(png);
+  REQUIRE(png_before.size() > 4096);
+  const int limited = run("trap '' XFSZ; ulimit -f 8; " + quoted(biped) + " sweep plot " + quoted(sweep), dir / "full.log");
+  const std::string full = slurp(dir / "full.log");
+  INFO(full);
+  CHECK(limited != 0);
+  CHECK_THAT(full, Catch::StartsWith("sweep plot: cannot write ") && !Catch::Contains("wrote"));
+  CHECK(slurp(png) == png_before);
+  for (const auto& entry : fs::directory_iterator(sweep))
+    CHECK(entry.path().filename().string().find(".tmp") == std::string::npos);
   refused({"--out", dir / "no/such/dir/plot.png"}, sweep, "--out '" + dir / "no/such/dir/plot.png" + "'");
   refused({"--out", dir / "plot.jpg"}, sweep, "--out '" + dir / "plot.jpg" + "'");
   refused({"--metric", "rms_error"}, sweep, "rows have no metric 'rms_error'");
