@@ -1,6 +1,7 @@
 # Gait library: walking patterns as joint references (Cartesian plan + closed-form IK).
 add_library(biped_gaits
   gait.cpp
+  gait_table.cpp
   polynomial_segment.cpp
   planned_gait.cpp
   builtin_gaits.cpp

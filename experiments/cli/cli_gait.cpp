@@ -12,6 +12,7 @@
 #include "biped/model/robot_description.hpp"
 #include "experiments/report/svg_canvas.hpp"
 #include "gaits/builtin_gaits.hpp"
+#include "gaits/gait_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,9 +28,6 @@ namespace biped {
 
 namespace {
 
-// The CSV a request may write unless --max-output-bytes says otherwise (docs/gaits.md).
-constexpr double kDefaultMaxCsvBytes = 2e9;
-
 struct GaitOptions {
   std::string pattern;
   int steps = 0;             // 0: the gait's default
@@ -41,7 +39,7 @@ struct GaitOptions {
   std::string csv_path;
   std::string svg_path;
   std::string robot_path;
-  double max_output_bytes = kDefaultMaxCsvBytes;  // 0: no limit
+  double max_output_bytes = gaits::kDefaultMaxGaitTableBytes;  // 0: no limit (docs/gaits.md)
 };
 
 std::string number(double v) {
@@ -68,21 +66,6 @@ std::map<std::string, std::string> collectOverrides(const GaitOptions& o) {
   return overrides;
 }
 
-// Refuses, before anything is written, a CSV whose size would exceed the limit: rows (duration /
-// dt + 1) times the widest row (every number kMaxCsvNumberBytes).
-void checkCsvSize(const gaits::Gait& gait, double dt_s, double max_bytes) {
-  if (max_bytes <= 0) return;
-  const int n = static_cast<int>(gait.sample(0, 0.0).q_d.size());
-  const double rows = std::floor(gait.duration() / dt_s + 0.5) + 1.0;
-  const double row_bytes = kMaxCsvNumberBytes * (3 * n + 5) + 8.0;  // t, step, stance, 3n joint values, 4 Cartesian
-  const double bytes = rows * row_bytes;
-  if (bytes > max_bytes)
-    throw std::runtime_error("the CSV would have " + shortestText(rows) + " rows (duration " + shortestText(gait.duration()) +
-                             " s / --dt " + shortestText(dt_s) + " s), up to " + shortestText(std::ceil(bytes / 1e6)) +
-                             " MB, above --max-output-bytes = " + shortestText(max_bytes) +
-                             " bytes; raise --dt, shorten the gait, or raise --max-output-bytes (0: no limit)");
-}
-
 void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
   AtomicFile file(path, std::ios::out);
   std::ostream& out = file.stream();
@@ -91,9 +74,9 @@ void writeCsv(const gaits::Gait& gait, double dt_s, const std::string& path) {
   for (const char* prefix : {"qd", "dqd", "ddqd"})
     for (int j = 0; j < n; ++j) out << ',' << prefix << j;
   out << ",hip_x,hip_y,swing_tip_x,swing_tip_y\n";
-  const long samples = std::lround(gait.duration() / dt_s);
-  for (long i = 0; i <= samples; ++i) {
-    const double t = std::min(i * dt_s, gait.duration());
+  const long rows = gaits::gaitTableRows(gait, dt_s);
+  for (long i = 0; i < rows; ++i) {
+    const double t = gaits::gaitTableTime(gait, dt_s, i);
     const int k = gait.stepAt(t);
     const double s = t - gait.stepStartTime(k);
     const gaits::GaitSample g = gait.sample(k, s);
@@ -150,7 +133,7 @@ void runGait(const GaitOptions& o) {
   gaits::registerBuiltinGaits(registry, robot);
   const std::map<std::string, std::string> overrides = collectOverrides(o);
   const std::unique_ptr<gaits::Gait> gait = registry.create(o.pattern, overrides);
-  checkCsvSize(*gait, o.dt_s, o.max_output_bytes);
+  gaits::checkGaitTableSize(*gait, o.dt_s, o.max_output_bytes, "--dt", "--max-output-bytes");
   writeCsv(*gait, o.dt_s, o.csv_path);
   if (!o.svg_path.empty()) {
     // Title: the pattern and the parameters that shape the picture, short numbers.

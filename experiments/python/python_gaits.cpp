@@ -8,6 +8,7 @@
 #include "experiments/engine/scenario.hpp"
 #include "experiments/engine/session.hpp"
 #include "gaits/builtin_gaits.hpp"
+#include "gaits/gait_table.hpp"
 
 #include <cmath>
 
@@ -68,15 +69,21 @@ PyGait makeGait(const std::string& name, const py::object& parameters, const py:
   return g;
 }
 
-// The times `biped gait --dt DT` writes: min(i DT, duration) for i = 0 .. round(duration / DT).
-py::array_t<double> gaitTimes(const PyGait& g, double dt) {
+// The times `biped gait --dt DT` writes (gaits/gait_table.hpp), under the same size guard.
+py::array_t<double> gaitTimes(const PyGait& g, double dt, double max_output_bytes) {
   requireFinite(dt, "", "dt", 1e-6, 1.0);
-  const long samples = std::lround(g.gait->duration() / dt);
-  py::array_t<double> a(samples + 1);
+  requireFinite(max_output_bytes, "", "max_output_bytes", 0.0, 1e15);
+  gaits::checkGaitTableSize(*g.gait, dt, max_output_bytes, "dt", "max_output_bytes");
+  const long rows = gaits::gaitTableRows(*g.gait, dt);
+  py::array_t<double> a(rows);
   auto w = a.mutable_unchecked<1>();
-  for (long i = 0; i <= samples; ++i) w(i) = std::min(i * dt, g.gait->duration());
+  for (long i = 0; i < rows; ++i) w(i) = gaits::gaitTableTime(*g.gait, dt, i);
   return a;
 }
+
+// Samples between checks for Ctrl-C in a long sampling (PyErr_CheckSignals costs a few ns; a
+// sample of a state-following gait tens of microseconds).
+constexpr py::ssize_t kSamplesBetweenSignalChecks = 1024;
 
 // The reference at each time (the nominal schedule, as the CSV of `biped gait`): q, qdot, qddot
 // (samples x n), step, stance, phase, and the planned hip and swing toe-tip positions (samples x 2).
@@ -97,6 +104,8 @@ py::dict sampleGait(const PyGait& g, const py::object& times) {
   auto wh = hip.mutable_unchecked<2>();
   auto wt = tip.mutable_unchecked<2>();
   for (py::ssize_t i = 0; i < m; ++i) {
+    if (i % kSamplesBetweenSignalChecks == kSamplesBetweenSignalChecks - 1 && PyErr_CheckSignals() != 0)
+      throw py::error_already_set();
     const double ti = requireFinite(tp[i], "", "times[" + std::to_string(i) + "]", -1e300, 1e300);
     const int k = g.gait->stepAt(ti);
     const double s = ti - g.gait->stepStartTime(k);
@@ -197,7 +206,9 @@ void defineGait(py::module_& m) {
       }, "m, world position of each step's pivot; the last: where the last swing toe lands")
       .def_property_readonly("state_dependent", [](const PyGait& g) { return g.gait->stateDependent(); },
                              "True for virtual constraints (hzd): sample() gives the reference on the nominal schedule")
-      .def("times", &gaitTimes, "dt"_a = 0.001, "The sample times of biped gait --dt DT: 0, DT, ..., duration.")
+      .def("times", &gaitTimes, "dt"_a = 0.001, py::kw_only(), "max_output_bytes"_a = gaits::kDefaultMaxGaitTableBytes,
+           "The sample times of biped gait --dt DT: 0, DT, ..., duration. A table whose CSV could exceed "
+           "max_output_bytes (as biped gait --max-output-bytes; 0: no limit) is refused (InputError).")
       .def("sample", &sampleGait, "t"_a,
            "The reference at time(s) t on the nominal schedule: dict t, q, qdot, qddot ((len(t), n) arrays; "
            "(n,) for a scalar t), step, stance, phase, hip and swing_toe_tip ((len(t), 2), m, world frame).")

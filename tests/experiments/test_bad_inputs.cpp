@@ -322,7 +322,7 @@ TEST_CASE("bad inputs: --out is checked before the run, an oversized gait CSV is
 
   const std::string csv = dir / "x.csv";
   refused("gait --pattern steady --dt 1e-6 --set steps=200 --set step_time=10 --out " + csv,
-          {"the CSV would have 2000000001 rows (duration 2000 s / --dt 1e-06 s)", "--max-output-bytes = 2e+09", "raise --dt"});
+          {"the table would have 2000000001 rows (duration 2000 s / --dt 1e-06 s)", "--max-output-bytes = 2e+09", "raise --dt"});
   CHECK_FALSE(fs::exists(csv));
   refused("gait --pattern steady --steps 2 --max-output-bytes 1000 --out " + csv, {"--max-output-bytes = 1000"});
   CHECK_FALSE(fs::exists(csv));

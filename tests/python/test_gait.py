@@ -80,3 +80,33 @@ def test_gait_errors_are_the_cli_messages():
         biped.Gait("moonwalk")
     with pytest.raises(biped.InputError, match="steps"):
         biped.Gait("steady", {"steps": 0})
+
+
+def test_a_table_larger_than_the_guard_is_refused_before_anything_is_sampled():
+    gait = biped.Gait("steady", {"steps": 200})
+    with pytest.raises(biped.InputError, match=r"the table would have 160000001 rows .* above max_output_bytes = 2e\+09"):
+        gait.times(dt=1e-6)
+    assert len(gait.times(dt=1e-3, max_output_bytes=0)) == 160001  # 0: no limit, as the CLI's
+
+
+def test_a_long_sampling_answers_a_signal():
+    """Ctrl-C (here a timer's SIGALRM whose handler raises) ends Gait.sample, which checks for
+    signals while it samples; it ignored them (issue 23)."""
+    import signal
+
+    class Interrupted(Exception):
+        pass
+
+    def interrupt(signum, frame):
+        raise Interrupted()
+
+    gait = biped.Gait("steady", {"steps": 200})
+    times = np.linspace(0.0, gait.duration, 300_000)  # about 0.7 s of sampling
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.02)
+        with pytest.raises(Interrupted):
+            gait.sample(times)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
