@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,10 @@ class SweepError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+// The most runs a sweep file may have (the product of its axes), which a range axis's count is
+// bounded by too.
+inline constexpr std::size_t kMaxSweepRuns = 1000000;
 
 namespace sweep_detail {
 

@@ -18,6 +18,7 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <vector>
 #include <sstream>
 
 namespace biped {
@@ -27,18 +28,25 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr std::size_t kMaxRuns = 1000000;
-
-std::string fnv1a64Hex(const std::string& text, int hex_digits) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
+// FNV-1a, 64 bits, fed piece by piece.
+class Fnv1a64 {
+ public:
+  Fnv1a64& add(const std::string& text) {
+    for (unsigned char c : text) {
+      h_ ^= c;
+      h_ *= 1099511628211ull;
+    }
+    return *this;
   }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
-  return std::string(buffer).substr(16 - hex_digits);
-}
+  std::string hex(int digits) const {
+    char buffer[17];
+    std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h_));
+    return std::string(buffer).substr(16 - digits);
+  }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ull;
+};
 
 // A TOML value as JSON: what the rows keep, and what the scenario applies by its key's type.
 json jsonOf(const TomlValue& v) {
@@ -76,10 +84,10 @@ void flattenSettings(const TomlTable& t, const std::string& prefix, std::vector<
   }
 }
 
-// Checks one setting on its own (key known, value of its type and range); controller.X and gait.X
-// are checked when each run is resolved, since they depend on the controller or gait of the run.
-void checkSetting(const Scenario& base, const Setting& setting) {
-  Scenario probe = base;
+// Checks one setting on its own (key known, value of its type and range) by applying it to
+// `probe` (a copy of the base, reused for the values of one key); controller.X and gait.X are
+// checked when configurations are resolved, since they depend on the controller or gait of the run.
+void checkSetting(Scenario& probe, const Setting& setting) {
   try {
     applyScenarioValue(probe, setting.key, setting.value);
   } catch (const std::exception& e) {
@@ -87,17 +95,22 @@ void checkSetting(const Scenario& base, const Setting& setting) {
   }
 }
 
-// An axis as lists of settings, one list per point of the axis.
-struct AxisPoints {
+// An axis as read, with where it stands in the file.
+struct ReadAxis {
   SweepAxis axis;
-  std::vector<std::vector<Setting>> points;
-  std::vector<json> labels;  // the axis value recorded in the row's parameters
+  std::optional<TomlValue> at;
 };
+
+std::vector<std::pair<std::string, json>> keyValues(const std::vector<Setting>& settings) {
+  std::vector<std::pair<std::string, json>> out;
+  for (const Setting& s : settings) out.emplace_back(s.key, s.value);
+  return out;
+}
 
 std::vector<json> rangeValues(const TomlTable& r) {
   r.allowOnly({"min", "max", "count", "seed", "scale", "integer"});
   const double lo = r.number("min"), hi = r.number("max");
-  const auto count = r.integer("count", 1, static_cast<std::int64_t>(kMaxRuns));
+  const auto count = r.integer("count", 1, static_cast<std::int64_t>(kMaxSweepRuns));
   const auto seed = r.integer("seed", 0, std::numeric_limits<std::int64_t>::max());
   const std::string scale = r.has("scale") ? r.string("scale") : "linear";
   const bool integer = r.has("integer") && r.boolean("integer");
@@ -130,9 +143,9 @@ std::vector<json> rangeValues(const TomlTable& r) {
 }
 
 // An axis of cases, each setting several keys: cases = [ { value = ..., set = { KEY = VALUE, ... } } ].
-void readCases(const TomlTable& t, const Scenario& base, AxisPoints& a) {
+void readCases(const TomlTable& t, const Scenario& base, SweepAxis& a) {
   if (t.has("key")) t.failAt("key", "a 'cases' axis sets several keys; give it a 'name', not a 'key'");
-  a.axis.name = t.string("name");
+  a.name = t.string("name");
   std::set<std::string> keys;
   for (const TomlTable& c : t.tables("cases")) {
     c.allowOnly({"value", "set"});
@@ -141,51 +154,50 @@ void readCases(const TomlTable& t, const Scenario& base, AxisPoints& a) {
     if (set.empty()) set.fail("must be a non-empty table of scenario keys");
     std::vector<Setting> point;
     flattenSettings(set, "", point);
+    Scenario probe = base;
     for (const Setting& s : point) {
-      checkSetting(base, s);
+      checkSetting(probe, s);
       keys.insert(s.key);
     }
-    a.points.push_back(std::move(point));
+    a.cases.push_back(keyValues(point));
   }
-  a.axis.keys.assign(keys.begin(), keys.end());
+  a.keys.assign(keys.begin(), keys.end());
 }
 
 // An axis of one key: values = [...] or a seeded random range = { ... }.
-void readValues(const TomlTable& t, const Scenario& base, AxisPoints& a) {
+void readValues(const TomlTable& t, const Scenario& base, SweepAxis& a) {
   if (t.has("name")) t.failAt("name", "'name' is for 'cases' axes; this axis is named by its 'key'");
   const std::string key = t.string("key");
-  a.axis.name = key;
-  a.axis.keys = {key};
+  a.name = key;
+  a.keys = {key};
+  Scenario probe = base;
   if (const std::optional<TomlTable> r = t.findTable("range")) {
-    for (json& v : rangeValues(*r)) {
-      checkSetting(base, {key, v, t.value("range")});
-      a.labels.push_back(v);
-      a.points.push_back({{key, std::move(v), t.value("range")}});
-    }
+    const TomlValue at = t.value("range");
+    a.labels = rangeValues(*r);
+    for (const json& v : a.labels) checkSetting(probe, {key, v, at});
     return;
   }
   const TomlValue list = t.value("values");
   if (list.kind() != TomlValue::Kind::Array) list.fail("must be an array");
   for (const TomlValue& e : list.array()) {
     Setting s{key, jsonOf(e), e};
-    checkSetting(base, s);
+    checkSetting(probe, s);
     a.labels.push_back(s.value);
-    a.points.push_back({std::move(s)});
   }
 }
 
-AxisPoints readAxis(const TomlTable& t, const Scenario& base) {
+ReadAxis readAxis(const TomlTable& t, const Scenario& base) {
   t.allowOnly({"key", "name", "values", "range", "cases"});
   const int kinds = t.has("values") + t.has("range") + t.has("cases");
   if (kinds != 1) t.fail("give exactly one of 'values' (a list), 'range' (a random range) or 'cases'");
-  AxisPoints a;
+  ReadAxis read;
   if (t.has("cases"))
-    readCases(t, base, a);
+    readCases(t, base, read.axis);
   else
-    readValues(t, base, a);
-  if (a.points.empty()) t.fail("('" + a.axis.name + "'): empty axis; give at least one value");
-  a.axis.size = a.points.size();
-  return a;
+    readValues(t, base, read.axis);
+  if (read.axis.labels.empty()) t.fail("('" + read.axis.name + "'): empty axis; give at least one value");
+  read.axis.size = read.axis.labels.size();
+  return read;
 }
 
 // A path relative to the sweep file, else to the shipped sweeps' folder (a copied shipped sweep
@@ -239,12 +251,12 @@ Scenario readBase(const TomlTable& root, const std::string& path) {
   return scenario;
 }
 
-std::vector<AxisPoints> readAxes(const TomlTable& root, const Scenario& base) {
-  std::vector<AxisPoints> axes;
+std::vector<SweepAxis> readAxes(const TomlTable& root, const Scenario& base) {
+  std::vector<SweepAxis> axes;
   if (!root.has("axis")) return axes;
   std::set<std::string> seen;
   for (const TomlTable& t : root.tables("axis")) {
-    AxisPoints a = readAxis(t, base);
+    ReadAxis a = readAxis(t, base);
     for (const auto& k : a.axis.keys) {
       if (k == "robot")
         t.fail("key 'robot' cannot be an axis: the controllers' gains are per robot; sweep each robot in a sweep file "
@@ -252,46 +264,160 @@ std::vector<AxisPoints> readAxes(const TomlTable& root, const Scenario& base) {
       if (!seen.insert(k).second) t.fail("key '" + k + "' is set by an earlier axis too");
     }
     if (!seen.insert("axis name " + a.axis.name).second) t.fail("axis name '" + a.axis.name + "' is used twice");
-    axes.push_back(std::move(a));
+    axes.push_back(std::move(a.axis));
   }
   return axes;
 }
 
-// Run `index` of the Cartesian product, the last axis varying fastest (nested loops in file order);
-// `at` holds each axis's point for it.
-SweepRun expandRun(const std::vector<AxisPoints>& axes, const std::vector<std::size_t>& at, std::size_t index,
-                   const Scenario& base, Session& session, const std::string& path) {
-  SweepRun run;
-  run.index = index;
-  run.parameters = json::object();
-  for (std::size_t a = 0; a < axes.size(); ++a) {
-    const auto& point = axes[a].points[at[a]];
-    if (axes[a].axis.keys.size() != 1 || point.size() != 1) run.parameters[axes[a].axis.name] = axes[a].labels[at[a]];
-    for (const Setting& s : point) {
-      run.parameters[s.key] = s.value;
-      run.settings.emplace_back(s.key, s.value);
+using Settings = std::vector<std::pair<std::string, json>>;
+
+// The settings of point `p` of `axis`, appended to `settings`; its value recorded in `parameters`.
+void addPoint(const SweepAxis& axis, std::size_t p, Settings& settings, json& parameters) {
+  if (axis.cases.empty()) {
+    parameters[axis.keys.front()] = axis.labels[p];
+    settings.emplace_back(axis.keys.front(), axis.labels[p]);
+    return;
+  }
+  const Settings& point = axis.cases[p];
+  if (axis.keys.size() != 1 || point.size() != 1) parameters[axis.name] = axis.labels[p];
+  for (const auto& [key, value] : point) {
+    parameters[key] = value;
+    settings.emplace_back(key, value);
+  }
+}
+
+std::string describe(const Settings& settings) {
+  std::string described;
+  for (const auto& [k, v] : settings) described += (described.empty() ? "" : ", ") + k + "=" + v.dump();
+  return described;
+}
+
+// The base with `settings` applied, names first (choosing a controller or gait resets its
+// parameters).
+void applySettings(const Scenario& base, Settings settings, Scenario& scenario) {
+  std::stable_partition(settings.begin(), settings.end(), [](const auto& kv) { return isNameKey(kv.first); });
+  scenario = base;
+  for (const auto& [k, v] : settings) applyScenarioValue(scenario, k, v);
+}
+
+// What the registries resolve for a scenario, as one text to hash.
+std::string resolvedText(const Scenario& scenario, Session& session) {
+  const Session::ResolvedParameterText p = session.resolvedParameters(scenario);
+  std::string text = scenario.controller;
+  for (const auto& [k, v] : p.controller) text += "|" + k + "=" + v;
+  text += "\n" + scenario.gait;
+  for (const auto& [k, v] : p.gait) text += "|" + k + "=" + v;
+  return text;
+}
+
+bool setsNames(const SweepAxis& axis) {
+  return std::any_of(axis.keys.begin(), axis.keys.end(), isNameKey);
+}
+bool setsParameters(const SweepAxis& axis) {
+  return std::any_of(axis.keys.begin(), axis.keys.end(), [](const std::string& k) {
+    return k.rfind("controller.", 0) == 0 || k.rfind("gait.", 0) == 0;
+  });
+}
+
+// A key axis's point p of a controller or gait parameter, checked against that one parameter's
+// declaration for the controller or gait of `scenario` (what resolving the whole set would do
+// for it, in a microsecond); false when the parameter is not declared there (the caller resolves
+// the whole set, which says so).
+bool checkedAgainstDeclaration(const SweepAxis& axis, std::size_t p, const Scenario& scenario, Session& session,
+                               Scenario& probe, Fnv1a64& hash) {
+  const std::string& key = axis.keys.front();
+  const bool controller = key.rfind("controller.", 0) == 0;
+  const std::string parameter = key.substr(key.find('.') + 1);
+  const RobotContext& robot = session.robot(scenario);
+  const std::vector<ParameterSpec>& specs = controller ? robot.controllers.find(scenario.controller).parameters
+                                                       : robot.gaits.find(scenario.gait).parameters;
+  const auto spec = std::find_if(specs.begin(), specs.end(), [&](const ParameterSpec& s) { return s.name == parameter; });
+  if (spec == specs.end()) return false;
+  applyScenarioValue(probe, key, axis.labels[p]);
+  const std::string& text = (controller ? probe.controller_parameters : probe.gait_parameters).at(parameter);
+  const std::string owner = controller ? "controller '" + scenario.controller + "'" : "gait '" + scenario.gait + "'";
+  hash.add(resolveParameters({*spec}, {{parameter, text}}, owner).asText().at(parameter)).add("\n");
+  return true;
+}
+
+// The large sweep's validation (loadSweep): every combination of the points of the axes naming a
+// controller or gait, resolved, each with every point of every axis setting their parameters in
+// turn (a key axis's value against its parameter's declaration, a case axis resolved whole);
+// what the registries resolve for each is fed to `hash`.
+void validateGrid(const Sweep& sweep, Session& session, Fnv1a64& hash) {
+  std::vector<const SweepAxis*> names, parameters;
+  for (const SweepAxis& a : sweep.axes) {
+    if (setsNames(a)) names.push_back(&a);
+    else if (setsParameters(a)) parameters.push_back(&a);
+  }
+  std::size_t combinations = 1;
+  for (const SweepAxis* a : names) combinations *= a->size;
+  Scenario scenario;
+  const auto resolve = [&](const Settings& settings) {
+    try {
+      applySettings(sweep.base, settings, scenario);
+      hash.add(resolvedText(scenario, session)).add("\n");
+    } catch (const std::exception& e) {
+      throw SweepError(sweep.path + ": the runs with " + describe(settings) + ": " + e.what());
+    }
+  };
+  for (std::size_t c = 0; c < combinations; ++c) {
+    Settings combination;
+    json ignored = json::object();
+    for (std::size_t a = names.size(), rest = c; a-- > 0; rest /= names[a]->size)
+      addPoint(*names[a], rest % names[a]->size, combination, ignored);
+    resolve(combination);
+    const Scenario named = scenario;
+    for (const SweepAxis* axis : parameters) {
+      Scenario probe = named;
+      for (std::size_t p = 0; p < axis->size; ++p) {
+        Settings settings = combination;
+        addPoint(*axis, p, settings, ignored);
+        try {
+          if (axis->cases.empty() && checkedAgainstDeclaration(*axis, p, named, session, probe, hash)) continue;
+        } catch (const std::exception& e) {
+          throw SweepError(sweep.path + ": the runs with " + describe(settings) + ": " + e.what());
+        }
+        resolve(settings);
+      }
     }
   }
-  // Names first: choosing a controller or gait resets its parameters.
-  std::stable_partition(run.settings.begin(), run.settings.end(), [](const auto& kv) { return isNameKey(kv.first); });
-  run.scenario = base;
-  std::string described;
-  for (const auto& [k, v] : run.settings) described += (described.empty() ? "" : ", ") + k + "=" + v.dump();
-  try {
-    for (const auto& [k, v] : run.settings) applyScenarioValue(run.scenario, k, v);
-    run.configuration = session.configuration(run.scenario);
-  } catch (const std::exception& e) {
-    throw SweepError(path + ": run " + std::to_string(index) + " (" + described + "): " + e.what());
-  }
-  return run;
 }
 
 }  // namespace
 
+SweepRun sweepRunPlan(const Sweep& sweep, std::size_t index) {
+  SweepRun run;
+  run.index = index;
+  run.parameters = json::object();
+  // Mixed radix, the last axis fastest (nested loops in file order).
+  std::vector<std::size_t> at(sweep.axes.size());
+  for (std::size_t a = sweep.axes.size(), rest = index; a-- > 0; rest /= sweep.axes[a].size) at[a] = rest % sweep.axes[a].size;
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) addPoint(sweep.axes[a], at[a], run.settings, run.parameters);
+  std::stable_partition(run.settings.begin(), run.settings.end(), [](const auto& kv) { return isNameKey(kv.first); });
+  json settings = json::array();
+  for (const auto& [k, v] : run.settings) settings.push_back({k, v});
+  const std::size_t digits = std::max<std::size_t>(5, std::to_string(std::max<std::size_t>(sweep.run_count, 1) - 1).size());
+  const std::string number = std::to_string(index);
+  run.id = std::string(digits - std::min(digits, number.size()), '0') + number + "-" +
+           Fnv1a64().add(sweep.id_seed).add("\n").add(settings.dump()).hex(8);
+  return run;
+}
+
+SweepRun resolveSweepRun(const Sweep& sweep, std::size_t index, Session& session) {
+  SweepRun run = sweepRunPlan(sweep, index);
+  try {
+    applySettings(sweep.base, run.settings, run.scenario);
+    run.configuration = session.configuration(run.scenario);
+  } catch (const std::exception& e) {
+    throw SweepError(sweep.path + ": run " + std::to_string(index) + " (" + describe(run.settings) + "): " + e.what());
+  }
+  return run;
+}
+
 Sweep loadSweep(const std::string& path, Session& session) {
   Sweep sweep;
   sweep.path = path;
-  std::vector<AxisPoints> axes;
   withTomlErrorsAs<SweepError>([&] {
     std::optional<std::string> text = readConfigurationFile(path);
     if (!text) throw TomlInputError(path + ": cannot read the sweep file");
@@ -300,7 +426,7 @@ Sweep loadSweep(const std::string& path, Session& session) {
     root.allowOnly({"description", "base", "axis"});
     if (root.has("description")) root.string("description");
     sweep.base = readBase(root, path);
-    axes = readAxes(root, sweep.base);
+    sweep.axes = readAxes(root, sweep.base);
   });
   sweep.base.simulation.keep_samples = false;
   try {
@@ -308,28 +434,28 @@ Sweep loadSweep(const std::string& path, Session& session) {
   } catch (const std::exception& e) {
     throw SweepError(path + ": base scenario: " + e.what());
   }
-  std::size_t total = 1;
-  for (const auto& a : axes) {
-    if (total > kMaxRuns / a.points.size())
-      throw SweepError(path + ": the axes expand to more than " + std::to_string(kMaxRuns) + " runs");
-    total *= a.points.size();
-    sweep.axes.push_back(a.axis);
+  sweep.run_count = 1;
+  for (const auto& a : sweep.axes) {
+    if (sweep.run_count > kMaxSweepRuns / a.size)
+      throw SweepError(path + ": the axes expand to more than " + std::to_string(kMaxSweepRuns) + " runs");
+    sweep.run_count *= a.size;
   }
-  std::string all_ids;
-  std::vector<std::size_t> at(axes.size(), 0);
-  const std::size_t index_digits = std::max<std::size_t>(5, std::to_string(total - 1).size());
-  for (std::size_t index = 0; index < total; ++index) {
-    SweepRun run = expandRun(axes, at, index, sweep.base, session, path);
-    const std::string number = std::to_string(index);
-    run.id = std::string(index_digits - number.size(), '0') + number + "-" + fnv1a64Hex(run.configuration.dump(), 8);
-    all_ids += run.id + "\n";
-    sweep.runs.push_back(std::move(run));
-    for (std::size_t a = axes.size(); a-- > 0;) {
-      if (++at[a] < axes[a].points.size()) break;
-      at[a] = 0;
-    }
+  const std::string base = sweep.base_configuration.dump();
+  sweep.id_seed = Fnv1a64().add(base).hex(16);
+  Fnv1a64 fingerprint;
+  fingerprint.add("biped sweep, format 2\n").add(base).add("\n");
+  for (const SweepAxis& a : sweep.axes) {
+    fingerprint.add(a.name).add("\n");
+    for (std::size_t p = 0; p < a.size; ++p)
+      fingerprint.add(a.labels[p].dump()).add(a.cases.empty() ? std::string() : json(a.cases[p]).dump()).add("\n");
   }
-  sweep.fingerprint = fnv1a64Hex(all_ids, 16);
+  if (sweep.run_count <= kFullyValidatedRuns) {
+    for (std::size_t index = 0; index < sweep.run_count; ++index)
+      fingerprint.add(resolveSweepRun(sweep, index, session).configuration.dump()).add("\n");
+  } else {
+    validateGrid(sweep, session, fingerprint);
+  }
+  sweep.fingerprint = fingerprint.hex(16);
   return sweep;
 }
 

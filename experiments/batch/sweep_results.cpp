@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -16,29 +18,44 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using sweep_detail::readJsonFile;
 
-ResultsFile readResults(const std::string& path) {
-  ResultsFile out;
-  const std::optional<std::string> file = readTextFile(path);
-  if (!file) return out;
-  const std::string& text = *file;
-  std::size_t begin = 0, line = 1;
-  while (begin < text.size()) {
-    const std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) {
-      out.torn_bytes = text.size() - begin;
+ResultsScan scanResults(const std::string& path,
+                        const std::function<void(nlohmann::ordered_json& row, const ResultsLine& where)>& each) {
+  ResultsScan scan;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return scan;
+  std::string text;
+  ResultsLine where;
+  while (std::getline(in, text)) {
+    ++where.line;
+    if (in.eof()) {  // no newline after it: a write cut short
+      scan.torn_bytes = text.size();
       break;
     }
+    where.length = text.size();
     try {
-      json row = json::parse(text.begin() + static_cast<long>(begin), text.begin() + static_cast<long>(end));
-      if (!row.is_object() || !row.contains("id") || !row["id"].is_string()) throw std::invalid_argument("no id");
-      out.rows.push_back(std::move(row));
+      json row = json::parse(text);
+      if (!row.is_object() || !row.contains("id") || !row["id"].is_string() || !row.contains("index") ||
+          !row["index"].is_number_unsigned())
+        throw std::invalid_argument("no id or index");
+      each(row, where);
+    } catch (const SweepError&) {
+      throw;
     } catch (const std::exception&) {
-      throw SweepError(path + ":" + std::to_string(line) + ": not a results row (a JSON object with an id)");
+      throw SweepError(path + ":" + std::to_string(where.line) +
+                       ": not a results row (a JSON object with an id and an index)");
     }
-    begin = end + 1;
-    out.valid_bytes = begin;
-    ++line;
+    where.offset += text.size() + 1;
+    scan.valid_bytes = where.offset;
   }
+  if (in.bad()) throw SweepError(path + ": cannot be read");
+  return scan;
+}
+
+ResultsFile readResults(const std::string& path) {
+  ResultsFile out;
+  const ResultsScan scan = scanResults(path, [&](json& row, const ResultsLine&) { out.rows.push_back(std::move(row)); });
+  out.valid_bytes = scan.valid_bytes;
+  out.torn_bytes = scan.torn_bytes;
   return out;
 }
 
@@ -48,59 +65,92 @@ nlohmann::ordered_json comparableRow(const nlohmann::ordered_json& row) {
   return r;
 }
 
+namespace {
+
+// Where a run's row is: which directory's results file, at which bytes (length 0: no row yet).
+struct RowPlace {
+  std::uint32_t source = 0;
+  std::uint32_t length = 0;
+  std::uint64_t offset = 0;
+};
+
+std::string rowText(std::ifstream& file, const RowPlace& place) {
+  std::string text(place.length, '\0');
+  file.seekg(static_cast<std::streamoff>(place.offset));
+  file.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!file) throw std::runtime_error("cannot read back a row of a results file");
+  return text;
+}
+
+// The index an id names ("00042-1a2b3c4d" -> 42); npos when it names none.
+std::size_t idIndex(const std::string& id) {
+  const std::size_t dash = id.find('-');
+  if (dash == 0 || dash == std::string::npos || dash > 18 || id.find_first_not_of("0123456789") != dash)
+    return std::string::npos;
+  return static_cast<std::size_t>(std::stoull(id.substr(0, dash)));
+}
+
+}  // namespace
+
 MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::string& out_file) {
   if (dirs.empty()) throw SweepError("sweep merge: give at least one sweep output directory");
+  if (dirs.size() > std::numeric_limits<std::uint32_t>::max()) throw SweepError("sweep merge: too many directories");
   MergeReport report;
   std::string fingerprint;
-  std::map<std::string, std::size_t> expected;  // id -> index
-  std::map<std::string, json> rows;
-  for (const auto& d : dirs) {
-    const fs::path sweep_json = fs::path(d) / "sweep.json";
-    if (!fs::exists(sweep_json)) throw SweepError(d + ": no sweep.json; not an output directory of biped sweep");
+  std::vector<RowPlace> places;
+  std::vector<std::ifstream> files;
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const fs::path sweep_json = fs::path(dirs[d]) / "sweep.json";
+    if (!fs::exists(sweep_json)) throw SweepError(dirs[d] + ": no sweep.json; not an output directory of biped sweep");
     const json meta = readJsonFile(sweep_json);
-    if (fingerprint.empty()) {
+    if (d == 0) {
       fingerprint = meta.value("fingerprint", "");
-      for (const auto& r : meta["runs"]) expected[r["id"].get<std::string>()] = r["index"].get<std::size_t>();
-      for (const auto& [id, index] : expected)
-        if (index >= expected.size()) throw SweepError(sweep_json.string() + ": run index " + std::to_string(index) + " out of range");
+      const json total = meta.value("runs_total", json());
+      if (!total.is_number_unsigned() || total.get<std::uint64_t>() > kMaxSweepRuns)
+        throw SweepError(sweep_json.string() + ": runs_total is not a run count of at most " +
+                         std::to_string(kMaxSweepRuns));
+      places.resize(total.get<std::size_t>());
     } else if (meta.value("fingerprint", "") != fingerprint) {
-      throw SweepError(d + ": results of another sweep (fingerprint " + meta.value("fingerprint", "?") + ", not " +
+      throw SweepError(dirs[d] + ": results of another sweep (fingerprint " + meta.value("fingerprint", "?") + ", not " +
                        fingerprint + " as " + dirs.front() + "); merge only shards of one sweep");
     }
-    const ResultsFile results = readResults((fs::path(d) / "results.jsonl").string());
-    if (results.torn_bytes)
-      std::cerr << "sweep merge: " << d << "/results.jsonl ends with a partial row (" << results.torn_bytes
-                << " bytes), ignored\n";
-    for (const auto& row : results.rows) {
+    const std::string results = (fs::path(dirs[d]) / "results.jsonl").string();
+    files.emplace_back(results, std::ios::binary);
+    const ResultsScan scan = scanResults(results, [&](json& row, const ResultsLine& where) {
       const std::string id = row["id"];
-      if (!expected.count(id)) throw SweepError(d + "/results.jsonl: row id '" + id + "' is not a run of this sweep");
-      const auto [it, inserted] = rows.emplace(id, row);
-      if (inserted) continue;
-      if (comparableRow(it->second) == comparableRow(row))
-        report.identical_duplicates.push_back(id);
-      else
-        report.conflicting_duplicates.push_back(id);
-    }
+      const std::size_t index = row["index"].get<std::size_t>();
+      if (index >= places.size() || idIndex(id) != index)
+        throw SweepError(results + ":" + std::to_string(where.line) + ": row id '" + id + "' (index " +
+                         std::to_string(index) + ") is not a run of this sweep of " + std::to_string(places.size()) +
+                         " runs");
+      RowPlace& place = places[index];
+      if (place.length == 0) {
+        place = {static_cast<std::uint32_t>(d), static_cast<std::uint32_t>(where.length), where.offset};
+        return;
+      }
+      const json first = json::parse(rowText(files[place.source], place));
+      (comparableRow(first) == comparableRow(row) ? report.identical_duplicates : report.conflicting_duplicates)
+          .push_back(id);
+    });
+    if (scan.torn_bytes)
+      std::cerr << "sweep merge: " << dirs[d] << "/results.jsonl ends with a partial row (" << scan.torn_bytes
+                << " bytes), ignored\n";
   }
-  report.expected = expected.size();
-  std::vector<const json*> ordered(expected.size(), nullptr);
-  for (const auto& [id, index] : expected) {
-    const auto it = rows.find(id);
-    if (it == rows.end())
-      report.missing.push_back(id);
-    else
-      ordered[index] = &it->second;
-  }
-  std::sort(report.missing.begin(), report.missing.end());
-  std::string text;
-  for (const json* row : ordered)
-    if (row) {
-      text += row->dump() + "\n";
-      ++report.merged;
-    }
+  report.expected = places.size();
+  const std::size_t digits = std::max<std::size_t>(5, std::to_string(std::max<std::size_t>(places.size(), 1) - 1).size());
   const fs::path out(out_file);
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
-  writeFileAtomically(out, text);
+  AtomicFile merged(out.string());
+  for (std::size_t index = 0; index < places.size(); ++index) {
+    if (places[index].length == 0) {
+      const std::string number = std::to_string(index);
+      report.missing.push_back(std::string(digits - std::min(digits, number.size()), '0') + number);
+      continue;
+    }
+    merged.stream() << rowText(files[places[index].source], places[index]) << '\n';
+    ++report.merged;
+  }
+  merged.commit();
   return report;
 }
 

@@ -38,12 +38,23 @@ namespace fs = std::filesystem;
 using json = nlohmann::ordered_json;
 using sweep_detail::readJsonFile;
 
+namespace {
+
+// The row of a run that could not run: status error, its message, no metrics.
+json errorRow(json row, const std::string& message) {
+  row["status"] = "error";
+  row["error"] = message;
+  row["metrics"] = nullptr;
+  return row;
+}
+
+json rowStart(const SweepRun& run) { return {{"id", run.id}, {"index", run.index}, {"parameters", run.parameters}}; }
+
+}  // namespace
+
 nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session) {
   const auto start = std::chrono::steady_clock::now();
-  json row;
-  row["id"] = run.id;
-  row["index"] = run.index;
-  row["parameters"] = run.parameters;
+  json row = rowStart(run);
   try {
     const ScenarioRun result = session.run(run.scenario);
     json summary = summaryJson(result);
@@ -78,13 +89,9 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session) {
     metrics["touchdowns"] = summary["touchdowns"].size();
     row["metrics"] = metrics;
   } catch (const std::exception& e) {
-    row["status"] = "error";
-    row["error"] = e.what();
-    row["metrics"] = nullptr;
+    row = errorRow(std::move(row), e.what());
   } catch (...) {
-    row["status"] = "error";
-    row["error"] = "unknown exception (not a std::exception)";
-    row["metrics"] = nullptr;
+    row = errorRow(std::move(row), "unknown exception (not a std::exception)");
   }
   row["wall_time"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return row;
@@ -92,7 +99,8 @@ nlohmann::ordered_json runSweepRun(const SweepRun& run, Session& session) {
 
 namespace {
 
-constexpr int kFormatVersion = 1;
+// 2: runs are not listed (made from their index), ids hash the base and the run's settings.
+constexpr int kFormatVersion = 2;
 
 json shardJson(const std::optional<Shard>& shard) {
   if (!shard) return nullptr;
@@ -105,14 +113,26 @@ json sweepJson(const Sweep& sweep, const std::optional<Shard>& shard) {
   j["biped_version"] = BIPED_VERSION;
   j["sweep_file"] = fs::absolute(sweep.path).string();
   j["fingerprint"] = sweep.fingerprint;
-  j["runs_total"] = sweep.runs.size();
+  j["runs_total"] = sweep.run_count;
   j["shard"] = shardJson(shard);
   j["axes"] = json::array();
   for (const auto& a : sweep.axes) j["axes"].push_back({{"name", a.name}, {"keys", a.keys}, {"size", a.size}});
-  j["runs"] = json::array();
-  for (const auto& r : sweep.runs) j["runs"].push_back({{"index", r.index}, {"id", r.id}, {"parameters", r.parameters}});
   j["sweep_file_content"] = sweep.text;
   return j;
+}
+
+// Run `index`, resolved as it starts: one whose settings do not resolve (a combination the
+// validation of a large sweep did not try) is a row with status error and the reason.
+json runSweepIndex(const Sweep& sweep, std::size_t index, Session& session) {
+  SweepRun run;
+  try {
+    run = resolveSweepRun(sweep, index, session);
+  } catch (const std::exception& e) {
+    json row = errorRow(rowStart(sweepRunPlan(sweep, index)), e.what());
+    row["wall_time"] = 0.0;
+    return row;
+  }
+  return runSweepRun(run, session);
 }
 
 std::string clock(double seconds) {
@@ -155,7 +175,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
       throw SweepError(sweep_json.string() + ": " + options.out_dir + " holds results of another sweep or shard (file " +
                        old.value("sweep_file", "?") + ", " + std::to_string(old.value("runs_total", 0)) +
                        " runs, fingerprint " + old.value("fingerprint", "?") + ", shard " + old["shard"].dump() +
-                       "); this one is " + sweep.path + " with " + std::to_string(sweep.runs.size()) +
+                       "); this one is " + sweep.path + " with " + std::to_string(sweep.run_count) +
                        " runs, fingerprint " + sweep.fingerprint + ", shard " + shard.dump() +
                        ". Resuming would mix them: use another --out directory, or remove this one");
   } else if (fs::exists(results_path)) {
@@ -165,37 +185,38 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   writeFileAtomically(sweep_json, sweepJson(sweep, options.shard).dump(1) + "\n");
   writeFileAtomically(dir / "base_configuration.json", sweep.base_configuration.dump(1) + "\n");
 
-  const ResultsFile existing = readResults(results_path.string());
+  // One streaming pass over the rows: each must be a run of this sweep (its id the one its index
+  // makes), at most once.
+  std::vector<bool> done(sweep.run_count, false);
+  const ResultsScan existing = scanResults(results_path.string(), [&](json& row, const ResultsLine& where) {
+    const std::string id = row["id"];
+    const std::size_t index = row["index"].get<std::size_t>();
+    if (index >= sweep.run_count || sweepRunPlan(sweep, index).id != id)
+      throw SweepError(results_path.string() + ":" + std::to_string(where.line) + ": row id '" + id +
+                       "' is not a run of " + sweep.path + "; use another --out directory");
+    // A sweep appends each run once: a second row of one run is damage (two sweeps in one folder
+    // without its lock, a hand edit), refused rather than carried on.
+    if (done[index])
+      throw SweepError(results_path.string() + ": run '" + id + "' has two rows; the file was written twice for it "
+                       "(biped sweep merge " + options.out_dir + " --out FILE keeps one of identical rows and names "
+                       "conflicting ones); resume from a file with one row per run, or use another --out directory");
+    done[index] = true;
+  });
   if (existing.torn_bytes > 0) {
     std::cerr << "sweep: dropping a partial last row of " << results_path.string() << " (" << existing.torn_bytes
               << " bytes, left by an interrupted write)\n";
     fs::resize_file(results_path, existing.valid_bytes);
   }
-  std::map<std::string, std::size_t> index_of;
-  for (const auto& r : sweep.runs) index_of[r.id] = r.index;
-  std::set<std::string> done;
-  for (const auto& row : existing.rows) {
-    const std::string id = row["id"];
-    if (!index_of.count(id))
-      throw SweepError(results_path.string() + ": row id '" + id + "' is not a run of " + sweep.path +
-                       "; use another --out directory");
-    // A sweep appends each run once: a second row of one run is damage (two sweeps in one folder
-    // without its lock, a hand edit), refused rather than carried on.
-    if (!done.insert(id).second)
-      throw SweepError(results_path.string() + ": run '" + id + "' has two rows; the file was written twice for it "
-                       "(biped sweep merge " + options.out_dir + " --out FILE keeps one of identical rows and names "
-                       "conflicting ones); resume from a file with one row per run, or use another --out directory");
-  }
 
   SweepOutcome outcome;
-  std::vector<const SweepRun*> pending;
-  for (const auto& r : sweep.runs) {
-    if (options.shard && !inShard(r.index, *options.shard)) continue;
+  std::vector<std::size_t> pending;
+  const std::size_t first = options.shard ? options.shard->index - 1 : 0, stride = options.shard ? options.shard->count : 1;
+  for (std::size_t index = first; index < sweep.run_count; index += stride) {
     ++outcome.selected;
-    if (done.count(r.id))
+    if (done[index])
       ++outcome.skipped;
     else
-      pending.push_back(&r);
+      pending.push_back(index);
   }
 
   const int fd = ::open(results_path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
@@ -228,7 +249,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
     while (!stop.requested() && !write_failed) {
       const std::size_t i = next++;
       if (i >= pending.size()) return;
-      const json row = runSweepRun(*pending[i], session);
+      const json row = runSweepIndex(sweep, pending[i], session);
       const std::lock_guard<std::mutex> lock(mutex);
       try {
         // An error message with invalid UTF-8 must not cost the row.

@@ -23,7 +23,7 @@ namespace {
 struct SweepCommandOptions {
   std::string file, out, shard;
   unsigned jobs = 1;
-  bool quiet = false, check = false;
+  bool quiet = false, check = false, list = false;
 };
 
 struct MergeOptions {
@@ -40,7 +40,7 @@ struct PlotOptions {
 
 void runSweepCommand(const SweepCommandOptions& o) {
   if (o.file.empty()) throw SweepError("sweep: give a sweep file (biped sweep FILE --out DIR), or a subcommand: merge, plot");
-  if (o.out.empty() && !o.check) throw SweepError("sweep: --out DIR is required");
+  if (o.out.empty() && !o.check && !o.list) throw SweepError("sweep: --out DIR is required");
   SweepOptions options;
   options.out_dir = o.out;
   options.jobs = o.jobs;
@@ -48,15 +48,20 @@ void runSweepCommand(const SweepCommandOptions& o) {
   options.progress = !o.quiet && ::isatty(STDERR_FILENO);
   Session session;
   const Sweep sweep = loadSweep(o.file, session);
-  if (!o.check) requireWritableDirectory(o.out, "--out");  // before the first run
-  if (o.check) {
-    std::cout << o.file << ": valid, " << sweep.runs.size() << " runs, fingerprint " << sweep.fingerprint << "\n";
-    for (const auto& r : sweep.runs) std::cout << r.id << " " << r.parameters.dump() << "\n";
+  if (!o.check && !o.list) requireWritableDirectory(o.out, "--out");  // before the first run
+  if (o.check || o.list) {
+    std::cout << o.file << ": valid, " << sweep.run_count << " runs, fingerprint " << sweep.fingerprint << "\n";
+    if (o.list)
+      for (std::size_t index = 0; index < sweep.run_count; ++index) {
+        const SweepRun run = sweepRunPlan(sweep, index);
+        std::cout << run.id << ' ' << run.parameters.dump() << '\n';
+      }
+    std::cout << std::flush;
     return;
   }
   const SweepOutcome r = runSweep(sweep, session, options);
   std::cerr << "sweep: " << r.selected << " runs" << (options.shard ? " in shard " + o.shard : std::string())
-            << " of " << sweep.runs.size() << ": " << r.finished << " finished now, " << r.skipped << " already done, "
+            << " of " << sweep.run_count << ": " << r.finished << " finished now, " << r.skipped << " already done, "
             << r.failed << " failed (status error); rows in " << o.out << "/results.jsonl\n";
   if (r.interrupted) {
     std::cerr << "sweep: interrupted by " << stopSignalName(r.stop_signal) << ": "
@@ -120,7 +125,8 @@ void addSweepCommand(CLI::App& app) {
   cmd->add_option("--jobs,-j", o->jobs, "worker threads (default 1)")->check(integerIn(1, 1024));
   cmd->add_option("--shard", o->shard,
                   "run only shard I of N (1-based, 1 <= I <= N): the runs whose index % N == I - 1");
-  cmd->add_flag("--check", o->check, "validate the file and list its runs (id, parameters); run nothing");
+  cmd->add_flag("--check", o->check, "validate the file and print its run count and fingerprint; run nothing");
+  cmd->add_flag("--list", o->list, "--check, then every run's id and parameters, one per line");
   cmd->add_flag("--quiet", o->quiet, "no progress line (it is shown only when stderr is a terminal anyway)");
   cmd->callback([o, cmd] {
     if (cmd->get_subcommands().empty()) runSweepCommand(*o);

@@ -131,6 +131,11 @@ nlohmann::ordered_json Session::configuration(const Scenario& scenario) {
   return scenarioToJson(scenario, robot.model->description(), p.controller.asText(), p.gait.asText());
 }
 
+Session::ResolvedParameterText Session::resolvedParameters(const Scenario& scenario) {
+  const ResolvedParameters p = resolveRunParameters(scenario, robot(scenario), false);
+  return {p.controller.asText(), p.gait.asText()};
+}
+
 PreparedRun Session::prepare(const Scenario& scenario, SuppliedController supplied) {
   const RobotContext& robot = this->robot(scenario);
   const bool is_supplied = supplied.controller != nullptr;

@@ -101,6 +101,12 @@ class Session {
   // The scenario's configuration with every parameter resolved, without running it: bad names or
   // parameters throw (ParameterError, std::invalid_argument), so a sweep checks all its runs first.
   nlohmann::ordered_json configuration(const Scenario& scenario);
+  // The part of it the registries resolve, alone (faster: no JSON): every controller and gait
+  // parameter as text, by name. Throws like configuration().
+  struct ResolvedParameterText {
+    std::map<std::string, std::string> controller, gait;
+  };
+  ResolvedParameterText resolvedParameters(const Scenario& scenario);
   // Throws like configuration(), and ScenarioError for a time series beyond max_timeseries_bytes.
   PreparedRun prepare(const Scenario& scenario, SuppliedController supplied = {});
   // stop: ends the run at its next sample once requested (status interrupted; stop_request.hpp).

@@ -54,7 +54,7 @@ py::dict runSweep(const py::object& sweep_file, const py::object& out, unsigned 
     Session session(plugin_paths);
     const Sweep sweep = loadSweep(path, session);
     requireWritableDirectory(options.out_dir, "out");
-    runs = sweep.runs.size();
+    runs = sweep.run_count;
     // runSweep takes SIGINT and SIGTERM for the sweep's duration (the running runs finish, no new
     // one starts) and gives them back to Python's handlers after.
     outcome = runSweep(sweep, session, options);

@@ -1,5 +1,5 @@
 // The Python module's sweep readers (python_module.hpp): a sweep's rows as dicts, as columns of
-// numpy arrays, and its expansion and base configuration.
+// numpy arrays, and its sweep.json and base configuration.
 #include "experiments/python/python_module.hpp"
 
 #include "biped/support/text_file.hpp"
@@ -162,7 +162,7 @@ void defineSweeps(py::module_& m) {
                                       ? toPython(readJsonFile(dir / "base_configuration.json"))
                                       : py::object(py::none());
         return d;
-      }, "directory"_a, "sweep.json (the expansion, fingerprint, sweep file) and base_configuration.json of a sweep directory.");
+      }, "directory"_a, "sweep.json (run count, axes, fingerprint, sweep file) and base_configuration.json of a sweep directory.");
 }
 
 }  // namespace biped::python

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace biped::test {
 
@@ -37,6 +38,14 @@ class ScratchDir {
 inline Session& sweepSession() {
   static Session session;
   return session;
+}
+
+// Every run of a sweep, resolved as it would run (resolveSweepRun), in index order.
+inline std::vector<SweepRun> runsOf(const Sweep& sweep) {
+  std::vector<SweepRun> runs;
+  for (std::size_t index = 0; index < sweep.run_count; ++index)
+    runs.push_back(resolveSweepRun(sweep, index, sweepSession()));
+  return runs;
 }
 
 // A short, cheap sweep: single support for `duration` seconds, controllers x alpha.

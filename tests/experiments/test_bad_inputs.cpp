@@ -38,6 +38,7 @@
 using namespace biped;
 using biped::test::runBiped;
 using biped::test::ScratchDir;
+using biped::test::runsOf;
 namespace fs = std::filesystem;
 
 namespace {
@@ -397,7 +398,7 @@ TEST_CASE("bad inputs: a sweep's integer range holds integers") {
   const std::string edge = dir.write("edge.toml", "[base]\nset = { mode = \"single-support\", duration = 0.001 }\n"
                                                   "[[axis]]\nkey = \"seed\"\nrange = { min = 0.6, max = 2.4, count = 40, seed = 3, integer = true }\n");
   const Sweep s = loadSweep(edge, biped::test::sweepSession());
-  for (const auto& run : s.runs) {
+  for (const auto& run : runsOf(s)) {
     CHECK(run.parameters["seed"].get<long long>() >= 1);
     CHECK(run.parameters["seed"].get<long long>() <= 2);
   }

@@ -12,6 +12,7 @@
 
 using namespace biped;
 using biped::test::ScratchDir;
+using biped::test::runsOf;
 
 namespace {
 
@@ -31,7 +32,7 @@ std::string errorOf(const ScratchDir& dir, const std::string& text) {
 std::vector<double> rangeAxis(const ScratchDir& dir, const std::string& range) {
   const Sweep s = load(dir, "[[axis]]\nkey = \"alpha\"\nrange = " + range + "\n");
   std::vector<double> out;
-  for (const auto& r : s.runs) out.push_back(r.parameters["alpha"].get<double>());
+  for (const auto& r : runsOf(s)) out.push_back(r.parameters["alpha"].get<double>());
   return out;
 }
 
@@ -44,12 +45,12 @@ TEST_CASE("sweep: a grid expands to the Cartesian product with the last axis fas
                        "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
                        "[[axis]]\nkey = \"alpha\"\nvalues = [0.0, 0.5, 2.0]\n"
                        "[[axis]]\nkey = \"seed\"\nvalues = [1, 2]\n");
-  REQUIRE(s.runs.size() == 12);
+  REQUIRE(s.run_count == 12);
   REQUIRE(s.axes.size() == 3);
   const std::vector<double> alphas = {0.0, 0.5, 2.0};
   std::set<std::string> ids;
-  for (std::size_t i = 0; i < s.runs.size(); ++i) {
-    const SweepRun& r = s.runs[i];
+  for (std::size_t i = 0; i < s.run_count; ++i) {
+    const SweepRun r = resolveSweepRun(s, i, test::sweepSession());
     CHECK(r.index == i);
     ids.insert(r.id);
     CHECK(r.scenario.controller == (i < 6 ? "iabc" : "ctc"));
@@ -64,13 +65,13 @@ TEST_CASE("sweep: a grid expands to the Cartesian product with the last axis fas
   CHECK(ids.size() == 12);
   // The ids are stable: the same file gives the same ids; a changed base changes every hash.
   const Sweep again = load(dir, std::string(s.text), "copy.toml");
-  CHECK(again.runs[7].id == s.runs[7].id);
+  CHECK(runsOf(again)[7].id == runsOf(s)[7].id);
   CHECK(again.fingerprint == s.fingerprint);
   std::string changed = s.text;
   changed.replace(changed.find("beta = 0.5"), 10, "beta = 0.7");
   const Sweep other = load(dir, changed, "changed.toml");
-  CHECK(other.runs[7].id.substr(0, 6) == s.runs[7].id.substr(0, 6));
-  CHECK(other.runs[7].id != s.runs[7].id);
+  CHECK(runsOf(other)[7].id.substr(0, 6) == runsOf(s)[7].id.substr(0, 6));
+  CHECK(runsOf(other)[7].id != runsOf(s)[7].id);
   CHECK(other.fingerprint != s.fingerprint);
 }
 
@@ -82,13 +83,13 @@ TEST_CASE("sweep: list-valued parameters and cases set several keys together") {
                        "  { value = 1.0, set = { controller = \"iabc\", \"controller.K1\" = [9,9,9,9,9,9,9,9] } },\n"
                        "]\n"
                        "[[axis]]\nkey = \"beta\"\nvalues = [0.0, 1.0]\n");
-  REQUIRE(s.runs.size() == 4);
-  CHECK(s.runs[0].parameters["gain_scale"] == 0.5);
-  CHECK(s.runs[0].parameters["controller"] == "ctc");
-  CHECK(s.runs[0].scenario.controller == "ctc");
-  CHECK(s.runs[1].scenario.levels.beta == 1.0);
-  CHECK(s.runs[0].configuration["controller"]["parameters"]["Kp"] == "1,2,3,4,5,6,7,8");
-  CHECK(s.runs[2].configuration["controller"]["parameters"]["K1"] == "9,9,9,9,9,9,9,9");
+  REQUIRE(s.run_count == 4);
+  CHECK(runsOf(s)[0].parameters["gain_scale"] == 0.5);
+  CHECK(runsOf(s)[0].parameters["controller"] == "ctc");
+  CHECK(runsOf(s)[0].scenario.controller == "ctc");
+  CHECK(runsOf(s)[1].scenario.levels.beta == 1.0);
+  CHECK(runsOf(s)[0].configuration["controller"]["parameters"]["Kp"] == "1,2,3,4,5,6,7,8");
+  CHECK(runsOf(s)[2].configuration["controller"]["parameters"]["K1"] == "9,9,9,9,9,9,9,9");
 }
 
 TEST_CASE("sweep: controller names apply before parameters in any axis order") {
@@ -97,9 +98,9 @@ TEST_CASE("sweep: controller names apply before parameters in any axis order") {
   const Sweep s = load(dir,
                        "[[axis]]\nkey = \"controller.K2\"\nvalues = [[1,2,3,4,5,6,7,8]]\n"
                        "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"backstepping\"]\n");
-  REQUIRE(s.runs.size() == 2);
-  for (const auto& r : s.runs) CHECK(r.configuration["controller"]["parameters"]["K2"] == "1,2,3,4,5,6,7,8");
-  CHECK(s.runs[1].scenario.controller == "backstepping");
+  REQUIRE(s.run_count == 2);
+  for (const auto& r : runsOf(s)) CHECK(r.configuration["controller"]["parameters"]["K2"] == "1,2,3,4,5,6,7,8");
+  CHECK(runsOf(s)[1].scenario.controller == "backstepping");
 }
 
 TEST_CASE("sweep: random ranges are uniform and seeded and reproducible") {
@@ -127,7 +128,7 @@ TEST_CASE("sweep: random ranges are uniform and seeded and reproducible") {
   CHECK(mean_log == Approx(0.0).margin(0.25));  // uniform in log10 on [-2, 2]
 
   const Sweep ints = load(dir, "[[axis]]\nkey = \"seed\"\nrange = { min = 1, max = 1000, count = 20, seed = 1, integer = true }\n");
-  for (const auto& r : ints.runs) CHECK(r.parameters["seed"].is_number_integer());
+  for (const auto& r : runsOf(ints)) CHECK(r.parameters["seed"].is_number_integer());
 }
 
 TEST_CASE("sweep: shards partition the runs with each run in exactly one shard") {
@@ -183,7 +184,7 @@ TEST_CASE("sweep: bad files are refused before any run naming the file and the k
 TEST_CASE("sweep: a run that throws is a row with status error and the message") {
   const ScratchDir dir("sweep_throw");
   Sweep s = load(dir, test::shortSweepText());
-  SweepRun broken = s.runs.front();
+  SweepRun broken = runsOf(s).front();
   broken.scenario.robot_path = dir / "vanished_robot.toml";  // e.g. removed after validation
   const nlohmann::ordered_json row = runSweepRun(broken, test::sweepSession());
   CHECK(row["status"] == "error");
@@ -253,8 +254,8 @@ TEST_CASE("sweep merge: reports identical and conflicting duplicates and missing
   const MergeReport gap = mergeSweepResults({dir / "s1", dir / "s3"}, dir / "gap.jsonl");
   CHECK(gap.merged == 6);
   std::vector<std::string> shard2;
-  for (const auto& r : s.runs)
-    if (inShard(r.index, Shard{2, 3})) shard2.push_back(r.id);
+  for (const auto& r : runsOf(s))
+    if (inShard(r.index, Shard{2, 3})) shard2.push_back(r.id.substr(0, r.id.find('-')));  // by index
   CHECK(gap.missing == shard2);
 
   // s1 again under another name: identical duplicates. A copy with one metric changed: conflicts.
@@ -289,7 +290,7 @@ std::string shippedSweep(const std::string& name) { return std::string(BIPED_SOU
 
 std::set<std::string> valuesOf(const Sweep& s, const std::string& parameter) {
   std::set<std::string> out;
-  for (const auto& r : s.runs) out.insert(r.parameters[parameter].dump());
+  for (const auto& r : runsOf(s)) out.insert(r.parameters[parameter].dump());
   return out;
 }
 
@@ -297,34 +298,34 @@ std::set<std::string> valuesOf(const Sweep& s, const std::string& parameter) {
 
 TEST_CASE("sweep: the observer study's files expand to the documented runs") {
   const Sweep lambda = loadSweep(shippedSweep("observer_lambda.toml"), test::sweepSession());
-  CHECK(lambda.runs.size() == 11 * 2 * 3 * 2);
+  CHECK(lambda.run_count == 11 * 2 * 3 * 2);
   CHECK(valuesOf(lambda, "controller.lambda").size() == 11);
   CHECK(valuesOf(lambda, "controller.derivative") == std::set<std::string>{"\"recursive\"", "\"truncated\""});
   CHECK(valuesOf(lambda, "controller.robust_modification").size() == 3);
   CHECK(valuesOf(lambda, "controller.adaptation_normalization").size() == 2);
-  for (const auto& r : lambda.runs) {
+  for (const auto& r : runsOf(lambda)) {
     REQUIRE(r.scenario.controller == "iabc");
     REQUIRE(r.scenario.simulation.mode == SimulationSettings::Mode::SingleSupport);
   }
   // The first run is the paper's IABC (lambda = 0.01, truncated, sigma, no normalization).
-  const auto& first = lambda.runs.front().configuration["controller"]["parameters"];
+  const auto first = runsOf(lambda).front().configuration["controller"]["parameters"];
   CHECK(first["lambda"] == "0.01");
   CHECK(first["derivative"] == "truncated");
   CHECK(first["robust_modification"] == "sigma");
   CHECK(first["adaptation_normalization"] == "none");
   CHECK(first["input_scaling"] == "none");
   CHECK(first["output_scale"] == "1");
-  CHECK(lambda.runs.back().configuration["controller"]["parameters"]["lambda"] == "1e+08");
+  CHECK(runsOf(lambda).back().configuration["controller"]["parameters"]["lambda"] == "1e+08");
 
   const Sweep options = loadSweep(shippedSweep("observer_options.toml"), test::sweepSession());
-  CHECK(options.runs.size() == 5 * 2 * 3 * 2);
+  CHECK(options.run_count == 5 * 2 * 3 * 2);
   CHECK(valuesOf(options, "controller.input_scaling") == std::set<std::string>{"\"joint_range\"", "\"none\""});
   CHECK(valuesOf(options, "controller.output_scale").size() == 3);
-  CHECK(options.runs[2].configuration["controller"]["parameters"]["output_scale"] == "10");
+  CHECK(runsOf(options)[2].configuration["controller"]["parameters"]["output_scale"] == "10");
 
   const Sweep rabbit = loadSweep(shippedSweep("observer_rabbit_walk.toml"), test::sweepSession());
-  CHECK(rabbit.runs.size() == 9 * 3 * 2);
-  for (const auto& r : rabbit.runs) {
+  CHECK(rabbit.run_count == 9 * 3 * 2);
+  for (const auto& r : runsOf(rabbit)) {
     REQUIRE(r.scenario.controller == "iabc");
     REQUIRE(r.scenario.levels.alpha == 1.0);
     REQUIRE(r.scenario.levels.beta == 1.0);
@@ -332,8 +333,8 @@ TEST_CASE("sweep: the observer study's files expand to the documented runs") {
     REQUIRE(r.configuration["gait"]["parameters"]["steps"] == "50");
   }
   const Sweep nine_link = loadSweep(shippedSweep("observer_nine_link_walk.toml"), test::sweepSession());
-  CHECK(nine_link.runs.size() == 7 * 3 * 2);
-  for (const auto& r : nine_link.runs) {
+  CHECK(nine_link.run_count == 7 * 3 * 2);
+  for (const auto& r : runsOf(nine_link)) {
     REQUIRE(r.scenario.controller == "iabc");
     REQUIRE(r.scenario.levels.alpha == 0.01);
     REQUIRE(r.scenario.levels.beta == 0.01);
@@ -351,9 +352,9 @@ TEST_CASE("sweep: an observer study point: lambda = 1000 removes uncertainty tha
                            "duration = 0.2, controller = \"iabc\" }\n"
                            "[[axis]]\nkey = \"controller.lambda\"\nvalues = [0.01, 1000.0]\n"
                            "[[axis]]\nkey = \"controller.adaptation_normalization\"\nvalues = [\"none\", \"normalized\"]\n");
-  REQUIRE(s.runs.size() == 4);
+  REQUIRE(s.run_count == 4);
   std::vector<nlohmann::ordered_json> m;
-  for (const auto& run : s.runs) {
+  for (const auto& run : runsOf(s)) {
     const nlohmann::ordered_json row = runSweepRun(run, test::sweepSession());
     INFO(row.dump());
     REQUIRE(row["status"] == "ok");
@@ -372,4 +373,57 @@ TEST_CASE("sweep: an observer study point: lambda = 1000 removes uncertainty tha
   CHECK(m[2]["peak_weight_norm"].get<double>() > m[0]["peak_weight_norm"].get<double>());
   // normalization reaches the law too: it changes the result at lambda = 1000.
   CHECK(m[3]["max_gamma_ratio"].get<double>() != fast);
+}
+
+// Million-run sweeps (issues 23 and 24): the runs are made from their index, never listed, so a
+// sweep at the documented limit is read, checked and sharded without building its runs (the
+// times and memory: tests/benchmarks/bench_sweep_scale.py). Before, loading this file built
+// 1e6 scenarios and configurations (about 40 s and 7 GB on this machine).
+TEST_CASE("sweep: a million-run sweep is read without building its runs, each made from its index") {
+  const ScratchDir dir("sweep_million");
+  const Sweep s = load(dir,
+                       "[base]\nset = { mode = \"single-support\", duration = 0.01 }\n"
+                       "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
+                       "[[axis]]\nkey = \"alpha\"\nrange = { min = 0.0, max = 1.0, count = 500000, seed = 3 }\n");
+  REQUIRE(s.run_count == 1000000);
+  // The last run: the second controller and the range's last draw, as the whole expansion had it.
+  const std::vector<nlohmann::ordered_json> draws =
+      load(dir, "[[axis]]\nkey = \"alpha\"\nrange = { min = 0.0, max = 1.0, count = 500000, seed = 3 }\n", "draws.toml")
+          .axes.front()
+          .labels;
+  const SweepRun last = resolveSweepRun(s, 999999, test::sweepSession());
+  CHECK(last.scenario.controller == "ctc");
+  CHECK(last.parameters["alpha"] == draws.back());
+  CHECK(last.id.substr(0, 7) == "999999-");
+  CHECK(sweepRunPlan(s, 999999).id == last.id);  // the plan's id is the resolved run's
+  CHECK(sweepRunPlan(s, 500000).parameters["alpha"] == draws.front());
+  CHECK(sweepRunPlan(s, 3).parameters["controller"] == "iabc");
+  // A shard of 100 runs of it runs those, and a resume finds them done.
+  SweepOptions options{dir / "shard", 1, Shard{7, 10000}, false};
+  const SweepOutcome first = runSweep(s, test::sweepSession(), options);
+  CHECK(first.selected == 100);
+  CHECK(first.finished == 100);
+  const SweepOutcome again = runSweep(s, test::sweepSession(), options);
+  CHECK(again.skipped == 100);
+  CHECK(again.finished == 0);
+  for (const auto& row : readResults(dir / "shard/results.jsonl").rows) {
+    CHECK(row["index"].get<std::size_t>() % 10000 == 6);
+    CHECK(row["id"] == sweepRunPlan(s, row["index"].get<std::size_t>()).id);
+  }
+}
+
+TEST_CASE("sweep: a large sweep is validated on its axis points with every controller it names") {
+  const ScratchDir dir("sweep_large_validation");
+  const std::string axes = "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
+                           "[[axis]]\nkey = \"controller.lambda\"\nrange = { min = 0.1, max = 1.0, count = 15000, seed = 1 }\n";
+  // 30 000 runs, above kFullyValidatedRuns: ctc has no lambda, found on the grid, named by settings.
+  CHECK_THAT(errorOf(dir, axes), Catch::Contains("bad.toml: the runs with controller=\"ctc\", controller.lambda=") &&
+                                     Catch::Contains("controller 'ctc': unknown parameter 'lambda'"));
+  // A value outside its parameter's range, checked against the declaration alone.
+  CHECK_THAT(errorOf(dir, "[[axis]]\nkey = \"controller.lambda\"\nrange = { min = -2.0, max = -1.0, count = 30000, seed = 1 }\n"),
+             Catch::Contains("bad.toml: the runs with controller.lambda=-") && Catch::Contains("lambda"));
+  // The same clash in a sweep of at most kFullyValidatedRuns runs is refused by run, as every run is resolved.
+  CHECK_THAT(errorOf(dir, "[[axis]]\nkey = \"controller\"\nvalues = [\"iabc\", \"ctc\"]\n"
+                          "[[axis]]\nkey = \"controller.lambda\"\nvalues = [0.5]\n"),
+             Catch::Contains("bad.toml: run 1 (controller=\"ctc\", controller.lambda=0.5)"));
 }

@@ -1,4 +1,4 @@
-// Fuzz target: the sweep-file parser (loadSweep: expansion and validation of every run, running
+// Fuzz target: the sweep-file parser (loadSweep: validation of its runs, running
 // none) through a session, as `biped sweep FILE --check` does (one session for every input: its
 // robots are loaded once, as a sweep's are). Seeds: experiments/sweeps/*.toml, experiments/slurm/test_sweep.toml.
 // The file sits in a temporary directory: a relative base.scenario falls back to the shipped sweeps'.

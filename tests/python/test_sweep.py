@@ -70,14 +70,15 @@ def test_sweep_info(sweep_dir):
     info = biped.read_sweep_info(sweep_dir)
     with open(sweep_dir / "sweep.json") as f:
         assert info["sweep"] == json.load(f)
-    assert info["sweep"]["runs_total"] == 4 and len(info["sweep"]["runs"]) == 4
-    assert [r["id"] for r in info["sweep"]["runs"]] == [r["id"] for r in biped.read_sweep(sweep_dir)]
+    assert info["sweep"]["runs_total"] == 4 and "runs" not in info["sweep"]  # runs are made from their index
+    assert [a["size"] for a in info["sweep"]["axes"]] == [2, 2]
+    assert sorted(r["index"] for r in biped.read_sweep(sweep_dir)) == [0, 1, 2, 3]
     assert info["base_configuration"]["mode"] == "single-support"
 
 
 def test_torn_last_line_is_dropped_with_a_warning(sweep_dir, tmp_path):
     copy = tmp_path / "copy"
-    shutil.copytree(sweep_dir, copy, ignore=shutil.ignore_patterns("sweep.lock"))
+    shutil.copytree(sweep_dir, copy, ignore=shutil.ignore_patterns(".biped-lock"))
     with open(copy / "results.jsonl", "a") as f:
         f.write('{"id": "00004-cut')
     with pytest.warns(RuntimeWarning, match="partial row"):
