@@ -16,10 +16,7 @@
 #include <thread>
 
 using namespace biped;
-using biped::test::ScratchDir;
-using biped::test::slurp;
-using biped::test::spawnBiped;
-using biped::test::waitStatus;
+using namespace biped::test;
 
 namespace {
 
