@@ -84,7 +84,8 @@ ActualMasses BipedDynamics::actualMasses(double t) const {
   for (int p = 0; p < chain().n; ++p) {
     const int link = chain().physical_link[p];
     const LinkData& l = robot().links[link];
-    const double actual = actual_mass_kg_[p](t);
+    // alpha = 0 is the nominal model: its expressions are not evaluated (a constant folded).
+    const double actual = levels_.alpha == 0.0 ? l.mass_nominal_kg : actual_mass_kg_[p](t);
     double v = l.mass_nominal_kg + levels_.alpha * (actual - l.mass_nominal_kg);
     if (!std::isfinite(v) || v < 0.0) {
       if (!std::isfinite(v)) {  // no policy applies: clamping a NaN or an infinity would hide the model's error
@@ -126,7 +127,7 @@ VectorN BipedDynamics::actualMassRates(double t, const ActualMasses& masses) con
   VectorN rates = VectorN::Zero(chain().n);
   for (int p = 0; p < chain().n; ++p) {
     const LinkData& l = robot().links[chain().physical_link[p]];
-    if (l.mass_actual_kg.isConstant() || (masses.clamped_mask >> p) & 1u) continue;
+    if (levels_.alpha == 0.0 || l.mass_actual_kg.isConstant() || (masses.clamped_mask >> p) & 1u) continue;
     rates[p] = levels_.alpha * actual_mass_kg_[p].derivative(t);
     if (!std::isfinite(rates[p])) {
       std::ostringstream os;
@@ -145,7 +146,8 @@ VectorN BipedDynamics::massRateTerm(double t, const VectorN& q, const VectorN& q
 }
 
 VectorN BipedDynamics::disturbance(double t) const {
-  VectorN d(chain().n);
+  VectorN d = VectorN::Zero(chain().n);
+  if (levels_.beta == 0.0) return d;  // no disturbance: its expressions are not evaluated
   for (int j = 0; j < chain().n; ++j) d[j] = levels_.beta * disturbance_Nm_[j](t);
   return d;
 }

@@ -14,7 +14,9 @@
 //
 // The uncertainty level alpha scales every deviation of the actual model from the nominal one
 // (link masses, friction); beta scales the disturbance. alpha = beta = 0 is the nominal plant,
-// alpha = beta = 1 the paper's.
+// alpha = beta = 1 the paper's. A level of 0 folds its terms: at alpha = 0 the mass expressions
+// and at beta = 0 the disturbance expressions are not evaluated (the result is the same: the
+// level multiplies them), so the nominal plant costs no expression evaluation per step.
 #pragma once
 
 #include "biped/dynamics/nominal_model.hpp"
