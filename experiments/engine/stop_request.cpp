@@ -16,7 +16,7 @@ extern "C" void onStopSignal(int signal) {
 
 }  // namespace
 
-StopOnSignals::StopOnSignals(StopRequest& request) {
+StopOnSignals::StopOnSignals(StopRequest& request, bool sigint_only) : sigint_only_(sigint_only) {
   StopRequest* none = nullptr;
   if (!g_request.compare_exchange_strong(none, &request))
     throw std::logic_error("StopOnSignals: another one is active in this process");
@@ -25,12 +25,12 @@ StopOnSignals::StopOnSignals(StopRequest& request) {
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESETHAND | SA_RESTART;
   sigaction(SIGINT, &action, &g_previous_int);
-  sigaction(SIGTERM, &action, &g_previous_term);
+  if (!sigint_only_) sigaction(SIGTERM, &action, &g_previous_term);
 }
 
 StopOnSignals::~StopOnSignals() {
   sigaction(SIGINT, &g_previous_int, nullptr);
-  sigaction(SIGTERM, &g_previous_term, nullptr);
+  if (!sigint_only_) sigaction(SIGTERM, &g_previous_term, nullptr);
   g_request.store(nullptr);
 }
 

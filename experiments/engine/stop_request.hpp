@@ -23,16 +23,19 @@ class StopRequest {
   static_assert(std::atomic<int>::is_always_lock_free);
 };
 
-// While alive, SIGINT and SIGTERM set `request` instead of ending the process; the previous
-// handlers are restored after. SA_RESETHAND: a second signal ends the process the default way
-// (for a user who means it; the writers are atomic, so it leaves complete old or new files).
-// One at a time in a process.
+// While alive, SIGINT and SIGTERM (or SIGINT alone: `sigint_only`, for the Python interpreter,
+// whose SIGTERM is its own) set `request` instead of ending the process; the previous handlers
+// are restored after. SA_RESETHAND: a second signal takes the previous way (for a user who means
+// it; the writers are atomic, so it leaves complete old or new files). One at a time in a process.
 class StopOnSignals {
  public:
-  explicit StopOnSignals(StopRequest& request);
+  explicit StopOnSignals(StopRequest& request, bool sigint_only = false);
   ~StopOnSignals();
   StopOnSignals(const StopOnSignals&) = delete;
   StopOnSignals& operator=(const StopOnSignals&) = delete;
+
+ private:
+  bool sigint_only_;
 };
 
 // "SIGINT", "SIGTERM" (a stop signal's name for messages).

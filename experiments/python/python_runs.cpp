@@ -9,6 +9,7 @@
 #include "controllers/plugin_loader.hpp"
 #include "experiments/engine/run_outputs.hpp"
 #include "experiments/engine/session.hpp"
+#include "experiments/engine/stop_request.hpp"
 
 #include <dlfcn.h>
 
@@ -147,6 +148,15 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
   const std::string out_dir = write_out ? pathText(out) : std::string();
   if (!plugin_paths.empty()) exposeSymbolsForPlugins();
 
+  // Ctrl-C during a run of a built-in controller (the GIL released, nothing in Python runs to
+  // see it): in the main thread, SIGINT ends the run at its next sample as in `biped simulate`,
+  // its partial results are written, then the interrupt goes to Python's handler. A controller
+  // written in Python sees it itself (the loop checks for signals every sample).
+  StopRequest stop;
+  std::optional<StopOnSignals> on_ctrl_c;
+  const py::module_ threading = py::module_::import("threading");
+  if (!choice.supplied.controller && threading.attr("current_thread")().is(threading.attr("main_thread")()))
+    on_ctrl_c.emplace(stop, true);
   auto result = std::make_shared<PyRun>();
   try {
     py::gil_scoped_release release;
@@ -158,7 +168,7 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
       requireWritableDirectory(out_dir, "out");
       lock.emplace(out_dir, "biped.simulate (Python)");
     }
-    result->run = session.run(s, std::move(choice.supplied));
+    result->run = session.run(s, std::move(choice.supplied), &stop);
     result->controller = result->run.configuration["controller"]["name"].get<std::string>();
     result->gait = s.gait;
     if (write_out) writeRunOutputs(result->run, out_dir);
@@ -168,6 +178,11 @@ std::shared_ptr<PyRun> simulate(const py::object& scenario, const py::object& ov
   }
   // A Python controller's exception ended the run: raised here, after the partial results are written.
   raiseFromController(choice.raised);
+  on_ctrl_c.reset();
+  if (stop.requested()) {  // Python's own SIGINT handler now (KeyboardInterrupt by default)
+    PyErr_SetInterrupt();
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
   const SimulationResult& r = result->run.result;
   if (check && stoppedShortOfResult(r))
     throw std::runtime_error("run stopped: " + r.error + (write_out ? " (partial results written)" : ""));

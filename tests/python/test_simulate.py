@@ -284,3 +284,28 @@ def test_record_format_hdf5_is_read_by_h5py_with_the_arrays_columns(tmp_path):
             else:
                 np.testing.assert_array_equal(data, run.timeseries[name])  # full precision, NaN where empty
         assert f["q1"].compression == "gzip" and f["q1"].chunks is not None
+
+
+def test_ctrl_c_ends_a_long_run_of_a_built_in_controller_with_its_partial_results(tmp_path):
+    """SIGINT while the GIL is released for a built-in controller's run: the run ends at its next
+    sample (status interrupted, partial results written, as biped simulate), then Python's handler
+    raises KeyboardInterrupt. Before, nothing saw the signal until the run's end (issue 23)."""
+    import signal
+    import threading
+    import time
+
+    def interrupt():
+        time.sleep(0.2)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt).start()
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        biped.simulate("rabbit_walk", {"gait.steps": 200, "record_every": 100, "plant": "closed-form"},
+                       controller="ctc", out=tmp_path)
+    assert time.monotonic() - started < 20  # not the whole walk (143 s simulated), however slow the build
+    with open(tmp_path / "summary.json") as f:
+        summary = json.load(f)
+    assert summary["status"] == "interrupted"
+    assert summary["error"].startswith("interrupted by SIGINT at t = ")
+    assert summary["end_time"] < 100
