@@ -6,13 +6,20 @@ namespace biped {
 
 ClosedFormRk4Plant::ClosedFormRk4Plant(const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,
                                        int substeps)
-    : right_(robot, Stance::Right, levels), left_(robot, Stance::Left, levels), current_(&right_), substeps_(substeps) {
+    : robot_(robot), levels_(levels), current_(nullptr), substeps_(substeps) {
   if (substeps < 1)
     throw std::invalid_argument("closed-form plant: substeps = " + std::to_string(substeps) + " is not valid; valid: >= 1");
+  current_ = &stanceDynamics(Stance::Right);
+}
+
+BipedDynamics& ClosedFormRk4Plant::stanceDynamics(Stance stance) {
+  std::optional<BipedDynamics>& model = stance == Stance::Right ? right_ : left_;
+  if (!model) model.emplace(robot_, stance, levels_);
+  return *model;
 }
 
 void ClosedFormRk4Plant::setState(Stance stance, const VectorN& q, const VectorN& qdot, double t) {
-  current_ = stance == Stance::Right ? &right_ : &left_;
+  current_ = &stanceDynamics(stance);
   q_ = q;
   qdot_ = qdot;
   t_ = t;

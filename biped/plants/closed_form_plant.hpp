@@ -8,6 +8,7 @@
 #include "biped/plants/plant_backend.hpp"
 
 #include <array>
+#include <optional>
 
 namespace biped {
 
@@ -30,7 +31,13 @@ class ClosedFormRk4Plant final : public PlantBackend {
   // The time-dependent terms at t_: an advance's end instant is the next one's start.
   const ActualInstant& startInstant();
 
-  BipedDynamics right_, left_;
+  // One model per stance, the second made when the first stance exchange needs it: making one
+  // parses the robot's time-varying expressions again (muParser is not shared between them), a
+  // few percent of a short run, and a run in single support never needs the other.
+  BipedDynamics& stanceDynamics(Stance stance);
+  std::shared_ptr<const RobotModel> robot_;
+  UncertaintyLevels levels_;
+  std::optional<BipedDynamics> right_, left_;
   const BipedDynamics* current_;
   int substeps_;
   double t_ = 0.0;
