@@ -32,9 +32,9 @@ void writeAll(int fd, const std::string& text) {
 
 [[noreturn]] void runChild(const std::function<std::string()>& work, int report_fd) {
   for (const int s : kCrashSignals) ::signal(s, SIG_DFL);
-  sigset_t all;
-  sigemptyset(&all);
-  ::sigprocmask(SIG_SETMASK, &all, nullptr);
+  sigset_t none;  // no signal blocked: a parent thread's mask is not the child's business
+  sigemptyset(&none);
+  ::sigprocmask(SIG_SETMASK, &none, nullptr);
   if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) {
     ::dup2(null, STDOUT_FILENO);
     ::close(null);

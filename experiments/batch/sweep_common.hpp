@@ -27,6 +27,10 @@ inline constexpr std::size_t kMaxSweepRuns = 1000000;
 namespace sweep_detail {
 
 
+// The first part of run `index`'s id in a sweep of `run_count` runs: the index zero-padded to the
+// largest index's width, at least 5 digits ("00042"; the id is "00042-<hash>").
+std::string runIndexText(std::size_t run_count, std::size_t index);
+
 // A JSON file (sweep.json); a missing or malformed one is a SweepError naming it.
 nlohmann::ordered_json readJsonFile(const std::filesystem::path& path);
 

@@ -18,8 +18,8 @@
 #include <optional>
 #include <random>
 #include <set>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 namespace biped {
 
@@ -94,12 +94,6 @@ void checkSetting(Scenario& probe, const Setting& setting) {
     setting.at.fail(e.what());
   }
 }
-
-// An axis as read, with where it stands in the file.
-struct ReadAxis {
-  SweepAxis axis;
-  std::optional<TomlValue> at;
-};
 
 std::vector<std::pair<std::string, json>> keyValues(const std::vector<Setting>& settings) {
   std::vector<std::pair<std::string, json>> out;
@@ -186,18 +180,18 @@ void readValues(const TomlTable& t, const Scenario& base, SweepAxis& a) {
   }
 }
 
-ReadAxis readAxis(const TomlTable& t, const Scenario& base) {
+SweepAxis readAxis(const TomlTable& t, const Scenario& base) {
   t.allowOnly({"key", "name", "values", "range", "cases"});
   const int kinds = t.has("values") + t.has("range") + t.has("cases");
   if (kinds != 1) t.fail("give exactly one of 'values' (a list), 'range' (a random range) or 'cases'");
-  ReadAxis read;
+  SweepAxis axis;
   if (t.has("cases"))
-    readCases(t, base, read.axis);
+    readCases(t, base, axis);
   else
-    readValues(t, base, read.axis);
-  if (read.axis.labels.empty()) t.fail("('" + read.axis.name + "'): empty axis; give at least one value");
-  read.axis.size = read.axis.labels.size();
-  return read;
+    readValues(t, base, axis);
+  if (axis.labels.empty()) t.fail("('" + axis.name + "'): empty axis; give at least one value");
+  axis.size = axis.labels.size();
+  return axis;
 }
 
 // A path relative to the sweep file, else to the shipped sweeps' folder (a copied shipped sweep
@@ -256,15 +250,15 @@ std::vector<SweepAxis> readAxes(const TomlTable& root, const Scenario& base) {
   if (!root.has("axis")) return axes;
   std::set<std::string> seen;
   for (const TomlTable& t : root.tables("axis")) {
-    ReadAxis a = readAxis(t, base);
-    for (const auto& k : a.axis.keys) {
+    SweepAxis a = readAxis(t, base);
+    for (const auto& k : a.keys) {
       if (k == "robot")
         t.fail("key 'robot' cannot be an axis: the controllers' gains are per robot; sweep each robot in a sweep file "
                "of its own (base.set robot = ...)");
       if (!seen.insert(k).second) t.fail("key '" + k + "' is set by an earlier axis too");
     }
-    if (!seen.insert("axis name " + a.axis.name).second) t.fail("axis name '" + a.axis.name + "' is used twice");
-    axes.push_back(std::move(a.axis));
+    if (!seen.insert("axis name " + a.name).second) t.fail("axis name '" + a.name + "' is used twice");
+    axes.push_back(std::move(a));
   }
   return axes;
 }
@@ -397,9 +391,7 @@ SweepRun sweepRunPlan(const Sweep& sweep, std::size_t index) {
   std::stable_partition(run.settings.begin(), run.settings.end(), [](const auto& kv) { return isNameKey(kv.first); });
   json settings = json::array();
   for (const auto& [k, v] : run.settings) settings.push_back({k, v});
-  const std::size_t digits = std::max<std::size_t>(5, std::to_string(std::max<std::size_t>(sweep.run_count, 1) - 1).size());
-  const std::string number = std::to_string(index);
-  run.id = std::string(digits - std::min(digits, number.size()), '0') + number + "-" +
+  run.id = sweep_detail::runIndexText(sweep.run_count, index) + "-" +
            Fnv1a64().add(sweep.id_seed).add("\n").add(settings.dump()).hex(8);
   return run;
 }

@@ -1,15 +1,11 @@
 // Reading results files and merging the results of shards (sweep_results.hpp).
 #include "experiments/batch/sweep_results.hpp"
 #include "biped/support/atomic_file.hpp"
-#include "biped/support/text_file.hpp"
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <iostream>
-#include <map>
-#include <optional>
+#include <limits>
 #include <stdexcept>
 
 namespace biped {
@@ -82,14 +78,6 @@ std::string rowText(std::ifstream& file, const RowPlace& place) {
   return text;
 }
 
-// The index an id names ("00042-1a2b3c4d" -> 42); npos when it names none.
-std::size_t idIndex(const std::string& id) {
-  const std::size_t dash = id.find('-');
-  if (dash == 0 || dash == std::string::npos || dash > 18 || id.find_first_not_of("0123456789") != dash)
-    return std::string::npos;
-  return static_cast<std::size_t>(std::stoull(id.substr(0, dash)));
-}
-
 }  // namespace
 
 MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::string& out_file) {
@@ -119,7 +107,7 @@ MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::s
     const ResultsScan scan = scanResults(results, [&](json& row, const ResultsLine& where) {
       const std::string id = row["id"];
       const std::size_t index = row["index"].get<std::size_t>();
-      if (index >= places.size() || idIndex(id) != index)
+      if (index >= places.size() || id.rfind(sweep_detail::runIndexText(places.size(), index) + "-", 0) != 0)
         throw SweepError(results + ":" + std::to_string(where.line) + ": row id '" + id + "' (index " +
                          std::to_string(index) + ") is not a run of this sweep of " + std::to_string(places.size()) +
                          " runs");
@@ -137,14 +125,12 @@ MergeReport mergeSweepResults(const std::vector<std::string>& dirs, const std::s
                 << " bytes), ignored\n";
   }
   report.expected = places.size();
-  const std::size_t digits = std::max<std::size_t>(5, std::to_string(std::max<std::size_t>(places.size(), 1) - 1).size());
   const fs::path out(out_file);
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
   AtomicFile merged(out.string());
   for (std::size_t index = 0; index < places.size(); ++index) {
     if (places[index].length == 0) {
-      const std::string number = std::to_string(index);
-      report.missing.push_back(std::string(digits - std::min(digits, number.size()), '0') + number);
+      report.missing.push_back(sweep_detail::runIndexText(places.size(), index));
       continue;
     }
     merged.stream() << rowText(files[places[index].source], places[index]) << '\n';

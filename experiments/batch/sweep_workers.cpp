@@ -24,9 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <mutex>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -210,6 +208,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
 
   SweepOutcome outcome;
   std::vector<std::size_t> pending;
+  // The runs inShard() selects, stepped through rather than tested one by one.
   const std::size_t first = options.shard ? options.shard->index - 1 : 0, stride = options.shard ? options.shard->count : 1;
   for (std::size_t index = first; index < sweep.run_count; index += stride) {
     ++outcome.selected;

@@ -19,7 +19,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
 #include <sstream>
+#include <vector>
 #include <string>
 #include <tuple>
 
@@ -249,12 +251,13 @@ TEST_CASE("biped animate refuses a damaged time series by row and column: non-fi
   const std::string run = simulatePaper(dir);
   const std::string csv = readTextFile(run + "/timeseries.csv").value();
   const std::string header = csv.substr(0, csv.find('\n'));
+  std::vector<std::string> names;
+  std::stringstream header_cells(header);
+  for (std::string name; std::getline(header_cells, name, ',');) names.push_back(name);
   const auto column = [&](const std::string& name) {
-    int k = 0;
-    for (std::size_t at = 0, next; (next = header.find(',', at)), true; at = next + 1, ++k) {
-      if (header.substr(at, next == std::string::npos ? std::string::npos : next - at) == name) return k;
-      if (next == std::string::npos) return -1;
-    }
+    const auto at = std::find(names.begin(), names.end(), name);
+    REQUIRE(at != names.end());
+    return static_cast<std::size_t>(at - names.begin());
   };
   // Row 3 (file line 4) damaged in one cell at a time.
   const auto damaged = [&](const std::string& name, const std::string& value) {
@@ -264,7 +267,7 @@ TEST_CASE("biped animate refuses a damaged time series by row and column: non-fi
     std::vector<std::string> cells;
     std::stringstream row(lines[3]);
     for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    cells[static_cast<std::size_t>(column(name))] = value;
+    cells[column(name)] = value;
     std::string joined;
     for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
     lines[3] = joined;
