@@ -6,6 +6,8 @@ add_library(biped_controllers
   srwnn_adaptation.cpp
   computed_torque.cpp
   adaptive_backstepping.cpp
+  dense_qp.cpp
+  contact_torque_filter.cpp
   controller_gains.cpp
   controller_registry.cpp
   plugin_loader.cpp

@@ -36,6 +36,10 @@ class NominalModel {
       : NominalModel(RobotModel::make(robot), stance, stance_toe) {}
 
   void terms(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const { model_->nominalTerms(stance_, q, qdot, out); }
+  // The nominal ground force on the stance contact at (q, qdot) as a map of the accelerations.
+  void contactForceMap(const VectorN& q, const VectorN& qdot, ContactForceMap& out) const {
+    model_->nominalContactForceMap(stance_, q, qdot, out);
+  }
   int dof() const { return model_->dof(); }                                  // n: joints 0..n-1
   const RobotDescription& robot() const { return model_->description(); }  // names, limits (no actual model)
   // N m, what actuator `joint` can apply (the robot file's torque_limit; infinite without one).

@@ -1,5 +1,7 @@
 #include "biped/dynamics/robot_model.hpp"
 
+#include "biped/dynamics/generic_scalar_dynamics.hpp"
+
 #include <cmath>
 
 namespace biped {
@@ -53,6 +55,29 @@ void RobotModel::nominalTerms(Stance s, const VectorN& q, const VectorN& qdot, D
   const StanceModel& m = stance(s);
   computeChainDynamics(m.chain, m.nominal_distribution, description_.gravity_mps2, q, qdot, out);
   out.F = jointFrictionTorque(m.nominal_friction, description_.coulomb_velocity_radps, qdot);
+}
+
+void RobotModel::nominalContactForceMap(Stance s, const VectorN& q, const VectorN& qdot, ContactForceMap& out) const {
+  const StanceModel& m = stance(s);
+  const ChainModel& chain = m.chain;
+  const MassDistribution& md = m.nominal_distribution;
+  const int n = chain.n;
+  const generic::Trig<double> t = generic::trig<double>(chain, q);
+  const generic::Vec<double> w = generic::angleMapApply<double>(chain, qdot);
+  // The centre of mass's acceleration term by term (generic::pointAcceleration): the absolute
+  // angular accelerations wdot = A qdd enter linearly, the rates w squared.
+  Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDof> per_angle(2, n);
+  out.f = Eigen::Vector2d(0.0, chain.mass_nominal_kg.sum() * description_.gravity_mps2);
+  for (int k = 0; k < n; ++k) {
+    const double across = chain.has_across ? md.h_across[k] : 0.0;
+    const double px = md.h[k] * t.c[k] - across * t.s[k];
+    const double py = md.h[k] * t.s[k] + across * t.c[k];
+    per_angle(0, k) = -py;
+    per_angle(1, k) = px;
+    out.f[0] -= px * w[k] * w[k];
+    out.f[1] -= py * w[k] * w[k];
+  }
+  out.J.noalias() = per_angle * chain.angle_map;
 }
 
 }  // namespace biped

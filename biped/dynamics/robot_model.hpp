@@ -20,6 +20,14 @@
 namespace biped {
 
 // Joint friction in tree order: F_j = viscous_j qdot_j + coulomb_j tanh(qdot_j / coulomb_velocity).
+// The ground's force on the stance contact (N, world x forward, y up) as an affine function of
+// the joint accelerations at one state: F = f + J qdd (the rate of the total linear momentum
+// plus the weight; masses constant over the instant).
+struct ContactForceMap {
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDof> J;
+};
+
 struct JointFriction {
   VectorN viscous_Nms;
   VectorN coulomb_Nm;
@@ -47,6 +55,8 @@ class RobotModel {
 
   // The nominal M, C, G, F of the stance's tree at (q, qdot).
   void nominalTerms(Stance s, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
+  // The nominal masses' ground force on the stance contact at (q, qdot), as a map of qdd.
+  void nominalContactForceMap(Stance s, const VectorN& q, const VectorN& qdot, ContactForceMap& out) const;
 
  private:
   RobotDescription description_;

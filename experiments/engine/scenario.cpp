@@ -342,6 +342,40 @@ void addControlKeys(std::vector<ScenarioKey>& t) {
                   [](json& j, const Scenario& s, const RobotDescription&) { j["seed"] = s.seed; },
                   "the controller's `seed` parameter (SRWNN initial weights) unless that is given itself")
                   .range(0, 4294967295.0));
+  t.push_back(KeyRow(
+                  "torque_filter", Type::Choice, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.torque_filter = parseEnum(kTorqueFilterNames, text(v), "torque_filter");
+                  },
+                  [](json& j, const Scenario& s, const RobotDescription&) {
+                    j["torque_filter"] = enumName(kTorqueFilterNames, s.torque_filter);
+                    j["torque_filter_friction_ratio"] = s.torque_filter_settings.friction_ratio;
+                    j["torque_filter_normal_force"] = s.torque_filter_settings.normal_force_fraction;
+                  },
+                  "`contact`: the law's torque is replaced at every sample by the nearest one (in the nominal "
+                  "model's acceleration metric) whose predicted ground force stays inside "
+                  "`torque_filter_friction_ratio` and above `torque_filter_normal_force`, within the torque limits: a "
+                  "small quadratic program on the nominal model (docs/controllers.md, \"The contact torque filter\"); "
+                  "`none`: the law's torque as it is")
+                  .choices(enumChoices(kTorqueFilterNames)));
+  t.push_back(KeyRow(
+                  "torque_filter_friction_ratio", Type::Real, "",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.torque_filter_settings.friction_ratio = real(v);
+                  },
+                  nullptr,
+                  "`torque_filter = contact`: the largest `abs(F_x) / F_y` the filter lets the nominal model predict "
+                  "(a margin below the floor's `friction_coefficient` for the model error)")
+                  .range(0, 1e6, LowerBound::Exclusive));
+  t.push_back(KeyRow(
+                  "torque_filter_normal_force", Type::Real, "of the weight",
+                  [](Scenario& s, const ScenarioValue& v) {
+                    s.torque_filter_settings.normal_force_fraction = real(v);
+                  },
+                  nullptr,
+                  "`torque_filter = contact`: the least normal force the filter lets the nominal model predict, as a "
+                  "fraction of the robot's nominal weight")
+                  .range(0, 100));
   // The names and parameters of the controller and the gait: checked by their registries when the
   // run is built, echoed with the resolved parameters (scenarioToJson).
   t.push_back(KeyRow(

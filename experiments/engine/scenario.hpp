@@ -15,6 +15,7 @@
 #include "biped/support/data_directory.hpp"
 #include "biped/support/numeric_check.hpp"
 #include "biped/support/toml_reader.hpp"
+#include "controllers/contact_torque_filter.hpp"
 #include "experiments/engine/simulation_settings.hpp"
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,12 @@
 
 namespace biped {
 
+// What acts between the law and the actuators: nothing, or the contact torque filter
+// (controllers/contact_torque_filter.hpp).
+enum class TorqueFilter { None, Contact };
+inline constexpr std::array<EnumName<TorqueFilter>, 2> kTorqueFilterNames{
+    {{TorqueFilter::None, "none"}, {TorqueFilter::Contact, "contact"}}};
+
 struct Scenario {
   std::string robot_path = defaultRobotPath();
   UncertaintyLevels levels;
@@ -37,6 +44,8 @@ struct Scenario {
   SimulationSettings simulation;
   unsigned long seed = 1;
   std::string controller = "iabc";
+  TorqueFilter torque_filter = TorqueFilter::None;
+  ContactTorqueFilterSettings torque_filter_settings;
   std::map<std::string, std::string> controller_parameters;
   std::string gait = "steady";
   std::map<std::string, std::string> gait_parameters;

@@ -145,6 +145,8 @@ PreparedRun Session::prepare(const Scenario& scenario, SuppliedController suppli
   p.gait = gait(robot, scenario, resolved.gait);
   p.controller = is_supplied ? std::move(supplied.controller)
                              : robot.controllers.find(scenario.controller).make(resolved.controller);
+  if (scenario.torque_filter == TorqueFilter::Contact)
+    p.controller = std::make_unique<ContactTorqueFilteredController>(std::move(p.controller), scenario.torque_filter_settings);
   p.levels = scenario.levels;
   p.simulation = limitTimeseries(*p.gait, robot.model->dof(), scenario.simulation);
   Scenario named = scenario;

@@ -5,6 +5,7 @@ biped_test(test_controllers
   test_control_laws.cpp
   test_controller_registry.cpp
   test_plugins.cpp
+  test_torque_filter.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
 )
 target_link_libraries(test_controllers PRIVATE biped_controllers)

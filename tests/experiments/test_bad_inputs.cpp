@@ -145,6 +145,9 @@ TEST_CASE("bad inputs: scenario keys (--set and the scenario file) name the key,
   CHECK(contains(messageOf([&] { applyScenarioSetting(s, "duration", "-1e308"); }), "'duration' = -1e308 is out of range"));
   CHECK(contains(messageOf([&] { applyScenarioSetting(s, "max_wall_time", "-1"); }), "'max_wall_time' = -1 is out of range; valid: [0, 1e+07]"));
   CHECK(contains(messageOf([&] { applyScenarioSetting(s, "seed", "0x10"); }), "'seed' = '0x10' is not a number"));
+  CHECK(contains(messageOf([&] { applyScenarioSetting(s, "torque_filter", "qp"); }), "none, contact"));
+  CHECK(contains(messageOf([&] { applyScenarioSetting(s, "torque_filter_friction_ratio", "0"); }),
+                 "'torque_filter_friction_ratio' = 0 is out of range; valid: (0, 1e+06]"));
   applyScenarioSetting(s, "alpha", "1e-400");  // an underflow: 0
   CHECK(s.levels.alpha == 0.0);
   CHECK(s.simulation.max_wall_time_s == 3600.0);

@@ -283,3 +283,36 @@ TEST_CASE("a run of the hzd gait says whether it is on the ground its gait was d
   CHECK_FALSE(planned.gait_ground);
   CHECK(summaryJson(planned)["ground"]["same_as_gait"].is_null());
 }
+
+TEST_CASE("the contact torque filter keeps IABC's nine-link walk on the floor under the paper's uncertainty") {
+  // alpha = beta = 0.05 (Table 1's masses clamped at the floor): IABC alone corrects the tracking
+  // error after an impact so hard that the stance contact slips (measured: step 4, friction ratio
+  // 0.87); with the filter between the law and the actuators the predicted ground force stays inside
+  // its 0.45 cone and the walk goes on (measured: 20 of 20 steps, peak friction ratio 0.45).
+  const auto run = [](const std::string& filter) {
+    const Scenario s = walk("nine_link_walk.toml", {{"controller", "iabc"}, {"alpha", "0.05"}, {"beta", "0.05"},
+                                                     {"mass_policy", "clamp"}, {"gait.steps", "20"},
+                                                     {"torque_filter", filter}});
+    const PreparedRun p = experiment_test::session().prepare(s);
+    return simulateClosedLoop(p.robot, s.levels, *p.gait, *p.controller, s.simulation);
+  };
+  const SimulationResult alone = run("none");
+  INFO("alone: " << alone.status << " after " << alone.steps_completed << " steps: " << alone.error);
+  CHECK(alone.status == RunStatus::Slip);
+  CHECK(alone.steps_completed <= 5);
+  const SimulationResult filtered = run("contact");
+  INFO("filtered: " << filtered.status << " after " << filtered.steps_completed << " steps: " << filtered.error);
+  REQUIRE(filtered.status == RunStatus::Ok);
+  CHECK(filtered.steps_completed == 20);
+  CHECK(filtered.contact.peak_friction_ratio < 0.6);
+  // The filter's own record: samples where it acted, and the torque it changed.
+  const auto& names = filtered.diagnostic_names;
+  const auto active = std::find(names.begin(), names.end(), "filter_active");
+  REQUIRE(active != names.end());
+  const std::size_t a = static_cast<std::size_t>(active - names.begin());
+  int acted = 0;
+  for (const SampleRecord& rec : filtered.records) acted += rec.diagnostics[a] > 0 ? 1 : 0;
+  INFO(acted << " of " << filtered.records.size() << " samples filtered");
+  CHECK(acted > 0);
+  CHECK(acted < static_cast<int>(filtered.records.size()) / 2);
+}
