@@ -50,6 +50,7 @@ add_library(biped_cli STATIC
   cli/cli_model.cpp
   cli/cli_gait.cpp
   cli/cli_gait_optimize.cpp
+  cli/cli_gait_check.cpp
   cli/cli_simulate.cpp
   cli/cli_reproduce.cpp
   cli/cli_sweep.cpp

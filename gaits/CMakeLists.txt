@@ -10,6 +10,7 @@ add_library(biped_gaits
   virtual_constraints.cpp
   hybrid_zero_dynamics.cpp
   gait_optimizer.cpp
+  frozen_mass_orbits.cpp
   periodic_gait_file.cpp
   zero_dynamics_gait.cpp
   gait_design_limits.cpp

@@ -4,6 +4,7 @@
 #include "biped/support/atomic_file.hpp"
 #include "experiments/cli/cli_common.hpp"
 
+#include "experiments/cli/cli_gait_check.hpp"
 #include "experiments/cli/cli_gait_optimize.hpp"
 
 #include "biped/model/chain_geometry.hpp"
@@ -188,9 +189,10 @@ void addGaitCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->footer(parameterHelp);
   addGaitOptimizeCommand(*cmd);
+  addGaitCheckCommand(*cmd);
   cmd->require_subcommand(0, 1);
   cmd->callback([options, cmd] {
-    if (cmd->got_subcommand("optimize")) return;
+    if (cmd->got_subcommand("optimize") || cmd->got_subcommand("check")) return;
     if (options->pattern.empty()) throw CLI::RequiredError("--pattern");
     if (options->csv_path.empty()) throw CLI::RequiredError("--out");
     try {

@@ -8,6 +8,7 @@ biped_test(test_gaits
   test_virtual_constraints.cpp
   test_hybrid_zero_dynamics.cpp
   test_zero_dynamics_gait.cpp
+  test_frozen_mass_orbits.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp
 )
 target_link_libraries(test_gaits PRIVATE biped_gaits)
