@@ -4,6 +4,7 @@
 #define EIGEN_STACK_ALLOCATION_LIMIT 0
 #include "gaits/collocation_transcription.hpp"
 
+#include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/model/chain_geometry.hpp"
 #include "gaits/design_autodiff.hpp"
 #include "gaits/gait_design_limits.hpp"
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -56,6 +58,13 @@ enum class RowKind {
   Speed,
   PositiveWork,
   PeakTorque,
+  // The same motion with mass set `mass_set` of the robust design (request.robust_alpha).
+  RobustTorque,
+  RobustNormalForce,
+  RobustFrictionForward,
+  RobustFrictionBackward,
+  RobustImpulse,
+  RobustLift,
 };
 
 struct Row {
@@ -64,6 +73,7 @@ struct Row {
   int where;  // the point, the interval, or -1 for the boundary
   bool equality;
   LandingConstraint landing = LandingConstraint::SwingOnGround;  // which, of kind Landing
+  int mass_set = -1;  // of the Robust kinds
 };
 
 struct Block {
@@ -92,8 +102,9 @@ struct Sink {
   void add(const S& value, RowKind kind, int joint, bool equality,
            LandingConstraint which = LandingConstraint::SwingOnGround) {
     values.push_back(value);
-    if (rows) rows->push_back({kind, joint, where, equality, which});
+    if (rows) rows->push_back({kind, joint, where, equality, which, mass_set});
   }
+  int mass_set = -1;  // set while a robust mass set's rows are added
 };
 
 template <class S>
@@ -111,6 +122,16 @@ struct CollocationTranscription::Model {
   GaitDesignRequest request;
   ChainModel chain;
   MassDistribution md;
+  // The robust design's mass sets (request.robust_alpha > 0): the reference tree's masses, their
+  // distribution and total, and the instant and stance they are the actual masses of.
+  struct MassSet {
+    VectorN kg;
+    MassDistribution md;
+    double total_mass_kg = 0.0;
+    double t_s = 0.0;
+    Stance stance = Stance::Right;
+  };
+  std::vector<MassSet> mass_sets;
   RowN phase;
   double direction = 1.0;
   int n = 0, na = 0, m = 0, intervals = 0, points = 0, torso = 0;
@@ -158,6 +179,53 @@ double simpsonWeight(const Model& md, int p) {
   return (p == 0 || p == md.points - 1) ? 1.0 / 6.0 : 2.0 / 6.0;
 }
 
+// The robust design's rows at one point: for each mass set, the motion that holds the same state
+// on the surface of the virtual constraints with that model, and what it needs. On the surface
+// q = q(theta), so qdot = q' thetadot and qddot = q' thetaddot + q'' thetadot^2: at the same (q,
+// qdot) another model changes only thetaddot, by the amount that makes its row 0 vanish
+// (tau_0 = 0), and qddot_k = qddot + (qdot / thetadot) (thetaddot_k - thetaddot), no coefficient
+// needed. Its torques within the robot file's limits (scaled by each limit), its ground force
+// inside the floor's cone and above the normal-force fraction of that set's weight. This is the
+// demand at the design's states; `biped gait check` verifies the orbits the other models walk.
+template <class S>
+void robustPointConstraints(const Model& md, const generic::Trig<S>& t, const generic::Vec<S>& qdot,
+                            const generic::Vec<S>& qddot, Sink<S>& sink) {
+  const GaitDesignRequest& rq = md.request;
+  const double mu = rq.ground.friction_coefficient;
+  const int n = md.n;
+  S thetadot = S(0.0);
+  for (int j = 0; j < n; ++j) thetadot += md.phase[j] * qdot[j];
+  for (std::size_t k = 0; k < md.mass_sets.size(); ++k) {
+    const Model::MassSet& set = md.mass_sets[k];
+    sink.mass_set = static_cast<int>(k);
+    const generic::Terms<S> terms = generic::dynamicsTerms<S>(md.chain, set.md, md.gravity, t, qdot);
+    S row0 = terms.C[0] + terms.G[0], along = S(0.0);
+    for (int i = 0; i < n; ++i) {
+      row0 += terms.M(0, i) * qddot[i];
+      along += terms.M(0, i) * qdot[i];
+    }
+    // along / thetadot = M_0 (qdot / thetadot): the change of row 0 per unit of thetaddot.
+    const S change = -row0 * thetadot / along;
+    generic::Vec<S> qddot_k(n);
+    for (int i = 0; i < n; ++i) qddot_k[i] = qddot[i] + qdot[i] / thetadot * change;
+    for (int j = 1; j < n; ++j) {
+      const double limit = md.robot.joints[j].torque_limit_Nm;
+      if (!std::isfinite(limit)) continue;
+      S tau = terms.C[j] + terms.G[j];
+      for (int i = 0; i < n; ++i) tau += terms.M(j, i) * qddot_k[i];
+      sink.atMost((tau - limit) / limit, RowKind::RobustTorque, j);
+      sink.atMost((-tau - limit) / limit, RowKind::RobustTorque, j);
+    }
+    const double weight = set.total_mass_kg * md.gravity;
+    const generic::Vec2<S> f =
+        generic::contactForce<S>(md.chain, set.md, set.total_mass_kg, md.gravity, t, qdot, qddot_k);
+    sink.atMost((minNormalForce(rq, weight) - f[1]) / md.weight, RowKind::RobustNormalForce);
+    sink.atMost((f[0] - mu * f[1]) / md.weight, RowKind::RobustFrictionForward);
+    sink.atMost((-f[0] - mu * f[1]) / md.weight, RowKind::RobustFrictionBackward);
+  }
+  sink.mass_set = -1;
+}
+
 // The dynamics, the contact force, the posture and the momentum margin at one point. Local
 // variables: q, qdot, qddot, tau, sigma+.
 template <class S>
@@ -185,6 +253,7 @@ void pointConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
     const generic::Vec2<S> joint = generic::point<S>(t, md.chain.joint_along.row(j), md.chain.joint_across.row(j));
     sink.atMost(-joint[1] / md.ell, RowKind::JointAboveGround, j);
   }
+  robustPointConstraints(md, t, qdot, qddot, sink);
   // sigma = (M qdot)_0 keeps the sign of the phase rate (kappa > 0 on the surface); its size at
   // least a fraction of sigma+ is zeta >= fraction^2 zeta+ of the SLSQP design.
   S sigma = S(0.0);
@@ -298,6 +367,18 @@ void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink
   sink.atMost((-px - rq.max_friction_ratio * py) / impulse_scale, LandingConstraint::ImpulseFrictionBackward);
   sink.atMost(rq.min_lift_speed_fraction - impact.base_velocity[1] / md.velocity_scale,
               LandingConstraint::OldContactLifting);
+  // The robust design's impact: with each mass set, the impulse inside the floor's cone and the old
+  // stance contact lifting.
+  for (std::size_t k = 0; k < md.mass_sets.size(); ++k) {
+    const Model::MassSet& set = md.mass_sets[k];
+    sink.mass_set = static_cast<int>(k);
+    const generic::Impact<S> other = generic::touchdown<S>(chain, set.md, set.total_mass_kg, t_minus, qdotN);
+    const double mu = rq.ground.friction_coefficient;
+    sink.atMost((other.impulse[0] - mu * other.impulse[1]) / impulse_scale, RowKind::RobustImpulse);
+    sink.atMost((-other.impulse[0] - mu * other.impulse[1]) / impulse_scale, RowKind::RobustImpulse);
+    sink.atMost(rq.min_lift_speed_fraction - other.base_velocity[1] / md.velocity_scale, RowKind::RobustLift);
+  }
+  sink.mass_set = -1;
   if (rq.speed_mps > 0)
     sink.equal((rq.step_length_m / duration - rq.speed_mps) / md.velocity_scale, RowKind::Speed);
 }
@@ -452,6 +533,12 @@ std::string rowKindName(const Row& row) {
     case RowKind::Speed: return "the speed";
     case RowKind::PositiveWork: return "the positive work's slack";
     case RowKind::PeakTorque: return "the least peak torque";
+    case RowKind::RobustTorque: return "the robust torque limit";
+    case RowKind::RobustNormalForce: return "the robust normal force";
+    case RowKind::RobustFrictionForward: return "the robust friction cone (forward)";
+    case RowKind::RobustFrictionBackward: return "the robust friction cone (backward)";
+    case RowKind::RobustImpulse: return "the robust impulse cone";
+    case RowKind::RobustLift: return "the robust old stance contact lifting";
   }
   return "an unnamed constraint";  // every kind is named above
 }
@@ -471,6 +558,22 @@ CollocationTranscription::CollocationTranscription(const RobotDescription& robot
   md.request = request;
   md.chain = buildChainModel(robot, robot.reference_stance);
   md.md = massDistribution(md.chain, md.chain.mass_nominal_kg);
+  if (request.robust_alpha > 0) {
+    RobotDescription clamped = robot;
+    clamped.mass_policy = MassPolicy::Clamp;
+    for (Stance stance : {robot.reference_stance, otherStance(robot.reference_stance)}) {
+      const BipedDynamics dynamics(clamped, stance, {request.robust_alpha, 0.0});
+      for (int k = 0; k < request.robust_instants; ++k) {
+        Model::MassSet set;
+        set.t_s = 2.0 * M_PI * k / request.robust_instants;
+        set.stance = stance;
+        set.kg = dynamics.actualMasses(set.t_s).kg;  // tree order of that stance: the reference tree's places
+        set.md = massDistribution(md.chain, set.kg);
+        set.total_mass_kg = set.kg.sum();
+        md.mass_sets.push_back(std::move(set));
+      }
+    }
+  }
   const std::vector<double> c = hipLinePhase(robot);
   md.phase = Eigen::Map<const RowN>(c.data(), static_cast<Eigen::Index>(c.size()));
   md.direction = phase_direction >= 0 ? 1.0 : -1.0;
@@ -785,6 +888,12 @@ std::string CollocationTranscription::constraintName(int row) const {
   if (defect) name += r.joint == 0 ? " of theta" : " of thetadot";
   else if (r.joint >= 0) name += " of " + md.robot.joints[r.joint].name;
   if (r.where >= 0) name += (defect ? " on interval " : " at point ") + std::to_string(r.where);
+  if (r.mass_set >= 0) {
+    const Model::MassSet& set = md.mass_sets[static_cast<std::size_t>(r.mass_set)];
+    char text[96];
+    std::snprintf(text, sizeof text, " with the masses of t = %.3g s, %s stance", set.t_s, toString(set.stance).c_str());
+    name += text;
+  }
   return name;
 }
 

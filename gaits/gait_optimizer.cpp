@@ -914,6 +914,9 @@ PeriodicGaitDesign optimizeGait(const RobotDescription& robot, const GaitDesignR
   if (request.objective != GaitObjective::TorqueSquared)
     throw GaitDesignError(std::string("gait design: objective ") + objectiveName(request.objective) +
                           " is for --method collocation; slsqp minimises torque-squared only");
+  if (request.robust_alpha > 0)
+    throw GaitDesignError("gait design: robust_alpha is for --method collocation; slsqp designs for the nominal "
+                          "model only");
   const DesignContext ctx = makeContext(robot, request, request.grid_intervals);
   const int nv = ctx.variables();
   if (nv > kMaxVariables)

@@ -66,6 +66,8 @@ std::string gaitFileText(const PeriodicGaitDesign& d, const RobotDescription& ro
      << "max_torque = " << shortestText(r.max_torque_Nm) << "\n"
      << "torque_limit_margin = " << shortestText(r.torque_limit_margin) << "   # of each torque limit\n"
      << "robot_torque_limits = " << (r.robot_torque_limits ? "true" : "false") << "\n"
+     << "robust_alpha = " << shortestText(r.robust_alpha) << "\n"
+     << "robust_instants = " << r.robust_instants << "\n"
      << "objective = " << quoted(objectiveName(r.objective)) << "\n"
      << "max_mesh_refinements = " << r.max_mesh_refinements << "\n"
      << "max_evaluations = " << r.max_evaluations << "\n"
@@ -225,11 +227,13 @@ void readDesignRequest(const TomlTable& t, GaitDesignRequest& r) {
               {"max_torso_lean", &r.max_torso_lean_rad, 0.0, 3.1416},
               {"max_torque", &r.max_torque_Nm, 0.0, 1e6},
               {"torque_limit_margin", &r.torque_limit_margin, 0.0, 0.5},
+              {"robust_alpha", &r.robust_alpha, 0.0, 10.0},
               {"tolerance", &r.tolerance, 1e-14, 1e-2},
               {"constraint_tolerance", &r.constraint_tolerance, 1e-12, 1e-2}},
              {{"degree", &r.degree, 3, 12}, {"grid_intervals", &r.grid_intervals, 4, 400},
               {"max_evaluations", &r.max_evaluations, 1, 1000000},
-              {"max_mesh_refinements", &r.max_mesh_refinements, 0, 4}},
+              {"max_mesh_refinements", &r.max_mesh_refinements, 0, 4},
+              {"robust_instants", &r.robust_instants, 1, 64}},
              {}, {"objective", "robot_torque_limits"});
   if (const std::optional<TomlValue> v = t.find("robot_torque_limits")) r.robot_torque_limits = v->boolean();
   if (const std::optional<TomlValue> objective = t.find("objective")) {
