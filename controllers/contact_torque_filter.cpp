@@ -19,24 +19,27 @@ ContactTorqueFilterReport ContactTorqueFilter::apply(const NominalModel& model, 
   const int n = model.dof();
   const int na = n - 1;
   const DynamicsTerms& terms = in.nominal;
-  m_factor_.compute(terms.M);
-  m_inverse_ = m_factor_.solve(MatrixN::Identity(n, n));
-  // The acceleration with the actuated torques at zero (tau_0 as given), and the force map.
-  acceleration_ = -(terms.C + terms.G + terms.F);
-  acceleration_[0] += tau[0];
-  acceleration_ = m_inverse_ * acceleration_;
-  model.contactForceMap(in.q, in.qdot, map_);
-  const Eigen::Vector2d force_at_zero = map_.f + map_.J * acceleration_;
-  force_per_torque_.noalias() = map_.J * m_inverse_.rightCols(na);
-  weight_ = m_inverse_.bottomRightCorner(na, na);
-  // The program in the change d = u - u_d (minimise d^T W d): a command that satisfies every
-  // constraint gives d = 0 exactly and passes unchanged.
-  const VectorN command = tau.tail(na);
-  gradient_.setZero(na);
-  const Eigen::Vector2d force_at_command = force_at_zero + force_per_torque_ * command;
-
   const double mu = settings_.friction_ratio;
   const double floor_N = settings_.normal_force_fraction * model.chain().mass_nominal_kg.sum() * model.robot().gravity_mps2;
+  const auto admissible = [&](const Eigen::Vector2d& f) { return f[1] >= floor_N && std::abs(f[0]) <= mu * f[1]; };
+  // Most commands need nothing: the predicted force at the command itself first (one solve with
+  // M), the program only when it or a torque limit is out of bounds.
+  m_factor_.compute(terms.M);
+  acceleration_ = tau - terms.C - terms.G - terms.F;
+  m_factor_.solveInPlace(acceleration_);
+  model.contactForceMap(in.q, in.qdot, map_);
+  bool within_limits = true;
+  for (int j = 1; j < n; ++j) within_limits = within_limits && std::abs(tau[j]) <= model.torqueLimit(j);
+  if (within_limits && admissible(map_.f + map_.J * acceleration_)) return {};
+  m_inverse_ = m_factor_.solve(MatrixN::Identity(n, n));
+  // The force map of the actuated torques, and the program in the change d = u - u_d (minimise
+  // d^T W d): the constraints written at the command's own force.
+  const Eigen::Vector2d force_at_command = map_.f + map_.J * acceleration_;
+  force_per_torque_.noalias() = map_.J * m_inverse_.rightCols(na);
+  weight_ = m_inverse_.bottomRightCorner(na, na);
+  const VectorN command = tau.tail(na);
+  gradient_.setZero(na);
+
   int limited = 0;
   for (int j = 0; j < na; ++j) limited += std::isfinite(model.torqueLimit(j + 1)) ? 1 : 0;
   const auto solve = [&](bool with_contact) {

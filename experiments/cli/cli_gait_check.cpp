@@ -47,8 +47,12 @@ void runCheck(const CheckOptions& o) {
       if (w.torque_share[j] > w.torque_share[worst_joint]) worst_joint = j;
     std::string exceeded;
     for (const std::string& e : w.exceeded) exceeded += (exceeded.empty() ? "" : "; ") + e;
-    std::printf("%6.3g  %-12.4g %-10s %-9.4g %-9.4g %-10.4g %-11.4g  %.4g%s%s\n", alpha, w.torque_share[worst_joint],
-                robot.joints[worst_joint].name.c_str(), w.peak_friction_ratio, w.impulse_friction_ratio,
+    // A robot without torque limits (RABBIT's file gives none) has no share to show.
+    char share[32] = "-";
+    if (w.torque_share[worst_joint] > 0) std::snprintf(share, sizeof share, "%.4g", w.torque_share[worst_joint]);
+    std::printf("%6.3g  %-12s %-10s %-9.4g %-9.4g %-10.4g %-11.4g  %.4g%s%s\n", alpha, share,
+                w.torque_share[worst_joint] > 0 ? robot.joints[worst_joint].name.c_str() : "(no limits)",
+                w.peak_friction_ratio, w.impulse_friction_ratio,
                 w.min_normal_force_N, w.min_old_contact_lift_mps, w.max_multiplier, exceeded.empty() ? "" : "; ",
                 exceeded.empty() ? "" : exceeded.c_str());
   }
