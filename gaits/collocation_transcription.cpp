@@ -59,10 +59,6 @@ enum class RowKind {
   PositiveWork,
   PeakTorque,
   // The same motion with mass set `mass_set` of the robust design (request.robust_alpha).
-  RobustTorque,
-  RobustNormalForce,
-  RobustFrictionForward,
-  RobustFrictionBackward,
   RobustImpulse,
   RobustLift,
 };
@@ -179,53 +175,6 @@ double simpsonWeight(const Model& md, int p) {
   return (p == 0 || p == md.points - 1) ? 1.0 / 6.0 : 2.0 / 6.0;
 }
 
-// The robust design's rows at one point: for each mass set, the motion that holds the same state
-// on the surface of the virtual constraints with that model, and what it needs. On the surface
-// q = q(theta), so qdot = q' thetadot and qddot = q' thetaddot + q'' thetadot^2: at the same (q,
-// qdot) another model changes only thetaddot, by the amount that makes its row 0 vanish
-// (tau_0 = 0), and qddot_k = qddot + (qdot / thetadot) (thetaddot_k - thetaddot), no coefficient
-// needed. Its torques within the robot file's limits (scaled by each limit), its ground force
-// inside the floor's cone and above the normal-force fraction of that set's weight. This is the
-// demand at the design's states; `biped gait check` verifies the orbits the other models walk.
-template <class S>
-void robustPointConstraints(const Model& md, const generic::Trig<S>& t, const generic::Vec<S>& qdot,
-                            const generic::Vec<S>& qddot, Sink<S>& sink) {
-  const GaitDesignRequest& rq = md.request;
-  const double mu = rq.ground.friction_coefficient;
-  const int n = md.n;
-  S thetadot = S(0.0);
-  for (int j = 0; j < n; ++j) thetadot += md.phase[j] * qdot[j];
-  for (std::size_t k = 0; k < md.mass_sets.size(); ++k) {
-    const Model::MassSet& set = md.mass_sets[k];
-    sink.mass_set = static_cast<int>(k);
-    const generic::Terms<S> terms = generic::dynamicsTerms<S>(md.chain, set.md, md.gravity, t, qdot);
-    S row0 = terms.C[0] + terms.G[0], along = S(0.0);
-    for (int i = 0; i < n; ++i) {
-      row0 += terms.M(0, i) * qddot[i];
-      along += terms.M(0, i) * qdot[i];
-    }
-    // along / thetadot = M_0 (qdot / thetadot): the change of row 0 per unit of thetaddot.
-    const S change = -row0 * thetadot / along;
-    generic::Vec<S> qddot_k(n);
-    for (int i = 0; i < n; ++i) qddot_k[i] = qddot[i] + qdot[i] / thetadot * change;
-    for (int j = 1; j < n; ++j) {
-      const double limit = md.robot.joints[j].torque_limit_Nm;
-      if (!std::isfinite(limit)) continue;
-      S tau = terms.C[j] + terms.G[j];
-      for (int i = 0; i < n; ++i) tau += terms.M(j, i) * qddot_k[i];
-      sink.atMost((tau - limit) / limit, RowKind::RobustTorque, j);
-      sink.atMost((-tau - limit) / limit, RowKind::RobustTorque, j);
-    }
-    const double weight = set.total_mass_kg * md.gravity;
-    const generic::Vec2<S> f =
-        generic::contactForce<S>(md.chain, set.md, set.total_mass_kg, md.gravity, t, qdot, qddot_k);
-    sink.atMost((minNormalForce(rq, weight) - f[1]) / md.weight, RowKind::RobustNormalForce);
-    sink.atMost((f[0] - mu * f[1]) / md.weight, RowKind::RobustFrictionForward);
-    sink.atMost((-f[0] - mu * f[1]) / md.weight, RowKind::RobustFrictionBackward);
-  }
-  sink.mass_set = -1;
-}
-
 // The dynamics, the contact force, the posture and the momentum margin at one point. Local
 // variables: q, qdot, qddot, tau, sigma+.
 template <class S>
@@ -253,7 +202,6 @@ void pointConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink) {
     const generic::Vec2<S> joint = generic::point<S>(t, md.chain.joint_along.row(j), md.chain.joint_across.row(j));
     sink.atMost(-joint[1] / md.ell, RowKind::JointAboveGround, j);
   }
-  robustPointConstraints(md, t, qdot, qddot, sink);
   // sigma = (M qdot)_0 keeps the sign of the phase rate (kappa > 0 on the surface); its size at
   // least a fraction of sigma+ is zeta >= fraction^2 zeta+ of the SLSQP design.
   S sigma = S(0.0);
@@ -368,7 +316,11 @@ void boundaryConstraints(const Model& md, const std::vector<S>& v, Sink<S>& sink
   sink.atMost(rq.min_lift_speed_fraction - impact.base_velocity[1] / md.velocity_scale,
               LandingConstraint::OldContactLifting);
   // The robust design's impact: with each mass set, the impulse inside the floor's cone and the old
-  // stance contact lifting.
+  // stance contact lifting. Exact for that model's orbit, whatever its speed: the pre-impact
+  // configuration is the surface's at theta-, the velocity is along the surface (qdot = q'
+  // thetadot), and the impact map is linear in the velocity, so the signs and the cone hold for
+  // every thetadot- once they hold for one. (The stance phase is not held for other models: their
+  // orbits pass through other states, `biped gait check` measures them.)
   for (std::size_t k = 0; k < md.mass_sets.size(); ++k) {
     const Model::MassSet& set = md.mass_sets[k];
     sink.mass_set = static_cast<int>(k);
@@ -533,10 +485,6 @@ std::string rowKindName(const Row& row) {
     case RowKind::Speed: return "the speed";
     case RowKind::PositiveWork: return "the positive work's slack";
     case RowKind::PeakTorque: return "the least peak torque";
-    case RowKind::RobustTorque: return "the robust torque limit";
-    case RowKind::RobustNormalForce: return "the robust normal force";
-    case RowKind::RobustFrictionForward: return "the robust friction cone (forward)";
-    case RowKind::RobustFrictionBackward: return "the robust friction cone (backward)";
     case RowKind::RobustImpulse: return "the robust impulse cone";
     case RowKind::RobustLift: return "the robust old stance contact lifting";
   }

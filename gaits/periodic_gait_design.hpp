@@ -52,13 +52,11 @@ struct GaitDesignRequest {
   // false: the robot file's torque limits are left out of the design (max_torque still holds), for
   // measuring the torque a gait needs (the frontier of docs/gaits.md); the gait file records it.
   bool robot_torque_limits = true;
-  // Robustness to the model's uncertainty (collocation only): with robust_alpha > 0 the motion must
-  // also hold the floor's and the actuators' limits with the robot's actual masses at that level,
-  // frozen at robust_instants instants of [0, 2 pi) s, for either leg in stance (clamped at the
-  // robot's mass_floor): at every point each joint's torque for the same motion within the robot
-  // file's torque limit, the ground force inside the floor's cone and above the normal-force
-  // fraction of that model's weight; at the impact the impulse inside the cone and the old stance
-  // contact lifting at min_lift_speed_fraction (docs/gaits.md, "Robust to the masses").
+  // Robustness of the impact to the model's uncertainty (collocation only): with robust_alpha > 0
+  // the impact must also hold with the robot's actual masses at that level, frozen at
+  // robust_instants instants of [0, 2 pi) s, for either leg in stance (clamped at the robot's
+  // mass_floor): the impulse inside the floor's cone and the old stance contact lifting at
+  // min_lift_speed_fraction (docs/gaits.md, "Robust to the masses").
   double robust_alpha = 0.0;
   int robust_instants = 4;
   GaitObjective objective = GaitObjective::TorqueSquared;

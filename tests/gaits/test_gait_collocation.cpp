@@ -51,17 +51,12 @@ TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-
   request.robust_alpha = GENERATE(0.0, 0.5);
   request.robust_instants = 2;
   INFO("objective " << objectiveName(request.objective) << ", robust_alpha " << request.robust_alpha);
-  // RABBIT with torque limits (its file gives none), so that the robust torque rows exist.
-  RobotDescription robot = gait_test::rabbit();
-  for (std::size_t j = 1; j < robot.joints.size(); ++j) robot.joints[j].torque_limit_Nm = 150.0;
-  const CollocationTranscription tr(robot, request, direction(gait));
+  const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
   if (request.robust_alpha > 0) {
     GaitDesignRequest nominal = request;
     nominal.robust_alpha = 0.0;
-    // Per point 2 rows per actuated joint and 3 contact rows, at the impact 3, for each of 4 mass sets.
-    const int actuated = static_cast<int>(robot.joints.size()) - 1;
-    CHECK(tr.constraints() - CollocationTranscription(robot, nominal, direction(gait)).constraints() ==
-          4 * (tr.points() * (2 * actuated + 3) + 3));
+    // At the impact two rows of the impulse's cone and one of the lift-off, for each of 4 mass sets.
+    CHECK(tr.constraints() - CollocationTranscription(gait_test::rabbit(), nominal, direction(gait)).constraints() == 4 * 3);
   }
   std::mt19937 random(21);
   const std::vector<double> x = perturbedOrbit(tr, gait, random);
