@@ -103,7 +103,7 @@ TEST_CASE("dense QP: the Goldfarb-Idnani solution equals an exhaustive search of
   CHECK(infeasible > 100);
 }
 
-TEST_CASE("dense QP: a feasible unconstrained minimum takes no step; contradictory constraints are infeasible") {
+TEST_CASE("dense QP: a feasible unconstrained minimum takes no step, and contradictory constraints are infeasible") {
   DenseQp qp;
   MatrixN G = MatrixN::Identity(2, 2);
   VectorN a(2);
