@@ -6,14 +6,13 @@
 # compare_baseline.py checks a binary against the fixtures (ctest baseline:nine_link_results_unchanged).
 #
 # The fixtures in tests/fixtures/baseline/ were recorded from commit
-# 62ff94b6cfd7ef7d33382bf9ca1de78107e66c8f (its biped target built as scripts/build.sh does), with
+# b5b7451a13f5dc671837f95bff4279f8599d36d6 (its biped target built as scripts/build.sh does), with
 #   /usr/bin/python3 tests/baseline/record_baseline.py --biped build/bin/biped --source-dir . \
 #       --out tests/fixtures/baseline
-# Against those of 2e49b48 (compare_baseline.py --fixtures OLD): every value is kept except on the
-# nine-link passive-toe walk, whose gait issue 21 redesigned again (the least cost of transport,
-# 30 % inside the torque limits, verified on a 20x finer grid): sweep_nine_link_walk_uncertainty and
-# sweep_observer_nine_link_walk changed (4509 values, one run's error text gone); reproduce_paper,
-# reproduce_walking and every other sweep are equal to rtol 1e-12.
+# Against those of 62ff94b (compare_baseline.py --fixtures OLD): every value is equal; the one
+# change is sweep_nine_link_walk_uncertainty's new torque_filter axis (issue 21: each law alone and
+# with the contact torque filter), whose 32 runs with torque_filter = "none" equal the 32 runs
+# recorded before value for value, beside 32 new runs with the filter.
 # Run with /usr/bin/python3 (the interpreter with numpy and matplotlib, which `biped reproduce` uses).
 import argparse
 import os
