@@ -46,7 +46,7 @@ echo "reproduce: RABBIT walking from rest in $out/reproduce-rabbit-from-rest/rep
 for robot in nine_link rabbit; do
   rm -rf "$out/walk-uncertainty-$robot"
   build/bin/biped sweep "experiments/sweeps/${robot}_walk_uncertainty.toml" --out "$out/walk-uncertainty-$robot" --jobs 2
-  build/bin/biped sweep plot "$out/walk-uncertainty-$robot" --x uncertainty --metric steps_completed --series controller --linear-y \
+  build/bin/biped sweep plot "$out/walk-uncertainty-$robot" --x uncertainty --metric steps_completed --linear-y \
     --out "$out/walk-uncertainty-$robot/steps_walked.png"
   echo "reproduce: steps walked against uncertainty, $robot: $out/walk-uncertainty-$robot/steps_walked.png"
 done

@@ -20,6 +20,7 @@ import json
 import os
 import re
 import sys
+import textwrap
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figure_style as fs  # noqa: E402  (matplotlib itself is imported once the options are checked)
@@ -215,22 +216,28 @@ def main(argv=None):
             fail("no numeric parameter varies in these rows; give --x")
     controllers = [] if x == "controller" else list(dict.fromkeys(str(r["parameters"].get("controller")) for r in rows
                                                                  if "controller" in r["parameters"]))
+    others = [n for n in varying if n != x and n != "controller"]
+    # A case axis that sets x too (alpha and beta of one `uncertainty` case) is x, not a series.
+    others = [n for n in others if not all(
+        json.dumps(r["parameters"].get(n)) == json.dumps(s["parameters"].get(n))
+        for r in rows for s in rows if r["parameters"][x] == s["parameters"][x])]
     if a.series:
         series_keys = [a.series]
         if any(a.series not in r["parameters"] for r in rows):
             fail(f"--series '{a.series}' is not a parameter of every row; parameters: {', '.join(parameters)}")
+        # Another varying axis would put two rows at one point of a line, joined as a zigzag.
+        hidden = [n for n in others + (["controller"] if len(controllers) > 1 else []) if n != a.series]
+        if hidden:
+            fail(f"--series '{a.series}' leaves {', '.join(hidden)} varying too (two rows at one point of a line); "
+                 f"leave --series out for one line per value of every other axis")
     else:
-        others = [n for n in varying if n != x and n != "controller"]
-        # A case axis that sets x too (alpha and beta of one `uncertainty` case) is x, not a series.
-        others = [n for n in others if not all(
-            json.dumps(r["parameters"].get(n)) == json.dumps(s["parameters"].get(n))
-            for r in rows for s in rows if r["parameters"][x] == s["parameters"][x])]
         series_keys = (["controller"] if len(controllers) > 1 else []) + others
 
     groups = {}
     for r in rows:
-        label = ", ".join(f"{k}={r['parameters'][k]}" if len(series_keys) > 1 else str(r["parameters"][k])
-                          for k in series_keys) or a.metric
+        # A controller is named by itself; another axis as key=value beside it.
+        label = ", ".join(f"{k}={r['parameters'][k]}" if len(series_keys) > 1 and k != "controller"
+                          else str(r["parameters"][k]) for k in series_keys) or a.metric
         groups.setdefault(label, []).append(r)
     # Colours and line styles: a controller's own when the series are controllers (or include them).
     by_controller = "controller" in series_keys
@@ -302,7 +309,7 @@ def main(argv=None):
     fig.suptitle(f"{len(rows)} runs; filled: ok, hollow: fell, $\\times$: stopped at a contact limit", fontsize=8)
     same = [" = ".join(s) for s in coincident.values() if len(s) > 1]
     if same:
-        ax.text(0.0, -0.22, "the same values at every point (nested rings): " + "; ".join(same),
+        ax.text(0.0, -0.22, textwrap.fill("the same values at every point (nested rings): " + "; ".join(same), 95),
                 transform=ax.transAxes, fontsize=7, va="top", ha="left")
     fig.tight_layout()
     fs.figure_legend(fig, [ax])

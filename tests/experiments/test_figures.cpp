@@ -220,6 +220,19 @@ TEST_CASE("figures: biped sweep plot draws one line per controller by default an
     CHECK(log.find("Traceback") == std::string::npos);
   };
   refused({"--x", "controller"}, sweep, "--x 'controller' is not numeric");
+  // --series with a further axis varying would join two rows at one x into a zigzag.
+  std::ostringstream filtered_rows;
+  index = 0;
+  for (const char* filter : {"none", "contact"})
+    for (double s : {0.5, 1.0}) {
+      nlohmann::json row = {{"id", "0000" + std::to_string(index)}, {"index", index},
+                            {"parameters", {{"gain_scale", s}, {"controller", "iabc"}, {"torque_filter", filter}}},
+                            {"status", "ok"}, {"error", ""}, {"metrics", {{"worst_rms_error", 1e-3 * s}}}, {"wall_time", 0.1}};
+      filtered_rows << row.dump() << "\n";
+      ++index;
+    }
+  const std::string filtered = dir.write("filtered.jsonl", filtered_rows.str());
+  refused({"--series", "controller"}, filtered, "--series 'controller' leaves torque_filter varying too");
   // A write that fails (a file-size limit of 4 kB, as a full disk): a one-line refusal, no
   // "wrote", the previous figures whole and no temporary file left (issue 23: figures are
   // written atomically, experiments/report/atomic_output.py).
