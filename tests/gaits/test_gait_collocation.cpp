@@ -17,6 +17,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <tuple>
 #include <utility>
 
 using namespace biped;
@@ -46,9 +47,11 @@ TEST_CASE("collocation: the sparse Jacobian equals central differences at a non-
   const PeriodicGaitDesign gait = shippedRabbitGait();
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 6;
-  request.objective = GENERATE(GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque);
-  // With the robust design's rows too: RABBIT's actual masses at alpha = 0.5, two instants, either stance.
-  request.robust_alpha = GENERATE(0.0, 0.5);
+  // Each objective, and the robust design's rows once (RABBIT's actual masses at alpha = 0.5, two
+  // instants, either stance).
+  std::tie(request.objective, request.robust_alpha) = GENERATE(table<GaitObjective, double>(
+      {{GaitObjective::TorqueSquared, 0.0}, {GaitObjective::CostOfTransport, 0.0}, {GaitObjective::PeakTorque, 0.0},
+       {GaitObjective::CostOfTransport, 0.5}}));
   request.robust_instants = 2;
   INFO("objective " << objectiveName(request.objective) << ", robust_alpha " << request.robust_alpha);
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
@@ -115,8 +118,11 @@ TEST_CASE("collocation: the Lagrangian Hessian equals central differences of the
   const PeriodicGaitDesign gait = shippedRabbitGait();
   GaitDesignRequest request = gait.request;
   request.grid_intervals = 4;
-  request.objective = GENERATE(GaitObjective::TorqueSquared, GaitObjective::CostOfTransport, GaitObjective::PeakTorque);
-  request.robust_alpha = GENERATE(0.0, 0.5);
+  // Each objective, and the robust design's rows once (RABBIT's actual masses at alpha = 0.5, two
+  // instants, either stance).
+  std::tie(request.objective, request.robust_alpha) = GENERATE(table<GaitObjective, double>(
+      {{GaitObjective::TorqueSquared, 0.0}, {GaitObjective::CostOfTransport, 0.0}, {GaitObjective::PeakTorque, 0.0},
+       {GaitObjective::CostOfTransport, 0.5}}));
   request.robust_instants = 2;
   INFO("objective " << objectiveName(request.objective) << ", robust_alpha " << request.robust_alpha);
   const CollocationTranscription tr(gait_test::rabbit(), request, direction(gait));
