@@ -91,6 +91,7 @@ DenseQpResult DenseQp::solve(const MatrixN& G, const VectorN& a, const QpMatrix&
     }
     u_.conservativeResize(q_ + 1);
     u_[q_] = 0.0;
+    const double reference = C.col(p).dot(g_inverse_ * C.col(p));  // n+^T G^-1 n+: the curvature's scale
     // Step 2: move towards constraint p's bound, dropping active constraints whose multipliers
     // would turn negative, until p can be added.
     for (;;) {
@@ -104,7 +105,6 @@ DenseQpResult DenseQp::solve(const MatrixN& G, const VectorN& a, const QpMatrix&
           k = j;
         }
       const double curvature = z.dot(C.col(p));  // n+^T H n+ >= 0
-      const double reference = C.col(p).dot(g_inverse_ * C.col(p));
       double t_full = std::numeric_limits<double>::infinity();
       if (curvature > 1e-10 * reference) t_full = -(C.col(p).dot(x) - b[p]) / curvature;
       if (k < 0 && !std::isfinite(t_full)) return finish(DenseQpResult::Status::Infeasible);

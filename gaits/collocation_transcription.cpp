@@ -118,10 +118,9 @@ struct CollocationTranscription::Model {
   GaitDesignRequest request;
   ChainModel chain;
   MassDistribution md;
-  // The robust design's mass sets (request.robust_alpha > 0): the reference tree's masses, their
-  // distribution and total, and the instant and stance they are the actual masses of.
+  // The robust design's mass sets (request.robust_alpha > 0): the distribution and total of the
+  // reference tree's masses, and the instant and stance they are the actual masses of.
   struct MassSet {
-    VectorN kg;
     MassDistribution md;
     double total_mass_kg = 0.0;
     double t_s = 0.0;
@@ -515,9 +514,10 @@ CollocationTranscription::CollocationTranscription(const RobotDescription& robot
         Model::MassSet set;
         set.t_s = 2.0 * M_PI * k / request.robust_instants;
         set.stance = stance;
-        set.kg = dynamics.actualMasses(set.t_s).kg;  // tree order of that stance: the reference tree's places
-        set.md = massDistribution(md.chain, set.kg);
-        set.total_mass_kg = set.kg.sum();
+        // Tree order of that stance: the reference tree's places.
+        const VectorN kg = dynamics.actualMasses(set.t_s).kg;
+        set.md = massDistribution(md.chain, kg);
+        set.total_mass_kg = kg.sum();
         md.mass_sets.push_back(std::move(set));
       }
     }

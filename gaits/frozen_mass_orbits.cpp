@@ -3,6 +3,7 @@
 #include "gaits/gait_optimizer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 
