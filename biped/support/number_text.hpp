@@ -20,4 +20,13 @@ inline std::string shortestText(double v) {
 // of timeseries.csv bound a file by it before writing.
 constexpr double kMaxCsvNumberBytes = 18.0;
 
+// v with ten significant digits exactly as "%.10g" writes it (std::to_chars is specified as
+// printf), written at `out`, which has room for kDataTextBytes; returns the end. The data files'
+// writers format millions of numbers: through a stream each one costs the locale's and the
+// stream's machinery, several times the conversion itself.
+constexpr int kDataTextBytes = 24;
+inline char* writeDataText(char* out, double v) {
+  return std::to_chars(out, out + kDataTextBytes, v, std::chars_format::general, 10).ptr;
+}
+
 }  // namespace biped

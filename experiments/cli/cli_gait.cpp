@@ -44,9 +44,8 @@ struct GaitOptions {
 };
 
 std::string number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v + 0.0);  // + 0.0: no "-0" in the CSV
-  return buffer;
+  char buffer[kDataTextBytes];
+  return std::string(buffer, writeDataText(buffer, v + 0.0));  // + 0.0: no "-0" in the CSV
 }
 
 std::map<std::string, std::string> collectOverrides(const GaitOptions& o) {

@@ -3,11 +3,13 @@
 #include "biped/support/atomic_file.hpp"
 #include "experiments/engine/timeseries_hdf5.hpp"
 
+#include "biped/support/number_text.hpp"
 #include "biped/support/text_file.hpp"
 #include "experiments/engine/json_values.hpp"
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -222,22 +224,35 @@ void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesC
   for (std::size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].name;
   csv << "\n";
   // Ten significant digits: a fixed precision for a data file (the summary's metrics, computed
-  // from every sample at full precision, are the numbers to compare).
-  csv.precision(10);
+  // from every sample at full precision, are the numbers to compare). A row is formatted into one
+  // buffer and written to the stream in blocks.
+  const std::size_t row_bytes = columns.size() * (kDataTextBytes + 1) + 1;
+  std::string block;
+  block.reserve(std::max<std::size_t>(1 << 16, 2 * row_bytes));
+  std::vector<char> row(row_bytes);
   for (const SampleRecord& s : r.records) {
+    char* end = row.data();
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const TimeseriesColumn& c = columns[i];
-      if (i) csv << ",";
+      if (i) *end++ = ',';
       if (!c.has_values) continue;
-      if (c.field->kind == Kind::Stance)
-        csv << toString(s.stance);
-      else if (c.field->kind == Kind::Integer)
-        csv << static_cast<long long>(c.field->get(s, c.joint));
-      else
-        csv << c.field->get(s, c.joint);
+      if (c.field->kind == Kind::Stance) {
+        const std::string stance = toString(s.stance);  // "right" or "left": no allocation
+        end = std::copy(stance.begin(), stance.end(), end);
+      } else if (c.field->kind == Kind::Integer) {
+        end = std::to_chars(end, end + kDataTextBytes, static_cast<long long>(c.field->get(s, c.joint))).ptr;
+      } else {
+        end = writeDataText(end, c.field->get(s, c.joint));
+      }
     }
-    csv << "\n";
+    *end++ = '\n';
+    block.append(row.data(), end);
+    if (block.size() + row_bytes > block.capacity()) {
+      csv.write(block.data(), static_cast<std::streamsize>(block.size()));
+      block.clear();
+    }
   }
+  csv.write(block.data(), static_cast<std::streamsize>(block.size()));
 }
 
 json sidecarJson(const std::vector<TimeseriesColumn>& columns, const std::string& file) {
