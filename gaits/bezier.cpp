@@ -7,13 +7,21 @@ namespace biped::gaits {
 
 namespace {
 
-// sum_k c_k B_{k,m}(s), the Bernstein form of degree m, by de Casteljau's recurrence (stable,
-// no binomial coefficients, no powers).
-VectorN bernstein(const BezierCoefficients& c, int m, double s) {
-  BezierCoefficients work = c.leftCols(m + 1);
-  for (int level = m; level > 0; --level)
-    for (int k = 0; k < level; ++k) work.col(k) = (1.0 - s) * work.col(k) + s * work.col(k + 1);
-  return work.col(0);
+// sum_k c_k B_{k,m}(s) for every row of c, the Bernstein form of degree m, by de Casteljau's
+// recurrence (stable, no binomial coefficients, no powers), one row at a time on the stack: the
+// same arithmetic per entry as the recurrence on whole columns, without their dynamic-size
+// temporaries (the state-following gait evaluates it three times a sample).
+void bernstein(const BezierCoefficients& c, int m, double s, VectorN& out) {
+  const int rows = static_cast<int>(c.rows());
+  const double* data = c.data();
+  out.resize(rows);
+  double work[kMaxBezierDegree + 1];
+  for (int r = 0; r < rows; ++r) {
+    for (int k = 0; k <= m; ++k) work[k] = data[r + k * rows];
+    for (int level = m; level > 0; --level)
+      for (int k = 0; k < level; ++k) work[k] = (1.0 - s) * work[k] + s * work[k + 1];
+    out[r] = work[0];
+  }
 }
 
 }  // namespace
@@ -22,19 +30,23 @@ BezierCurve::BezierCurve(BezierCoefficients alpha) : alpha_(std::move(alpha)) {
   if (degree() < 2 || degree() > kMaxBezierDegree)
     throw std::invalid_argument("Bezier degree " + std::to_string(degree()) + " is not valid; valid: 2.." +
                                 std::to_string(kMaxBezierDegree));
+  // The derivative of a Bezier polynomial is the Bezier polynomial of the differences:
+  // b' = m sum_k (alpha_{k+1} - alpha_k) B_{k,m-1}, b'' = m (m-1) sum_k (second differences) B_{k,m-2}.
+  const int m = degree();
+  first_differences_.resize(alpha_.rows(), m);
+  second_differences_.resize(alpha_.rows(), m - 1);
+  for (int k = 0; k < m; ++k) first_differences_.col(k) = alpha_.col(k + 1) - alpha_.col(k);
+  for (int k = 0; k + 1 < m; ++k) second_differences_.col(k) = first_differences_.col(k + 1) - first_differences_.col(k);
 }
 
 BezierValue BezierCurve::evaluate(double s) const {
   const int m = degree();
-  // The derivative of a Bezier polynomial is the Bezier polynomial of the differences:
-  // b' = m sum_k (alpha_{k+1} - alpha_k) B_{k,m-1}, b'' = m (m-1) sum_k (second differences) B_{k,m-2}.
-  BezierCoefficients first(alpha_.rows(), m), second(alpha_.rows(), m - 1);
-  for (int k = 0; k < m; ++k) first.col(k) = alpha_.col(k + 1) - alpha_.col(k);
-  for (int k = 0; k + 1 < m; ++k) second.col(k) = first.col(k + 1) - first.col(k);
   BezierValue v;
-  v.b = bernstein(alpha_, m, s);
-  v.db = m * bernstein(first, m - 1, s);
-  v.ddb = (m * (m - 1)) * bernstein(second, m - 2, s);
+  bernstein(alpha_, m, s, v.b);
+  bernstein(first_differences_, m - 1, s, v.db);
+  v.db *= m;
+  bernstein(second_differences_, m - 2, s, v.ddb);
+  v.ddb *= m * (m - 1);
   return v;
 }
 

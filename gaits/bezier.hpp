@@ -34,6 +34,7 @@ class BezierCurve {
 
  private:
   BezierCoefficients alpha_;
+  BezierCoefficients first_differences_, second_differences_;  // of alpha_, for b' and b''
 };
 
 }  // namespace biped::gaits

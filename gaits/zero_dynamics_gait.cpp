@@ -125,8 +125,8 @@ void ZeroDynamicsGait::phaseAt(const PhaseTable& table, double s, double& theta,
   thetaddot = (1 - u) * table.thetaddot[i] + u * table.thetaddot[i + 1];
 }
 
-GaitSample ZeroDynamicsGait::onSurface(int step, double theta, double thetadot, double thetaddot) const {
-  const auto p = constraints_.surface(theta);
+GaitSample ZeroDynamicsGait::onSurface(int step, double theta, const VirtualConstraints::SurfacePoint& p, double thetadot,
+                                       double thetaddot) const {
   GaitSample out;
   out.q_d = p.q;
   out.qdot_d = p.lambda * thetadot;
@@ -140,7 +140,7 @@ GaitSample ZeroDynamicsGait::onSurface(int step, double theta, double thetadot, 
 GaitSample ZeroDynamicsGait::sample(int step, double s) const {
   double theta = 0.0, thetadot = 0.0, thetaddot = 0.0;
   phaseAt(table(step), s, theta, thetadot, thetaddot);
-  GaitSample out = onSurface(step, theta, thetadot, thetaddot);
+  GaitSample out = onSurface(step, theta, constraints_.surface(theta), thetadot, thetaddot);
   out.phase = std::clamp(out.phase, 0.0, 1.0);
   return out;
 }
@@ -149,7 +149,8 @@ GaitSample ZeroDynamicsGait::sampleAtState(int step, double, const VectorN& q, c
                                            const DynamicsTerms& nominal) const {
   const double theta = constraints_.phase(q), thetadot = constraints_.phaseRate(qdot);
   // The phase is left unclamped: beyond 1 the step is late.
-  return onSurface(step, theta, thetadot, phaseAcceleration(nominal, constraints_.surface(theta), thetadot));
+  const VirtualConstraints::SurfacePoint p = constraints_.surface(theta);
+  return onSurface(step, theta, p, thetadot, phaseAcceleration(nominal, p, thetadot));
 }
 
 CartesianSample ZeroDynamicsGait::cartesian(int step, double s) const {

@@ -66,8 +66,10 @@ class ZeroDynamicsGait : public Gait {
     std::vector<double> t, theta, thetadot, thetaddot;
   };
   const PhaseTable& table(int step) const { return step == 0 ? first_ : orbit_; }
-  // The reference on the surface at theta with the phase's rate and acceleration.
-  GaitSample onSurface(int step, double theta, double thetadot, double thetaddot) const;
+  // The reference at the surface's point p at theta (constraints_.surface(theta)) with the
+  // phase's rate and acceleration.
+  GaitSample onSurface(int step, double theta, const VirtualConstraints::SurfacePoint& p, double thetadot,
+                       double thetaddot) const;
   // theta, thetadot, thetaddot s seconds into the step of `table`.
   static void phaseAt(const PhaseTable& table, double s, double& theta, double& thetadot, double& thetaddot);
 
