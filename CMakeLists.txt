@@ -14,9 +14,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Debian's Simbody 3.7 has State members that exist only without NDEBUG: any file including
 # Simbody compiled with -DNDEBUG corrupts memory (docs/installing.md, "A C++ program against the
-# libraries"). CMake's optimized build types add -DNDEBUG, so set their flags ourselves.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2" CACHE STRING "Release flags (no -DNDEBUG: Simbody 3.7)" FORCE)
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g" CACHE STRING "RelWithDebInfo flags (no -DNDEBUG: Simbody 3.7)" FORCE)
+# libraries"). CMake's optimized build types add -DNDEBUG, so set their flags ourselves. Without
+# NDEBUG Eigen would check every coefficient access and size at run time (7 % of the closed loop's
+# instructions, docs/performance.md): EIGEN_NO_DEBUG turns off Eigen's checks alone, which the
+# Debug and sanitizer builds keep. It changes no layout, so plugins built without it match.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DEIGEN_NO_DEBUG" CACHE STRING "Release flags (no -DNDEBUG: Simbody 3.7)" FORCE)
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DEIGEN_NO_DEBUG" CACHE STRING "RelWithDebInfo flags (no -DNDEBUG: Simbody 3.7)" FORCE)
 
 find_package(Simbody REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

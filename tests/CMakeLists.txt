@@ -18,6 +18,7 @@ endfunction()
 biped_test(test_biped
   biped/test_robot_description.cpp
   biped/test_chain_geometry.cpp
+  biped/test_fixed_cholesky.cpp
   biped/test_symbolic_dynamics.cpp
   biped/test_energy.cpp
   biped/test_actual_plant.cpp

@@ -1,9 +1,9 @@
 #include "biped/dynamics/biped_dynamics.hpp"
 
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
+#include "biped/model/fixed_cholesky.hpp"
 #include "biped/model/fixed_size.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -13,14 +13,14 @@ namespace biped {
 
 namespace {
 
-// x = M^{-1} b by Cholesky at the compile-time size of M (fixed_size.hpp); false if M is not
-// positive definite.
+// x = M^{-1} b by Cholesky at the compile-time size of M (fixed_size.hpp; Eigen's LLT to the
+// bit, fixed_cholesky.hpp); false if M is not positive definite.
 bool solvePositiveDefinite(const MatrixN& m, const VectorN& b, VectorN& x) {
   return dispatchSize(static_cast<int>(m.rows()), [&](auto size) {
     constexpr int N = decltype(size)::value;
-    const Eigen::LLT<MatT<N>> llt(fixedView<N>(m));
-    if (llt.info() != Eigen::Success) return false;
-    x = llt.solve(fixedView<N>(b));
+    FixedCholesky<N> cholesky;
+    if (!cholesky.compute(fixedView<N>(m))) return false;
+    cholesky.solve(fixedView<N>(b), x);
     return true;
   });
 }
@@ -191,9 +191,12 @@ void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
 }
 
 void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot,
-                                       const VectorN& tau, VectorN& qdd) const {
+                                       const VectorN& tau, VectorN& qdd, const AngleTrig* trig) const {
   DynamicsTerms act(chain().n);
-  computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, q, qdot, act);
+  if (trig)
+    computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, *trig, qdot, act);
+  else
+    computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, q, qdot, act);
   if (robot().mass_rate_term) act.C += chainMassRateTerm(chain(), at.mass_rate_kgps, q, qdot);
   const VectorN rhs = tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm;
   if (!solvePositiveDefinite(act.M, rhs, qdd)) throwIndefinite(at.t, act.M);
@@ -236,13 +239,17 @@ void BipedDynamics::uncertaintyFromAcceleration(const DynamicsTerms& nom, const 
 
 Point2 BipedDynamics::contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
                                   MassDistribution& scratch) const {
+  AngleTrig trig;
+  absoluteAngleTrig(chain(), q, trig);
+  return contactForce(masses, trig, qdot, qdd, scratch);
+}
+
+Point2 BipedDynamics::contactForce(const ActualMasses& masses, const AngleTrig& trig, const VectorN& qdot,
+                                  const VectorN& qdd, MassDistribution& scratch) const {
   const ChainModel& c = chain();
   scratch.h.noalias() = c.com_along.transpose() * masses.kg;
   if (c.has_across) scratch.h_across.noalias() = c.com_across.transpose() * masses.kg;
-  const generic::Trig<double> trig = generic::trig<double>(c, q);
-  const generic::Vec2<double> f =
-      generic::contactForce<double>(c, scratch, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
-  return Point2(f[0], f[1]);
+  return chainContactForce(c, scratch, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
 }
 
 double BipedDynamics::kineticEnergy(const VectorN& q, const VectorN& qdot) const {

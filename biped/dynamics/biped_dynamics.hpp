@@ -81,6 +81,10 @@ class BipedDynamics {
   void nominal(const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const {
     model_->nominalTerms(stance_, q, qdot, out);
   }
+  // The same at the configuration whose absolute angles' trigonometry is `trig` (the same bits).
+  void nominal(const AngleTrig& trig, const VectorN& qdot, DynamicsTerms& out) const {
+    model_->nominalTerms(stance_, trig, qdot, out);
+  }
   NominalModel nominalModel(StanceToe stance_toe = StanceToe::Passive) const {
     return NominalModel(model_, stance_, stance_toe);
   }
@@ -103,9 +107,10 @@ class BipedDynamics {
   // The same into `out`, reusing its storage (the integrator's per-stage form: no copies).
   void actualInstant(double t, ActualInstant& out) const;
   // The plant alone: qdd of Mbar qdd = tau - Cbar - Gbar - Fbar - tau_d (no nominal terms, for
-  // integrators). Throws UnphysicalModelError when Mbar is not positive definite.
+  // integrators). Throws UnphysicalModelError when Mbar is not positive definite. `trig`, when not
+  // null, is q's (absoluteAngleTrig), which a caller that has it passes (the same bits).
   void actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot, const VectorN& tau,
-                          VectorN& qdd) const;
+                          VectorN& qdd, const AngleTrig* trig = nullptr) const;
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
   void uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau, UncertaintyTerms& out) const;
@@ -127,9 +132,14 @@ class BipedDynamics {
   // distribution (h = A^T m, h~ = B^T m: all the force needs), so nothing is allocated.
   Point2 contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
                       MassDistribution& scratch) const;
+  Point2 contactForce(const ActualMasses& masses, const AngleTrig& trig, const VectorN& qdot, const VectorN& qdd,
+                      MassDistribution& scratch) const;
 
   Posture posture(const VectorN& q, PostureParts parts = PostureParts::All) const {
     return forwardKinematics(chain(), q, parts);
+  }
+  Posture posture(const AngleTrig& trig, PostureParts parts = PostureParts::All) const {
+    return forwardKinematics(chain(), trig, parts);
   }
   double kineticEnergy(const VectorN& q, const VectorN& qdot) const;
   double potentialEnergy(const VectorN& q) const;  // zero at y = 0

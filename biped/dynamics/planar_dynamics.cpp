@@ -63,6 +63,11 @@ struct ChainKernel {
                        const VectorN& qdot, DynamicsTerms& out) {
     Vec cs, sn;
     trig(chain, q, cs, sn);
+    dynamics(chain, masses, gravity_mps2, cs, sn, qdot, out);
+  }
+
+  static void dynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2, const Vec& cs,
+                       const Vec& sn, const VectorN& qdot, DynamicsTerms& out) {
     const Vec w = angle_map::times<N>(chain, qdot);
     const auto K = fixedView<N>(masses.K);
     Mat m_phi = K.cwiseProduct(cs.lazyProduct(cs.transpose()) + sn.lazyProduct(sn.transpose()));
@@ -91,6 +96,27 @@ struct ChainKernel {
     out.G = angle_map::transposeTimes<N>(chain, g_phi);
   }
 
+  // In generic::pointAcceleration's order of operations, so that the force is the same to the bit.
+  static Point2 contactForce(const ChainModel& chain, const MassDistribution& masses, double total_mass_kg,
+                             double gravity_mps2, const AngleTrig& trig, const VectorN& qdot, const VectorN& qdd) {
+    const Vec w = angle_map::times<N>(chain, qdot);
+    const Vec wdot = angle_map::times<N>(chain, qdd);
+    const auto cs = fixedView<N>(trig.cs), sn = fixedView<N>(trig.sn), h = fixedView<N>(masses.h);
+    double fx = 0.0, fy = 0.0;
+    const int n = angle_map::size<N>(chain);
+    for (int k = 0; k < n; ++k) {
+      double px = h[k] * cs[k], py = h[k] * sn[k];
+      if (chain.has_across) {
+        px -= masses.h_across[k] * sn[k];
+        py += masses.h_across[k] * cs[k];
+      }
+      const double w2 = w[k] * w[k];
+      fx += -py * wdot[k] - px * w2;
+      fy += px * wdot[k] - py * w2;
+    }
+    return Point2(fx, fy + total_mass_kg * gravity_mps2);
+  }
+
   static void trig(const ChainModel& chain, const VectorN& q, Vec& cs, Vec& sn) {
     const Vec phi = angle_map::times<N>(chain, q) + fixedView<N>(chain.angle_offset_rad);
     cs.resize(chain.n);
@@ -110,6 +136,21 @@ void computeChainDynamics(const ChainModel& chain, const MassDistribution& masse
                           const VectorN& q, const VectorN& qdot, DynamicsTerms& out) {
   dispatchSize(chain.n, [&](auto size) {
     ChainKernel<decltype(size)::value>::dynamics(chain, masses, gravity_mps2, q, qdot, out);
+  });
+}
+
+Point2 chainContactForce(const ChainModel& chain, const MassDistribution& masses, double total_mass_kg,
+                         double gravity_mps2, const AngleTrig& trig, const VectorN& qdot, const VectorN& qdd) {
+  return dispatchSize(chain.n, [&](auto size) {
+    return ChainKernel<decltype(size)::value>::contactForce(chain, masses, total_mass_kg, gravity_mps2, trig, qdot, qdd);
+  });
+}
+
+void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
+                          const AngleTrig& trig, const VectorN& qdot, DynamicsTerms& out) {
+  dispatchSize(chain.n, [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    ChainKernel<N>::dynamics(chain, masses, gravity_mps2, fixedView<N>(trig.cs), fixedView<N>(trig.sn), qdot, out);
   });
 }
 

@@ -47,6 +47,16 @@ MassDistribution massDistribution(const ChainModel& chain, const VectorN& masses
 // Fills M, C and G (not F) of the chain with the given mass distribution.
 void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
                           const VectorN& q, const VectorN& qdot, DynamicsTerms& out);
+// The ground's force on the stance contact (N, world x forward, y up): the rate of the total
+// linear momentum plus the weight, F = m a_com + m g y^, at the configuration of `trig` moving at
+// qdot and accelerating at qdd (the distribution's centre-of-mass part h, h~; masses constant over
+// the instant). The same bits as generic::contactForce.
+Point2 chainContactForce(const ChainModel& chain, const MassDistribution& masses, double total_mass_kg,
+                         double gravity_mps2, const AngleTrig& trig, const VectorN& qdot, const VectorN& qdd);
+
+// The same at the configuration whose absolute angles' trigonometry is `trig` (the same bits).
+void computeChainDynamics(const ChainModel& chain, const MassDistribution& masses, double gravity_mps2,
+                          const AngleTrig& trig, const VectorN& qdot, DynamicsTerms& out);
 // The same with the masses (tree order, kg).
 void computeChainDynamics(const ChainModel& chain, const VectorN& masses_kg, double gravity_mps2,
                           const VectorN& q, const VectorN& qdot, DynamicsTerms& out);

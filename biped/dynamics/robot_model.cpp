@@ -57,6 +57,12 @@ void RobotModel::nominalTerms(Stance s, const VectorN& q, const VectorN& qdot, D
   out.F = jointFrictionTorque(m.nominal_friction, description_.coulomb_velocity_radps, qdot);
 }
 
+void RobotModel::nominalTerms(Stance s, const AngleTrig& trig, const VectorN& qdot, DynamicsTerms& out) const {
+  const StanceModel& m = stance(s);
+  computeChainDynamics(m.chain, m.nominal_distribution, description_.gravity_mps2, trig, qdot, out);
+  out.F = jointFrictionTorque(m.nominal_friction, description_.coulomb_velocity_radps, qdot);
+}
+
 void RobotModel::nominalContactForceMap(Stance s, const VectorN& q, const VectorN& qdot, ContactForceMap& out) const {
   const StanceModel& m = stance(s);
   const ChainModel& chain = m.chain;

@@ -55,6 +55,7 @@ class RobotModel {
 
   // The nominal M, C, G, F of the stance's tree at (q, qdot).
   void nominalTerms(Stance s, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
+  void nominalTerms(Stance s, const AngleTrig& trig, const VectorN& qdot, DynamicsTerms& out) const;
   // The nominal masses' ground force on the stance contact at (q, qdot), as a map of qdd.
   void nominalContactForceMap(Stance s, const VectorN& q, const VectorN& qdot, ContactForceMap& out) const;
 

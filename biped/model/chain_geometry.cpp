@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace biped {
 
@@ -184,12 +185,14 @@ struct Kinematics {
   const ChainModel& chain;
   Vec cs, sn;
 
-  Kinematics(const ChainModel& c, const VectorN& q) : chain(c) {
-    const Vec phi = absoluteAngles(c, q);
-    cs = phi.array().cos();
-    sn = phi.array().sin();
-  }
+  Kinematics(const ChainModel& c, const VectorN& q) : Kinematics(c, Vec(absoluteAngles(c, q)), AbsoluteAngles{}) {}
+  Kinematics(const ChainModel& c, const AngleTrig& trig) : chain(c), cs(trig.cs), sn(trig.sn) {}
 
+ private:
+  struct AbsoluteAngles {};
+  Kinematics(const ChainModel& c, const Vec& phi, AbsoluteAngles) : chain(c), cs(phi.array().cos()), sn(phi.array().sin()) {}
+
+ public:
   Point2 at(const MatrixN& along, const MatrixN& across, int row) const {
     Point2 p(fixedRow<N>(along, row).dot(cs), fixedRow<N>(along, row).dot(sn));
     if (chain.has_across) p += Point2(-fixedRow<N>(across, row).dot(sn), fixedRow<N>(across, row).dot(cs));
@@ -197,6 +200,9 @@ struct Kinematics {
   }
 
   Point2 at(const PointCoefficients& point) const {
+    if (point.along.size() != cs.size() || point.across.size() != cs.size())
+      throw std::invalid_argument("a point's coefficients have " + std::to_string(point.along.size()) + " entries for " +
+                                  std::to_string(cs.size()) + " links");
     // Strided like a row of a matrix, so the sums run in the same order as the rows' above.
     using Row = Eigen::Map<const RowT<N>, 0, Eigen::InnerStride<>>;
     const Row along(point.along.data(), 1, point.along.size(), Eigen::InnerStride<>(1));
@@ -227,21 +233,41 @@ Point2 pointPosition(const ChainModel& chain, const PointCoefficients& point, co
   return dispatchSize(chain.n, [&](auto size) { return Kinematics<decltype(size)::value>(chain, q).at(point); });
 }
 
-Posture forwardKinematics(const ChainModel& chain, const VectorN& q, PostureParts parts) {
-  return dispatchSize(chain.n, [&](auto size) {
+namespace {
+
+template <int N>
+Posture postureOf(const Kinematics<N>& k, PostureParts parts) {
+  const ChainModel& chain = k.chain;
+  Posture out;
+  out.n = chain.n;
+  for (int i = 0; i < chain.n; ++i) {
+    out.joint[i] = k.at(chain.joint_along, chain.joint_across, i);
+    if (parts == PostureParts::JointsAndContact) continue;
+    out.end[i] = k.at(chain.end_along, chain.end_across, i);
+    out.com[i] = k.at(chain.com_along, chain.com_across, i);
+  }
+  out.swing_contact = k.at(chain.swing_contact);
+  out.part = chain.part;
+  return out;
+}
+
+}  // namespace
+
+void absoluteAngleTrig(const ChainModel& chain, const VectorN& q, AngleTrig& out) {
+  dispatchSize(chain.n, [&](auto size) {
     const Kinematics<decltype(size)::value> k(chain, q);
-    Posture out;
-    out.n = chain.n;
-    for (int i = 0; i < chain.n; ++i) {
-      out.joint[i] = k.at(chain.joint_along, chain.joint_across, i);
-      if (parts == PostureParts::JointsAndContact) continue;
-      out.end[i] = k.at(chain.end_along, chain.end_across, i);
-      out.com[i] = k.at(chain.com_along, chain.com_across, i);
-    }
-    out.swing_contact = k.at(chain.swing_contact);
-    out.part = chain.part;
-    return out;
+    out.cs = k.cs;
+    out.sn = k.sn;
   });
+}
+
+Posture forwardKinematics(const ChainModel& chain, const VectorN& q, PostureParts parts) {
+  return dispatchSize(chain.n, [&](auto size) { return postureOf(Kinematics<decltype(size)::value>(chain, q), parts); });
+}
+
+Posture forwardKinematics(const ChainModel& chain, const AngleTrig& trig, PostureParts parts) {
+  return dispatchSize(chain.n,
+                      [&](auto size) { return postureOf(Kinematics<decltype(size)::value>(chain, trig), parts); });
 }
 
 Jacobian2N pointJacobian(const ChainModel& chain, const PointCoefficients& point, const VectorN& q) {

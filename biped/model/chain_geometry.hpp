@@ -87,6 +87,15 @@ VectorN angleMapTimes(const ChainModel& chain, const VectorN& x);
 VectorN angleMapTransposeTimes(const ChainModel& chain, const VectorN& v);
 void angleMapCongruence(const ChainModel& chain, const MatrixN& x, MatrixN& out);  // A^T X A
 
+// cos and sin of the absolute angles phi = A q + b at one configuration: what the kinematics,
+// the closed-form terms and the ground's force all start from. The closed loop computes them once
+// a sample and hands them to each (ClosedLoopSample::trig); the functions that take q compute
+// their own, to the same bits.
+struct AngleTrig {
+  VectorN cs, sn;
+};
+void absoluteAngleTrig(const ChainModel& chain, const VectorN& q, AngleTrig& out);
+
 struct Posture {
   int n = 0;
   std::array<Point2, kMaxDof> joint;  // proximal point of link i (joint i)
@@ -99,6 +108,7 @@ struct Posture {
 // (what the closed loop watches every sample: touchdown and falls).
 enum class PostureParts { All, JointsAndContact };
 Posture forwardKinematics(const ChainModel& chain, const VectorN& q, PostureParts parts = PostureParts::All);
+Posture forwardKinematics(const ChainModel& chain, const AngleTrig& trig, PostureParts parts = PostureParts::All);
 Point2 pointPosition(const ChainModel& chain, const PointCoefficients& point, const VectorN& q);
 
 // Jacobian d p / d q (2 x n) of a point, and the velocity-product term (d/dt J) qdot, for impact

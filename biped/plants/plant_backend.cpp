@@ -9,9 +9,9 @@ std::string toString(PlantKind k) { return enumName(kPlantKindNames, k); }
 
 PlantKind plantKindFromString(const std::string& text) { return parseEnum(kPlantKindNames, text, "plant"); }
 
-void PlantBackend::startAcceleration(const VectorN& tau, VectorN& qdd) {
+void PlantBackend::startAcceleration(const VectorN& tau, const AngleTrig* trig, VectorN& qdd) {
   const BipedDynamics& dyn = dynamics();
-  dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd);
+  dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd, trig);
 }
 
 std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,

@@ -152,8 +152,11 @@ void CoreLoop::computeReference() {
   const BipedDynamics& dyn = plant_->dynamics();
   ControlInput& in = sample_.input;
   sample_.chain = &dyn.chain();
-  dyn.nominal(in.q, in.qdot, in.nominal);
-  sample_.posture = dyn.posture(in.q, PostureParts::JointsAndContact);
+  // The nominal terms, the posture and the ground's force (computeResponse) share the sample's
+  // trigonometry: computed once.
+  absoluteAngleTrig(dyn.chain(), in.q, sample_.trig);
+  dyn.nominal(sample_.trig, in.qdot, in.nominal);
+  sample_.posture = dyn.posture(sample_.trig, PostureParts::JointsAndContact);
   // How far the step has come: the time for a time-based gait, the phase variable for one that
   // follows the state (zero_dynamics_gait.hpp).
   const double s = sample_.t - sample_.step_start;
@@ -254,10 +257,10 @@ void CoreLoop::computeResponse() {
   const BipedDynamics& dyn = plant_->dynamics();
   const ControlInput& in = sample_.input;
   // The actual acceleration at the sample with tau held: the first stage of the advance, computed once.
-  plant_->startAcceleration(sample_.output.tau, sample_.qdd_actual);
+  plant_->startAcceleration(sample_.output.tau, &sample_.trig, sample_.qdd_actual);
   dyn.uncertaintyFromAcceleration(in.nominal, sample_.output.tau, sample_.qdd_actual, sample_.uncertainty);
   sample_.masses = dyn.actualMasses(sample_.t);
-  sample_.contact_force_N = dyn.contactForce(sample_.masses, in.q, in.qdot, sample_.qdd_actual, contact_distribution_);
+  sample_.contact_force_N = dyn.contactForce(sample_.masses, sample_.trig, in.qdot, sample_.qdd_actual, contact_distribution_);
 }
 
 Verdict CoreLoop::control() {

@@ -60,6 +60,7 @@ struct ClosedLoopSample {
   // t, dt, the measured q, qdot, the reference (from `referenced` on) and the nominal terms at
   // the measured state (from `referenced` on).
   ControlInput input;
+  AngleTrig trig;   // cos and sin of the absolute angles at the measured q (from `referenced` on)
   Posture posture;  // the joints and the swing contact (PostureParts::JointsAndContact), stance frame
   double phase = 0.0;  // how far the step has come: time over duration, or the gait's own phase
   // From `controlled` on: the torque applied (output.tau: the command within the actuator

@@ -171,7 +171,7 @@ TEST_CASE("the closed-form plant allocates nothing per advance or stance exchang
   const long before = test::heapAllocations();
   VectorN qdd;
   for (int k = 1; k < 200; ++k) {
-    plant.startAcceleration(tau, qdd);
+    plant.startAcceleration(tau, nullptr, qdd);
     plant.advance(tau, (k + 1) * 2.5e-4);
   }
   plant.setState(Stance::Left, plant.q(), plant.qdot(), plant.time());
@@ -193,12 +193,12 @@ TEST_CASE("the closed-form plant's start acceleration is the plant equation's an
       const double t_next = 0.1 + (k + 1) * 2.5e-4;
       VectorN qdd, expected, qdd_simbody;
       // Odd samples ask with another torque than the advance holds: the advance must not reuse it.
-      asked.startAcceleration(k % 2 ? other : tau, qdd);
+      asked.startAcceleration(k % 2 ? other : tau, nullptr, qdd);
       const BipedDynamics& dyn = asked.dynamics();
       dyn.actualAcceleration(dyn.actualInstant(asked.time()), asked.q(), asked.qdot(), k % 2 ? other : tau, expected);
       CHECK(qdd == expected);
       simbody.setState(stance, asked.q(), asked.qdot(), asked.time());
-      simbody.startAcceleration(k % 2 ? other : tau, qdd_simbody);
+      simbody.startAcceleration(k % 2 ? other : tau, nullptr, qdd_simbody);
       CHECK(test::relativeError(qdd_simbody, expected) < 1e-12);
       asked.advance(tau, t_next);
       plain.advance(tau, t_next);

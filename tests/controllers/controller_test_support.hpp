@@ -10,6 +10,7 @@
 
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,7 @@ inline VectorN testPosture(const RobotDescription& robot) {
 }
 
 inline VectorN uniformVector(std::mt19937& rng, double half_width, int n = 9) {
+  if (n < 0 || n > kMaxDof) throw std::invalid_argument("uniformVector: size " + std::to_string(n));
   std::uniform_real_distribution<double> u(-half_width, half_width);
   VectorN v(n);
   for (int j = 0; j < n; ++j) v[j] = u(rng);
