@@ -8,20 +8,23 @@ namespace biped::gaits {
 namespace {
 
 // sum_k c_k B_{k,m}(s) for every row of c, the Bernstein form of degree m, by de Casteljau's
-// recurrence (stable, no binomial coefficients, no powers), one row at a time on the stack: the
-// same arithmetic per entry as the recurrence on whole columns, without their dynamic-size
-// temporaries (the state-following gait evaluates it three times a sample).
+// recurrence (stable, no binomial coefficients, no powers) on whole columns in a stack buffer: the
+// same arithmetic per entry as on Eigen's columns, without their dynamic-size temporaries (the
+// state-following gait evaluates it three times a sample).
 void bernstein(const BezierCoefficients& c, int m, double s, VectorN& out) {
   const int rows = static_cast<int>(c.rows());
-  const double* data = c.data();
+  double work[(kMaxBezierDegree + 1) * kMaxDof];
+  const double* data = c.data();  // column-major: column k at k * rows
+  for (int i = 0; i < (m + 1) * rows; ++i) work[i] = data[i];
+  const double u = 1.0 - s;
+  for (int level = m; level > 0; --level)
+    for (int k = 0; k < level; ++k) {
+      double* column = work + k * rows;
+      const double* next = column + rows;
+      for (int r = 0; r < rows; ++r) column[r] = u * column[r] + s * next[r];
+    }
   out.resize(rows);
-  double work[kMaxBezierDegree + 1];
-  for (int r = 0; r < rows; ++r) {
-    for (int k = 0; k <= m; ++k) work[k] = data[r + k * rows];
-    for (int level = m; level > 0; --level)
-      for (int k = 0; k < level; ++k) work[k] = (1.0 - s) * work[k] + s * work[k + 1];
-    out[r] = work[0];
-  }
+  for (int r = 0; r < rows; ++r) out[r] = work[r];
 }
 
 }  // namespace

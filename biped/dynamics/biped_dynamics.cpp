@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -42,6 +43,19 @@ BipedDynamics::BipedDynamics(std::shared_ptr<const RobotModel> model, Stance sta
   for (const JointData& joint : robot.joints) disturbance_Nm_.push_back(joint.disturbance_Nm);
   cacheActualFriction();
   cacheBaseDistribution();
+  cacheConstantMasses();
+}
+
+void BipedDynamics::cacheConstantMasses() {
+  const bool constant = levels_.alpha == 0.0 || std::all_of(actual_mass_kg_.begin(), actual_mass_kg_.end(),
+                                                  [](const TimeExpression& e) { return e.isConstant(); });
+  if (!constant) return;
+  try {
+    constant_masses_ = evaluateActualMasses(0.0);
+    constant_masses_valid_ = true;
+  } catch (const UnphysicalModelError&) {
+    // Left to each evaluation, which names its time.
+  }
 }
 
 BipedDynamics::BipedDynamics(const RobotDescription& robot, Stance stance, UncertaintyLevels levels)
@@ -78,7 +92,7 @@ void BipedDynamics::cacheActualFriction() {
   }
 }
 
-ActualMasses BipedDynamics::actualMasses(double t) const {
+ActualMasses BipedDynamics::evaluateActualMasses(double t) const {
   ActualMasses m;
   m.kg = VectorN::Zero(chain().n);
   for (int p = 0; p < chain().n; ++p) {
@@ -162,8 +176,17 @@ void BipedDynamics::actualInstant(double t, ActualInstant& a) const {
   a.t = t;
   a.masses = actualMasses(t);
   // K and h are linear in the masses: the base plus a term per link off the base, i.e. the
-  // time-varying ones (81 multiplications each instead of K's 729).
+  // time-varying ones (81 multiplications each instead of K's 729). An instant at the base (every
+  // instant of a time-invariant actual model, alpha = 0 among them) keeps the copy it has.
+  bool at_base = true;
+  for (int p = 0; p < chain().n; ++p) at_base = at_base && a.masses.kg[p] == base_masses_kg_[p];
+  if (at_base && a.distribution_base_of == this) {
+    a.disturbance_Nm = disturbance(t);
+    a.mass_rate_kgps = robot().mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain().n);
+    return;
+  }
   a.distribution = base_distribution_;
+  a.distribution_base_of = at_base ? this : nullptr;
   for (int p = 0; p < chain().n; ++p) {
     const double delta = a.masses.kg[p] - base_masses_kg_[p];
     if (delta == 0.0) continue;
@@ -192,7 +215,11 @@ void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
 
 void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot,
                                        const VectorN& tau, VectorN& qdd, const AngleTrig* trig) const {
-  DynamicsTerms act(chain().n);
+  // M, C and G are all written (F is not read): no zeroing first.
+  DynamicsTerms act;
+  act.M.resize(chain().n, chain().n);
+  act.C.resize(chain().n);
+  act.G.resize(chain().n);
   if (trig)
     computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, *trig, qdot, act);
   else
@@ -229,8 +256,13 @@ void BipedDynamics::uncertaintyFromAcceleration(const VectorN& q, const VectorN&
 void BipedDynamics::uncertaintyFromAcceleration(const DynamicsTerms& nom, const VectorN& tau, const VectorN& qdd_actual,
                                                 UncertaintyTerms& out) const {
   // As a difference of accelerations: with the nominal plant (alpha = beta = 0) both come from
-  // the same factorization of the same right-hand side, so Gamma = 0 exactly.
+  // the same factorization of the same right-hand side, so Gamma = 0 exactly; it is set so there.
   out.qdd_actual = qdd_actual;
+  if (levels_.alpha == 0.0 && levels_.beta == 0.0) {
+    out.Gamma.setZero(chain().n);
+    out.Pi.setZero(chain().n);
+    return;
+  }
   VectorN qdd_nominal;
   solvePositiveDefinite(nom.M, VectorN(tau - nom.C - nom.G - nom.F), qdd_nominal);
   out.Gamma = qdd_actual - qdd_nominal;
@@ -238,18 +270,21 @@ void BipedDynamics::uncertaintyFromAcceleration(const DynamicsTerms& nom, const 
 }
 
 Point2 BipedDynamics::contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
-                                  MassDistribution& scratch) const {
+                                  ContactScratch& scratch) const {
   AngleTrig trig;
   absoluteAngleTrig(chain(), q, trig);
   return contactForce(masses, trig, qdot, qdd, scratch);
 }
 
 Point2 BipedDynamics::contactForce(const ActualMasses& masses, const AngleTrig& trig, const VectorN& qdot,
-                                  const VectorN& qdd, MassDistribution& scratch) const {
+                                  const VectorN& qdd, ContactScratch& scratch) const {
   const ChainModel& c = chain();
-  scratch.h.noalias() = c.com_along.transpose() * masses.kg;
-  if (c.has_across) scratch.h_across.noalias() = c.com_across.transpose() * masses.kg;
-  return chainContactForce(c, scratch, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
+  if (scratch.masses_kg.size() != masses.kg.size() || scratch.masses_kg != masses.kg) {
+    scratch.com.h.noalias() = c.com_along.transpose() * masses.kg;
+    if (c.has_across) scratch.com.h_across.noalias() = c.com_across.transpose() * masses.kg;
+    scratch.masses_kg = masses.kg;
+  }
+  return chainContactForce(c, scratch.com, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
 }
 
 double BipedDynamics::kineticEnergy(const VectorN& q, const VectorN& qdot) const {

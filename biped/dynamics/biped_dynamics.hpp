@@ -46,12 +46,16 @@ struct ActualMasses {
   std::uint16_t clamped_mask = 0;  // bit p set: chain link p was clamped to the floor
 };
 
+class BipedDynamics;
+
 // What of the actual plant depends on time alone, at one instant: an integrator evaluates it
 // once per distinct stage time and reuses it (RK4's two midpoint stages share one).
 struct ActualInstant {
   double t = 0.0;
   ActualMasses masses;
   MassDistribution distribution;             // of masses.kg
+  // The dynamics whose base distribution `distribution` is (no link off its base mass), or null.
+  const BipedDynamics* distribution_base_of = nullptr;
   VectorN disturbance_Nm;  // beta * tau_d(t), tree joints
   VectorN mass_rate_kgps;  // d masses.kg / dt; zero unless robot().mass_rate_term
 };
@@ -91,8 +95,11 @@ class BipedDynamics {
 
   VectorN nominalFriction(const VectorN& qdot) const { return friction(stance_model_->nominal_friction, qdot); }
 
-  // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy.
-  ActualMasses actualMasses(double t) const;
+  // Actual plant at time t. Throws UnphysicalModelError per the robot's mass policy. Masses that
+  // do not depend on time (alpha = 0, or constant expressions) are evaluated once.
+  ActualMasses actualMasses(double t) const {
+    return constant_masses_valid_ ? constant_masses_ : evaluateActualMasses(t);
+  }
   // Cbar includes massRateTerm when robot().mass_rate_term.
   void actual(double t, const VectorN& q, const VectorN& qdot, DynamicsTerms& out) const;
   // d/dt of the actual masses at t (tree order, kg/s): alpha times the mass expressions'
@@ -128,12 +135,17 @@ class BipedDynamics {
   // momentum plus the weight, F = sum_i m_i a_com_i + m g y^. The masses are taken as constant over
   // the instant: with time-varying masses the momentum's rate would also carry
   // sum_i (dm_i/dt) v_com_i, which is not included (nor is it in the paper's plant equation unless
-  // robot().mass_rate_term). `scratch` receives the centre-of-mass part of the masses'
-  // distribution (h = A^T m, h~ = B^T m: all the force needs), so nothing is allocated.
+  // robot().mass_rate_term). `scratch` keeps the centre-of-mass part of the masses' distribution
+  // (h = A^T m, h~ = B^T m: all the force needs) for the masses it was made for, so nothing is
+  // allocated and constant masses cost it once.
+  struct ContactScratch {
+    VectorN masses_kg;       // what `com` was made for
+    MassDistribution com;    // h and h~ of masses_kg
+  };
   Point2 contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
-                      MassDistribution& scratch) const;
+                      ContactScratch& scratch) const;
   Point2 contactForce(const ActualMasses& masses, const AngleTrig& trig, const VectorN& qdot, const VectorN& qdd,
-                      MassDistribution& scratch) const;
+                      ContactScratch& scratch) const;
 
   Posture posture(const VectorN& q, PostureParts parts = PostureParts::All) const {
     return forwardKinematics(chain(), q, parts);
@@ -153,6 +165,10 @@ class BipedDynamics {
   // The base of the actual mass distribution, which actualInstant updates by one rank-one term
   // (StanceModel::link_unit) per link whose mass differs from the base's.
   void cacheBaseDistribution();
+  ActualMasses evaluateActualMasses(double t) const;
+  // The masses when they do not depend on time and are physical (else actualMasses evaluates,
+  // and throws, at each t).
+  void cacheConstantMasses();
   // Throws UnphysicalModelError naming t and Mbar's smallest eigenvalue.
   [[noreturn]] void throwIndefinite(double t, const MatrixN& m_bar) const;
 
@@ -168,6 +184,8 @@ class BipedDynamics {
   // nominal ones of the others, so that only the time-varying links need a term.
   VectorN base_masses_kg_;
   MassDistribution base_distribution_;
+  ActualMasses constant_masses_;
+  bool constant_masses_valid_ = false;
 };
 
 }  // namespace biped

@@ -68,7 +68,7 @@ class CoreLoop {
   IntervalStart interval_;  // the interval that ends at the sample (invalid before the first)
   std::vector<double> diagnostics_;
   std::vector<TouchdownRecord> touchdowns_;  // so far, for a caller that steps the loop
-  MassDistribution contact_distribution_;  // its centre-of-mass part, for the contact force
+  BipedDynamics::ContactScratch contact_scratch_;  // the masses' centre-of-mass part, for the contact force
   VectorN torque_limit_;                   // N m per joint, the robot file's (infinite: none)
   SimulationResult result_;
   long k_ = 0;                  // the control sample's index: t = k h
@@ -112,6 +112,9 @@ CoreLoop::CoreLoop(const std::shared_ptr<const RobotModel>& robot, UncertaintyLe
 }
 
 Verdict CoreLoop::ask(Verdict (Monitor::*point)(const ClosedLoopSample&), const Monitor* after) {
+  const Monitor::Point bit = point == &Monitor::measured     ? Monitor::kMeasured
+                             : point == &Monitor::referenced ? Monitor::kReferenced
+                                                             : Monitor::kControlled;
   Verdict pending;
   bool asking = after == nullptr;
   for (const auto& monitor : monitors_.all) {
@@ -119,6 +122,7 @@ Verdict CoreLoop::ask(Verdict (Monitor::*point)(const ClosedLoopSample&), const 
       asking = monitor.get() == after;
       continue;
     }
+    if (!monitor->listensTo(bit)) continue;
     Verdict v = ((*monitor).*point)(sample_);
     if (v.action == Verdict::Action::StopAfterThisSample) {
       if (pending.proceeds()) pending = std::move(v);
@@ -260,7 +264,7 @@ void CoreLoop::computeResponse() {
   plant_->startAcceleration(sample_.output.tau, &sample_.trig, sample_.qdd_actual);
   dyn.uncertaintyFromAcceleration(in.nominal, sample_.output.tau, sample_.qdd_actual, sample_.uncertainty);
   sample_.masses = dyn.actualMasses(sample_.t);
-  sample_.contact_force_N = dyn.contactForce(sample_.masses, sample_.trig, in.qdot, sample_.qdd_actual, contact_distribution_);
+  sample_.contact_force_N = dyn.contactForce(sample_.masses, sample_.trig, in.qdot, sample_.qdd_actual, contact_scratch_);
 }
 
 Verdict CoreLoop::control() {

@@ -102,9 +102,11 @@ struct Verdict {
 class Monitor {
  public:
   virtual ~Monitor() = default;
-  virtual Verdict measured(const ClosedLoopSample&) { return Verdict::proceed(); }
-  virtual Verdict referenced(const ClosedLoopSample&) { return Verdict::proceed(); }
-  virtual Verdict controlled(const ClosedLoopSample&) { return Verdict::proceed(); }
+  // The three points of a sample. A monitor that does not override one is asked there once: the
+  // default marks it as not listening (listensTo), and the loop skips it from then on.
+  virtual Verdict measured(const ClosedLoopSample&) { return notListening(kMeasured); }
+  virtual Verdict referenced(const ClosedLoopSample&) { return notListening(kReferenced); }
+  virtual Verdict controlled(const ClosedLoopSample&) { return notListening(kControlled); }
   // The verdict at the instant located for this monitor's Locate (the sample moved there, or the
   // sample itself when the interval holds no root).
   virtual Verdict located(const ClosedLoopSample&) { return Verdict::proceed(); }
@@ -113,6 +115,16 @@ class Monitor {
   virtual Verdict touchedDown(const TouchdownRecord&, const ImpactResult&) { return Verdict::proceed(); }
   // What the monitor watched, into the result, when the run ends (however it ends).
   virtual void report(SimulationResult&) {}
+
+  enum Point : unsigned { kMeasured = 1, kReferenced = 2, kControlled = 4 };
+  bool listensTo(Point p) const { return (listening_ & p) != 0; }
+
+ private:
+  Verdict notListening(Point p) {
+    listening_ &= ~static_cast<unsigned>(p);
+    return Verdict::proceed();
+  }
+  unsigned listening_ = kMeasured | kReferenced | kControlled;
 };
 
 // " at t = 0.1234 s": how every stop reason names its time (6 significant digits).

@@ -58,7 +58,7 @@ double LowestPointHeight::value(const IntervalState& s) {
 double ContactForceMargin::value(const IntervalState& s) {
   s.dynamics.actualInstant(s.t, instant_);
   s.dynamics.actualAcceleration(instant_, s.q, s.qdot, s.tau, qdd_);
-  const Point2 f = s.dynamics.contactForce(instant_.masses, s.q, s.qdot, qdd_, distribution_);
+  const Point2 f = s.dynamics.contactForce(instant_.masses, s.q, s.qdot, qdd_, contact_scratch_);
   return std::min(f.y() - ground_.min_normal_force_N, ground_.friction_coefficient * f.y() - std::abs(f.x()));
 }
 
@@ -391,7 +391,7 @@ Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
                          "the time series reached its limit of " + std::to_string(max_records_) +
                              " rows (max_timeseries_bytes)" + atTime(s.t) + ", past the planned end " +
                              shortestText(planned_end_s_) + " s; raise record_every or max_timeseries_bytes");
-  SampleRecord r;
+  SampleRecord& r = records_.emplace_back();  // filled in place: a record is over a kilobyte
   r.t = s.t;
   r.step = s.step;
   r.stance = s.stance;
@@ -408,7 +408,6 @@ Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
   if (diagnostics_) r.diagnostics = *diagnostics_;
   r.pivot_world = s.pivot_world;
   r.contact_force_N = s.contact_force_N;
-  records_.push_back(std::move(r));
   return Verdict::proceed();
 }
 

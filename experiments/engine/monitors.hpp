@@ -99,7 +99,7 @@ class ContactForceMargin final : public EventWitness {
   Ground ground_;
   ActualInstant instant_;  // scratch: the actual model at the witness's instant
   VectorN qdd_;
-  MassDistribution distribution_;
+  BipedDynamics::ContactScratch contact_scratch_;
 };
 
 class TouchdownMonitor final : public Monitor {

@@ -7,19 +7,19 @@
 //           and the paper's scenario the same way (iabc, alpha = beta = 1: the uncertain plant);
 //   direct  the same written directly on the project's kernels, nothing else: the gait's sample,
 //           the nominal M, C, G, F (BipedDynamics::nominal), torqueWithPassiveToe, and RK4 of
-//           M qdd = tau - C - G - F with a Cholesky solve per stage: this design's limit;
+//           M qdd = tau - C - G - F with the plant's Cholesky kernel (FixedCholesky) per stage:
+//           this design's limit;
 //   mujoco  the same law on MuJoCo's M, bias and passive forces (mj_forward, mj_fullM) and
 //           MuJoCo's RK4 (mj_step) as the plant, on the nine-link MJCF that `biped export` writes.
 // Each loop's final state is checked against the engine's (counter `final_q_difference`, rad):
 // the three do the same work. Run: scripts/bench_reference_loops.sh (interleaved rounds, ratios).
+#include "biped/model/fixed_cholesky.hpp"
 #include "biped/model/robot_export.hpp"
 #include "controllers/underactuation.hpp"
 #include "experiments/engine/session.hpp"
 
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
-
-#include <Eigen/Cholesky>
 
 #include <unistd.h>
 
@@ -104,12 +104,12 @@ void directLoop(benchmark::State& st) {
   const VectorN kp = gains("Kp"), kd = gains("Kd");
   const int samples = samplesOfTheStep(gait);
   DynamicsTerms terms(9);
-  Eigen::LLT<MatrixN> cholesky(9);
+  FixedCholesky<9> cholesky;
   VectorN q(9), qdot(9), difference(9);
   const auto acceleration = [&](const VectorN& at_q, const VectorN& at_qdot, const VectorN& tau, VectorN& qdd) {
     dynamics.nominal(at_q, at_qdot, terms);
-    cholesky.compute(terms.M);
-    qdd = cholesky.solve(tau - terms.C - terms.G - terms.F);
+    cholesky.compute(fixedView<9>(terms.M));
+    cholesky.solve(VectorN(tau - terms.C - terms.G - terms.F), qdd);
   };
   double simulated_s = 0.0;
   for (auto _ : st) {

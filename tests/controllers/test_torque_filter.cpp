@@ -134,7 +134,7 @@ TEST_CASE("the nominal contact-force map gives the ground force of the dynamics 
       const int n = dynamics.dof();
       ActualMasses masses;
       masses.kg = dynamics.chain().mass_nominal_kg;
-      MassDistribution scratch;
+      BipedDynamics::ContactScratch scratch;
       ContactForceMap map;
       for (int trial = 0; trial < 20; ++trial) {
         const VectorN q = test::testPosture(*robot) + test::uniformVector(rng, 0.3, n);
