@@ -11,8 +11,9 @@ namespace {
 // recurrence (stable, no binomial coefficients, no powers) on whole columns in a stack buffer: the
 // same arithmetic per entry as on Eigen's columns, without their dynamic-size temporaries (the
 // state-following gait evaluates it three times a sample).
-void bernstein(const BezierCoefficients& c, int m, double s, VectorN& out) {
-  const int rows = static_cast<int>(c.rows());
+template <int Rows>
+void bernsteinRows(const BezierCoefficients& c, int m, double s, VectorN& out) {
+  const int rows = Rows == Eigen::Dynamic ? static_cast<int>(c.rows()) : Rows;
   double work[(kMaxBezierDegree + 1) * kMaxDof];
   const double* data = c.data();  // column-major: column k at k * rows
   for (int i = 0; i < (m + 1) * rows; ++i) work[i] = data[i];
@@ -25,6 +26,16 @@ void bernstein(const BezierCoefficients& c, int m, double s, VectorN& out) {
     }
   out.resize(rows);
   for (int r = 0; r < rows; ++r) out[r] = work[r];
+}
+
+// The shipped robots' output counts (RABBIT 4, the nine-link robot 8) at compile time, so that
+// the row loops unroll.
+void bernstein(const BezierCoefficients& c, int m, double s, VectorN& out) {
+  switch (c.rows()) {
+    case 4: return bernsteinRows<4>(c, m, s, out);
+    case 8: return bernsteinRows<8>(c, m, s, out);
+    default: return bernsteinRows<Eigen::Dynamic>(c, m, s, out);
+  }
 }
 
 }  // namespace
