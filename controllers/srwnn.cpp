@@ -43,8 +43,10 @@ void Srwnn::compute(const Input& x, Sample& out) const {
       const double theta_jk = W[theta(j, k)], d_jk = W[d(j, k)];
       const double u = x[k] + previous_phi_(j, k) * theta_jk;  // eq. (3)
       z(j, k) = (u - W[m(j, k)]) / d_jk;
-      out.phi(j, k) = motherWavelet(z(j, k));
-      dphi(j, k) = motherWaveletDerivative(z(j, k));
+      // phi and phi' share their Gaussian (the same products as motherWavelet and its derivative).
+      const double gaussian = std::exp(-0.5 * z(j, k) * z(j, k));
+      out.phi(j, k) = -z(j, k) * gaussian;
+      dphi(j, k) = (z(j, k) * z(j, k) - 1.0) * gaussian;
       // dz/dp through this sample and, in the recursive form, through the memory; the carried
       // sensitivities are zero in the truncated form, which leaves the table of docs/controllers.md.
       const double dz_dm = (theta_jk * sensitivity_m_(j, k) - 1.0) / d_jk;
