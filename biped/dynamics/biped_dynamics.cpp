@@ -180,25 +180,22 @@ void BipedDynamics::actualInstant(double t, ActualInstant& a) const {
   // instant of a time-invariant actual model, alpha = 0 among them) keeps the copy it has.
   bool at_base = true;
   for (int p = 0; p < chain().n; ++p) at_base = at_base && a.masses.kg[p] == base_masses_kg_[p];
-  if (at_base && a.distribution_base_of == this) {
-    a.disturbance_Nm = disturbance(t);
-    a.mass_rate_kgps = robot().mass_rate_term ? actualMassRates(t, a.masses) : VectorN::Zero(chain().n);
-    return;
-  }
-  a.distribution = base_distribution_;
-  a.distribution_base_of = at_base ? this : nullptr;
-  for (int p = 0; p < chain().n; ++p) {
-    const double delta = a.masses.kg[p] - base_masses_kg_[p];
-    if (delta == 0.0) continue;
-    const MassDistribution& unit = stance_model_->link_unit[p];
-    dispatchSize(chain().n, [&](auto size) {
-      constexpr int N = decltype(size)::value;
-      fixedView<N>(a.distribution.K) += delta * fixedView<N>(unit.K);
-    });
-    a.distribution.h += delta * unit.h;
-    if (chain().has_across) {
-      a.distribution.S += delta * unit.S;
-      a.distribution.h_across += delta * unit.h_across;
+  if (!at_base || a.distribution_base_of != this) {
+    a.distribution = base_distribution_;
+    a.distribution_base_of = at_base ? this : nullptr;
+    for (int p = 0; p < chain().n; ++p) {
+      const double delta = a.masses.kg[p] - base_masses_kg_[p];
+      if (delta == 0.0) continue;
+      const MassDistribution& unit = stance_model_->link_unit[p];
+      dispatchSize(chain().n, [&](auto size) {
+        constexpr int N = decltype(size)::value;
+        fixedView<N>(a.distribution.K) += delta * fixedView<N>(unit.K);
+      });
+      a.distribution.h += delta * unit.h;
+      if (chain().has_across) {
+        a.distribution.S += delta * unit.S;
+        a.distribution.h_across += delta * unit.h_across;
+      }
     }
   }
   a.disturbance_Nm = disturbance(t);
@@ -279,10 +276,12 @@ Point2 BipedDynamics::contactForce(const ActualMasses& masses, const VectorN& q,
 Point2 BipedDynamics::contactForce(const ActualMasses& masses, const AngleTrig& trig, const VectorN& qdot,
                                   const VectorN& qdd, ContactScratch& scratch) const {
   const ChainModel& c = chain();
-  if (scratch.masses_kg.size() != masses.kg.size() || scratch.masses_kg != masses.kg) {
+  // h depends on the stance's tree too: a scratch kept across a stance exchange is made again.
+  if (scratch.chain != &c || scratch.masses_kg != masses.kg) {
     scratch.com.h.noalias() = c.com_along.transpose() * masses.kg;
     if (c.has_across) scratch.com.h_across.noalias() = c.com_across.transpose() * masses.kg;
     scratch.masses_kg = masses.kg;
+    scratch.chain = &c;
   }
   return chainContactForce(c, scratch.com, masses.kg.sum(), robot().gravity_mps2, trig, qdot, qdd);
 }

@@ -139,8 +139,9 @@ class BipedDynamics {
   // (h = A^T m, h~ = B^T m: all the force needs) for the masses it was made for, so nothing is
   // allocated and constant masses cost it once.
   struct ContactScratch {
-    VectorN masses_kg;       // what `com` was made for
-    MassDistribution com;    // h and h~ of masses_kg
+    const ChainModel* chain = nullptr;  // the tree and masses `com` was made for
+    VectorN masses_kg;
+    MassDistribution com;               // h and h~ of masses_kg on chain
   };
   Point2 contactForce(const ActualMasses& masses, const VectorN& q, const VectorN& qdot, const VectorN& qdd,
                       ContactScratch& scratch) const;

@@ -3,6 +3,7 @@
 // symbolic fixtures; alpha = beta = 0 is the nominal robot, exactly, for every shipped robot;
 // unphysical models stop.
 #include "biped/dynamics/biped_dynamics.hpp"
+#include "biped/model/fixed_cholesky.hpp"
 #include "biped/plants/simbody_biped.hpp"
 #include "fixtures.hpp"
 #include "robot_test_support.hpp"
@@ -98,9 +99,14 @@ TEST_CASE("alpha = beta = 0 reproduces the nominal plant exactly") {
           DynamicsTerms nom(n);
           dyn.nominal(x.q, x.qdot, nom);
           CHECK(relativeError(u.qdd_actual, VectorN(nom.M.lu().solve(tau - nom.C - nom.G - nom.F))) < 1e-10);
-          // The plant's own path gives the same zero.
-          VectorN qdd;
+          // The plant's own path gives the same zero: its acceleration is the nominal model's to the
+          // bit (what lets uncertaintyFromAcceleration set Gamma = 0 for the nominal plant).
+          VectorN qdd, qdd_nominal;
           dyn.actualAcceleration(dyn.actualInstant(t), x.q, x.qdot, tau, qdd);
+          FixedCholesky<Eigen::Dynamic> cholesky;
+          REQUIRE(cholesky.compute(nom.M));
+          cholesky.solve(VectorN(tau - nom.C - nom.G - nom.F), qdd_nominal);
+          CHECK(qdd == qdd_nominal);
           UncertaintyTerms from_qdd;
           dyn.uncertaintyFromAcceleration(x.q, x.qdot, tau, qdd, from_qdd);
           CHECK(from_qdd.Gamma == VectorN::Zero(n));

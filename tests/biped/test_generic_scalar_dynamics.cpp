@@ -84,6 +84,43 @@ TEST_CASE("generic closed form with double equals the fixed-size kernels, points
   CHECK(worst_impact < 1e-9);  // random trees have ill-conditioned extended mass matrices
 }
 
+// The closed loop computes the absolute angles' trigonometry once a sample (AngleTrig) and hands
+// it to the terms, the posture and the ground's force: each must give its q path's (and the generic
+// force's) result to the last bit, across terms of off-axis points included.
+TEST_CASE("the shared trigonometry gives the terms, posture and ground force of q to the bit") {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const auto& [robot, stance] : cases(rng)) {
+    const ChainModel chain = buildChainModel(robot, stance);
+    const int n = chain.n;
+    const MassDistribution md = massDistribution(chain, chain.mass_nominal_kg);
+    for (int trial = 0; trial < 10; ++trial) {
+      VectorN q(n), qdot(n), qdd(n);
+      for (int i = 0; i < n; ++i) q[i] = 2 * u(rng), qdot[i] = 3 * u(rng), qdd[i] = 5 * u(rng);
+      AngleTrig trig;
+      absoluteAngleTrig(chain, q, trig);
+      DynamicsTerms of_q(n), of_trig(n);
+      computeChainDynamics(chain, md, 9.81, q, qdot, of_q);
+      computeChainDynamics(chain, md, 9.81, trig, qdot, of_trig);
+      CHECK(of_trig.M == of_q.M);
+      CHECK(of_trig.C == of_q.C);
+      CHECK(of_trig.G == of_q.G);
+      const Posture p_q = forwardKinematics(chain, q), p_trig = forwardKinematics(chain, trig);
+      for (int i = 0; i < n; ++i) {
+        CHECK(p_trig.joint[i] == p_q.joint[i]);
+        CHECK(p_trig.end[i] == p_q.end[i]);
+        CHECK(p_trig.com[i] == p_q.com[i]);
+      }
+      CHECK(p_trig.swing_contact == p_q.swing_contact);
+      const auto f_generic = generic::contactForce<double>(chain, md, chain.mass_nominal_kg.sum(), 9.81,
+                                                           generic::trig<double>(chain, q), qdot, qdd);
+      const Point2 f = chainContactForce(chain, md, chain.mass_nominal_kg.sum(), 9.81, trig, qdot, qdd);
+      CHECK(f.x() == f_generic[0]);
+      CHECK(f.y() == f_generic[1]);
+    }
+  }
+}
+
 TEST_CASE("generic closed form carries exact derivatives through an AD scalar") {
   using Grad = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
   using AD = Eigen::AutoDiffScalar<Grad>;
