@@ -30,6 +30,7 @@ biped_test(test_biped
   biped/test_rotor_inertia.cpp
   biped/test_elf_check.cpp
   biped/test_number_text.cpp
+  biped/test_time_expression.cpp
   biped/test_toml_reader.cpp
   biped/test_name_suggestion.cpp
   biped/test_data_files.cpp

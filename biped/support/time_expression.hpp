@@ -6,6 +6,8 @@
 // costs nothing per step; a time-dependent one is a bytecode evaluation (tens of ns).
 // Not thread-safe, even const: an evaluation writes the parser's variable and stack. Evaluate a copy
 // of your own (copies are independent; BipedDynamics holds its own copies of a shared robot's).
+// Copies are cheap after the first: a thread keeps the parsers of the expressions it destroyed and
+// a copy (or a new expression) of the same text takes one instead of parsing again.
 #pragma once
 
 #include <memory>
@@ -37,8 +39,10 @@ class TimeExpression {
   bool isConstant() const { return parser_ == nullptr; }
   const std::string& text() const { return text_; }
 
+  struct Parser;  // muParser and its variable t; opaque (time_expression.cpp)
+
  private:
-  struct Parser;
+  void releaseParser() noexcept;  // to the thread's pool, if it has one
   std::string text_;
   double constant_ = 0.0;
   std::unique_ptr<Parser> parser_;  // null for constants

@@ -1,7 +1,8 @@
 // Cost of the dynamics on the hot path: the nominal M, C, G a controller evaluates every sample,
 // and one right-hand side of the actual plant (Simbody forward dynamics with ActualPlantForce)
 // against Simbody's plain forward dynamics of the same tree, for each shipped robot (nine_link:
-// Table 1 of the paper, rabbit: RABBIT). Run: scripts/bench.sh
+// Table 1 of the paper, rabbit: RABBIT); and what making a run's actual model costs. Run:
+// scripts/bench.sh
 #include "biped/dynamics/biped_dynamics.hpp"
 #include "biped/plants/simbody_biped.hpp"
 
@@ -105,5 +106,35 @@ BENCHMARK_CAPTURE(BM_ForwardDynamicsActualPlant, nine_link, Robot::NineLink);
 BENCHMARK_CAPTURE(BM_ForwardDynamicsActualPlant, rabbit, Robot::Rabbit);
 
 }  // namespace
+
+// What a sweep's run pays to make its plant's model: the robot's time-varying expressions are
+// copied, from the thread's parsers of earlier runs (TimeExpression), after the first run.
+void BM_ActualModelMade(benchmark::State& st, Robot which) {
+  const auto model = RobotModel::make(robot(which));
+  for (auto _ : st) {
+    const BipedDynamics dyn(model, Stance::Right, {1, 1});
+    benchmark::DoNotOptimize(&dyn);
+  }
+}
+BENCHMARK_CAPTURE(BM_ActualModelMade, nine_link, Robot::NineLink);
+
+// A time-varying expression parsed (a text no parser of this thread holds) against one copied.
+void BM_TimeExpressionParsed(benchmark::State& st) {
+  long i = 0;
+  for (auto _ : st) {
+    const TimeExpression e("1.6*cos(t) + " + std::to_string(++i));
+    benchmark::DoNotOptimize(&e);
+  }
+}
+BENCHMARK(BM_TimeExpressionParsed);
+
+void BM_TimeExpressionCopied(benchmark::State& st) {
+  const TimeExpression original("1.6*cos(t)");
+  for (auto _ : st) {
+    const TimeExpression e(original);
+    benchmark::DoNotOptimize(&e);
+  }
+}
+BENCHMARK(BM_TimeExpressionCopied);
 
 BENCHMARK_MAIN();
