@@ -140,8 +140,8 @@ std::string clock(double seconds) {
   return buffer;
 }
 
-// One row, one write() to an O_APPEND descriptor, then fsync: a kill leaves whole rows, and at
-// worst a partial last line, which the next start drops.
+// One row, one write() to an O_APPEND descriptor: a kill of the process leaves whole rows (they are
+// in the kernel's cache), and at worst a partial last line, which the next start drops.
 void appendRow(int fd, const std::string& line, const std::string& path) {
   std::size_t done = 0;
   while (done < line.size()) {
@@ -152,8 +152,18 @@ void appendRow(int fd, const std::string& line, const std::string& path) {
     }
     done += static_cast<std::size_t>(n);
   }
+}
+
+void syncRows(int fd, const std::string& path) {
   if (::fsync(fd) != 0) throw std::runtime_error(path + ": fsync failed: " + std::strerror(errno));
 }
+
+// When rows reach the disk (fsync): the row of a run that took at least this long at once, other
+// rows at once unless the last fsync was less than this long ago, and all when the sweep returns. So
+// a power cut loses only rows written within this interval after an fsync, each of a run shorter
+// than it (the next start runs them again), and short runs do not each pay an fsync: one was a
+// tenth of a 0.2 s run's cost.
+constexpr std::chrono::milliseconds kRowSyncInterval{1000};
 
 }  // namespace
 
@@ -226,7 +236,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   } closer{fd};
 
   // SIGINT/SIGTERM: workers take no new run; the running ones finish (a second signal is fatal,
-  // which loses nothing either: every finished row is already on disk).
+  // which loses nothing either: every finished row is already written).
   StopRequest stop;
   const StopOnSignals signals(stop);
   std::atomic<bool> write_failed{false};
@@ -234,6 +244,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   std::atomic<std::size_t> next{0};
   std::string first_error;
   const auto start = std::chrono::steady_clock::now();
+  auto synced = start;
   auto progress = [&] {
     if (!options.progress) return;
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -253,6 +264,12 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
       try {
         // An error message with invalid UTF-8 must not cost the row.
         appendRow(fd, row.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", results_path.string());
+        const auto now = std::chrono::steady_clock::now();
+        const double run_s = row["wall_time"].get<double>();
+        if (run_s >= std::chrono::duration<double>(kRowSyncInterval).count() || now - synced >= kRowSyncInterval) {
+          syncRows(fd, results_path.string());
+          synced = now;
+        }
       } catch (const std::exception& e) {
         if (first_error.empty()) first_error = e.what();
         write_failed = true;
@@ -270,6 +287,7 @@ SweepOutcome runSweep(const Sweep& sweep, Session& session, const SweepOptions& 
   for (auto& t : threads) t.join();
   if (options.progress) std::cerr << "\n";
   if (!first_error.empty()) throw std::runtime_error(first_error);
+  syncRows(fd, results_path.string());
   outcome.interrupted = stop.requested();
   outcome.stop_signal = stop.signal();
   return outcome;

@@ -1,7 +1,8 @@
 // Running a sweep: the runs of a shard on a pool of worker threads, each finished run appended to
-// results.jsonl as one row (one write + fsync, so a kill loses no finished run), a restart in the
-// same directory resuming where it stopped (sweep.json must match: same sweep, same shard), and
-// SIGINT/SIGTERM letting the running runs finish and starting no new one. Docs: docs/experiments.md.
+// results.jsonl as one row (one write, so a kill loses no finished run; fsync'ed in groups, so a
+// power cut loses at most the short runs of one second), a restart in the same directory resuming
+// where it stopped (sweep.json must match: same sweep, same shard), and SIGINT/SIGTERM letting the
+// running runs finish and starting no new one. Docs: docs/experiments.md.
 #pragma once
 
 #include "experiments/batch/sweep_file.hpp"
