@@ -22,6 +22,7 @@ for name, v in median.items():
     print(f"median {name}: {v:.1f}")
 same, paper = median["engineLoop/ctc_nominal"], median["engineLoop/iabc_paper"]
 print(f"engine / direct, the same work: {same / median['directLoop']:.2f}")
+print(f"engine without its time series / direct: {median['engineLoop/ctc_nominal_no_records'] / median['directLoop']:.2f}")
 print(f"engine / MuJoCo, the same work: {same / median['mujocoLoop']:.2f}")
 print(f"the paper's IABC loop (uncertain plant) / MuJoCo: {paper / median['mujocoLoop']:.2f}")
 PY

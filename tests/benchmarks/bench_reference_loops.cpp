@@ -5,6 +5,8 @@
 //   engine  simulateClosedLoop, as `biped simulate --controller ctc --set alpha=0 --set beta=0
 //           --set mode=single-support --set plant=closed-form` runs it (monitors, records, metrics);
 //           and the paper's scenario the same way (iabc, alpha = beta = 1: the uncertain plant);
+//           and the first without its time series (keep_samples = false, as sweeps run): what
+//           recording every sample costs;
 //   direct  the same written directly on the project's kernels, nothing else: the gait's sample,
 //           the nominal M, C, G, F (BipedDynamics::nominal), torqueWithPassiveToe, and RK4 of
 //           M qdd = tau - C - G - F with the plant's Cholesky kernel (FixedCholesky) per stage:
@@ -40,12 +42,13 @@ struct EngineRun {
   Session session;
   Scenario scenario;
   PreparedRun prepared;
-  explicit EngineRun(bool paper = false) : scenario(loadScenario(paperScenarioPath())) {
+  explicit EngineRun(bool paper = false, bool keep_samples = true) : scenario(loadScenario(paperScenarioPath())) {
     for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
              {"controller", paper ? "iabc" : "ctc"}, {"gait", "steady"}, {"alpha", paper ? "1" : "0"},
              {"beta", paper ? "1" : "0"}, {"mode", "single-support"}, {"plant", "closed-form"},
              {"plant_substeps", "1"}, {"sample_period", "0.00025"}})
       applyScenarioSetting(scenario, key, value);
+    scenario.simulation.keep_samples = keep_samples;
     prepared = session.prepare(scenario);
   }
   SimulationResult run() const {
@@ -85,9 +88,13 @@ VectorN ctcCommand(const gaits::GaitSample& r, const VectorN& q, const VectorN& 
 
 int samplesOfTheStep(const gaits::Gait& gait) { return static_cast<int>(std::lround(gait.stepDuration(0) / kPeriod)); }
 
-void engineLoop(benchmark::State& st, bool paper) {
-  static const EngineRun paper_run(true);
-  const EngineRun& e = paper ? paper_run : engine();
+enum class EngineCase { CtcNominal, CtcNominalNoRecords, IabcPaper };
+
+void engineLoop(benchmark::State& st, EngineCase which) {
+  static const EngineRun paper_run(true), no_records(false, false);
+  const EngineRun& e = which == EngineCase::IabcPaper ? paper_run
+                       : which == EngineCase::CtcNominalNoRecords ? no_records
+                                                                  : engine();
   double simulated_s = 0.0;
   for (auto _ : st) {
     const SimulationResult r = e.run();
@@ -188,8 +195,9 @@ void mujocoLoop(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(engineLoop, ctc_nominal, false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(engineLoop, iabc_paper, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(engineLoop, ctc_nominal, EngineCase::CtcNominal)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(engineLoop, ctc_nominal_no_records, EngineCase::CtcNominalNoRecords)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(engineLoop, iabc_paper, EngineCase::IabcPaper)->Unit(benchmark::kMillisecond);
 BENCHMARK(directLoop)->Unit(benchmark::kMillisecond);
 BENCHMARK(mujocoLoop)->Unit(benchmark::kMillisecond);
 

@@ -336,6 +336,7 @@ TEST_CASE("the closed loop with its contact checks allocates nothing per sample"
       CHECK((r.contact.violating_samples > 0) == (std::string(mu) == "1e-4"));
       return used;
     };
+    allocations(0.05);  // the first run of a thread parses the robot's expressions (TimeExpression's pool)
     const long short_run = allocations(0.05), long_run = allocations(0.2);  // 200 and 800 samples
     CHECK(long_run == short_run);
   }
