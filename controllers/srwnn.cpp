@@ -9,9 +9,14 @@ SrwnnDerivative srwnnDerivativeFromString(const std::string& text) {
   return parseEnum(kSrwnnDerivativeNames, text, "SRWNN derivative");
 }
 
-double Srwnn::motherWavelet(double z) { return -z * std::exp(-0.5 * z * z); }
+Srwnn::Wavelet Srwnn::motherWaveletWithDerivative(double z) {
+  const double gaussian = std::exp(-0.5 * z * z);
+  return {-z * gaussian, (z * z - 1.0) * gaussian};
+}
 
-double Srwnn::motherWaveletDerivative(double z) { return (z * z - 1.0) * std::exp(-0.5 * z * z); }
+double Srwnn::motherWavelet(double z) { return motherWaveletWithDerivative(z).phi; }
+
+double Srwnn::motherWaveletDerivative(double z) { return motherWaveletWithDerivative(z).dphi; }
 
 Srwnn::Srwnn(SrwnnDerivative mode) : mode_(mode) {}
 
@@ -43,10 +48,9 @@ void Srwnn::compute(const Input& x, Sample& out) const {
       const double theta_jk = W[theta(j, k)], d_jk = W[d(j, k)];
       const double u = x[k] + previous_phi_(j, k) * theta_jk;  // eq. (3)
       z(j, k) = (u - W[m(j, k)]) / d_jk;
-      // phi and phi' share their Gaussian (the same products as motherWavelet and its derivative).
-      const double gaussian = std::exp(-0.5 * z(j, k) * z(j, k));
-      out.phi(j, k) = -z(j, k) * gaussian;
-      dphi(j, k) = (z(j, k) * z(j, k) - 1.0) * gaussian;
+      const Wavelet wavelet = motherWaveletWithDerivative(z(j, k));
+      out.phi(j, k) = wavelet.phi;
+      dphi(j, k) = wavelet.dphi;
       // dz/dp through this sample and, in the recursive form, through the memory; the carried
       // sensitivities are zero in the truncated form, which leaves the table of docs/controllers.md.
       const double dz_dm = (theta_jk * sensitivity_m_(j, k) - 1.0) / d_jk;

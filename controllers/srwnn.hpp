@@ -56,6 +56,11 @@ class Srwnn {
 
   static double motherWavelet(double z);            // phi(z) = -z exp(-z^2/2)
   static double motherWaveletDerivative(double z);  // phi'(z) = (z^2 - 1) exp(-z^2/2)
+  // Both at once: they share their Gaussian, one exp (what compute() evaluates per node).
+  struct Wavelet {
+    double phi, dphi;
+  };
+  static Wavelet motherWaveletWithDerivative(double z);
 
   explicit Srwnn(SrwnnDerivative mode = SrwnnDerivative::Truncated);
 

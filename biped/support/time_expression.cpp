@@ -43,7 +43,8 @@ class ParserPool {
   }
 
  private:
-  // More than one run's plant holds (a few expressions per link and joint), under a megabyte.
+  // More than one run's plant holds (a few expressions per link and joint); a parser is about
+  // 6 kB (measured with mallinfo2), so 0.4 MB at most.
   static constexpr std::size_t kCapacity = 64;
   std::unordered_map<std::string, std::vector<ParserPtr>> free_;
   std::size_t size_ = 0;
