@@ -44,6 +44,11 @@ BipedDynamics::BipedDynamics(std::shared_ptr<const RobotModel> model, Stance sta
   cacheActualFriction();
   cacheBaseDistribution();
   cacheConstantMasses();
+  const JointFriction& nominal_friction = stance_model_->nominal_friction;
+  actual_terms_are_nominal_ = constant_masses_valid_ && constant_masses_.kg == chain().mass_nominal_kg &&
+                              base_masses_kg_ == chain().mass_nominal_kg && !robot.mass_rate_term &&
+                              friction_actual_.viscous_Nms == nominal_friction.viscous_Nms &&
+                              friction_actual_.coulomb_Nm == nominal_friction.coulomb_Nm;
 }
 
 void BipedDynamics::cacheConstantMasses() {
@@ -81,15 +86,13 @@ void BipedDynamics::cacheBaseDistribution() {
 void BipedDynamics::cacheActualFriction() {
   const ChainModel& chain = this->chain();
   const int n = chain.n;
-  friction_actual_.viscous_Nms = VectorN::Zero(n);
-  friction_actual_.coulomb_Nm = VectorN::Zero(n);
+  VectorN viscous = VectorN::Zero(n), coulomb = VectorN::Zero(n);
   for (int j = 0; j < n; ++j) {
     const JointData& joint = robot().joints[chain.physical_joint[j]];
-    friction_actual_.viscous_Nms[j] =
-        joint.viscous_nominal_Nms + levels_.alpha * (joint.viscous_actual_Nms - joint.viscous_nominal_Nms);
-    friction_actual_.coulomb_Nm[j] =
-        joint.coulomb_nominal_Nm + levels_.alpha * (joint.coulomb_actual_Nm - joint.coulomb_nominal_Nm);
+    viscous[j] = joint.viscous_nominal_Nms + levels_.alpha * (joint.viscous_actual_Nms - joint.viscous_nominal_Nms);
+    coulomb[j] = joint.coulomb_nominal_Nm + levels_.alpha * (joint.coulomb_actual_Nm - joint.coulomb_nominal_Nm);
   }
+  friction_actual_ = JointFriction(viscous, coulomb);
 }
 
 ActualMasses BipedDynamics::evaluateActualMasses(double t) const {
@@ -211,18 +214,27 @@ void BipedDynamics::throwIndefinite(double t, const MatrixN& m_bar) const {
 }
 
 void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot,
-                                       const VectorN& tau, VectorN& qdd, const AngleTrig* trig) const {
+                                       const VectorN& tau, VectorN& qdd, KnownAtState known) const {
+  // The nominal terms at this state are the actual ones when the actual model is the nominal: the
+  // caller's (the closed loop's sample has them) are used rather than computed again.
+  const bool nominal_known = known.nominal != nullptr && actual_terms_are_nominal_;
   // M, C and G are all written (F is not read): no zeroing first.
-  DynamicsTerms act;
-  act.M.resize(chain().n, chain().n);
-  act.C.resize(chain().n);
-  act.G.resize(chain().n);
-  if (trig)
-    computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, *trig, qdot, act);
-  else
-    computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, q, qdot, act);
-  if (robot().mass_rate_term) act.C += chainMassRateTerm(chain(), at.mass_rate_kgps, q, qdot);
-  const VectorN rhs = tau - act.C - act.G - friction(friction_actual_, qdot) - at.disturbance_Nm;
+  DynamicsTerms computed;
+  if (!nominal_known) {
+    computed.M.resize(chain().n, chain().n);
+    computed.C.resize(chain().n);
+    computed.G.resize(chain().n);
+    if (known.trig)
+      computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, *known.trig, qdot, computed);
+    else
+      computeChainDynamics(chain(), at.distribution, robot().gravity_mps2, q, qdot, computed);
+    if (robot().mass_rate_term) computed.C += chainMassRateTerm(chain(), at.mass_rate_kgps, q, qdot);
+  }
+  const DynamicsTerms& act = nominal_known ? *known.nominal : computed;
+  // tau - C - G - F - d, without the terms that are exactly zero (frictionless, beta = 0).
+  VectorN rhs = tau - act.C - act.G;
+  if (!friction_actual_.frictionless) rhs -= nominal_known ? act.F : friction(friction_actual_, qdot);
+  if (levels_.beta != 0.0) rhs -= at.disturbance_Nm;
   if (!solvePositiveDefinite(act.M, rhs, qdd)) throwIndefinite(at.t, act.M);
 }
 

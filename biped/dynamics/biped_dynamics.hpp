@@ -60,6 +60,14 @@ struct ActualInstant {
   VectorN mass_rate_kgps;  // d masses.kg / dt; zero unless robot().mass_rate_term
 };
 
+// What a caller may already have at a state (q, qdot) of one stance, for the plant to reuse
+// rather than compute again (null: not known): the trigonometry of q's absolute angles
+// (absoluteAngleTrig) and the nominal terms there (BipedDynamics::nominal).
+struct KnownAtState {
+  const AngleTrig* trig = nullptr;
+  const DynamicsTerms* nominal = nullptr;
+};
+
 // Pi = Mbar qdd_a + Cbar + Gbar + Fbar + tau_d - (M qdd_a + C + G + F) evaluated at the actual
 // acceleration qdd_a, i.e. exactly the term that turns the nominal equation into the actual one.
 struct UncertaintyTerms {
@@ -114,10 +122,13 @@ class BipedDynamics {
   // The same into `out`, reusing its storage (the integrator's per-stage form: no copies).
   void actualInstant(double t, ActualInstant& out) const;
   // The plant alone: qdd of Mbar qdd = tau - Cbar - Gbar - Fbar - tau_d (no nominal terms, for
-  // integrators). Throws UnphysicalModelError when Mbar is not positive definite. `trig`, when not
-  // null, is q's (absoluteAngleTrig), which a caller that has it passes (the same bits).
+  // integrators). Throws UnphysicalModelError when Mbar is not positive definite. `known`: what a
+  // caller that has it passes for this q and qdot (the same bits either way).
   void actualAcceleration(const ActualInstant& at, const VectorN& q, const VectorN& qdot, const VectorN& tau,
-                          VectorN& qdd, const AngleTrig* trig = nullptr) const;
+                          VectorN& qdd, KnownAtState known = {}) const;
+  // The actual M, C, G and F are the nominal ones to the bit at every instant: constant actual
+  // masses equal to the nominal (alpha = 0 among them), the same friction, no mass-rate term.
+  bool actualTermsAreNominal() const { return actual_terms_are_nominal_; }
   // The actual forward dynamics and the uncertainty for torque tau. Throws UnphysicalModelError
   // when Mbar is not positive definite.
   void uncertainty(double t, const VectorN& q, const VectorN& qdot, const VectorN& tau, UncertaintyTerms& out) const;
@@ -187,6 +198,7 @@ class BipedDynamics {
   MassDistribution base_distribution_;
   ActualMasses constant_masses_;
   bool constant_masses_valid_ = false;
+  bool actual_terms_are_nominal_ = false;
 };
 
 }  // namespace biped

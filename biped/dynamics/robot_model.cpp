@@ -3,6 +3,7 @@
 #include "biped/dynamics/generic_scalar_dynamics.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace biped {
 
@@ -18,20 +19,26 @@ StanceModel buildStanceModel(const RobotDescription& robot, Stance stance) {
     unit[p] = 1.0;
     s.link_unit[p] = massDistribution(s.chain, unit);
   }
-  s.nominal_friction.viscous_Nms = VectorN::Zero(n);
-  s.nominal_friction.coulomb_Nm = VectorN::Zero(n);
+  VectorN viscous = VectorN::Zero(n), coulomb = VectorN::Zero(n);
   for (int j = 0; j < n; ++j) {
     const JointData& joint = robot.joints[s.chain.physical_joint[j]];
-    s.nominal_friction.viscous_Nms[j] = joint.viscous_nominal_Nms;
-    s.nominal_friction.coulomb_Nm[j] = joint.coulomb_nominal_Nm;
+    viscous[j] = joint.viscous_nominal_Nms;
+    coulomb[j] = joint.coulomb_nominal_Nm;
   }
+  s.nominal_friction = JointFriction(viscous, coulomb);
   return s;
 }
 
 }  // namespace
 
+JointFriction::JointFriction(VectorN viscous, VectorN coulomb)
+    : viscous_Nms(std::move(viscous)),
+      coulomb_Nm(std::move(coulomb)),
+      frictionless((viscous_Nms.array() == 0.0).all() && (coulomb_Nm.array() == 0.0).all()) {}
+
 VectorN jointFrictionTorque(const JointFriction& friction, double coulomb_velocity_radps, const VectorN& qdot) {
   const int n = static_cast<int>(qdot.size());
+  if (friction.frictionless) return VectorN::Zero(n);
   VectorN f(n);
   for (int j = 0; j < n; ++j) {
     // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant

@@ -28,9 +28,15 @@ struct ContactForceMap {
   Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDof> J;
 };
 
+// The joints' friction coefficients, in the tree's joint order.
 struct JointFriction {
+  JointFriction() = default;
+  JointFriction(VectorN viscous_Nms, VectorN coulomb_Nm);
   VectorN viscous_Nms;
   VectorN coulomb_Nm;
+  // Every coefficient zero (Table 1's robot, RABBIT): the torque is exactly +0 at any finite rate,
+  // so it is not evaluated, and a sum that would subtract it leaves it out (x - 0 = x, to the bit).
+  bool frictionless = true;
 };
 VectorN jointFrictionTorque(const JointFriction& friction, double coulomb_velocity_radps, const VectorN& qdot);
 

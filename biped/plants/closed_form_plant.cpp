@@ -36,8 +36,8 @@ const ActualInstant& ClosedFormRk4Plant::startInstant() {
   return instants_[start_];
 }
 
-void ClosedFormRk4Plant::startAcceleration(const VectorN& tau, const AngleTrig* trig, VectorN& qdd) {
-  current_->actualAcceleration(startInstant(), q_, qdot_, tau, start_qdd_, trig);
+void ClosedFormRk4Plant::startAcceleration(const VectorN& tau, KnownAtState known, VectorN& qdd) {
+  current_->actualAcceleration(startInstant(), q_, qdot_, tau, start_qdd_, known);
   start_tau_ = tau;
   start_qdd_valid_ = true;
   qdd = start_qdd_;

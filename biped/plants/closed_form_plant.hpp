@@ -24,7 +24,7 @@ class ClosedFormRk4Plant final : public PlantBackend {
   const BipedDynamics& dynamics() const override { return *current_; }
   void advance(const VectorN& tau, double t_next) override;
   // Kept as the first RK4 stage of the next advance with the same tau.
-  void startAcceleration(const VectorN& tau, const AngleTrig* trig, VectorN& qdd) override;
+  void startAcceleration(const VectorN& tau, KnownAtState known, VectorN& qdd) override;
   int substeps() const { return substeps_; }
 
  private:

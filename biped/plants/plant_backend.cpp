@@ -9,9 +9,9 @@ std::string toString(PlantKind k) { return enumName(kPlantKindNames, k); }
 
 PlantKind plantKindFromString(const std::string& text) { return parseEnum(kPlantKindNames, text, "plant"); }
 
-void PlantBackend::startAcceleration(const VectorN& tau, const AngleTrig* trig, VectorN& qdd) {
+void PlantBackend::startAcceleration(const VectorN& tau, KnownAtState known, VectorN& qdd) {
   const BipedDynamics& dyn = dynamics();
-  dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd, trig);
+  dyn.actualAcceleration(dyn.actualInstant(time()), q(), qdot(), tau, qdd, known);
 }
 
 std::unique_ptr<PlantBackend> makePlant(PlantKind kind, const std::shared_ptr<const RobotModel>& robot, UncertaintyLevels levels,

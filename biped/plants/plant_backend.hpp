@@ -52,9 +52,9 @@ class PlantBackend {
   // The actual acceleration at time(), q(), qdot() with tau applied: the start of the interval
   // the next advance(tau, ...) integrates. Throws UnphysicalModelError like advance. The default
   // evaluates the closed form of the plant equation; a backend that needs this acceleration
-  // anyway (RK4's first stage) overrides it to compute it once. `trig`, when not null, is the
-  // trigonometry of q()'s absolute angles, which the caller has (the closed loop's sample).
-  virtual void startAcceleration(const VectorN& tau, const AngleTrig* trig, VectorN& qdd);
+  // anyway (RK4's first stage) overrides it to compute it once. `known`: what the caller has at
+  // q(), qdot() (the closed loop's sample: the trigonometry and the nominal terms).
+  virtual void startAcceleration(const VectorN& tau, KnownAtState known, VectorN& qdd);
 };
 
 enum class PlantKind { Simbody, ClosedForm };

@@ -261,7 +261,7 @@ void CoreLoop::computeResponse() {
   const BipedDynamics& dyn = plant_->dynamics();
   const ControlInput& in = sample_.input;
   // The actual acceleration at the sample with tau held: the first stage of the advance, computed once.
-  plant_->startAcceleration(sample_.output.tau, &sample_.trig, sample_.qdd_actual);
+  plant_->startAcceleration(sample_.output.tau, {&sample_.trig, &in.nominal}, sample_.qdd_actual);
   dyn.uncertaintyFromAcceleration(in.nominal, sample_.output.tau, sample_.qdd_actual, sample_.uncertainty);
   sample_.masses = dyn.actualMasses(sample_.t);
   sample_.contact_force_N = dyn.contactForce(sample_.masses, sample_.trig, in.qdot, sample_.qdd_actual, contact_scratch_);

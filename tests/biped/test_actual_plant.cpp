@@ -283,3 +283,30 @@ TEST_CASE("an instant's mass distribution is that of its actual masses") {
     }
   }
 }
+
+TEST_CASE("a frictionless joint set gives the friction formula's exact zeros without evaluating it") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const int n = 7;
+  VectorN qdot(n);
+  for (int j = 0; j < n; ++j) qdot[j] = u(rng);
+  qdot[3] = -0.0;
+  const JointFriction none(VectorN::Zero(n), VectorN::Zero(n));
+  CHECK(none.frictionless);
+  const VectorN f = jointFrictionTorque(none, 0.01, qdot);
+  REQUIRE(f.size() == n);
+  for (int j = 0; j < n; ++j) {
+    // viscous qdot + coulomb tanh(qdot / width), where a zero coulomb's term is 0 (not 0 tanh: -0)
+    const double formula = 0.0 * qdot[j] + 0.0;
+    CHECK(f[j] == formula);
+    CHECK(std::signbit(f[j]) == std::signbit(formula));  // +0, also where qdot < 0
+  }
+  VectorN viscous = VectorN::Zero(n), coulomb = VectorN::Zero(n);
+  viscous[2] = 0.4;
+  coulomb[5] = 0.1;
+  CHECK_FALSE(JointFriction(viscous, VectorN::Zero(n)).frictionless);
+  CHECK_FALSE(JointFriction(VectorN::Zero(n), coulomb).frictionless);
+  const VectorN g = jointFrictionTorque(JointFriction(viscous, coulomb), 0.01, qdot);
+  CHECK(g[2] == 0.4 * qdot[2] + 0.0);
+  CHECK(g[5] == 0.0 * qdot[5] + 0.1 * std::tanh(qdot[5] / 0.01));
+}

@@ -171,7 +171,7 @@ TEST_CASE("the closed-form plant allocates nothing per advance or stance exchang
   const long before = test::heapAllocations();
   VectorN qdd;
   for (int k = 1; k < 200; ++k) {
-    plant.startAcceleration(tau, nullptr, qdd);
+    plant.startAcceleration(tau, {}, qdd);
     plant.advance(tau, (k + 1) * 2.5e-4);
   }
   plant.setState(Stance::Left, plant.q(), plant.qdot(), plant.time());
@@ -193,12 +193,12 @@ TEST_CASE("the closed-form plant's start acceleration is the plant equation's an
       const double t_next = 0.1 + (k + 1) * 2.5e-4;
       VectorN qdd, expected, qdd_simbody;
       // Odd samples ask with another torque than the advance holds: the advance must not reuse it.
-      asked.startAcceleration(k % 2 ? other : tau, nullptr, qdd);
+      asked.startAcceleration(k % 2 ? other : tau, {}, qdd);
       const BipedDynamics& dyn = asked.dynamics();
       dyn.actualAcceleration(dyn.actualInstant(asked.time()), asked.q(), asked.qdot(), k % 2 ? other : tau, expected);
       CHECK(qdd == expected);
       simbody.setState(stance, asked.q(), asked.qdot(), asked.time());
-      simbody.startAcceleration(k % 2 ? other : tau, nullptr, qdd_simbody);
+      simbody.startAcceleration(k % 2 ? other : tau, {}, qdd_simbody);
       CHECK(test::relativeError(qdd_simbody, expected) < 1e-12);
       asked.advance(tau, t_next);
       plain.advance(tau, t_next);
@@ -206,4 +206,48 @@ TEST_CASE("the closed-form plant's start acceleration is the plant equation's an
       CHECK(asked.qdot() == plain.qdot());
     }
   }
+}
+
+TEST_CASE("the plant takes the caller's nominal terms exactly where the actual model is the nominal one") {
+  const std::string path = GENERATE_COPY(from_range(test::shippedRobotPaths()));
+  const double alpha = GENERATE(0.0, 0.5);
+  const bool mass_rate_term = GENERATE(false, true);
+  const bool friction = GENERATE(false, true);
+  RobotDescription robot = clampedRobot(path);
+  robot.mass_rate_term = mass_rate_term;
+  if (friction) {
+    robot.joints[1].viscous_nominal_Nms = 0.3;
+    robot.joints[1].viscous_actual_Nms = 0.5;
+    robot.joints[2].coulomb_nominal_Nm = 0.2;
+    robot.joints[2].coulomb_actual_Nm = 0.1;
+  }
+  INFO(robot.name << ", alpha " << alpha << ", mass_rate_term " << mass_rate_term << ", friction " << friction);
+  const auto model = RobotModel::make(robot);
+  ClosedFormRk4Plant computing(model, {alpha, 0.0}, 1), given(model, {alpha, 0.0}, 1), misled(model, {alpha, 0.0}, 1);
+  const int n = robot.dof();
+  const VectorN q = test::referencePosture(robot), qdot = VectorN::LinSpaced(n, -0.8, 0.6);
+  const VectorN tau = VectorN::LinSpaced(n, 2.0, -3.0);
+  for (ClosedFormRk4Plant* plant : {&computing, &given, &misled}) plant->setState(Stance::Right, q, qdot, 0.1);
+  const BipedDynamics& dyn = computing.dynamics();
+  // Nominal means: masses constant and nominal, the same friction, no mass-rate term.
+  const bool nominal_model = alpha == 0.0 && !mass_rate_term;
+  CHECK(dyn.actualTermsAreNominal() == nominal_model);
+  AngleTrig trig;
+  absoluteAngleTrig(dyn.chain(), q, trig);
+  DynamicsTerms nominal(n);
+  dyn.nominal(trig, qdot, nominal);
+  DynamicsTerms wrong = nominal;  // positive definite, and not this state's terms
+  wrong.M *= 2.0;
+  wrong.C.array() += 1.0;
+  VectorN qdd_computed, qdd_given, qdd_misled;
+  computing.startAcceleration(tau, {}, qdd_computed);
+  given.startAcceleration(tau, {&trig, &nominal}, qdd_given);
+  misled.startAcceleration(tau, {&trig, &wrong}, qdd_misled);
+  CHECK(qdd_given == qdd_computed);  // to the bit, taken or not
+  // Taken where the model is nominal (so terms from elsewhere show), ignored otherwise.
+  CHECK((qdd_misled == qdd_computed) == !nominal_model);
+  computing.advance(tau, 0.1 + 2.5e-4);
+  given.advance(tau, 0.1 + 2.5e-4);
+  CHECK(given.q() == computing.q());
+  CHECK(given.qdot() == computing.qdot());
 }
