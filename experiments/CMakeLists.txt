@@ -11,6 +11,7 @@ add_library(biped_engine
   engine/scenario.cpp
   engine/session.cpp
   engine/run_outputs.cpp
+  engine/timeseries.cpp
   engine/timeseries_hdf5.cpp
 )
 target_include_directories(biped_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biped>)

@@ -331,19 +331,23 @@ Verdict TrackingMonitor::controlled(const ClosedLoopSample& s) {
   if (clamp_policy_)
     for (int p = 0; p < n; ++p)
       if (s.masses.clamped_mask & (1u << p)) clamped_links_mask_ |= static_cast<std::uint16_t>(1u << s.chain->physical_link[p]);
-  const VectorN error = s.input.q - s.input.reference.q;
-  VectorN gamma_hat = VectorN::Zero(n);
-  if (outputs_.uncertainty_estimate) gamma_hat.tail(n - 1) = s.output.gamma_hat.tail(n - 1);
-  VectorN gamma = s.uncertainty.Gamma;
-  gamma[0] = 0.0;  // joint 0 has no observer
-  sum_sq_error_ += error.cwiseAbs2();
-  max_error_ = max_error_.cwiseMax(error.cwiseAbs());
-  peak_torque_ = peak_torque_.cwiseMax(s.output.tau.cwiseAbs());
-  // The previous sample's power over the interval since (its torque was held; dt = 0 at the first).
-  positive_work_ += held_power_.cwiseMax(0.0) * s.input.dt;
-  held_power_ = s.output.tau.cwiseProduct(s.input.qdot);
-  sum_sq_gamma_ += gamma.cwiseAbs2();
-  sum_sq_gamma_error_ += (gamma - gamma_hat).cwiseAbs2();
+  // One pass over the joints, without temporaries (std::max(a, b) is Eigen's cwiseMax(a, b), NaN
+  // included: the same bits as the vector expressions this replaced).
+  for (int j = 0; j < n; ++j) {
+    const double error = s.input.q[j] - s.input.reference.q[j];
+    sum_sq_error_[j] += error * error;
+    max_error_[j] = std::max(max_error_[j], std::abs(error));
+    const double tau = s.output.tau[j];
+    peak_torque_[j] = std::max(peak_torque_[j], std::abs(tau));
+    // The previous sample's power over the interval since (its torque was held; dt = 0 at the first).
+    positive_work_[j] += std::max(held_power_[j], 0.0) * s.input.dt;
+    held_power_[j] = tau * s.input.qdot[j];
+    // Joint 0 has no observer: its Gamma and estimate count as 0.
+    const double gamma = j == 0 ? 0.0 : s.uncertainty.Gamma[j];
+    const double gamma_hat = j == 0 || !outputs_.uncertainty_estimate ? 0.0 : s.output.gamma_hat[j];
+    sum_sq_gamma_[j] += gamma * gamma;
+    sum_sq_gamma_error_[j] += (gamma - gamma_hat) * (gamma - gamma_hat);
+  }
   if (outputs_.weight_norms)
     for (int j = 1; j < n; ++j) {
       // NaN propagates: a diverged network shows as NaN, not as a bound.
@@ -391,23 +395,11 @@ Verdict TimeseriesRecorder::controlled(const ClosedLoopSample& s) {
                          "the time series reached its limit of " + std::to_string(max_records_) +
                              " rows (max_timeseries_bytes)" + atTime(s.t) + ", past the planned end " +
                              shortestText(planned_end_s_) + " s; raise record_every or max_timeseries_bytes");
-  SampleRecord& r = records_.emplace_back();  // filled in place: a record is over a kilobyte
-  r.t = s.t;
-  r.step = s.step;
-  r.stance = s.stance;
-  r.q = s.input.q;
-  r.q_d = s.input.reference.q;
-  r.qdot = s.input.qdot;
-  r.qdot_d = s.input.reference.qdot;
-  r.tau = s.output.tau;
-  r.tau_commanded = s.tau_commanded;
-  r.gamma = s.uncertainty.Gamma;
-  r.toe_moment_required = s.output.toe_moment_required;
-  r.gamma_hat = s.output.gamma_hat;
-  r.weight_norm = s.output.weight_norm;
-  if (diagnostics_) r.diagnostics = *diagnostics_;
-  r.pivot_world = s.pivot_world;
-  r.contact_force_N = s.contact_force_N;
+  static const std::vector<double> kNoDiagnostics;
+  records_.append(s.t, s.step, s.stance, s.output.toe_moment_required, s.pivot_world, s.contact_force_N,
+                  {&s.input.q, &s.input.reference.q, &s.input.qdot, &s.input.reference.qdot, &s.output.tau,
+                   &s.tau_commanded, &s.uncertainty.Gamma, &s.output.gamma_hat, &s.output.weight_norm},
+                  diagnostics_ ? *diagnostics_ : kNoDiagnostics);
   return Verdict::proceed();
 }
 

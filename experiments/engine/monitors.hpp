@@ -239,7 +239,7 @@ class TimeseriesRecorder final : public Monitor {
   double planned_end_s_;
   long samples_in_step_ = 0;  // since this step's first sample: record_every keeps that one always
   const std::vector<double>* diagnostics_ = nullptr;
-  std::vector<SampleRecord> records_;
+  Timeseries records_;
 };
 
 // The monitors of a run with `settings`, in the order above (TouchdownMonitor only when walking).

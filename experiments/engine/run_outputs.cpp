@@ -25,6 +25,7 @@ using json = nlohmann::ordered_json;
 using Field = TimeseriesField;
 using Kind = TimeseriesField::Kind;
 using Presence = TimeseriesField::Presence;
+using V = TimeseriesVector;
 
 }  // namespace
 
@@ -33,52 +34,52 @@ using Presence = TimeseriesField::Presence;
 const std::vector<TimeseriesField>& timeseriesFields() {
   static const std::vector<Field> fields = {
       {"time", false, Kind::Number, Presence::Always, "s", "time of the control sample",
-       [](const SampleRecord& r, int) { return r.t; }, [](SampleRecord& r, int, double v) { r.t = v; }},
+       [](const TimeseriesRow& r, int) { return r.t(); }, [](SampleRecord& r, int, double v) { r.t = v; }},
       {"stance", false, Kind::Stance, Presence::Always, "", "stance leg: right or left",
-       [](const SampleRecord& r, int) { return r.stance == Stance::Right ? 0.0 : 1.0; },
+       [](const TimeseriesRow& r, int) { return r.stance() == Stance::Right ? 0.0 : 1.0; },
        [](SampleRecord& r, int, double v) { r.stance = v == 0.0 ? Stance::Right : Stance::Left; }},
       {"step", false, Kind::Integer, Presence::Always, "", "step index, 0 first; a touchdown starts the next",
-       [](const SampleRecord& r, int) { return static_cast<double>(r.step); },
+       [](const TimeseriesRow& r, int) { return static_cast<double>(r.step()); },
        [](SampleRecord& r, int, double v) { r.step = static_cast<int>(v); }},
       {"pivot_x", false, Kind::Number, Presence::Always, "m", "world x of the stance contact point (on the ground, y = 0)",
-       [](const SampleRecord& r, int) { return r.pivot_world.x(); },
+       [](const TimeseriesRow& r, int) { return r.pivotWorld().x(); },
        [](SampleRecord& r, int, double v) { r.pivot_world = Point2(v, 0.0); }},
       {"q", true, Kind::Number, Presence::Always, "rad",
        "joint {j} angle in the robot's coordinates (docs/model.md); q0 is the stance contact's angle",
-       [](const SampleRecord& r, int j) { return r.q[j]; }, [](SampleRecord& r, int j, double v) { r.q[j] = v; }},
+       [](const TimeseriesRow& r, int j) { return r.at(V::Q, j); }, [](SampleRecord& r, int j, double v) { r.q[j] = v; }},
       {"q_d", true, Kind::Number, Presence::Always, "rad", "the gait's reference of joint {j}",
-       [](const SampleRecord& r, int j) { return r.q_d[j]; }, [](SampleRecord& r, int j, double v) { r.q_d[j] = v; }},
+       [](const TimeseriesRow& r, int j) { return r.at(V::QDesired, j); }, [](SampleRecord& r, int j, double v) { r.q_d[j] = v; }},
       {"error", true, Kind::Number, Presence::Always, "rad", "q{j} - q_d{j}",
-       [](const SampleRecord& r, int j) { return r.q[j] - r.q_d[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::Q, j) - r.at(V::QDesired, j); }, nullptr},
       {"qdot", true, Kind::Number, Presence::Always, "rad/s", "joint {j} rate",
-       [](const SampleRecord& r, int j) { return r.qdot[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::Qdot, j); }, nullptr},
       {"tau", true, Kind::Number, Presence::Always, "N m",
        "torque applied at joint {j}, held over the sample: the command within the joint's torque_limit "
        "(actuator_limits; tau0 = 0 with a passive toe)",
-       [](const SampleRecord& r, int j) { return r.tau[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::Tau, j); }, nullptr},
       {"tau_commanded", true, Kind::Number, Presence::Always, "N m",
        "the controller's command at joint {j} (tau{j} differs where the actuator saturated it)",
-       [](const SampleRecord& r, int j) { return r.tau_commanded[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::TauCommanded, j); }, nullptr},
       {"Gamma", true, Kind::Number, Presence::Always, "rad/s^2",
        "the true lumped uncertainty of joint {j}, eq. (1): the actual plant's acceleration minus the nominal model's for "
        "the same torque",
-       [](const SampleRecord& r, int j) { return r.gamma[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::Gamma, j); }, nullptr},
       {"Gamma_hat", true, Kind::Number, Presence::UncertaintyEstimate, "rad/s^2",
        "the controller's estimate of Gamma{j} (its observer's output; 0 for backstepping, whose law uses 0); empty, not "
        "0, for a controller that reports none (ctc, ctc_matched, most plugins) and for joint 0",
-       [](const SampleRecord& r, int j) { return r.gamma_hat[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::GammaHat, j); }, nullptr},
       {"W_norm", true, Kind::Number, Presence::WeightNorms, "",
        "Euclidean norm of the SRWNN weights of joint {j}; empty without networks (every built-in law but iabc) and for "
        "joint 0",
-       [](const SampleRecord& r, int j) { return r.weight_norm[j]; }, nullptr},
+       [](const TimeseriesRow& r, int j) { return r.at(V::WeightNorm, j); }, nullptr},
       {"toe_moment_required", false, Kind::Number, Presence::ToeMoment, "N m",
        "only when the controller reports it: the moment the stance toe would need for the commanded accelerations (0 "
        "when the toe law is met)",
-       [](const SampleRecord& r, int) { return r.toe_moment_required; }, nullptr},
+       [](const TimeseriesRow& r, int) { return r.toeMomentRequired(); }, nullptr},
       {"contact_fx_N", false, Kind::Number, Presence::Always, "N", "the ground's force on the stance contact, world x (walking direction)",
-       [](const SampleRecord& r, int) { return r.contact_force_N.x(); }, nullptr},
+       [](const TimeseriesRow& r, int) { return r.contactForce().x(); }, nullptr},
       {"contact_fy_N", false, Kind::Number, Presence::Always, "N", "the ground's force on the stance contact, world y (up)",
-       [](const SampleRecord& r, int) { return r.contact_force_N.y(); }, nullptr},
+       [](const TimeseriesRow& r, int) { return r.contactForce().y(); }, nullptr},
   };
   return fields;
 }
@@ -134,11 +135,12 @@ json actuated(const VectorN& v) {
 json toeMomentSummary(const SimulationResult& r) {
   if (!r.control_outputs.toe_moment || r.records.empty()) return nullptr;
   double sum_sq = 0.0, peak = 0.0;
-  for (const SampleRecord& s : r.records) {
-    sum_sq += s.toe_moment_required * s.toe_moment_required;
-    peak = std::max(peak, std::abs(s.toe_moment_required));
+  for (std::size_t i = 0; i < r.records.size(); ++i) {
+    const double moment = r.records.row(i).toeMomentRequired();
+    sum_sq += moment * moment;
+    peak = std::max(peak, std::abs(moment));
   }
-  return {{"initial", r.records.front().toe_moment_required},
+  return {{"initial", r.records.row(0).toeMomentRequired()},
           {"rms", std::sqrt(sum_sq / r.records.size())},
           {"peak_abs", peak}};
 }
@@ -230,14 +232,15 @@ void writeTimeseriesCsv(const SimulationResult& r, const std::vector<TimeseriesC
   std::string block;
   block.reserve(std::max<std::size_t>(1 << 16, 2 * row_bytes));
   std::vector<char> row(row_bytes);
-  for (const SampleRecord& s : r.records) {
+  for (std::size_t k = 0; k < r.records.size(); ++k) {
+    const TimeseriesRow s = r.records.row(k);
     char* end = row.data();
     for (std::size_t i = 0; i < columns.size(); ++i) {
       const TimeseriesColumn& c = columns[i];
       if (i) *end++ = ',';
       if (!c.has_values) continue;
       if (c.field->kind == Kind::Stance) {
-        const std::string stance = toString(s.stance);  // "right" or "left": no allocation
+        const std::string stance = toString(s.stance());  // "right" or "left": no allocation
         end = std::copy(stance.begin(), stance.end(), end);
       } else if (c.field->kind == Kind::Integer) {
         end = std::to_chars(end, end + kDataTextBytes, static_cast<long long>(c.field->get(s, c.joint))).ptr;
@@ -439,12 +442,12 @@ std::string timeseriesFile(const std::string& run_directory) {
   return {};
 }
 
-std::vector<SampleRecord> readTimeseries(const std::string& path) {
+Timeseries readTimeseries(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   return ext == ".h5" ? readTimeseriesHdf5(path) : readTimeseriesCsv(path);
 }
 
-std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {
+Timeseries readTimeseriesCsv(const std::string& path) {
   const std::optional<std::string> text = readTextFile(path);
   if (!text) throw std::runtime_error(path + ": cannot read");
   std::istringstream in(*text);
@@ -453,7 +456,7 @@ std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {
   const std::vector<std::string> header = splitCsvLine(line);
   int dof = 0;
   const std::vector<ReadColumn> columns = readColumns(header, path, dof);
-  std::vector<SampleRecord> records;
+  Timeseries records;
   for (long line_number = 2; std::getline(in, line); ++line_number) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = splitCsvLine(line);
@@ -466,7 +469,7 @@ std::vector<SampleRecord> readTimeseriesCsv(const std::string& path) {
     s.q_d.resize(dof);
     for (const ReadColumn& c : columns)
       c.field->set(s, c.joint, cellValue(*c.field, cells[c.index], where + ": column " + header[c.index]));
-    records.push_back(std::move(s));
+    records.push_back(s);
   }
   if (records.empty()) throw std::runtime_error(path + ": no samples (only the header)");
   return records;

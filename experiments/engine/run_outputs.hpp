@@ -31,7 +31,7 @@ struct TimeseriesField {
   Presence presence;
   const char* unit;
   const char* description;  // "{j}": the joint index
-  double (*get)(const SampleRecord& record, int joint);
+  double (*get)(const TimeseriesRow& row, int joint);
   // What reading a time series back fills (readTimeseriesCsv); null: the column is not read.
   void (*set)(SampleRecord& record, int joint, double value);
 };
@@ -73,9 +73,9 @@ void writeRunOutputs(const ScenarioRun& run, const std::string& directory);
 // schema reads back (time, stance, step, pivot x, q, q_d; the other fields stay empty). Throws
 // std::runtime_error naming the path and line when the file cannot be read, a column needed is
 // missing or a value is not a number.
-std::vector<SampleRecord> readTimeseriesCsv(const std::string& path);
+Timeseries readTimeseriesCsv(const std::string& path);
 // The same from a timeseries.csv or timeseries.h5 (by the extension; timeseries_hdf5.hpp).
-std::vector<SampleRecord> readTimeseries(const std::string& path);
+Timeseries readTimeseries(const std::string& path);
 // A run directory's time series: DIR/timeseries.h5 or DIR/timeseries.csv; empty when neither exists.
 std::string timeseriesFile(const std::string& run_directory);
 

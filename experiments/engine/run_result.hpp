@@ -6,6 +6,7 @@
 #include "biped/model/types.hpp"
 #include "biped/support/enum_names.hpp"
 #include "controllers/controller.hpp"
+#include "experiments/engine/timeseries.hpp"
 
 #include <cstdint>
 #include <ostream>
@@ -51,23 +52,6 @@ inline constexpr std::array<EnumName<RunStatus>, 13> kRunStatusNames{{{RunStatus
                                                                      {RunStatus::Error, "error"}}};
 inline std::string toString(RunStatus s) { return enumName(kRunStatusNames, s); }
 inline std::ostream& operator<<(std::ostream& os, RunStatus s) { return os << enumName(kRunStatusNames, s); }
-
-struct SampleRecord {
-  double t = 0.0;
-  int step = 0;
-  Stance stance = Stance::Right;
-  // tau: applied to the plant (the command within the actuator limits); tau_commanded: the
-  // controller's. gamma: the true Gamma = -M^{-1} Pi at the sample.
-  VectorN q, q_d, qdot, qdot_d, tau, tau_commanded, gamma;
-  // The controller's reported outputs (ControlOutput): empty vectors when it reports none.
-  double toe_moment_required = 0.0;          // N m
-  VectorN gamma_hat, weight_norm;
-  std::vector<double> diagnostics;  // the controller's further diagnostics, named by diagnostic_names
-  Point2 pivot_world = Point2::Zero();
-  // The ground's force on the stance contact at the sample (N, world frame: x forward, y up), from
-  // the actual plant with tau held: F = sum_i m_i a_com_i + m g y^.
-  Point2 contact_force_N = Point2::Zero();
-};
 
 struct TouchdownRecord {
   int step = 0;            // the step that ended
@@ -153,7 +137,7 @@ struct SimulationResult {
   double wall_time_s = 0.0;
   ControlOutputs control_outputs;             // what the controller reported besides tau
   std::vector<std::string> diagnostic_names;  // its further diagnostics
-  std::vector<SampleRecord> records;          // when keep_samples
+  Timeseries records;                        // when keep_samples
 };
 
 // The run stopped short of a result, for a reason of the software, not of the robot: status error,

@@ -66,7 +66,7 @@ void writeColumn(hid_t file, const SimulationResult& r, const TimeseriesColumn& 
     check(H5Tset_strpad(type, H5T_STR_NULLPAD), where + ": string padding");
     std::vector<char> text(rows * kStanceBytes, '\0');
     for (hsize_t i = 0; i < rows; ++i) {
-      const std::string s = toString(r.records[i].stance);
+      const std::string s = toString(r.records.row(i).stance());
       std::memcpy(&text[i * kStanceBytes], s.data(), std::min(s.size(), kStanceBytes));
     }
     const Handle set(H5Dcreate2(file, c.name.c_str(), type, space, H5P_DEFAULT, properties, H5P_DEFAULT), H5Dclose,
@@ -80,7 +80,7 @@ void writeColumn(hid_t file, const SimulationResult& r, const TimeseriesColumn& 
   std::vector<double> values(rows);
   std::vector<long long> integers(integer ? rows : 0);
   for (hsize_t i = 0; i < rows; ++i) {
-    const double v = c.has_values ? f.get(r.records[i], c.joint) : std::numeric_limits<double>::quiet_NaN();
+    const double v = c.has_values ? f.get(r.records.row(i), c.joint) : std::numeric_limits<double>::quiet_NaN();
     if (integer)
       integers[i] = static_cast<long long>(v);
     else
@@ -129,7 +129,7 @@ void writeTimeseriesHdf5(const SimulationResult& result, const std::vector<Times
   out.write(image.data(), static_cast<std::streamsize>(image.size()));
 }
 
-std::vector<SampleRecord> readTimeseriesHdf5(const std::string& path) {
+Timeseries readTimeseriesHdf5(const std::string& path) {
   quietHdf5();
   const Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path + ": cannot open as HDF5");
   const auto exists = [&](const std::string& name) { return H5Lexists(file, name.c_str(), H5P_DEFAULT) > 0; };
@@ -187,7 +187,10 @@ std::vector<SampleRecord> readTimeseriesHdf5(const std::string& path) {
       }
     }
   }
-  return records;
+  Timeseries series;
+  series.reserve(records.size());
+  for (const SampleRecord& r : records) series.push_back(r);
+  return series;
 }
 
 }  // namespace biped

@@ -22,6 +22,6 @@ void writeTimeseriesHdf5(const SimulationResult& result, const std::vector<Times
 
 // The samples of a timeseries.h5 as readTimeseriesCsv reads a CSV (the columns the schema reads
 // back). Throws std::runtime_error naming the path and the dataset.
-std::vector<SampleRecord> readTimeseriesHdf5(const std::string& path);
+Timeseries readTimeseriesHdf5(const std::string& path);
 
 }  // namespace biped

@@ -76,16 +76,16 @@ py::object timeseriesDict(const SimulationResult& r) {
     const TimeseriesField& f = *column.field;
     if (f.kind == TimeseriesField::Kind::Stance) {
       py::list stance;
-      for (const SampleRecord& s : r.records) stance.append(toString(s.stance));
+      for (std::size_t i = 0; i < m; ++i) stance.append(toString(r.records.row(i).stance()));
       d[py::str(column.name)] = py::module_::import("numpy").attr("array")(stance, "dtype"_a = "<U5");
     } else if (f.kind == TimeseriesField::Kind::Integer) {
       py::array_t<long> a(static_cast<py::ssize_t>(m));
-      for (std::size_t i = 0; i < m; ++i) a.mutable_at(i) = static_cast<long>(f.get(r.records[i], column.joint));
+      for (std::size_t i = 0; i < m; ++i) a.mutable_at(i) = static_cast<long>(f.get(r.records.row(i), column.joint));
       d[py::str(column.name)] = a;
     } else {
       py::array_t<double> a(static_cast<py::ssize_t>(m));
       double* w = a.mutable_data();
-      for (std::size_t i = 0; i < m; ++i) w[i] = column.has_values ? f.get(r.records[i], column.joint) : kNaN;
+      for (std::size_t i = 0; i < m; ++i) w[i] = column.has_values ? f.get(r.records.row(i), column.joint) : kNaN;
       d[py::str(column.name)] = a;
     }
   }
@@ -108,7 +108,7 @@ py::object jointArraysDict(const SimulationResult& r) {
     }
     if (!column.has_values) continue;
     auto w = it->second.mutable_unchecked<2>();
-    for (py::ssize_t i = 0; i < m; ++i) w(i, column.joint) = f.get(r.records[static_cast<std::size_t>(i)], column.joint);
+    for (py::ssize_t i = 0; i < m; ++i) w(i, column.joint) = f.get(r.records.row(static_cast<std::size_t>(i)), column.joint);
   }
   py::dict d;
   for (const std::string& name : order) d[py::str(name)] = arrays.at(name);
@@ -131,7 +131,10 @@ py::object diagnosticsDict(const SimulationResult& r) {
   py::dict d;
   for (std::size_t k = 0; k < r.diagnostic_names.size(); ++k) {
     py::array_t<double> a(static_cast<py::ssize_t>(r.records.size()));
-    for (std::size_t i = 0; i < r.records.size(); ++i) a.mutable_at(i) = r.records[i].diagnostics[k];
+    for (std::size_t i = 0; i < r.records.size(); ++i) {
+      const TimeseriesRow row = r.records.row(i);
+      a.mutable_at(i) = static_cast<int>(k) < row.diagnostics() ? row.diagnostic(static_cast<int>(k)) : kNaN;
+    }
     d[py::str(r.diagnostic_names[k])] = a;
   }
   return std::move(d);

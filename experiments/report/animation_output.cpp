@@ -46,7 +46,7 @@ std::string resolveRobot(const std::string& path, const fs::path& run_dir) {
 }
 
 // A run directory's title for the animation: controller, gait, status and times from summary.json.
-std::string runTitle(const nlohmann::json& summary, const fs::path& run_dir, const std::vector<SampleRecord>& records) {
+std::string runTitle(const nlohmann::json& summary, const fs::path& run_dir, const Timeseries& records) {
   std::ostringstream title;
   title.precision(4);
   const nlohmann::json config = summary.value("configuration", nlohmann::json::object());
@@ -92,7 +92,7 @@ void checkAnimationOutput(const std::string& path, const std::string& python) {
                              (kind == "gif" ? ", python3-pil" : "") + " (scripts/install-deps.sh), or write .html");
 }
 
-void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
+void writeAnimationFile(const Timeseries& records, const RobotDescription& robot, const std::string& title,
                         const std::string& path, double max_fps, const std::string& python, int dpi, int width_px) {
   const std::string kind = animationKind(path);
   const double fps = max_fps > 0 ? max_fps : defaultAnimationFps(kind);
@@ -177,7 +177,7 @@ void animateRunDirectory(const RunAnimationRequest& o, std::ostream& progress) {
     robot_path = resolveRobot((*config)["robot"].get<std::string>(), dir);
   }
   const RobotDescription robot = loadRobotDescription(robot_path);
-  const std::vector<SampleRecord> records = readTimeseries(csv.string());
+  const Timeseries records = readTimeseries(csv.string());
   if (static_cast<int>(records.front().q.size()) != robot.dof())
     throw std::runtime_error("animate: " + csv.string() + " has " + std::to_string(records.front().q.size()) +
                              " joints, robot " + robot.name + " (" + robot_path + ") has " + std::to_string(robot.dof()) +

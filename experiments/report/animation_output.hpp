@@ -32,7 +32,7 @@ inline constexpr int kDefaultAnimationWidthPx = 512;
 // `max_fps` frames per second of simulated time (<= 0: defaultAnimationFps). For gif and mp4 call
 // checkAnimationOutput first (before a run): here a missing interpreter or module is only the
 // script's failure.
-void writeAnimationFile(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
+void writeAnimationFile(const Timeseries& records, const RobotDescription& robot, const std::string& title,
                         const std::string& path, double max_fps, const std::string& python = "/usr/bin/python3",
                         int dpi = 80, int width_px = kDefaultAnimationWidthPx);
 

@@ -321,7 +321,7 @@ void writeText(const std::string& text, const std::string& path) { writeFileAtom
 
 }  // namespace
 
-std::vector<std::size_t> animationSamples(const std::vector<SampleRecord>& records, double max_fps) {
+std::vector<std::size_t> animationSamples(const Timeseries& records, double max_fps) {
   std::vector<std::size_t> kept;
   if (records.empty()) return kept;
   const double interval = max_fps > 0 ? 1.0 / max_fps : 0.0;
@@ -335,7 +335,7 @@ std::vector<std::size_t> animationSamples(const std::vector<SampleRecord>& recor
   return kept;
 }
 
-WalkAnimation walkAnimation(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
+WalkAnimation walkAnimation(const Timeseries& records, const RobotDescription& robot, const std::string& title,
                             double max_fps) {
   if (records.empty()) throw std::invalid_argument("walk animation: the run has no samples");
   const ChainModel right = buildChainModel(robot, Stance::Right);

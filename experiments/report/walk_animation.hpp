@@ -39,11 +39,11 @@ struct WalkAnimation {
 // The samples kept for an animation of at most `max_fps` frames per second of simulated time:
 // the first, every later one at least 1/max_fps after the last kept, the first of every step and
 // the last. max_fps <= 0 keeps every sample.
-std::vector<std::size_t> animationSamples(const std::vector<SampleRecord>& records, double max_fps);
+std::vector<std::size_t> animationSamples(const Timeseries& records, double max_fps);
 
 // Frames of the kept samples. Throws std::invalid_argument when there are no records or a sample
 // has not one coordinate per joint of `robot`.
-WalkAnimation walkAnimation(const std::vector<SampleRecord>& records, const RobotDescription& robot, const std::string& title,
+WalkAnimation walkAnimation(const Timeseries& records, const RobotDescription& robot, const std::string& title,
                             double max_fps);
 
 // The world positions per frame as CSV (units in the column names): time_s, step, stance,

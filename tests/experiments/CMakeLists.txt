@@ -1,6 +1,6 @@
 biped_test(test_experiments test_closed_loop.cpp test_reproduce.cpp test_contact.cpp test_zero_dynamics_walk.cpp
   test_event_location.cpp test_robot_limits.cpp
-  test_run_outputs.cpp test_schema_tables.cpp
+  test_run_outputs.cpp test_schema_tables.cpp test_timeseries.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_link_libraries(test_experiments PRIVATE biped_cli)
 

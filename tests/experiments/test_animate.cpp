@@ -114,7 +114,9 @@ TEST_CASE("walk animation of the upright posture puts the hip where docs/model.m
   s.q << 1.92, 1.92, 1.57, 0, 0, 0, 0, 1.57, 1.92;
   s.q_d = s.q;
   s.pivot_world = Point2(0.5, 0.0);
-  const WalkAnimation a = walkAnimation({s}, robot, "upright", 60.0);
+  Timeseries one;
+  one.push_back(s);
+  const WalkAnimation a = walkAnimation(one, robot, "upright", 60.0);
   REQUIRE(a.frames.size() == 1);
   const Posture& p = a.frames[0].actual;
   CHECK(a.hip == 4);
@@ -151,7 +153,7 @@ TEST_CASE("walk positions CSV and page: documented columns, a row per frame, sel
   const ScenarioRun& run = rabbitWalk();
   ScratchDir dir("animate_files");
   writeRunOutputs(run, dir / "run");
-  const std::vector<SampleRecord> read = readTimeseriesCsv(dir / "run/timeseries.csv");
+  const Timeseries read = readTimeseriesCsv(dir / "run/timeseries.csv");
   REQUIRE(read.size() == run.result.records.size());
   for (std::size_t k = 0; k < read.size(); k += 97) {
     CHECK(read[k].t == Approx(run.result.records[k].t).epsilon(1e-9));

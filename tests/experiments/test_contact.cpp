@@ -104,10 +104,10 @@ TEST_CASE("contact force: a robot standing still is carried by its weight, F = (
     const double weight = totalNominalMass(robot) * robot.gravity_mps2;
     // At rest on the reference with the exact model: qdd = 0 but for rounding and the standing
     // posture's 1e-8 m centre-of-mass offset.
-    for (const SampleRecord* s : {&r.records.front(), &r.records.back()}) {
-      INFO("t = " << s->t << ": F = (" << s->contact_force_N.x() << ", " << s->contact_force_N.y() << ") N, m g = " << weight);
-      CHECK(std::abs(s->contact_force_N.x()) < 1e-6 * weight);
-      CHECK(s->contact_force_N.y() == Approx(weight).epsilon(1e-9));
+    for (const SampleRecord& s : {r.records.front(), r.records.back()}) {
+      INFO("t = " << s.t << ": F = (" << s.contact_force_N.x() << ", " << s.contact_force_N.y() << ") N, m g = " << weight);
+      CHECK(std::abs(s.contact_force_N.x()) < 1e-6 * weight);
+      CHECK(s.contact_force_N.y() == Approx(weight).epsilon(1e-9));
     }
     CHECK(r.contact.min_normal_force_N == Approx(weight).epsilon(1e-9));
     CHECK(r.contact.peak_friction_ratio < 1e-6);

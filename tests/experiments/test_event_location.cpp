@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 
 using namespace biped;
 
@@ -30,10 +31,10 @@ WalkRun walk(const std::string& file, const std::vector<std::pair<std::string, s
 }
 
 // The records at one instant of one step (the rows before and after an impact share the instant).
-const SampleRecord* recordAt(const SimulationResult& r, int step, double t) {
+std::optional<SampleRecord> recordAt(const SimulationResult& r, int step, double t) {
   for (const SampleRecord& s : r.records)
-    if (s.step == step && s.t == t) return &s;
-  return nullptr;
+    if (s.step == step && s.t == t) return s;
+  return std::nullopt;
 }
 
 bool onGrid(double t, double h) { return std::abs(t / h - std::round(t / h)) < 1e-6; }
@@ -68,16 +69,16 @@ TEST_CASE("touchdowns are located: the swing contact at the ground, angular mome
       off_grid += !onGrid(td.t, w.prepared.simulation.sample_period_s);
       // The pre-impact state is the step's last row, at the touchdown's instant: its swing contact
       // is on the ground (recomputed from q here, not taken from the loop).
-      const SampleRecord* before = recordAt(r, td.step, td.t);
-      REQUIRE(before != nullptr);
+      const std::optional<SampleRecord> before = recordAt(r, td.step, td.t);
+      REQUIRE(before.has_value());
       const BipedDynamics old_dyn(w.prepared.robot, before->stance, w.prepared.levels);
       const Point2 tip = old_dyn.posture(before->q).swing_contact;
       CHECK(std::abs(tip.y()) <= 1e-9);
       if (td.step + 1 == w.prepared.gait->stepCount()) continue;  // the walk ends at its last touchdown
       // The post-impact state is the new step's first row at the same instant; the ground's
       // impulse acts at the new contact only, so the angular momentum about it is the same.
-      const SampleRecord* after = recordAt(r, td.step + 1, td.t);
-      REQUIRE(after != nullptr);
+      const std::optional<SampleRecord> after = recordAt(r, td.step + 1, td.t);
+      REQUIRE(after.has_value());
       REQUIRE(after->stance == otherStance(before->stance));
       const BipedDynamics new_dyn(w.prepared.robot, after->stance, w.prepared.levels);
       const double h_minus = angularMomentumAbout(old_dyn.chain(), old_dyn.actualMasses(td.t).kg, before->q,

@@ -82,7 +82,7 @@ TEST_CASE("record_format hdf5: timeseries.h5 holds the CSV's columns at full pre
   CHECK(sidecar.at("file") == "timeseries.h5");
 
   // Read back: the records' time, stance, step, pivot, q and q_d, bit for bit (the CSV has ten digits).
-  const std::vector<SampleRecord> back = readTimeseries(dir / "run/timeseries.h5");
+  const Timeseries back = readTimeseries(dir / "run/timeseries.h5");
   REQUIRE(back.size() == run.result.records.size());
   int left = 0;
   for (std::size_t i = 0; i < back.size(); ++i) {
@@ -103,7 +103,7 @@ TEST_CASE("record_format hdf5: timeseries.h5 holds the CSV's columns at full pre
   writeRunOutputs(as_csv, dir / "run");
   CHECK(timeseriesFile(dir / "run") == dir / "run/timeseries.csv");
   CHECK_FALSE(std::filesystem::exists(dir / "run/timeseries.h5"));
-  const std::vector<SampleRecord> csv = readTimeseries(dir / "run/timeseries.csv");
+  const Timeseries csv = readTimeseries(dir / "run/timeseries.csv");
   REQUIRE(csv.size() == back.size());
   for (std::size_t i = 0; i < csv.size(); i += 97) CHECK((csv[i].q - back[i].q).cwiseAbs().maxCoeff() < 1e-9);
 

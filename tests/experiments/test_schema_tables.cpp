@@ -79,7 +79,7 @@ TEST_CASE("the time-series column table drives the header, the sidecar and the r
   const std::string csv = readTextFile((dir / "timeseries.csv").string()).value();
   CHECK(csv.substr(0, csv.find('\n')) == header);
   // Read back: every column the table reads, equal to what was recorded to the CSV's 10 digits.
-  const std::vector<SampleRecord> read = readTimeseriesCsv((dir / "timeseries.csv").string());
+  const Timeseries read = readTimeseriesCsv((dir / "timeseries.csv").string());
   REQUIRE(read.size() == run.result.records.size());
   for (std::size_t i = 0; i < read.size(); ++i) {
     const SampleRecord &a = run.result.records[i], &b = read[i];
