@@ -8,9 +8,15 @@
 //           and the first without its time series (keep_samples = false, as sweeps run): what
 //           recording every sample costs;
 //   direct  the same written directly on the project's kernels, nothing else: the gait's sample,
-//           the nominal M, C, G, F (BipedDynamics::nominal), torqueWithPassiveToe, and RK4 of
-//           M qdd = tau - C - G - F with the plant's Cholesky kernel (FixedCholesky) per stage:
-//           this design's limit;
+//           the sample's trigonometry once and the nominal M, C, G, F from it
+//           (absoluteAngleTrig, BipedDynamics::nominal), torqueWithPassiveToe, and RK4 of
+//           M qdd = tau - C - G - F with the plant's Cholesky kernel (FixedCholesky) per stage,
+//           the sample's terms serving the first stage too (as the engine's do on the nominal
+//           plant): this design's limit for the motion alone;
+//   direct with outputs  the same plus what the CLI run computes from every sample besides the
+//           motion, written directly too: the fall check on the joints' and swing contact's
+//           heights, the ground's force, the tracking and contact metrics, and a time series of
+//           t, q, q_d, qdot, qdot_d, tau and the force in one buffer allocated per run;
 //   mujoco  the same law on MuJoCo's M, bias and passive forces (mj_forward, mj_fullM) and
 //           MuJoCo's RK4 (mj_step) as the plant, on the nine-link MJCF that `biped export` writes.
 // Each loop's final state is checked against the engine's (counter `final_q_difference`, rad):
@@ -25,10 +31,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 using namespace biped;
 
@@ -104,19 +114,62 @@ void engineLoop(benchmark::State& st, EngineCase which) {
   st.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
 
-void directLoop(benchmark::State& st) {
+// What the CLI run computes from a sample besides the motion, for the direct loop with outputs.
+struct DirectOutputs {
+  static constexpr int kRow = 1 + 5 * 9 + 2;  // t, q, q_d, qdot, qdot_d, tau, contact force
+  std::vector<double> rows;
+  Eigen::Matrix<double, 9, 1> sum_sq_error = Eigen::Matrix<double, 9, 1>::Zero(), max_error = sum_sq_error,
+                              peak_torque = sum_sq_error;
+  double min_normal_force_N = std::numeric_limits<double>::infinity(), peak_friction_ratio = 0.0;
+  bool fell = false;
+
+  // samples = 0: the motion alone, nothing kept.
+  explicit DirectOutputs(int samples) {
+    if (samples > 0) rows.reserve(static_cast<std::size_t>(samples + 1) * kRow);
+  }
+  void fallCheck(const Posture& posture, double tolerance_m) {
+    for (int i = 0; i < 9; ++i) fell = fell || posture.joint[i].y() < -tolerance_m;
+    fell = fell || posture.swing_contact.y() < -tolerance_m;
+  }
+  void add(double t, const VectorN& q, const VectorN& qdot, const gaits::GaitSample& r, const VectorN& tau,
+           const Point2& force_N) {
+    for (int j = 0; j < 9; ++j) {
+      const double error = q[j] - r.q_d[j];
+      sum_sq_error[j] += error * error;
+      max_error[j] = std::max(max_error[j], std::abs(error));
+      peak_torque[j] = std::max(peak_torque[j], std::abs(tau[j]));
+    }
+    min_normal_force_N = std::min(min_normal_force_N, force_N.y());
+    peak_friction_ratio = std::max(peak_friction_ratio, std::abs(force_N.x()) / force_N.y());
+    rows.push_back(t);
+    for (const VectorN* v : {&q, &r.q_d, &qdot, &r.qdot_d, &tau}) rows.insert(rows.end(), v->data(), v->data() + 9);
+    rows.push_back(force_N.x());
+    rows.push_back(force_N.y());
+  }
+};
+
+enum class DirectCase { MotionOnly, WithOutputs };
+
+void directLoop(benchmark::State& st, DirectCase which) {
   const EngineRun& e = engine();
   const gaits::Gait& gait = *e.prepared.gait;
   const BipedDynamics dynamics(e.prepared.robot, gait.stance(0), e.scenario.levels);
   const VectorN kp = gains("Kp"), kd = gains("Kd");
   const int samples = samplesOfTheStep(gait);
+  const bool outputs = which == DirectCase::WithOutputs;
+  const ActualMasses masses = dynamics.actualMasses(0.0);
+  BipedDynamics::ContactScratch scratch;
+  AngleTrig trig;
   DynamicsTerms terms(9);
   FixedCholesky<9> cholesky;
-  VectorN q(9), qdot(9), difference(9);
-  const auto acceleration = [&](const VectorN& at_q, const VectorN& at_qdot, const VectorN& tau, VectorN& qdd) {
-    dynamics.nominal(at_q, at_qdot, terms);
+  VectorN q(9), qdot(9);
+  const auto solve = [&](const VectorN& tau, VectorN& qdd) {
     cholesky.compute(fixedView<9>(terms.M));
     cholesky.solve(VectorN(tau - terms.C - terms.G - terms.F), qdd);
+  };
+  const auto acceleration = [&](const VectorN& at_q, const VectorN& at_qdot, const VectorN& tau, VectorN& qdd) {
+    dynamics.nominal(at_q, at_qdot, terms);
+    solve(tau, qdd);
   };
   double simulated_s = 0.0;
   for (auto _ : st) {
@@ -124,13 +177,18 @@ void directLoop(benchmark::State& st) {
     q = start.q_d;
     qdot = start.qdot_d;
     VectorN k1q(9), k1v(9), k2q(9), k2v(9), k3q(9), k3v(9), k4q(9), k4v(9);
+    DirectOutputs out(outputs ? samples : 0);
     for (int k = 0; k <= samples; ++k) {
       const gaits::GaitSample r = gait.sample(0, k * kPeriod);
-      dynamics.nominal(q, qdot, terms);
+      absoluteAngleTrig(dynamics.chain(), q, trig);  // the sample's, for the terms and the outputs
+      dynamics.nominal(trig, qdot, terms);
+      if (outputs)
+        out.fallCheck(dynamics.posture(trig, PostureParts::JointsAndContact), e.scenario.simulation.fall_tolerance_m);
       const VectorN tau = torqueWithPassiveToe(terms, ctcCommand(r, q, qdot, kp, kd)).tau;
+      solve(tau, k1v);  // the terms at the sample: RK4's first stage
+      if (outputs) out.add(k * kPeriod, q, qdot, r, tau, dynamics.contactForce(masses, trig, qdot, k1v, scratch));
       if (k == samples) break;
       k1q = qdot;
-      acceleration(q, qdot, tau, k1v);
       k2q = qdot + 0.5 * kPeriod * k1v;
       acceleration(q + 0.5 * kPeriod * k1q, k2q, tau, k2v);
       k3q = qdot + 0.5 * kPeriod * k2v;
@@ -141,7 +199,9 @@ void directLoop(benchmark::State& st) {
       qdot += kPeriod / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     }
     simulated_s += samples * kPeriod;
+    if (out.fell) throw std::runtime_error("the direct loop's robot fell");
     benchmark::DoNotOptimize(q);
+    benchmark::DoNotOptimize(out);
   }
   st.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
   st.counters["final_q_difference"] = (q - engineFinalQ()).cwiseAbs().maxCoeff();
@@ -198,7 +258,8 @@ void mujocoLoop(benchmark::State& st) {
 BENCHMARK_CAPTURE(engineLoop, ctc_nominal, EngineCase::CtcNominal)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(engineLoop, ctc_nominal_no_records, EngineCase::CtcNominalNoRecords)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(engineLoop, iabc_paper, EngineCase::IabcPaper)->Unit(benchmark::kMillisecond);
-BENCHMARK(directLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(directLoop, motion_only, DirectCase::MotionOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(directLoop, with_outputs, DirectCase::WithOutputs)->Unit(benchmark::kMillisecond);
 BENCHMARK(mujocoLoop)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
