@@ -47,8 +47,8 @@ BipedDynamics::BipedDynamics(std::shared_ptr<const RobotModel> model, Stance sta
   const JointFriction& nominal_friction = stance_model_->nominal_friction;
   actual_terms_are_nominal_ = constant_masses_valid_ && constant_masses_.kg == chain().mass_nominal_kg &&
                               base_masses_kg_ == chain().mass_nominal_kg && !robot.mass_rate_term &&
-                              friction_actual_.viscous_Nms == nominal_friction.viscous_Nms &&
-                              friction_actual_.coulomb_Nm == nominal_friction.coulomb_Nm;
+                              friction_actual_.viscous_Nms() == nominal_friction.viscous_Nms() &&
+                              friction_actual_.coulomb_Nm() == nominal_friction.coulomb_Nm();
 }
 
 void BipedDynamics::cacheConstantMasses() {
@@ -233,7 +233,7 @@ void BipedDynamics::actualAcceleration(const ActualInstant& at, const VectorN& q
   const DynamicsTerms& act = nominal_known ? *known.nominal : computed;
   // tau - C - G - F - d, without the terms that are exactly zero (frictionless, beta = 0).
   VectorN rhs = tau - act.C - act.G;
-  if (!friction_actual_.frictionless) rhs -= nominal_known ? act.F : friction(friction_actual_, qdot);
+  if (!friction_actual_.frictionless()) rhs -= nominal_known ? act.F : friction(friction_actual_, qdot);
   if (levels_.beta != 0.0) rhs -= at.disturbance_Nm;
   if (!solvePositiveDefinite(act.M, rhs, qdd)) throwIndefinite(at.t, act.M);
 }

@@ -32,20 +32,20 @@ StanceModel buildStanceModel(const RobotDescription& robot, Stance stance) {
 }  // namespace
 
 JointFriction::JointFriction(VectorN viscous, VectorN coulomb)
-    : viscous_Nms(std::move(viscous)),
-      coulomb_Nm(std::move(coulomb)),
-      frictionless((viscous_Nms.array() == 0.0).all() && (coulomb_Nm.array() == 0.0).all()) {}
+    : viscous_Nms_(std::move(viscous)),
+      coulomb_Nm_(std::move(coulomb)),
+      frictionless_((viscous_Nms_.array() == 0.0).all() && (coulomb_Nm_.array() == 0.0).all()) {}
 
 VectorN jointFrictionTorque(const JointFriction& friction, double coulomb_velocity_radps, const VectorN& qdot) {
   const int n = static_cast<int>(qdot.size());
-  if (friction.frictionless) return VectorN::Zero(n);
+  if (friction.frictionless()) return VectorN::Zero(n);
   VectorN f(n);
   for (int j = 0; j < n; ++j) {
     // A frictionless joint (Table 1's robot has only those) skips the tanh, a third of a plant
     // evaluation's transcendental functions.
-    const double coulomb =
-        friction.coulomb_Nm[j] == 0.0 ? 0.0 : friction.coulomb_Nm[j] * std::tanh(qdot[j] / coulomb_velocity_radps);
-    f[j] = friction.viscous_Nms[j] * qdot[j] + coulomb;
+    const double coulomb_Nm = friction.coulomb_Nm()[j];
+    const double coulomb = coulomb_Nm == 0.0 ? 0.0 : coulomb_Nm * std::tanh(qdot[j] / coulomb_velocity_radps);
+    f[j] = friction.viscous_Nms()[j] * qdot[j] + coulomb;
   }
   return f;
 }

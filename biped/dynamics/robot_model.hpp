@@ -28,15 +28,22 @@ struct ContactForceMap {
   Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::ColMajor, 2, kMaxDof> J;
 };
 
-// The joints' friction coefficients, in the tree's joint order.
-struct JointFriction {
+// The joints' friction coefficients, in the tree's joint order; fixed once made, so that
+// frictionless() always describes them.
+class JointFriction {
+ public:
   JointFriction() = default;
   JointFriction(VectorN viscous_Nms, VectorN coulomb_Nm);
-  VectorN viscous_Nms;
-  VectorN coulomb_Nm;
+  const VectorN& viscous_Nms() const { return viscous_Nms_; }
+  const VectorN& coulomb_Nm() const { return coulomb_Nm_; }
   // Every coefficient zero (Table 1's robot, RABBIT): the torque is exactly +0 at any finite rate,
   // so it is not evaluated, and a sum that would subtract it leaves it out (x - 0 = x, to the bit).
-  bool frictionless = true;
+  bool frictionless() const { return frictionless_; }
+
+ private:
+  VectorN viscous_Nms_;
+  VectorN coulomb_Nm_;
+  bool frictionless_ = true;
 };
 VectorN jointFrictionTorque(const JointFriction& friction, double coulomb_velocity_radps, const VectorN& qdot);
 

@@ -565,7 +565,7 @@ void writeWalkSvg(const SimulationResult& result, const RobotDescription& robot,
     // The last figure is the last sample, unless a regular one falls within a fifth of an interval of it.
     const double t = k < figures ? t0 + k * interval : last.t;
     if (k == figures && last.t - (t0 + (figures - 1) * interval) < 0.2 * interval) break;
-    while (i + 1 < result.records.size() && result.records[i].t < t - 1e-12) ++i;
+    while (i + 1 < result.records.size() && result.records.row(i).t() < t - 1e-12) ++i;
     const SampleRecord& s = result.records[i];
     canvas.stickFigure(posture(s, s.q), s.pivot_world, 0.3 + 0.7 * (span > 0 ? (s.t - t0) / span : 1.0), false, false,
                        swapped(s));

@@ -292,7 +292,7 @@ TEST_CASE("a frictionless joint set gives the friction formula's exact zeros wit
   for (int j = 0; j < n; ++j) qdot[j] = u(rng);
   qdot[3] = -0.0;
   const JointFriction none(VectorN::Zero(n), VectorN::Zero(n));
-  CHECK(none.frictionless);
+  CHECK(none.frictionless());
   const VectorN f = jointFrictionTorque(none, 0.01, qdot);
   REQUIRE(f.size() == n);
   for (int j = 0; j < n; ++j) {
@@ -304,8 +304,8 @@ TEST_CASE("a frictionless joint set gives the friction formula's exact zeros wit
   VectorN viscous = VectorN::Zero(n), coulomb = VectorN::Zero(n);
   viscous[2] = 0.4;
   coulomb[5] = 0.1;
-  CHECK_FALSE(JointFriction(viscous, VectorN::Zero(n)).frictionless);
-  CHECK_FALSE(JointFriction(VectorN::Zero(n), coulomb).frictionless);
+  CHECK_FALSE(JointFriction(viscous, VectorN::Zero(n)).frictionless());
+  CHECK_FALSE(JointFriction(VectorN::Zero(n), coulomb).frictionless());
   const VectorN g = jointFrictionTorque(JointFriction(viscous, coulomb), 0.01, qdot);
   CHECK(g[2] == 0.4 * qdot[2] + 0.0);
   CHECK(g[5] == 0.0 * qdot[5] + 0.1 * std::tanh(qdot[5] / 0.01));
